@@ -1,0 +1,31 @@
+# biomorph::core   - the MuJoCo-free mathematics: rigid motions, surfaces, contact kinematics,
+#                    virtual springs, elastic tendons (geometry/, surfaces/, kinematics/, physics/).
+# biomorph::plugin - the MuJoCo 2.2.2 adapter: MJCF configuration, callbacks, state in mjData (mujoco/).
+file(GLOB BIOMORPH_CORE_SOURCES CONFIGURE_DEPENDS
+  geometry/*.cc surfaces/*.cc kinematics/*.cc physics/*.cc)
+file(GLOB BIOMORPH_CORE_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+  geometry/*.h surfaces/*.h kinematics/*.h physics/*.h)
+
+add_library(biomorph_core ${BIOMORPH_CORE_SOURCES})
+add_library(biomorph::core ALIAS biomorph_core)
+set_target_properties(biomorph_core PROPERTIES EXPORT_NAME core OUTPUT_NAME biomorph_core)
+biomorph_target_includes(biomorph_core)
+target_link_libraries(biomorph_core PUBLIC Eigen3::Eigen)
+biomorph_install_headers(${BIOMORPH_CORE_HEADERS})
+
+file(GLOB BIOMORPH_PLUGIN_SOURCES CONFIGURE_DEPENDS mujoco/*.cc)
+file(GLOB BIOMORPH_PLUGIN_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} mujoco/*.h)
+if(BIOMORPH_PLUGIN_SOURCES)
+  add_library(biomorph_plugin SHARED ${BIOMORPH_PLUGIN_SOURCES})
+  add_library(biomorph::plugin ALIAS biomorph_plugin)
+  set_target_properties(biomorph_plugin PROPERTIES EXPORT_NAME plugin OUTPUT_NAME biomorph_plugin
+                        VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+  biomorph_target_includes(biomorph_plugin)
+  target_link_libraries(biomorph_plugin PUBLIC biomorph_core mujoco::mujoco)
+  biomorph_install_headers(${BIOMORPH_PLUGIN_HEADERS})
+  install(TARGETS biomorph_plugin EXPORT biomorphTargets
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
+
+install(TARGETS biomorph_core EXPORT biomorphTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

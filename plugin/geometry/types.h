@@ -1,0 +1,25 @@
+// Fixed-size Eigen types used throughout biomorph's mathematics (no MuJoCo types here).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace biomorph {
+
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Mat2 = Eigen::Matrix2d;
+using Mat3 = Eigen::Matrix3d;
+using Mat4 = Eigen::Matrix4d;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using RowVec2 = Eigen::RowVector2d;
+
+// A rigid motion g in SE(3). Names follow Drake: X_AB is the pose of frame B in frame A
+// (maps B-coordinates to A-coordinates).
+using RigidTransform = Eigen::Isometry3d;
+
+// Twist coordinates xi = (v, w) in the thesis's order (eq. 1.9): linear part first.
+// A wrench is likewise (force, moment).
+
+}  // namespace biomorph

@@ -1,0 +1,115 @@
+// Contact coordinates and Montana's equations of contact (thesis 1.3.2, eqs. 1.42-1.46, 2.7).
+//
+// Conventions (every sign settled by tests/kinematics, which drive two bodies through pure
+// rolling and general sliding motions and check that the contact points stay coincident, the
+// normals opposite and the tangent frames related by R_psi, to integration accuracy):
+//  - Two surfaces touch: f (on body F, surface frame S_f) and o (on body O, surface frame S_o).
+//    The contact coordinates are eta = (alpha_f, alpha_o, psi)                      (eq. 1.42).
+//  - The contact frame C_f is the Gauss frame of f at alpha_f: origin c_f(alpha_f), axes
+//    [x_f y_f z_f] = [c_u/|c_u|, c_v/|c_v|, n_f] with n_f the OUTWARD normal of F; likewise C_o.
+//  - Ideal contact: the origins coincide and the orientation of C_o relative to C_f is
+//      R_Cf_Co = R_psi = [[cos, -sin, 0], [-sin, -cos, 0], [0, 0, -1]],
+//    a symmetric involution, so also R_Co_Cf = R_psi, and z_o = -z_f (normals opposite).
+//    Read as axes: x_o = cos(psi) x_f - sin(psi) y_f, y_o = -sin(psi) x_f - cos(psi) y_f, and
+//    symmetrically x_f = cos(psi) x_o - sin(psi) y_o. So psi is the angle from x_f to x_o
+//    measured positive about +z_o = -n_f (equivalently from x_o to x_f about +z_f = -n_o); i.e.
+//    rotating x_o by -psi about o's outward normal gives x_f (Murray-Li-Sastry's sign).
+//  - The local frames L_f, L_o are fixed to F and O and coincide with C_f, C_o at the current
+//    instant. The relative motion (v, w) = (v_x, v_y, v_z, w_x, w_y, w_z) is the BODY twist of
+//    L_f relative to L_o, expressed in L_f: (X_Lo_Lf)^-1 d/dt X_Lo_Lf. So v is the velocity of
+//    F's material point at the contact minus that of O's, and w = w_F - w_O, both in C_f axes.
+//  - Torsion T (surfaces/surface.cc) is such that T M alpha' = y . dx/dt, the rate at which the
+//    Gauss frame's x axis turns toward y as the point moves on the surface.
+// With these, eq. 1.45 holds exactly as restated in DESIGN.md section 3:
+//   alpha_f' = M_f^-1 (K_f + K~_o)^-1 ([-w_y, w_x] - K~_o [v_x, v_y])
+//   alpha_o' = M_o^-1 R_psi (K_f + K~_o)^-1 ([-w_y, w_x] + K_f [v_x, v_y])
+//   psi'     = w_z + T_f M_f alpha_f' + T_o M_o alpha_o',     K~_o = R_psi K_o R_psi (2x2).
+// Rolling (eq. 1.46 / 2.7) is the same with v = 0, w_z = 0.
+#pragma once
+
+#include "plugin/geometry/types.h"
+#include "plugin/surfaces/surface.h"
+
+namespace biomorph {
+
+struct ContactCoordinates {  // eta, eq. 1.42
+  Vec2 alpha_f = Vec2::Zero();
+  Vec2 alpha_o = Vec2::Zero();
+  double psi = 0.0;
+};
+
+struct ContactCoordinateRates {  // eta'
+  Vec2 alpha_f_dot = Vec2::Zero();
+  Vec2 alpha_o_dot = Vec2::Zero();
+  double psi_dot = 0.0;
+};
+
+// Why a rate could not be computed.
+enum class ContactKinematicsStatus {
+  kOk,
+  kSingularRelativeCurvature,    // K_f + K~_o (nearly) singular where the 2-DoF form inverts it
+                                 // (or zero in every direction, for the 1-DoF form)
+  kIndefiniteRelativeCurvature,  // K_f + K~_o not positive semidefinite: the surfaces
+                                 // interpenetrate around the contact point
+  kSingularChart,                // M_f or M_o not invertible (a chart pole) or the surface's
+                                 // Geometry() threw there (the convenience overload only)
+  kNonFiniteInput,               // NaN or infinity in the geometry, psi or the twist
+};
+const char* ToString(ContactKinematicsStatus status);
+
+// Which contact the coordinates describe.
+enum class ContactMotion {
+  kSliding,   // general form, eq. 1.45: v_x, v_y, w_x, w_y, w_z enter (v_z = 0 is the contact
+              // constraint and is ignored)
+  kRolling,   // 2-DoF rolling, eq. 1.46 / 2.7: only w_x, w_y enter (v and w_z are ignored)
+  kRolling1Dof,  // rolling hinge: K_f + K~_o singular along the hinge axis; only the curved
+                 // direction evolves (pseudo-inverse with tolerance), the other stays fixed.
+                 // Only w_x, w_y enter.
+};
+
+// The 3x3 R_psi above (orientation of C_o in C_f, and of C_f in C_o: it is its own inverse).
+Mat3 PsiRotation(double psi);
+// The 2x2 R_psi of eq. 1.44 (the upper-left block).
+Mat2 PsiRotation2(double psi);
+// The psi of a relative orientation R_Cf_Co that is (close to) some R_psi: the least-squares
+// angle, atan2(-(R01 + R10), R00 - R11). For finding psi from an initial pose.
+double PsiFromRotation(const Mat3& R_Cf_Co);
+
+// X_SC: the Gauss frame of the surface at alpha as a rigid transform in the surface frame.
+// Throws SurfaceError where the chart is singular (Surface::Geometry does).
+RigidTransform GaussFrame(const Surface& surface, const Vec2& alpha);
+RigidTransform GaussFrame(const SurfaceGeometry& geometry);
+
+// Body twist of frame L_f relative to frame L_o, expressed in L_f, given both frames' world poses and the world
+// velocities of the bodies carrying them: w_*_W is the body's angular velocity and v_*_W the
+// velocity of the body's material point at the frame origin, both in world coordinates.
+// This is the (v, w) that MontanaRates takes:
+//   v = R_W_Lf^T (v_F_W - v_O_W - w_O_W x (p_W_Lf - p_W_Lo)),  w = R_W_Lf^T (w_F_W - w_O_W).
+Vec6 RelativeTwist(const RigidTransform& X_W_Lf, const Vec3& v_F_W, const Vec3& w_F_W,
+                   const RigidTransform& X_W_Lo, const Vec3& v_O_W, const Vec3& w_O_W);
+
+struct MontanaOptions {
+  ContactMotion motion = ContactMotion::kRolling;
+  // Eigenvalues of the symmetric K_f + K~_o with magnitude below
+  //   max(curvature_tolerance, 1e-10 * largest |eigenvalue|)   (1/m)
+  // count as zero: kRolling1Dof drops their directions (pseudo-inverse); kRolling and kSliding
+  // report kSingularRelativeCurvature. Eigenvalues below minus that threshold are reported as
+  // kIndefiniteRelativeCurvature in every mode.
+  double curvature_tolerance = 1e-9;
+};
+
+// Montana's equations: eta' from the geometry at the current coordinates and the relative
+// twist (eq. 1.45, 1.46, 2.7). Returns kOk and fills *rates, or a status and leaves *rates zero.
+// No allocation; safe to call every step.
+ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
+                                     const SurfaceGeometry& geometry_o, double psi,
+                                     const Vec6& relative_twist, const MontanaOptions& options,
+                                     ContactCoordinateRates* rates);
+
+// Convenience: evaluates both surfaces' geometry at eta and calls MontanaRates. A chart
+// singularity at eta (Surface::Geometry throws) is returned as kSingularChart.
+ContactKinematicsStatus MontanaRates(const Surface& surface_f, const Surface& surface_o,
+                                     const ContactCoordinates& eta, const Vec6& relative_twist,
+                                     const MontanaOptions& options, ContactCoordinateRates* rates);
+
+}  // namespace biomorph

@@ -1,0 +1,31 @@
+// The spheroid (ellipsoid of revolution about z) of its surface frame (thesis 1.3.1):
+//   c = (a cos v cos u, a cos v sin u, c sin v): equatorial radius a, polar semi-axis c,
+//   u longitude (periodic), v the parametric (reduced) latitude.
+// A triaxial ellipsoid has no orthogonal latitude-longitude chart; the spheroid's is orthogonal
+// and its lines of curvature are the chart lines, so K is diagonal:
+//   K = diag(c / (a w), a c / w^3),  w = sqrt(a^2 sin^2 v + c^2 cos^2 v),
+// (around the axis, along the meridian), and the torsion T = (tan v / w, 0) is non-zero off the
+// equator. The poles are chart singularities as for the sphere
+// (domain |v| <= pi/2 - kPoleMargin). Project uses the generic Newton search.
+#pragma once
+
+#include <string>
+
+#include "plugin/surfaces/surface.h"
+
+namespace biomorph {
+
+class Ellipsoid final : public Surface {
+ public:
+  static constexpr double kPoleMargin = 1e-6;
+
+  Ellipsoid(double equatorial_radius, double polar_semi_axis);
+  std::string Kind() const override { return "ellipsoid"; }
+  ChartDerivatives Chart(const Vec2& alpha) const override;
+  ChartDomain Domain() const override;
+
+ private:
+  double a_, c_;
+};
+
+}  // namespace biomorph

@@ -1,0 +1,52 @@
+#include "plugin/surfaces/saddle.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "plugin/surfaces/parameter_check.h"
+
+namespace biomorph {
+
+namespace {
+constexpr double kPi = 3.141592653589793238462643383279502884;
+}
+
+Saddle::Saddle(double r_c, double a, double length) : r_c_(r_c), a_(a), length_(length) {
+  surface_detail::RequirePositive("saddle", "r_c", r_c);
+  surface_detail::RequireFinite("saddle", "a", a);
+  surface_detail::RequirePositive("saddle", "length", length);
+  const double end_radius = ProfileRadius(0.5 * length);
+  if (!(end_radius > 0.0)) {
+    std::ostringstream requirement;
+    requirement.precision(17);
+    requirement << "must keep the profile radius r_c + a (l/2)^2 positive (r_c = " << r_c
+                << ", length = " << length << ", radius = " << end_radius << ")";
+    surface_detail::ThrowBadParameter("saddle", "a", requirement.str(), a);
+  }
+}
+
+ChartDerivatives Saddle::Chart(const Vec2& alpha) const {
+  const double cu = std::cos(alpha.x()), su = std::sin(alpha.x());
+  const double v = alpha.y();
+  const double r = ProfileRadius(v);
+  const double r1 = 2.0 * a_ * v;  // r'
+  const double r2 = 2.0 * a_;      // r''
+  ChartDerivatives d;
+  d.c = Vec3(r * cu, r * su, v);
+  d.c_u = Vec3(-r * su, r * cu, 0.0);
+  d.c_v = Vec3(r1 * cu, r1 * su, 1.0);
+  d.c_uu = Vec3(-r * cu, -r * su, 0.0);
+  d.c_uv = Vec3(-r1 * su, r1 * cu, 0.0);
+  d.c_vv = Vec3(r2 * cu, r2 * su, 0.0);
+  return d;
+}
+
+ChartDomain Saddle::Domain() const {
+  ChartDomain domain;
+  domain.lower = Vec2(-kPi, -0.5 * length_);
+  domain.upper = Vec2(kPi, 0.5 * length_);
+  domain.u_periodic = true;
+  return domain;
+}
+
+}  // namespace biomorph

@@ -1,0 +1,55 @@
+#include "plugin/surfaces/sphere.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "plugin/surfaces/parameter_check.h"
+
+namespace biomorph {
+
+namespace {
+constexpr double kPi = 3.141592653589793238462643383279502884;
+}
+
+Sphere::Sphere(double radius) : radius_(radius) {
+  surface_detail::RequirePositive("sphere", "radius", radius);
+}
+
+ChartDerivatives Sphere::Chart(const Vec2& alpha) const {
+  const double cu = std::cos(alpha.x()), su = std::sin(alpha.x());
+  const double cv = std::cos(alpha.y()), sv = std::sin(alpha.y());
+  const double R = radius_;
+  ChartDerivatives d;
+  d.c = R * Vec3(cv * cu, cv * su, sv);
+  d.c_u = R * Vec3(-cv * su, cv * cu, 0.0);
+  d.c_v = R * Vec3(-sv * cu, -sv * su, cv);
+  d.c_uu = R * Vec3(-cv * cu, -cv * su, 0.0);
+  d.c_uv = R * Vec3(sv * su, -sv * cu, 0.0);
+  d.c_vv = R * Vec3(-cv * cu, -cv * su, -sv);
+  return d;
+}
+
+ChartDomain Sphere::Domain() const {
+  ChartDomain domain;
+  domain.lower = Vec2(-kPi, -(0.5 * kPi - kPoleMargin));
+  domain.upper = Vec2(kPi, 0.5 * kPi - kPoleMargin);
+  domain.u_periodic = true;
+  return domain;
+}
+
+Vec2 Sphere::Project(const Vec3& p_S, const Vec2& alpha_guess) const {
+  const ChartDomain domain = Domain();
+  Vec2 alpha(std::isfinite(alpha_guess.x()) ? alpha_guess.x() : 0.0,
+             std::isfinite(alpha_guess.y()) ? alpha_guess.y() : 0.0);
+  const double rho = std::hypot(p_S.x(), p_S.y());
+  if (rho > 0.0) {
+    alpha = Vec2(std::atan2(p_S.y(), p_S.x()), std::atan2(p_S.z(), rho));
+  } else if (p_S.z() != 0.0) {
+    alpha.y() = std::copysign(0.5 * kPi, p_S.z());
+  }
+  alpha = domain.Wrap(alpha);
+  alpha.y() = std::clamp(alpha.y(), domain.lower.y(), domain.upper.y());
+  return alpha;
+}
+
+}  // namespace biomorph
