@@ -43,6 +43,17 @@ endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
+# Debian's mujocoTargets.cmake lists /usr/include/libqhull_r/ (from libqhull-dev, which
+# libmujoco-dev does not depend on); CMake refuses a missing interface include directory, so keep
+# only the directories that exist.
+get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(_mujoco_existing_includes "")
+foreach(dir ${_mujoco_includes})
+  if(EXISTS "${dir}")
+    list(APPEND _mujoco_existing_includes "${dir}")
+  endif()
+endforeach()
+set_property(TARGET mujoco::mujoco PROPERTY INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
 
 add_compile_options(-Wall -Wextra)
 if(BIOMORPH_SANITIZE)
@@ -80,6 +91,14 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/biomorphConfig.cmake.in [=[
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.4 NO_MODULE)
 find_dependency(mujoco 2.2)
+get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(_mujoco_existing_includes "")
+foreach(dir ${_mujoco_includes})
+  if(EXISTS "${dir}")
+    list(APPEND _mujoco_existing_includes "${dir}")
+  endif()
+endforeach()
+set_property(TARGET mujoco::mujoco PROPERTY INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
 include("${CMAKE_CURRENT_LIST_DIR}/biomorphTargets.cmake")
 check_required_components(biomorph)
 ]=])

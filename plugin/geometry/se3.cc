@@ -57,24 +57,23 @@ Mat3 ExpSO3(const Vec3& w) {
 }
 
 Vec3 LogSO3(const Mat3& R) {
-  const double cos_theta = std::clamp((R.trace() - 1.0) * 0.5, -1.0, 1.0);
-  const double theta = std::acos(cos_theta);
-  const Vec3 axis_sin = Vee(R - R.transpose()) * 0.5;  // = sin(theta) * axis
-  if (theta < 1e-4) {
-    // theta / sin(theta) ~ 1 + theta^2 / 6.
-    return axis_sin * (1.0 + theta * theta / 6.0);
+  // sin(theta) n from the antisymmetric part, cos(theta) from the trace; atan2 keeps the angle
+  // accurate everywhere (acos loses half the digits near 0 and pi).
+  const Vec3 sin_axis = Vee(R - R.transpose()) * 0.5;
+  const double sin_theta = sin_axis.norm();
+  const double cos_theta = 0.5 * (R.trace() - 1.0);
+  const double theta = std::atan2(sin_theta, cos_theta);
+  if (cos_theta > 0.0) {
+    // theta / sin(theta) ~ 1 + theta^2 / 6 near zero.
+    return sin_axis * (theta < 1e-4 ? 1.0 + theta * theta / 6.0 : theta / sin_theta);
   }
-  if (theta < M_PI - 1e-4) {
-    return axis_sin * (theta / std::sin(theta));
-  }
-  // Near pi: R = I + 2 n n^T - ... use the symmetric part, R + I = 2 n n^T (1 - ...) at theta = pi.
-  const Mat3 B = ((R + R.transpose()) * 0.5 + Mat3::Identity()) * 0.5;  // ~ n n^T
+  // theta >= pi/2: sym(R) - cos(theta) I = (1 - cos(theta)) n n^T exactly; its largest column
+  // gives the axis, the antisymmetric part its sign.
+  const Mat3 B = 0.5 * (R + R.transpose()) - cos_theta * Mat3::Identity();
   int k = 0;
   B.diagonal().maxCoeff(&k);
-  Vec3 n = B.col(k) / std::sqrt(std::max(B(k, k), 1e-300));
-  n.normalize();
-  // Resolve the sign with the (small) antisymmetric part.
-  if (n.dot(axis_sin) < 0.0) n = -n;
+  Vec3 n = B.col(k).normalized();
+  if (n.dot(sin_axis) < 0.0) n = -n;
   return n * theta;
 }
 
@@ -96,8 +95,9 @@ Vec6 LogSE3(const RigidTransform& g) {
   const Mat3 w_hat = Hat(w);
   // Inverse left Jacobian: I - w^/2 + (1/theta^2)(1 - a/(2b)) w^2.
   double d;
-  if (theta < 1e-4) {
-    d = 1.0 / 12.0 + theta * theta / 720.0;
+  if (theta < 2e-2) {  // the closed form cancels badly for small angles
+    const double t2 = theta * theta;
+    d = 1.0 / 12.0 + t2 / 720.0 + t2 * t2 / 30240.0;
   } else {
     const RodriguesCoefficients k = Coefficients(theta);
     d = (1.0 - k.a / (2.0 * k.b)) / (theta * theta);

@@ -63,8 +63,8 @@ enum class ContactMotion {
               // constraint and is ignored)
   kRolling,   // 2-DoF rolling, eq. 1.46 / 2.7: only w_x, w_y enter (v and w_z are ignored)
   kRolling1Dof,  // rolling hinge: K_f + K~_o singular along the hinge axis; only the curved
-                 // direction evolves (pseudo-inverse with tolerance), the other stays fixed.
-                 // Only w_x, w_y enter.
+                 // direction evolves (pseudo-inverse with tolerance, see MontanaOptions), the
+                 // other stays fixed. Only w_x, w_y enter.
 };
 
 // The 3x3 R_psi above (orientation of C_o in C_f, and of C_f in C_o: it is its own inverse).
@@ -96,6 +96,11 @@ struct MontanaOptions {
   // report kSingularRelativeCurvature. Eigenvalues below minus that threshold are reported as
   // kIndefiniteRelativeCurvature in every mode.
   double curvature_tolerance = 1e-9;
+  // For kRolling1Dof only: eigenvalues below hinge_relative_tolerance * largest eigenvalue are
+  // dropped too. A hinge whose axes are misaligned by delta (psi off by delta) has a small
+  // eigenvalue ~ delta^2 / R along the axis; keeping it would make the contact rush along the
+  // axis (the crossed-cylinder solution) instead of staying fixed there.
+  double hinge_relative_tolerance = 1e-2;
 };
 
 // Montana's equations: eta' from the geometry at the current coordinates and the relative

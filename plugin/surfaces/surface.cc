@@ -31,9 +31,12 @@ void GaussVectors(const Surface& surface, const Vec2& alpha, const ChartDerivati
   *norm_v = d.c_v.norm();
   const Vec3 cross = d.c_u.cross(d.c_v);
   const double norm_cross = cross.norm();
-  // A regular chart has |c_u x c_v| = |c_u| |c_v| (orthogonal); the poles of the sphere and the
-  // ellipsoid have |c_u| = 0.
-  if (!(norm_cross > 1e-300) || !(norm_cross > 1e-12 * (*norm_u) * (*norm_v))) {
+  // A regular chart has |c_u x c_v| = |c_u| |c_v| (orthogonal); at the poles of the sphere and
+  // the ellipsoid |c_u| vanishes (to round-off: cos(pi/2) = 6e-17), so compare |c_u| and |c_v|
+  // with each other as well as the cross product with both.
+  const double shorter = std::min(*norm_u, *norm_v), longer = std::max(*norm_u, *norm_v);
+  if (!(norm_cross > 1e-300) || !(norm_cross > 1e-12 * (*norm_u) * (*norm_v)) ||
+      !(shorter > 1e-12 * longer)) {
     ThrowSingular(surface, alpha, "c_u x c_v vanishes (a pole of the chart)");
   }
   *n = cross / norm_cross;
@@ -49,7 +52,9 @@ bool ChartDomain::Contains(const Vec2& alpha) const {
 
 Vec2 ChartDomain::Wrap(const Vec2& alpha) const {
   Vec2 wrapped = alpha;
-  if (u_periodic && std::isfinite(alpha.x())) {
+  // Values already in [lower, upper) are returned unchanged (no round-off from the shift).
+  if (u_periodic && std::isfinite(alpha.x()) &&
+      !(alpha.x() >= lower.x() && alpha.x() < upper.x())) {
     const double period = upper.x() - lower.x();
     double u = std::fmod(alpha.x() - lower.x(), period);
     if (u < 0.0) u += period;

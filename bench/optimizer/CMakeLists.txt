@@ -1,0 +1,2 @@
+add_executable(bench_optimizer barrier_optimizer_bench.cc)
+target_link_libraries(bench_optimizer PRIVATE biomorph::controller_core benchmark::benchmark)

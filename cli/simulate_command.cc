@@ -1,0 +1,280 @@
+#include "cli/simulate_command.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_error.h"
+#include "cli/model_session.h"
+#include "cli/simulation_log.h"
+#include "controller/mujoco/plant_monitor.h"
+#include "plugin/mujoco/query.h"
+#include "render/contact_force_overlay.h"
+#include "render/frame_clock.h"
+#include "render/frame_sink.h"
+#include "render/offscreen_renderer.h"
+#include "render/png_writer.h"
+#include "render/status_text_overlay.h"
+#include "render/tendon_tension_overlay.h"
+
+namespace biomorph {
+namespace fs = std::filesystem;
+
+void AddSimulateCommand(CLI::App& app, SimulateOptions& o) {
+  CLI::App* cmd = app.add_subcommand("simulate", "simulate a model, write its video, log and plots");
+  cmd->add_option("model", o.model, "MJCF model with biomorph: configuration")->required();
+  cmd->add_option("--duration", o.duration, "simulated seconds")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--out", o.out, "output folder (default out/<model name>)");
+  cmd->add_option("--video", o.video, "video path (.mp4), a PNG pattern such as frames/f_%05d.png, or none");
+  cmd->add_option("--log", o.log, "CSV log path, or none (default <out>/log.csv)");
+  cmd->add_option("--snapshot", o.snapshot, "also write the last frame as a PNG");
+  cmd->add_option("--fps", o.fps, "video frames per simulated second")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--width", o.width, "image width (default: the model's offwidth)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--height", o.height, "image height (default: the model's offheight)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--camera", o.camera, "a named camera of the model");
+  cmd->add_option("--lookat", o.lookat, "free camera: point looked at (x y z, m)")->expected(3);
+  cmd->add_option("--distance", o.distance, "free camera: distance (m)");
+  cmd->add_option("--azimuth", o.azimuth, "free camera: azimuth (deg)");
+  cmd->add_option("--elevation", o.elevation, "free camera: elevation (deg)");
+  cmd->add_option("--log-every", o.log_every, "physics steps between log rows (default: one control period)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-controller", o.no_controller, "run the plant alone (motors held at their initial commands)");
+  cmd->add_flag("--no-force-arrows", o.no_forces, "no contact force arrows in the video");
+  cmd->add_flag("--no-tendon-colors", o.no_tendons, "no tension colours in the video");
+  cmd->add_flag("--no-text", o.no_text, "no status line in the video");
+  cmd->add_flag("--no-plots", o.no_plots, "do not run scripts/plot_log.py on the log");
+  cmd->add_flag("--quiet", o.quiet, "no progress bar");
+}
+
+namespace {
+
+std::string PlotScript() {
+  for (const char* dir : {BIOMORPH_SOURCE_SCRIPTS_DIR, BIOMORPH_INSTALLED_SCRIPTS_DIR}) {
+    const std::string path = std::string(dir) + "/plot_log.py";
+    if (fs::exists(path)) return path;
+  }
+  return "";
+}
+
+void EnsureFolder(const fs::path& file) {
+  const fs::path dir = file.parent_path();
+  if (dir.empty()) return;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw CliError(kExitUsage, "cannot create the output folder " + dir.string() + ": " + ec.message());
+  }
+  if (access(dir.c_str(), W_OK) != 0) throw CliError(kExitUsage, "the output folder " + dir.string() + " is not writable");
+}
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(bool enabled) : enabled_(enabled && isatty(fileno(stderr))) {}
+  void Show(double fraction, double sim_time, double rtf) {
+    if (!enabled_) return;
+    const int percent = static_cast<int>(fraction * 100.0);
+    if (percent == last_) return;
+    last_ = percent;
+    const int filled = percent * 30 / 100;
+    std::fprintf(stderr, "\r[%.*s%*s] %3d%%  t = %.3f s  %.2fx real time", filled,
+                 "##############################", 30 - filled, "", percent, sim_time, rtf);
+    std::fflush(stderr);
+  }
+  void Done() {
+    if (enabled_) std::fprintf(stderr, "\n");
+  }
+
+ private:
+  bool enabled_;
+  int last_ = -1;
+};
+
+}  // namespace
+
+int RunSimulate(const SimulateOptions& o) {
+  const fs::path model_path(o.model);
+  const fs::path out = o.out.empty() ? fs::path("out") / model_path.stem() : fs::path(o.out);
+  const std::string video = o.video.empty() ? (out / "video.mp4").string() : o.video;
+  const std::string log_path = o.log.empty() ? (out / "log.csv").string() : o.log;
+  if (video != "none") EnsureFolder(video);
+  if (log_path != "none") EnsureFolder(log_path);
+  if (!o.snapshot.empty()) EnsureFolder(o.snapshot);
+
+  ModelSession session(o.model, !o.no_controller);
+  const mjModel* m = session.model.get();
+  mjData* d = session.data;
+  const PluginInstance& plugin = *session.plugin;
+  HandController* controller = session.controller.get();
+
+  // Rendering.
+  std::unique_ptr<OffscreenRenderer> renderer;
+  std::unique_ptr<FrameSink> sink;
+  std::shared_ptr<ContactForceOverlay> arrows;
+  std::shared_ptr<TendonTensionOverlay> tendon_colors;
+  std::shared_ptr<StatusTextOverlay> status;
+  const bool rendering = video != "none" || !o.snapshot.empty();
+  if (rendering) {
+    RenderOptions ro;
+    ro.width = o.width;
+    ro.height = o.height;
+    ro.camera.name = o.camera;
+    ro.camera.lookat = o.lookat;
+    ro.camera.distance = o.distance;
+    ro.camera.azimuth = o.azimuth;
+    ro.camera.elevation = o.elevation;
+    try {
+      renderer = std::make_unique<OffscreenRenderer>(m, ro);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(kExitUsage, e.what());
+    }
+    if (!o.no_forces) {
+      arrows = std::make_shared<ContactForceOverlay>();
+      arrows->contacts().resize(plugin.contacts.size());
+      renderer->AddOverlay(arrows);
+    }
+    if (!o.no_tendons) {
+      tendon_colors = std::make_shared<TendonTensionOverlay>();
+      tendon_colors->tensions().resize(plugin.tendons.size());
+      renderer->AddOverlay(tendon_colors);
+    }
+    if (!o.no_text) {
+      status = std::make_shared<StatusTextOverlay>();
+      renderer->AddOverlay(status);
+    }
+    if (video != "none") {
+      try {
+        sink = OpenFrameSink(video, renderer->width(), renderer->height(), o.fps);
+      } catch (const std::invalid_argument& e) {
+        throw CliError(kExitUsage, e.what());
+      }
+    }
+  }
+
+  PlantMonitor monitor(plugin);
+  std::unique_ptr<SimulationLog> log;
+  if (log_path != "none") log = std::make_unique<SimulationLog>(log_path, m, plugin, controller);
+  int log_every = o.log_every;
+  if (log_every <= 0) {
+    const double period = controller ? 1.0 / controller->settings().rate : 1e-3;
+    log_every = std::max(1, static_cast<int>(std::lround(period / m->opt.timestep)));
+  }
+
+  auto draw = [&]() {
+    if (arrows) {
+      for (size_t j = 0; j < plugin.contacts.size(); ++j) {
+        const ContactView c = GetContact(plugin, d, static_cast<int>(j));
+        ContactForceArrow& a = arrows->contacts()[j];
+        const Vec3 f_W = c.rotation() * c.force().head<3>();
+        const Vec3 n_W = c.rotation().col(2);
+        for (int k = 0; k < 3; ++k) {
+          a.point[k] = c.origin()(k);
+          a.force[k] = f_W(k);
+          a.normal[k] = n_W(k);
+        }
+        a.fmin = c.constants->config.fmin;
+        a.fmax = c.constants->config.fmax;
+      }
+    }
+    if (tendon_colors) {
+      for (size_t h = 0; h < plugin.tendons.size(); ++h) {
+        const TendonView t = GetTendon(plugin, d, static_cast<int>(h));
+        tendon_colors->tensions()[h] = {t.constants->config.tendon, t.tension(), t.constants->config.tmin,
+                                        t.constants->config.tmax};
+      }
+    }
+    if (status) status->set_tracking_error(controller ? controller->report().position_error : NAN);
+    return renderer->Render(m, d);
+  };
+
+  FrameClock clock(o.fps, d->time);
+  const long steps = std::lround(o.duration / m->opt.timestep);
+  ProgressBar progress(!o.quiet);
+  std::map<std::string, int> warnings;
+  double render_seconds = 0.0;
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto seconds_since = [](std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  auto take_frames = [&]() {
+    if (!sink) return;
+    const int due = clock.Take(d->time);
+    if (due <= 0) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<uint8_t>& rgb = draw();
+    for (int k = 0; k < due; ++k) sink->WriteFrame(rgb);
+    render_seconds += seconds_since(t0);
+  };
+
+  monitor.Observe(m, d);
+  if (log) log->WriteRow(m, d, monitor);
+  take_frames();
+  long step = 0;
+  for (; step < steps; ++step) {
+    mj_step(m, d);
+    monitor.Observe(m, d);
+    if (monitor.non_finite()) break;
+    if (controller && !controller->report().message.empty()) ++warnings[controller->report().message.substr(0, 60)];
+    if (log && (step + 1) % log_every == 0) log->WriteRow(m, d, monitor);
+    take_frames();
+    if ((step & 63) == 0) {
+      const double wall = seconds_since(wall_start);
+      progress.Show(static_cast<double>(step + 1) / steps, d->time, wall > 0 ? d->time / wall : 0.0);
+    }
+  }
+  progress.Show(1.0, d->time, 0.0);
+  progress.Done();
+  const double wall = seconds_since(wall_start);
+  if (monitor.non_finite()) {
+    throw CliError(kExitRuntime, "the simulation diverged (non-finite state) at t = " + std::to_string(d->time) +
+                                     " s; no video or log was kept");
+  }
+  if (!o.snapshot.empty()) WritePng(o.snapshot, draw(), renderer->width(), renderer->height());
+  if (sink) sink->Close();
+  nlohmann::json info = {{"model", o.model},
+                         {"timestep", m->opt.timestep},
+                         {"steps", step},
+                         {"log_every", log_every},
+                         {"duration", d->time},
+                         {"controller", controller != nullptr}};
+  if (log) log->Close(info);
+
+  // Summary.
+  std::printf("simulated %.3f s in %ld steps (dt = %g s), %.2fx real time (%.2fx without rendering)\n", d->time,
+              step, m->opt.timestep, d->time / wall, d->time / std::max(wall - render_seconds, 1e-9));
+  std::printf("smallest contact margin: %+.4g N at %s (t = %.3f s)\n", monitor.worst_contact().value,
+              monitor.worst_contact().where.c_str(), monitor.worst_contact().time);
+  std::printf("smallest tendon margin:  %+.4g N at %s (t = %.3f s)\n", monitor.worst_tendon().value,
+              monitor.worst_tendon().where.c_str(), monitor.worst_tendon().time);
+  std::printf("steps with a separated contact: %d\n", monitor.separations());
+  if (controller) {
+    const ControlReport& r = controller->report();
+    std::printf("final tracking error: %.3f mm, %.3f deg; %d control updates; dim E = %d\n", r.position_error * 1e3,
+                r.orientation_error * 180.0 / M_PI, r.updates, r.internal_dimension);
+  }
+  for (const auto& [text, count] : warnings) std::printf("warning (%d updates): %s\n", count, text.c_str());
+  if (sink) std::printf("video: %s (%lld frames at %g fps)\n", video.c_str(), static_cast<long long>(sink->frames()), o.fps);
+  if (log) std::printf("log: %s (%ld rows, one every %d steps)\n", log_path.c_str(), log->rows(), log_every);
+
+  if (log && !o.no_plots) {
+    const std::string script = PlotScript();
+    if (script.empty()) {
+      std::printf("plots: skipped (scripts/plot_log.py not found)\n");
+    } else {
+      const std::string plots = (fs::path(log_path).parent_path() / "plots").string();
+      const std::string command = "/usr/bin/python3 '" + script + "' '" + log_path + "' --out '" + plots + "'";
+      if (std::system(command.c_str()) != 0) throw CliError(kExitRuntime, "plotting failed: " + command);
+      std::printf("plots: %s\n", plots.c_str());
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace biomorph

@@ -1,0 +1,97 @@
+#include "cli/simulation_log.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include "plugin/mujoco/query.h"
+
+namespace biomorph {
+
+SimulationLog::SimulationLog(const std::string& csv_path, const mjModel* m, const PluginInstance& plugin,
+                             const HandController* controller)
+    : path_(csv_path), temporary_(csv_path + ".partial"), plugin_(&plugin), controller_(controller) {
+  (void)m;
+  file_ = std::fopen(temporary_.c_str(), "w");
+  if (!file_) throw std::runtime_error("cannot write the log " + csv_path + ": " + std::strerror(errno));
+  std::fprintf(file_, "time");
+  if (controller_) {
+    std::fprintf(file_,
+                 ",px,py,pz,qw,qx,qy,qz,ref_px,ref_py,ref_pz,ref_qw,ref_qx,ref_qy,ref_qz,"
+                 "position_error_mm,orientation_error_deg,iterations,commanded_margin");
+  }
+  for (const TendonInstance& t : plugin.tendons) std::fprintf(file_, ",tension:%s", t.config.name.c_str());
+  for (const ContactInstance& c : plugin.contacts) {
+    const char* n = c.config.name.c_str();
+    std::fprintf(file_, ",pn:%s,pt:%s,spin:%s,margin_normal:%s,margin_friction:%s,margin_module:%s", n, n, n, n, n,
+                 n);
+  }
+  std::fprintf(file_, "\n");
+  bounds_["contacts"] = nlohmann::json::array();
+  for (const ContactInstance& c : plugin.contacts) {
+    bounds_["contacts"].push_back({{"name", c.config.name},
+                                   {"fmin", c.config.fmin},
+                                   {"fmax", std::isinf(c.config.fmax) ? nlohmann::json(nullptr) : nlohmann::json(c.config.fmax)},
+                                   {"friction", c.config.spring.friction}});
+  }
+  bounds_["tendons"] = nlohmann::json::array();
+  for (const TendonInstance& t : plugin.tendons) {
+    bounds_["tendons"].push_back({{"name", t.config.name},
+                                  {"tmin", t.config.tmin},
+                                  {"tmax", std::isinf(t.config.tmax) ? nlohmann::json(nullptr) : nlohmann::json(t.config.tmax)}});
+  }
+}
+
+SimulationLog::~SimulationLog() {
+  if (file_) {
+    std::fclose(file_);
+    std::remove(temporary_.c_str());
+  }
+}
+
+void SimulationLog::WriteRow(const mjModel* m, const mjData* d, const PlantMonitor& monitor) {
+  std::fprintf(file_, "%.6f", d->time);
+  if (controller_) {
+    const mjtNum* q = d->qpos + m->jnt_qposadr[m->body_jntadr[controller_->object_body()]];
+    const ControlReport& r = controller_->report();
+    const Eigen::Quaterniond qr(r.reference.X_WO.linear());
+    const Vec3 pr = r.reference.X_WO.translation();
+    std::fprintf(file_, ",%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%d,%.6g",
+                 q[0], q[1], q[2], q[3], q[4], q[5], q[6], pr.x(), pr.y(), pr.z(), qr.w(), qr.x(), qr.y(), qr.z(),
+                 r.position_error * 1e3, r.orientation_error * 180.0 / M_PI, r.iterations, r.commanded_margin);
+  }
+  for (size_t h = 0; h < plugin_->tendons.size(); ++h) {
+    std::fprintf(file_, ",%.6g", GetTendon(*plugin_, d, static_cast<int>(h)).tension());
+  }
+  for (size_t j = 0; j < plugin_->contacts.size(); ++j) {
+    const ContactView c = GetContact(*plugin_, d, static_cast<int>(j));
+    const ContactMargins& mg = monitor.contacts()[j];
+    std::fprintf(file_, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", c.force()(2), std::hypot(c.force()(0), c.force()(1)), c.force()(5),
+                 mg.normal, mg.friction, mg.module);
+  }
+  std::fprintf(file_, "\n");
+  ++rows_;
+}
+
+void SimulationLog::Close(const nlohmann::json& info) {
+  if (!file_) return;
+  const bool ok = std::fclose(file_) == 0;
+  file_ = nullptr;
+  if (!ok || std::rename(temporary_.c_str(), path_.c_str()) != 0) {
+    std::remove(temporary_.c_str());
+    throw std::runtime_error("cannot finish the log " + path_ + ": " + std::strerror(errno));
+  }
+  nlohmann::json sidecar = info;
+  sidecar["bounds"] = bounds_;
+  sidecar["rows"] = rows_;
+  std::string json_path = path_;
+  const auto dot = json_path.rfind('.');
+  json_path = (dot == std::string::npos ? json_path : json_path.substr(0, dot)) + ".json";
+  std::ofstream out(json_path);
+  out << sidecar.dump(2) << "\n";
+  if (!out) throw std::runtime_error("cannot write " + json_path);
+}
+
+}  // namespace biomorph

@@ -1,0 +1,44 @@
+// The simulation log: a CSV with one row every N physics steps (time, object pose and reference,
+// tracking error, optimizer iterations and commanded margin, every tendon tension, every contact's
+// force components and bound margins), and a JSON sidecar with the bounds and the run's settings.
+// Both are written under a temporary name and renamed by Close(): a file under the final name is
+// complete.
+#pragma once
+
+#include <cstdio>
+#include <string>
+
+#include <mujoco/mujoco.h>
+#include <nlohmann/json.hpp>
+
+#include "controller/mujoco/hand_controller.h"
+#include "controller/mujoco/plant_monitor.h"
+#include "plugin/mujoco/instance.h"
+
+namespace biomorph {
+
+class SimulationLog {
+ public:
+  // Throws std::runtime_error naming the path if it cannot be created.
+  SimulationLog(const std::string& csv_path, const mjModel* m, const PluginInstance& plugin,
+                const HandController* controller);
+  ~SimulationLog();
+  SimulationLog(const SimulationLog&) = delete;
+  SimulationLog& operator=(const SimulationLog&) = delete;
+
+  void WriteRow(const mjModel* m, const mjData* d, const PlantMonitor& monitor);
+  // Renames the CSV onto its final name and writes the sidecar `<csv stem>.json` with `info`.
+  void Close(const nlohmann::json& info);
+  long rows() const { return rows_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_, temporary_;
+  std::FILE* file_ = nullptr;
+  const PluginInstance* plugin_;
+  const HandController* controller_;
+  long rows_ = 0;
+  nlohmann::json bounds_;
+};
+
+}  // namespace biomorph

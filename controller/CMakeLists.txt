@@ -1,0 +1,32 @@
+# biomorph::controller_core - the MuJoCo-free controller mathematics: barrier optimizer (optimizer/),
+#                             force distribution (distribution/), dynamics (dynamics/), reference
+#                             trajectory (trajectory/). Each part adds its folder to the globs below.
+file(GLOB BIOMORPH_CONTROLLER_CORE_SOURCES CONFIGURE_DEPENDS
+  optimizer/*.cc distribution/*.cc dynamics/*.cc trajectory/*.cc checks/*.cc)
+file(GLOB BIOMORPH_CONTROLLER_CORE_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+  optimizer/*.h distribution/*.h dynamics/*.h trajectory/*.h checks/*.h)
+
+add_library(biomorph_controller_core ${BIOMORPH_CONTROLLER_CORE_SOURCES})
+add_library(biomorph::controller_core ALIAS biomorph_controller_core)
+set_target_properties(biomorph_controller_core PROPERTIES
+  EXPORT_NAME controller_core OUTPUT_NAME biomorph_controller_core)
+biomorph_target_includes(biomorph_controller_core)
+target_link_libraries(biomorph_controller_core PUBLIC biomorph_core Eigen3::Eigen)
+biomorph_install_headers(${BIOMORPH_CONTROLLER_CORE_HEADERS})
+install(TARGETS biomorph_controller_core EXPORT biomorphTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+
+# biomorph::controller - the MuJoCo adapter: contact Jacobians from the plugin's state, the hand
+# controller and its mjcb_control callback.
+file(GLOB BIOMORPH_CONTROLLER_SOURCES CONFIGURE_DEPENDS mujoco/*.cc)
+file(GLOB BIOMORPH_CONTROLLER_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} mujoco/*.h)
+add_library(biomorph_controller SHARED ${BIOMORPH_CONTROLLER_SOURCES})
+add_library(biomorph::controller ALIAS biomorph_controller)
+set_target_properties(biomorph_controller PROPERTIES EXPORT_NAME controller OUTPUT_NAME biomorph_controller
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+biomorph_target_includes(biomorph_controller)
+target_link_libraries(biomorph_controller PUBLIC biomorph_controller_core biomorph_plugin mujoco::mujoco)
+biomorph_install_headers(${BIOMORPH_CONTROLLER_HEADERS})
+install(TARGETS biomorph_controller EXPORT biomorphTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

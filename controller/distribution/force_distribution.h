@@ -1,0 +1,161 @@
+// Force distribution of a system of free bodies held by virtual-spring contacts and elastic
+// tendons (thesis 2.6-2.7, eqs. 2.32-2.48), in generalized coordinates (nv = 6 n).
+//
+// Inputs, per control step (Eigen dynamic matrices, any layout Ref can view):
+//   G     nv x s  contact map, G = J_c^T (J_c: the constrained contact-frame Jacobians, s rows)
+//   T     nv x r  tendon map; from MuJoCo T = -ten_J^T (a tension t >= 0 shortens the tendon)
+//   K     s x s   contact stiffness (block diagonal, symmetric positive definite)
+//   Kt    r x r   tendon stiffness (diagonal, symmetric positive definite)
+//   Gamma q x r   motor map, tau = Gamma t (eq. 2.30)
+//
+// Conventions settled here (checked by tests/distribution against an independently assembled
+// spring network solved by energy minimisation):
+//  - fbar = [f; t] (s + r) is defined by FB = Gbar fbar, Gbar = [G T] (eq. 2.32), FB the
+//    generalized force the contacts and tendons apply to the bodies, the right-hand side of the
+//    dynamics M theta'' + C theta' + N = FB (eq. 2.49).
+//  - Elastic response (eq. 2.33), from passivity (the spring network stores the energy
+//    1/2 d^T Kbar d, with d the spring deflections and fbar = -dU/dd):
+//        delta fbar = Kbar Mx [dtheta; dq],   Mx = -[Gbar^T | Gamma_T^T],  Gamma_T = [0 Gamma],
+//    i.e. Mx = [[-G^T, 0], [-T^T, -Gamma^T]] = [[-J_c, 0], [J_t, -Gamma^T]] with J_t = ten_J
+//    stacked (= -T^T). The tendon row is DESIGN.md's [J_t, -Gamma^T] (t = kt (L - L0 - q) + t^:
+//    q > 0 pays out). The contact row is -J_c when G = +J_c^T: DESIGN.md's "J_c" in Mx is the
+//    Jacobian of the deflection the force resists, which with FB = G f is -G^T (the thesis's own
+//    G = Ad^T B of the force exerted by k on i is minus the Jacobian of k's displacement relative
+//    to i, so its block reads +J_c). With +G^T the "response" would be anti-restoring.
+//  - Particular solution (eq. 2.36 in the sign of FB = Gbar fbar):
+//        fbar_p = Gbar_K^R FB,   Gbar_K^R = Kbar Gbar^T (Gbar Kbar Gbar^T)^-1,
+//    so Gbar fbar_p = FB. It is the forces of the quasi-static response of the compliant system,
+//    motors fixed, to an external load -FB (the thesis writes -Gbar_K^R because its FB there is
+//    the external load). With a preload fbar^ (the forces at the reference equilibrium):
+//        fbar_p = fbar^ + Gbar_K^R (FB - Gbar fbar^),
+//    which is the thesis's fbar^ + ... when fbar^ is internal (Gbar fbar^ = 0) and always gives
+//    Gbar fbar_p = FB.
+//  - Active internal forces (eqs. 2.37-2.40): N = null(Gbar Kbar Mx) ((nv + q) x q) and E = an
+//    orthonormal basis of range(Kbar Mx N) (s + r x e), so Gbar E = 0. Since the leading nv x nv
+//    block of Gbar Kbar Mx is -Gbar Kbar Gbar^T (invertible when Gbar has full row rank and Kbar
+//    is positive definite), the null space has the explicit basis
+//        N = [-(Gbar Kbar Gbar^T)^-1 Gbar Kbar Gamma_T^T; I_q]   (columns: unit motor moves),
+//    and Kbar Mx N = -(I - Gbar_K^R Gbar) Kbar Gamma_T^T: the steady-state force change per unit
+//    motor displacement. The tests compare E with an SVD null space of Gbar Kbar Mx.
+//    e = rank(Kbar Mx N) <= min(q, s + r - nv); e = s + r - nv when every internal force is
+//    controllable.
+//  - Preload internal forces (eq. 2.47): Kbar' y, y in null(Gbar Kbar') ∩ null(Gamma_T Kbar'),
+//    here Kbar' = Kbar (the forces are already in constrained components), so the subspace is
+//    null([Gbar; Gamma_T]): internal forces that load no motor. Orthonormal basis Ep (s + r x p).
+//    E and Ep are Kbar^-1-orthogonal and together span null(Gbar): e + p = s + r - nv.
+//  - Numerics: S = Gbar Kbar Gbar^T is never formed. With Kbar = L L^T (Cholesky of K and Kt) and
+//    B = L^T Gbar^T = Q R P^T (column-pivoted QR, Q = [Q1 Q2]): Gbar_K^R = L Q1 R^-T P^T and
+//    Kbar Mx N = -L Q2 Q2^T L^T Gamma_T^T, so Gbar E = 0 holds to round-off times cond(B), not
+//    cond(B)^2.
+//  - Rank decisions: column-pivoted QR with a relative tolerance (options.rank_tolerance) on
+//    matrices whose columns are normalised first: rank(Gbar) from Gbar with unit rows (so the
+//    units of the generalized coordinates do not matter), e from Kbar Mx N with each column
+//    divided by the norm of the unprojected Kbar Gamma_T^T column (the motor's own stiffness),
+//    all against the scale 1 of the normalisation: a motor whose tendon alone resists some motion
+//    (statically determinate) produces no internal force, its column is round-off, and it adds
+//    nothing to e.
+//
+// Usage: construct once for the sizes (allocates), then per control step Update(...) and
+// ParticularSolution(...), ActiveInternalBasis(), ... None of these allocate (checked by
+// tests/distribution/no_allocation_test.cc). Problems come back as a DistributionStatus, never as
+// NaN: after a failed Update the bases are empty and ParticularSolution returns kNotReady and
+// writes zeros.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
+#include "controller/distribution/distribution_status.h"
+#include "controller/distribution/orthonormal_basis.h"
+
+namespace biomorph {
+
+struct ForceDistributionOptions {
+  double rank_tolerance = 1e-9;       // relative, on column-normalised matrices (see above)
+  double symmetry_tolerance = 1e-10;  // |K_ij - K_ji| <= tol * max |K| (likewise Kt)
+};
+
+class ForceDistribution {
+ public:
+  using Index = Eigen::Index;
+  using MatrixRef = Eigen::Ref<const Eigen::MatrixXd>;
+  using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
+
+  // nv generalized coordinates, s contact-force components, r tendons, q motors. Throws
+  // std::invalid_argument for nv < 1, s < 0, r < 0, q < 0, s + r < 1, or invalid options.
+  ForceDistribution(Index nv, Index s, Index r, Index q,
+                    const ForceDistributionOptions& options = {});
+
+  // Recompute Gbar, Kbar, Gbar_K^R, Mx, N, E and Ep for the current configuration.
+  DistributionStatus Update(const MatrixRef& G, const MatrixRef& T, const MatrixRef& K,
+                            const MatrixRef& Kt, const MatrixRef& Gamma);
+
+  // fbar_p = Gbar_K^R FB (eq. 2.36, sign of eq. 2.32), or with the preload fbar^.
+  DistributionStatus ParticularSolution(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> fbar_p);
+  DistributionStatus ParticularSolution(const VectorRef& FB, const VectorRef& fbar_hat,
+                                        Eigen::Ref<Eigen::VectorXd> fbar_p);
+  // fbar = fbar_p + E y (eq. 2.48); y has active_dimension() entries.
+  DistributionStatus Compose(const VectorRef& fbar_p, const VectorRef& y,
+                             Eigen::Ref<Eigen::VectorXd> fbar) const;
+
+  // The status of the last Update (kNotReady before the first).
+  const DistributionStatus& status() const { return status_; }
+  bool ready() const { return status_.ok(); }
+
+  Index nv() const { return nv_; }
+  Index s() const { return s_; }
+  Index r() const { return r_; }
+  Index q() const { return q_; }
+  Index m() const { return s_ + r_; }  // size of fbar
+
+  // Valid after a successful Update.
+  const Eigen::MatrixXd& Gbar() const { return Gbar_; }                // nv x m
+  const Eigen::MatrixXd& Kbar() const { return Kbar_; }                // m x m
+  const Eigen::MatrixXd& WeightedRightInverse() const { return GR_; }  // Gbar_K^R, m x nv
+  const Eigen::MatrixXd& MotionMatrix() const { return Mx_; }          // Mx, m x (nv + q)
+  const Eigen::MatrixXd& NullSpace() const { return N_; }              // N, (nv + q) x q
+  Index gbar_rank() const { return gbar_rank_; }
+  Index active_dimension() const { return e_; }   // e
+  Index preload_dimension() const { return p_; }  // p
+  // E (m x e), orthonormal, Gbar E = 0 (eq. 2.40).
+  ColumnBlock ActiveInternalBasis() const { return E_.leftCols(e_); }
+  // Ep (m x p), orthonormal, Gbar Ep = 0 and Gamma_T Ep = 0 (eq. 2.47).
+  ColumnBlock PreloadBasis() const { return Ep_.leftCols(p_); }
+
+ private:
+  DistributionStatus Fail(const DistributionStatus& status);
+  DistributionStatus CheckInput(const char* name, const MatrixRef& A, Index rows, Index cols) const;
+  DistributionStatus CheckStiffness(const char* name, const MatrixRef& A,
+                                    Eigen::LLT<Eigen::MatrixXd>& llt);
+
+  Index nv_, s_, r_, q_;
+  ForceDistributionOptions options_;
+  DistributionStatus status_;
+
+  Eigen::MatrixXd Gbar_;     // nv x m
+  Eigen::MatrixXd Kbar_;     // m x m
+  Eigen::MatrixXd GbarN_;    // nv x m, Gbar with unit rows (rank test)
+  Eigen::MatrixXd Lbar_;     // m x m, blockdiag of the Cholesky factors of K and Kt
+  Eigen::MatrixXd B_;        // m x nv, Lbar^T Gbar^T
+  Eigen::MatrixXd Y_;        // nv x m, R^-1 Q1^T Lbar^T
+  Eigen::MatrixXd GR_;       // m x nv
+  Eigen::MatrixXd Mx_;       // m x (nv + q)
+  Eigen::MatrixXd KGam_;     // m x q, Kbar Gamma_T^T
+  Eigen::MatrixXd LtGam_;    // r x q, Lt^T Gamma^T
+  Eigen::MatrixXd W_;        // m x q (first m - nv rows used), Q2^T Lbar^T Gamma_T^T
+  Eigen::MatrixXd LQ2_;      // m x m (first m - nv columns used), Lbar Q2
+  Eigen::MatrixXd N_;        // (nv + q) x q
+  Eigen::MatrixXd KMxN_;     // m x q
+  Eigen::MatrixXd Wp_;       // m x (nv + q): [Gbar^T, Gamma_T^T], unit columns (preload)
+  Eigen::MatrixXd E_;        // m x q (first e_ columns used)
+  Eigen::MatrixXd Ep_;       // m x m (first p_ columns used)
+  Eigen::VectorXd work_nv_;  // nv
+  Eigen::LLT<Eigen::MatrixXd> llt_K_, llt_Kt_;
+  OrthonormalBasis rank_basis_;     // on GbarN_ (nv x m)
+  OrthonormalBasis b_basis_;        // on B_ (m x nv)
+  OrthonormalBasis active_basis_;   // on scaled KMxN_ (m x q)
+  OrthonormalBasis preload_basis_;  // on Wp_ (m x (nv + q))
+  Index gbar_rank_ = 0, e_ = 0, p_ = 0;
+};
+
+}  // namespace biomorph

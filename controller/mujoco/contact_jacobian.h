@@ -1,0 +1,45 @@
+// The constrained contact-frame Jacobian J_c (s x nv) of a model's plugin contacts, and the
+// grasp-map blocks the controller needs (thesis 2.5.1, eqs. 2.13-2.22 in MuJoCo's coordinates).
+//
+// Row i of J_c maps qvel to one constrained component of the velocity of O relative to F at the
+// contact's application point (linear) or of their relative angular velocity, in the contact frame
+// C_f that the plugin reports (plugin/mujoco/state_layout.h). The plugin's contact wrench on O,
+// f (the same components), enters the dynamics as J_c^T f, so G = J_c^T (eq. 2.21) and the
+// components of fbar line up with the plugin's reported forces.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <mujoco/mujoco.h>
+
+#include "plugin/mujoco/instance.h"
+
+namespace biomorph {
+
+class ContactJacobian {
+ public:
+  // Precomputes the row layout. Allocates; Compute does not.
+  ContactJacobian(const mjModel* m, const PluginInstance& plugin);
+
+  int rows() const { return rows_; }  // s
+  int cols() const { return nv_; }    // nv
+  // First row of contact j and its number of rows (4 or 5).
+  int row_offset(int j) const { return offset_[j]; }
+  int row_count(int j) const { return count_[j]; }
+  // Component (0..5 of f_tx, f_ty, p_n, m_x, m_y, m_spin) of row i.
+  int component(int i) const { return component_[i]; }
+
+  // J_c at d's state; the contact frames are read from d->userdata, so the plugin's passive
+  // callback must have run for d's current state (mj_forward or a step does that).
+  void Compute(const mjModel* m, const mjData* d, Eigen::Ref<Eigen::MatrixXd> Jc);
+
+ private:
+  const PluginInstance* plugin_;
+  int nv_ = 0, rows_ = 0;
+  std::vector<int> offset_, count_, component_;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jacp_f_, jacr_f_, jacp_o_,
+      jacr_o_;  // 3 x nv each, MuJoCo's row-major layout
+};
+
+}  // namespace biomorph

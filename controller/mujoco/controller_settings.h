@@ -1,0 +1,36 @@
+// The controller's configuration, read from the model's `biomorph:controller` custom text element
+// (keys in plugin/README.md, "Controller"), with defaults for every key but `object`.
+#pragma once
+
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "controller/trajectory/object_trajectory.h"
+
+namespace biomorph {
+
+enum class InternalForceMode {
+  kOptimize,  // y* from the barrier optimizer (the thesis's controller)
+  kZero,      // y = 0: the particular solution alone (for the checks that must fail)
+};
+
+struct ControllerSettings {
+  std::string object;           // the manipulated object's body name (a free body)
+  double rate = 1000.0;         // control updates per simulated second (Hz)
+  double kp = 900.0;            // object pose gain (1/s^2): natural frequency 30 rad/s
+  double kv = 60.0;             // object velocity gain (1/s): critically damped with kp
+  ObjectTrajectoryParameters trajectory;
+  InternalForceMode internal = InternalForceMode::kOptimize;
+  double kappa = 0.5;           // barrier margin (N)
+  double beta = 0.0;            // torsional coefficient of the friction constraint (1/m)
+  bool warm_start = true;
+  double jdot_step = 1e-6;      // time step of the J_c' q' finite difference (s)
+};
+
+// True when m has a biomorph:controller element.
+bool HasControllerConfig(const mjModel* m);
+// Reads and validates the element (ConfigError names the model file, element, field and value).
+ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& model_path);
+
+}  // namespace biomorph

@@ -1,0 +1,113 @@
+// The thesis's controller (chapter 3, Fig. 3.2) on a MuJoCo model with the biomorph plugin:
+//   state -> computed-torque wrench FB (eq. 3.17) -> K-weighted particular solution + internal
+//   forces fbar = fbar_p + E y (eq. 2.48) -> y* by the barrier optimizer (eqs. 3.25-3.36) ->
+//   tendon tensions -> motor displacements through the tendon elasticity (eq. 2.31).
+//
+// Reference (eqs. 3.10-3.16): the object follows ObjectTrajectory; the hand follows the rolling
+// constraints. With A = J_c = [A_h A_o] (hand and object columns), a motion that keeps every
+// constrained relative velocity at zero has A_h q_h' = -A_o q_o' (the hand Jacobian A_h must be
+// square: soft-finger fingertips on 4-DoF fingers), and differentiating once more
+//   q_h'' = -A_h^-1 (A_o q_o'' + J_c' q').
+// The object's desired acceleration is the computed-torque law on its pose error,
+//   q_o'' = q_o^r'' - Kv (q_o' - q_o^r') - Kp (q_o (-) q_o^r),
+// the hand's follows from the constraint, and FB = M q'' + bias (MuJoCo's mass matrix and
+// qfrc_bias: Coriolis, centrifugal and gravity). J_c' q' is a finite difference of J_c along the
+// motion (bodies and contact coordinates advanced together) on a scratch mjData.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <mujoco/mujoco.h>
+
+#include "controller/distribution/force_distribution.h"
+#include "controller/mujoco/contact_jacobian.h"
+#include "controller/mujoco/controller_settings.h"
+#include "controller/optimizer/barrier_optimizer.h"
+#include "controller/optimizer/barrier_problem.h"
+#include "controller/trajectory/object_trajectory.h"
+#include "plugin/mujoco/instance.h"
+
+namespace biomorph {
+
+// What one control update produced (valid after the first update).
+struct ControlReport {
+  double time = 0.0;
+  int updates = 0;
+  ObjectReference reference;
+  double position_error = 0.0;     // |p - p_r| (m)
+  double orientation_error = 0.0;  // angle of R_r^T R (rad)
+  int internal_dimension = 0;      // dim E
+  int iterations = 0;              // optimizer Newton steps
+  BarrierStatus optimizer_status = BarrierStatus::kConverged;
+  double commanded_margin = 0.0;   // smallest margin of the commanded fbar (N)
+  BarrierConstraintId worst;       // where
+  int clamped_motors = 0;          // motor commands clipped to their ctrlrange
+  bool ok = true;                  // false: the update failed (see message); ctrl was left alone
+  std::string message;             // the last warning or failure, empty if none
+};
+
+class HandController {
+ public:
+  // Validates the settings against the model (object body, square hand Jacobian, motorised
+  // tendons with positive stiffness). Throws ConfigError naming the model file and field.
+  HandController(const mjModel* m, const PluginInstance& plugin, const ControllerSettings& settings);
+  ~HandController();
+  HandController(const HandController&) = delete;
+  HandController& operator=(const HandController&) = delete;
+
+  // Starts the reference at d's object pose and schedules the first update at d->time.
+  void Reset(const mjData* d);
+
+  // Runs one control update if one is due at d->time (the rate in the settings); writes the motor
+  // commands into d->ctrl. Returns true if it updated. Never writes a non-finite command.
+  bool Update(const mjModel* m, mjData* d);
+  // Runs an update now, whatever the schedule.
+  void UpdateNow(const mjModel* m, mjData* d);
+
+  const ControlReport& report() const { return report_; }
+  const ControllerSettings& settings() const { return settings_; }
+  const ContactJacobian& contact_jacobian() const { return jacobian_; }
+  const ForceDistribution& distribution() const { return distribution_; }
+  // The commanded contact forces and tensions of the last update, fbar = fbar_p + E y*.
+  const Eigen::VectorXd& commanded() const { return fbar_; }
+  const Eigen::VectorXd& particular() const { return fbar_p_; }
+  const Eigen::VectorXd& internal_coefficients() const { return y_; }
+  const Eigen::VectorXd& generalized_force() const { return FB_; }
+  int object_body() const { return object_body_; }
+  int object_dof() const { return object_dof_; }
+  // Tendon index h's motor actuator (or -1).
+  int motor_of(int h) const { return motor_[h]; }
+
+ private:
+  void ComputeReferenceAccelerations(const mjModel* m, const mjData* d);
+  void ComputeJdotQdot(const mjModel* m, const mjData* d);
+  void FillBarrierProblem();
+  void CommandMotors(const mjModel* m, mjData* d);
+
+  const PluginInstance* plugin_;
+  ControllerSettings settings_;
+  std::unique_ptr<ObjectTrajectory> trajectory_;
+  int nv_, s_, r_, q_;
+  int object_body_ = -1, object_joint_ = -1, object_dof_ = -1, object_qpos_ = -1;
+  std::vector<int> hand_dofs_;   // every dof but the object's, in order
+  std::vector<int> motor_;       // tendon -> actuator id or -1
+  std::vector<int> motor_row_;   // tendon -> row of Gamma or -1
+  double next_update_ = 0.0;
+
+  ContactJacobian jacobian_;
+  ForceDistribution distribution_;
+  BarrierProblem problem_;
+  BarrierOptimizer optimizer_;
+  mjData* scratch_ = nullptr;
+
+  Eigen::MatrixXd M_, Jc_, Jc2_, A_h_, A_o_, G_, T_, K_, Kt_, Gamma_;
+  Eigen::VectorXd bias_, qvel_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, FB_, fbar_p_, fbar_, y_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_h_;
+  ControlReport report_;
+};
+
+}  // namespace biomorph

@@ -1,0 +1,42 @@
+#include "controller/mujoco/plant_monitor.h"
+
+#include <cmath>
+
+#include "plugin/mujoco/query.h"
+
+namespace biomorph {
+
+PlantMonitor::PlantMonitor(const PluginInstance& plugin) : plugin_(&plugin) {
+  for (const ContactInstance& c : plugin.contacts) {
+    contact_bounds_.push_back({c.config.fmin, c.config.fmax, c.config.spring.friction});
+  }
+  for (const TendonInstance& t : plugin.tendons) tendon_bounds_.push_back({t.config.tmin, t.config.tmax});
+  contacts_.resize(contact_bounds_.size());
+  tendons_.resize(tendon_bounds_.size());
+}
+
+void PlantMonitor::Observe(const mjModel* m, const mjData* d) {
+  ++observations_;
+  for (int i = 0; i < m->nq && !non_finite_; ++i) non_finite_ |= !std::isfinite(d->qpos[i]);
+  for (int i = 0; i < m->nv && !non_finite_; ++i) non_finite_ |= !std::isfinite(d->qvel[i]);
+  bool separated = false;
+  for (size_t j = 0; j < contacts_.size(); ++j) {
+    const ContactView c = GetContact(*plugin_, d, static_cast<int>(j));
+    non_finite_ |= !c.force().allFinite();
+    separated |= c.separated();
+    contacts_[j] = EvaluateContactMargins(c.force().head<3>(), contact_bounds_[j]);
+    worst_contact_.Consider(contacts_[j].normal, "contact", c.name(), "normal (p_n - f_min)", d->time);
+    worst_contact_.Consider(contacts_[j].friction, "contact", c.name(), "friction (mu p_n - |p_t|)", d->time);
+    worst_contact_.Consider(contacts_[j].module, "contact", c.name(), "module (f_max - |p|)", d->time);
+  }
+  separations_ += separated;
+  for (size_t h = 0; h < tendons_.size(); ++h) {
+    const TendonView t = GetTendon(*plugin_, d, static_cast<int>(h));
+    non_finite_ |= !std::isfinite(t.tension());
+    tendons_[h] = EvaluateTendonMargins(t.tension(), tendon_bounds_[h]);
+    worst_tendon_.Consider(tendons_[h].lower, "tendon", t.name(), "lower (t - t_min)", d->time);
+    worst_tendon_.Consider(tendons_[h].upper, "tendon", t.name(), "upper (t_max - t)", d->time);
+  }
+}
+
+}  // namespace biomorph

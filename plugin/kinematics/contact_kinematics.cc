@@ -1,0 +1,181 @@
+// Contact coordinates and Montana's equations (thesis 1.3.2, eqs. 1.42-1.46, 2.7).
+// See contact_kinematics.h for the conventions; tests/kinematics settles them by invariants.
+#include "plugin/kinematics/contact_kinematics.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+namespace biomorph {
+
+const char* ToString(ContactKinematicsStatus status) {
+  switch (status) {
+    case ContactKinematicsStatus::kOk:
+      return "ok";
+    case ContactKinematicsStatus::kSingularRelativeCurvature:
+      return "singular relative curvature K_f + K~_o";
+    case ContactKinematicsStatus::kIndefiniteRelativeCurvature:
+      return "relative curvature K_f + K~_o not positive semidefinite (interpenetration)";
+    case ContactKinematicsStatus::kSingularChart:
+      return "singular chart at the contact point (metric not invertible)";
+    case ContactKinematicsStatus::kNonFiniteInput:
+      return "non-finite geometry, psi or relative twist";
+  }
+  return "unknown contact kinematics status";
+}
+
+Mat3 PsiRotation(double psi) {  // thesis 2.4 (eq. 2.7)
+  const double c = std::cos(psi), s = std::sin(psi);
+  Mat3 R;
+  R << c, -s, 0.0,  //
+      -s, -c, 0.0,  //
+      0.0, 0.0, -1.0;
+  return R;
+}
+
+Mat2 PsiRotation2(double psi) {  // eq. 1.44
+  const double c = std::cos(psi), s = std::sin(psi);
+  Mat2 R;
+  R << c, -s, -s, -c;
+  return R;
+}
+
+double PsiFromRotation(const Mat3& R_Cf_Co) {
+  return std::atan2(-(R_Cf_Co(0, 1) + R_Cf_Co(1, 0)), R_Cf_Co(0, 0) - R_Cf_Co(1, 1));
+}
+
+RigidTransform GaussFrame(const SurfaceGeometry& geometry) {
+  RigidTransform X_SC = RigidTransform::Identity();
+  X_SC.linear() = geometry.gauss_frame;
+  X_SC.translation() = geometry.point;
+  return X_SC;
+}
+
+RigidTransform GaussFrame(const Surface& surface, const Vec2& alpha) {
+  return GaussFrame(surface.Geometry(alpha));
+}
+
+Vec6 RelativeTwist(const RigidTransform& X_W_Lf, const Vec3& v_F_W, const Vec3& w_F_W,
+                   const RigidTransform& X_W_Lo, const Vec3& v_O_W, const Vec3& w_O_W) {
+  // X_Lo_Lf = X_W_Lo^-1 X_W_Lf; its body velocity is
+  //   w = R_W_Lf^T (w_F - w_O),
+  //   v = R_W_Lf^T (v_F - v_O - w_O x (p_Lf - p_Lo))   (O's material point at L_f's origin).
+  const Mat3 R_Lf_W = X_W_Lf.linear().transpose();
+  const Vec3 p_LoLf_W = X_W_Lf.translation() - X_W_Lo.translation();
+  Vec6 twist;
+  twist.head<3>() = R_Lf_W * (v_F_W - v_O_W - w_O_W.cross(p_LoLf_W));
+  twist.tail<3>() = R_Lf_W * (w_F_W - w_O_W);
+  return twist;
+}
+
+namespace {
+
+bool Finite(const SurfaceGeometry& g) {
+  return g.point.allFinite() && g.gauss_frame.allFinite() && g.metric.allFinite() &&
+         g.curvature.allFinite() && g.torsion.allFinite();
+}
+
+// Inverse of a diagonal metric; false where it is (numerically) singular.
+bool InvertMetric(const Mat2& M, Vec2* M_inv_diagonal) {
+  const double m0 = M(0, 0), m1 = M(1, 1);
+  const double scale = std::max(std::abs(m0), std::abs(m1));
+  if (!(scale > 0.0) || !(std::abs(m0) > 1e-12 * scale) || !(std::abs(m1) > 1e-12 * scale)) {
+    return false;
+  }
+  *M_inv_diagonal = Vec2(1.0 / m0, 1.0 / m1);
+  return true;
+}
+
+}  // namespace
+
+ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
+                                     const SurfaceGeometry& geometry_o, double psi,
+                                     const Vec6& relative_twist, const MontanaOptions& options,
+                                     ContactCoordinateRates* rates) {
+  *rates = ContactCoordinateRates{};
+  if (!Finite(geometry_f) || !Finite(geometry_o) || !std::isfinite(psi) ||
+      !relative_twist.allFinite() || !std::isfinite(options.curvature_tolerance) ||
+      !std::isfinite(options.hinge_relative_tolerance)) {
+    return ContactKinematicsStatus::kNonFiniteInput;
+  }
+  Vec2 M_f_inv, M_o_inv;
+  if (!InvertMetric(geometry_f.metric, &M_f_inv) || !InvertMetric(geometry_o.metric, &M_o_inv)) {
+    return ContactKinematicsStatus::kSingularChart;
+  }
+
+  // Eq. 1.44: K~_o = R_psi K_o R_psi, the curvature of o in C_f's tangent axes.
+  const Mat2 R_psi = PsiRotation2(psi);
+  const Mat2 K_f = 0.5 * (geometry_f.curvature + geometry_f.curvature.transpose());
+  const Mat2 K_o = 0.5 * (geometry_o.curvature + geometry_o.curvature.transpose());
+  const Mat2 K_o_tilde = R_psi * K_o * R_psi;
+  Mat2 K_rel = K_f + K_o_tilde;
+  K_rel(0, 1) = K_rel(1, 0) = 0.5 * (K_rel(0, 1) + K_rel(1, 0));
+
+  // The symmetric 2x2 eigen-decomposition decides definiteness and gives the (pseudo-)inverse.
+  const Eigen::SelfAdjointEigenSolver<Mat2> eigen(K_rel);
+  const Vec2 lambda = eigen.eigenvalues();  // ascending
+  const double threshold =
+      std::max(options.curvature_tolerance, 1e-10 * lambda.cwiseAbs().maxCoeff());
+  if (lambda(0) < -threshold) return ContactKinematicsStatus::kIndefiniteRelativeCurvature;
+
+  Mat2 K_rel_inv = Mat2::Zero();
+  if (options.motion == ContactMotion::kRolling1Dof) {
+    if (!(lambda(1) > threshold)) return ContactKinematicsStatus::kSingularRelativeCurvature;
+    const double hinge_threshold =
+        std::max(threshold, options.hinge_relative_tolerance * lambda(1));
+    for (int i = 0; i < 2; ++i) {
+      if (lambda(i) > hinge_threshold || i == 1) {
+        const Vec2 e = eigen.eigenvectors().col(i);
+        K_rel_inv += (e * e.transpose()) / lambda(i);
+      }
+    }
+  } else {
+    if (!(lambda(0) > threshold)) return ContactKinematicsStatus::kSingularRelativeCurvature;
+    const Eigen::Matrix2d& V = eigen.eigenvectors();
+    K_rel_inv = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
+  }
+
+  const Vec3 v = relative_twist.head<3>();
+  const Vec3 w = relative_twist.tail<3>();
+  const Vec2 rolling(-w.y(), w.x());  // [-w_y, w_x]
+  Vec2 speed_f, speed_o;               // M_f alpha_f', M_o alpha_o'
+  double w_z = 0.0;
+  if (options.motion == ContactMotion::kSliding) {  // eq. 1.45
+    const Vec2 v_t(v.x(), v.y());
+    speed_f = K_rel_inv * (rolling - K_o_tilde * v_t);
+    speed_o = R_psi * (K_rel_inv * (rolling + K_f * v_t));
+    w_z = w.z();
+  } else {  // eq. 1.46 / 2.7
+    speed_f = K_rel_inv * rolling;
+    speed_o = R_psi * speed_f;
+  }
+  rates->alpha_f_dot = M_f_inv.cwiseProduct(speed_f);
+  rates->alpha_o_dot = M_o_inv.cwiseProduct(speed_o);
+  rates->psi_dot = w_z + geometry_f.torsion.dot(speed_f) + geometry_o.torsion.dot(speed_o);
+  if (!rates->alpha_f_dot.allFinite() || !rates->alpha_o_dot.allFinite() ||
+      !std::isfinite(rates->psi_dot)) {
+    *rates = ContactCoordinateRates{};
+    return ContactKinematicsStatus::kNonFiniteInput;
+  }
+  return ContactKinematicsStatus::kOk;
+}
+
+ContactKinematicsStatus MontanaRates(const Surface& surface_f, const Surface& surface_o,
+                                     const ContactCoordinates& eta, const Vec6& relative_twist,
+                                     const MontanaOptions& options, ContactCoordinateRates* rates) {
+  *rates = ContactCoordinateRates{};
+  if (!eta.alpha_f.allFinite() || !eta.alpha_o.allFinite() || !std::isfinite(eta.psi)) {
+    return ContactKinematicsStatus::kNonFiniteInput;
+  }
+  SurfaceGeometry geometry_f, geometry_o;
+  try {
+    geometry_f = surface_f.Geometry(eta.alpha_f);
+    geometry_o = surface_o.Geometry(eta.alpha_o);
+  } catch (const SurfaceError&) {
+    return ContactKinematicsStatus::kSingularChart;
+  }
+  return MontanaRates(geometry_f, geometry_o, eta.psi, relative_twist, options, rates);
+}
+
+}  // namespace biomorph

@@ -1,0 +1,485 @@
+#include "plugin/mujoco/config.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <set>
+#include <sstream>
+#include <utility>
+
+#include "plugin/surfaces/surfaces.h"
+
+namespace biomorph {
+
+std::string ConfigMessage(const std::string& model_path, const std::string& element,
+                          const std::string& field, const std::string& value,
+                          const std::string& problem) {
+  std::string message = model_path;
+  if (!element.empty()) message += ": " + element;
+  if (!field.empty()) message += ": " + field;
+  message += ": \"" + value + "\" " + problem;
+  return message;
+}
+
+namespace {
+
+bool StartsWith(const std::string& s, const char* prefix) {
+  return s.compare(0, std::strlen(prefix), prefix) == 0;
+}
+
+std::vector<std::string> Split(const std::string& s, char separator) {
+  std::vector<std::string> parts;
+  std::string current;
+  for (char c : s) {
+    if (c == separator) {
+      parts.push_back(current);
+      current.clear();
+    } else {
+      current += c;
+    }
+  }
+  parts.push_back(current);
+  return parts;
+}
+
+const char* GeomTypeName(int type) {
+  switch (type) {
+    case mjGEOM_PLANE: return "plane";
+    case mjGEOM_HFIELD: return "hfield";
+    case mjGEOM_SPHERE: return "sphere";
+    case mjGEOM_CAPSULE: return "capsule";
+    case mjGEOM_ELLIPSOID: return "ellipsoid";
+    case mjGEOM_CYLINDER: return "cylinder";
+    case mjGEOM_BOX: return "box";
+    case mjGEOM_MESH: return "mesh";
+    default: return "unknown";
+  }
+}
+
+// The key=value pairs of one element, with the helpers that validate and convert them.
+class Element {
+ public:
+  Element(std::string model_path, std::string element, const std::string& data)
+      : model_path_(std::move(model_path)), element_(std::move(element)) {
+    std::istringstream in(data);
+    std::string token;
+    while (in >> token) {
+      const auto eq = token.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        Fail("", token, "is not a key=value pair");
+      }
+      const std::string key = token.substr(0, eq);
+      const std::string value = token.substr(eq + 1);
+      if (value.empty()) Fail(key, value, "is empty");
+      if (!values_.emplace(key, value).second) Fail(key, value, "is given twice");
+    }
+  }
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& value,
+                         const std::string& problem) const {
+    throw ConfigError(ConfigMessage(model_path_, element_, field, value, problem));
+  }
+  [[noreturn]] void Missing(const std::string& field, const std::string& expected) const {
+    throw ConfigError(model_path_ + ": " + element_ + ": " + field + ": missing (required: " +
+                      expected + ")");
+  }
+
+  bool Has(const std::string& key) const { return values_.count(key) != 0; }
+  const std::string& Raw(const std::string& key) const {
+    used_.insert(key);
+    return values_.at(key);
+  }
+
+  // Every key must be one of `known`.
+  void CheckKeys(const std::set<std::string>& known) const {
+    for (const auto& [key, value] : values_) {
+      if (!known.count(key)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        Fail(key, value, "is not a known key (" + list + ")");
+      }
+    }
+  }
+
+  // Parses one number of the value of `key` (token `text`). Rejects NaN always, and infinity
+  // unless allow_infinite.
+  double Number(const std::string& key, const std::string& text, bool allow_infinite) const {
+    const char* begin = text.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(begin, &end);
+    if (text.empty() || end != begin + text.size() || std::isnan(x)) {
+      Fail(key, Raw(key), "is not a number");
+    }
+    if (!allow_infinite && !std::isfinite(x)) Fail(key, Raw(key), "must be finite");
+    return x;
+  }
+
+  std::vector<double> Numbers(const std::string& key, bool allow_infinite = false) const {
+    std::vector<double> out;
+    for (const auto& part : Split(Raw(key), ',')) out.push_back(Number(key, part, allow_infinite));
+    return out;
+  }
+
+  std::vector<double> Vector(const std::string& key, size_t n, const std::string& what) const {
+    std::vector<double> v = Numbers(key);
+    if (v.size() != n) Fail(key, Raw(key), "must be " + what);
+    return v;
+  }
+
+  double Scalar(const std::string& key, bool allow_infinite = false) const {
+    const std::vector<double> v = Numbers(key, allow_infinite);
+    if (v.size() != 1) Fail(key, Raw(key), "must be one number");
+    return v[0];
+  }
+
+  double NonNegative(const std::string& key, double fallback, bool allow_infinite = false) const {
+    if (!Has(key)) return fallback;
+    const double x = Scalar(key, allow_infinite);
+    if (x < 0.0) Fail(key, Raw(key), "must be non-negative");
+    return x;
+  }
+
+  bool Bool(const std::string& key, bool fallback) const {
+    if (!Has(key)) return fallback;
+    const std::string& v = Raw(key);
+    if (v == "true") return true;
+    if (v == "false") return false;
+    Fail(key, v, "must be true or false");
+  }
+
+  const std::string& element() const { return element_; }
+
+ private:
+  std::string model_path_;
+  std::string element_;
+  std::map<std::string, std::string> values_;
+  mutable std::set<std::string> used_;
+};
+
+RigidTransform PoseFromKeys(const Element& e, const std::string& pos_key,
+                            const std::string& quat_key, const RigidTransform& fallback) {
+  RigidTransform X = fallback;
+  if (e.Has(quat_key)) {
+    const std::vector<double> q = e.Vector(quat_key, 4, "four numbers w,x,y,z");
+    Eigen::Quaterniond quat(q[0], q[1], q[2], q[3]);
+    const double norm = quat.norm();
+    if (!(norm > 1e-12)) e.Fail(quat_key, e.Raw(quat_key), "must be a non-zero quaternion");
+    quat.coeffs() /= norm;
+    X.linear() = quat.toRotationMatrix();
+  }
+  if (e.Has(pos_key)) {
+    const std::vector<double> p = e.Vector(pos_key, 3, "three numbers x,y,z");
+    X.translation() = Vec3(p[0], p[1], p[2]);
+  }
+  return X;
+}
+
+// The default surface of a geom from its type and size; returns false when there is none.
+// A spheroid's surface frame is rotated so that its axis of revolution is z.
+bool DefaultSurface(const mjModel* m, int geom, std::string* kind, std::vector<double>* params,
+                    RigidTransform* X_G_S) {
+  const mjtNum* size = m->geom_size + 3 * geom;
+  *X_G_S = RigidTransform::Identity();
+  const double inf = std::numeric_limits<double>::infinity();
+  switch (m->geom_type[geom]) {
+    case mjGEOM_PLANE:
+      *kind = "plane";
+      *params = {size[0] > 0 ? size[0] : inf, size[1] > 0 ? size[1] : inf};
+      return true;
+    case mjGEOM_SPHERE:
+      *kind = "sphere";
+      *params = {size[0]};
+      return true;
+    case mjGEOM_CYLINDER:
+      *kind = "cylinder";
+      *params = {size[0], size[1]};
+      return true;
+    case mjGEOM_ELLIPSOID: {
+      const double a = size[0], b = size[1], c = size[2];
+      *kind = "ellipsoid";
+      Mat3 R = Mat3::Identity();  // columns: the surface frame axes in the geom frame
+      if (a == b) {
+        *params = {a, c};
+      } else if (b == c) {  // revolution axis x: S = (y_G, z_G, x_G)
+        *params = {b, a};
+        R << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+      } else if (a == c) {  // revolution axis y: S = (z_G, x_G, y_G)
+        *params = {a, b};
+        R << 0, 1, 0, 0, 0, 1, 1, 0, 0;
+      } else {
+        return false;
+      }
+      X_G_S->linear() = R;
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+const std::set<std::string>& SurfaceKinds() {
+  static const std::set<std::string> kinds = {"plane", "sphere", "cylinder", "ellipsoid",
+                                              "saddle"};
+  return kinds;
+}
+
+SurfaceConfig ReadSide(const mjModel* m, const Element& e, int index) {
+  const std::string n = std::to_string(index + 1);
+  const std::string geom_key = "geom" + n, surface_key = "surface" + n,
+                    params_key = "params" + n;
+  SurfaceConfig side;
+  if (!e.Has(geom_key)) e.Missing(geom_key, "the name of a geom");
+  const std::string& geom_name = e.Raw(geom_key);
+  side.geom = mj_name2id(m, mjOBJ_GEOM, geom_name.c_str());
+  if (side.geom < 0) e.Fail(geom_key, geom_name, "is not a geom of the model");
+  side.body = m->geom_bodyid[side.geom];
+
+  std::string default_kind;
+  std::vector<double> default_params;
+  RigidTransform default_frame;
+  const bool has_default =
+      DefaultSurface(m, side.geom, &default_kind, &default_params, &default_frame);
+
+  if (e.Has(surface_key)) {
+    side.kind = e.Raw(surface_key);
+    if (!SurfaceKinds().count(side.kind)) {
+      e.Fail(surface_key, side.kind,
+             "is not a surface kind (plane, sphere, cylinder, ellipsoid, saddle)");
+    }
+  } else if (has_default) {
+    side.kind = default_kind;
+  } else {
+    e.Fail(geom_key, geom_name,
+           std::string("has no default surface (geom type ") +
+               GeomTypeName(m->geom_type[side.geom]) + "): give " + surface_key + " and " +
+               params_key);
+  }
+
+  bool frame_defaulted = false;
+  if (e.Has(params_key)) {
+    side.params = e.Numbers(params_key, /*allow_infinite=*/true);
+  } else if (has_default && side.kind == default_kind) {
+    side.params = default_params;
+    frame_defaulted = true;
+  } else {
+    e.Missing(params_key, "the " + side.kind + " parameters (see plugin/README.md)");
+  }
+
+  // Validate the parameters by building the surface once.
+  try {
+    MakeSurface(side.kind, side.params);
+  } catch (const SurfaceError& error) {
+    const std::string value = e.Has(params_key) ? e.Raw(params_key) : [&] {
+      std::ostringstream s;
+      s.precision(17);
+      for (size_t i = 0; i < side.params.size(); ++i) s << (i ? "," : "") << side.params[i];
+      return s.str();
+    }();
+    e.Fail(params_key, value, std::string("is invalid: ") + error.what());
+  }
+
+  side.X_G_S = PoseFromKeys(e, "pos" + n, "quat" + n,
+                            frame_defaulted ? default_frame : RigidTransform::Identity());
+  side.quat_given = e.Has("quat" + n);
+  return side;
+}
+
+ContactConfig ReadContact(const mjModel* m, const Element& e, const std::string& name) {
+  e.CheckKeys({"geom1", "geom2", "surface1", "surface2", "params1", "params2", "pos1", "quat1",
+               "pos2", "quat2", "type", "hinge_axis", "stiffness", "damping", "preload",
+               "friction", "fmin", "fmax", "alpha1", "alpha2", "psi", "unilateral", "slip",
+               "tolerance"});
+  ContactConfig c;
+  c.name = name;
+  c.element = e.element();
+  c.side[0] = ReadSide(m, e, 0);
+  c.side[1] = ReadSide(m, e, 1);
+  if (c.side[0].geom == c.side[1].geom) e.Fail("geom2", e.Raw("geom2"), "is the same as geom1");
+  if (c.side[0].body == c.side[1].body) {
+    e.Fail("geom2", e.Raw("geom2"), "is on the same body as geom1");
+  }
+
+  VirtualSpringParameters& s = c.spring;
+  if (e.Has("type")) {
+    const std::string& type = e.Raw("type");
+    if (type == "rolling") {
+      s.type = ContactType::kRolling;
+    } else if (type == "hinge") {
+      s.type = ContactType::kHinge;
+    } else {
+      e.Fail("type", type, "must be rolling or hinge");
+    }
+  }
+  if (e.Has("hinge_axis")) {
+    const std::string& axis = e.Raw("hinge_axis");
+    if (s.type != ContactType::kHinge) e.Fail("hinge_axis", axis, "is only for type=hinge");
+    if (axis == "x") {
+      s.hinge_axis = 0;
+    } else if (axis == "y") {
+      s.hinge_axis = 1;
+    } else {
+      e.Fail("hinge_axis", axis, "must be x or y");
+    }
+  }
+
+  if (!e.Has("stiffness")) e.Missing("stiffness", "mu_t,mu_r");
+  {
+    const std::vector<double> k = e.Vector("stiffness", 2, "two numbers mu_t,mu_r");
+    if (k[0] < 0.0 || k[1] < 0.0) e.Fail("stiffness", e.Raw("stiffness"), "must be non-negative");
+    s.mu_t = k[0];
+    s.mu_r = k[1];
+  }
+  if (e.Has("damping")) {
+    const std::vector<double> d = e.Vector("damping", 2, "two numbers d_t,d_r");
+    if (d[0] < 0.0 || d[1] < 0.0) e.Fail("damping", e.Raw("damping"), "must be non-negative");
+    s.d_t = d[0];
+    s.d_r = d[1];
+  }
+  if (e.Has("preload")) {
+    const int count = ConstraintCount(s.type);
+    const std::vector<double> f = e.Vector(
+        "preload", count,
+        std::to_string(count) + " numbers (" +
+            (s.type == ContactType::kHinge ? "f_x,f_y,f_z,m_blocked,m_z" : "f_x,f_y,f_z,m_z") +
+            ")");
+    s.preload.setZero();
+    s.preload.head<3>() = Vec3(f[0], f[1], f[2]);
+    if (s.type == ContactType::kHinge) s.preload(3 + (s.hinge_axis == 0 ? 1 : 0)) = f[3];
+    s.preload(5) = f[count - 1];
+  }
+  s.friction = e.NonNegative("friction", 1.0);
+  c.fmin = e.NonNegative("fmin", 0.0);
+  c.fmax = e.NonNegative("fmax", std::numeric_limits<double>::infinity(), true);
+  if (c.fmax <= 0.0) e.Fail("fmax", e.Raw("fmax"), "must be positive");
+  if (c.fmax < c.fmin) e.Fail("fmax", e.Raw("fmax"), "must not be below fmin");
+  for (int i = 0; i < 2; ++i) {
+    const std::string key = "alpha" + std::to_string(i + 1);
+    if (e.Has(key)) {
+      const std::vector<double> a = e.Vector(key, 2, "two numbers u,v");
+      c.has_alpha[i] = true;
+      c.alpha[i] = Vec2(a[0], a[1]);
+    }
+  }
+  if (e.Has("psi")) {
+    c.has_psi = true;
+    c.psi = e.Scalar("psi");
+  }
+  s.unilateral = e.Bool("unilateral", false);
+  s.slip = e.Bool("slip", false);
+  if (e.Has("tolerance")) {
+    c.tolerance = e.Scalar("tolerance");
+    if (!(c.tolerance > 0.0)) e.Fail("tolerance", e.Raw("tolerance"), "must be positive");
+  }
+  return c;
+}
+
+TendonConfig ReadTendon(const mjModel* m, const Element& e, const std::string& name) {
+  e.CheckKeys({"stiffness", "rest_length", "preload", "damping", "motor", "tmin", "tmax"});
+  TendonConfig t;
+  t.name = name;
+  t.element = e.element();
+  t.tendon = mj_name2id(m, mjOBJ_TENDON, name.c_str());
+  if (t.tendon < 0) e.Fail("name", name, "is not a tendon of the model");
+  // A spatial tendon through sites (the thesis's tendon): no joint wraps, at least two sites.
+  int sites = 0;
+  for (int w = m->tendon_adr[t.tendon]; w < m->tendon_adr[t.tendon] + m->tendon_num[t.tendon];
+       ++w) {
+    if (m->wrap_type[w] == mjWRAP_JOINT) {
+      e.Fail("name", name, "is a fixed tendon (joint coefficients), not a spatial tendon through sites");
+    }
+    if (m->wrap_type[w] == mjWRAP_SITE) ++sites;
+  }
+  if (sites < 2) e.Fail("name", name, "has no sites (a spatial tendon through sites is required)");
+
+  if (!e.Has("stiffness")) e.Missing("stiffness", "k_t");
+  t.stiffness = e.NonNegative("stiffness", 0.0);
+  if (e.Has("rest_length") && e.Raw("rest_length") != "auto") {
+    t.rest_length_auto = false;
+    t.rest_length = e.Scalar("rest_length");
+    if (!(t.rest_length > 0.0)) e.Fail("rest_length", e.Raw("rest_length"), "must be positive or auto");
+  }
+  if (e.Has("preload")) t.preload = e.Scalar("preload");
+  t.damping = e.NonNegative("damping", 0.0);
+  t.tmin = e.NonNegative("tmin", 0.0);
+  t.tmax = e.NonNegative("tmax", std::numeric_limits<double>::infinity(), true);
+  if (t.tmax < t.tmin) e.Fail("tmax", e.Raw("tmax"), "must not be below tmin");
+  if (e.Has("motor")) {
+    const std::string& motor = e.Raw("motor");
+    t.motor = mj_name2id(m, mjOBJ_ACTUATOR, motor.c_str());
+    if (t.motor < 0) e.Fail("motor", motor, "is not an actuator of the model");
+    const mjtNum* gain = m->actuator_gainprm + mjNGAIN * t.motor;
+    const mjtNum* bias = m->actuator_biasprm + mjNBIAS * t.motor;
+    const bool no_gain = m->actuator_gaintype[t.motor] == mjGAIN_FIXED && gain[0] == 0.0;
+    const bool no_bias = m->actuator_biastype[t.motor] == mjBIAS_NONE ||
+                         (m->actuator_biastype[t.motor] == mjBIAS_AFFINE && bias[0] == 0.0 &&
+                          bias[1] == 0.0 && bias[2] == 0.0);
+    if (!no_gain || !no_bias) {
+      e.Fail("motor", motor,
+             "would produce MuJoCo force itself: a motor must have gainprm=\"0\" and no bias "
+             "(it only sets the tendon-end displacement through ctrl)");
+    }
+  }
+  return t;
+}
+
+}  // namespace
+
+int CountContactElements(const mjModel* m) {
+  int n = 0;
+  for (int i = 0; i < m->ntext; ++i) {
+    if (StartsWith(m->names + m->name_textadr[i], kContactPrefix)) ++n;
+  }
+  return n;
+}
+
+int CountTendonElements(const mjModel* m) {
+  int n = 0;
+  for (int i = 0; i < m->ntext; ++i) {
+    if (StartsWith(m->names + m->name_textadr[i], kTendonPrefix)) ++n;
+  }
+  return n;
+}
+
+PluginConfig ReadConfig(const mjModel* m, const std::string& model_path) {
+  PluginConfig config;
+  config.model_path = model_path;
+  std::map<std::pair<int, int>, std::string> pairs;
+  std::map<int, std::string> tendons;
+  for (int i = 0; i < m->ntext; ++i) {
+    const std::string element = m->names + m->name_textadr[i];
+    if (!StartsWith(element, kConfigPrefix)) continue;
+    const std::string data = m->text_data + m->text_adr[i];
+    if (StartsWith(element, kContactPrefix)) {
+      const std::string name = element.substr(std::strlen(kContactPrefix));
+      if (name.empty()) {
+        throw ConfigError(ConfigMessage(model_path, element, "name", name, "is empty"));
+      }
+      Element e(model_path, element, data);
+      ContactConfig c = ReadContact(m, e, name);
+      const int g1 = c.side[0].geom, g2 = c.side[1].geom;
+      const auto key = std::make_pair(std::min(g1, g2), std::max(g1, g2));
+      if (pairs.count(key)) {
+        e.Fail("geom2", e.Raw("geom2"), "pairs the same geoms as " + pairs[key]);
+      }
+      pairs[key] = element;
+      config.contacts.push_back(std::move(c));
+    } else if (StartsWith(element, kTendonPrefix)) {
+      const std::string name = element.substr(std::strlen(kTendonPrefix));
+      Element e(model_path, element, data);
+      TendonConfig t = ReadTendon(m, e, name);
+      if (tendons.count(t.tendon)) e.Fail("name", name, "is configured twice");
+      tendons[t.tendon] = element;
+      config.tendons.push_back(std::move(t));
+    } else {
+      throw ConfigError(ConfigMessage(model_path, element, "name", element,
+                                      "is not a biomorph element (biomorph:contact:NAME or "
+                                      "biomorph:tendon:NAME)"));
+    }
+  }
+  return config;
+}
+
+}  // namespace biomorph

@@ -1,0 +1,417 @@
+// Force distribution (thesis 2.7, eqs. 2.32-2.48) against the physics of an independently written
+// spring network (tests/distribution/spring_network.h): the particular solution is the
+// quasi-static response to a load, the active internal forces are what motor displacements
+// produce at equilibrium; plus the algebraic invariants on random matrices.
+#include "controller/distribution/force_distribution.h"
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include "tests/distribution/spring_network.h"
+
+namespace biomorph {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using testing::HandLikeNetwork;
+using testing::RandomMatrix;
+using testing::RandomNetwork;
+using testing::SpringNetwork;
+
+// Numerical rank and orthonormal range basis by SVD (a different decomposition than the library's
+// column-pivoted QR).
+int SvdRank(const MatrixXd& A, double tol = 1e-9) {
+  if (A.size() == 0) return 0;
+  Eigen::JacobiSVD<MatrixXd> svd(A);
+  const auto& sv = svd.singularValues();
+  int rank = 0;
+  for (int i = 0; i < sv.size(); ++i) rank += sv(i) > tol * sv(0);
+  return rank;
+}
+int SvdRankAbsolute(const MatrixXd& A, double tol) {
+  if (A.size() == 0) return 0;
+  Eigen::JacobiSVD<MatrixXd> svd(A);
+  return static_cast<int>((svd.singularValues().array() > tol).count());
+}
+MatrixXd SvdRange(const MatrixXd& A, double tol = 1e-9) {
+  Eigen::JacobiSVD<MatrixXd> svd(A, Eigen::ComputeFullU);
+  return svd.matrixU().leftCols(SvdRank(A, tol));
+}
+MatrixXd SvdNull(const MatrixXd& A, double tol = 1e-9) {
+  Eigen::JacobiSVD<MatrixXd> svd(A, Eigen::ComputeFullV);
+  return svd.matrixV().rightCols(A.cols() - SvdRank(A, tol));
+}
+MatrixXd Projector(const MatrixXd& orthonormal) { return orthonormal * orthonormal.transpose(); }
+
+// Row-scaled copy (unit rows) for rank tests independent of coordinate units.
+MatrixXd UnitRows(MatrixXd A) {
+  for (int i = 0; i < A.rows(); ++i) {
+    const double n = A.row(i).norm();
+    if (n > 0) A.row(i) /= n;
+  }
+  return A;
+}
+
+MatrixXd GammaT(const MatrixXd& Gamma, int s) {
+  MatrixXd GT = MatrixXd::Zero(Gamma.rows(), s + Gamma.cols());
+  GT.rightCols(Gamma.cols()) = Gamma;
+  return GT;
+}
+
+VectorXd RandomWrench(std::mt19937& rng, int nv) {
+  VectorXd FB = RandomMatrix(rng, nv, 1);
+  for (int i = 0; i < nv; ++i) {
+    if (i % 6 >= 3) FB(i) *= 0.01;  // moments ~ N * cm
+  }
+  return FB;
+}
+
+ForceDistribution MakeAndUpdate(const SpringNetwork& net) {
+  ForceDistribution fd(net.nv(), net.s(), net.r(), net.q());
+  const DistributionStatus status = fd.Update(net.G(), net.T(), net.K(), net.Kt(), net.Gamma);
+  EXPECT_TRUE(status.ok()) << status.Describe();
+  return fd;
+}
+
+// The checks shared by the hand-like and the random networks.
+void CheckAgainstNetwork(const SpringNetwork& net, std::mt19937& rng, const std::string& name) {
+  SCOPED_TRACE(name);
+  ForceDistribution fd = MakeAndUpdate(net);
+  ASSERT_TRUE(fd.ready());
+  const int nv = net.nv(), m = net.s() + net.r(), q = net.q();
+  const MatrixXd Gbar = fd.Gbar();
+  ASSERT_EQ(SvdRank(UnitRows(Gbar)), nv) << "the network is not well posed";
+  EXPECT_EQ(fd.gbar_rank(), nv);
+
+  // Particular solution: the quasi-static response of the compliant system (motors fixed) to the
+  // load -FB, from energy minimisation; without and with the network's preload.
+  const VectorXd fhat = net.Preload();
+  const VectorXd zero_q = VectorXd::Zero(q);
+  for (int trial = 0; trial < 3; ++trial) {
+    const VectorXd FB = RandomWrench(rng, nv);
+    VectorXd fbar_p(m), fbar_pre(m);
+    ASSERT_TRUE(fd.ParticularSolution(FB, fbar_p).ok());
+    ASSERT_TRUE(fd.ParticularSolution(FB, fhat, fbar_pre).ok());
+    const double scale = fbar_p.norm();
+    EXPECT_LT((Gbar * fbar_p - FB).norm(), 1e-10 * (FB.norm() + Gbar.norm() * scale));
+    EXPECT_LT((Gbar * fbar_pre - FB).norm(), 1e-10 * (FB.norm() + Gbar.norm() * fbar_pre.norm()));
+
+    const VectorXd dtheta = net.Equilibrium(FB, zero_q);
+    // Without preload the network's response to -FB is from zero force:
+    SpringNetwork bare = net;
+    for (auto& c : bare.contacts) c.fhat.setZero();
+    for (auto& t : bare.tendons) t.that = 0.0;
+    const VectorXd f_bare = bare.Forces(bare.Equilibrium(FB, zero_q), zero_q);
+    EXPECT_LT((fbar_p - f_bare).norm(), 1e-7 * scale) << "fbar_p\n"
+                                                       << fbar_p.transpose() << "\nnetwork\n"
+                                                       << f_bare.transpose();
+    const VectorXd f_total = net.Forces(dtheta, zero_q);
+    EXPECT_LT((fbar_pre - f_total).norm(), 1e-7 * f_total.norm());
+
+    // Minimum complementary energy: fbar_p is Kbar^-1-orthogonal to the internal forces.
+    const MatrixXd internal = SvdNull(Gbar);
+    const VectorXd w = fd.Kbar().llt().solve(fbar_p);
+    EXPECT_LT((internal.transpose() * w).norm(), 1e-9 * w.norm());
+  }
+
+  // Active internal forces.
+  const auto E = fd.ActiveInternalBasis();
+  const auto Ep = fd.PreloadBasis();
+  const int e = static_cast<int>(E.cols()), p = static_cast<int>(Ep.cols());
+  EXPECT_LT((Gbar * E).norm(), 1e-10 * Gbar.norm());
+  EXPECT_LT((E.transpose() * E - MatrixXd::Identity(e, e)).norm(), 1e-12);
+  EXPECT_EQ(SvdRank(E), e);
+  MatrixXd stacked(nv + q, m);
+  stacked << UnitRows(Gbar), GammaT(net.Gamma, net.s());
+  const int rank_stacked = SvdRank(stacked);
+  EXPECT_EQ(e, rank_stacked - nv);
+  EXPECT_EQ(p, m - rank_stacked);
+  EXPECT_EQ(e + p, m - nv);
+  if (rank_stacked == m) {
+    EXPECT_EQ(e, m - nv) << "all internal forces controllable";
+  }
+
+  // Motor displacements: at the new equilibrium (no added load) the force change is internal,
+  // lies in range(E), equals Kbar Mx [dtheta; dq], and the responses to the q unit motor moves
+  // span all of range(E). Scales: a motor's own stiffness times its displacement (a motor whose
+  // tendon alone resists some motion produces no internal force at all).
+  SpringNetwork bare = net;
+  for (auto& c : bare.contacts) c.fhat.setZero();
+  for (auto& t : bare.tendons) t.that = 0.0;
+  MatrixXd responses(m, q);
+  for (int i = 0; i < q; ++i) {
+    VectorXd dq = VectorXd::Zero(q);
+    dq(i) = 1e-3;
+    const VectorXd dtheta = bare.Equilibrium(VectorXd::Zero(nv), dq);
+    const VectorXd f = bare.Forces(dtheta, dq);
+    const double scale = (fd.Kbar() * GammaT(net.Gamma, net.s()).transpose() * dq).norm();
+    responses.col(i) = f / scale;
+    EXPECT_LT((Gbar * f).norm(), 1e-8 * Gbar.norm() * scale);
+    EXPECT_LT((f - E * (E.transpose() * f)).norm(), 1e-7 * scale);
+    VectorXd motion(nv + q);
+    motion << dtheta, dq;
+    EXPECT_LT((fd.Kbar() * fd.MotionMatrix() * motion - f).norm(), 1e-7 * scale)
+        << "sign of Mx: Kbar Mx [dtheta; dq] is the spring-force change";
+  }
+  const int rank_responses = SvdRankAbsolute(responses, 1e-7);
+  EXPECT_EQ(rank_responses, e);
+  if (e > 0 && rank_responses == e) {
+    Eigen::JacobiSVD<MatrixXd> svd(responses, Eigen::ComputeFullU);
+    const MatrixXd range = svd.matrixU().leftCols(e);
+    EXPECT_LT((Projector(range) - Projector(E)).norm(), 1e-6);
+  }
+  // Conversely every E y is reached: E y = Kbar Mx N z for some z (least squares, zero residual),
+  // and N is the null space of Gbar Kbar Mx (bodies stay in equilibrium).
+  const MatrixXd KMx = fd.Kbar() * fd.MotionMatrix();
+  const MatrixXd& N = fd.NullSpace();
+  EXPECT_LT((Gbar * KMx * N).norm(), 1e-9 * (Gbar * KMx).norm() * N.norm());
+  if (e > 0) {
+    const VectorXd y = RandomMatrix(rng, e, 1);
+    const MatrixXd KMxN = KMx * N;
+    const VectorXd z = KMxN.completeOrthogonalDecomposition().solve(E * y);
+    EXPECT_LT((KMxN * z - E * y).norm(), 1e-8 * y.norm());
+  }
+
+  // Preload subspace: internal, loads no motor, Kbar^-1-orthogonal to E.
+  if (p > 0) {
+    EXPECT_LT((Gbar * Ep).norm(), 1e-10 * Gbar.norm());
+    EXPECT_LT((GammaT(net.Gamma, net.s()) * Ep).norm(), 1e-12);
+    EXPECT_LT((Ep.transpose() * Ep - MatrixXd::Identity(p, p)).norm(), 1e-12);
+    if (e > 0) {
+      const MatrixXd cross = E.transpose() * fd.Kbar().llt().solve(MatrixXd(Ep));
+      EXPECT_LT(cross.norm(), 1e-9 * fd.Kbar().inverse().norm());
+    }
+  }
+
+  // Compose (eq. 2.48).
+  const VectorXd FB = RandomWrench(rng, nv);
+  VectorXd fbar_p(m), fbar(m);
+  ASSERT_TRUE(fd.ParticularSolution(FB, fbar_p).ok());
+  const VectorXd y = RandomMatrix(rng, e, 1);
+  ASSERT_TRUE(fd.Compose(fbar_p, y, fbar).ok());
+  EXPECT_LT((fbar - fbar_p - E * y).norm(), 1e-12 * (fbar.norm() + 1));
+  EXPECT_LT((Gbar * fbar - FB).norm(), 1e-9 * (FB.norm() + Gbar.norm() * fbar.norm()));
+}
+
+TEST(ForceDistributionTest, HandLikeFingerAllControllable) {
+  std::mt19937 rng(1);
+  const SpringNetwork net = HandLikeNetwork(4);
+  CheckAgainstNetwork(net, rng, "hand-like, 4 motors");
+  ForceDistribution fd = MakeAndUpdate(net);
+  EXPECT_EQ(fd.active_dimension(), 2);  // s + r - nv = 10 + 4 - 12
+  EXPECT_EQ(fd.preload_dimension(), 0);
+}
+
+TEST(ForceDistributionTest, HandLikeFingerWithPreload) {
+  std::mt19937 rng(2);
+  CheckAgainstNetwork(HandLikeNetwork(4, /*with_preload=*/true), rng, "hand-like, preload");
+}
+
+TEST(ForceDistributionTest, HandLikeFingerOneMotor) {
+  std::mt19937 rng(3);
+  const SpringNetwork net = HandLikeNetwork(1);
+  CheckAgainstNetwork(net, rng, "hand-like, 1 motor");
+  ForceDistribution fd = MakeAndUpdate(net);
+  EXPECT_EQ(fd.active_dimension(), 1);
+  EXPECT_EQ(fd.preload_dimension(), 1);
+}
+
+TEST(ForceDistributionTest, RandomNetworks) {
+  std::mt19937 rng(4);
+  int checked = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 1 + trial % 3;
+    const int tendons = 2 + trial % 4;
+    std::mt19937 net_rng(100 + trial);
+    std::uniform_int_distribution<int> motors(1, tendons);
+    const SpringNetwork net = RandomNetwork(net_rng, n, /*extra_contacts=*/n, tendons, motors(net_rng));
+    MatrixXd Gbar(net.nv(), net.s() + net.r());
+    Gbar << net.G(), net.T();
+    if (SvdRank(UnitRows(Gbar)) < net.nv()) continue;  // not well posed: covered elsewhere
+    CheckAgainstNetwork(net, rng, "random network " + std::to_string(trial));
+    ++checked;
+  }
+  EXPECT_GE(checked, 8);
+}
+
+// Random dense matrices (no physical structure): algebraic invariants and the thesis's recipe for
+// N = null(Gbar Kbar Mx) by SVD.
+TEST(ForceDistributionTest, RandomMatricesInvariants) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int nv = 6 * (1 + trial % 3);
+    const int blocks = nv / 4 + 1 + trial % 3;
+    std::vector<int> sizes;
+    int s = 0;
+    for (int b = 0; b < blocks; ++b) {
+      sizes.push_back(4 + (b + trial) % 2);
+      s += sizes.back();
+    }
+    const int r = 1 + trial % 5;
+    const int q = (trial % 2 == 0) ? r : std::max(1, r - 2);
+    SCOPED_TRACE("nv " + std::to_string(nv) + " s " + std::to_string(s) + " r " +
+                 std::to_string(r) + " q " + std::to_string(q));
+    const MatrixXd G = RandomMatrix(rng, nv, s), T = RandomMatrix(rng, nv, r);
+    MatrixXd K = MatrixXd::Zero(s, s);
+    for (int b = 0, row = 0; b < blocks; row += sizes[b], ++b) {
+      const MatrixXd A = RandomMatrix(rng, sizes[b], sizes[b]);
+      K.block(row, row, sizes[b], sizes[b]) = A * A.transpose() + MatrixXd::Identity(sizes[b], sizes[b]);
+    }
+    MatrixXd Kt = MatrixXd::Zero(r, r);
+    for (int j = 0; j < r; ++j) Kt(j, j) = 0.5 + std::abs(RandomMatrix(rng, 1, 1)(0));
+    MatrixXd Gamma = MatrixXd::Zero(q, r);
+    for (int i = 0; i < q; ++i) Gamma(i, i) = 1.0;
+
+    ForceDistribution fd(nv, s, r, q);
+    const DistributionStatus status = fd.Update(G, T, K, Kt, Gamma);
+    ASSERT_TRUE(status.ok()) << status.Describe();
+    const int m = s + r;
+    MatrixXd Gbar(nv, m);
+    Gbar << G, T;
+    EXPECT_EQ((fd.Gbar() - Gbar).norm(), 0.0);
+    const VectorXd FB = RandomMatrix(rng, nv, 1);
+    VectorXd fbar_p(m);
+    ASSERT_TRUE(fd.ParticularSolution(FB, fbar_p).ok());
+    EXPECT_LT((Gbar * fbar_p - FB).norm(), 1e-10 * (1 + Gbar.norm() * fbar_p.norm()));
+    // Closed form with an independent inverse.
+    MatrixXd Kbar = MatrixXd::Zero(m, m);
+    Kbar.topLeftCorner(s, s) = K;
+    Kbar.bottomRightCorner(r, r) = Kt;
+    const VectorXd direct = Kbar * Gbar.transpose() * (Gbar * Kbar * Gbar.transpose()).inverse() * FB;
+    EXPECT_LT((fbar_p - direct).norm(), 1e-9 * direct.norm());
+
+    const auto E = fd.ActiveInternalBasis();
+    const auto Ep = fd.PreloadBasis();
+    const int e = static_cast<int>(E.cols());
+    EXPECT_LT((Gbar * E).norm(), 1e-10 * Gbar.norm());
+    EXPECT_LT((E.transpose() * E - MatrixXd::Identity(e, e)).norm(), 1e-12);
+    EXPECT_EQ(e + Ep.cols(), m - nv);
+    EXPECT_EQ(e, std::min(q, m - nv));  // generic
+
+    // Thesis recipe: N by SVD of Gbar Kbar Mx, E = range(Kbar Mx N).
+    const MatrixXd KMx = Kbar * fd.MotionMatrix();
+    const MatrixXd N_svd = SvdNull(Gbar * KMx);
+    EXPECT_EQ(N_svd.cols(), q);
+    if (e > 0) {
+      const MatrixXd E_svd = SvdRange(KMx * N_svd);
+      EXPECT_EQ(E_svd.cols(), e);
+      EXPECT_LT((Projector(E_svd) - Projector(E)).norm(), 1e-8);
+    }
+    // Mx as settled: [[-G^T, 0], [-T^T, -Gamma^T]].
+    MatrixXd Mx = MatrixXd::Zero(m, nv + q);
+    Mx.topLeftCorner(s, nv) = -G.transpose();
+    Mx.bottomLeftCorner(r, nv) = -T.transpose();
+    Mx.bottomRightCorner(r, q) = -Gamma.transpose();
+    EXPECT_EQ((fd.MotionMatrix() - Mx).norm(), 0.0);
+  }
+}
+
+TEST(ForceDistributionTest, RankDeficientGbarIsReportedNotNaN) {
+  // The finger without its tendons: both flexion rotations are unresisted (rank 10 < 12).
+  SpringNetwork net = HandLikeNetwork(4);
+  ForceDistribution fd(net.nv(), net.s(), net.r(), net.q());
+  MatrixXd T = net.T();
+  T.setZero();  // the tendons go slack in the model (zero Jacobian)
+  DistributionStatus status = fd.Update(net.G(), T, net.K(), net.Kt(), net.Gamma);
+  EXPECT_EQ(status.code, DistributionCode::kGbarRankDeficient);
+  EXPECT_EQ(status.rank, 10);
+  EXPECT_EQ(status.required_rank, 12);
+  EXPECT_GE(status.unresisted_coordinate, 0);
+  EXPECT_LT(status.unresisted_coordinate, 12);
+  EXPECT_NE(status.Describe().find("rank 10 < nv = 12"), std::string::npos) << status.Describe();
+  EXPECT_FALSE(fd.ready());
+  EXPECT_EQ(fd.gbar_rank(), 10);
+  EXPECT_EQ(fd.active_dimension(), 0);
+  VectorXd fbar(fd.m());
+  fbar.setConstant(7.0);
+  EXPECT_EQ(fd.ParticularSolution(VectorXd::Ones(12), fbar).code, DistributionCode::kNotReady);
+  EXPECT_TRUE(fbar.allFinite());
+  EXPECT_EQ(fbar.norm(), 0.0);
+
+  // A coordinate nothing acts on (zero row) is named.
+  MatrixXd G = net.G();
+  MatrixXd T2 = net.T();
+  G.row(7).setZero();
+  T2.row(7).setZero();
+  status = fd.Update(G, T2, net.K(), net.Kt(), net.Gamma);
+  EXPECT_EQ(status.code, DistributionCode::kGbarRankDeficient);
+  EXPECT_EQ(status.unresisted_coordinate, 7);
+  EXPECT_NE(status.Describe().find("coordinate 7, body 1"), std::string::npos) << status.Describe();
+
+  // Fewer force components than coordinates.
+  ForceDistribution small(12, 4, 2, 1);
+  std::mt19937 rng(9);
+  status = small.Update(RandomMatrix(rng, 12, 4), MatrixXd::Ones(12, 2),
+                        MatrixXd::Identity(4, 4), MatrixXd::Identity(2, 2), MatrixXd::Ones(1, 2));
+  EXPECT_EQ(status.code, DistributionCode::kGbarRankDeficient);
+  EXPECT_EQ(status.rank, 5);
+
+  // Recovery: a good update afterwards works.
+  status = fd.Update(net.G(), net.T(), net.K(), net.Kt(), net.Gamma);
+  EXPECT_TRUE(status.ok()) << status.Describe();
+  EXPECT_EQ(fd.active_dimension(), 2);
+}
+
+TEST(ForceDistributionTest, BadInputsAreReported) {
+  const SpringNetwork net = HandLikeNetwork(4);
+  ForceDistribution fd(net.nv(), net.s(), net.r(), net.q());
+  const MatrixXd G = net.G(), T = net.T(), K = net.K(), Kt = net.Kt(), Gamma = net.Gamma;
+
+  DistributionStatus st = fd.Update(G.topRows(11), T, K, Kt, Gamma);
+  EXPECT_EQ(st.code, DistributionCode::kSizeMismatch);
+  EXPECT_STREQ(st.input, "G");
+  EXPECT_NE(st.Describe().find("'G' is 11 x 10, expected 12 x 10"), std::string::npos) << st.Describe();
+
+  MatrixXd Tn = T;
+  Tn(3, 2) = std::nan("");
+  st = fd.Update(G, Tn, K, Kt, Gamma);
+  EXPECT_EQ(st.code, DistributionCode::kNonFinite);
+  EXPECT_STREQ(st.input, "T");
+  EXPECT_EQ(st.row, 3);
+  EXPECT_EQ(st.col, 2);
+
+  MatrixXd Ka = K;
+  Ka(0, 1) = 1.0;
+  st = fd.Update(G, T, Ka, Kt, Gamma);
+  EXPECT_EQ(st.code, DistributionCode::kNotSymmetric);
+  EXPECT_STREQ(st.input, "K");
+
+  MatrixXd Ktn = Kt;
+  Ktn(2, 2) = -1.0;
+  st = fd.Update(G, T, K, Ktn, Gamma);
+  EXPECT_EQ(st.code, DistributionCode::kNotPositiveDefinite);
+  EXPECT_STREQ(st.input, "Kt");
+  Ktn(2, 2) = 0.0;
+  EXPECT_EQ(fd.Update(G, T, K, Ktn, Gamma).code, DistributionCode::kNotPositiveDefinite);
+
+  st = fd.Update(G, T, K, Kt, Gamma.topRows(3));
+  EXPECT_EQ(st.code, DistributionCode::kSizeMismatch);
+  EXPECT_STREQ(st.input, "Gamma");
+
+  ASSERT_TRUE(fd.Update(G, T, K, Kt, Gamma).ok());
+  VectorXd fbar(fd.m());
+  VectorXd FB = VectorXd::Ones(12);
+  FB(5) = INFINITY;
+  st = fd.ParticularSolution(FB, fbar);
+  EXPECT_EQ(st.code, DistributionCode::kNonFinite);
+  EXPECT_STREQ(st.input, "FB");
+  EXPECT_TRUE(fbar.allFinite());
+  EXPECT_EQ(fd.ParticularSolution(VectorXd::Ones(11), fbar).code, DistributionCode::kSizeMismatch);
+  VectorXd y(3);
+  EXPECT_EQ(fd.Compose(fbar, y, fbar).code, DistributionCode::kSizeMismatch);
+
+  EXPECT_THROW(ForceDistribution(0, 4, 1, 1), std::invalid_argument);
+  EXPECT_THROW(ForceDistribution(6, 0, 0, 0), std::invalid_argument);
+  ForceDistributionOptions bad;
+  bad.rank_tolerance = 0.0;
+  EXPECT_THROW(ForceDistribution(6, 4, 4, 1, bad), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace biomorph

@@ -1,0 +1,91 @@
+// ForceDistribution::Update, ParticularSolution and Compose do not allocate once constructed.
+// Counts calls to malloc/calloc/realloc by interposing them in this executable (glibc); skipped
+// under AddressSanitizer, which owns malloc.
+#include <cstddef>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "controller/distribution/force_distribution.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define BIOMORPH_NO_MALLOC_HOOK 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
+#define BIOMORPH_NO_MALLOC_HOOK 1
+#endif
+#endif
+
+namespace {
+bool g_counting = false;
+long g_allocations = 0;
+}  // namespace
+
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t count, size_t size);
+void* __libc_realloc(void* pointer, size_t size);
+void* malloc(size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_malloc(size);
+}
+void* calloc(size_t count, size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, size_t size) {
+  if (g_counting) ++g_allocations;
+  return __libc_realloc(pointer, size);
+}
+}
+#endif
+
+namespace biomorph {
+namespace {
+
+Eigen::MatrixXd Gaussian(std::mt19937& rng, int rows, int cols) {
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd A(rows, cols);
+  for (int j = 0; j < cols; ++j)
+    for (int i = 0; i < rows; ++i) A(i, j) = normal(rng);
+  return A;
+}
+
+TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
+#ifdef BIOMORPH_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
+  std::mt19937 rng(21);
+  // Sizes of a three-finger hand: 10 bodies, 12 contacts, 20 tendons, 12 motors; and a small one.
+  const int sizes[][4] = {{60, 52, 20, 12}, {12, 10, 4, 4}};
+  for (const auto& size : sizes) {
+    const int nv = size[0], s = size[1], r = size[2], q = size[3];
+    const Eigen::MatrixXd G = Gaussian(rng, nv, s), T = Gaussian(rng, nv, r);
+    const Eigen::MatrixXd A = Gaussian(rng, s, s);
+    const Eigen::MatrixXd K = A * A.transpose() + Eigen::MatrixXd::Identity(s, s);
+    const Eigen::MatrixXd Kt = Eigen::MatrixXd::Identity(r, r) * 1e3;
+    Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(q, r);
+    for (int i = 0; i < q; ++i) Gamma(i, i) = 1.0;
+    const Eigen::VectorXd FB = Gaussian(rng, nv, 1), fhat = Gaussian(rng, s + r, 1);
+    Eigen::VectorXd fbar_p(s + r), fbar(s + r), y = Gaussian(rng, q, 1);
+
+    ForceDistribution fd(nv, s, r, q);
+    g_allocations = 0;
+    g_counting = true;
+    DistributionStatus st1 = fd.Update(G, T, K, Kt, Gamma);
+    DistributionStatus st2 = fd.ParticularSolution(FB, fbar_p);
+    DistributionStatus st3 = fd.ParticularSolution(FB, fhat, fbar_p);
+    DistributionStatus st4 = fd.Compose(fbar_p, y.head(fd.active_dimension()), fbar);
+    DistributionStatus st5 = fd.Update(G, T, K, Kt, Gamma);
+    g_counting = false;
+    ASSERT_TRUE(st1.ok()) << st1.Describe();
+    ASSERT_TRUE(st2.ok() && st3.ok() && st4.ok() && st5.ok());
+    EXPECT_EQ(g_allocations, 0) << "nv = " << nv;
+    EXPECT_LT((G * fbar_p.head(s) + T * fbar_p.tail(r) - FB).norm(), 1e-8 * FB.norm() * nv);
+  }
+#endif
+}
+
+}  // namespace
+}  // namespace biomorph

@@ -1,0 +1,221 @@
+// The invariant test that settles Montana's sign and frame conventions (DESIGN.md section 3):
+// drive two bodies through a prescribed relative motion at the contact, integrate the poses
+// together with the contact coordinates, and check that c_f(alpha_f) and c_o(alpha_o) stay
+// coincident in the world, the normals opposite and the tangent frames related by R_psi, with
+// an error that converges at the integrator's order (RK4 ~ 4, Euler ~ 1).
+#include <cmath>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "plugin/geometry/se3.h"
+#include "plugin/kinematics/contact_kinematics.h"
+#include "plugin/surfaces/surfaces.h"
+#include "tests/kinematics/contact_motion_harness.h"
+
+namespace biomorph::test {
+namespace {
+
+constexpr double kPi = 3.141592653589793238462643383279502884;
+
+enum class Drive { kRolling, kRolling1Dof, kSliding };
+
+struct InvariantCase {
+  std::string name;
+  std::shared_ptr<Surface> f, o;
+  ContactCoordinates eta0;
+  double rate_scale = 1.0;    // rad/s of the rolling rates
+  double length_scale = 1.0;  // m; the sliding speeds are 0.3 length_scale / s
+  Drive drive = Drive::kRolling;
+  bool o_moves = false;
+  double min_psi_change = 0.0;  // asserts torsion was exercised
+};
+
+ContactCoordinates Eta(double uf, double vf, double uo, double vo, double psi) {
+  ContactCoordinates eta;
+  eta.alpha_f = Vec2(uf, vf);
+  eta.alpha_o = Vec2(uo, vo);
+  eta.psi = psi;
+  return eta;
+}
+
+ContactMotionCase MakeCase(const InvariantCase& c) {
+  ContactMotionCase mc;
+  mc.surface_f = c.f.get();
+  mc.surface_o = c.o.get();
+  mc.eta0 = c.eta0;
+  mc.length_scale = c.length_scale;
+  mc.duration = 1.0;
+  RigidTransform X_W_So0 = RigidTransform::Identity();
+  X_W_So0.linear() = ExpSO3(Vec3(0.3, -0.5, 0.8));
+  X_W_So0.translation() = Vec3(0.1, -0.2, 0.05);
+  mc.X_W_So0 = X_W_So0;
+  if (c.o_moves) {
+    mc.twist_O << 0.02, -0.01, 0.015, 0.3, -0.2, 0.5;
+  }
+  const double s = c.rate_scale, sv = 0.3 * c.length_scale;
+  switch (c.drive) {
+    case Drive::kRolling:
+      mc.options.motion = ContactMotion::kRolling;
+      // Varying rolling rates about both tangent axes; v = 0, w_z = 0 (pure rolling).
+      mc.relative_twist = [s](double t) {
+        Vec6 V = Vec6::Zero();
+        V(3) = s * (0.6 + 0.4 * std::sin(3.0 * t));
+        V(4) = s * (0.2 - 0.5 * std::cos(2.0 * t));
+        return V;
+      };
+      break;
+    case Drive::kRolling1Dof:
+      mc.options.motion = ContactMotion::kRolling1Dof;
+      // Rolling about the hinge axis y_f only.
+      mc.relative_twist = [s](double t) {
+        Vec6 V = Vec6::Zero();
+        V(4) = s * (0.6 + 0.4 * std::sin(3.0 * t));
+        return V;
+      };
+      break;
+    case Drive::kSliding:
+      mc.options.motion = ContactMotion::kSliding;
+      // Everything but v_z: sliding, rolling and spinning together (eq. 1.45).
+      mc.relative_twist = [s, sv](double t) {
+        Vec6 V = Vec6::Zero();
+        V(0) = sv * (0.5 + 0.5 * std::cos(2.5 * t));
+        V(1) = sv * (-0.4 + 0.3 * std::sin(1.5 * t));
+        V(3) = s * (0.6 + 0.4 * std::sin(3.0 * t));
+        V(4) = s * (0.2 - 0.5 * std::cos(2.0 * t));
+        V(5) = s * (0.7 * std::cos(t));
+        return V;
+      };
+      break;
+  }
+  return mc;
+}
+
+std::vector<InvariantCase> Cases() {
+  auto sphere = [](double r) { return std::make_shared<Sphere>(r); };
+  auto plane = [] { return std::make_shared<Plane>(); };
+  auto ellipsoid = [] { return std::make_shared<Ellipsoid>(0.05, 0.03); };
+  auto saddle = [] { return std::make_shared<Saddle>(0.01, 10.0, 0.02); };
+  auto cylinder = [](double r) { return std::make_shared<Cylinder>(r); };
+  std::vector<InvariantCase> base = {
+      {"SpherePlane", sphere(0.05), plane(), Eta(0.3, -0.2, 0.01, -0.02, 0.4), 1.0, 0.05},
+      {"SphereSphere", sphere(0.03), sphere(0.05), Eta(0.2, 0.25, -0.4, -0.3, -0.7), 1.0, 0.03},
+      {"EllipsoidPlane", ellipsoid(), plane(), Eta(0.1, 0.3, 0.0, 0.0, 1.1), 1.0, 0.05},
+      {"EllipsoidSphere", ellipsoid(), sphere(0.04), Eta(-0.3, -0.25, 0.5, 0.2, 2.0), 1.0, 0.04},
+      // Two saddles crossed at 90 degrees: K_f + K~_o ~ diag(80, 80) /m.
+      {"SaddleSaddleCrossed", saddle(), saddle(), Eta(0.1, 0.002, -0.2, -0.001, 0.5 * kPi), 0.4,
+       0.01},
+      // Parallel axes (psi = 0: y_o = -y_f): the 1-DoF rolling hinge.
+      {"CylinderCylinder1Dof", cylinder(0.02), cylinder(0.03), Eta(0.2, 0.01, -0.1, -0.02, 0.0), 1.0,
+       0.02},
+      // A plane (F) rolling / sliding under a sphere (O).
+      {"PlaneSphere", plane(), sphere(0.05), Eta(0.02, -0.01, 0.4, 0.3, -1.2), 1.0, 0.05},
+  };
+  base[5].drive = Drive::kRolling1Dof;
+  base[2].min_psi_change = 0.01;
+  base[3].min_psi_change = 0.01;
+
+  std::vector<InvariantCase> cases;
+  for (const InvariantCase& c : base) {
+    for (bool o_moves : {false, true}) {
+      InvariantCase rolling = c;
+      rolling.o_moves = o_moves;
+      rolling.name += o_moves ? "_OMoving" : "_OFixed";
+      cases.push_back(rolling);
+      if (c.drive == Drive::kRolling) {
+        InvariantCase sliding = rolling;
+        sliding.drive = Drive::kSliding;
+        sliding.name += "_Sliding";
+        sliding.min_psi_change = 0.0;
+        cases.push_back(sliding);
+      }
+    }
+  }
+  return cases;
+}
+
+class RollingInvariantTest : public ::testing::TestWithParam<InvariantCase> {};
+
+TEST_P(RollingInvariantTest, ContactConditionsHoldToIntegrationOrder) {
+  const InvariantCase& c = GetParam();
+  const ContactMotionCase mc = MakeCase(c);
+
+  // The initial state is an ideal contact.
+  const ContactMotionState s0 = InitialState(mc);
+  EXPECT_LT(Violation(mc, s0).Total(), 1e-12);
+
+  // The harness's F twist realizes the prescribed relative twist (agreement with RelativeTwist).
+  {
+    Vec6 twist_F;
+    ContactCoordinateRates rates;
+    ASSERT_EQ(Derivative(mc, 0.3, s0, &twist_F, &rates), ContactKinematicsStatus::kOk);
+    const RigidTransform X_W_Lf = s0.X_W_Sf * GaussFrame(*mc.surface_f, s0.eta.alpha_f);
+    const RigidTransform X_W_Lo = s0.X_W_So * GaussFrame(*mc.surface_o, s0.eta.alpha_o);
+    // World velocities from body twists: w_W = R w_b; v of the material point at the origin of L.
+    auto world = [](const RigidTransform& X_W_S, const Vec6& V_S, const RigidTransform& X_W_L,
+                    Vec3* v_W, Vec3* w_W) {
+      *w_W = X_W_S.linear() * V_S.tail<3>();
+      const Vec3 p_S = X_W_S.inverse() * X_W_L.translation();
+      *v_W = X_W_S.linear() * (V_S.head<3>() + V_S.tail<3>().cross(p_S));
+    };
+    Vec3 v_F, w_F, v_O, w_O;
+    world(s0.X_W_Sf, twist_F, X_W_Lf, &v_F, &w_F);
+    world(s0.X_W_So, mc.twist_O, X_W_Lo, &v_O, &w_O);
+    const Vec6 V = RelativeTwist(X_W_Lf, v_F, w_F, X_W_Lo, v_O, w_O);
+    EXPECT_LT((V - mc.relative_twist(0.3)).norm(), 1e-12) << V.transpose();
+  }
+
+  struct Run {
+    Integrator integrator;
+    std::vector<int> steps;
+    double min_order;
+  };
+  const std::vector<Run> runs = {{Integrator::kRk4, {16, 32, 64, 128}, 3.5},
+                                 {Integrator::kEuler, {200, 400, 800, 1600}, 0.8}};
+  for (const Run& run : runs) {
+    std::vector<double> errors;
+    for (int n : run.steps) {
+      const ContactMotionResult r = Simulate(mc, run.integrator, n);
+      ASSERT_TRUE(r.ok) << c.name << ": " << ToString(r.first_failure);
+      errors.push_back(r.max_violation);
+      // The motion is not trivial: the contact travels on both surfaces.
+      EXPECT_GT(r.contact_path_f, 0.1 * c.length_scale) << c.name;
+      EXPECT_GT(r.contact_path_o, 0.1 * c.length_scale) << c.name;
+      if (c.min_psi_change > 0.0) {
+        EXPECT_GT(std::abs(r.final_state.eta.psi - c.eta0.psi), c.min_psi_change) << c.name;
+      }
+    }
+    const char* label = run.integrator == Integrator::kRk4 ? "RK4" : "Euler";
+    std::ostringstream table_stream;
+    table_stream << std::scientific << std::setprecision(3);
+    for (size_t i = 0; i < errors.size(); ++i) {
+      table_stream << "  n=" << run.steps[i] << " err=" << errors[i];
+    }
+    const std::string table = table_stream.str();
+    // Coarse errors well above round-off, so the measured order means something.
+    EXPECT_GT(errors.front(), 1e-12) << c.name << " " << label << table;
+    for (size_t i = 0; i + 1 < errors.size(); ++i) {
+      const double order = std::log2(errors[i] / errors[i + 1]);
+      EXPECT_GT(order, run.min_order) << c.name << " " << label << " n=" << run.steps[i] << table;
+    }
+    if (run.integrator == Integrator::kRk4) {
+      EXPECT_LT(errors.back(), 1e-7) << c.name << table;
+    } else {
+      EXPECT_LT(errors.back(), 1e-2) << c.name << table;
+    }
+    RecordProperty(std::string(label) + "_errors", table);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Pairs, RollingInvariantTest,
+                         ::testing::ValuesIn(Cases()),
+                         [](const ::testing::TestParamInfo<InvariantCase>& info) {
+                           return info.param.name;
+                         });
+
+}  // namespace
+}  // namespace biomorph::test

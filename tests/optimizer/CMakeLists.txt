@@ -1,0 +1,16 @@
+biomorph_add_test(optimizer_test
+  SOURCES barrier_function_test.cc barrier_derivatives_test.cc barrier_solve_test.cc
+  LINK biomorph::controller_core
+  LABELS unit)
+
+# The optimizer sources compiled once more into a test with Eigen's run-time heap check and with
+# assertions enabled (-UNDEBUG), so that any allocation inside Solve/Evaluate aborts the test.
+biomorph_add_test(optimizer_no_alloc_test
+  SOURCES barrier_no_alloc_test.cc
+          ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/barrier_optimizer.cc
+          ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/barrier_problem.cc
+  LINK Eigen3::Eigen
+  LABELS unit)
+target_include_directories(optimizer_no_alloc_test PRIVATE ${BIOMORPH_SOURCE_ROOT})
+target_compile_definitions(optimizer_no_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(optimizer_no_alloc_test PRIVATE -UNDEBUG)

@@ -1,0 +1,22 @@
+<!-- Test scene for the contact filter: a ball rolling on the floor through a biomorph contact
+     (MuJoCo's ball-floor contact must disappear), and a box that falls onto a table (MuJoCo's
+     contact must stay). Units: m, kg, s, N. -->
+<mujoco model="filter_scene">
+  <option timestep="1e-4" integrator="Euler"/>
+  <size nuserdata="42"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="1 1 0.01"/>
+    <geom name="table" type="box" pos="0.3 0 0.05" size="0.1 0.1 0.05"/>
+    <body name="ball" pos="0 0 0.02">
+      <freejoint/>
+      <geom name="ball" type="sphere" size="0.02" mass="0.03"/>
+    </body>
+    <body name="box" pos="0.3 0 0.13">
+      <freejoint/>
+      <geom name="box" type="box" size="0.02 0.02 0.02" mass="0.05"/>
+    </body>
+  </worldbody>
+  <custom>
+    <text name="biomorph:contact:ball_floor" data="geom1=floor geom2=ball stiffness=1e4,0.1 damping=2,2e-4"/>
+  </custom>
+</mujoco>

@@ -1,0 +1,79 @@
+// Tendon tension equals an independent computation from MuJoCo's own ten_length, and, for a
+// tendon without preload, the force of a MuJoCo position actuator on the same tendon with a
+// non-positive force range (kp = k_t, ctrl = L0 + q).
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "tests/plugin/plugin_test_util.h"
+
+namespace biomorph {
+namespace {
+
+using test::DataPtr;
+using test::MakeData;
+
+TEST(PluginTendon, TensionMatchesMuJoCosLengthAndAPositionActuator) {
+  ModelPtr model =
+      LoadModel(std::string(BIOMORPH_PLUGIN_TEST_MODEL_DIR) + "/tendon_actuator.xml");
+  const mjModel* m = model.get();
+  const PluginInstance& p = *FindInstance(m);
+  const TendonInstance& t = p.tendons[0];
+  ASSERT_EQ(t.config.preload, 0.0);
+  const int reference = mj_name2id(m, mjOBJ_ACTUATOR, "reference");
+  const int motor = t.config.motor;
+  DataPtr d = MakeData(m);
+  mj_forward(m, d.get());
+  const double L0 = d->ten_length[t.config.tendon];  // rest_length=auto: the length at qpos0
+  EXPECT_DOUBLE_EQ(t.law.rest_length, L0);
+  int taut = 0, slack = 0;
+  double max_tension = 0.0;
+  for (int i = 0; i < 4000; ++i) {
+    const double q = 0.004 * std::sin(2.0 * M_PI * 5.0 * d->time);  // the motor moves
+    d->ctrl[motor] = q;
+    d->ctrl[reference] = L0 + q;
+    mj_step(m, d.get());
+    mj_forward(m, d.get());  // outputs at the new state
+    const double L = d->ten_length[t.config.tendon];
+    const double expected = std::max(0.0, t.config.stiffness * (L - L0 - q));
+    const TendonView view = GetTendon(p, d.get(), 0);
+    EXPECT_NEAR(view.length(), L, 1e-15);
+    EXPECT_NEAR(view.stretch(), L - L0 - q, 1e-15);
+    EXPECT_NEAR(view.tension(), expected, 1e-12);
+    // MuJoCo's position actuator: force = kp (ctrl - L), clamped to <= 0 (it can only pull).
+    EXPECT_NEAR(view.tension(), -d->actuator_force[reference], 1e-9);
+    (expected > 0.0 ? taut : slack)++;
+    max_tension = std::max(max_tension, expected);
+  }
+  EXPECT_GT(taut, 100);  // both regimes were visited
+  EXPECT_GT(slack, 100);
+  EXPECT_GT(max_tension, 0.1);
+}
+
+TEST(PluginTendon, PreloadedTendonsOfTheHingeFollowTheirLengths) {
+  ModelPtr model = LoadModel(test::ModelPath("rolling_hinge.xml"));
+  const mjModel* m = model.get();
+  const PluginInstance& p = *FindInstance(m);
+  DataPtr d = MakeData(m);
+  mj_forward(m, d.get());
+  std::vector<double> L0;
+  for (const TendonInstance& t : p.tendons) L0.push_back(d->ten_length[t.config.tendon]);
+  for (int i = 0; i < 2000; ++i) {
+    const double q = 0.002 * std::sin(2.0 * M_PI * 3.0 * d->time);
+    d->ctrl[p.tendons[0].config.motor] = -q;
+    d->ctrl[p.tendons[1].config.motor] = q;
+    mj_step(m, d.get());
+    mj_forward(m, d.get());
+    for (size_t j = 0; j < p.tendons.size(); ++j) {
+      const TendonConfig& c = p.tendons[j].config;
+      const double qj = d->ctrl[c.motor];
+      const double elastic = c.stiffness * (d->ten_length[c.tendon] - L0[j] - qj) + c.preload;
+      const double expected = std::max(0.0, elastic + c.damping * d->ten_velocity[c.tendon]);
+      EXPECT_NEAR(GetTendon(p, d.get(), static_cast<int>(j)).tension(), expected, 1e-12);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace biomorph

@@ -1,0 +1,353 @@
+// Images of the known scene tests/render/scene.xml rendered with OSMesa: properties checked against
+// an independent pinhole projection of the scene's objects (test_scene.h).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <memory>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+#include "render/contact_force_overlay.h"
+#include "render/offscreen_renderer.h"
+#include "render/scene_geoms.h"
+#include "render/status_text_overlay.h"
+#include "render/tendon_tension_overlay.h"
+#include "tests/render/test_scene.h"
+
+namespace biomorph {
+namespace {
+
+using test::At;
+using test::Pixel;
+using test::Scene;
+
+RenderOptions FrontCamera() {
+  RenderOptions o;
+  o.camera.name = "front";
+  return o;
+}
+
+// Pixel at the projection of world point p through camera "front".
+Pixel PixelAt(const Scene& s, const OffscreenRenderer& r, const double p[3], int* row = nullptr, int* col = nullptr) {
+  const auto uv = test::Project(s.m, s.d, s.Id(mjOBJ_CAMERA, "front"), p, r.width(), r.height());
+  const int c = static_cast<int>(uv[0]), rr = static_cast<int>(uv[1]);
+  EXPECT_GE(c, 0);
+  EXPECT_LT(c, r.width());
+  EXPECT_GE(rr, 0);
+  EXPECT_LT(rr, r.height());
+  if (row) *row = rr;
+  if (col) *col = c;
+  return At(r.rgb(), r.width(), rr, c);
+}
+
+std::string ExceptionText(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(OffscreenRenderer, SizeFromTheModelOrFromOptions) {
+  Scene s;
+  OffscreenRenderer from_model(s.m, FrontCamera());
+  EXPECT_EQ(from_model.width(), s.m->vis.global.offwidth);
+  EXPECT_EQ(from_model.height(), s.m->vis.global.offheight);
+  EXPECT_EQ(from_model.Render(s.m, s.d).size(), size_t(3) * s.m->vis.global.offwidth * s.m->vis.global.offheight);
+
+  RenderOptions o = FrontCamera();
+  o.width = 200;
+  o.height = 90;
+  OffscreenRenderer sized(s.m, o);
+  EXPECT_EQ(sized.Render(s.m, s.d).size(), size_t(3) * 200 * 90);
+  // The sphere is still where the projection with the new aspect ratio puts it.
+  EXPECT_TRUE(test::RedDominant(PixelAt(s, sized, s.d->geom_xpos + 3 * s.Id(mjOBJ_GEOM, "ball"))));
+}
+
+TEST(OffscreenRenderer, KnownSceneSphereIsRedAtItsProjectionCornersAreNot) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  const auto& rgb = r.Render(s.m, s.d);
+  std::set<int> colours;
+  for (size_t i = 0; i < rgb.size(); i += 3) colours.insert(rgb[i] << 16 | rgb[i + 1] << 8 | rgb[i + 2]);
+  EXPECT_GT(colours.size(), 20u) << "image is (nearly) a single colour";
+
+  int row, col;
+  PixelAt(s, r, s.d->geom_xpos + 3 * s.Id(mjOBJ_GEOM, "ball"), &row, &col);
+  // The sphere's radius projects to about 0.1 / 1.2 / tan(22.5 deg) * H/2 ~ 24 px; check a 9x9 patch.
+  for (int dr = -4; dr <= 4; ++dr) {
+    for (int dc = -4; dc <= 4; ++dc) {
+      const Pixel p = At(rgb, r.width(), row + dr, col + dc);
+      EXPECT_TRUE(test::RedDominant(p)) << "at " << row + dr << "," << col + dc << ": " << p.r << " " << p.g << " " << p.b;
+    }
+  }
+  const int W = r.width(), H = r.height();
+  for (const auto& rc : {std::pair{0, 0}, {0, W - 1}, {H - 1, 0}, {H - 1, W - 1}}) {
+    const Pixel p = At(rgb, W, rc.first, rc.second);
+    EXPECT_FALSE(test::RedDominant(p)) << "corner " << rc.first << "," << rc.second;
+  }
+  // Bottom rows see the grey plane: r, g, b nearly equal and not black.
+  const Pixel floor = At(rgb, W, H - 2, W / 2);
+  EXPECT_GT(floor.r, 40);
+  EXPECT_NEAR(floor.r, floor.g, 8);
+  EXPECT_NEAR(floor.g, floor.b, 8);
+}
+
+TEST(OffscreenRenderer, TwoRendersOfTheSameStateAreIdentical) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  const std::vector<uint8_t> first = r.Render(s.m, s.d);
+  const std::vector<uint8_t> second = r.Render(s.m, s.d);
+  EXPECT_TRUE(first == second);
+  OffscreenRenderer other(s.m, FrontCamera());  // a second context in the same process
+  EXPECT_TRUE(other.Render(s.m, s.d) == first);
+  // and a different state gives a different image
+  s.d->qpos[0] += 0.05;
+  mj_forward(s.m, s.d);
+  EXPECT_FALSE(r.Render(s.m, s.d) == first);
+}
+
+TEST(OffscreenRenderer, RowsAreTopDown) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  r.Render(s.m, s.d);
+  int row, col;
+  const Pixel marker = PixelAt(s, r, s.d->geom_xpos + 3 * s.Id(mjOBJ_GEOM, "marker"), &row, &col);
+  ASSERT_LT(row, r.height() / 3) << "the marker box must project into the upper part of the view";
+  EXPECT_TRUE(test::BlueDominant(marker)) << marker.r << " " << marker.g << " " << marker.b;
+  // In a bottom-up (unflipped) image the marker would be at the mirrored row.
+  const Pixel mirrored = At(r.rgb(), r.width(), r.height() - 1 - row, col);
+  EXPECT_FALSE(test::BlueDominant(mirrored));
+}
+
+TEST(OffscreenRenderer, ShadowsCanBeSwitchedOff) {
+  Scene s;
+  // The directional light (dir 0 0.5 -1) casts the sphere's shadow around (0, 0.125, 0).
+  const double* ball = s.d->geom_xpos + 3 * s.Id(mjOBJ_GEOM, "ball");
+  const double shadow[3] = {ball[0], ball[1] + 0.5 * ball[2], 0};
+  OffscreenRenderer with(s.m, FrontCamera());
+  with.Render(s.m, s.d);
+  RenderOptions o = FrontCamera();
+  o.shadows = false;
+  OffscreenRenderer without(s.m, o);
+  without.Render(s.m, s.d);
+  const Pixel dark = PixelAt(s, with, shadow), lit = PixelAt(s, without, shadow);
+  EXPECT_LT(dark.g + 30, lit.g) << dark.g << " vs " << lit.g;
+  // away from the shadow the floor is the same
+  const Pixel a = At(with.rgb(), with.width(), with.height() - 2, 4), b = At(without.rgb(), without.width(), without.height() - 2, 4);
+  EXPECT_NEAR(a.g, b.g, 2);
+}
+
+TEST(OffscreenRenderer, UnknownCameraErrorNamesItAndListsTheCameras) {
+  Scene s;
+  RenderOptions o;
+  o.camera.name = "no_such_camera";
+  const std::string text = ExceptionText([&] { OffscreenRenderer r(s.m, o); });
+  EXPECT_NE(text.find("no_such_camera"), std::string::npos) << text;
+  EXPECT_NE(text.find("front"), std::string::npos) << text;
+  EXPECT_NE(text.find("top"), std::string::npos) << text;
+  EXPECT_THROW(MakeCamera(s.m, o.camera), std::invalid_argument);
+}
+
+TEST(OffscreenRenderer, FreeCameraLooksAtItsLookatPoint) {
+  Scene s;
+  const double* ball = s.d->geom_xpos + 3 * s.Id(mjOBJ_GEOM, "ball");
+  std::vector<uint8_t> images[2];
+  const double azimuths[2] = {90, 30};
+  for (int i = 0; i < 2; ++i) {
+    RenderOptions o;
+    o.camera.lookat = std::array<double, 3>{ball[0], ball[1], ball[2]};
+    o.camera.distance = 1.0;
+    o.camera.azimuth = azimuths[i];
+    o.camera.elevation = -15;
+    OffscreenRenderer r(s.m, o);
+    images[i] = r.Render(s.m, s.d);
+    const Pixel centre = At(images[i], r.width(), r.height() / 2, r.width() / 2);
+    EXPECT_TRUE(test::RedDominant(centre)) << "azimuth " << azimuths[i];
+  }
+  EXPECT_FALSE(images[0] == images[1]);
+}
+
+TEST(OffscreenRenderer, BadCameraParametersAreRejected) {
+  Scene s;
+  CameraSpec bad_distance;
+  bad_distance.distance = -1;
+  EXPECT_NE(ExceptionText([&] { MakeCamera(s.m, bad_distance); }).find("distance"), std::string::npos);
+  CameraSpec both;
+  both.name = "front";
+  both.azimuth = 10;
+  EXPECT_NE(ExceptionText([&] { MakeCamera(s.m, both); }).find("front"), std::string::npos);
+  CameraSpec nan_lookat;
+  nan_lookat.lookat = std::array<double, 3>{0, std::nan(""), 0};
+  EXPECT_NE(ExceptionText([&] { MakeCamera(s.m, nan_lookat); }).find("lookat"), std::string::npos);
+  EXPECT_EQ(CameraNames(s.m), (std::vector<std::string>{"front", "top"}));
+}
+
+TEST(OffscreenRenderer, InvalidSizeIsAClearError) {
+  Scene s;
+  RenderOptions huge = FrontCamera();
+  huge.width = 1 << 20;
+  huge.height = 8;
+  EXPECT_NE(ExceptionText([&] { OffscreenRenderer r(s.m, huge); }).find("1048576"), std::string::npos);
+  RenderOptions negative = FrontCamera();
+  negative.width = -5;
+  EXPECT_THROW(OffscreenRenderer(s.m, negative), std::invalid_argument);
+}
+
+TEST(OffscreenRenderer, RejectsAModelOfDifferentStructure) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  mjModel* copy = mj_copyModel(nullptr, s.m);
+  copy->ngeom -= 1;  // pretend a different structure (only the counts are compared)
+  EXPECT_THROW(r.Render(copy, s.d), std::invalid_argument);
+  copy->ngeom += 1;
+  mj_deleteModel(copy);
+}
+
+TEST(OffscreenRenderer, LinksNoGlxOrEgl) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  r.Render(s.m, s.d);
+  std::ifstream maps("/proc/self/maps");
+  std::string line;
+  bool osmesa = false;
+  while (std::getline(maps, line)) {
+    EXPECT_EQ(line.find("libGLX"), std::string::npos) << line;
+    EXPECT_EQ(line.find("libEGL"), std::string::npos) << line;
+    EXPECT_EQ(line.find("libGL.so"), std::string::npos) << line;
+    osmesa = osmesa || line.find("libOSMesa") != std::string::npos;
+  }
+  EXPECT_TRUE(osmesa);
+}
+
+TEST(Overlays, SceneHookArrowCoversTheSphereAndCanBeSwitchedOff) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  const double* ball = s.d->geom_xpos + 3 * s.Id(mjOBJ_GEOM, "ball");
+  // A wide green arrow across the front of the sphere (between it and the camera).
+  const Point3 from = {ball[0] - 0.3, ball[1] - 0.3, ball[2]}, to = {ball[0] + 0.3, ball[1] - 0.3, ball[2]};
+  int added = 0;
+  auto hook = MakeSceneHook([&](mjvScene* scn) { added += AddArrow(scn, from, to, 0.05, {0, 1, 0, 1}); });
+  r.AddOverlay(hook);
+  const double centre[3] = {ball[0], ball[1] - 0.3, ball[2]};
+  r.Render(s.m, s.d);
+  EXPECT_EQ(added, 1);
+  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, centre)));
+  hook->set_enabled(false);
+  r.Render(s.m, s.d);
+  EXPECT_EQ(added, 1);
+  EXPECT_TRUE(test::RedDominant(PixelAt(s, r, centre)));
+}
+
+TEST(Overlays, ArrowTipIsAtTheEndPoint) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  // A horizontal arrow in front of the black background (z = 0.45, between sphere and marker).
+  const Point3 from = {-0.3, -0.3, 0.45}, to = {0.2, -0.3, 0.45};
+  r.AddOverlay(MakeSceneHook([&](mjvScene* scn) { AddArrow(scn, from, to, 0.02, {0, 1, 0, 1}); }));
+  r.Render(s.m, s.d);
+  const double shaft[3] = {-0.2, -0.3, 0.45}, near_tip[3] = {0.18, -0.3, 0.45}, beyond[3] = {0.23, -0.3, 0.45};
+  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, shaft)));
+  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, near_tip)));
+  EXPECT_FALSE(test::GreenDominant(PixelAt(s, r, beyond)));
+}
+
+TEST(Overlays, AddArrowRespectsSceneCapacityAndRejectsDegenerateArrows) {
+  mjvScene scn;
+  mjv_defaultScene(&scn);
+  mjv_makeScene(nullptr, &scn, 1);
+  const Rgba c = {1, 0, 0, 1};
+  EXPECT_FALSE(AddArrow(&scn, {0, 0, 0}, {0, 0, 0}, 0.01, c));  // zero length
+  EXPECT_FALSE(AddArrow(&scn, {0, 0, 0}, {0, 0, std::nan("")}, 0.01, c));
+  EXPECT_FALSE(AddArrow(&scn, {0, 0, 0}, {0, 0, 1}, 0, c));
+  EXPECT_EQ(scn.ngeom, 0);
+  EXPECT_TRUE(AddForceArrow(&scn, {1, 2, 3}, {0, 0, 10}, 0.01, 0.01, c));
+  EXPECT_EQ(scn.ngeom, 1);
+  // The arrow starts at the point; it is length_per_newton * |f| = 0.1 long, which MuJoCo's renderer
+  // draws from size[2] = 0.2 (the image test ArrowTipIsAtTheEndPoint checks the drawn length).
+  EXPECT_NEAR(scn.geoms[0].pos[0], 1, 1e-6);
+  EXPECT_NEAR(scn.geoms[0].pos[2], 3, 1e-6);
+  EXPECT_NEAR(scn.geoms[0].size[2], 0.2, 1e-6);
+  EXPECT_FALSE(AddArrow(&scn, {0, 0, 0}, {0, 0, 1}, 0.01, c));  // full
+  EXPECT_EQ(scn.ngeom, 1);
+  mjv_freeScene(&scn);
+}
+
+TEST(Overlays, ContactForceArrowColourFollowsTheBounds) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  auto contacts = std::make_shared<ContactForceOverlay>();
+  r.AddOverlay(contacts);
+  const double* ball = s.d->geom_xpos + 3 * s.Id(mjOBJ_GEOM, "ball");
+  ContactForceArrow c;
+  c.point = {ball[0] - 0.3, ball[1] - 0.3, ball[2]};
+  c.force = {60, 0, 0};  // 0.6 m long with the default 0.01 m/N
+  c.normal = {1, 0, 0};
+  c.fmin = 0;
+  c.fmax = 120;  // |f| in the middle of [0, 120]: green
+  contacts->style().width = 0.05;
+  contacts->contacts().push_back(c);
+  const double mid[3] = {ball[0], ball[1] - 0.3, ball[2]};
+  r.Render(s.m, s.d);
+  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, mid)));
+  contacts->contacts()[0].fmax = 60;  // at the upper bound: red
+  r.Render(s.m, s.d);
+  const Pixel at_bound = PixelAt(s, r, mid);
+  EXPECT_TRUE(at_bound.r > 2 * at_bound.g && at_bound.r > 2 * at_bound.b) << at_bound.r << " " << at_bound.g;
+  EXPECT_EQ(contacts->dropped(), 0);
+}
+
+TEST(Overlays, TendonColouredByTension) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  const int cord = s.Id(mjOBJ_TENDON, "cord");
+  const double* a = s.d->site_xpos + 3 * s.Id(mjOBJ_SITE, "anchor_low");
+  const double* b = s.d->site_xpos + 3 * s.Id(mjOBJ_SITE, "anchor_high");
+  const double mid[3] = {0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2])};
+  r.Render(s.m, s.d);
+  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, mid)));  // the model's own colour
+  EXPECT_GE(RecolorTendon(&r.scene(), cord, {1, 0, 0, 1}), 1);
+  EXPECT_EQ(RecolorTendon(&r.scene(), cord + 1, {1, 0, 0, 1}), 0);
+
+  auto tensions = std::make_shared<TendonTensionOverlay>();
+  r.AddOverlay(tensions);
+  tensions->tensions().push_back({cord, 0.0, 0.0, 10.0});  // at tmin: red
+  r.Render(s.m, s.d);
+  const Pixel at_bound = PixelAt(s, r, mid);
+  EXPECT_TRUE(test::RedDominant(at_bound)) << at_bound.r << " " << at_bound.g << " " << at_bound.b;
+  tensions->tensions()[0].tension = 12.0;  // above tmax: magenta
+  r.Render(s.m, s.d);
+  const Pixel violated = PixelAt(s, r, mid);
+  EXPECT_TRUE(violated.r > 2 * violated.g && violated.b > 2 * violated.g) << violated.r << " " << violated.b;
+  tensions->tensions()[0].tendon_id = 99;
+  EXPECT_THROW(r.Render(s.m, s.d), std::out_of_range);
+}
+
+TEST(Overlays, StatusTextChangesOnlyTheTopRows) {
+  Scene s;
+  OffscreenRenderer r(s.m, FrontCamera());
+  const std::vector<uint8_t> plain = r.Render(s.m, s.d);
+  auto status = std::make_shared<StatusTextOverlay>();
+  status->set_tracking_error(1.5e-3);
+  r.AddOverlay(status);
+  const std::vector<uint8_t>& text = r.Render(s.m, s.d);
+  const int W = r.width(), H = r.height();
+  int changed_top_left = 0, changed_elsewhere = 0;
+  for (int row = 0; row < H; ++row) {
+    for (int col = 0; col < W; ++col) {
+      const size_t i = (static_cast<size_t>(row) * W + col) * 3;
+      const bool diff = plain[i] != text[i] || plain[i + 1] != text[i + 1] || plain[i + 2] != text[i + 2];
+      if (!diff) continue;
+      (row < H / 4 ? changed_top_left : changed_elsewhere)++;
+    }
+  }
+  EXPECT_GT(changed_top_left, 50);
+  EXPECT_EQ(changed_elsewhere, 0);
+  EXPECT_EQ(FormatStatusLine(1.25, std::nan("")), "t = 1.250 s");
+  EXPECT_EQ(FormatStatusLine(0.5, 2.5e-3), "t = 0.500 s   tracking error = 2.5e-03");
+}
+
+}  // namespace
+}  // namespace biomorph
