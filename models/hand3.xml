@@ -64,19 +64,28 @@
        tip_mu_r         0.02           N m/rad  torsion of the pad: 0.1 rad at 2 N mm
        tip_friction     0.9            -        skin on wood/plastic 0.8-1.0
        tip_fmin         0.3            N        keeps the grasp from going slack
-       tip_fmax         20             N        comfortable pinch force limit
+       tip_fmax         10             N        comfortable pinch force limit
        joint_friction   1              -        controller cone for joints (ligaments carry shear)
        joint_fmin       0.5            N        joints stay compressed
-       joint_fmax       200            N        sum of the crossing tendons' tensions at t_max
+       joint_fmax       40             N        about the sum of the crossing tendons' tensions at t_max
      [tendons]
        k_tendon         3000           N/m      elastic tendon: 20 mm stretch at t_max = 60 N
        d_tendon         20             N s/m    plugin key damping: zeta ~0.3 for a finger swinging about the mcp
        t_min            1              N        never slack (thesis 2.5.2)
-       t_max            60             N        motor/cable limit
+       t_max            20             N        motor/cable limit; the barrier centres tensions between the bounds, so it sets the co-contraction level
        h_moment         0.01           m        palmar/dorsal offset of sheaths and insertions (moment arm)
        h_lateral        0.011          m        lateral offset of the two abduction tendons
        w_lane           0.0035         m        lateral spacing of the pip and dip tendons from the mcp lane
        motor_range      0.05           m        ctrl range of every motor (+-): pays out or pulls in 50 mm
+     [controller]
+       control_rate     1000           Hz       thesis Fig. 3.2 loop at 1 kHz (10 physics steps)
+       kp               400            1/s^2    object pose gain: natural frequency 20 rad/s
+       kv               40             1/s      object velocity gain: critically damped with kp
+       traj_start       0.5            s        hold the grasp for 0.5 s, then move
+       traj_duration    2.5            s        minimum-jerk rest-to-rest motion
+       lift             0.005          m        lift the ball 5 mm (+z)
+       turn             10             deg      and turn it 10 deg about the vertical axis
+       kappa            0.5            N        barrier margin kappa: bounds are kept with ~0.5 N to spare
      [derived]
        m_proximal       0.02176        kg       I = (4.11e-06, 4.11e-06, 8.81e-07) kg m^2
        m_middle         0.01209        kg       I = (8.74e-07, 8.74e-07, 4.9e-07) kg m^2
@@ -507,57 +516,60 @@
   <custom>
     <!-- finger 1: contacts -->
     <text name="biomorph:contact:f1_mcp"
-          data="geom1=f1_metacarpal_head geom2=f1_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
+          data="geom1=f1_metacarpal_head geom2=f1_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
     <text name="biomorph:contact:f1_pip"
-          data="geom1=f1_proximal_head geom2=f1_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
+          data="geom1=f1_proximal_head geom2=f1_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
     <text name="biomorph:contact:f1_dip"
-          data="geom1=f1_middle_head geom2=f1_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
+          data="geom1=f1_middle_head geom2=f1_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
     <text name="biomorph:contact:f1_tip"
-          data="geom1=f1_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.405579787673,-0.57922796534,-0.405579787673,0.57922796534 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=20 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
+          data="geom1=f1_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.405579787673,-0.57922796534,-0.405579787673,0.57922796534 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
     <!-- finger 1: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f1_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_palmar_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f1_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_dorsal_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f1_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_lateral_ccw_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f1_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_lateral_cw_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f1_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_pip_flexor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f1_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_pip_extensor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f1_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_dip_flexor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f1_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_dip_extensor_motor tmin=1 tmax=60"/>
+    <text name="biomorph:tendon:f1_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- finger 2: contacts -->
     <text name="biomorph:contact:f2_mcp"
-          data="geom1=f2_metacarpal_head geom2=f2_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
+          data="geom1=f2_metacarpal_head geom2=f2_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
     <text name="biomorph:contact:f2_pip"
-          data="geom1=f2_proximal_head geom2=f2_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
+          data="geom1=f2_proximal_head geom2=f2_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
     <text name="biomorph:contact:f2_dip"
-          data="geom1=f2_middle_head geom2=f2_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
+          data="geom1=f2_middle_head geom2=f2_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
     <text name="biomorph:contact:f2_tip"
-          data="geom1=f2_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.29883623873,-0.0616284167162,0.704416026403,-0.640856382056 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=20 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
+          data="geom1=f2_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.29883623873,-0.0616284167162,0.704416026403,-0.640856382056 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
     <!-- finger 2: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f2_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_palmar_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f2_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_dorsal_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f2_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_lateral_ccw_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f2_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_lateral_cw_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f2_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_pip_flexor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f2_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_pip_extensor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f2_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_dip_flexor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f2_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_dip_extensor_motor tmin=1 tmax=60"/>
+    <text name="biomorph:tendon:f2_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- finger 3: contacts -->
     <text name="biomorph:contact:f3_mcp"
-          data="geom1=f3_metacarpal_head geom2=f3_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
+          data="geom1=f3_metacarpal_head geom2=f3_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
     <text name="biomorph:contact:f3_pip"
-          data="geom1=f3_proximal_head geom2=f3_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
+          data="geom1=f3_proximal_head geom2=f3_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
     <text name="biomorph:contact:f3_dip"
-          data="geom1=f3_middle_head geom2=f3_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=200 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
+          data="geom1=f3_middle_head geom2=f3_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
     <text name="biomorph:contact:f3_tip"
-          data="geom1=f3_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.704416026403,-0.640856382056,0.29883623873,-0.0616284167162 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=20 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
+          data="geom1=f3_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.704416026403,-0.640856382056,0.29883623873,-0.0616284167162 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
     <!-- finger 3: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f3_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_palmar_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f3_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_dorsal_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f3_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_lateral_ccw_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f3_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_lateral_cw_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f3_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_pip_flexor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f3_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_pip_extensor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f3_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_dip_flexor_motor tmin=1 tmax=60"/>
-    <text name="biomorph:tendon:f3_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_dip_extensor_motor tmin=1 tmax=60"/>
+    <text name="biomorph:tendon:f3_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_dip_extensor_motor tmin=1 tmax=20"/>
+    <!-- controller (controller/mujoco/controller_settings.h): computed torque on the object,
+         the hand by the rolling constraints, internal forces by the barrier optimizer -->
+    <text name="biomorph:controller" data="object=object rate=1000 kp=400 kv=40 start=0.5 duration=2.5 translation=0,0,0.005 axis=0,0,1 angle_deg=10 kappa=0.5 internal=optimize"/>
   </custom>
 </mujoco>

@@ -106,20 +106,28 @@ param("contacts", "tip_mu_t", 5.0e3, "N/m", "soft pad: 1 mm at 5 N (human pads 1
 param("contacts", "tip_mu_r", 0.02, "N m/rad", "torsion of the pad: 0.1 rad at 2 N mm")
 param("contacts", "tip_friction", 0.9, "-", "skin on wood/plastic 0.8-1.0")
 param("contacts", "tip_fmin", 0.3, "N", "keeps the grasp from going slack")
-param("contacts", "tip_fmax", 20.0, "N", "comfortable pinch force limit")
+param("contacts", "tip_fmax", 10.0, "N", "comfortable pinch force limit")
 param("contacts", "joint_friction", 1.0, "-", "controller cone for joints (ligaments carry shear)")
 param("contacts", "joint_fmin", 0.5, "N", "joints stay compressed")
-param("contacts", "joint_fmax", 200.0, "N", "sum of the crossing tendons' tensions at t_max")
+param("contacts", "joint_fmax", 40.0, "N", "about the sum of the crossing tendons' tensions at t_max")
 
 # Tendons.
 param("tendons", "k_tendon", 3.0e3, "N/m", "elastic tendon: 20 mm stretch at t_max = 60 N")
 param("tendons", "d_tendon", 20.0, "N s/m", "plugin key damping: zeta ~0.3 for a finger swinging about the mcp")
 param("tendons", "t_min", 1.0, "N", "never slack (thesis 2.5.2)")
-param("tendons", "t_max", 60.0, "N", "motor/cable limit")
+param("tendons", "t_max", 20.0, "N", "motor/cable limit; the barrier centres tensions between the bounds, so it sets the co-contraction level")
 param("tendons", "h_moment", 10 * MM, "m", "palmar/dorsal offset of sheaths and insertions (moment arm)")
 param("tendons", "h_lateral", 11 * MM, "m", "lateral offset of the two abduction tendons")
 param("tendons", "w_lane", 3.5 * MM, "m", "lateral spacing of the pip and dip tendons from the mcp lane")
 param("tendons", "motor_range", 0.05, "m", "ctrl range of every motor (+-): pays out or pulls in 50 mm")
+param("controller", "control_rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (10 physics steps)")
+param("controller", "kp", 400.0, "1/s^2", "object pose gain: natural frequency 20 rad/s")
+param("controller", "kv", 40.0, "1/s", "object velocity gain: critically damped with kp")
+param("controller", "traj_start", 0.5, "s", "hold the grasp for 0.5 s, then move")
+param("controller", "traj_duration", 2.5, "s", "minimum-jerk rest-to-rest motion")
+param("controller", "lift", 5 * MM, "m", "lift the ball 5 mm (+z)")
+param("controller", "turn", 10.0, "deg", "and turn it 10 deg about the vertical axis")
+param("controller", "kappa", 0.5, "N", "barrier margin kappa: bounds are kept with ~0.5 N to spare")
 
 P = PARAMS
 
@@ -1044,6 +1052,12 @@ def generate():
                'preload=0 motor=%s_%s_motor tmin=%s tmax=%s"/>'
                % (f.name, t[0], num(P["k_tendon"]), num(P["d_tendon"]), f.name, t[0],
                   num(P["t_min"]), num(P["t_max"])))
+    w_('    <!-- controller (controller/mujoco/controller_settings.h): computed torque on the object,')
+    w_('         the hand by the rolling constraints, internal forces by the barrier optimizer -->')
+    w_('    <text name="biomorph:controller" data="object=object rate=%s kp=%s kv=%s start=%s duration=%s '
+       'translation=0,0,%s axis=0,0,1 angle_deg=%s kappa=%s internal=optimize"/>'
+       % (num(P["control_rate"]), num(P["kp"]), num(P["kv"]), num(P["traj_start"]),
+          num(P["traj_duration"]), num(P["lift"]), num(P["turn"]), num(P["kappa"])))
     w_('  </custom>')
     w_('</mujoco>')
     return "\n".join(out) + "\n"

@@ -16,6 +16,7 @@
 namespace biomorph {
 namespace {
 
+using testing::kPi;
 constexpr int kContacts = 12;
 constexpr int kTendons = 24;
 constexpr int kInternal = 18;
@@ -47,12 +48,12 @@ void BM_BarrierWarmSolve(benchmark::State& state) {
   // kAmplitude with its own phase, with kSteps = 2 pi kAmplitude / drift steps per period, so that
   // consecutive steps differ by up to `drift` per entry.
   constexpr double kAmplitude = 0.5;  // N
-  const int kSteps = static_cast<int>(std::lround(2.0 * M_PI * kAmplitude / drift));
+  const int kSteps = static_cast<int>(std::lround(2.0 * kPi * kAmplitude / drift));
   std::vector<Eigen::VectorXd> p0(kSteps), t0(kSteps);
   for (int k = 0; k < kSteps; ++k) {
     p0[k] = P.p0();
     t0[k] = P.t0();
-    const double phase = 2.0 * M_PI * k / kSteps;
+    const double phase = 2.0 * kPi * k / kSteps;
     for (int i = 0; i < p0[k].size(); ++i) p0[k](i) += kAmplitude * std::sin(phase + 0.7 * i);
     for (int i = 0; i < t0[k].size(); ++i) t0[k](i) += kAmplitude * std::sin(phase + 1.3 * i);
   }
@@ -68,7 +69,6 @@ void BM_BarrierWarmSolve(benchmark::State& state) {
     const BarrierResult& r = optimizer.Solve(P, optimizer.result().y);
     total_iterations += r.iterations;
     ++solves;
-    if (ok && r.status != BarrierStatus::kConverged) fprintf(stderr, "k %d %s it %d margin %g\n", k, ToString(r.status), r.iterations, r.smallest_margin);
     ok = ok && r.status == BarrierStatus::kConverged;
     benchmark::DoNotOptimize(r.y.data());
     k = (k + 1) % kSteps;

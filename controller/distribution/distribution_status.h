@@ -31,8 +31,8 @@ struct DistributionStatus {
   double value = 0.0;                                 // kNonFinite: the value found there
   Eigen::Index rank = 0, required_rank = 0;           // kGbarRankDeficient: rank(Gbar) and nv
   // kGbarRankDeficient: the generalized coordinate with the largest component in the first
-  // unresisted motion (a unit vector u with Gbar^T u = 0, in row-normalised coordinates);
-  // coordinate / 6 is the body for a system of free bodies.
+  // unresisted motion (a motion u with Gbar^T u = 0, each coordinate scaled by its own stiffness
+  // so that units do not matter); coordinate / 6 is the body for a system of free bodies.
   Eigen::Index unresisted_coordinate = -1;
 
   bool ok() const { return code == DistributionCode::kOk; }

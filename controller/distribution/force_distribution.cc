@@ -9,10 +9,6 @@
 namespace biomorph {
 namespace {
 
-// Relative pivot size below which B = L^T Gbar^T counts as numerically singular (Gbar having
-// passed the rank test on unit rows, only an extreme stiffness spread gets here).
-constexpr double kIllConditionedTolerance = 1e-13;
-
 DistributionStatus Ok() { return DistributionStatus{}; }
 
 DistributionStatus SizeMismatch(const char* input, Eigen::Index rows, Eigen::Index cols,
@@ -70,28 +66,29 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   status_.code = DistributionCode::kNotReady;
   Gbar_.setZero(nv, m);
   Kbar_.setZero(m, m);
-  GbarN_.setZero(nv, m);
   Lbar_.setZero(m, m);
   B_.setZero(m, nv);
+  column_scale_.setZero(nv);
+  X_.setZero(m, m);
   Y_.setZero(nv, m);
   GR_.setZero(m, nv);
-  LtGam_.setZero(r, q);
-  W_.setZero(m, q);
-  LQ2_.setZero(m, m);
   Mx_.setZero(m, nv + q);
-  KGam_.setZero(m, q);
   N_.setZero(nv + q, q);
-  KMxN_.setZero(m, q);
-  Wp_.setZero(m, nv + q);
-  E_.setZero(m, q);
-  Ep_.setZero(m, m);
+  LtGam_.setZero(r, q);
+  QtGam_.setZero(m, q);
+  const Index h = std::max<Index>(m - nv, 0);
+  W_.setZero(h, q);
+  F_.setZero(m, h);
+  E_.setZero(m, std::min(h, q));
+  Ep_.setZero(m, h);
   work_nv_.setZero(nv);
-  llt_K_ = Eigen::LLT<Eigen::MatrixXd>(s);
-  llt_Kt_ = Eigen::LLT<Eigen::MatrixXd>(r);
-  rank_basis_.Resize(nv, m);
+  work_m_.setZero(m);
+  // Factor identities once: sizes the storage and initialises every member of the LLT objects
+  // (a default-sized Eigen::LLT leaves its status uninitialised, which a copy would read).
+  llt_K_.compute(Eigen::MatrixXd::Identity(s, s));
+  llt_Kt_.compute(Eigen::MatrixXd::Identity(r, r));
   b_basis_.Resize(m, nv);
-  active_basis_.Resize(m, q);
-  preload_basis_.Resize(m, nv + q);
+  w_basis_.Resize(h, q);
 }
 
 DistributionStatus ForceDistribution::Fail(const DistributionStatus& status) {
@@ -149,6 +146,7 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
                                              const MatrixRef& K, const MatrixRef& Kt,
                                              const MatrixRef& Gamma) {
   const Index m = s_ + r_;
+  const Index h = m - nv_;  // dimension of the internal forces when Gbar has full row rank
   const double tol = options_.rank_tolerance;
   DistributionStatus st;
   if (!(st = CheckInput("G", G, nv_, s_)).ok()) return Fail(st);
@@ -159,61 +157,66 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   if (!(st = CheckStiffness("K", K, llt_K_)).ok()) return Fail(st);
   if (!(st = CheckStiffness("Kt", Kt, llt_Kt_)).ok()) return Fail(st);
 
-  // Gbar = [G T] (eq. 2.32), Kbar = blockdiag(K, Kt) (eq. 2.33); Kbar's off-diagonal blocks stay 0.
+  // Gbar = [G T] (eq. 2.32), Kbar = blockdiag(K, Kt) = L L^T (eq. 2.33); the off-diagonal blocks
+  // stay 0.
   Gbar_.leftCols(s_) = G;
   Gbar_.rightCols(r_) = T;
   Kbar_.topLeftCorner(s_, s_) = K;
   Kbar_.bottomRightCorner(r_, r_) = Kt;
+  Lbar_.topLeftCorner(s_, s_) = llt_K_.matrixL();
+  Lbar_.bottomRightCorner(r_, r_) = llt_Kt_.matrixL();
 
-  // rank(Gbar) on unit rows: a zero row (a coordinate nothing acts on) stays zero.
+  // B = L^T Gbar^T with unit columns (column i: the stiffness-weighted row i of Gbar, so the units
+  // of the generalized coordinates drop out); its column-pivoted QR B D = Q R P^T gives the rank.
+  B_.noalias() = Lbar_.transpose() * Gbar_.transpose();
   for (Index i = 0; i < nv_; ++i) {
-    const double norm = Gbar_.row(i).norm();
-    if (norm > 0.0) {
-      GbarN_.row(i) = Gbar_.row(i) / norm;
-    } else {
-      GbarN_.row(i).setZero();
-    }
+    const double norm = B_.col(i).norm();
+    column_scale_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
+    B_.col(i) *= column_scale_(i);
   }
-  rank_basis_.Compute(GbarN_, tol, /*form_q=*/false, /*reference=*/1.0);
-  gbar_rank_ = rank_basis_.rank();
+  b_basis_.Compute(B_, tol, /*form_q=*/false, /*reference=*/1.0);
+  gbar_rank_ = b_basis_.rank();
+  const auto& qr = b_basis_.qr();
+  const auto& QR = qr.matrixQR();
+  const auto& perm = qr.colsPermutation().indices();
   if (gbar_rank_ < nv_) {
-    // Failure path: form Q once more to name the first unresisted motion (Gbar^T u = 0).
-    rank_basis_.Compute(GbarN_, tol, /*form_q=*/true, /*reference=*/1.0);
+    // Name the first unresisted motion: x with B D x = 0, x = P [-R11^-1 R12 e_1; e_1] (in the
+    // normalised coordinates), Gbar^T D x = 0.
+    const Index rho = gbar_rank_;
+    work_nv_.setZero();
+    work_nv_.head(rho) = -QR.col(rho).head(rho);
+    if (rho > 0) QR.topLeftCorner(rho, rho).triangularView<Eigen::Upper>().solveInPlace(work_nv_.head(rho));
+    work_nv_(rho) = 1.0;
     DistributionStatus status;
     status.code = DistributionCode::kGbarRankDeficient;
     status.input = "Gbar";
-    status.rank = gbar_rank_;
+    status.rank = rho;
     status.required_rank = nv_;
-    rank_basis_.Complement().col(0).cwiseAbs().maxCoeff(&status.unresisted_coordinate);
-    const Index rank = gbar_rank_;
+    Index k_max = 0;
+    work_nv_.head(rho + 1).cwiseAbs().maxCoeff(&k_max);
+    status.unresisted_coordinate = perm(k_max);
     Fail(status);
-    gbar_rank_ = rank;  // keep the rank found for gbar_rank()
+    gbar_rank_ = rho;  // keep the rank found for gbar_rank()
     return status;
   }
 
-  // Particular solution (eq. 2.36): Gbar_K^R = Kbar Gbar^T S^-1, S = Gbar Kbar Gbar^T, evaluated
-  // without forming S (whose condition number is the square of B's): with Kbar = L L^T
-  // (block Cholesky factors of K and Kt) and B = L^T Gbar^T = Q R P^T (column-pivoted QR,
-  // Q = [Q1 Q2], Q1 m x nv), S = P R^T R P^T and Gbar_K^R = L Q1 R^-T P^T.
-  Lbar_.topLeftCorner(s_, s_) = llt_K_.matrixL();
-  Lbar_.bottomRightCorner(r_, r_) = llt_Kt_.matrixL();
-  B_.noalias() = Lbar_.transpose() * Gbar_.transpose();
-  b_basis_.Compute(B_, kIllConditionedTolerance);
-  if (b_basis_.rank() < nv_) {
-    DistributionStatus status;
-    status.code = DistributionCode::kIllConditioned;
-    status.input = "Gbar";
-    status.rank = b_basis_.rank();
-    status.required_rank = nv_;
-    return Fail(status);
+  // X = Q^T L^T = H_{n-1} ... H_0 L^T: its first nv rows are Q1^T L^T, the others (L Q2)^T with
+  // range(L Q2) = null(Gbar) (Gbar L Q2 = D^-1 P R^T Q1^T Q2 = 0 to round-off).
+  X_ = Lbar_.transpose();
+  for (Index k = 0; k < nv_; ++k) {
+    X_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1), qr.hCoeffs().coeff(k),
+                                                   work_m_.data());
   }
-  const auto& qr = b_basis_.qr();
-  const auto Q1 = b_basis_.Q().leftCols(nv_);
-  const auto Q2 = b_basis_.Q().rightCols(m - nv_);
-  Y_.noalias() = Q1.transpose() * Lbar_.transpose();
-  qr.matrixQR().topLeftCorner(nv_, nv_).triangularView<Eigen::Upper>().solveInPlace(Y_);
-  // Gbar_K^R^T = P Y: row k of Y is row P.indices()(k) of P Y.
-  for (Index k = 0; k < nv_; ++k) GR_.col(qr.colsPermutation().indices()(k)) = Y_.row(k).transpose();
+
+  // Particular solution (eq. 2.36): Gbar_K^R = Kbar Gbar^T (Gbar Kbar Gbar^T)^-1 without forming
+  // Gbar Kbar Gbar^T: with B D = Q R P^T, Gbar_K^R = L Q1 R^-T P^T D, i.e.
+  // (Gbar_K^R)^T = D P R^-1 Q1^T L^T.
+  Y_ = X_.topRows(nv_);
+  QR.topLeftCorner(nv_, nv_).triangularView<Eigen::Upper>().solveInPlace(Y_);
+  for (Index k = 0; k < nv_; ++k) {
+    const Index i = perm(k);
+    GR_.col(i) = Y_.row(k).transpose() * column_scale_(i);
+  }
   if (!GR_.allFinite()) {
     DistributionStatus status;
     status.code = DistributionCode::kIllConditioned;
@@ -225,51 +228,66 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   Mx_.leftCols(nv_) = -Gbar_.transpose();
   Mx_.rightCols(q_).topRows(s_).setZero();
   Mx_.rightCols(q_).bottomRows(r_) = -Gamma.transpose();
-
-  // Active internal forces (eqs. 2.39-2.40). N = [-S^-1 Gbar Kbar Gamma_T^T; I_q] spans
-  // null(Gbar Kbar Mx) = null(-[S, Gbar Kbar Gamma_T^T]); S^-1 Gbar Kbar = Gbar_K^R^T.
-  KGam_.topRows(s_).setZero();
-  KGam_.bottomRows(r_).noalias() = Kt * Gamma.transpose();  // Kbar Gamma_T^T
+  // N = [-S^-1 Gbar Kbar Gamma_T^T; I_q] spans null(Gbar Kbar Mx) = null(-[S, Gbar Kbar Gamma_T^T])
+  // (S = Gbar Kbar Gbar^T); S^-1 Gbar Kbar = (Gbar_K^R)^T (eqs. 2.38-2.39).
   N_.topRows(nv_).noalias() = -GR_.bottomRows(r_).transpose() * Gamma.transpose();
   N_.bottomRows(q_).setIdentity();
-  // Kbar Mx N = -(I - Gbar_K^R Gbar) Kbar Gamma_T^T = -L Q2 Q2^T L^T Gamma_T^T, where
-  // L^T Gamma_T^T = [0; Lt^T Gamma^T]: Gbar L Q2 = P R^T Q1^T Q2 = 0 to round-off.
-  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();                  // r x q
-  W_.topRows(m - nv_).noalias() = Q2.bottomRows(r_).transpose() * LtGam_;   // (m - nv) x q
-  LQ2_.leftCols(m - nv_).noalias() = Lbar_ * Q2;
-  KMxN_.noalias() = LQ2_.leftCols(m - nv_) * W_.topRows(m - nv_);
-  KMxN_ = -KMxN_;
-  // Rank of Kbar Mx N relative to each motor's own stiffness column.
-  for (Index j = 0; j < q_; ++j) {
-    const double norm = KGam_.col(j).norm();
-    if (norm > 0.0) {
-      E_.col(j) = KMxN_.col(j) / norm;
-    } else {
-      E_.col(j).setZero();
-    }
-  }
-  active_basis_.Compute(E_, tol, /*form_q=*/true, /*reference=*/1.0);
-  e_ = active_basis_.rank();
-  E_.leftCols(e_) = active_basis_.Range();
 
-  // Preload internal forces (eq. 2.47): null([Gbar; Gamma_T]) as the complement of
-  // range([Gbar^T, Gamma_T^T]), on unit columns.
-  Wp_.leftCols(nv_) = GbarN_.transpose();
-  Wp_.rightCols(q_).topRows(s_).setZero();
-  for (Index j = 0; j < q_; ++j) {
-    const double norm = Gamma.row(j).norm();
-    if (norm > 0.0) {
-      Wp_.col(nv_ + j).tail(r_) = Gamma.row(j).transpose() / norm;
-    } else {
-      Wp_.col(nv_ + j).tail(r_).setZero();
+  // Internal forces are f = L Q2 z (z in R^h). Kbar Mx N = -(I - Gbar_K^R Gbar) Kbar Gamma_T^T
+  // = -L Q2 W with W = Q2^T L^T Gamma_T^T = Q2^T [0; Lt^T Gamma^T] (Lt: Kt = Lt Lt^T), so
+  // E = orth(L Q2 range(W)) (eq. 2.40). The preload forces
+  // (eq. 2.47) are those with Gamma_T f = 0: Gamma_T L Q2 z = W^T z = 0, z in null(W^T). So one
+  // small QR of W splits the internal forces into E (range(W)) and Ep (its complement).
+  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();  // r x q
+  if (h > 0) {
+    // W = the last h rows of Q^T [0; Lt^T Gamma^T].
+    QtGam_.topRows(s_).setZero();
+    QtGam_.bottomRows(r_) = LtGam_;
+    for (Index k = 0; k < nv_; ++k) {
+      QtGam_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1),
+                                                         qr.hCoeffs().coeff(k), work_m_.data());
     }
+    W_ = QtGam_.bottomRows(h);  // h x q
+    for (Index j = 0; j < q_; ++j) {  // relative to each motor's own (square-root) stiffness
+      const double norm = LtGam_.col(j).norm();
+      if (norm > 0.0) {
+        W_.col(j) /= norm;
+      } else {
+        W_.col(j).setZero();
+      }
+    }
+    w_basis_.Compute(W_, tol, /*form_q=*/true, /*reference=*/1.0);
+    e_ = w_basis_.rank();
+    p_ = h - e_;
+    // F = L Q2 [U1 U2] (m x h), then orthonormalise its two column groups separately.
+    F_.noalias() = X_.bottomRows(h).transpose() * w_basis_.Q();
+    Orthonormalise(F_.leftCols(e_), E_.leftCols(e_));
+    Orthonormalise(F_.rightCols(p_), Ep_.leftCols(p_));
+  } else {
+    e_ = 0;
+    p_ = 0;
   }
-  preload_basis_.Compute(Wp_, tol, /*form_q=*/true, /*reference=*/1.0);
-  p_ = m - preload_basis_.rank();
-  Ep_.leftCols(p_) = preload_basis_.Complement();
 
   status_ = Ok();
   return status_;
+}
+
+void ForceDistribution::Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& A,
+                                       Eigen::Ref<Eigen::MatrixXd> Q) {
+  // Classical Gram-Schmidt with one reorthogonalisation (columns of A independent: L Q2 U has the
+  // condition number of L at most).
+  for (Index j = 0; j < A.cols(); ++j) {
+    auto q = Q.col(j);
+    q = A.col(j);
+    for (int pass = 0; pass < 2; ++pass) {
+      if (j > 0) {
+        work_m_.head(j).noalias() = Q.leftCols(j).transpose() * q;
+        q.noalias() -= Q.leftCols(j) * work_m_.head(j);
+      }
+    }
+    const double norm = q.norm();
+    if (norm > 0.0) q /= norm;
+  }
 }
 
 DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,

@@ -43,17 +43,20 @@
 //    here Kbar' = Kbar (the forces are already in constrained components), so the subspace is
 //    null([Gbar; Gamma_T]): internal forces that load no motor. Orthonormal basis Ep (s + r x p).
 //    E and Ep are Kbar^-1-orthogonal and together span null(Gbar): e + p = s + r - nv.
-//  - Numerics: S = Gbar Kbar Gbar^T is never formed. With Kbar = L L^T (Cholesky of K and Kt) and
-//    B = L^T Gbar^T = Q R P^T (column-pivoted QR, Q = [Q1 Q2]): Gbar_K^R = L Q1 R^-T P^T and
-//    Kbar Mx N = -L Q2 Q2^T L^T Gamma_T^T, so Gbar E = 0 holds to round-off times cond(B), not
-//    cond(B)^2.
-//  - Rank decisions: column-pivoted QR with a relative tolerance (options.rank_tolerance) on
-//    matrices whose columns are normalised first: rank(Gbar) from Gbar with unit rows (so the
-//    units of the generalized coordinates do not matter), e from Kbar Mx N with each column
-//    divided by the norm of the unprojected Kbar Gamma_T^T column (the motor's own stiffness),
-//    all against the scale 1 of the normalisation: a motor whose tendon alone resists some motion
-//    (statically determinate) produces no internal force, its column is round-off, and it adds
-//    nothing to e.
+//  - Numerics: S = Gbar Kbar Gbar^T is never formed. With Kbar = L L^T (Cholesky of K and Kt),
+//    D the diagonal that gives B = L^T Gbar^T D unit columns, and the column-pivoted QR
+//    B = Q R P^T (Q = [Q1 Q2], Q1 m x nv): Gbar_K^R = L Q1 R^-T P^T D; the internal forces are
+//    null(Gbar) = range(L Q2); Kbar Mx N = -L Q2 W with W = Q2^T L^T Gamma_T^T, so
+//    E = orth(L Q2 range(W)) and Ep = orth(L Q2 null(W^T)) (Gamma_T L Q2 z = W^T z): one small QR
+//    of W splits the internal forces, e + p = s + r - nv by construction. Gbar E = 0 holds to
+//    round-off times cond(B), not cond(B)^2.
+//  - Rank decisions: column-pivoted QR with a relative tolerance (options.rank_tolerance) against
+//    the scale 1 of normalised columns: rank(Gbar) = rank(B) (columns: the stiffness-weighted rows
+//    of Gbar, normalised, so the units of the generalized coordinates do not matter; a motion is
+//    "unresisted" when its stiffness is below tol^2 times its coordinates' own), e = rank(W) with
+//    each column divided by |L^T Gamma_T^T e_j| (the motor's own square-root stiffness): a motor
+//    whose tendon alone resists some motion (statically determinate) produces no internal force,
+//    its column is round-off and adds nothing to e.
 //
 // Usage: construct once for the sizes (allocates), then per control step Update(...) and
 // ParticularSolution(...), ActiveInternalBasis(), ... None of these allocate (checked by
@@ -71,7 +74,7 @@
 namespace biomorph {
 
 struct ForceDistributionOptions {
-  double rank_tolerance = 1e-9;       // relative, on column-normalised matrices (see above)
+  double rank_tolerance = 1e-9;       // on column-normalised matrices (see above)
   double symmetry_tolerance = 1e-10;  // |K_ij - K_ji| <= tol * max |K| (likewise Kt)
 };
 
@@ -127,34 +130,35 @@ class ForceDistribution {
   DistributionStatus CheckInput(const char* name, const MatrixRef& A, Index rows, Index cols) const;
   DistributionStatus CheckStiffness(const char* name, const MatrixRef& A,
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
+  // Q = orthonormal basis of range(A) (same shape; A of full column rank), no allocation.
+  void Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::Ref<Eigen::MatrixXd> Q);
 
   Index nv_, s_, r_, q_;
   ForceDistributionOptions options_;
   DistributionStatus status_;
 
-  Eigen::MatrixXd Gbar_;     // nv x m
-  Eigen::MatrixXd Kbar_;     // m x m
-  Eigen::MatrixXd GbarN_;    // nv x m, Gbar with unit rows (rank test)
-  Eigen::MatrixXd Lbar_;     // m x m, blockdiag of the Cholesky factors of K and Kt
-  Eigen::MatrixXd B_;        // m x nv, Lbar^T Gbar^T
-  Eigen::MatrixXd Y_;        // nv x m, R^-1 Q1^T Lbar^T
-  Eigen::MatrixXd GR_;       // m x nv
-  Eigen::MatrixXd Mx_;       // m x (nv + q)
-  Eigen::MatrixXd KGam_;     // m x q, Kbar Gamma_T^T
-  Eigen::MatrixXd LtGam_;    // r x q, Lt^T Gamma^T
-  Eigen::MatrixXd W_;        // m x q (first m - nv rows used), Q2^T Lbar^T Gamma_T^T
-  Eigen::MatrixXd LQ2_;      // m x m (first m - nv columns used), Lbar Q2
-  Eigen::MatrixXd N_;        // (nv + q) x q
-  Eigen::MatrixXd KMxN_;     // m x q
-  Eigen::MatrixXd Wp_;       // m x (nv + q): [Gbar^T, Gamma_T^T], unit columns (preload)
-  Eigen::MatrixXd E_;        // m x q (first e_ columns used)
-  Eigen::MatrixXd Ep_;       // m x m (first p_ columns used)
-  Eigen::VectorXd work_nv_;  // nv
+  // h = s + r - nv: the dimension of the internal forces.
+  Eigen::MatrixXd Gbar_;          // nv x m
+  Eigen::MatrixXd Kbar_;          // m x m
+  Eigen::MatrixXd Lbar_;          // m x m, blockdiag of the Cholesky factors of K and Kt
+  Eigen::MatrixXd B_;             // m x nv, Lbar^T Gbar^T D (unit columns)
+  Eigen::VectorXd column_scale_;  // nv, D
+  Eigen::MatrixXd X_;             // m x m, Q^T Lbar^T = [Q1^T Lbar^T; (Lbar Q2)^T]
+  Eigen::MatrixXd Y_;             // nv x m, R^-1 Q1^T Lbar^T
+  Eigen::MatrixXd GR_;            // m x nv
+  Eigen::MatrixXd Mx_;            // m x (nv + q)
+  Eigen::MatrixXd N_;             // (nv + q) x q
+  Eigen::MatrixXd LtGam_;         // r x q, Lt^T Gamma^T
+  Eigen::MatrixXd QtGam_;         // m x q, Q^T [0; Lt^T Gamma^T]
+  Eigen::MatrixXd W_;             // h x q, Q2^T Lbar^T Gamma_T^T, columns scaled per motor
+  Eigen::MatrixXd F_;             // m x h, Lbar Q2 [U1 U2]
+  Eigen::MatrixXd E_;             // m x min(h, q) (first e_ columns used)
+  Eigen::MatrixXd Ep_;            // m x h (first p_ columns used)
+  Eigen::VectorXd work_nv_;       // nv
+  Eigen::VectorXd work_m_;        // m
   Eigen::LLT<Eigen::MatrixXd> llt_K_, llt_Kt_;
-  OrthonormalBasis rank_basis_;     // on GbarN_ (nv x m)
-  OrthonormalBasis b_basis_;        // on B_ (m x nv)
-  OrthonormalBasis active_basis_;   // on scaled KMxN_ (m x q)
-  OrthonormalBasis preload_basis_;  // on Wp_ (m x (nv + q))
+  OrthonormalBasis b_basis_;  // on B_ (m x nv): rank(Gbar), Householder reflectors of Q
+  OrthonormalBasis w_basis_;  // on W_ (h x q): range(W) and its complement
   Index gbar_rank_ = 0, e_ = 0, p_ = 0;
 };
 

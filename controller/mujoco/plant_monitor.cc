@@ -17,6 +17,8 @@ PlantMonitor::PlantMonitor(const PluginInstance& plugin) : plugin_(&plugin) {
 
 void PlantMonitor::Observe(const mjModel* m, const mjData* d) {
   ++observations_;
+  // MuJoCo resets the state itself after a non-finite acceleration: count that as divergence too.
+  non_finite_ |= d->warning[mjWARN_BADQACC].number > 0;
   for (int i = 0; i < m->nq && !non_finite_; ++i) non_finite_ |= !std::isfinite(d->qpos[i]);
   for (int i = 0; i < m->nv && !non_finite_; ++i) non_finite_ |= !std::isfinite(d->qvel[i]);
   bool separated = false;

@@ -91,6 +91,9 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   t_trial_.setZero(num_tendons);
   grad_.setZero(e);
   column_.setZero(e);
+  EpT_.setZero(e, 3 * num_contacts);
+  EmT_.setZero(e, num_contacts);
+  EtT_.setZero(e, num_tendons);
   // Per contact at most 7 Hessian factors (sigma_1, sigma_2, sigma_3, the curvature of beta |m|,
   // three for the curvature of |p|); one per tendon.
   factors_.setZero(e, 7 * num_contacts + num_tendons);
@@ -105,6 +108,12 @@ void BarrierOptimizer::EnsureSize(const BarrierProblem& problem) {
       problem.num_internal() != num_internal_) {
     Resize(problem.num_contacts(), problem.num_tendons(), problem.num_internal());
   }
+}
+
+void BarrierOptimizer::Prepare(const BarrierProblem& problem) {
+  EpT_ = problem.Ep().transpose();
+  EmT_ = problem.Em().transpose();
+  EtT_ = problem.Et().transpose();
 }
 
 void BarrierOptimizer::ComputeValues(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& y) {
@@ -165,22 +174,28 @@ double BarrierOptimizer::Derivatives(const BarrierProblem& problem) {
   const BarrierFunction V(problem.kappa());
   const double eps = problem.smoothing();
   const double eps2 = eps * eps;
-  const Eigen::MatrixXd& Ep = problem.Ep();
-  const Eigen::MatrixXd& Em = problem.Em();
-  const Eigen::MatrixXd& Et = problem.Et();
+  // The transposed copies made by Prepare: the rows of Ep, Em, Et are contiguous columns here.
+  const Eigen::MatrixXd& EpT = EpT_;
+  const Eigen::MatrixXd& EmT = EmT_;
+  const Eigen::MatrixXd& EtT = EtT_;
   double cost = 0.0;
   grad_.setZero();
   int col = 0;
   for (int j = 0; j < num_contacts_; ++j) {
     const ContactLimits& limits = problem.contact_limits(j);
     const Eigen::Vector3d p_j = p_.segment<3>(3 * j);
-    const auto Ep_j = Ep.middleRows<3>(3 * j);
+    const auto ex = EpT.col(3 * j);      // d p_x / dy
+    const auto ey = EpT.col(3 * j + 1);  // d p_y / dy
+    const auto ez = EpT.col(3 * j + 2);  // d p_n / dy
     const double norm_p = std::sqrt(p_j.squaredNorm() + eps2);
     const bool use_max = Active(limits.weight_max, limits.f_max);
     const bool use_min = Active(limits.weight_min, limits.f_min);
     const bool use_friction = limits.weight_friction > 0.0;
     double curvature = 0.0;  // coefficient of d2 n_p
-    if (use_max || use_friction) column_.noalias() = Ep_j.transpose() * (p_j / norm_p);  // d n_p
+    if (use_max || use_friction) {
+      const Eigen::Vector3d u = p_j / norm_p;
+      column_ = u.x() * ex + u.y() * ey + u.z() * ez;  // d n_p = Ep_j^T p / n_p
+    }
     if (use_max) {
       const double w = limits.weight_max;
       const BarrierFunction::Value v = V.Evaluate(norm_p - limits.f_max);
@@ -193,21 +208,21 @@ double BarrierOptimizer::Derivatives(const BarrierProblem& problem) {
       const double w = limits.weight_min;
       const BarrierFunction::Value v = V.Evaluate(limits.f_min - p_j.z());
       cost += w * v.value;
-      grad_.noalias() -= (w * v.first) * Ep_j.row(2).transpose();
-      factors_.col(col++) = std::sqrt(w * v.second) * Ep_j.row(2).transpose();
+      grad_.noalias() -= (w * v.first) * ez;
+      factors_.col(col++) = std::sqrt(w * v.second) * ez;
     }
     if (use_friction) {
       const double w = limits.weight_friction;
       const double alpha = problem.alpha(j);
       auto ds = factors_.col(col++);
       double s = alpha * norm_p - p_j.z();
-      ds = alpha * column_ - Ep_j.row(2).transpose();
+      ds = alpha * column_ - ez;
       double norm_m = 0.0;
       if (limits.beta > 0.0) {
         const double beta_m = limits.beta * m_(j);
         norm_m = std::sqrt(beta_m * beta_m + eps2);
         s += norm_m;
-        ds += (limits.beta * beta_m / norm_m) * Em.row(j).transpose();
+        ds += (limits.beta * beta_m / norm_m) * EmT.col(j);
       }
       const BarrierFunction::Value v = V.Evaluate(s);
       cost += w * v.value;
@@ -216,17 +231,17 @@ double BarrierOptimizer::Derivatives(const BarrierProblem& problem) {
       curvature += w * v.first * alpha;
       if (limits.beta > 0.0) {
         const double coefficient = std::sqrt(w * v.first / (norm_m * norm_m * norm_m)) * limits.beta * eps;
-        factors_.col(col++) = coefficient * Em.row(j).transpose();
+        factors_.col(col++) = coefficient * EmT.col(j);
       }
     }
     if (curvature > 0.0) {
       const double scale = std::sqrt(curvature / norm_p);
       const double k = 1.0 / (norm_p * (norm_p + eps));
-      // Ep_j^T p = norm_p * column_.
-      auto block = factors_.middleCols<3>(col);
-      block = scale * Ep_j.transpose();
-      block.noalias() -= (scale * k * norm_p) * column_ * p_j.transpose();
-      col += 3;
+      // Columns r = x, y, z: scale (Ep_j^T e_r - k (Ep_j^T p) p_r), with Ep_j^T p = n_p column_.
+      const double c = scale * k * norm_p;
+      factors_.col(col++) = scale * ex - (c * p_j.x()) * column_;
+      factors_.col(col++) = scale * ey - (c * p_j.y()) * column_;
+      factors_.col(col++) = scale * ez - (c * p_j.z()) * column_;
     }
   }
   for (int h = 0; h < num_tendons_; ++h) {
@@ -249,8 +264,8 @@ double BarrierOptimizer::Derivatives(const BarrierProblem& problem) {
       any = true;
     }
     if (any) {
-      grad_.noalias() += first * Et.row(h).transpose();
-      factors_.col(col++) = std::sqrt(second) * Et.row(h).transpose();
+      grad_.noalias() += first * EtT.col(h);
+      factors_.col(col++) = std::sqrt(second) * EtT.col(h);
     }
   }
   hess_.setZero();
@@ -360,6 +375,7 @@ const BarrierResult& BarrierOptimizer::Solve(const BarrierProblem& problem,
   }
 
   y_ = y_start;  // copy first: y_start may alias result_.y
+  Prepare(problem);
   BarrierStatus status = BarrierStatus::kMaxIterations;
   bool converged = false;
   while (r.iterations < options_.max_iterations) {
@@ -424,6 +440,7 @@ void BarrierOptimizer::Evaluate(const BarrierProblem& problem, const Eigen::Ref<
   EnsureSize(problem);
   if (y.size() != num_internal_) throw std::invalid_argument("BarrierOptimizer::Evaluate: wrong size of y");
   ComputeValues(problem, y);
+  Prepare(problem);
   double value;
   if (grad == nullptr && hess == nullptr) {
     value = CostFromValues(problem, p_, m_, t_);

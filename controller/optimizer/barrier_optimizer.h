@@ -84,7 +84,9 @@ class BarrierOptimizer {
   void set_options(const BarrierOptions& options);  // validates (throws std::invalid_argument)
 
   // Minimises from y_start (warm start: pass the previous step's result().y; aliasing is fine).
-  // Returns a reference to result(), valid until the next call.
+  // Returns a reference to result(), valid until the next call. Throws std::invalid_argument if
+  // y_start does not have problem.num_internal() entries (a programming error); every data error
+  // is reported through the status instead.
   const BarrierResult& Solve(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& y_start);
   const BarrierResult& result() const { return result_; }
 
@@ -98,6 +100,8 @@ class BarrierOptimizer {
 
  private:
   void EnsureSize(const BarrierProblem& problem);
+  // Copies the transposed matrices (once per Solve / Evaluate).
+  void Prepare(const BarrierProblem& problem);
   // Fills p_, m_, t_ = values at y_ (from the workspace y_).
   void ComputeValues(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& y);
   // Cost from the given stacked values (smoothed norms).
@@ -120,6 +124,7 @@ class BarrierOptimizer {
   Eigen::VectorXd p_trial_, m_trial_, t_trial_; // values at a line-search trial point
   Eigen::VectorXd grad_;
   Eigen::VectorXd column_;                      // one constraint gradient
+  Eigen::MatrixXd EpT_, EmT_, EtT_;             // Ep^T, Em^T, Et^T
   Eigen::MatrixXd factors_;                     // B^T: Hessian = factors_ factors_^T (eq. 3.33)
   Eigen::MatrixXd hess_;                        // lower triangle
   Eigen::LLT<Eigen::MatrixXd> llt_;

@@ -58,8 +58,10 @@ struct TendonLimits {
 // Existence of a minimiser: the cost tends to zero as every constraint value tends to -infinity, so
 // if the internal forces can grow without bound while keeping every constraint satisfied (for
 // example no finite f_max or t_max) there is no minimiser and the optimizer stops on its iteration
-// limit. With finite upper bounds and [Ep; Et] of full column rank the minimiser exists and is
-// unique. It is strictly feasible (every constraint < 0) whenever some y has all constraint values
+// limit. With a finite f_max on every contact, both tension bounds finite on every tendon and
+// [Ep; Et] of full column rank the sublevel sets are bounded and a minimiser exists; it is unique
+// because the Hessian, >= sum_k w_k V''(s_k) ds_k ds_k^T, is positive definite wherever the
+// constraint gradients ds_k span R^e (the generic case). It is strictly feasible (every constraint < 0) whenever some y has all constraint values
 // <= -M with M > kappa sqrt(W / (6 w_min)) (W: sum of the active weights, w_min: their minimum),
 // since V(y) <= W / (2 M^2) < 3 w_min / kappa^2 <= the cost of any point violating a constraint.
 class BarrierProblem {

@@ -473,9 +473,11 @@ PluginConfig ReadConfig(const mjModel* m, const std::string& model_path) {
       if (tendons.count(t.tendon)) e.Fail("name", name, "is configured twice");
       tendons[t.tendon] = element;
       config.tendons.push_back(std::move(t));
-    } else {
+    } else if (StartsWith(element, "biomorph:contact") || StartsWith(element, "biomorph:tendon")) {
+      // A misspelt contact / tendon element (other biomorph: elements, e.g. biomorph:controller,
+      // belong to other parts of the project and are left alone).
       throw ConfigError(ConfigMessage(model_path, element, "name", element,
-                                      "is not a biomorph element (biomorph:contact:NAME or "
+                                      "is not a plugin element (biomorph:contact:NAME or "
                                       "biomorph:tendon:NAME)"));
     }
   }

@@ -76,7 +76,10 @@ struct PluginConfig {
   std::vector<TendonConfig> tendons;
 };
 
-// Reads and validates every biomorph: element of m. Throws ConfigError.
+// Reads and validates the biomorph:contact:NAME and biomorph:tendon:NAME elements of m (other
+// biomorph: elements, such as biomorph:controller, belong to other parts and are ignored; a
+// name starting with biomorph:contact or biomorph:tendon without ":NAME" is an error).
+// Throws ConfigError.
 PluginConfig ReadConfig(const mjModel* m, const std::string& model_path);
 
 // Numbers of biomorph:contact: and biomorph:tendon: elements of m (no validation).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plugin/mujoco/initial_contact.h"
 #include "plugin/mujoco/mujoco_eigen.h"
 #include "plugin/mujoco/state_layout.h"
 #include "plugin/physics/elastic_tendon.h"
@@ -110,13 +111,33 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
   const BodyMotion motion_o = MotionOf(m, d, c.side[1].body);
   int status = kStatusOk;
 
-  if (dt > 0.0) {
+  if (dt > 0.0 && s[kSeparated] != 0.0) {
+    // An open unilateral contact has no anchors to roll: they are re-seated at the surfaces'
+    // nearest points each step (and psi at the present relative orientation), so that the
+    // contact closes again without a tangential or spin jump.
+    ContactSearchInput input;
+    input.use_guess = true;
+    input.guess[0] = eta.alpha_f;
+    input.guess[1] = eta.alpha_o;
+    eta = FindContactCoordinates(*ci.surface[0], X_W_Sf, *ci.surface[1], X_W_So, input).eta;
+    const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
+    const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);
+    if (!inside_f || !inside_o) status = kStatusOutOfDomain;
+  } else if (dt > 0.0) {
     // Semi-implicit advance (passive.h): rate at the previous coordinates, current velocities.
     const SurfaceGeometry gf = ci.surface[0]->Geometry(eta.alpha_f);
     const SurfaceGeometry go = ci.surface[1]->Geometry(eta.alpha_o);
     const RigidTransform X_W_Lf = FrameOf(X_W_Sf, gf), X_W_Lo = FrameOf(X_W_So, go);
-    const Vec6 twist = RelativeTwist(X_W_Lf, motion_f.VelocityAt(X_W_Lf.translation()), motion_f.w,
-                                     X_W_Lo, motion_o.VelocityAt(X_W_Lo.translation()), motion_o.w);
+    Vec6 twist = RelativeTwist(X_W_Lf, motion_f.VelocityAt(X_W_Lf.translation()), motion_f.w,
+                               X_W_Lo, motion_o.VelocityAt(X_W_Lo.translation()), motion_o.w);
+    // Drift correction: the unconstrained rolling rotations of the deflection (the misalignment
+    // of the two normals) have no spring to hold them, so the integration error of eta would
+    // accumulate there and move the anchors off the true contact point. The misalignment left
+    // by the previous call is rolled away within this step: O rolling by phi relative to F is
+    // the twist -phi / dt of L_f relative to L_o (first order; exact rolling leaves phi = 0).
+    const Vec6 free = Vec6::Ones() - ConstraintMask(c.spring);
+    twist(3) -= free(3) * s[kDeflection + 3] / dt;
+    twist(4) -= free(4) * s[kDeflection + 4] / dt;
     ContactCoordinateRates rates;
     if (MontanaRates(gf, go, eta.psi, twist, ci.montana, &rates) == ContactKinematicsStatus::kOk) {
       eta.alpha_f += dt * rates.alpha_f_dot;

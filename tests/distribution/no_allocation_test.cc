@@ -16,12 +16,12 @@
 #endif
 #endif
 
+#ifndef BIOMORPH_NO_MALLOC_HOOK
 namespace {
 bool g_counting = false;
 long g_allocations = 0;
 }  // namespace
 
-#ifndef BIOMORPH_NO_MALLOC_HOOK
 extern "C" {
 void* __libc_malloc(size_t size);
 void* __libc_calloc(size_t count, size_t size);
@@ -44,6 +44,7 @@ void* realloc(void* pointer, size_t size) {
 namespace biomorph {
 namespace {
 
+#ifndef BIOMORPH_NO_MALLOC_HOOK
 Eigen::MatrixXd Gaussian(std::mt19937& rng, int rows, int cols) {
   std::normal_distribution<double> normal;
   Eigen::MatrixXd A(rows, cols);
@@ -51,6 +52,7 @@ Eigen::MatrixXd Gaussian(std::mt19937& rng, int rows, int cols) {
     for (int i = 0; i < rows; ++i) A(i, j) = normal(rng);
   return A;
 }
+#endif
 
 TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
 #ifdef BIOMORPH_NO_MALLOC_HOOK

@@ -18,6 +18,8 @@
 namespace biomorph {
 namespace testing {
 
+constexpr double kPi = 3.14159265358979323846;
+
 // ---------------------------------------------------------------------------------------------
 // Forward-mode dual numbers: v + d epsilon, epsilon^2 = 0.
 struct Dual {
@@ -175,7 +177,7 @@ inline Instance MakeFeasibleInstance(int nc, int nr, int e, unsigned seed, doubl
     L.mu = uniform(0.8, 1.5);
     L.beta = uniform(2.0, 10.0);
     const double p_n = uniform(4.0, 10.0);
-    const double angle = uniform(0.0, 2.0 * M_PI);
+    const double angle = uniform(0.0, 2.0 * kPi);
     const double p_t = uniform(0.0, 0.3) * L.mu * p_n;
     const Eigen::Vector3d p_target(p_t * std::cos(angle), p_t * std::sin(angle), p_n);
     const double m_target = uniform(-1.0, 1.0) * 0.05 * p_n / L.beta;

@@ -13,6 +13,7 @@ biomorph_plugin_test(plugin_config_test SOURCES config_test.cc LINK biomorph_plu
 biomorph_plugin_test(plugin_callbacks_test SOURCES callbacks_test.cc contact_filter_test.cc
                      LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc
+                     contact_options_test.cc
                      LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_allocation_test SOURCES allocation_test.cc
                      LINK biomorph_plugin LABELS unit)

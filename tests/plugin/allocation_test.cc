@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <new>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -34,13 +35,14 @@ namespace {
 using test::DataPtr;
 using test::MakeData;
 
-long CountNewsWhileStepping(const std::string& path, int integrator) {
+long CountNewsWhileStepping(const std::string& path, int integrator, double toss = 0.0) {
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   m->opt.integrator = integrator;
   const PluginInstance& p = *FindInstance(m);
   DataPtr d = MakeData(m);
   mj_step(m, d.get());  // first step initialises the state
+  d->qvel[m->nv - 4] += toss;  // a free body's z velocity: separate a unilateral contact
   const long before = g_news.load();
   double sink = 0.0;
   for (int i = 0; i < 500; ++i) {
@@ -71,6 +73,16 @@ TEST(PluginAllocation, NoOperatorNewWhileStepping) {
       EXPECT_EQ(CountNewsWhileStepping(path, integrator), 0) << path << " integrator " << integrator;
     }
   }
+}
+
+TEST(PluginAllocation, NoOperatorNewWhileAUnilateralContactIsOpen) {
+  // The ball is tossed: while in the air its anchors are re-seated by the contact search.
+  std::ifstream in(std::string(BIOMORPH_PLUGIN_TEST_MODEL_DIR) + "/bouncing_ball.xml");
+  std::stringstream xml;
+  xml << in.rdbuf();
+  const std::string path = test::WriteModel(
+      "bouncing_ball_alloc.xml", test::Substitute(xml.str(), "@SLIP@", "slip=true friction=0.3"));
+  EXPECT_EQ(CountNewsWhileStepping(path, mjINT_EULER, 0.3), 0);
 }
 
 TEST(PluginAllocation, CounterSeesAllocations) {  // the replaced operator new is in effect

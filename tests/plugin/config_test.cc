@@ -370,11 +370,17 @@ TEST(PluginConfigError, BodiesNotInContact) {
   ExpectNames(ErrorOf("given_apart.xml", given), "given_apart.xml", "tolerance", "\"0.0001\"");
 }
 
-TEST(PluginConfigError, UnknownBiomorphElement) {
+TEST(PluginConfigError, MisspeltPluginElement) {
   Case c;
-  c.tendons = R"(<text name="biomorph:muscle:m" data="stiffness=1"/>)";
-  ExpectNames(ErrorOf("unknown_element.xml", c), "unknown_element.xml", "biomorph:muscle:m",
-              "not a biomorph element");
+  c.tendons = R"(<text name="biomorph:contacts:x" data="stiffness=1"/>)";
+  ExpectNames(ErrorOf("misspelt_element.xml", c), "misspelt_element.xml", "biomorph:contacts:x",
+              "not a plugin element");
+  c.tendons = R"(<text name="biomorph:tendon" data="stiffness=1"/>)";
+  ExpectNames(ErrorOf("nameless_tendon.xml", c), "nameless_tendon.xml", "biomorph:tendon",
+              "not a plugin element");
+  // Other parts' elements are left alone.
+  c.tendons = R"(<text name="biomorph:controller" data="object=ball rate=100"/>)";
+  EXPECT_EQ(ErrorOf("controller_element.xml", c), "");
 }
 
 TEST(PluginConfigError, MuJoCoLoadErrorIsWrapped) {

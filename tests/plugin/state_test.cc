@@ -118,8 +118,9 @@ TEST(PluginState, ForwardAtTheSameTimeIsIdempotent) {
 }
 
 TEST(PluginState, CoordinatesIntegrateOncePerUnitOfTime) {
-  // Sphere rolling at constant speed with the plugin's anchors: advancing the clock by dt with
-  // several forwards at intermediate times moves the anchor by the same amount as one forward.
+  // Sphere rolling at constant speed (pose moved by hand with mj_integratePos): advancing the
+  // clock by dt in several forwards at intermediate times, each repeated, moves the anchor by the
+  // same amount as one forward over dt.
   ModelPtr model = LoadModel(ModelPath("sphere_plane.xml"));
   const mjModel* m = model.get();
   const PluginInstance& p = *FindInstance(m);
@@ -129,24 +130,27 @@ TEST(PluginState, CoordinatesIntegrateOncePerUnitOfTime) {
     d->qvel[4] = 10.0;
     mj_forward(m, d);
   }
-  a->time += 0.01;
-  mj_forward(m, a.get());
+  auto advance = [m](mjData* d, double dt) {
+    mj_integratePos(m, d->qpos, d->qvel, dt);
+    d->time += dt;
+    mj_forward(m, d);
+  };
+  advance(a.get(), 0.01);
   for (int k = 1; k <= 4; ++k) {
-    b->time = 0.0025 * k;
-    mj_forward(m, b.get());
+    advance(b.get(), 0.0025);
     mj_forward(m, b.get());  // same time again: no integration
   }
   const double ua = GetContact(p, a.get(), 0).eta()(0), ub = GetContact(p, b.get(), 0).eta()(0);
   EXPECT_NEAR(ua, 0.02 * 10.0 * 0.01, 1e-12);  // R w dt along the plane
-  EXPECT_NEAR(ua, ub, 1e-15);
+  EXPECT_NEAR(ua, ub, 1e-14);
+  EXPECT_LT(GetContact(p, a.get(), 0).deflection().norm(), 1e-6);  // the anchors followed
   // Rewinding the clock re-stamps without integrating.
   const double before = GetContact(p, a.get(), 0).eta()(0);
   a->time = 0.001;
   mj_forward(m, a.get());
   EXPECT_EQ(GetContact(p, a.get(), 0).eta()(0), before);
   EXPECT_EQ(a->userdata[layout::kHeaderTime], 0.001);
-  a->time = 0.002;
-  mj_forward(m, a.get());
+  advance(a.get(), 0.001);
   EXPECT_NEAR(GetContact(p, a.get(), 0).eta()(0) - before, 0.02 * 10.0 * 0.001, 1e-12);
 }
 

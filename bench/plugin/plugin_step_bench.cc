@@ -1,0 +1,253 @@
+// mj_step time of MuJoCo alone and with the biomorph plugin, side by side in one run, for a
+// model with the three-finger hand's counts (10 free bodies, 12 contacts, 24 tendons):
+// models/hand3.xml when it exists and attaches, else a hand-like model generated here.
+//
+// Both benchmarks step copies of the same recorded states (a plugin trajectory with the motors
+// moving), with manual timing of mj_step alone:
+//  - MuJoCoAlone: no passive callback, and a contact filter that rejects exactly the plugin's
+//    pairs (so MuJoCo does the same collision and constraint work as with the plugin);
+//  - WithPlugin: the plugin's callbacks (ComputePassive + its filter).
+// The summary prints the medians and the plugin's added time as a fraction of MuJoCo's step
+// (the project's budget: at most 1.0).
+//
+//   build-plugin/bench/plugin/bench_plugin --benchmark_repetitions=10
+#include <benchmark/benchmark.h>
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "plugin/mujoco/contact_filter.h"
+#include "plugin/mujoco/plugin.h"
+
+namespace biomorph {
+namespace {
+
+// ---- a generated hand-like model ---------------------------------------------------------
+
+// Three fingers of three free phalanges stand around a free ball that touches the three
+// fingertips; each finger: palm-p1, p1-p2, p2-p3 sphere-on-sphere rolling contacts and a tip
+// contact with the ball (12 contacts); 8 tendons per finger (24).
+std::string GeneratedHand() {
+  std::ostringstream x;
+  const double r = 0.008, L = 0.03, R_finger = 0.04;
+  x << "<mujoco model=\"generated_hand\"><option timestep=\"1e-4\" gravity=\"0 0 0\"/>"
+    << "<size nuserdata=\"2000\"/><worldbody>";
+  std::ostringstream tendons, custom, actuators;
+  for (int f = 0; f < 3; ++f) {
+    const double a = 2.0 * M_PI * f / 3.0, cx = R_finger * std::cos(a), cy = R_finger * std::sin(a);
+    const std::string F = "f" + std::to_string(f);
+    x << "<geom name=\"" << F << "_palm\" type=\"sphere\" size=\"" << r << "\" pos=\"" << cx << " "
+      << cy << " 0\" contype=\"0\" conaffinity=\"0\"/>";
+    for (int s = 0; s < 4; ++s) {
+      const double sx = std::cos(a + s * M_PI / 2) * 0.6 * r, sy = std::sin(a + s * M_PI / 2) * 0.6 * r;
+      x << "<site name=\"" << F << "_palm_s" << s << "\" pos=\"" << cx + sx << " " << cy + sy
+        << " -0.02\"/>";
+    }
+    double z = 2 * r;  // base sphere centre of phalanx 1
+    for (int b = 1; b <= 3; ++b) {
+      const std::string B = F + "_p" + std::to_string(b);
+      x << "<body name=\"" << B << "\" pos=\"" << cx << " " << cy << " " << z << "\"><freejoint/>"
+        << "<geom name=\"" << B << "_base\" type=\"sphere\" size=\"" << r
+        << "\" mass=\"0.005\" contype=\"0\" conaffinity=\"0\"/>"
+        << "<geom name=\"" << B << "_shaft\" type=\"capsule\" fromto=\"0 0 0 0 0 " << L
+        << "\" size=\"0.004\" mass=\"0.005\" contype=\"0\" conaffinity=\"0\"/>"
+        << "<geom name=\"" << B << "_head\" type=\"sphere\" size=\"" << r << "\" pos=\"0 0 " << L
+        << "\" mass=\"0.002\" contype=\"0\" conaffinity=\"0\"/>";
+      for (int s = 0; s < 4; ++s) {
+        const double sx = std::cos(a + s * M_PI / 2) * r, sy = std::sin(a + s * M_PI / 2) * r;
+        x << "<site name=\"" << B << "_s" << s << "\" pos=\"" << sx << " " << sy << " "
+          << 0.6 * L << "\"/>";
+      }
+      x << "</body>";
+      const std::string g1 = b == 1 ? F + "_palm" : F + "_p" + std::to_string(b - 1) + "_head";
+      custom << "<text name=\"biomorph:contact:" << B << "\" data=\"geom1=" << g1 << " geom2="
+             << B << "_base stiffness=5e3,0.05 damping=2,1e-4\"/>";
+      z += L + 2 * r;
+    }
+    // Tendons: from the palm's sites to phalanges 1..3 (flexor / extensor pairs) and an
+    // abductor pair on phalanx 1: 8 per finger.
+    int k = 0;
+    auto tendon = [&](int palm_site, int bone, int site) {
+      const std::string T = F + "_t" + std::to_string(k++);
+      tendons << "<spatial name=\"" << T << "\"><site site=\"" << F << "_palm_s" << palm_site
+              << "\"/><site site=\"" << F << "_p" << bone << "_s" << site << "\"/></spatial>";
+      actuators << "<general name=\"" << T << "_motor\" tendon=\"" << T << "\" gainprm=\"0\"/>";
+      custom << "<text name=\"biomorph:tendon:" << T << "\" data=\"stiffness=500 preload=1 "
+             << "damping=1 motor=" << T << "_motor\"/>";
+    };
+    for (int bone = 1; bone <= 3; ++bone) {
+      tendon(0, bone, 0);
+      tendon(2, bone, 2);
+    }
+    tendon(1, 1, 1);
+    tendon(3, 1, 3);
+  }
+  const double tip_z = 2 * r + 2 * (L + 2 * r) + L;  // head centre of phalanx 3
+  const double ball_r = R_finger - r;
+  x << "<body name=\"object\" pos=\"0 0 " << tip_z << "\"><freejoint/><geom name=\"object\" "
+    << "type=\"sphere\" size=\"" << ball_r << "\" mass=\"0.05\" contype=\"0\" conaffinity=\"0\"/>"
+    << "</body>";
+  for (int f = 0; f < 3; ++f) {
+    const std::string F = "f" + std::to_string(f);
+    custom << "<text name=\"biomorph:contact:" << F << "_tip\" data=\"geom1=" << F
+           << "_p3_head geom2=object stiffness=5e3,0.05 damping=2,1e-4\"/>";
+  }
+  x << "</worldbody><tendon>" << tendons.str() << "</tendon><actuator>" << actuators.str()
+    << "</actuator><custom>" << custom.str() << "</custom></mujoco>";
+  return x.str();
+}
+
+// ---- shared setup ---------------------------------------------------------------------------
+
+struct Setup {
+  ModelPtr model;
+  std::string name;
+  std::vector<mjData*> states;  // recorded along a plugin trajectory
+  mjData* work = nullptr;
+  int free_bodies = 0, contacts = 0, tendons = 0;
+  std::vector<std::pair<int, int>> owned;
+};
+
+Setup* g_setup = nullptr;
+
+ModelPtr TryLoad(const std::string& path) {
+  try {
+    return LoadModel(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_plugin: %s\n", e.what());
+    return nullptr;
+  }
+}
+
+Setup& GetSetup() {
+  if (g_setup) return *g_setup;
+  g_setup = new Setup;
+  Setup& s = *g_setup;
+  const std::string hand = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
+  if (std::ifstream(hand).good()) {
+    s.model = TryLoad(hand);
+    s.name = "models/hand3.xml";
+  }
+  if (!s.model) {
+    const std::string path = "/tmp/biomorph_bench_generated_hand.xml";
+    std::ofstream(path) << GeneratedHand();
+    s.model = TryLoad(path);
+    s.name = "generated hand-like model";
+  }
+  if (!s.model) std::abort();
+  const mjModel* m = s.model.get();
+  const PluginInstance& p = *FindInstance(m);
+  for (int j = 0; j < m->njnt; ++j) s.free_bodies += m->jnt_type[j] == mjJNT_FREE;
+  s.contacts = static_cast<int>(p.contacts.size());
+  s.tendons = static_cast<int>(p.tendons.size());
+  s.owned = p.owned_pairs;
+  // Record states along a trajectory with the motors moving.
+  mjData* d = mj_makeData(m);
+  for (int i = 0; i < 4000; ++i) {
+    for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 1e-3 * std::sin(3.0 * d->time + a);
+    mj_step(m, d);
+    if (i % 20 == 19) s.states.push_back(mj_copyData(nullptr, m, d));
+  }
+  mj_deleteData(d);
+  s.work = mj_makeData(m);
+  return s;
+}
+
+int FilterOwnedPairs(const mjModel* m, mjData*, int g1, int g2) {
+  const std::pair<int, int> key(std::min(g1, g2), std::max(g1, g2));
+  for (const auto& pair : g_setup->owned) {
+    if (pair == key) return 1;
+  }
+  return DefaultContactFilter(m, g1, g2);
+}
+
+double StepTime(Setup& s, size_t index) {
+  const mjModel* m = s.model.get();
+  mj_copyData(s.work, m, s.states[index % s.states.size()]);
+  const auto t0 = std::chrono::steady_clock::now();
+  mj_step(m, s.work);
+  const auto t1 = std::chrono::steady_clock::now();
+  return std::chrono::duration<double>(t1 - t0).count();
+}
+
+void BM_MuJoCoAlone(benchmark::State& state) {
+  Setup& s = GetSetup();
+  mjfGeneric passive = mjcb_passive;
+  mjfConFilt filter = mjcb_contactfilter;
+  mjcb_passive = nullptr;
+  mjcb_contactfilter = &FilterOwnedPairs;
+  size_t i = 0;
+  for (auto _ : state) state.SetIterationTime(StepTime(s, i++));
+  mjcb_passive = passive;
+  mjcb_contactfilter = filter;
+  state.SetLabel(s.name);
+}
+
+void BM_WithPlugin(benchmark::State& state) {
+  Setup& s = GetSetup();
+  size_t i = 0;
+  for (auto _ : state) state.SetIterationTime(StepTime(s, i++));
+  state.counters["contacts"] = s.contacts;
+  state.counters["tendons"] = s.tendons;
+  state.counters["free_bodies"] = s.free_bodies;
+  state.SetLabel(s.name);
+}
+
+BENCHMARK(BM_MuJoCoAlone)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+BENCHMARK(BM_WithPlugin)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+
+// Records the per-benchmark medians (or the single run) for the summary.
+class SummaryReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    ConsoleReporter::ReportRuns(runs);
+    for (const Run& run : runs) {
+      const std::string name = run.benchmark_name();
+      const std::string base = name.substr(0, name.find('/'));
+      const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
+      if (median || (run.run_type == Run::RT_Iteration && !medians_.count(base + "#median"))) {
+        (median ? medians_[base + "#median"] : singles_[base]) = run.GetAdjustedRealTime();
+      }
+    }
+  }
+  double Get(const std::string& base) const {
+    auto it = medians_.find(base + "#median");
+    if (it != medians_.end()) return it->second;
+    auto single = singles_.find(base);
+    return single != singles_.end() ? single->second : NAN;
+  }
+  bool HasMedians() const { return !medians_.empty(); }
+
+ private:
+  std::map<std::string, double> medians_, singles_;
+};
+
+}  // namespace
+}  // namespace biomorph
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  biomorph::SummaryReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const double alone = reporter.Get("BM_MuJoCoAlone"), with = reporter.Get("BM_WithPlugin");
+  const biomorph::Setup& s = biomorph::GetSetup();
+  std::printf("\nmodel: %s (%d free bodies, %d contacts, %d tendons, nv = %d)\n", s.name.c_str(),
+              s.free_bodies, s.contacts, s.tendons, s.model->nv);
+  std::printf("mj_step %s: MuJoCo alone %.2f us | with plugin %.2f us | plugin adds %.2f us = "
+              "%.2f x MuJoCo's step (budget 1.00)\n",
+              reporter.HasMedians() ? "medians" : "(single run; use --benchmark_repetitions=10 "
+                                                  "for medians)",
+              alone, with, with - alone, (with - alone) / alone);
+  benchmark::Shutdown();
+  return 0;
+}

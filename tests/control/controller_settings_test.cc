@@ -1,0 +1,163 @@
+// The biomorph:controller element: defaults, every key read, and errors naming file, element,
+// field and value. Also the HandController's structural checks (object body, square hand Jacobian).
+#include "controller/mujoco/controller_settings.h"
+
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "controller/mujoco/hand_controller.h"
+#include "plugin/mujoco/plugin.h"
+
+namespace biomorph {
+namespace {
+
+// A model with only a custom text element (no plugin configuration needed to read settings).
+struct TextModel {
+  mjModel* m = nullptr;
+  explicit TextModel(const std::string& data) {
+    const std::string xml = "<mujoco><worldbody><body name='ball'><freejoint/><geom size='0.01'/></body>"
+                            "</worldbody><custom><text name='biomorph:controller' data='" + data +
+                            "'/></custom></mujoco>";
+    mjVFS vfs;
+    mj_defaultVFS(&vfs);
+    mj_makeEmptyFileVFS(&vfs, "settings.xml", static_cast<int>(xml.size()));
+    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs.filedata[0]));
+    char error[1000];
+    m = mj_loadXML("settings.xml", &vfs, error, sizeof(error));
+    mj_deleteVFS(&vfs);
+  }
+  ~TextModel() { mj_deleteModel(m); }
+};
+
+std::string ErrorOf(const std::string& data) {
+  TextModel model(data);
+  EXPECT_NE(model.m, nullptr);
+  try {
+    ReadControllerSettings(model.m, "x.xml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ControllerSettings, ReadsEveryKey) {
+  TextModel model(
+      "object=ball rate=500 kp=100 kv=20 start=0.2 duration=1.5 translation=0,0,0.01 axis=1,0,0 angle_deg=90 "
+      "kappa=0.2 beta=0.01 internal=zero warm_start=false jdot_step=1e-5");
+  ASSERT_NE(model.m, nullptr);
+  ASSERT_TRUE(HasControllerConfig(model.m));
+  const ControllerSettings s = ReadControllerSettings(model.m, "x.xml");
+  EXPECT_EQ(s.object, "ball");
+  EXPECT_DOUBLE_EQ(s.rate, 500.0);
+  EXPECT_DOUBLE_EQ(s.kp, 100.0);
+  EXPECT_DOUBLE_EQ(s.kv, 20.0);
+  EXPECT_DOUBLE_EQ(s.trajectory.start, 0.2);
+  EXPECT_DOUBLE_EQ(s.trajectory.duration, 1.5);
+  EXPECT_DOUBLE_EQ(s.trajectory.translation_W.z(), 0.01);
+  EXPECT_DOUBLE_EQ(s.trajectory.axis_B.x(), 1.0);
+  EXPECT_NEAR(s.trajectory.angle, M_PI / 2, 1e-15);
+  EXPECT_DOUBLE_EQ(s.kappa, 0.2);
+  EXPECT_DOUBLE_EQ(s.beta, 0.01);
+  EXPECT_EQ(s.internal, InternalForceMode::kZero);
+  EXPECT_FALSE(s.warm_start);
+  EXPECT_DOUBLE_EQ(s.jdot_step, 1e-5);
+}
+
+TEST(ControllerSettings, DefaultsNeedOnlyTheObject) {
+  TextModel model("object=ball");
+  const ControllerSettings s = ReadControllerSettings(model.m, "x.xml");
+  EXPECT_DOUBLE_EQ(s.rate, 1000.0);
+  EXPECT_EQ(s.internal, InternalForceMode::kOptimize);
+}
+
+TEST(ControllerSettings, ErrorsNameFileElementFieldAndValue) {
+  EXPECT_EQ(ErrorOf("rate=100"), "x.xml: biomorph:controller: object: \"\" is required: the manipulated body's name");
+  const std::string bad_rate = ErrorOf("object=ball rate=-5");
+  EXPECT_NE(bad_rate.find("x.xml: biomorph:controller: rate: \"-5\""), std::string::npos) << bad_rate;
+  const std::string unknown = ErrorOf("object=ball gain=3");
+  EXPECT_NE(unknown.find("gain: \"3\" is not a controller key"), std::string::npos) << unknown;
+  const std::string vector = ErrorOf("object=ball translation=1,2");
+  EXPECT_NE(vector.find("translation: \"1,2\" must be three"), std::string::npos) << vector;
+  const std::string mode = ErrorOf("object=ball internal=random");
+  EXPECT_NE(mode.find("internal: \"random\" must be optimize or zero"), std::string::npos) << mode;
+  const std::string number = ErrorOf("object=ball kp=fast");
+  EXPECT_NE(number.find("kp: \"fast\" is not a finite number"), std::string::npos) << number;
+}
+
+TEST(HandControllerChecks, UnknownObjectAndNonSquareHandJacobianAreErrors) {
+  const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
+  ModelPtr model = LoadModel(path);
+  const PluginInstance& plugin = *FindInstance(model.get());
+  ControllerSettings s = ReadControllerSettings(model.get(), path);
+  s.object = "no_such_body";
+  try {
+    HandController controller(model.get(), plugin, s);
+    FAIL() << "accepted an unknown object";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("object: \"no_such_body\" is not a body"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HandControllerChecks, NonSquareHandJacobianIsAnError) {
+  // A ball rolling on the floor: 4 constrained components, no hand degrees of freedom.
+  const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/sphere_plane.xml";
+  ModelPtr model = LoadModel(path);
+  ControllerSettings s;
+  s.object = "ball";
+  try {
+    HandController controller(model.get(), *FindInstance(model.get()), s);
+    FAIL() << "accepted a non-square hand Jacobian";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-square hand Jacobian: the contacts constrain 4 components but the hand has 0"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace biomorph
+
+namespace biomorph {
+namespace {
+
+// The default hand at its initial configuration: the thesis's counts, an exact split of FB, and a
+// strictly feasible choice of internal forces (eqs. 2.32-2.48, 3.25-3.36).
+TEST(HandInitialDistribution, IsExactAndStrictlyFeasible) {
+  const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
+  ModelPtr model = LoadModel(path);
+  const mjModel* m = model.get();
+  HandController controller(m, *FindInstance(m), ReadControllerSettings(m, path));
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  controller.Reset(d);
+  controller.UpdateNow(m, d);
+  const ControlReport& r = controller.report();
+  ASSERT_TRUE(r.ok) << r.message;
+  const ForceDistribution& dist = controller.distribution();
+  EXPECT_EQ(dist.nv(), 60);
+  EXPECT_EQ(dist.s(), 54);  // 3 x (4 + 5 + 5 + 4)
+  EXPECT_EQ(dist.r(), 24);
+  EXPECT_EQ(dist.gbar_rank(), 60);
+  EXPECT_EQ(r.internal_dimension, 54 + 24 - 60);
+  // Gbar fbar = FB to round-off, and FB is the computed-torque wrench M qacc + bias.
+  const Eigen::VectorXd residual = dist.Gbar() * controller.commanded() - controller.generalized_force();
+  EXPECT_LT(residual.norm(), 1e-9 * controller.generalized_force().norm());
+  EXPECT_EQ(r.optimizer_status, BarrierStatus::kConverged);
+  EXPECT_GT(r.commanded_margin, 0.0) << ToString(r.worst.kind) << " " << r.worst.index;
+  // The motor commands reproduce the commanded tensions through the tendon law (eq. 2.31).
+  const PluginInstance& plugin = *FindInstance(m);
+  for (size_t h = 0; h < plugin.tendons.size(); ++h) {
+    const TendonInstance& t = plugin.tendons[h];
+    const double q = d->ctrl[controller.motor_of(static_cast<int>(h))];
+    const double tension = t.law.stiffness * (d->ten_length[t.config.tendon] - t.law.rest_length - q) +
+                           t.law.damping * d->ten_velocity[t.config.tendon] + t.law.preload;
+    EXPECT_NEAR(tension, controller.commanded()(54 + static_cast<int>(h)), 1e-9) << t.config.name;
+  }
+  mj_deleteData(d);
+}
+
+}  // namespace
+}  // namespace biomorph

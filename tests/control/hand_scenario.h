@@ -1,0 +1,98 @@
+// Runs the default three-finger hand (models/hand3.xml) in closed loop and records what the checks
+// of issue 4 need: the plant's own force margins at every control step, separations, NaN, and the
+// object's tracking error.
+#pragma once
+
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include "controller/mujoco/control_callback.h"
+#include "controller/mujoco/controller_settings.h"
+#include "controller/mujoco/hand_controller.h"
+#include "controller/mujoco/plant_monitor.h"
+#include "plugin/mujoco/plugin.h"
+
+namespace biomorph {
+
+inline std::string HandModelPath() { return std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml"; }
+
+// The hand model text with `edit` applied, written next to the original (so relative asset paths
+// still resolve) under a unique name; returns the path.
+inline std::string EditedHandModel(const std::string& tag, const std::function<std::string(std::string)>& edit) {
+  std::ifstream in(HandModelPath());
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/.hand3_" + tag + "_" + std::to_string(::getpid()) + ".xml";
+  std::ofstream(path) << edit(text.str());
+  return path;
+}
+
+inline std::string ReplaceAll(std::string s, const std::string& from, const std::string& to) {
+  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  return s;
+}
+
+struct ScenarioResult {
+  double worst_contact = 0.0, worst_tendon = 0.0;
+  std::string worst_contact_where, worst_tendon_where;
+  int separations = 0;
+  bool non_finite = false;
+  double max_position_error_after_transient = 0.0;     // m
+  double max_orientation_error_after_transient = 0.0;  // rad
+  int updates = 0;
+  int infeasible_updates = 0;
+  double simulated = 0.0;
+};
+
+// Simulates `duration` seconds; observes the plant after every control update from t >= observe_from.
+inline ScenarioResult RunHandScenario(const std::string& path, double duration, double transient,
+                                      const std::function<void(ControllerSettings&)>& tweak = {}) {
+  ModelPtr model = LoadModel(path);
+  const mjModel* m = model.get();
+  const PluginInstance& plugin = *FindInstance(m);
+  ControllerSettings settings = ReadControllerSettings(m, path);
+  if (tweak) tweak(settings);
+  HandController controller(m, plugin, settings);
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  controller.Reset(d);
+  AttachController(m, d, &controller);
+  PlantMonitor monitor(plugin);
+  ScenarioResult r;
+  const long steps = std::lround(duration / m->opt.timestep);
+  int last_update = 0;
+  for (long i = 0; i < steps; ++i) {
+    mj_step(m, d);
+    const ControlReport& report = controller.report();
+    if (report.updates != last_update) {  // a control step happened during this step
+      last_update = report.updates;
+      monitor.Observe(m, d);
+      if (report.commanded_margin < 0.0) ++r.infeasible_updates;
+      if (d->time >= transient) {
+        r.max_position_error_after_transient = std::max(r.max_position_error_after_transient, report.position_error);
+        r.max_orientation_error_after_transient =
+            std::max(r.max_orientation_error_after_transient, report.orientation_error);
+      }
+    }
+    if (monitor.non_finite()) break;
+  }
+  DetachController(d);
+  r.worst_contact = monitor.worst_contact().value;
+  r.worst_contact_where = monitor.worst_contact().where + " at t = " + std::to_string(monitor.worst_contact().time);
+  r.worst_tendon = monitor.worst_tendon().value;
+  r.worst_tendon_where = monitor.worst_tendon().where + " at t = " + std::to_string(monitor.worst_tendon().time);
+  r.separations = monitor.separations();
+  r.non_finite = monitor.non_finite();
+  r.updates = controller.report().updates;
+  r.simulated = d->time;
+  mj_deleteData(d);
+  return r;
+}
+
+}  // namespace biomorph
