@@ -38,6 +38,9 @@ function(biomorph_add_test name)
   target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE BIOMORPH_MODEL_DIR="${BIOMORPH_MODEL_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  foreach(label ${T_LABELS})
+    set_property(GLOBAL APPEND PROPERTY BIOMORPH_TESTS_${label} ${name})
+  endforeach()
 endfunction()
 
 

@@ -195,6 +195,7 @@ int RunSimulate(const SimulateOptions& o) {
   };
 
   FrameClock clock(o.fps, d->time);
+  const double end_time = d->time + o.duration;
   const long steps = std::lround(o.duration / m->opt.timestep);
   ProgressBar progress(!o.quiet);
   std::map<std::string, int> warnings;
@@ -205,7 +206,9 @@ int RunSimulate(const SimulateOptions& o) {
   };
   auto take_frames = [&]() {
     if (!sink) return;
-    const int due = clock.Take(d->time);
+    // Frames cover [t_k, t_k + 1/fps): the instant at the end of the run starts no frame, so a
+    // run of duration T writes T * fps frames.
+    const int due = clock.Take(std::min(d->time, end_time - 0.5 / o.fps));
     if (due <= 0) return;
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<uint8_t>& rgb = draw();
@@ -217,7 +220,9 @@ int RunSimulate(const SimulateOptions& o) {
   if (log) log->WriteRow(m, d, monitor);
   take_frames();
   long step = 0;
+  double time_before_step = d->time;
   for (; step < steps; ++step) {
+    time_before_step = d->time;
     mj_step(m, d);
     monitor.Observe(m, d);
     if (monitor.non_finite()) break;
@@ -233,8 +238,10 @@ int RunSimulate(const SimulateOptions& o) {
   progress.Done();
   const double wall = seconds_since(wall_start);
   if (monitor.non_finite()) {
-    throw CliError(kExitRuntime, "the simulation diverged (non-finite state) at t = " + std::to_string(d->time) +
-                                     " s; no video or log was kept");
+    // MuJoCo resets the state after a non-finite acceleration: the step that started at
+    // time_before_step is where it diverged.
+    throw CliError(kExitRuntime, "the simulation diverged (non-finite state) in the step from t = " +
+                                     std::to_string(time_before_step) + " s; no video or log was kept");
   }
   if (!o.snapshot.empty()) WritePng(o.snapshot, draw(), renderer->width(), renderer->height());
   if (sink) sink->Close();

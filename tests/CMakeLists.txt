@@ -8,3 +8,8 @@ foreach(child ${children})
     add_subdirectory(${child})
   endif()
 endforeach()
+
+# `cmake --build build --target unit_tests` builds only the executables labelled unit (CI's
+# sanitizer build uses it).
+get_property(unit_tests GLOBAL PROPERTY BIOMORPH_TESTS_unit)
+add_custom_target(unit_tests DEPENDS ${unit_tests})

@@ -11,6 +11,7 @@
 // (the project's budget: at most 1.0).
 //
 //   build-plugin/bench/plugin/bench_plugin --benchmark_repetitions=10
+//   BIOMORPH_BENCH_GENERATED=1 build-plugin/bench/plugin/bench_plugin   # the generated model
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 
@@ -18,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -133,7 +135,7 @@ Setup& GetSetup() {
   g_setup = new Setup;
   Setup& s = *g_setup;
   const std::string hand = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
-  if (std::ifstream(hand).good()) {
+  if (std::ifstream(hand).good() && !std::getenv("BIOMORPH_BENCH_GENERATED")) {
     s.model = TryLoad(hand);
     s.name = "models/hand3.xml";
   }

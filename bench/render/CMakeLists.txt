@@ -1,3 +1,6 @@
+if(NOT TARGET biomorph_render)  # BIOMORPH_BUILD_RENDER=OFF
+  return()
+endif()
 # render_bench: frames per second of render (+ H.264 encode) at 640x480 for a model, and in the
 # same run the time of Debian's mujoco-record on the same model at the same size.
 # mujoco-record opens an invisible GLFW window, which needs an X display; on a headless machine

@@ -271,7 +271,11 @@ void HandController::UpdateNow(const mjModel* m, mjData* d) {
     report_.message = "force distribution failed";
     return;
   }
-  distribution_.ParticularSolution(FB_, fbar_p_);  // eq. 2.36
+  if (!distribution_.ParticularSolution(FB_, fbar_p_).ok()) {  // eq. 2.36
+    report_.ok = false;
+    report_.message = "particular solution failed; motors left unchanged";
+    return;
+  }
 
   const int e = static_cast<int>(distribution_.active_dimension());
   if (e != problem_.num_internal()) {  // only when the rank changes (first update)

@@ -26,8 +26,9 @@ struct Registry {
   std::vector<Entry> entries;
   std::atomic<std::uint64_t> generation{1};
   bool installed = false;
-  mjfGeneric previous_passive = nullptr;
-  mjfConFilt previous_filter = nullptr;
+  // Read by the callbacks without the lock (written under it by Attach / Detach).
+  std::atomic<mjfGeneric> previous_passive{nullptr};
+  std::atomic<mjfConFilt> previous_filter{nullptr};
 };
 
 Registry& GetRegistry() {
@@ -68,7 +69,9 @@ void PassiveCallback(const mjModel* m, mjData* d) {
   Registry& registry = GetRegistry();
   if (t_passive_depth > 0) return;  // a chained callback called back into the plugin
   ++t_passive_depth;
-  if (registry.previous_passive) registry.previous_passive(m, d);
+  if (const mjfGeneric previous = registry.previous_passive.load(std::memory_order_acquire)) {
+    previous(m, d);
+  }
   if (const PluginInstance* instance = Lookup(m)) {
     try {
       ComputePassive(*instance, m, d);
@@ -83,7 +86,9 @@ int ContactFilterCallback(const mjModel* m, mjData* d, int geom1, int geom2) {
   const PluginInstance* instance = Lookup(m);
   if (instance && instance->OwnsPair(geom1, geom2)) return 1;
   Registry& registry = GetRegistry();
-  if (registry.previous_filter) return registry.previous_filter(m, d, geom1, geom2);
+  if (const mjfConFilt previous = registry.previous_filter.load(std::memory_order_acquire)) {
+    return previous(m, d, geom1, geom2);
+  }
   return DefaultContactFilter(m, geom1, geom2);
 }
 
@@ -115,9 +120,9 @@ void Detach(const mjModel* m) {
                                         [m](const Entry& e) { return e.model == m; }),
                          registry.entries.end());
   if (registry.entries.empty() && registry.installed) {
-    if (mjcb_passive == &PassiveCallback) mjcb_passive = registry.previous_passive;
+    if (mjcb_passive == &PassiveCallback) mjcb_passive = registry.previous_passive.load();
     if (mjcb_contactfilter == &ContactFilterCallback) {
-      mjcb_contactfilter = registry.previous_filter;
+      mjcb_contactfilter = registry.previous_filter.load();
     }
     registry.previous_passive = nullptr;
     registry.previous_filter = nullptr;

@@ -7,8 +7,10 @@
 //   biomorph::ContactView c = biomorph::GetContact(p, d, tip);
 //   double p_n = c.force()(2);                            // normal force, compression positive
 //
-// The values are those of the last mjcb_passive call on d (mj_forward / mj_step); a view stays
-// valid as long as d and the instance do.
+// The values are those of the last mjcb_passive call on d: after mj_forward, of d's present state;
+// after mj_step, of the state at the START of that step (MuJoCo integrates after the callback),
+// so call mj_forward (or mj_step1) to read them at the new state. A view stays valid as long as
+// d and the instance do.
 #pragma once
 
 #include <string>

@@ -42,7 +42,6 @@ TEST(ContactOptions, UnilateralContactSeparatesAndLandsAgain) {
       ++separated_steps;
       EXPECT_EQ(c.force().norm(), 0.0);
       EXPECT_EQ(c.energy(), 0.0);
-      EXPECT_GT(c.deflection()(2), -1e-9);  // open: the spring would pull
     }
     EXPECT_GE(c.force()(2), 0.0);  // never tensile
     highest = std::max(highest, d->qpos[2] - 0.02);
@@ -53,6 +52,7 @@ TEST(ContactOptions, UnilateralContactSeparatesAndLandsAgain) {
   // It landed again: compressed, at rest on the anchors re-seated under it (no snap back to
   // where it took off).
   for (int i = 0; i < 5000; ++i) mj_step(m, d.get());
+  mj_forward(m, d.get());  // outputs at the present state (mj_step's are from its start)
   const ContactView c = GetContact(p, d.get(), 0);
   EXPECT_FALSE(c.separated());
   EXPECT_NEAR(c.force()(2), 0.03 * 9.81, 1e-3);

@@ -1,3 +1,6 @@
+if(NOT TARGET biomorph_render)  # BIOMORPH_BUILD_RENDER=OFF
+  return()
+endif()
 # Tests of render/ (label "render"): pure logic (frame clock, colour maps), OSMesa images of a known
 # scene (tests/render/scene.xml), and video/PNG output checked with ffprobe and libpng.
 find_package(PNG REQUIRED)

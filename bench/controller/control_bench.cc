@@ -1,0 +1,72 @@
+// The controller's cost on the default hand (models/hand3.xml): one whole control update (contact
+// Jacobians, J_c' q', mass matrix, computed torque, force distribution, warm-started barrier
+// solve, motor commands), and the closed-loop real-time factor (simulated seconds per wall
+// second) with physics (dt from the model) and control (rate from the model) together.
+//   build/bench/controller/bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include <benchmark/benchmark.h>
+
+#include "controller/mujoco/control_callback.h"
+#include "controller/mujoco/controller_settings.h"
+#include "controller/mujoco/hand_controller.h"
+#include "plugin/mujoco/plugin.h"
+
+namespace {
+
+const std::string kHand = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
+
+struct Hand {
+  biomorph::ModelPtr model = biomorph::LoadModel(kHand);
+  mjData* d = mj_makeData(model.get());
+  biomorph::HandController controller{model.get(), *biomorph::FindInstance(model.get()),
+                                      biomorph::ReadControllerSettings(model.get(), kHand)};
+  Hand() {
+    mj_forward(model.get(), d);
+    controller.Reset(d);
+  }
+  ~Hand() {
+    biomorph::DetachController(d);
+    mj_deleteData(d);
+  }
+};
+
+void BM_ControlUpdate(benchmark::State& state) {
+  Hand hand;
+  const mjModel* m = hand.model.get();
+  for (int i = 0; i < 200; ++i) mj_step(m, hand.d);  // a realistic, already-loaded grasp
+  hand.controller.UpdateNow(m, hand.d);              // warm start available
+  for (auto _ : state) {
+    hand.controller.UpdateNow(m, hand.d);
+    benchmark::DoNotOptimize(hand.d->ctrl[0]);
+  }
+  state.counters["newton_iterations"] = hand.controller.report().iterations;
+}
+BENCHMARK(BM_ControlUpdate)->Unit(benchmark::kMicrosecond);
+
+void BM_ClosedLoop(benchmark::State& state) {
+  Hand hand;
+  const mjModel* m = hand.model.get();
+  biomorph::AttachController(m, hand.d, &hand.controller);
+  const int steps = static_cast<int>(0.1 / m->opt.timestep);  // 0.1 s of simulated time
+  double simulated = 0.0, wall = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < steps; ++i) mj_step(m, hand.d);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += steps * m->opt.timestep;
+    state.PauseTiming();
+    mj_resetData(m, hand.d);  // stay within the first 0.1 s of the manipulation
+    mj_forward(m, hand.d);
+    hand.controller.Reset(hand.d);
+    state.ResumeTiming();
+  }
+  state.counters["real_time_factor"] = simulated / wall;
+}
+BENCHMARK(BM_ClosedLoop)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,6 @@
+if(TARGET biomorph)
+  find_package(nlohmann_json 3 REQUIRED)
+  biomorph_add_test(cli_test SOURCES cli_test.cc LINK nlohmann_json::nlohmann_json LABELS cli)
+  target_compile_definitions(cli_test PRIVATE BIOMORPH_CLI="$<TARGET_FILE:biomorph>")
+  add_dependencies(cli_test biomorph)
+endif()
