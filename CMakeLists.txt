@@ -48,7 +48,9 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(mujoco 2.2 REQUIRED)
 # Debian's mujocoTargets.cmake lists /usr/include/libqhull_r/ (from libqhull-dev, which
 # libmujoco-dev does not depend on); CMake refuses a missing interface include directory, so keep
-# only the directories that exist.
+# only the directories that exist. The same file is installed for the exported package.
+set(BIOMORPH_MUJOCO_FIX ${CMAKE_CURRENT_BINARY_DIR}/biomorphMujocoIncludes.cmake)
+file(WRITE ${BIOMORPH_MUJOCO_FIX} [=[
 get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
 set(_mujoco_existing_includes "")
 foreach(dir ${_mujoco_includes})
@@ -57,6 +59,8 @@ foreach(dir ${_mujoco_includes})
   endif()
 endforeach()
 set_property(TARGET mujoco::mujoco PROPERTY INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
+]=])
+include(${BIOMORPH_MUJOCO_FIX})
 
 add_compile_options(-Wall -Wextra)
 if(BIOMORPH_SANITIZE)
@@ -94,14 +98,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/biomorphConfig.cmake.in [=[
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.4 NO_MODULE)
 find_dependency(mujoco 2.2)
-get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-set(_mujoco_existing_includes "")
-foreach(dir ${_mujoco_includes})
-  if(EXISTS "${dir}")
-    list(APPEND _mujoco_existing_includes "${dir}")
-  endif()
-endforeach()
-set_property(TARGET mujoco::mujoco PROPERTY INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
+include("${CMAKE_CURRENT_LIST_DIR}/biomorphMujocoIncludes.cmake")
 include("${CMAKE_CURRENT_LIST_DIR}/biomorphTargets.cmake")
 check_required_components(biomorph)
 ]=])
@@ -114,5 +111,6 @@ install(EXPORT biomorphTargets NAMESPACE biomorph::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/biomorph)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/biomorphConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/biomorphConfigVersion.cmake
+              ${BIOMORPH_MUJOCO_FIX}
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/biomorph)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/biomorph/models)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "plugin/mujoco/config.h"
@@ -17,6 +18,7 @@ std::string Fmt(double x) {
 }
 
 const char* kElement = "biomorph:controller";
+constexpr size_t kMessageCapacity = 256;
 
 }  // namespace
 
@@ -123,6 +125,7 @@ HandController::HandController(const mjModel* m, const PluginInstance& plugin,
   problem_.Resize(static_cast<int>(plugin.contacts.size()), r_, 0);
   y_.resize(0);
   scratch_ = mj_makeData(m);
+  report_.message.reserve(kMessageCapacity);
 }
 
 HandController::~HandController() {
@@ -138,6 +141,7 @@ void HandController::Reset(const mjData* d) {
   next_update_ = d->time;
   y_.setZero();
   report_ = ControlReport{};
+  report_.message.reserve(kMessageCapacity);
 }
 
 bool HandController::Update(const mjModel* m, mjData* d) {
@@ -328,9 +332,11 @@ void HandController::UpdateNow(const mjModel* m, mjData* d) {
                          report_.worst.kind == BarrierConstraintKind::kContactFriction;
     const std::string& name = contact ? plugin_->contacts[report_.worst.index].config.name
                                       : plugin_->tendons[report_.worst.index].config.name;
-    report_.message = std::string("infeasible force request: best effort violates ") +
-                      ToString(report_.worst.kind) + " of " + name + " by " + Fmt(-report_.commanded_margin) +
-                      " N";
+    // Formatted into the capacity reserved at Reset: no allocation in the control update.
+    char text[kMessageCapacity];
+    std::snprintf(text, sizeof(text), "infeasible force request: best effort violates %s of %s by %g N",
+                  ToString(report_.worst.kind), name.c_str(), -report_.commanded_margin);
+    report_.message.assign(text);
   }
   CommandMotors(m, d);
   ++report_.updates;
