@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -16,6 +17,8 @@ void AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& o) {
   CLI::App* cmd = app.add_subcommand("analyze", "force distribution at the initial configuration");
   cmd->add_option("model", o.model, "MJCF model with biomorph: and biomorph:controller configuration")->required();
   cmd->add_flag("--json", o.json, "machine-readable output");
+  cmd->add_flag("--preload", o.preload,
+                "print only the commanded forces and tensions as the plugin's preload keys (JSON)");
 }
 
 int RunAnalyze(const AnalyzeOptions& o) {
@@ -34,6 +37,25 @@ int RunAnalyze(const AnalyzeOptions& o) {
   const Eigen::VectorXd& fbar = controller->commanded();
   const PluginInstance& plugin = *session.plugin;
   const int s = jac.rows();
+
+  if (o.preload) {
+    nlohmann::json pre;
+    pre["about"] = "fbar* at the initial state of " + o.model +
+                   " (biomorph analyze --preload): contact preload components in the key's order "
+                   "(rolling f_x,f_y,f_z,m_z; hinge f_x,f_y,f_z,m_blocked,m_z), tendon preload t^ in N";
+    pre["contacts"] = nlohmann::json::object();
+    for (size_t j = 0; j < plugin.contacts.size(); ++j) {
+      const int o_j = jac.row_offset(static_cast<int>(j));
+      std::vector<double> components(fbar.data() + o_j, fbar.data() + o_j + jac.row_count(static_cast<int>(j)));
+      pre["contacts"][plugin.contacts[j].config.name] = components;
+    }
+    pre["tendons"] = nlohmann::json::object();
+    for (size_t h = 0; h < plugin.tendons.size(); ++h) {
+      pre["tendons"][plugin.tendons[h].config.name] = fbar(s + static_cast<int>(h));
+    }
+    std::printf("%s\n", pre.dump(2).c_str());
+    return kExitOk;
+  }
 
   nlohmann::json out;
   out["model"] = o.model;

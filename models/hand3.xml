@@ -52,6 +52,7 @@
        theta_pip        30             deg      pip flexion, rolled from the straight finger
        theta_dip        20             deg      dip flexion, rolled from the straight finger
        delta_tip        35             deg      pad contact point: from the palmar direction toward the tip
+       lateral_tip      25             deg      pad contact point: toward the pad's lateral (-y) side, so the contact normal leaves the finger's flexion plane (at 0 the soft-finger hand Jacobian is singular)
        z_object         0.1            m        object centre height above the floor
      [mass]
        rho_segment      1900           kg/m^3   bone density (segment lumped as a solid cylinder)
@@ -79,8 +80,8 @@
        motor_range      0.05           m        ctrl range of every motor (+-): pays out or pulls in 50 mm
      [controller]
        control_rate     1000           Hz       thesis Fig. 3.2 loop at 1 kHz (10 physics steps)
-       kp               400            1/s^2    object pose gain: natural frequency 20 rad/s
-       kv               40             1/s      object velocity gain: critically damped with kp
+       kp               1600           1/s^2    object pose gain: natural frequency 40 rad/s (the tracking lag scales ~1/kp)
+       kv               80             1/s      object velocity gain: critically damped with kp
        traj_start       0.5            s        hold the grasp for 0.5 s, then move
        traj_duration    2.5            s        minimum-jerk rest-to-rest motion
        lift             0.005          m        lift the ball 5 mm (+z)
@@ -90,8 +91,8 @@
        m_proximal       0.02176        kg       I = (4.11e-06, 4.11e-06, 8.81e-07) kg m^2
        m_middle         0.01209        kg       I = (8.74e-07, 8.74e-07, 4.9e-07) kg m^2
        m_distal         0.01203        kg       I = (5.86e-07, 5.86e-07, 4.52e-07) kg m^2
-       base_radius      0.05532        m        metacarpal bases from the hand axis (object on the axis)
-       z_palm           0.2003         m        palm underside height
+       base_radius      0.05215        m        metacarpal bases from the hand axis (object on the axis)
+       z_palm           0.2015         m        palm underside height
        joint_damping    11.3, 0.000566 SI       d = (2 / omega_max) mu: critical at the stiffest mode;
                                                 zeta = 0.36 for the distal's translation
        tip_damping      15.5, 0.000217 SI       2 sqrt(mu_t m), 2 sqrt(mu_r I): critical for the distal on its pad
@@ -99,8 +100,8 @@
        sqrt(joint_mu_t / m_min) dt = 0.129   (m_min = 0.01203 kg, the distal)
        sqrt(joint_mu_r / I_min) dt = 0.149   (I_min = 4.52e-07 kg m^2, distal axial)
        whole network (contacts + tendons, power iteration on M^-1 K):
-         omega_max = 3535 rad/s, omega_max dt = 0.353; largest eig(M^-1 C) dt = 1.221
-         semi-implicit Euler is stable for (omega dt)^2 + 2 eig(M^-1 C) dt < 4: here 2.57
+         omega_max = 3535 rad/s, omega_max dt = 0.353; largest eig(M^-1 C) dt = 1.203
+         semi-implicit Euler is stable for (omega dt)^2 + 2 eig(M^-1 C) dt < 4: here 2.53
 -->
 <mujoco model="biomorph_hand3">
   <compiler angle="radian"/>
@@ -172,22 +173,22 @@
     <!-- The palm: the world (a static body): a ring carrying three motor packs, one above
          each metacarpal, in the metacarpal's frame; the motor sites of the 24 tendons are on
          the packs' lower faces, 12 mm above the metacarpal bases. -->
-    <body name="palm" pos="0 0 0.200320001396">
-      <!-- ring: radius 52.2 mm through the packs' centres -->
-      <geom name="palm_ring1" class="visual" type="capsule" size="0.004" fromto="0.0521975597354 0 0.0177265395542 0.0452044127464 0.0260987798677 0.0177265395542" material="palm"/>
-      <geom name="palm_ring2" class="visual" type="capsule" size="0.004" fromto="0.0452044127464 0.0260987798677 0.0177265395542 0.0260987798677 0.0452044127464 0.0177265395542" material="palm"/>
-      <geom name="palm_ring3" class="visual" type="capsule" size="0.004" fromto="0.0260987798677 0.0452044127464 0.0177265395542 0 0.0521975597354 0.0177265395542" material="palm"/>
-      <geom name="palm_ring4" class="visual" type="capsule" size="0.004" fromto="0 0.0521975597354 0.0177265395542 -0.0260987798677 0.0452044127464 0.0177265395542" material="palm"/>
-      <geom name="palm_ring5" class="visual" type="capsule" size="0.004" fromto="-0.0260987798677 0.0452044127464 0.0177265395542 -0.0452044127464 0.0260987798677 0.0177265395542" material="palm"/>
-      <geom name="palm_ring6" class="visual" type="capsule" size="0.004" fromto="-0.0452044127464 0.0260987798677 0.0177265395542 -0.0521975597354 0 0.0177265395542" material="palm"/>
-      <geom name="palm_ring7" class="visual" type="capsule" size="0.004" fromto="-0.0521975597354 0 0.0177265395542 -0.0452044127464 -0.0260987798677 0.0177265395542" material="palm"/>
-      <geom name="palm_ring8" class="visual" type="capsule" size="0.004" fromto="-0.0452044127464 -0.0260987798677 0.0177265395542 -0.0260987798677 -0.0452044127464 0.0177265395542" material="palm"/>
-      <geom name="palm_ring9" class="visual" type="capsule" size="0.004" fromto="-0.0260987798677 -0.0452044127464 0.0177265395542 0 -0.0521975597354 0.0177265395542" material="palm"/>
-      <geom name="palm_ring10" class="visual" type="capsule" size="0.004" fromto="0 -0.0521975597354 0.0177265395542 0.0260987798677 -0.0452044127464 0.0177265395542" material="palm"/>
-      <geom name="palm_ring11" class="visual" type="capsule" size="0.004" fromto="0.0260987798677 -0.0452044127464 0.0177265395542 0.0452044127464 -0.0260987798677 0.0177265395542" material="palm"/>
-      <geom name="palm_ring12" class="visual" type="capsule" size="0.004" fromto="0.0452044127464 -0.0260987798677 0.0177265395542 0.0521975597354 0 0.0177265395542" material="palm"/>
+    <body name="palm" pos="0 0 0.201473607864">
+      <!-- ring: radius 51.3 mm through the packs' centres -->
+      <geom name="palm_ring1" class="visual" type="capsule" size="0.004" fromto="0.0513344281474 0 0.0177265395542 0.0444569188644 0.0256672140737 0.0177265395542" material="palm"/>
+      <geom name="palm_ring2" class="visual" type="capsule" size="0.004" fromto="0.0444569188644 0.0256672140737 0.0177265395542 0.0256672140737 0.0444569188644 0.0177265395542" material="palm"/>
+      <geom name="palm_ring3" class="visual" type="capsule" size="0.004" fromto="0.0256672140737 0.0444569188644 0.0177265395542 0 0.0513344281474 0.0177265395542" material="palm"/>
+      <geom name="palm_ring4" class="visual" type="capsule" size="0.004" fromto="0 0.0513344281474 0.0177265395542 -0.0256672140737 0.0444569188644 0.0177265395542" material="palm"/>
+      <geom name="palm_ring5" class="visual" type="capsule" size="0.004" fromto="-0.0256672140737 0.0444569188644 0.0177265395542 -0.0444569188644 0.0256672140737 0.0177265395542" material="palm"/>
+      <geom name="palm_ring6" class="visual" type="capsule" size="0.004" fromto="-0.0444569188644 0.0256672140737 0.0177265395542 -0.0513344281474 0 0.0177265395542" material="palm"/>
+      <geom name="palm_ring7" class="visual" type="capsule" size="0.004" fromto="-0.0513344281474 0 0.0177265395542 -0.0444569188644 -0.0256672140737 0.0177265395542" material="palm"/>
+      <geom name="palm_ring8" class="visual" type="capsule" size="0.004" fromto="-0.0444569188644 -0.0256672140737 0.0177265395542 -0.0256672140737 -0.0444569188644 0.0177265395542" material="palm"/>
+      <geom name="palm_ring9" class="visual" type="capsule" size="0.004" fromto="-0.0256672140737 -0.0444569188644 0.0177265395542 0 -0.0513344281474 0.0177265395542" material="palm"/>
+      <geom name="palm_ring10" class="visual" type="capsule" size="0.004" fromto="0 -0.0513344281474 0.0177265395542 0.0256672140737 -0.0444569188644 0.0177265395542" material="palm"/>
+      <geom name="palm_ring11" class="visual" type="capsule" size="0.004" fromto="0.0256672140737 -0.0444569188644 0.0177265395542 0.0444569188644 -0.0256672140737 0.0177265395542" material="palm"/>
+      <geom name="palm_ring12" class="visual" type="capsule" size="0.004" fromto="0.0444569188644 -0.0256672140737 0.0177265395542 0.0513344281474 0 0.0177265395542" material="palm"/>
       <!-- finger 1 motor pack (metacarpal frame: x palmar, y lateral, z down the finger) -->
-      <body name="f1_motors" pos="0 0.0553232269334 0" quat="0.0616284167162 -0.704416026403 0.704416026403 0.0616284167162">
+      <body name="f1_motors" pos="-0.0152142574227 0.0521537192121 0" quat="0.0616284167162 -0.704416026403 0.704416026403 0.0616284167162">
         <geom name="f1_motor_housing" class="visual" type="box" size="0.014 0.014 0.006" pos="0 0 -0.018" material="palm"/>
         <site name="f1_mcp_palmar_palm" class="motor_site" pos="0.01 0 -0.012"/>
         <site name="f1_mcp_dorsal_palm" class="motor_site" pos="-0.01 0 -0.012"/>
@@ -199,7 +200,7 @@
         <site name="f1_dip_extensor_palm" class="motor_site" pos="-0.01 0.0035 -0.012"/>
       </body>
       <!-- finger 2 motor pack (metacarpal frame: x palmar, y lateral, z down the finger) -->
-      <body name="f2_motors" pos="-0.0479113199436 -0.0276616134667 0" quat="0.0225575661131 0.962250186899 0.257834160496 -0.0841859828294">
+      <body name="f2_motors" pos="-0.0375593170282 -0.0392527930338 0" quat="0.0225575661131 0.962250186899 0.257834160496 -0.0841859828294">
         <geom name="f2_motor_housing" class="visual" type="box" size="0.014 0.014 0.006" pos="0 0 -0.018" material="palm"/>
         <site name="f2_mcp_palmar_palm" class="motor_site" pos="0.01 0 -0.012"/>
         <site name="f2_mcp_dorsal_palm" class="motor_site" pos="-0.01 0 -0.012"/>
@@ -211,7 +212,7 @@
         <site name="f2_dip_extensor_palm" class="motor_site" pos="-0.01 0.0035 -0.012"/>
       </body>
       <!-- finger 3 motor pack (metacarpal frame: x palmar, y lateral, z down the finger) -->
-      <body name="f3_motors" pos="0.0479113199436 -0.0276616134667 0" quat="0.0841859828294 0.257834160496 0.962250186899 -0.0225575661131">
+      <body name="f3_motors" pos="0.0527735744508 -0.0129009261783 0" quat="0.0841859828294 0.257834160496 0.962250186899 -0.0225575661131">
         <geom name="f3_motor_housing" class="visual" type="box" size="0.014 0.014 0.006" pos="0 0 -0.018" material="palm"/>
         <site name="f3_mcp_palmar_palm" class="motor_site" pos="0.01 0 -0.012"/>
         <site name="f3_mcp_dorsal_palm" class="motor_site" pos="-0.01 0 -0.012"/>
@@ -228,7 +229,7 @@
     <!-- Flexions: mcp 15, pip 30, dip 20 deg. Contacts f1_mcp (saddle, rolling), f1_pip and
          f1_dip (rolling hinges), f1_tip (soft finger on the object). Lengths in m. -->
     <!-- metacarpal: fixed to the palm (static body), saddle head with its axis lateral -->
-    <body name="f1_metacarpal" pos="0 0.0553232269334 0.200320001396" quat="0.0616284167162 -0.704416026403 0.704416026403 0.0616284167162">
+    <body name="f1_metacarpal" pos="-0.0152142574227 0.0521537192121 0.201473607864" quat="0.0616284167162 -0.704416026403 0.704416026403 0.0616284167162">
       <geom name="f1_metacarpal_shaft" class="visual" type="capsule" size="0.005" fromto="0 0 -0.012 0 0 0.033"/>
       <!-- mcp surface: saddle r_c = 7 mm, a = 30 1/m, l = 16 mm on geom f1_metacarpal_head (its waist cylinder) -->
       <geom name="f1_metacarpal_head" class="saddle_geom" size="0.007 0.008" pos="0 0 0.033" quat="0.5 -0.5 -0.5 -0.5"/>
@@ -243,7 +244,7 @@
       <site name="f1_dip_extensor_metacarpal" class="sheath" pos="-0.01 0.0035 0.03"/>
     </body>
     <!-- proximal phalanx: saddle base (mcp), cylinder head (pip): length 45 mm, mass 21.8 g -->
-    <body name="f1_proximal" pos="0 0.062243740645 0.160519179943" quat="0.0308435645972 0.706433772213 -0.706433772213 0.0308435645972">
+    <body name="f1_proximal" pos="-0.0152142574227 0.0590742329237 0.161672786411" quat="0.0308435645972 0.706433772213 -0.706433772213 0.0308435645972">
       <freejoint name="f1_proximal"/>
       <inertial pos="0 0 0.0225" mass="0.0217570999224" diaginertia="4.11209188534e-06 4.11209188534e-06 8.81162546859e-07"/>
       <!-- mcp surface: saddle r_c = 7 mm, a = 30 1/m, l = 16 mm on geom f1_proximal_base (its waist cylinder) -->
@@ -266,7 +267,7 @@
       <site name="f1_dip_extensor_proximal_head" class="sheath" pos="-0.01 0.0035 0.035"/>
     </body>
     <!-- middle phalanx: cylinder base (pip), cylinder head (dip): length 25 mm, mass 12.1 g -->
-    <body name="f1_middle" pos="0 0.0581426822735 0.11519413042" quat="0.212631109972 0.674379723207 -0.674379723207 0.212631109972">
+    <body name="f1_middle" pos="-0.0152142574227 0.0549731745522 0.116347736888" quat="0.212631109972 0.674379723207 -0.674379723207 0.212631109972">
       <freejoint name="f1_middle"/>
       <inertial pos="0 0 0.0125" mass="0.0120872777347" diaginertia="8.74313089476e-07 8.74313089476e-07 4.89534748255e-07"/>
       <!-- f1_pip surface: cylinder R = 7.5 mm about the lateral axis -->
@@ -282,7 +283,7 @@
       <site name="f1_dip_extensor_middle_head" class="sheath" pos="-0.01 0.0035 0.015"/>
     </body>
     <!-- distal phalanx: cylinder base (dip), fingertip pad sphere: length 20 mm, mass 12.0 g -->
-    <body name="f1_distal" pos="0 0.0436587588798 0.0945701920765" quat="0.326505575622 0.627211375126 -0.627211375126 0.326505575622">
+    <body name="f1_distal" pos="-0.0152142574227 0.0404892511585 0.0957237985443" quat="0.326505575622 0.627211375126 -0.627211375126 0.326505575622">
       <freejoint name="f1_distal"/>
       <inertial pos="0 0 0.0103922415294" mass="0.0120289488311" diaginertia="5.86120759318e-07 5.86120759318e-07 4.52021440673e-07"/>
       <!-- f1_dip surface: cylinder R = 6.5 mm about the lateral axis -->
@@ -298,7 +299,7 @@
     <!-- Flexions: mcp 15, pip 30, dip 20 deg. Contacts f2_mcp (saddle, rolling), f2_pip and
          f2_dip (rolling hinges), f2_tip (soft finger on the object). Lengths in m. -->
     <!-- metacarpal: fixed to the palm (static body), saddle head with its axis lateral -->
-    <body name="f2_metacarpal" pos="-0.0479113199436 -0.0276616134667 0.200320001396" quat="0.0225575661131 0.962250186899 0.257834160496 -0.0841859828294">
+    <body name="f2_metacarpal" pos="-0.0375593170282 -0.0392527930338 0.201473607864" quat="0.0225575661131 0.962250186899 0.257834160496 -0.0841859828294">
       <geom name="f2_metacarpal_shaft" class="visual" type="capsule" size="0.005" fromto="0 0 -0.012 0 0 0.033"/>
       <!-- mcp surface: saddle r_c = 7 mm, a = 30 1/m, l = 16 mm on geom f2_metacarpal_head (its waist cylinder) -->
       <geom name="f2_metacarpal_head" class="saddle_geom" size="0.007 0.008" pos="0 0 0.033" quat="0.5 -0.5 -0.5 -0.5"/>
@@ -313,7 +314,7 @@
       <site name="f2_dip_extensor_metacarpal" class="sheath" pos="-0.01 0.0035 0.03"/>
     </body>
     <!-- proximal phalanx: saddle base (mcp), cylinder head (pip): length 45 mm, mass 21.8 g -->
-    <body name="f2_proximal" pos="-0.0539046606251 -0.0311218703225 0.160519179943" quat="0.0112895281859 -0.965006478934 -0.258572706721 -0.0421330927831">
+    <body name="f2_proximal" pos="-0.0435526577097 -0.0427130498896 0.161672786411" quat="0.0112895281859 -0.965006478934 -0.258572706721 -0.0421330927831">
       <freejoint name="f2_proximal"/>
       <inertial pos="0 0 0.0225" mass="0.0217570999224" diaginertia="4.11209188534e-06 4.11209188534e-06 8.81162546859e-07"/>
       <!-- mcp surface: saddle r_c = 7 mm, a = 30 1/m, l = 16 mm on geom f2_proximal_base (its waist cylinder) -->
@@ -336,7 +337,7 @@
       <site name="f2_dip_extensor_proximal_head" class="sheath" pos="-0.01 0.0035 0.035"/>
     </body>
     <!-- middle phalanx: cylinder base (pip), cylinder head (dip): length 25 mm, mass 12.1 g -->
-    <body name="f2_middle" pos="-0.050353039893 -0.0290713411367 0.11519413042" quat="0.0778283878845 -0.921219833697 -0.246840110491 -0.290459497856">
+    <body name="f2_middle" pos="-0.0400010369775 -0.0406625207038 0.116347736888" quat="0.0778283878845 -0.921219833697 -0.246840110491 -0.290459497856">
       <freejoint name="f2_middle"/>
       <inertial pos="0 0 0.0125" mass="0.0120872777347" diaginertia="8.74313089476e-07 8.74313089476e-07 4.89534748255e-07"/>
       <!-- f2_pip surface: cylinder R = 7.5 mm about the lateral axis -->
@@ -352,7 +353,7 @@
       <site name="f2_dip_extensor_middle_head" class="sheath" pos="-0.01 0.0035 0.015"/>
     </body>
     <!-- distal phalanx: cylinder base (dip), fingertip pad sphere: length 20 mm, mass 12.0 g -->
-    <body name="f2_distal" pos="-0.0378095942876 -0.0218293794399 0.0945701920765" quat="0.119509335155 -0.856786671965 -0.229575296839 -0.446014910777">
+    <body name="f2_distal" pos="-0.0274575913721 -0.033420559007 0.0957237985443" quat="0.119509335155 -0.856786671965 -0.229575296839 -0.446014910777">
       <freejoint name="f2_distal"/>
       <inertial pos="0 0 0.0103922415294" mass="0.0120289488311" diaginertia="5.86120759318e-07 5.86120759318e-07 4.52021440673e-07"/>
       <!-- f2_dip surface: cylinder R = 6.5 mm about the lateral axis -->
@@ -368,7 +369,7 @@
     <!-- Flexions: mcp 15, pip 30, dip 20 deg. Contacts f3_mcp (saddle, rolling), f3_pip and
          f3_dip (rolling hinges), f3_tip (soft finger on the object). Lengths in m. -->
     <!-- metacarpal: fixed to the palm (static body), saddle head with its axis lateral -->
-    <body name="f3_metacarpal" pos="0.0479113199436 -0.0276616134667 0.200320001396" quat="0.0841859828294 0.257834160496 0.962250186899 -0.0225575661131">
+    <body name="f3_metacarpal" pos="0.0527735744508 -0.0129009261783 0.201473607864" quat="0.0841859828294 0.257834160496 0.962250186899 -0.0225575661131">
       <geom name="f3_metacarpal_shaft" class="visual" type="capsule" size="0.005" fromto="0 0 -0.012 0 0 0.033"/>
       <!-- mcp surface: saddle r_c = 7 mm, a = 30 1/m, l = 16 mm on geom f3_metacarpal_head (its waist cylinder) -->
       <geom name="f3_metacarpal_head" class="saddle_geom" size="0.007 0.008" pos="0 0 0.033" quat="0.5 -0.5 -0.5 -0.5"/>
@@ -383,7 +384,7 @@
       <site name="f3_dip_extensor_metacarpal" class="sheath" pos="-0.01 0.0035 0.03"/>
     </body>
     <!-- proximal phalanx: saddle base (mcp), cylinder head (pip): length 45 mm, mass 21.8 g -->
-    <body name="f3_proximal" pos="0.0539046606251 -0.0311218703225 0.160519179943" quat="0.0421330927831 -0.258572706721 -0.965006478934 -0.0112895281859">
+    <body name="f3_proximal" pos="0.0587669151323 -0.0163611830341 0.161672786411" quat="0.0421330927831 -0.258572706721 -0.965006478934 -0.0112895281859">
       <freejoint name="f3_proximal"/>
       <inertial pos="0 0 0.0225" mass="0.0217570999224" diaginertia="4.11209188534e-06 4.11209188534e-06 8.81162546859e-07"/>
       <!-- mcp surface: saddle r_c = 7 mm, a = 30 1/m, l = 16 mm on geom f3_proximal_base (its waist cylinder) -->
@@ -406,7 +407,7 @@
       <site name="f3_dip_extensor_proximal_head" class="sheath" pos="-0.01 0.0035 0.035"/>
     </body>
     <!-- middle phalanx: cylinder base (pip), cylinder head (dip): length 25 mm, mass 12.1 g -->
-    <body name="f3_middle" pos="0.050353039893 -0.0290713411367 0.11519413042" quat="0.290459497856 -0.246840110491 -0.921219833697 -0.0778283878845">
+    <body name="f3_middle" pos="0.0552152944002 -0.0143106538484 0.116347736888" quat="0.290459497856 -0.246840110491 -0.921219833697 -0.0778283878845">
       <freejoint name="f3_middle"/>
       <inertial pos="0 0 0.0125" mass="0.0120872777347" diaginertia="8.74313089476e-07 8.74313089476e-07 4.89534748255e-07"/>
       <!-- f3_pip surface: cylinder R = 7.5 mm about the lateral axis -->
@@ -422,7 +423,7 @@
       <site name="f3_dip_extensor_middle_head" class="sheath" pos="-0.01 0.0035 0.015"/>
     </body>
     <!-- distal phalanx: cylinder base (dip), fingertip pad sphere: length 20 mm, mass 12.0 g -->
-    <body name="f3_distal" pos="0.0378095942876 -0.0218293794399 0.0945701920765" quat="0.446014910777 -0.229575296839 -0.856786671965 -0.119509335155">
+    <body name="f3_distal" pos="0.0426718487948 -0.00706869215149 0.0957237985443" quat="0.446014910777 -0.229575296839 -0.856786671965 -0.119509335155">
       <freejoint name="f3_distal"/>
       <inertial pos="0 0 0.0103922415294" mass="0.0120289488311" diaginertia="5.86120759318e-07 5.86120759318e-07 4.52021440673e-07"/>
       <!-- f3_dip surface: cylinder R = 6.5 mm about the lateral axis -->
@@ -510,66 +511,68 @@
   <!-- biomorph configuration (plugin/README.md). Stiffness mu_t (N/m), mu_r (N m/rad);
        damping d_t (N s/m), d_r (N m s/rad); forces N; alpha (u,v) chart coordinates of
        geom1's / geom2's surface; psi (rad). Every contact is the thesis's bilateral
-       elastic spring (unilateral=false, slip=false): the controller keeps p_n >= fmin. With
-       unilateral=true the tips' tangential deflection built up while separated kicks back at
-       re-contact, and with slip=true as well the untensioned hand lets the ball slip out. -->
+       elastic spring (unilateral=false, slip=false): the controller keeps p_n >= fmin
+       (tests/control runs the hand with unilateral=true slip=true as well). preload = the
+       controller's first request fbar* at this pose (models/hand3_preload.json, from
+       `biomorph analyze models/hand3.xml --preload`): the hand starts in static equilibrium
+       with the grasp already squeezed, the motors at 0. -->
   <custom>
     <!-- finger 1: contacts -->
     <text name="biomorph:contact:f1_mcp"
-          data="geom1=f1_metacarpal_head geom2=f1_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
+          data="geom1=f1_metacarpal_head geom2=f1_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
     <text name="biomorph:contact:f1_pip"
-          data="geom1=f1_proximal_head geom2=f1_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
+          data="geom1=f1_proximal_head geom2=f1_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
     <text name="biomorph:contact:f1_dip"
-          data="geom1=f1_middle_head geom2=f1_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
+          data="geom1=f1_middle_head geom2=f1_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882937,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
     <text name="biomorph:contact:f1_tip"
-          data="geom1=f1_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.405579787673,-0.57922796534,-0.405579787673,0.57922796534 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
+          data="geom1=f1_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.308182394608,-0.440130072573,-0.483749459938,0.690865826973 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
     <!-- finger 1: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f1_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_palmar_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_dorsal_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_mcp_lateral_cw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_pip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_pip_extensor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_dip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f1_dip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=17.0560338 motor=f1_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=2.08848936 motor=f1_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=2.15111781 motor=f1_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=3.31057441 motor=f1_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=5.98131463 motor=f1_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.22348803 motor=f1_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=4.36752569 motor=f1_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.07096824 motor=f1_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- finger 2: contacts -->
     <text name="biomorph:contact:f2_mcp"
-          data="geom1=f2_metacarpal_head geom2=f2_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
+          data="geom1=f2_metacarpal_head geom2=f2_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
     <text name="biomorph:contact:f2_pip"
-          data="geom1=f2_proximal_head geom2=f2_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
+          data="geom1=f2_proximal_head geom2=f2_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
     <text name="biomorph:contact:f2_dip"
-          data="geom1=f2_middle_head geom2=f2_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
+          data="geom1=f2_middle_head geom2=f2_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882937,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
     <text name="biomorph:contact:f2_tip"
-          data="geom1=f2_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.29883623873,-0.0616284167162,0.704416026403,-0.640856382056 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
+          data="geom1=f2_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.444216159461,-0.198874285087,0.623038553787,-0.612326696217 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
     <!-- finger 2: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f2_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_palmar_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_dorsal_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_mcp_lateral_cw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_pip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_pip_extensor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_dip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f2_dip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=17.0560338 motor=f2_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=2.08848936 motor=f2_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=2.15111781 motor=f2_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=3.31057441 motor=f2_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=5.98131463 motor=f2_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.22348803 motor=f2_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=4.36752569 motor=f2_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.07096824 motor=f2_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- finger 3: contacts -->
     <text name="biomorph:contact:f3_mcp"
-          data="geom1=f3_metacarpal_head geom2=f3_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679"/>
+          data="geom1=f3_metacarpal_head geom2=f3_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
     <text name="biomorph:contact:f3_pip"
-          data="geom1=f3_proximal_head geom2=f3_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0"/>
+          data="geom1=f3_proximal_head geom2=f3_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
     <text name="biomorph:contact:f3_dip"
-          data="geom1=f3_middle_head geom2=f3_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0"/>
+          data="geom1=f3_middle_head geom2=f3_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882938,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
     <text name="biomorph:contact:f3_tip"
-          data="geom1=f3_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.704416026403,-0.640856382056,0.29883623873,-0.0616284167162 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0 alpha2=0,0 psi=0"/>
+          data="geom1=f3_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.75239855407,-0.63900435766,0.139289093849,0.0785391307568 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
     <!-- finger 3: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f3_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_palmar_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_dorsal_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_mcp_lateral_cw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_pip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_pip_extensor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_dip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=0 motor=f3_dip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=17.0560338 motor=f3_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=2.08848936 motor=f3_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=2.15111781 motor=f3_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=3.31057441 motor=f3_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=5.98131463 motor=f3_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.22348803 motor=f3_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=4.36752569 motor=f3_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.07096824 motor=f3_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- controller (controller/mujoco/controller_settings.h): computed torque on the object,
          the hand by the rolling constraints, internal forces by the barrier optimizer -->
-    <text name="biomorph:controller" data="object=object rate=1000 kp=400 kv=40 start=0.5 duration=2.5 translation=0,0,0.005 axis=0,0,1 angle_deg=10 kappa=0.5 internal=optimize"/>
+    <text name="biomorph:controller" data="object=object rate=1000 kp=1600 kv=80 start=0.5 duration=2.5 translation=0,0,0.005 axis=0,0,1 angle_deg=10 kappa=0.5 internal=optimize"/>
   </custom>
 </mujoco>

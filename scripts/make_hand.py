@@ -30,7 +30,9 @@ the configuration (alpha1, alpha2, psi) and checked by tests/models.
 """
 
 import argparse
+import json
 import math
+import os
 import sys
 
 # --------------------------------------------------------------------------------------------
@@ -92,6 +94,8 @@ param("pose", "theta_pip", 30 * DEG, "deg", "pip flexion, rolled from the straig
 param("pose", "theta_dip", 20 * DEG, "deg", "dip flexion, rolled from the straight finger", shown="20")
 param("pose", "delta_tip", 35 * DEG, "deg", "pad contact point: from the palmar direction toward the tip",
       shown="35")
+param("pose", "lateral_tip", 25 * DEG, "deg", "pad contact point: toward the pad's lateral (-y) side, so the contact "
+      "normal leaves the finger's flexion plane (at 0 the soft-finger hand Jacobian is singular)", shown="25")
 param("pose", "z_object", 0.10, "m", "object centre height above the floor")
 
 # Mass model.
@@ -121,8 +125,8 @@ param("tendons", "h_lateral", 11 * MM, "m", "lateral offset of the two abduction
 param("tendons", "w_lane", 3.5 * MM, "m", "lateral spacing of the pip and dip tendons from the mcp lane")
 param("tendons", "motor_range", 0.05, "m", "ctrl range of every motor (+-): pays out or pulls in 50 mm")
 param("controller", "control_rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (10 physics steps)")
-param("controller", "kp", 400.0, "1/s^2", "object pose gain: natural frequency 20 rad/s")
-param("controller", "kv", 40.0, "1/s", "object velocity gain: critically damped with kp")
+param("controller", "kp", 1600.0, "1/s^2", "object pose gain: natural frequency 40 rad/s (the tracking lag scales ~1/kp)")
+param("controller", "kv", 80.0, "1/s", "object velocity gain: critically damped with kp")
 param("controller", "traj_start", 0.5, "s", "hold the grasp for 0.5 s, then move")
 param("controller", "traj_duration", 2.5, "s", "minimum-jerk rest-to-rest motion")
 param("controller", "lift", 5 * MM, "m", "lift the ball 5 mm (+z)")
@@ -387,12 +391,14 @@ class Finger:
         self.bones = {}      # name -> Pose X_W_B
         self.contacts = []   # dicts
 
-    def build(self, base_radius, z_palm):
+    def build(self, base_radius, z_palm, base_tangential=0.0):
         g = P["tilt_metacarpal"]
         z_b = add(scale(-math.sin(g), self.e_r), scale(-math.cos(g), self.e_z))
         x_b = add(scale(-math.cos(g), self.e_r), scale(math.sin(g), self.e_z))
         y_b = self.e_t
-        base = add(scale(base_radius, self.e_r), (0.0, 0.0, z_palm))
+        # With a lateral pad contact the object centre lies off the finger's plane: the base moves
+        # along e_t too, so that the three fingers (120 degrees apart) share the object centre.
+        base = add(add(scale(base_radius, self.e_r), scale(base_tangential, self.e_t)), (0.0, 0.0, z_palm))
         X_W_M = Pose(columns(x_b, y_b, z_b), base)
         self.bones = {"metacarpal": X_W_M}
 
@@ -427,10 +433,10 @@ class Finger:
                          "distal", "distal_base", X_D_B, cylinder(R2), a1, a2, psi, "hinge")
 
         # Fingertip pad: a sphere at the tip of the distal bone; the contact point is delta_tip
-        # from the palmar direction toward the tip, on the chart's equator (poles lateral).
+        # from the palmar direction toward the tip and lateral_tip toward the -y pole (poles lateral).
         Rt = P["R_tip"]
         self.X_D_pad = Pose(PAD_AXES, (0.0, 0.0, P["L_distal"] - Rt))
-        self.alpha_pad = (P["delta_tip"], 0.0)
+        self.alpha_pad = (P["delta_tip"], P["lateral_tip"])
         C = X_W_D * self.X_D_pad * gauss_frame("sphere", (Rt,), self.alpha_pad)
         self.tip_point = C.p
         self.tip_normal = col(C.R, 2)   # pad's outward normal = into the object
@@ -530,10 +536,11 @@ def build_hand():
     probe = Finger(0, AZIMUTHS[0])
     probe.build(0.0, 0.0)
     radial = dot(probe.object_centre, probe.e_r)
+    tangential = dot(probe.object_centre, probe.e_t)
     base_radius = -radial
     z_palm = P["z_object"] - probe.object_centre[2]
     for f in fingers:
-        f.build(base_radius, z_palm)
+        f.build(base_radius, z_palm, -tangential)
     hand = dict(fingers=fingers, base_radius=base_radius, z_palm=z_palm,
                 object_centre=(0.0, 0.0, P["z_object"]))
     check_hand(hand)
@@ -1028,9 +1035,11 @@ def generate():
     w_('  <!-- biomorph configuration (plugin/README.md). Stiffness mu_t (N/m), mu_r (N m/rad);')
     w_('       damping d_t (N s/m), d_r (N m s/rad); forces N; alpha (u,v) chart coordinates of')
     w_('       geom1\'s / geom2\'s surface; psi (rad). Every contact is the thesis\'s bilateral')
-    w_('       elastic spring (unilateral=false, slip=false): the controller keeps p_n >= fmin. With')
-    w_('       unilateral=true the tips\' tangential deflection built up while separated kicks back at')
-    w_('       re-contact, and with slip=true as well the untensioned hand lets the ball slip out. -->')
+    w_('       elastic spring (unilateral=false, slip=false): the controller keeps p_n >= fmin')
+    w_('       (tests/control runs the hand with unilateral=true slip=true as well). preload = the')
+    w_('       controller\'s first request fbar* at this pose (models/hand3_preload.json, from')
+    w_('       `biomorph analyze models/hand3.xml --preload`): the hand starts in static equilibrium')
+    w_('       with the grasp already squeezed, the motors at 0. -->')
     w_('  <custom>')
     for f in fingers:
         w_('    <!-- finger %d: contacts -->' % f.index)
@@ -1044,13 +1053,16 @@ def generate():
                 % (f.name, num(P["R_tip"]), num(P["R_object"]), vec(tip_quat, ","),
                    num(P["tip_mu_t"]), num(P["tip_mu_r"]), num(td[0]), num(td[1]),
                    num(P["tip_friction"]), num(P["tip_fmin"]), num(P["tip_fmax"]), vec(f.alpha_pad, ",")))
+        preload = contact_preload("%s_tip" % f.name)
+        if preload:
+            data += " preload=%s" % preload
         w_('    <text name="biomorph:contact:%s_tip"' % f.name)
         w_('          data="%s"/>' % data)
         w_('    <!-- finger %d: tendons (k_t N/m, d_t N s/m, tensions N) -->' % f.index)
         for t in TENDONS:
             w_('    <text name="biomorph:tendon:%s_%s" data="stiffness=%s damping=%s rest_length=auto '
-               'preload=0 motor=%s_%s_motor tmin=%s tmax=%s"/>'
-               % (f.name, t[0], num(P["k_tendon"]), num(P["d_tendon"]), f.name, t[0],
+               'preload=%s motor=%s_%s_motor tmin=%s tmax=%s"/>'
+               % (f.name, t[0], num(P["k_tendon"]), num(P["d_tendon"]), tendon_preload("%s_%s" % (f.name, t[0])), f.name, t[0],
                   num(P["t_min"]), num(P["t_max"])))
     w_('    <!-- controller (controller/mujoco/controller_settings.h): computed torque on the object,')
     w_('         the hand by the rolling constraints, internal forces by the barrier optimizer -->')
@@ -1072,9 +1084,37 @@ def object_chart_quat(f):
     finger f's contact: x toward the contact point, poles along the finger's lateral axis, so the
     contact starts on the chart's equator at (0, 0), far from the poles."""
     x = scale(-1.0, f.tip_normal)
-    z = f.e_t
+    z = unit(sub(f.e_t, scale(dot(f.e_t, x), x)))  # the lateral axis made orthogonal to x
     y = cross(z, x)
     return quat_from_matrix(columns(x, y, z))
+
+
+# The reference equilibrium's forces (thesis eq. 2.47's fbar^): computed by the controller from
+# this very geometry (`biomorph analyze models/hand3.xml --preload > models/hand3_preload.json`),
+# so the hand starts in static equilibrium with the controller's first request instead of
+# unloaded. The distribution at the initial state does not depend on the preload itself, so one
+# regeneration after a geometry change settles it (tests/models checks the file is current).
+PRELOAD_PATH = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "models", "hand3_preload.json")
+PRELOAD = {"contacts": {}, "tendons": {}}
+
+
+def load_preload(path):
+    global PRELOAD
+    if path and os.path.exists(path):
+        with open(path, encoding="utf-8") as fh:
+            PRELOAD = json.load(fh)
+    else:
+        sys.stderr.write("make_hand.py: no preload file %s: the hand starts unloaded\n" % path)
+
+
+def contact_preload(name):
+    values = PRELOAD["contacts"].get(name)
+    return None if values is None else ",".join(repr(float("%.9g" % v)) for v in values)
+
+
+def tendon_preload(name):
+    value = PRELOAD["tendons"].get(name)
+    return "0" if value is None else repr(float("%.9g" % value))
 
 
 def contact_data(f, c, jd):
@@ -1089,7 +1129,11 @@ def contact_data(f, c, jd):
     parts.append("damping=%s,%s" % (num(jd[0]), num(jd[1])))
     parts.append("friction=%s fmin=%s fmax=%s" % (num(P["joint_friction"]), num(P["joint_fmin"]),
                                                  num(P["joint_fmax"])))
+    parts.append("unilateral=false slip=false")
     parts.append("alpha1=%s alpha2=%s psi=%s" % (vec(c["alpha1"], ","), vec(c["alpha2"], ","), num(c["psi"])))
+    preload = contact_preload("%s_%s" % (f.name, c["name"]))
+    if preload:
+        parts.append("preload=%s" % preload)
     return " ".join(parts)
 
 
@@ -1204,7 +1248,10 @@ def main():
     ap.add_argument("--table", action="store_true", help="print the parameter table (markdown)")
     ap.add_argument("--check-readme", metavar="MD",
                     help="exit 1 unless MD (models/README.md) contains the parameter table")
+    ap.add_argument("--preload", default=PRELOAD_PATH, metavar="JSON",
+                    help="preload forces from `biomorph analyze --preload` (default models/hand3_preload.json)")
     args = ap.parse_args()
+    load_preload(args.preload)
     if args.table:
         sys.stdout.write(markdown_table())
         return 0

@@ -11,14 +11,17 @@ namespace {
 // The object moves 5 mm up and turns 10 deg between t = 0.5 s and 3.0 s (models/hand3.xml,
 // biomorph:controller); 3.5 s are simulated.
 constexpr double kDuration = 3.5;
-// The first 0.3 s are the transient in which the springs take up the load that the initially
-// undeflected contacts do not carry yet (gravity acts from t = 0).
-constexpr double kTransient = 0.3;
-// Tracking bounds after the transient. The computed-torque loop has a natural frequency of
-// 20 rad/s (kp = 400); the residual error comes from the compliance of the contacts, which the
-// feed-forward ignores: a tip spring of 5e3 N/m under ~1 N of load change deflects ~0.2 mm.
-// The bound leaves a factor of ~2.5 over that (0.5 mm) and 1 degree for the rotation.
-constexpr double kPositionBound = 0.5e-3;   // m
+// No transient is excluded: the model starts in static equilibrium with the controller's first
+// request (its contacts and tendons carry that request as preload, models/hand3_preload.json), so
+// every bound and the tracking error are checked from the first control step on.
+constexpr double kTransient = 0.0;
+// Tracking bounds. The error is a lag that follows the reference velocity (it peaks mid-motion,
+// ~0.1 mm and ~0.36 deg with kp = 1600, kv = 80) and scales like 1/kp (kp = 400: 0.34 mm,
+// 1.27 deg; kp = 900: 0.17 mm, 0.62 deg): the computed torque treats the hand as rigid, and the
+// object (80 g, I = 2.5e-5 kg m^2) is light against the grasp's internal forces, so ~1e-4 N m of
+// unmodelled torque from the compliant contacts (the pad's torsion spring is 0.02 N m/rad) costs
+// I kp e, i.e. tenths of a degree. The bounds leave a factor of ~3 over the measured peaks.
+constexpr double kPositionBound = 0.3e-3;   // m
 constexpr double kOrientationBound = 1.0;   // deg
 
 void Print(const char* name, const ScenarioResult& r) {
@@ -30,10 +33,7 @@ void Print(const char* name, const ScenarioResult& r) {
       r.max_orientation_error_after_transient * 180.0 / M_PI, r.infeasible_updates);
 }
 
-// DISABLED: the closed loop on the default hand is not yet stable over the whole manipulation
-// (it holds for about 1 s, then a slowly growing oscillation of the object, ~7 Hz, diverges);
-// issue 4 stays open until these pass. Run them with --gtest_also_run_disabled_tests.
-TEST(HandManipulation, DISABLED_PlantForcesStayWithinEveryBound) {
+TEST(HandManipulation, PlantForcesStayWithinEveryBound) {
   const ScenarioResult r = RunHandScenario(HandModelPath(), kDuration, kTransient);
   Print("bilateral", r);
   EXPECT_FALSE(r.non_finite);
@@ -45,14 +45,21 @@ TEST(HandManipulation, DISABLED_PlantForcesStayWithinEveryBound) {
   EXPECT_LT(r.max_orientation_error_after_transient * 180.0 / M_PI, kOrientationBound);
 }
 
-TEST(HandManipulation, DISABLED_HoldsWithUnilateralAndSlipContacts) {
-  const std::string path = EditedHandModel("unilateral_slip", [](std::string xml) {
+TEST(HandManipulation, HoldsWithUnilateralAndSlipContacts) {
+  int edited = 0;
+  const std::string path = EditedHandModel("unilateral_slip", [&edited](std::string xml) {
+    for (size_t at = xml.find("unilateral=false slip=false"); at != std::string::npos;
+         at = xml.find("unilateral=false slip=false", at + 1)) {
+      ++edited;
+    }
     return ReplaceAll(xml, "unilateral=false slip=false", "unilateral=true slip=true");
   });
+  ASSERT_EQ(edited, 12) << "every contact of the hand gets both options";
+  const RemoveOnExit cleanup{path};
   const ScenarioResult r = RunHandScenario(path, kDuration, kTransient);
-  std::remove(path.c_str());
   Print("unilateral+slip", r);
   EXPECT_FALSE(r.non_finite);
+  EXPECT_NEAR(r.simulated, kDuration, 1e-6);
   EXPECT_GE(r.worst_contact, 0.0) << r.worst_contact_where;
   EXPECT_GE(r.worst_tendon, 0.0) << r.worst_tendon_where;
   EXPECT_EQ(r.separations, 0);

@@ -3,6 +3,7 @@
 // object's tracking error.
 #pragma once
 
+#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -32,6 +33,12 @@ inline std::string EditedHandModel(const std::string& tag, const std::function<s
   std::ofstream(path) << edit(text.str());
   return path;
 }
+
+// Removes an edited model file when it goes out of scope (also when a test throws).
+struct RemoveOnExit {
+  std::string path;
+  ~RemoveOnExit() { std::remove(path.c_str()); }
+};
 
 inline std::string ReplaceAll(std::string s, const std::string& from, const std::string& to) {
   for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);

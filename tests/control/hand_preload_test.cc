@@ -1,0 +1,100 @@
+// The default hand's preload (models/hand3_preload.json, written into models/hand3.xml by
+// scripts/make_hand.py) is the controller's first request at the initial pose, and with it the
+// plant starts in static equilibrium: the checks of issue 4 then need no start-up transient.
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+#include <nlohmann/json.hpp>
+
+#include "controller/mujoco/controller_settings.h"
+#include "controller/mujoco/hand_controller.h"
+#include "plugin/mujoco/plugin.h"
+#include "plugin/mujoco/query.h"
+#include "tests/control/hand_scenario.h"
+
+namespace biomorph {
+namespace {
+
+nlohmann::json ReadPreloadFile() {
+  std::ifstream in(std::string(BIOMORPH_MODEL_DIR) + "/hand3_preload.json");
+  EXPECT_TRUE(in.good()) << "models/hand3_preload.json is missing";
+  return nlohmann::json::parse(in);
+}
+
+// Regenerate with:  build/cli/biomorph analyze models/hand3.xml --preload > models/hand3_preload.json
+//                   /usr/bin/python3 scripts/make_hand.py --out models/hand3.xml
+TEST(HandPreload, IsTheControllersFirstRequestAtTheInitialPose) {
+  const std::string path = HandModelPath();
+  ModelPtr model = LoadModel(path);
+  const mjModel* m = model.get();
+  const PluginInstance& plugin = *FindInstance(m);
+  HandController controller(m, plugin, ReadControllerSettings(m, path));
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  controller.Reset(d);
+  controller.UpdateNow(m, d);
+  ASSERT_TRUE(controller.report().ok) << controller.report().message;
+  const nlohmann::json file = ReadPreloadFile();
+  const ContactJacobian& jac = controller.contact_jacobian();
+  const Eigen::VectorXd& fbar = controller.commanded();
+  ASSERT_EQ(file["contacts"].size(), plugin.contacts.size());
+  ASSERT_EQ(file["tendons"].size(), plugin.tendons.size());
+  for (size_t j = 0; j < plugin.contacts.size(); ++j) {
+    const ContactConfig& c = plugin.contacts[j].config;
+    const auto& stored = file["contacts"].at(c.name);
+    ASSERT_EQ(static_cast<int>(stored.size()), jac.row_count(static_cast<int>(j))) << c.name;
+    for (int k = 0; k < jac.row_count(static_cast<int>(j)); ++k) {
+      const double now = fbar(jac.row_offset(static_cast<int>(j)) + k);
+      EXPECT_NEAR(stored[k].get<double>(), now, 1e-6 * (1.0 + std::abs(now))) << c.name << " component " << k;
+      // The model carries the same numbers (9 significant digits) as the plugin's preload key.
+      const int component = jac.component(jac.row_offset(static_cast<int>(j)) + k);
+      EXPECT_NEAR(c.spring.preload(component), now, 1e-8 * (1.0 + std::abs(now))) << c.name << " component " << k;
+    }
+  }
+  for (size_t h = 0; h < plugin.tendons.size(); ++h) {
+    const TendonInstance& t = plugin.tendons[h];
+    const double now = fbar(jac.rows() + static_cast<int>(h));
+    EXPECT_NEAR(file["tendons"].at(t.config.name).get<double>(), now, 1e-6 * (1.0 + now)) << t.config.name;
+    EXPECT_NEAR(t.law.preload, now, 1e-8 * (1.0 + now)) << t.config.name;
+  }
+  mj_deleteData(d);
+}
+
+// The plant alone (motors at q = 0, no controller) at the initial pose: with the preload every
+// body's acceleration vanishes to the preload's rounding; without it gravity and nothing else acts
+// (the springs are undeflected and the tendons at rest length).
+TEST(HandPreload, ThePreloadedHandStartsInStaticEquilibrium) {
+  auto largest_acceleration = [](const std::string& path) {
+    ModelPtr model = LoadModel(path);
+    const mjModel* m = model.get();
+    mjData* d = mj_makeData(m);
+    mj_forward(m, d);
+    double largest = 0.0;
+    for (int i = 0; i < m->nv; ++i) largest = std::max(largest, std::abs(d->qacc[i]));
+    mj_deleteData(d);
+    return largest;
+  };
+  const double preloaded = largest_acceleration(HandModelPath());
+  int stripped = 0;
+  const std::string unloaded_path = EditedHandModel("unloaded", [&stripped](std::string xml) {
+    // Drop every preload key (contacts: " preload=a,b,...", tendons: " preload=t"): default 0.
+    for (size_t at = xml.find(" preload="); at != std::string::npos; at = xml.find(" preload=", at)) {
+      const size_t end = xml.find_first_of(" \"", at + 1);
+      xml.erase(at, end - at);
+      ++stripped;
+    }
+    return xml;
+  });
+  const RemoveOnExit cleanup{unloaded_path};
+  const double unloaded = largest_acceleration(unloaded_path);
+  EXPECT_EQ(stripped, 12 + 24);
+  EXPECT_GT(unloaded, 5.0) << "without the preload gravity accelerates the bodies (m/s^2)";
+  // Measured 3.3e-4 (a rotational dof): mostly the preload's 9-digit rounding in the XML (with 17
+  // digits it is 2.3e-5), ~1e-10 N m on a distal bone of I ~ 5e-7 kg m^2.
+  EXPECT_LT(preloaded, 1e-4 * unloaded) << "largest |qacc| with the preload";
+}
+
+}  // namespace
+}  // namespace biomorph
