@@ -1,5 +1,5 @@
 biomorph_add_test(control_unit_test
-  SOURCES controller_settings_test.cc force_margins_test.cc hand_preload_test.cc
+  SOURCES controller_settings_test.cc force_margins_test.cc hand_initial_state_test.cc
   LINK biomorph_controller
   LABELS unit)
 biomorph_add_test(control_hand_manipulation_test

@@ -1,9 +1,11 @@
-// The default hand's preload (models/hand3_preload.json, written into models/hand3.xml by
+// The default hand at its initial pose. Its preload (models/hand3_preload.json, written into models/hand3.xml by
 // scripts/make_hand.py) is the controller's first request at the initial pose, and with it the
 // plant starts in static equilibrium: the checks of issue 4 then need no start-up transient.
+#include <cstdio>
 #include <fstream>
 #include <string>
 
+#include <Eigen/SVD>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 #include <nlohmann/json.hpp>
@@ -94,6 +96,38 @@ TEST(HandPreload, ThePreloadedHandStartsInStaticEquilibrium) {
   // Measured 3.3e-4 (a rotational dof): mostly the preload's 9-digit rounding in the XML (with 17
   // digits it is 2.3e-5), ~1e-10 N m on a distal bone of I ~ 5e-7 kg m^2.
   EXPECT_LT(preloaded, 1e-4 * unloaded) << "largest |qacc| with the preload";
+}
+
+// Eq. 3.12 inverts the hand Jacobian A_h (the constrained contact components against the bones'
+// coordinates). With planar fingers whose pad contact normal lies in the flexion plane it is
+// singular: the spin constraint at the pad repeats what the abduction already fixes, and the
+// finger keeps a free motion (the pad rolling over the object in the flexion plane), which no
+// feedback on the object can hold. models/hand3.xml puts the pad contact 25 deg off that plane
+// (lateral_tip): the smallest singular value is then ~2.6e-3 of the largest (units m and rad;
+// exactly 0 at lateral_tip = 0, ~1e-3 after the hand settled under gravity).
+TEST(HandJacobian, IsWellConditionedAtTheInitialPose) {
+  const std::string path = HandModelPath();
+  ModelPtr model = LoadModel(path);
+  const mjModel* m = model.get();
+  const PluginInstance& plugin = *FindInstance(m);
+  HandController controller(m, plugin, ReadControllerSettings(m, path));
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  ContactJacobian jacobian(m, plugin);
+  Eigen::MatrixXd Jc(jacobian.rows(), m->nv);
+  jacobian.Compute(m, d, Jc);
+  Eigen::MatrixXd A_h(jacobian.rows(), jacobian.rows());
+  int k = 0;
+  for (int i = 0; i < m->nv; ++i) {
+    if (i >= controller.object_dof() && i < controller.object_dof() + 6) continue;
+    A_h.col(k++) = Jc.col(i);
+  }
+  ASSERT_EQ(k, jacobian.rows()) << "square hand Jacobian";
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A_h);
+  const double ratio = svd.singularValues().minCoeff() / svd.singularValues().maxCoeff();
+  std::printf("hand Jacobian: smallest / largest singular value = %.3g\n", ratio);
+  EXPECT_GT(ratio, 1e-3);
+  mj_deleteData(d);
 }
 
 }  // namespace
