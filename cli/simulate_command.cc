@@ -190,7 +190,13 @@ int RunSimulate(const SimulateOptions& o) {
                                         t.constants->config.tmax};
       }
     }
-    if (status) status->set_tracking_error(controller ? controller->report().position_error : NAN);
+    if (status) {
+      if (controller) {
+        status->set_tracking_error(controller->report().position_error, controller->report().orientation_error);
+      } else {
+        status->set_tracking_error(NAN);
+      }
+    }
     return renderer->Render(m, d);
   };
 
@@ -239,9 +245,17 @@ int RunSimulate(const SimulateOptions& o) {
   const double wall = seconds_since(wall_start);
   if (monitor.non_finite()) {
     // MuJoCo resets the state after a non-finite acceleration: the step that started at
-    // time_before_step is where it diverged.
+    // time_before_step is where it diverged. The log up to there is kept (it is what explains the
+    // divergence); the video is not.
+    std::string kept = "no video or log was kept";
+    if (log) {
+      log->Close({{"model", o.model}, {"timestep", m->opt.timestep}, {"steps", step}, {"log_every", log_every},
+                  {"duration", time_before_step}, {"controller", controller != nullptr},
+                  {"diverged_at", time_before_step}});
+      kept = "no video was kept; the log up to it is " + log_path;
+    }
     throw CliError(kExitRuntime, "the simulation diverged (non-finite state) in the step from t = " +
-                                     std::to_string(time_before_step) + " s; no video or log was kept");
+                                     std::to_string(time_before_step) + " s; " + kept);
   }
   if (!o.snapshot.empty()) WritePng(o.snapshot, draw(), renderer->width(), renderer->height());
   if (sink) sink->Close();

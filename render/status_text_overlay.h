@@ -10,16 +10,21 @@
 
 namespace biomorph {
 
-// "t = 1.234 s" or "t = 1.234 s   tracking error = 2.5e-03" (error printed with 2 significant
-// digits in scientific notation; omitted when NaN).
-std::string FormatStatusLine(double time, double tracking_error);
+// "t = 1.234 s" or "t = 1.234 s   tracking error 0.096 mm, 0.36 deg" (position error in metres,
+// orientation error in radians, printed in mm and degrees; the error part is omitted when the
+// position error is NaN, the orientation part when it is NaN).
+std::string FormatStatusLine(double time, double position_error,
+                             double orientation_error = std::numeric_limits<double>::quiet_NaN());
 
 class StatusTextOverlay : public Overlay {
  public:
   explicit StatusTextOverlay(int gridpos = mjGRID_TOPLEFT) : gridpos_(gridpos) {}
 
-  // Set before each Render; NaN hides the error part.
-  void set_tracking_error(double e) { tracking_error_ = e; }
+  // Set before each Render (metres, radians); NaN hides the error part.
+  void set_tracking_error(double position, double orientation = std::numeric_limits<double>::quiet_NaN()) {
+    position_error_ = position;
+    orientation_error_ = orientation;
+  }
   // An extra line under the status line (empty: none).
   void set_extra(std::string text) { extra_ = std::move(text); }
 
@@ -27,7 +32,8 @@ class StatusTextOverlay : public Overlay {
 
  private:
   int gridpos_;
-  double tracking_error_ = std::numeric_limits<double>::quiet_NaN();
+  double position_error_ = std::numeric_limits<double>::quiet_NaN();
+  double orientation_error_ = std::numeric_limits<double>::quiet_NaN();
   std::string extra_;
 };
 

@@ -65,7 +65,10 @@ class HandController {
   // Runs one control update if one is due at d->time (the rate in the settings); writes the motor
   // commands into d->ctrl. Returns true if it updated. Never writes a non-finite command.
   bool Update(const mjModel* m, mjData* d);
-  // Runs an update now, whatever the schedule.
+  // Runs an update now, whatever the schedule. It reads d's mass matrix, bias forces, Jacobians
+  // and the plugin's contact frames as mj_forward (or mjcb_control inside mj_step) leaves them:
+  // after a bare mj_step those describe the state before the last integration, so call
+  // mj_forward(m, d) first (driving the update from a stale state destabilises the loop).
   void UpdateNow(const mjModel* m, mjData* d);
 
   const ControlReport& report() const { return report_; }

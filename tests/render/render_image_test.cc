@@ -346,7 +346,8 @@ TEST(Overlays, StatusTextChangesOnlyTheTopRows) {
   EXPECT_GT(changed_top_left, 50);
   EXPECT_EQ(changed_elsewhere, 0);
   EXPECT_EQ(FormatStatusLine(1.25, std::nan("")), "t = 1.250 s");
-  EXPECT_EQ(FormatStatusLine(0.5, 2.5e-3), "t = 0.500 s   tracking error = 2.5e-03");
+  EXPECT_EQ(FormatStatusLine(0.5, 2.5e-3), "t = 0.500 s   tracking error 2.500 mm");
+  EXPECT_EQ(FormatStatusLine(0.5, 9.6e-5, M_PI / 180.0 * 0.36), "t = 0.500 s   tracking error 0.096 mm, 0.36 deg");
 }
 
 }  // namespace
