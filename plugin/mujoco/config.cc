@@ -291,7 +291,7 @@ ContactConfig ReadContact(const mjModel* m, const Element& e, const std::string&
   e.CheckKeys({"geom1", "geom2", "surface1", "surface2", "params1", "params2", "pos1", "quat1",
                "pos2", "quat2", "type", "hinge_axis", "stiffness", "damping", "preload",
                "friction", "fmin", "fmax", "alpha1", "alpha2", "psi", "unilateral", "slip",
-               "tolerance"});
+               "passive_rolling", "tolerance"});
   ContactConfig c;
   c.name = name;
   c.element = e.element();
@@ -369,6 +369,7 @@ ContactConfig ReadContact(const mjModel* m, const Element& e, const std::string&
   }
   s.unilateral = e.Bool("unilateral", false);
   s.slip = e.Bool("slip", false);
+  c.passive_rolling = e.Bool("passive_rolling", false);
   if (e.Has("tolerance")) {
     c.tolerance = e.Scalar("tolerance");
     if (!(c.tolerance > 0.0)) e.Fail("tolerance", e.Raw("tolerance"), "must be positive");

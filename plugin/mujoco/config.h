@@ -52,6 +52,9 @@ struct ContactConfig {
   bool has_alpha[2] = {false, false};
   Vec2 alpha[2] = {Vec2::Zero(), Vec2::Zero()};
   bool has_psi = false;
+  // The anchors' rolling advance does no work on the spring (passive.cc, RemoveRollingWork): the
+  // energy never rises, and a pressed, sheared contact creeps. Off: Montana's exact rolling.
+  bool passive_rolling = false;
   double psi = 0.0;
   double tolerance = 1e-4;  // max distance between the two initial contact points (m)
 };

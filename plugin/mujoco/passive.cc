@@ -98,6 +98,78 @@ void StoreRates(mjtNum* s, const ContactCoordinateRates& rates) {
   s[kEtaDot + 4] = rates.psi_dot;
 }
 
+using Vec5 = Eigen::Matrix<double, 5, 1>;  // packed contact coordinates (alpha_f, alpha_o, psi)
+
+// The spring's elastic energy at deflection dx (constrained components, as EvaluateVirtualSpring
+// reports it).
+double SpringEnergy(const VirtualSpringParameters& p, const Vec6& deflection) {
+  const Vec6 mask = ConstraintMask(p);
+  Vec6 stiffness;
+  stiffness << p.mu_t, p.mu_t, p.mu_t, p.mu_r, p.mu_r, p.mu_r;
+  const Vec6 dx = mask.cwiseProduct(deflection);
+  return 0.5 * dx.dot(stiffness.cwiseProduct(dx)) - mask.cwiseProduct(p.preload).dot(dx);
+}
+
+// The spring's energy with the anchors at eta and the bodies where they are.
+double EnergyAt(const ContactInstance& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+                const ContactCoordinates& eta) {
+  const RigidTransform X_W_Cf = FrameOf(X_W_Sf, ci.surface[0]->Geometry(eta.alpha_f));
+  const RigidTransform X_W_Co = FrameOf(X_W_So, ci.surface[1]->Geometry(eta.alpha_o));
+  return SpringEnergy(ci.config.spring, ContactDeflection(X_W_Cf, X_W_Co, eta.psi));
+}
+
+// passive_rolling (plugin/README.md). Montana's equations assume touching surfaces: with the
+// contact pressed by h and sheared, advancing the anchors by their rates changes the spring's
+// energy at fixed body poses (by ~K h |w| |t| dt), energy that no force paid for. A rise is
+// removed by moving the coordinates eta = (alpha_f, alpha_o, psi) back along the gradient of that
+// energy (forward differences, at most two first-order steps, each no longer than the rolling
+// step itself): the advance then does no work, to second order. Nothing changes when the
+// surfaces touch or the spring is relaxed; a pressed, sheared contact creeps instead (~h / R per
+// unit rolled for a ball on a plane).
+void RemoveRollingWork(const ContactInstance& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+                       double energy_before, const ContactCoordinates& before, ContactCoordinates* eta) {
+  auto pack = [](const ContactCoordinates& e) {
+    Vec5 x;
+    x << e.alpha_f, e.alpha_o, e.psi;
+    return x;
+  };
+  auto unpack = [](const Vec5& x) {
+    ContactCoordinates e;
+    e.alpha_f = x.head<2>();
+    e.alpha_o = x.segment<2>(2);
+    e.psi = x(4);
+    return e;
+  };
+  const Vec5 x0 = pack(before);
+  Vec5 x = pack(*eta);
+  const double rolling_step = (x - x0).norm();
+  if (!(rolling_step > 0.0)) return;
+  double energy = EnergyAt(ci, X_W_Sf, X_W_So, unpack(x));
+  for (int iteration = 0; iteration < 2; ++iteration) {
+    const double rise = energy - energy_before;
+    if (!(rise > 0.0)) break;
+    const double h = 1e-7;
+    Vec5 gradient;
+    for (int k = 0; k < 5; ++k) {
+      Vec5 xk = x;
+      xk(k) += h;
+      gradient(k) = (EnergyAt(ci, X_W_Sf, X_W_So, unpack(xk)) - energy) / h;
+    }
+    const double g2 = gradient.squaredNorm();
+    if (!(g2 > 0.0) || !std::isfinite(g2)) break;
+    Vec5 step = (rise / g2) * gradient;
+    const double length = step.norm();
+    if (length > rolling_step) step *= rolling_step / length;
+    // Kept only if it lowers the energy (a rise of the normal spring, which sliding the anchors
+    // cannot undo to first order, is left alone rather than traded for a shear).
+    const double lowered = EnergyAt(ci, X_W_Sf, X_W_So, unpack(x - step));
+    if (!(lowered < energy)) break;
+    x -= step;
+    energy = lowered;
+  }
+  *eta = unpack(x);
+}
+
 void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjtNum* s,
                      double dt) {
   const ContactConfig& c = ci.config;
@@ -140,9 +212,15 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
     twist(4) -= free(4) * s[kDeflection + 4] / dt;
     ContactCoordinateRates rates;
     if (MontanaRates(gf, go, eta.psi, twist, ci.montana, &rates) == ContactKinematicsStatus::kOk) {
+      const ContactCoordinates before = eta;
       eta.alpha_f += dt * rates.alpha_f_dot;
       eta.alpha_o += dt * rates.alpha_o_dot;
       eta.psi += dt * rates.psi_dot;
+      if (c.passive_rolling) {
+        const double energy_before =
+            SpringEnergy(c.spring, ContactDeflection(X_W_Lf, X_W_Lo, before.psi));
+        RemoveRollingWork(ci, X_W_Sf, X_W_So, energy_before, before, &eta);
+      }
     }
     const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
     const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);

@@ -85,6 +85,19 @@ TEST(PluginAllocation, NoOperatorNewWhileAUnilateralContactIsOpen) {
   EXPECT_EQ(CountNewsWhileStepping(path, mjINT_EULER, 0.3), 0);
 }
 
+TEST(PluginAllocation, NoOperatorNewWithPassiveRolling) {
+  // The saddle pressed by its tendons: the energy projection of the rolling advance runs.
+  std::ifstream in(test::ModelPath("saddle_joint.xml"));
+  std::stringstream xml;
+  xml << in.rdbuf();
+  const std::string text = xml.str();
+  const size_t data = text.find("data=\"", text.find("biomorph:contact:"));
+  ASSERT_NE(data, std::string::npos);
+  const std::string path = test::WriteModel(
+      "saddle_passive_alloc.xml", text.substr(0, data + 6) + "passive_rolling=true " + text.substr(data + 6));
+  EXPECT_EQ(CountNewsWhileStepping(path, mjINT_EULER), 0);
+}
+
 TEST(PluginAllocation, CounterSeesAllocations) {  // the replaced operator new is in effect
   const long before = g_news.load();
   std::vector<int>* v = new std::vector<int>(100);

@@ -334,6 +334,8 @@ TEST(PluginConfigError, UnknownKeyBadNumberAndBadEnums) {
   ExpectNames(ErrorOf("axis_rolling.xml", c), "axis_rolling.xml", "hinge_axis", "\"x\"");
   c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 unilateral=yes";
   ExpectNames(ErrorOf("bad_bool.xml", c), "bad_bool.xml", "unilateral", "\"yes\"");
+  c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 passive_rolling=on";
+  ExpectNames(ErrorOf("bad_passive.xml", c), "bad_passive.xml", "passive_rolling", "\"on\"");
   c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 stiffness=1,1";
   ExpectNames(ErrorOf("twice.xml", c), "twice.xml", "stiffness", "twice");
   c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 junk";

@@ -5,17 +5,21 @@
 // semi-implicit Euler dissipative (a lightly damped stiff mode would show Euler's O(h) energy
 // oscillation instead).
 //
-// Round-off holds exactly for contacts on a plane (sphere, ellipsoid). Compressed contacts
-// between two curved surfaces (the hinge and the saddle, pressed by their tendons' preloads by
-// delta = 0.5-0.8 mm) are checked against a looser, stated bound: the thesis's rolling
-// kinematics (Montana's equations for touching surfaces) make the anchors follow a rolling whose
-// pivot lies a depth h = delta k_o / (k_f + k_o) below F's anchor; with a tangential deflection
-// t the elastic force then does the work K h w.(t x n) on that rolling (zero for a plane: the
-// pivot is O's anchor and t is tiny; zero for h = 0, which would need o's parallel surface in
-// Montana's equations and make a pressed ball roll with radius R - delta). Measured: at most
-// 4e-12 of the energy in one step, during slow oscillations.
+// With the contacts' passive_rolling option (plugin/README.md) round-off holds for every scene.
+// Without it (the default, Montana's exact rolling) it holds for contacts on a plane (sphere,
+// ellipsoid), while compressed contacts between two curved surfaces (the hinge and the saddle,
+// pressed by their tendons' preloads by delta = 0.5-0.8 mm) meet only a looser, stated bound:
+// Montana's equations assume touching surfaces, and with the contact pressed by h and sheared
+// by t the rolling anchors change the spring's energy at fixed body poses by ~K h |w| |t| dt.
+// That is a power, not an integration error: the one-step rise halves with the timestep
+// (saddle: 1.8e-14, 9.4e-15, 4.8e-15 J at dt = 1e-4, 5e-5, 2.5e-5 s), and it shows when the
+// bodies are nearly at rest, where it is linear in the speed and the damping quadratic.
+// Measured: at most 2.6e-12 of the energy in one step.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -36,9 +40,28 @@ double TotalEnergy(const mjModel* m, mjData* d, const PluginInstance& p) {
 
 // relative_bound: largest allowed one-step rise as a fraction of the energy scale (round-off:
 // 1e-12, a sum of terms of that size accumulated over one step's arithmetic).
+// The scene `file` with passive_rolling=true on every contact, written to the test's temporary
+// directory; returns its path.
+std::string WithPassiveRolling(const std::string& file) {
+  std::ifstream in(test::ModelPath(file));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  int edited = 0;
+  for (size_t at = xml.find("biomorph:contact:"); at != std::string::npos; at = xml.find("biomorph:contact:", at + 1)) {
+    const size_t data = xml.find("data=\"", at);
+    if (data == std::string::npos) break;
+    xml.insert(data + 6, "passive_rolling=true ");
+    ++edited;
+  }
+  EXPECT_GT(edited, 0) << file;
+  return test::WriteModel("passive_" + file, xml);
+}
+
 void CheckEnergyNeverRises(const std::string& file, double motor, double seconds,
-                           double relative_bound = 1e-12) {
-  ModelPtr model = LoadModel(test::ModelPath(file));
+                           double relative_bound = 1e-12, bool passive_rolling = false) {
+  const std::string path = passive_rolling ? WithPassiveRolling(file) : test::ModelPath(file);
+  ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   m->opt.enableflags |= mjENBL_ENERGY;  // mj_energyPos / mj_energyVel compute only when enabled
   const PluginInstance& p = *FindInstance(m);
@@ -64,8 +87,8 @@ void CheckEnergyNeverRises(const std::string& file, double motor, double seconds
     E = next;
   }
   const double bound = relative_bound * scale;
-  std::printf("%s: E0 = %.6e J, E_end = %.6e J, largest one-step rise %.3e J (bound %.1e J)\n",
-              file.c_str(), E0, E, max_rise, bound);
+  std::printf("%s%s: E0 = %.6e J, E_end = %.6e J, largest one-step rise %.3e J (bound %.1e J)\n",
+              file.c_str(), passive_rolling ? " (passive_rolling)" : "", E0, E, max_rise, bound);
   EXPECT_LT(E, E0 - 1e-3 * std::abs(E0));  // it did dissipate
   EXPECT_LE(max_rise, bound);
 }
@@ -73,6 +96,13 @@ void CheckEnergyNeverRises(const std::string& file, double motor, double seconds
 TEST(PluginEnergy, NeverRisesBeyondRoundOffOnAPlane) {
   CheckEnergyNeverRises("sphere_plane.xml", 0.0, 1.0);     // rolling about two axes + spin
   CheckEnergyNeverRises("ellipsoid_plane.xml", 0.0, 1.0);  // torsion, joint damping
+}
+
+TEST(PluginEnergy, WithPassiveRollingNeverRisesBeyondRoundOffAnywhere) {
+  CheckEnergyNeverRises("rolling_hinge.xml", 0.001, 1.0, 1e-12, true);
+  CheckEnergyNeverRises("saddle_joint.xml", 0.0, 1.0, 1e-12, true);
+  CheckEnergyNeverRises("sphere_plane.xml", 0.0, 1.0, 1e-12, true);
+  CheckEnergyNeverRises("ellipsoid_plane.xml", 0.0, 1.0, 1e-12, true);
 }
 
 TEST(PluginEnergy, CompressedCurvedContactsStayWithinTheStatedBound) {

@@ -4,6 +4,9 @@
 // contact is run beside it and its slip printed (not asserted).
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -49,6 +52,30 @@ RollResult Roll(const mjModel* m, mjData* d, double revolutions) {
   r.distance = d->qpos[0] - x0;
   r.angle = angle;
   return r;
+}
+
+// With passive_rolling the anchors' advance does no work, and a pressed ball driven by a torque
+// creeps instead: the energy-neutral rolling pivots inside the compressed band, so the slip lies
+// between 0 and the compression over the radius (delta / R ~ 1.5e-3 here; measured ~5e-4, all of
+// it while the torque shears the contact).
+TEST(SphereRolling, PassiveRollingCreepsLessThanTheCompressionOverTheRadius) {
+  const double R = 0.02;
+  std::ifstream in(test::ModelPath("sphere_plane.xml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string xml = test::Substitute(text.str(), "geom1=floor geom2=ball", "passive_rolling=true geom1=floor geom2=ball");
+  ASSERT_NE(xml.find("passive_rolling=true"), std::string::npos);
+  ModelPtr model = LoadModel(test::WriteModel("sphere_plane_passive.xml", xml));
+  DataPtr d = MakeData(model.get());
+  const PluginInstance& p = *FindInstance(model.get());
+  mj_forward(model.get(), d.get());
+  const RollResult r = Roll(model.get(), d.get(), 10.5);
+  const double delta = -GetContact(p, d.get(), 0).deflection()(2);  // compression under the ball's weight
+  ASSERT_GT(delta, 0.0);
+  const double creep = (R * r.angle - r.distance) / r.distance;
+  std::printf("passive_rolling: creep %.3e of the distance, delta / R = %.3e\n", creep, delta / R);
+  EXPECT_GT(creep, 1e-6) << "the exact rolling's no-creep would mean the option did nothing";
+  EXPECT_LT(creep, delta / R);
 }
 
 TEST(SphereRolling, DistanceEqualsRadiusTimesAngleWithoutCreep) {

@@ -1,0 +1,29 @@
+<!-- A sphere rolling on a plane through one biomorph rolling contact (virtual spring).
+     Units: m, kg, s, N; stiffness N/m and N m/rad, damping N s/m and N m s/rad.
+     Sphere: R = 0.02 m, 30 g. The contact's surface frame on the sphere is turned so that the
+     sphere chart's equator is the great circle the sphere rolls along when it turns about the
+     world y axis (quat2 maps the chart's pole axis z onto the geom's y axis): the rolling path
+     stays far from the chart's poles.
+     The geoms keep condim="6" so that the same file, loaded WITHOUT the plugin, rolls on
+     MuJoCo's own soft contact (tests/plugin/sphere_rolling_test.cc compares the two); with the
+     plugin attached, MuJoCo's contact between ball and floor is filtered out. -->
+<mujoco model="sphere_plane">
+  <option timestep="1e-4" integrator="Euler"/>
+  <!-- 4 (header) + 38 (one contact) -->
+  <size nuserdata="42"/>
+  <worldbody>
+    <light pos="0 0 1" dir="0 0 -1"/>
+    <geom name="floor" type="plane" size="2 0.5 0.01" condim="6" friction="1 0.001 0.00001"/>
+    <body name="ball" pos="0 0 0.02">
+      <freejoint name="ball_free"/>
+      <geom name="ball" type="sphere" size="0.02" mass="0.03" condim="6"
+            friction="1 0.001 0.00001"/>
+    </body>
+  </worldbody>
+  <custom>
+    <!-- mu_t = 1e4 N/m (normal deflection under gravity 3e-5 m), mu_r = 0.1 N m/rad on the spin;
+         damping d/mu >= timestep keeps explicit Euler dissipative. -->
+    <text name="biomorph:contact:ball_floor"
+          data="passive_rolling=true geom1=floor geom2=ball quat2=0.5,-0.5,-0.5,-0.5 stiffness=1e4,0.1 damping=2,2e-4"/>
+  </custom>
+</mujoco>
