@@ -1,80 +1,31 @@
 #include "controller/mujoco/controller_settings.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
-#include <map>
-#include <sstream>
 #include <vector>
 
 #include "plugin/mujoco/config.h"
+#include "plugin/mujoco/config_element.h"
 
 namespace biomorph {
 namespace {
 
 constexpr const char* kElement = "biomorph:controller";
 
-// The key=value pairs of the element, consumed key by key; leftovers are unknown keys.
-class Pairs {
- public:
-  Pairs(const std::string& path, const std::string& data) : path_(path) {
-    std::istringstream in(data);
-    std::string token;
-    while (in >> token) {
-      const auto eq = token.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == token.size()) {
-        Fail("", token, "is not a key=value pair");
-      }
-      if (!pairs_.emplace(token.substr(0, eq), token.substr(eq + 1)).second) {
-        Fail(token.substr(0, eq), token.substr(eq + 1), "is given twice");
-      }
-    }
+// A number of the element (fallback when absent) that must be above min (or at least min).
+double Number(const ConfigElement& e, const std::string& key, double fallback, double min, bool min_inclusive) {
+  if (!e.Has(key)) return fallback;
+  const double x = e.Scalar(key);
+  if (min_inclusive ? x < min : x <= min) {
+    e.Fail(key, e.Raw(key), std::string("must be ") + (min_inclusive ? ">= " : "> ") + std::to_string(min));
   }
-  [[noreturn]] void Fail(const std::string& key, const std::string& value, const std::string& why) const {
-    throw ConfigError(ConfigMessage(path_, kElement, key, value, why));
-  }
-  bool Take(const std::string& key, std::string* value) {
-    auto it = pairs_.find(key);
-    if (it == pairs_.end()) return false;
-    *value = it->second;
-    pairs_.erase(it);
-    return true;
-  }
-  double Number(const std::string& key, double fallback, double min, bool min_inclusive) {
-    std::string text;
-    if (!Take(key, &text)) return fallback;
-    return Parse(key, text, min, min_inclusive);
-  }
-  Vec3 Vector(const std::string& key, const Vec3& fallback) {
-    std::string text;
-    if (!Take(key, &text)) return fallback;
-    std::vector<double> values;
-    std::stringstream in(text);
-    std::string part;
-    while (std::getline(in, part, ',')) values.push_back(Parse(key, part, -INFINITY, true));
-    if (values.size() != 3) Fail(key, text, "must be three comma-separated numbers");
-    return Vec3(values[0], values[1], values[2]);
-  }
-  void CheckNoneLeft() const {
-    if (!pairs_.empty()) Fail(pairs_.begin()->first, pairs_.begin()->second, "is not a controller key");
-  }
+  return x;
+}
 
- private:
-  double Parse(const std::string& key, const std::string& text, double min, bool min_inclusive) const {
-    errno = 0;
-    char* end = nullptr;
-    const double x = std::strtod(text.c_str(), &end);
-    if (end == text.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(x)) {
-      Fail(key, text, "is not a finite number");
-    }
-    if (min_inclusive ? x < min : x <= min) {
-      Fail(key, text, std::string("must be ") + (min_inclusive ? ">= " : "> ") + std::to_string(min));
-    }
-    return x;
-  }
-  std::string path_;
-  std::map<std::string, std::string> pairs_;
-};
+Vec3 Vector3(const ConfigElement& e, const std::string& key, const Vec3& fallback) {
+  if (!e.Has(key)) return fallback;
+  const std::vector<double> v = e.Vector(key, 3, "three comma-separated numbers");
+  return Vec3(v[0], v[1], v[2]);
+}
 
 int FindElement(const mjModel* m) {
   for (int i = 0; i < m->ntext; ++i) {
@@ -92,36 +43,36 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   if (id < 0) {
     throw ConfigError(ConfigMessage(model_path, kElement, "", "", "is missing (add <custom><text name=\"biomorph:controller\" data=\"object=...\"/>)"));
   }
-  Pairs pairs(model_path, std::string(m->text_data + m->text_adr[id], m->text_size[id] > 0 ? m->text_size[id] - 1 : 0));
+  const ConfigElement e(model_path, kElement,
+                        std::string(m->text_data + m->text_adr[id], m->text_size[id] > 0 ? m->text_size[id] - 1 : 0));
+  e.CheckKeys({"object", "rate", "kp", "kv", "start", "duration", "translation", "axis", "angle_deg", "kappa",
+               "beta", "jdot_step", "internal", "warm_start"});
   ControllerSettings s;
-  if (!pairs.Take("object", &s.object)) pairs.Fail("object", "", "is required: the manipulated body's name");
-  s.rate = pairs.Number("rate", s.rate, 0.0, false);
-  s.kp = pairs.Number("kp", s.kp, 0.0, true);
-  s.kv = pairs.Number("kv", s.kv, 0.0, true);
-  s.trajectory.start = pairs.Number("start", s.trajectory.start, 0.0, true);
-  s.trajectory.duration = pairs.Number("duration", s.trajectory.duration, 0.0, false);
-  s.trajectory.translation_W = pairs.Vector("translation", s.trajectory.translation_W);
-  s.trajectory.axis_B = pairs.Vector("axis", s.trajectory.axis_B);
-  if (s.trajectory.axis_B.norm() < 1e-12) pairs.Fail("axis", "0,0,0", "must be a non-zero vector");
-  s.trajectory.angle = pairs.Number("angle_deg", 0.0, -INFINITY, true) * M_PI / 180.0;
-  s.kappa = pairs.Number("kappa", s.kappa, 0.0, false);
-  s.beta = pairs.Number("beta", s.beta, 0.0, true);
-  s.jdot_step = pairs.Number("jdot_step", s.jdot_step, 0.0, false);
-  std::string text;
-  if (pairs.Take("internal", &text)) {
+  if (!e.Has("object")) e.Missing("object", "the manipulated body's name");
+  s.object = e.Raw("object");
+  s.rate = Number(e, "rate", s.rate, 0.0, false);
+  s.kp = Number(e, "kp", s.kp, 0.0, true);
+  s.kv = Number(e, "kv", s.kv, 0.0, true);
+  s.trajectory.start = Number(e, "start", s.trajectory.start, 0.0, true);
+  s.trajectory.duration = Number(e, "duration", s.trajectory.duration, 0.0, false);
+  s.trajectory.translation_W = Vector3(e, "translation", s.trajectory.translation_W);
+  s.trajectory.axis_B = Vector3(e, "axis", s.trajectory.axis_B);
+  if (s.trajectory.axis_B.norm() < 1e-12) e.Fail("axis", e.Raw("axis"), "must be a non-zero vector");
+  s.trajectory.angle = Number(e, "angle_deg", 0.0, -INFINITY, true) * M_PI / 180.0;
+  s.kappa = Number(e, "kappa", s.kappa, 0.0, false);
+  s.beta = Number(e, "beta", s.beta, 0.0, true);
+  s.jdot_step = Number(e, "jdot_step", s.jdot_step, 0.0, false);
+  if (e.Has("internal")) {
+    const std::string& text = e.Raw("internal");
     if (text == "optimize") {
       s.internal = InternalForceMode::kOptimize;
     } else if (text == "zero") {
       s.internal = InternalForceMode::kZero;
     } else {
-      pairs.Fail("internal", text, "must be optimize or zero");
+      e.Fail("internal", text, "must be optimize or zero");
     }
   }
-  if (pairs.Take("warm_start", &text)) {
-    if (text != "true" && text != "false") pairs.Fail("warm_start", text, "must be true or false");
-    s.warm_start = text == "true";
-  }
-  pairs.CheckNoneLeft();
+  s.warm_start = e.Bool("warm_start", s.warm_start);
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <utility>
 
+#include "plugin/mujoco/config_element.h"
 #include "plugin/surfaces/surfaces.h"
 
 namespace biomorph {
@@ -29,21 +30,6 @@ bool StartsWith(const std::string& s, const char* prefix) {
   return s.compare(0, std::strlen(prefix), prefix) == 0;
 }
 
-std::vector<std::string> Split(const std::string& s, char separator) {
-  std::vector<std::string> parts;
-  std::string current;
-  for (char c : s) {
-    if (c == separator) {
-      parts.push_back(current);
-      current.clear();
-    } else {
-      current += c;
-    }
-  }
-  parts.push_back(current);
-  return parts;
-}
-
 const char* GeomTypeName(int type) {
   switch (type) {
     case mjGEOM_PLANE: return "plane";
@@ -58,108 +44,7 @@ const char* GeomTypeName(int type) {
   }
 }
 
-// The key=value pairs of one element, with the helpers that validate and convert them.
-class Element {
- public:
-  Element(std::string model_path, std::string element, const std::string& data)
-      : model_path_(std::move(model_path)), element_(std::move(element)) {
-    std::istringstream in(data);
-    std::string token;
-    while (in >> token) {
-      const auto eq = token.find('=');
-      if (eq == std::string::npos || eq == 0) {
-        Fail("", token, "is not a key=value pair");
-      }
-      const std::string key = token.substr(0, eq);
-      const std::string value = token.substr(eq + 1);
-      if (value.empty()) Fail(key, value, "is empty");
-      if (!values_.emplace(key, value).second) Fail(key, value, "is given twice");
-    }
-  }
-
-  [[noreturn]] void Fail(const std::string& field, const std::string& value,
-                         const std::string& problem) const {
-    throw ConfigError(ConfigMessage(model_path_, element_, field, value, problem));
-  }
-  [[noreturn]] void Missing(const std::string& field, const std::string& expected) const {
-    throw ConfigError(model_path_ + ": " + element_ + ": " + field + ": missing (required: " +
-                      expected + ")");
-  }
-
-  bool Has(const std::string& key) const { return values_.count(key) != 0; }
-  const std::string& Raw(const std::string& key) const {
-    used_.insert(key);
-    return values_.at(key);
-  }
-
-  // Every key must be one of `known`.
-  void CheckKeys(const std::set<std::string>& known) const {
-    for (const auto& [key, value] : values_) {
-      if (!known.count(key)) {
-        std::string list;
-        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-        Fail(key, value, "is not a known key (" + list + ")");
-      }
-    }
-  }
-
-  // Parses one number of the value of `key` (token `text`). Rejects NaN always, and infinity
-  // unless allow_infinite.
-  double Number(const std::string& key, const std::string& text, bool allow_infinite) const {
-    const char* begin = text.c_str();
-    char* end = nullptr;
-    errno = 0;
-    const double x = std::strtod(begin, &end);
-    if (text.empty() || end != begin + text.size() || std::isnan(x)) {
-      Fail(key, Raw(key), "is not a number");
-    }
-    if (!allow_infinite && !std::isfinite(x)) Fail(key, Raw(key), "must be finite");
-    return x;
-  }
-
-  std::vector<double> Numbers(const std::string& key, bool allow_infinite = false) const {
-    std::vector<double> out;
-    for (const auto& part : Split(Raw(key), ',')) out.push_back(Number(key, part, allow_infinite));
-    return out;
-  }
-
-  std::vector<double> Vector(const std::string& key, size_t n, const std::string& what) const {
-    std::vector<double> v = Numbers(key);
-    if (v.size() != n) Fail(key, Raw(key), "must be " + what);
-    return v;
-  }
-
-  double Scalar(const std::string& key, bool allow_infinite = false) const {
-    const std::vector<double> v = Numbers(key, allow_infinite);
-    if (v.size() != 1) Fail(key, Raw(key), "must be one number");
-    return v[0];
-  }
-
-  double NonNegative(const std::string& key, double fallback, bool allow_infinite = false) const {
-    if (!Has(key)) return fallback;
-    const double x = Scalar(key, allow_infinite);
-    if (x < 0.0) Fail(key, Raw(key), "must be non-negative");
-    return x;
-  }
-
-  bool Bool(const std::string& key, bool fallback) const {
-    if (!Has(key)) return fallback;
-    const std::string& v = Raw(key);
-    if (v == "true") return true;
-    if (v == "false") return false;
-    Fail(key, v, "must be true or false");
-  }
-
-  const std::string& element() const { return element_; }
-
- private:
-  std::string model_path_;
-  std::string element_;
-  std::map<std::string, std::string> values_;
-  mutable std::set<std::string> used_;
-};
-
-RigidTransform PoseFromKeys(const Element& e, const std::string& pos_key,
+RigidTransform PoseFromKeys(const ConfigElement& e, const std::string& pos_key,
                             const std::string& quat_key, const RigidTransform& fallback) {
   RigidTransform X = fallback;
   if (e.Has(quat_key)) {
@@ -226,7 +111,7 @@ const std::set<std::string>& SurfaceKinds() {
   return kinds;
 }
 
-SurfaceConfig ReadSide(const mjModel* m, const Element& e, int index) {
+SurfaceConfig ReadSide(const mjModel* m, const ConfigElement& e, int index) {
   const std::string n = std::to_string(index + 1);
   const std::string geom_key = "geom" + n, surface_key = "surface" + n,
                     params_key = "params" + n;
@@ -287,7 +172,7 @@ SurfaceConfig ReadSide(const mjModel* m, const Element& e, int index) {
   return side;
 }
 
-ContactConfig ReadContact(const mjModel* m, const Element& e, const std::string& name) {
+ContactConfig ReadContact(const mjModel* m, const ConfigElement& e, const std::string& name) {
   e.CheckKeys({"geom1", "geom2", "surface1", "surface2", "params1", "params2", "pos1", "quat1",
                "pos2", "quat2", "type", "hinge_axis", "stiffness", "damping", "preload",
                "friction", "fmin", "fmax", "alpha1", "alpha2", "psi", "unilateral", "slip",
@@ -377,7 +262,7 @@ ContactConfig ReadContact(const mjModel* m, const Element& e, const std::string&
   return c;
 }
 
-TendonConfig ReadTendon(const mjModel* m, const Element& e, const std::string& name) {
+TendonConfig ReadTendon(const mjModel* m, const ConfigElement& e, const std::string& name) {
   e.CheckKeys({"stiffness", "rest_length", "preload", "damping", "motor", "tmin", "tmax"});
   TendonConfig t;
   t.name = name;
@@ -458,7 +343,7 @@ PluginConfig ReadConfig(const mjModel* m, const std::string& model_path) {
       if (name.empty()) {
         throw ConfigError(ConfigMessage(model_path, element, "name", name, "is empty"));
       }
-      Element e(model_path, element, data);
+      ConfigElement e(model_path, element, data);
       ContactConfig c = ReadContact(m, e, name);
       const int g1 = c.side[0].geom, g2 = c.side[1].geom;
       const auto key = std::make_pair(std::min(g1, g2), std::max(g1, g2));
@@ -469,7 +354,7 @@ PluginConfig ReadConfig(const mjModel* m, const std::string& model_path) {
       config.contacts.push_back(std::move(c));
     } else if (StartsWith(element, kTendonPrefix)) {
       const std::string name = element.substr(std::strlen(kTendonPrefix));
-      Element e(model_path, element, data);
+      ConfigElement e(model_path, element, data);
       TendonConfig t = ReadTendon(m, e, name);
       if (tendons.count(t.tendon)) e.Fail("name", name, "is configured twice");
       tendons[t.tendon] = element;

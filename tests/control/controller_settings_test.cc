@@ -74,17 +74,17 @@ TEST(ControllerSettings, DefaultsNeedOnlyTheObject) {
 }
 
 TEST(ControllerSettings, ErrorsNameFileElementFieldAndValue) {
-  EXPECT_EQ(ErrorOf("rate=100"), "x.xml: biomorph:controller: object: \"\" is required: the manipulated body's name");
+  EXPECT_EQ(ErrorOf("rate=100"), "x.xml: biomorph:controller: object: missing (required: the manipulated body's name)");
   const std::string bad_rate = ErrorOf("object=ball rate=-5");
   EXPECT_NE(bad_rate.find("x.xml: biomorph:controller: rate: \"-5\""), std::string::npos) << bad_rate;
   const std::string unknown = ErrorOf("object=ball gain=3");
-  EXPECT_NE(unknown.find("gain: \"3\" is not a controller key"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("gain: \"3\" is not a known key"), std::string::npos) << unknown;
   const std::string vector = ErrorOf("object=ball translation=1,2");
   EXPECT_NE(vector.find("translation: \"1,2\" must be three"), std::string::npos) << vector;
   const std::string mode = ErrorOf("object=ball internal=random");
   EXPECT_NE(mode.find("internal: \"random\" must be optimize or zero"), std::string::npos) << mode;
   const std::string number = ErrorOf("object=ball kp=fast");
-  EXPECT_NE(number.find("kp: \"fast\" is not a finite number"), std::string::npos) << number;
+  EXPECT_NE(number.find("kp: \"fast\" is not a number"), std::string::npos) << number;
 }
 
 TEST(HandControllerChecks, UnknownObjectAndNonSquareHandJacobianAreErrors) {

@@ -1,0 +1,124 @@
+// The key=value pairs of one configuration element (a <custom><text> of the model), with the
+// helpers that validate and convert them. Every failure throws ConfigError with a message that
+// names the model file, the element, the field and the value (ConfigMessage). Shared by the
+// plugin's reader (config.cc) and the controller's (controller/mujoco/controller_settings.cc).
+#pragma once
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "plugin/mujoco/config.h"
+
+namespace biomorph {
+
+// Splits s at every separator (empty parts kept).
+std::vector<std::string> SplitList(const std::string& s, char separator);
+
+class ConfigElement {
+ public:
+  ConfigElement(std::string model_path, std::string element, const std::string& data)
+      : model_path_(std::move(model_path)), element_(std::move(element)) {
+    std::istringstream in(data);
+    std::string token;
+    while (in >> token) {
+      const auto eq = token.find('=');
+      if (eq == std::string::npos || eq == 0) {
+        Fail("", token, "is not a key=value pair");
+      }
+      const std::string key = token.substr(0, eq);
+      const std::string value = token.substr(eq + 1);
+      if (value.empty()) Fail(key, value, "is empty");
+      if (!values_.emplace(key, value).second) Fail(key, value, "is given twice");
+    }
+  }
+
+  [[noreturn]] void Fail(const std::string& field, const std::string& value,
+                         const std::string& problem) const {
+    throw ConfigError(ConfigMessage(model_path_, element_, field, value, problem));
+  }
+  [[noreturn]] void Missing(const std::string& field, const std::string& expected) const {
+    throw ConfigError(model_path_ + ": " + element_ + ": " + field + ": missing (required: " +
+                      expected + ")");
+  }
+
+  bool Has(const std::string& key) const { return values_.count(key) != 0; }
+  const std::string& Raw(const std::string& key) const {
+    used_.insert(key);
+    return values_.at(key);
+  }
+
+  // Every key must be one of `known`.
+  void CheckKeys(const std::set<std::string>& known) const {
+    for (const auto& [key, value] : values_) {
+      if (!known.count(key)) {
+        std::string list;
+        for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+        Fail(key, value, "is not a known key (" + list + ")");
+      }
+    }
+  }
+
+  // Parses one number of the value of `key` (token `text`). Rejects NaN always, and infinity
+  // unless allow_infinite.
+  double Number(const std::string& key, const std::string& text, bool allow_infinite) const {
+    const char* begin = text.c_str();
+    char* end = nullptr;
+    errno = 0;
+    const double x = std::strtod(begin, &end);
+    if (text.empty() || end != begin + text.size() || std::isnan(x)) {
+      Fail(key, Raw(key), "is not a number");
+    }
+    if (!allow_infinite && !std::isfinite(x)) Fail(key, Raw(key), "must be finite");
+    return x;
+  }
+
+  std::vector<double> Numbers(const std::string& key, bool allow_infinite = false) const {
+    std::vector<double> out;
+    for (const auto& part : SplitList(Raw(key), ',')) out.push_back(Number(key, part, allow_infinite));
+    return out;
+  }
+
+  std::vector<double> Vector(const std::string& key, size_t n, const std::string& what) const {
+    std::vector<double> v = Numbers(key);
+    if (v.size() != n) Fail(key, Raw(key), "must be " + what);
+    return v;
+  }
+
+  double Scalar(const std::string& key, bool allow_infinite = false) const {
+    const std::vector<double> v = Numbers(key, allow_infinite);
+    if (v.size() != 1) Fail(key, Raw(key), "must be one number");
+    return v[0];
+  }
+
+  double NonNegative(const std::string& key, double fallback, bool allow_infinite = false) const {
+    if (!Has(key)) return fallback;
+    const double x = Scalar(key, allow_infinite);
+    if (x < 0.0) Fail(key, Raw(key), "must be non-negative");
+    return x;
+  }
+
+  bool Bool(const std::string& key, bool fallback) const {
+    if (!Has(key)) return fallback;
+    const std::string& v = Raw(key);
+    if (v == "true") return true;
+    if (v == "false") return false;
+    Fail(key, v, "must be true or false");
+  }
+
+  const std::string& element() const { return element_; }
+
+ private:
+  std::string model_path_;
+  std::string element_;
+  std::map<std::string, std::string> values_;
+  mutable std::set<std::string> used_;
+};
+
+}  // namespace biomorph
