@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <memory>
 #include <sstream>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ struct InvariantCase {
   bool o_moves = false;
   double min_psi_change = 0.0;  // asserts torsion was exercised
 };
+
+// gtest prints a parameter in test listings (and so in ctest's names): the case's name, not bytes.
+void PrintTo(const InvariantCase& c, std::ostream* os) { *os << c.name; }
 
 ContactCoordinates Eta(double uf, double vf, double uo, double vo, double psi) {
   ContactCoordinates eta;
