@@ -47,7 +47,32 @@ PARAMS = {}
 TABLE = []  # (section, symbol, value text, unit, reason)
 
 
+def _overrides(argv):
+    """--set NAME=VALUE (repeatable), read before the parameters below are defined so that every
+    quantity derived from them follows. VALUE is in the table's unit (degrees for angles)."""
+    out = {}
+    for i, a in enumerate(argv):
+        text = argv[i + 1] if a == "--set" and i + 1 < len(argv) else (a[6:] if a.startswith("--set=") else None)
+        if text is None:
+            continue
+        if "=" not in text:
+            sys.exit("make_hand.py: --set %s: expected NAME=VALUE" % text)
+        name, value = text.split("=", 1)
+        try:
+            out[name] = float(value)
+        except ValueError:
+            sys.exit("make_hand.py: --set %s: %r is not a number" % (name, value))
+    return out
+
+
+OVERRIDES = _overrides(sys.argv[1:])
+
+
 def param(section, key, value, unit, reason, shown=None):
+    if key in OVERRIDES:
+        given = OVERRIDES.pop(key)
+        value = given * DEG if unit == "deg" else given
+        shown = "%g" % given
     PARAMS[key] = value
     TABLE.append((section, key, shown if shown is not None else fmt_table(value), unit, reason))
     return value
@@ -1100,7 +1125,9 @@ PRELOAD = {"contacts": {}, "tendons": {}}
 
 def load_preload(path):
     global PRELOAD
-    if path and os.path.exists(path):
+    if path is None:
+        return
+    if os.path.exists(path):
         with open(path, encoding="utf-8") as fh:
             PRELOAD = json.load(fh)
     else:
@@ -1249,9 +1276,15 @@ def main():
     ap.add_argument("--check-readme", metavar="MD",
                     help="exit 1 unless MD (models/README.md) contains the parameter table")
     ap.add_argument("--preload", default=PRELOAD_PATH, metavar="JSON",
-                    help="preload forces from `biomorph analyze --preload` (default models/hand3_preload.json)")
+                    help="preload forces from `biomorph analyze --preload` (default models/hand3_preload.json;"
+                         " none: an unloaded hand)")
+    ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
+                    help="override a parameter of the table (its unit; degrees for angles), e.g. lateral_tip=0")
     args = ap.parse_args()
-    load_preload(args.preload)
+    if OVERRIDES:
+        sys.stderr.write("make_hand.py: --set: unknown parameter(s) %s\n" % ", ".join(sorted(OVERRIDES)))
+        return 2
+    load_preload(None if args.preload == "none" else args.preload)
     if args.table:
         sys.stdout.write(markdown_table())
         return 0

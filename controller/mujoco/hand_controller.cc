@@ -19,6 +19,9 @@ std::string Fmt(double x) {
 
 const char* kElement = "biomorph:controller";
 constexpr size_t kMessageCapacity = 256;
+// Smallest |pivot| / largest |pivot| of the LU of A_h accepted as regular (the default hand: ~1e-3;
+// planar fingers with a soft-finger pad: ~1e-17).
+constexpr double kSingularHandJacobian = 1e-10;
 
 }  // namespace
 
@@ -180,7 +183,7 @@ void HandController::ComputeJdotQdot(const mjModel* m, const mjData* d) {
   Jdot_qdot_ /= h;
 }
 
-void HandController::ComputeReferenceAccelerations(const mjModel* m, const mjData* d) {
+bool HandController::ComputeReferenceAccelerations(const mjModel* m, const mjData* d) {
   (void)m;
   report_.reference = trajectory_->Evaluate(d->time);
   const ObjectReference& ref = report_.reference;
@@ -206,9 +209,15 @@ void HandController::ComputeReferenceAccelerations(const mjModel* m, const mjDat
   rhs_.noalias() = A_o_ * qacc_o_;
   rhs_ += Jdot_qdot_;
   lu_h_.compute(A_h_);
+  // A singular A_h (a finger motion that no constrained component sees, e.g. planar fingers whose
+  // pad normal lies in the flexion plane) has no reference: say so instead of dividing by ~0.
+  const auto pivots = lu_h_.matrixLU().diagonal().cwiseAbs();
+  hand_jacobian_pivot_ratio_ = pivots.maxCoeff() > 0.0 ? pivots.minCoeff() / pivots.maxCoeff() : 0.0;
+  if (!(hand_jacobian_pivot_ratio_ > kSingularHandJacobian)) return false;
   qacc_h_ = lu_h_.solve(rhs_);
   for (int k = 0; k < s_; ++k) qacc_(hand_dofs_[k]) = -qacc_h_(k);
   qacc_.segment<6>(object_dof_) = qacc_o_;
+  return true;
 }
 
 void HandController::FillBarrierProblem() {
@@ -253,7 +262,16 @@ void HandController::UpdateNow(const mjModel* m, mjData* d) {
   bias_ = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, nv_);
   qvel_ = Eigen::Map<const Eigen::VectorXd>(d->qvel, nv_);
   ComputeJdotQdot(m, d);
-  ComputeReferenceAccelerations(m, d);
+  if (!ComputeReferenceAccelerations(m, d)) {
+    report_.ok = false;
+    char text[kMessageCapacity];
+    std::snprintf(text, sizeof(text),
+                  "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "
+                  "constrained contact component, so eq. 3.12 gives no reference; motors left unchanged",
+                  hand_jacobian_pivot_ratio_);
+    report_.message.assign(text);
+    return;
+  }
   FB_.noalias() = M_ * qacc_;  // eq. 3.17
   FB_ += bias_;
 

@@ -86,7 +86,7 @@ class HandController {
   int motor_of(int h) const { return motor_[h]; }
 
  private:
-  void ComputeReferenceAccelerations(const mjModel* m, const mjData* d);
+  bool ComputeReferenceAccelerations(const mjModel* m, const mjData* d);  // false: A_h singular
   void ComputeJdotQdot(const mjModel* m, const mjData* d);
   void FillBarrierProblem();
   void CommandMotors(const mjModel* m, mjData* d);
@@ -100,6 +100,7 @@ class HandController {
   std::vector<int> motor_;       // tendon -> actuator id or -1
   std::vector<int> motor_row_;   // tendon -> row of Gamma or -1
   double next_update_ = 0.0;
+  double hand_jacobian_pivot_ratio_ = 1.0;
 
   ContactJacobian jacobian_;
   ForceDistribution distribution_;

@@ -2,6 +2,7 @@
 // scripts/make_hand.py) is the controller's first request at the initial pose, and with it the
 // plant starts in static equilibrium: the checks of issue 4 then need no start-up transient.
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 
@@ -129,6 +130,31 @@ TEST(HandJacobian, IsWellConditionedAtTheInitialPose) {
   EXPECT_GT(ratio, 1e-3);
   mj_deleteData(d);
 }
+
+#ifdef BIOMORPH_MAKE_HAND
+// The same hand with the pad contact in the flexion plane (make_hand.py --set lateral_tip=0): A_h
+// is singular there, and the controller says so instead of commanding anything.
+TEST(HandJacobian, PlanarFingersAreASingularHandJacobianAndAClearFailure) {
+  const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/.hand3_planar_" + std::to_string(::getpid()) + ".xml";
+  const RemoveOnExit cleanup{path};
+  const std::string command = std::string(BIOMORPH_PYTHON3) + " " + BIOMORPH_MAKE_HAND +
+                              " --set lateral_tip=0 --preload none --out " + path;
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  ModelPtr model = LoadModel(path);
+  const mjModel* m = model.get();
+  HandController controller(m, *FindInstance(m), ReadControllerSettings(m, path));
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  controller.Reset(d);
+  for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 0.0;
+  controller.UpdateNow(m, d);
+  EXPECT_FALSE(controller.report().ok);
+  EXPECT_NE(controller.report().message.find("hand Jacobian A_h is singular"), std::string::npos)
+      << controller.report().message;
+  for (int a = 0; a < m->nu; ++a) EXPECT_EQ(d->ctrl[a], 0.0) << "motors left unchanged";
+  mj_deleteData(d);
+}
+#endif
 
 }  // namespace
 }  // namespace biomorph
