@@ -42,6 +42,15 @@ DistributionStatus FindNonFinite(const char* input, const Eigen::Ref<const Eigen
   return Ok();
 }
 
+bool IsDiagonal(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  for (Eigen::Index j = 0; j < A.cols(); ++j) {
+    for (Eigen::Index i = 0; i < A.rows(); ++i) {
+      if (i != j && A(i, j) != 0.0) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
@@ -168,7 +177,14 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
 
   // B = L^T Gbar^T with unit columns (column i: the stiffness-weighted row i of Gbar, so the units
   // of the generalized coordinates drop out); its column-pivoted QR B D = Q R P^T gives the rank.
-  B_.noalias() = Lbar_.transpose() * Gbar_.transpose();
+  // Diagonal stiffnesses (the usual case: one spring per component) give a diagonal L, and the
+  // product is a row scaling instead of an m x m x nv matrix product.
+  const bool diagonal = IsDiagonal(K) && IsDiagonal(Kt);
+  if (diagonal) {
+    B_.noalias() = Lbar_.diagonal().asDiagonal() * Gbar_.transpose();
+  } else {
+    B_.noalias() = Lbar_.transpose() * Gbar_.transpose();
+  }
   for (Index i = 0; i < nv_; ++i) {
     const double norm = B_.col(i).norm();
     column_scale_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
