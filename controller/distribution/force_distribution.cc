@@ -78,8 +78,6 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   Lbar_.setZero(m, m);
   B_.setZero(m, nv);
   column_scale_.setZero(nv);
-  X_.setZero(m, m);
-  Y_.setZero(nv, m);
   GR_.setZero(m, nv);
   Mx_.setZero(m, nv + q);
   N_.setZero(nv + q, q);
@@ -92,6 +90,12 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   Ep_.setZero(m, h);
   work_nv_.setZero(nv);
   work_m_.setZero(m);
+  work_m2_.setZero(m);
+  work_m3_.setZero(m);
+  work_nv2_.setZero(nv);
+  unit_nv_.setZero(nv);
+  NQ_.setZero(nv, q);
+  QZ_.setZero(m, h);
   // Factor identities once: sizes the storage and initialises every member of the LLT objects
   // (a default-sized Eigen::LLT leaves its status uninitialised, which a copy would read).
   llt_K_.compute(Eigen::MatrixXd::Identity(s, s));
@@ -216,53 +220,56 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     return status;
   }
 
-  // X = Q^T L^T = H_{n-1} ... H_0 L^T: its first nv rows are Q1^T L^T, the others (L Q2)^T with
-  // range(L Q2) = null(Gbar) (Gbar L Q2 = D^-1 P R^T Q1^T Q2 = 0 to round-off).
-  X_ = Lbar_.transpose();
-  for (Index k = 0; k < nv_; ++k) {
-    X_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1), qr.hCoeffs().coeff(k),
-                                                   work_m_.data());
+  // Everything below uses the reflectors of B D = Q R P^T directly (Q is never formed):
+  //   Gbar_K^R = L Q1 R^-T P^T D (eq. 2.36 without forming Gbar Kbar Gbar^T), applied to a
+  //   wrench in ParticularSolution as a triangular solve and nv reflectors on one vector;
+  //   N's top block -S^-1 Gbar Kbar Gamma_T^T = -(Gbar_K^R)^T Gamma_T^T = -D P R^-1 Q1^T L^T Gamma_T^T;
+  //   the internal forces L Q2 from the reflectors applied to [0; I_h] (below).
+  const auto R = QR.topLeftCorner(nv_, nv_).triangularView<Eigen::Upper>();
+  if (!QR.diagonal().head(nv_).allFinite()) {
+    DistributionStatus status;
+    status.code = DistributionCode::kIllConditioned;
+    status.input = "Gbar";
+    return Fail(status);
   }
+  gr_valid_ = false;
 
-  // Particular solution (eq. 2.36): Gbar_K^R = Kbar Gbar^T (Gbar Kbar Gbar^T)^-1 without forming
-  // Gbar Kbar Gbar^T: with B D = Q R P^T, Gbar_K^R = L Q1 R^-T P^T D, i.e.
-  // (Gbar_K^R)^T = D P R^-1 Q1^T L^T.
-  Y_ = X_.topRows(nv_);
-  QR.topLeftCorner(nv_, nv_).triangularView<Eigen::Upper>().solveInPlace(Y_);
+  // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
+  Mx_.leftCols(nv_) = -Gbar_.transpose();
+  Mx_.rightCols(q_).topRows(s_).setZero();
+  Mx_.rightCols(q_).bottomRows(r_) = -Gamma.transpose();
+
+  // Q^T L^T Gamma_T^T = Q^T [0; Lt^T Gamma^T] (m x q): its top nv rows give N, the others W.
+  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();  // r x q
+  QtGam_.topRows(s_).setZero();
+  QtGam_.bottomRows(r_) = LtGam_;
+  for (Index k = 0; k < nv_; ++k) {
+    QtGam_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1),
+                                                       qr.hCoeffs().coeff(k), work_m_.data());
+  }
+  // N = [-S^-1 Gbar Kbar Gamma_T^T; I_q] spans null(Gbar Kbar Mx) = null(-[S, Gbar Kbar Gamma_T^T])
+  // (S = Gbar Kbar Gbar^T); S^-1 Gbar Kbar = (Gbar_K^R)^T (eqs. 2.38-2.39).
+  NQ_ = QtGam_.topRows(nv_);
+  R.solveInPlace(NQ_);
   for (Index k = 0; k < nv_; ++k) {
     const Index i = perm(k);
-    GR_.col(i) = Y_.row(k).transpose() * column_scale_(i);
+    N_.row(i).head(q_) = -column_scale_(i) * NQ_.row(k);
   }
-  if (!GR_.allFinite()) {
+  N_.bottomRows(q_).setIdentity();
+  if (!N_.allFinite()) {
     DistributionStatus status;
     status.code = DistributionCode::kIllConditioned;
     status.input = "Gbar";
     return Fail(status);
   }
 
-  // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
-  Mx_.leftCols(nv_) = -Gbar_.transpose();
-  Mx_.rightCols(q_).topRows(s_).setZero();
-  Mx_.rightCols(q_).bottomRows(r_) = -Gamma.transpose();
-  // N = [-S^-1 Gbar Kbar Gamma_T^T; I_q] spans null(Gbar Kbar Mx) = null(-[S, Gbar Kbar Gamma_T^T])
-  // (S = Gbar Kbar Gbar^T); S^-1 Gbar Kbar = (Gbar_K^R)^T (eqs. 2.38-2.39).
-  N_.topRows(nv_).noalias() = -GR_.bottomRows(r_).transpose() * Gamma.transpose();
-  N_.bottomRows(q_).setIdentity();
-
   // Internal forces are f = L Q2 z (z in R^h). Kbar Mx N = -(I - Gbar_K^R Gbar) Kbar Gamma_T^T
   // = -L Q2 W with W = Q2^T L^T Gamma_T^T = Q2^T [0; Lt^T Gamma^T] (Lt: Kt = Lt Lt^T), so
   // E = orth(L Q2 range(W)) (eq. 2.40). The preload forces
   // (eq. 2.47) are those with Gamma_T f = 0: Gamma_T L Q2 z = W^T z = 0, z in null(W^T). So one
   // small QR of W splits the internal forces into E (range(W)) and Ep (its complement).
-  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();  // r x q
   if (h > 0) {
     // W = the last h rows of Q^T [0; Lt^T Gamma^T].
-    QtGam_.topRows(s_).setZero();
-    QtGam_.bottomRows(r_) = LtGam_;
-    for (Index k = 0; k < nv_; ++k) {
-      QtGam_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1),
-                                                         qr.hCoeffs().coeff(k), work_m_.data());
-    }
     W_ = QtGam_.bottomRows(h);  // h x q
     for (Index j = 0; j < q_; ++j) {  // relative to each motor's own (square-root) stiffness
       const double norm = LtGam_.col(j).norm();
@@ -275,8 +282,19 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     w_basis_.Compute(W_, tol, /*form_q=*/true, /*reference=*/1.0);
     e_ = w_basis_.rank();
     p_ = h - e_;
-    // F = L Q2 [U1 U2] (m x h), then orthonormalise its two column groups separately.
-    F_.noalias() = X_.bottomRows(h).transpose() * w_basis_.Q();
+    // F = L Q2 [U1 U2] (m x h): Q [0; U] by the reflectors from the last one (Q = H_0 ... H_{nv-1}),
+    // then L; then orthonormalise its two column groups separately.
+    QZ_.topRows(nv_).setZero();
+    QZ_.bottomRows(h) = w_basis_.Q();
+    for (Index k = nv_ - 1; k >= 0; --k) {
+      QZ_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1), qr.hCoeffs().coeff(k),
+                                                      work_m_.data());
+    }
+    if (diagonal) {
+      F_.noalias() = Lbar_.diagonal().asDiagonal() * QZ_;
+    } else {
+      F_.noalias() = Lbar_.triangularView<Eigen::Lower>() * QZ_;
+    }
     Orthonormalise(F_.leftCols(e_), E_.leftCols(e_));
     Orthonormalise(F_.rightCols(p_), Ep_.leftCols(p_));
   } else {
@@ -306,6 +324,35 @@ void ForceDistribution::Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& 
   }
 }
 
+void ForceDistribution::ApplyWeightedRightInverse(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> out) const {
+  // Gbar_K^R FB = L Q1 R^-T P^T D FB (see Update).
+  const auto& qr = b_basis_.qr();
+  const auto& QR = qr.matrixQR();
+  const auto& perm = qr.colsPermutation().indices();
+  const Index m = s_ + r_;
+  for (Index k = 0; k < nv_; ++k) work_nv2_(k) = column_scale_(perm(k)) * FB(perm(k));
+  QR.topLeftCorner(nv_, nv_).triangularView<Eigen::Upper>().transpose().solveInPlace(work_nv2_);
+  work_m3_.head(nv_) = work_nv2_;
+  work_m3_.tail(m - nv_).setZero();
+  for (Index k = nv_ - 1; k >= 0; --k) {
+    work_m3_.tail(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1), qr.hCoeffs().coeff(k),
+                                                   &householder_scratch_);
+  }
+  out.noalias() = Lbar_.triangularView<Eigen::Lower>() * work_m3_;
+}
+
+const Eigen::MatrixXd& ForceDistribution::WeightedRightInverse() const {
+  if (!gr_valid_ && ready()) {
+    for (Index i = 0; i < nv_; ++i) {
+      unit_nv_.setZero();
+      unit_nv_(i) = 1.0;
+      ApplyWeightedRightInverse(unit_nv_, GR_.col(i));
+    }
+    gr_valid_ = true;
+  }
+  return GR_;
+}
+
 DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
                                                          Eigen::Ref<Eigen::VectorXd> fbar_p) {
   if (fbar_p.size() != m()) return SizeMismatch("fbar", fbar_p.size(), 1, m(), 1);
@@ -318,7 +365,7 @@ DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
   if (FB.size() != nv_) return SizeMismatch("FB", FB.size(), 1, nv_, 1);
   DistributionStatus st = FindNonFinite("FB", FB);
   if (!st.ok()) return st;
-  fbar_p.noalias() = GR_ * FB;
+  ApplyWeightedRightInverse(FB, fbar_p);
   return Ok();
 }
 
@@ -340,8 +387,8 @@ DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
   // fbar_p = fbar^ + Gbar_K^R (FB - Gbar fbar^).
   work_nv_ = FB;
   work_nv_.noalias() -= Gbar_ * fbar_hat;
-  fbar_p = fbar_hat;
-  fbar_p.noalias() += GR_ * work_nv_;
+  ApplyWeightedRightInverse(work_nv_, work_m2_);
+  fbar_p = fbar_hat + work_m2_;
   return Ok();
 }
 

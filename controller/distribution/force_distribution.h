@@ -49,7 +49,9 @@
 //    null(Gbar) = range(L Q2); Kbar Mx N = -L Q2 W with W = Q2^T L^T Gamma_T^T, so
 //    E = orth(L Q2 range(W)) and Ep = orth(L Q2 null(W^T)) (Gamma_T L Q2 z = W^T z): one small QR
 //    of W splits the internal forces, e + p = s + r - nv by construction. Gbar E = 0 holds to
-//    round-off times cond(B), not cond(B)^2.
+//    round-off times cond(B), not cond(B)^2. Q is never formed: the particular solution is one
+//    triangular solve and nv reflectors on a vector, N and W come from Q^T applied to the m x q
+//    motor columns, L Q2 from the reflectors applied to [0; U] (m x h).
 //  - Rank decisions: column-pivoted QR with a relative tolerance (options.rank_tolerance) against
 //    the scale 1 of normalised columns: rank(Gbar) = rank(B) (columns: the stiffness-weighted rows
 //    of Gbar, normalised, so the units of the generalized coordinates do not matter; a motion is
@@ -114,7 +116,9 @@ class ForceDistribution {
   // Valid after a successful Update.
   const Eigen::MatrixXd& Gbar() const { return Gbar_; }                // nv x m
   const Eigen::MatrixXd& Kbar() const { return Kbar_; }                // m x m
-  const Eigen::MatrixXd& WeightedRightInverse() const { return GR_; }  // Gbar_K^R, m x nv
+  // Gbar_K^R, m x nv: formed on the first call after an Update (nv solves; ParticularSolution
+  // never needs the matrix).
+  const Eigen::MatrixXd& WeightedRightInverse() const;
   const Eigen::MatrixXd& MotionMatrix() const { return Mx_; }          // Mx, m x (nv + q)
   const Eigen::MatrixXd& NullSpace() const { return N_; }              // N, (nv + q) x q
   Index gbar_rank() const { return gbar_rank_; }
@@ -127,6 +131,8 @@ class ForceDistribution {
 
  private:
   DistributionStatus Fail(const DistributionStatus& status);
+  // out = Gbar_K^R FB through the factorisation (no matrix formed, no allocation).
+  void ApplyWeightedRightInverse(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> out) const;
   DistributionStatus CheckInput(const char* name, const MatrixRef& A, Index rows, Index cols) const;
   DistributionStatus CheckStiffness(const char* name, const MatrixRef& A,
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
@@ -143,9 +149,10 @@ class ForceDistribution {
   Eigen::MatrixXd Lbar_;          // m x m, blockdiag of the Cholesky factors of K and Kt
   Eigen::MatrixXd B_;             // m x nv, Lbar^T Gbar^T D (unit columns)
   Eigen::VectorXd column_scale_;  // nv, D
-  Eigen::MatrixXd X_;             // m x m, Q^T Lbar^T = [Q1^T Lbar^T; (Lbar Q2)^T]
-  Eigen::MatrixXd Y_;             // nv x m, R^-1 Q1^T Lbar^T
-  Eigen::MatrixXd GR_;            // m x nv
+  mutable Eigen::MatrixXd GR_;    // m x nv, formed on demand (gr_valid_)
+  mutable bool gr_valid_ = false;
+  Eigen::MatrixXd NQ_;            // nv x q, R^-1 Q1^T L^T Gamma_T^T
+  Eigen::MatrixXd QZ_;            // m x h, Q [0; U]
   Eigen::MatrixXd Mx_;            // m x (nv + q)
   Eigen::MatrixXd N_;             // (nv + q) x q
   Eigen::MatrixXd LtGam_;         // r x q, Lt^T Gamma^T
@@ -156,6 +163,9 @@ class ForceDistribution {
   Eigen::MatrixXd Ep_;            // m x h (first p_ columns used)
   Eigen::VectorXd work_nv_;       // nv
   Eigen::VectorXd work_m_;        // m
+  Eigen::VectorXd work_m2_;       // m
+  mutable Eigen::VectorXd work_m3_, work_nv2_, unit_nv_;  // m, nv, nv (ApplyWeightedRightInverse)
+  mutable double householder_scratch_ = 0.0;
   Eigen::LLT<Eigen::MatrixXd> llt_K_, llt_Kt_;
   OrthonormalBasis b_basis_;  // on B_ (m x nv): rank(Gbar), Householder reflectors of Q
   OrthonormalBasis w_basis_;  // on W_ (h x q): range(W) and its complement
