@@ -25,7 +25,7 @@
 
      Parameters (SI; the thesis text stops before its chapter 4 numbers, so these are ours):
      [simulation]
-       dt               0.0001         s        the plugin's springs are explicit: omega_max dt ~ 0.35 (below)
+       dt               0.0002         s        the plugin's springs are explicit: omega_max dt ~ 0.7, damping budget (below)
        gravity          9.81           m/s^2    along -z
        nuserdata        4000           mjtNum   plugin state (contact coordinates); ample
      [geometry]
@@ -59,7 +59,7 @@
        rho_pad          1100           kg/m^3   soft tissue of the fingertip pad
        m_object         0.08           kg       a wooden ball of radius 28 mm (density ~870 kg/m^3)
      [contacts]
-       joint_mu_t       2e+04          N/m      joints: 1 mm per 20 N of tendon load; omega_max dt stays ~0.35
+       joint_mu_t       2e+04          N/m      joints: 1 mm per 20 N of tendon load; sets omega_max (below)
        joint_mu_r       1              N m/rad  joint spin / blocked rotation: 0.05 rad at 0.05 N m
        tip_mu_t         5000           N/m      soft pad: 1 mm at 5 N (human pads 1-5 N/mm)
        tip_mu_r         0.02           N m/rad  torsion of the pad: 0.1 rad at 2 N mm
@@ -68,10 +68,12 @@
        tip_fmax         10             N        comfortable pinch force limit
        joint_friction   1              -        controller cone for joints (ligaments carry shear)
        joint_fmin       0.5            N        joints stay compressed
+       zeta_joint       0.5            -        joint damping ratio at the spring network's stiffest mode
+       zeta_tip         0.5            -        pad damping ratio for the distal bone on its pad
        joint_fmax       40             N        about the sum of the crossing tendons' tensions at t_max
      [tendons]
        k_tendon         3000           N/m      elastic tendon: 20 mm stretch at t_max = 60 N
-       d_tendon         20             N s/m    plugin key damping: zeta ~0.3 for a finger swinging about the mcp
+       d_tendon         8              N s/m    plugin key damping: zeta ~0.12 for a finger swinging about the mcp (explicit damping budget at dt)
        t_min            1              N        never slack (thesis 2.5.2)
        t_max            20             N        motor/cable limit; the barrier centres tensions between the bounds, so it sets the co-contraction level
        h_moment         0.01           m        palmar/dorsal offset of sheaths and insertions (moment arm)
@@ -79,7 +81,7 @@
        w_lane           0.0035         m        lateral spacing of the pip and dip tendons from the mcp lane
        motor_range      0.05           m        ctrl range of every motor (+-): pays out or pulls in 50 mm
      [controller]
-       control_rate     1000           Hz       thesis Fig. 3.2 loop at 1 kHz (10 physics steps)
+       control_rate     1000           Hz       thesis Fig. 3.2 loop at 1 kHz (5 physics steps)
        kp               1600           1/s^2    object pose gain: natural frequency 40 rad/s (the tracking lag scales ~1/kp)
        kv               80             1/s      object velocity gain: critically damped with kp
        traj_start       0.5            s        hold the grasp for 0.5 s, then move
@@ -93,20 +95,20 @@
        m_distal         0.01203        kg       I = (5.86e-07, 5.86e-07, 4.52e-07) kg m^2
        base_radius      0.05215        m        metacarpal bases from the hand axis (object on the axis)
        z_palm           0.2015         m        palm underside height
-       joint_damping    11.3, 0.000566 SI       d = (2 / omega_max) mu: critical at the stiffest mode;
-                                                zeta = 0.36 for the distal's translation
-       tip_damping      15.5, 0.000217 SI       2 sqrt(mu_t m), 2 sqrt(mu_r I): critical for the distal on its pad
-     [explicit integration, dt = 0.0001 s]
-       sqrt(joint_mu_t / m_min) dt = 0.129   (m_min = 0.01203 kg, the distal)
-       sqrt(joint_mu_r / I_min) dt = 0.149   (I_min = 4.52e-07 kg m^2, distal axial)
+       joint_damping    5.66, 0.000283 SI       d = (2 zeta_joint / omega_max) mu at the stiffest mode;
+                                                zeta = 0.18 for the distal's translation
+       tip_damping      7.76, 0.000108 SI       2 zeta_tip sqrt(mu_t m), 2 zeta_tip sqrt(mu_r I): the distal on its pad
+     [explicit integration, dt = 0.0002 s]
+       sqrt(joint_mu_t / m_min) dt = 0.258   (m_min = 0.01203 kg, the distal)
+       sqrt(joint_mu_r / I_min) dt = 0.297   (I_min = 4.52e-07 kg m^2, distal axial)
        whole network (contacts + tendons, power iteration on M^-1 K):
-         omega_max = 3535 rad/s, omega_max dt = 0.353; largest eig(M^-1 C) dt = 1.203
-         semi-implicit Euler is stable for (omega dt)^2 + 2 eig(M^-1 C) dt < 4: here 2.53
+         omega_max = 3535 rad/s, omega_max dt = 0.707; largest eig(M^-1 C) dt = 1.099
+         semi-implicit Euler is stable for (omega dt)^2 + 2 eig(M^-1 C) dt < 4: here 2.70
 -->
 <mujoco model="biomorph_hand3">
   <compiler angle="radian"/>
-  <!-- dt = 0.0001 s: the plugin's springs are explicit (see the header). -->
-  <option timestep="0.0001" integrator="Euler" gravity="0 0 -9.81"/>
+  <!-- dt = 0.0002 s: the plugin's springs are explicit (see the header). -->
+  <option timestep="0.0002" integrator="Euler" gravity="0 0 -9.81"/>
   <size nuserdata="4000"/>
   <statistic center="0 0 0.13" extent="0.25"/>
   <visual>
@@ -519,58 +521,58 @@
   <custom>
     <!-- finger 1: contacts -->
     <text name="biomorph:contact:f1_mcp"
-          data="geom1=f1_metacarpal_head geom2=f1_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
+          data="geom1=f1_metacarpal_head geom2=f1_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
     <text name="biomorph:contact:f1_pip"
-          data="geom1=f1_proximal_head geom2=f1_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
+          data="geom1=f1_proximal_head geom2=f1_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
     <text name="biomorph:contact:f1_dip"
-          data="geom1=f1_middle_head geom2=f1_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882937,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
+          data="geom1=f1_middle_head geom2=f1_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882937,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
     <text name="biomorph:contact:f1_tip"
-          data="geom1=f1_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.308182394608,-0.440130072573,-0.483749459938,0.690865826973 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
+          data="geom1=f1_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.308182394608,-0.440130072573,-0.483749459938,0.690865826973 type=rolling stiffness=5000,0.02 damping=7.76,0.000108 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
     <!-- finger 1: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f1_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=17.0560338 motor=f1_mcp_palmar_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=2.08848936 motor=f1_mcp_dorsal_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=2.15111781 motor=f1_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=3.31057441 motor=f1_mcp_lateral_cw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=5.98131463 motor=f1_pip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.22348803 motor=f1_pip_extensor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=4.36752569 motor=f1_dip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f1_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.07096824 motor=f1_dip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_palmar" data="stiffness=3000 damping=8 rest_length=auto preload=17.0560338 motor=f1_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_dorsal" data="stiffness=3000 damping=8 rest_length=auto preload=2.08848936 motor=f1_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_lateral_ccw" data="stiffness=3000 damping=8 rest_length=auto preload=2.15111781 motor=f1_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_mcp_lateral_cw" data="stiffness=3000 damping=8 rest_length=auto preload=3.31057441 motor=f1_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_pip_flexor" data="stiffness=3000 damping=8 rest_length=auto preload=5.98131463 motor=f1_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_pip_extensor" data="stiffness=3000 damping=8 rest_length=auto preload=2.22348803 motor=f1_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_dip_flexor" data="stiffness=3000 damping=8 rest_length=auto preload=4.36752569 motor=f1_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f1_dip_extensor" data="stiffness=3000 damping=8 rest_length=auto preload=2.07096824 motor=f1_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- finger 2: contacts -->
     <text name="biomorph:contact:f2_mcp"
-          data="geom1=f2_metacarpal_head geom2=f2_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
+          data="geom1=f2_metacarpal_head geom2=f2_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
     <text name="biomorph:contact:f2_pip"
-          data="geom1=f2_proximal_head geom2=f2_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
+          data="geom1=f2_proximal_head geom2=f2_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
     <text name="biomorph:contact:f2_dip"
-          data="geom1=f2_middle_head geom2=f2_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882937,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
+          data="geom1=f2_middle_head geom2=f2_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882937,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
     <text name="biomorph:contact:f2_tip"
-          data="geom1=f2_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.444216159461,-0.198874285087,0.623038553787,-0.612326696217 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
+          data="geom1=f2_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.444216159461,-0.198874285087,0.623038553787,-0.612326696217 type=rolling stiffness=5000,0.02 damping=7.76,0.000108 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
     <!-- finger 2: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f2_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=17.0560338 motor=f2_mcp_palmar_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=2.08848936 motor=f2_mcp_dorsal_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=2.15111781 motor=f2_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=3.31057441 motor=f2_mcp_lateral_cw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=5.98131463 motor=f2_pip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.22348803 motor=f2_pip_extensor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=4.36752569 motor=f2_dip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f2_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.07096824 motor=f2_dip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_palmar" data="stiffness=3000 damping=8 rest_length=auto preload=17.0560338 motor=f2_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_dorsal" data="stiffness=3000 damping=8 rest_length=auto preload=2.08848936 motor=f2_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_lateral_ccw" data="stiffness=3000 damping=8 rest_length=auto preload=2.15111781 motor=f2_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_mcp_lateral_cw" data="stiffness=3000 damping=8 rest_length=auto preload=3.31057441 motor=f2_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_pip_flexor" data="stiffness=3000 damping=8 rest_length=auto preload=5.98131463 motor=f2_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_pip_extensor" data="stiffness=3000 damping=8 rest_length=auto preload=2.22348803 motor=f2_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_dip_flexor" data="stiffness=3000 damping=8 rest_length=auto preload=4.36752569 motor=f2_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f2_dip_extensor" data="stiffness=3000 damping=8 rest_length=auto preload=2.07096824 motor=f2_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- finger 3: contacts -->
     <text name="biomorph:contact:f3_mcp"
-          data="geom1=f3_metacarpal_head geom2=f3_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
+          data="geom1=f3_metacarpal_head geom2=f3_proximal_base surface1=saddle params1=0.007,30,0.016 surface2=saddle params2=0.007,30,0.016 type=rolling stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.445897343212,0 alpha2=0,0.00310343938027 psi=-1.57079632679 preload=-10.5870918,-0.510016995,37.0080251,-0.00491960314"/>
     <text name="biomorph:contact:f3_pip"
-          data="geom1=f3_proximal_head geom2=f3_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
+          data="geom1=f3_proximal_head geom2=f3_middle_base surface1=cylinder params1=0.008,0.008 surface2=cylinder params2=0.0075,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.253354246257,0 alpha2=0.270244529341,0 psi=0 preload=1.30482871,-0.510016995,14.711178,-0.0104114819,-0.00421525641"/>
     <text name="biomorph:contact:f3_dip"
-          data="geom1=f3_middle_head geom2=f3_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=11.3,0.000566 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882938,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
+          data="geom1=f3_middle_head geom2=f3_distal_base surface1=cylinder params1=0.007,0.008 surface2=cylinder params2=0.0065,0.008 type=hinge hinge_axis=y stiffness=20000,1 damping=5.66,0.000283 friction=1 fmin=0.5 fmax=40 unilateral=false slip=false alpha1=0.168068742785,0 alpha2=0.180997107614,0 psi=0 preload=1.14882938,-0.510016995,7.30460069,0.00807594144,-0.00699746768"/>
     <text name="biomorph:contact:f3_tip"
-          data="geom1=f3_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.75239855407,-0.63900435766,0.139289093849,0.0785391307568 type=rolling stiffness=5000,0.02 damping=15.5,0.000217 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
+          data="geom1=f3_tip geom2=object_sphere surface1=sphere params1=0.008 surface2=sphere params2=0.028 quat2=0.75239855407,-0.63900435766,0.139289093849,0.0785391307568 type=rolling stiffness=5000,0.02 damping=7.76,0.000108 friction=0.9 fmin=0.3 fmax=10 unilateral=false slip=false alpha1=0.610865238198,0.436332312999 alpha2=0,0 psi=0 preload=0.310357402,-0.221381058,1.68155623,-0.0228435205"/>
     <!-- finger 3: tendons (k_t N/m, d_t N s/m, tensions N) -->
-    <text name="biomorph:tendon:f3_mcp_palmar" data="stiffness=3000 damping=20 rest_length=auto preload=17.0560338 motor=f3_mcp_palmar_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_mcp_dorsal" data="stiffness=3000 damping=20 rest_length=auto preload=2.08848936 motor=f3_mcp_dorsal_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_mcp_lateral_ccw" data="stiffness=3000 damping=20 rest_length=auto preload=2.15111781 motor=f3_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_mcp_lateral_cw" data="stiffness=3000 damping=20 rest_length=auto preload=3.31057441 motor=f3_mcp_lateral_cw_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_pip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=5.98131463 motor=f3_pip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_pip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.22348803 motor=f3_pip_extensor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_dip_flexor" data="stiffness=3000 damping=20 rest_length=auto preload=4.36752569 motor=f3_dip_flexor_motor tmin=1 tmax=20"/>
-    <text name="biomorph:tendon:f3_dip_extensor" data="stiffness=3000 damping=20 rest_length=auto preload=2.07096824 motor=f3_dip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_palmar" data="stiffness=3000 damping=8 rest_length=auto preload=17.0560338 motor=f3_mcp_palmar_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_dorsal" data="stiffness=3000 damping=8 rest_length=auto preload=2.08848936 motor=f3_mcp_dorsal_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_lateral_ccw" data="stiffness=3000 damping=8 rest_length=auto preload=2.15111781 motor=f3_mcp_lateral_ccw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_mcp_lateral_cw" data="stiffness=3000 damping=8 rest_length=auto preload=3.31057441 motor=f3_mcp_lateral_cw_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_pip_flexor" data="stiffness=3000 damping=8 rest_length=auto preload=5.98131463 motor=f3_pip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_pip_extensor" data="stiffness=3000 damping=8 rest_length=auto preload=2.22348803 motor=f3_pip_extensor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_dip_flexor" data="stiffness=3000 damping=8 rest_length=auto preload=4.36752569 motor=f3_dip_flexor_motor tmin=1 tmax=20"/>
+    <text name="biomorph:tendon:f3_dip_extensor" data="stiffness=3000 damping=8 rest_length=auto preload=2.07096824 motor=f3_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- controller (controller/mujoco/controller_settings.h): computed torque on the object,
          the hand by the rolling constraints, internal forces by the barrier optimizer -->
     <text name="biomorph:controller" data="object=object rate=1000 kp=1600 kv=80 start=0.5 duration=2.5 translation=0,0,0.005 axis=0,0,1 angle_deg=10 kappa=0.5 internal=optimize"/>

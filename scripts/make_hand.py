@@ -87,7 +87,7 @@ def fmt_table(x):
 
 
 # Simulation.
-param("simulation", "dt", 1e-4, "s", "the plugin's springs are explicit: omega_max dt ~ 0.35 (below)")
+param("simulation", "dt", 2e-4, "s", "the plugin's springs are explicit: omega_max dt ~ 0.7, damping budget (below)")
 param("simulation", "gravity", 9.81, "m/s^2", "along -z")
 param("simulation", "nuserdata", 4000, "mjtNum", "plugin state (contact coordinates); ample")
 
@@ -129,7 +129,7 @@ param("mass", "rho_pad", 1100.0, "kg/m^3", "soft tissue of the fingertip pad")
 param("mass", "m_object", 0.080, "kg", "a wooden ball of radius 28 mm (density ~870 kg/m^3)")
 
 # Contacts.
-param("contacts", "joint_mu_t", 2.0e4, "N/m", "joints: 1 mm per 20 N of tendon load; omega_max dt stays ~0.35")
+param("contacts", "joint_mu_t", 2.0e4, "N/m", "joints: 1 mm per 20 N of tendon load; sets omega_max (below)")
 param("contacts", "joint_mu_r", 1.0, "N m/rad", "joint spin / blocked rotation: 0.05 rad at 0.05 N m")
 param("contacts", "tip_mu_t", 5.0e3, "N/m", "soft pad: 1 mm at 5 N (human pads 1-5 N/mm)")
 param("contacts", "tip_mu_r", 0.02, "N m/rad", "torsion of the pad: 0.1 rad at 2 N mm")
@@ -138,18 +138,20 @@ param("contacts", "tip_fmin", 0.3, "N", "keeps the grasp from going slack")
 param("contacts", "tip_fmax", 10.0, "N", "comfortable pinch force limit")
 param("contacts", "joint_friction", 1.0, "-", "controller cone for joints (ligaments carry shear)")
 param("contacts", "joint_fmin", 0.5, "N", "joints stay compressed")
+param("contacts", "zeta_joint", 0.5, "-", "joint damping ratio at the spring network's stiffest mode")
+param("contacts", "zeta_tip", 0.5, "-", "pad damping ratio for the distal bone on its pad")
 param("contacts", "joint_fmax", 40.0, "N", "about the sum of the crossing tendons' tensions at t_max")
 
 # Tendons.
 param("tendons", "k_tendon", 3.0e3, "N/m", "elastic tendon: 20 mm stretch at t_max = 60 N")
-param("tendons", "d_tendon", 20.0, "N s/m", "plugin key damping: zeta ~0.3 for a finger swinging about the mcp")
+param("tendons", "d_tendon", 8.0, "N s/m", "plugin key damping: zeta ~0.12 for a finger swinging about the mcp (explicit damping budget at dt)")
 param("tendons", "t_min", 1.0, "N", "never slack (thesis 2.5.2)")
 param("tendons", "t_max", 20.0, "N", "motor/cable limit; the barrier centres tensions between the bounds, so it sets the co-contraction level")
 param("tendons", "h_moment", 10 * MM, "m", "palmar/dorsal offset of sheaths and insertions (moment arm)")
 param("tendons", "h_lateral", 11 * MM, "m", "lateral offset of the two abduction tendons")
 param("tendons", "w_lane", 3.5 * MM, "m", "lateral spacing of the pip and dip tendons from the mcp lane")
 param("tendons", "motor_range", 0.05, "m", "ctrl range of every motor (+-): pays out or pulls in 50 mm")
-param("controller", "control_rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (10 physics steps)")
+param("controller", "control_rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (5 physics steps)")
 param("controller", "kp", 1600.0, "1/s^2", "object pose gain: natural frequency 40 rad/s (the tracking lag scales ~1/kp)")
 param("controller", "kv", 80.0, "1/s", "object velocity gain: critically damped with kp")
 param("controller", "traj_start", 0.5, "s", "hold the grasp for 0.5 s, then move")
@@ -759,15 +761,15 @@ def network_analysis(hand):
     stiffness = {"joint_t": P["joint_mu_t"], "joint_r": P["joint_mu_r"], "tip_t": P["tip_mu_t"],
                  "tip_r": P["tip_mu_r"], "tendon": P["k_tendon"]}
     omega = math.sqrt(largest_generalized_eigenvalue(bodies, rows, stiffness))
-    # Joints: stiffness-proportional damping, critical (zeta = 1) at the network's stiffest mode
-    # (a rocking mode of the smallest bones): d = (2 / omega_max) mu. Critical damping of the
-    # distal's own translation, 2 sqrt(mu_t m), would over-damp that mode to zeta ~ 2.7, at the
-    # edge of what explicit integration tolerates (zeta omega dt < 1).
-    beta = 2.0 / omega
+    # Joints: stiffness-proportional damping, zeta_joint at the network's stiffest mode (a rocking
+    # mode of the smallest bones): d = (2 zeta / omega_max) mu. More would leave the explicit
+    # damping budget (the criterion in the header) at dt = 2e-4 s.
+    beta = 2.0 * P["zeta_joint"] / omega
     joint = (round_sig(beta * P["joint_mu_t"]), round_sig(beta * P["joint_mu_r"]))
-    # Fingertips: critical for the distal bone on its pad: 2 sqrt(mu_t m), 2 sqrt(mu_r I).
+    # Fingertips: zeta_tip for the distal bone on its pad: 2 zeta sqrt(mu_t m), 2 zeta sqrt(mu_r I).
     m_d, _, I_d = segment_mass(P["L_distal"], True)
-    tip = (round_sig(2.0 * math.sqrt(P["tip_mu_t"] * m_d)), round_sig(2.0 * math.sqrt(P["tip_mu_r"] * I_d[0])))
+    z = P["zeta_tip"]
+    tip = (round_sig(2.0 * z * math.sqrt(P["tip_mu_t"] * m_d)), round_sig(2.0 * z * math.sqrt(P["tip_mu_r"] * I_d[0])))
     damping = {"joint_t": joint[0], "joint_r": joint[1], "tip_t": tip[0], "tip_r": tip[1],
                "tendon": P["d_tendon"]}
     damping_rate = largest_generalized_eigenvalue(bodies, rows, damping)
@@ -899,11 +901,11 @@ def generate():
     w_('       %-*s %-14s %-8s %s' % (width, "z_palm", "%.4g" % hand["z_palm"], "m",
                                      "palm underside height"))
     w_('       %-*s %-14s %-8s %s' % (width, "joint_damping", "%.3g, %.3g" % jd, "SI",
-                                     "d = (2 / omega_max) mu: critical at the stiffest mode;"))
+                                     "d = (2 zeta_joint / omega_max) mu at the stiffest mode;"))
     w_('       %-*s %-14s %-8s %s' % (width, "", "", "",
                                      "zeta = %.2f for the distal's translation" % net["zeta_distal"]))
     w_('       %-*s %-14s %-8s %s' % (width, "tip_damping", "%.3g, %.3g" % td, "SI",
-                                     "2 sqrt(mu_t m), 2 sqrt(mu_r I): critical for the distal on its pad"))
+                                     "2 zeta_tip sqrt(mu_t m), 2 zeta_tip sqrt(mu_r I): the distal on its pad"))
     w_('     [explicit integration, dt = %g s]' % dt)
     w_('       sqrt(joint_mu_t / m_min) dt = %.3f   (m_min = %.4g kg, the distal)'
        % (math.sqrt(P["joint_mu_t"] / m_min) * dt, m_min))
@@ -1259,9 +1261,9 @@ def markdown_table():
                  % hand["base_radius"])
     lines.append("| derived | `z_palm` | %.4g | m | palm underside height |" % hand["z_palm"])
     net = network_analysis(hand)
-    lines.append("| derived | `joint_damping` | %.3g, %.3g | N s/m, N m s/rad | (2 / omega_max) mu: critical at the stiffest mode |"
+    lines.append("| derived | `joint_damping` | %.3g, %.3g | N s/m, N m s/rad | (2 zeta_joint / omega_max) mu at the stiffest mode |"
                  % net["joint_damping"])
-    lines.append("| derived | `tip_damping` | %.3g, %.3g | N s/m, N m s/rad | critical for the distal on its pad |"
+    lines.append("| derived | `tip_damping` | %.3g, %.3g | N s/m, N m s/rad | zeta_tip for the distal on its pad |"
                  % net["tip_damping"])
     lines.append("| derived | `omega_max dt` | %.3f | - | highest mode of the spring network times dt |"
                  % (net["omega"] * P["dt"]))

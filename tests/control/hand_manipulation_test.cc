@@ -16,8 +16,9 @@ constexpr double kDuration = 3.5;
 // every bound and the tracking error are checked from the first control step on.
 constexpr double kTransient = 0.0;
 // Tracking bounds. The error is a lag that follows the reference velocity (it peaks mid-motion,
-// ~0.1 mm and ~0.36 deg with kp = 1600, kv = 80) and scales like 1/kp (kp = 400: 0.34 mm,
-// 1.27 deg; kp = 900: 0.17 mm, 0.62 deg): the computed torque treats the hand as rigid, and the
+// 0.09 mm and 0.31 deg with kp = 1600, kv = 80) and scales like 1/kp (measured with dt = 1e-4 s:
+// kp = 400: 0.34 mm, 1.27 deg; 900: 0.17 mm, 0.62 deg; 1600: 0.10 mm, 0.36 deg): the computed
+// torque treats the hand as rigid, and the
 // object (80 g, I = 2.5e-5 kg m^2) is light against the grasp's internal forces, so ~1e-4 N m of
 // unmodelled torque from the compliant contacts (the pad's torsion spring is 0.02 N m/rad) costs
 // I kp e, i.e. tenths of a degree. The bounds leave a factor of ~3 over the measured peaks.

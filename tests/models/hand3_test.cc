@@ -235,7 +235,7 @@ std::vector<Config> Hand3Test::tendon_configs_;
 TEST_F(Hand3Test, CompilesWithTheOptionsThePluginNeeds) {
   EXPECT_EQ(model_->opt.integrator, mjINT_EULER);
   EXPECT_GT(model_->opt.timestep, 0.0);
-  EXPECT_LE(model_->opt.timestep, 1e-4);
+  EXPECT_LE(model_->opt.timestep, 2e-4);  // explicit springs: SpringsAreStableForTheExplicitTimestep checks the margin
   EXPECT_LT(model_->opt.gravity[2], 0.0);
   EXPECT_EQ(model_->opt.gravity[0], 0.0);
   EXPECT_EQ(model_->opt.gravity[1], 0.0);
