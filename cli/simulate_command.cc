@@ -243,15 +243,20 @@ int RunSimulate(const SimulateOptions& o) {
   progress.Show(1.0, d->time, 0.0);
   progress.Done();
   const double wall = seconds_since(wall_start);
+  // The log's sidecar (log.json) for a run that ended at `duration`.
+  auto log_info = [&](double duration) {
+    return nlohmann::json{{"model", o.model},     {"timestep", m->opt.timestep}, {"steps", step},
+                          {"log_every", log_every}, {"duration", duration},      {"controller", controller != nullptr}};
+  };
   if (monitor.non_finite()) {
     // MuJoCo resets the state after a non-finite acceleration: the step that started at
     // time_before_step is where it diverged. The log up to there is kept (it is what explains the
     // divergence); the video is not.
     std::string kept = "no video or log was kept";
     if (log) {
-      log->Close({{"model", o.model}, {"timestep", m->opt.timestep}, {"steps", step}, {"log_every", log_every},
-                  {"duration", time_before_step}, {"controller", controller != nullptr},
-                  {"diverged_at", time_before_step}});
+      nlohmann::json info = log_info(time_before_step);
+      info["diverged_at"] = time_before_step;
+      log->Close(info);
       kept = "no video was kept; the log up to it is " + log_path;
     }
     throw CliError(kExitRuntime, "the simulation diverged (non-finite state) in the step from t = " +
@@ -259,13 +264,7 @@ int RunSimulate(const SimulateOptions& o) {
   }
   if (!o.snapshot.empty()) WritePng(o.snapshot, draw(), renderer->width(), renderer->height());
   if (sink) sink->Close();
-  nlohmann::json info = {{"model", o.model},
-                         {"timestep", m->opt.timestep},
-                         {"steps", step},
-                         {"log_every", log_every},
-                         {"duration", d->time},
-                         {"controller", controller != nullptr}};
-  if (log) log->Close(info);
+  if (log) log->Close(log_info(d->time));
 
   // Summary.
   std::printf("simulated %.3f s in %ld steps (dt = %g s), %.2fx real time (%.2fx without rendering)\n", d->time,

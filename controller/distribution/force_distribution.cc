@@ -167,23 +167,32 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   if (!(st = CheckInput("K", K, s_, s_)).ok()) return Fail(st);
   if (!(st = CheckInput("Kt", Kt, r_, r_)).ok()) return Fail(st);
   if (!(st = CheckInput("Gamma", Gamma, q_, r_)).ok()) return Fail(st);
-  if (!(st = CheckStiffness("K", K, llt_K_)).ok()) return Fail(st);
-  if (!(st = CheckStiffness("Kt", Kt, llt_Kt_)).ok()) return Fail(st);
+  // The stiffnesses are usually the same every step: they are checked and factored only when they
+  // differ from the last accepted ones (Kbar_ holds those).
+  const bool same_stiffness = stiffness_factored_ && K == Kbar_.topLeftCorner(s_, s_) &&
+                              Kt == Kbar_.bottomRightCorner(r_, r_);
+  if (!same_stiffness) {
+    stiffness_factored_ = false;
+    if (!(st = CheckStiffness("K", K, llt_K_)).ok()) return Fail(st);
+    if (!(st = CheckStiffness("Kt", Kt, llt_Kt_)).ok()) return Fail(st);
+    // Kbar = blockdiag(K, Kt) = L L^T (eq. 2.33); the off-diagonal blocks stay 0.
+    Kbar_.topLeftCorner(s_, s_) = K;
+    Kbar_.bottomRightCorner(r_, r_) = Kt;
+    Lbar_.topLeftCorner(s_, s_) = llt_K_.matrixL();
+    Lbar_.bottomRightCorner(r_, r_) = llt_Kt_.matrixL();
+    stiffness_diagonal_ = IsDiagonal(K) && IsDiagonal(Kt);
+    stiffness_factored_ = true;
+  }
 
-  // Gbar = [G T] (eq. 2.32), Kbar = blockdiag(K, Kt) = L L^T (eq. 2.33); the off-diagonal blocks
-  // stay 0.
+  // Gbar = [G T] (eq. 2.32).
   Gbar_.leftCols(s_) = G;
   Gbar_.rightCols(r_) = T;
-  Kbar_.topLeftCorner(s_, s_) = K;
-  Kbar_.bottomRightCorner(r_, r_) = Kt;
-  Lbar_.topLeftCorner(s_, s_) = llt_K_.matrixL();
-  Lbar_.bottomRightCorner(r_, r_) = llt_Kt_.matrixL();
 
   // B = L^T Gbar^T with unit columns (column i: the stiffness-weighted row i of Gbar, so the units
   // of the generalized coordinates drop out); its column-pivoted QR B D = Q R P^T gives the rank.
   // Diagonal stiffnesses (the usual case: one spring per component) give a diagonal L, and the
   // product is a row scaling instead of an m x m x nv matrix product.
-  const bool diagonal = IsDiagonal(K) && IsDiagonal(Kt);
+  const bool diagonal = stiffness_diagonal_;
   if (diagonal) {
     B_.noalias() = Lbar_.diagonal().asDiagonal() * Gbar_.transpose();
   } else {
@@ -353,8 +362,8 @@ const Eigen::MatrixXd& ForceDistribution::WeightedRightInverse() const {
   return GR_;
 }
 
-DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
-                                                         Eigen::Ref<Eigen::VectorXd> fbar_p) {
+DistributionStatus ForceDistribution::CheckParticularInputs(const VectorRef& FB,
+                                                            Eigen::Ref<Eigen::VectorXd> fbar_p) const {
   if (fbar_p.size() != m()) return SizeMismatch("fbar", fbar_p.size(), 1, m(), 1);
   fbar_p.setZero();
   if (!ready()) {
@@ -363,8 +372,14 @@ DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
     return status;
   }
   if (FB.size() != nv_) return SizeMismatch("FB", FB.size(), 1, nv_, 1);
-  DistributionStatus st = FindNonFinite("FB", FB);
+  return Ok();
+}
+
+DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
+                                                         Eigen::Ref<Eigen::VectorXd> fbar_p) {
+  DistributionStatus st = CheckParticularInputs(FB, fbar_p);
   if (!st.ok()) return st;
+  if (!(st = FindNonFinite("FB", FB)).ok()) return st;
   ApplyWeightedRightInverse(FB, fbar_p);
   return Ok();
 }
@@ -372,17 +387,10 @@ DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
 DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
                                                          const VectorRef& fbar_hat,
                                                          Eigen::Ref<Eigen::VectorXd> fbar_p) {
-  if (fbar_p.size() != m()) return SizeMismatch("fbar", fbar_p.size(), 1, m(), 1);
-  fbar_p.setZero();
-  if (!ready()) {
-    DistributionStatus status;
-    status.code = DistributionCode::kNotReady;
-    return status;
-  }
-  if (FB.size() != nv_) return SizeMismatch("FB", FB.size(), 1, nv_, 1);
-  if (fbar_hat.size() != m()) return SizeMismatch("fbar_hat", fbar_hat.size(), 1, m(), 1);
-  DistributionStatus st = FindNonFinite("FB", FB);
+  DistributionStatus st = CheckParticularInputs(FB, fbar_p);
   if (!st.ok()) return st;
+  if (fbar_hat.size() != m()) return SizeMismatch("fbar_hat", fbar_hat.size(), 1, m(), 1);
+  if (!(st = FindNonFinite("FB", FB)).ok()) return st;
   if (!(st = FindNonFinite("fbar_hat", fbar_hat)).ok()) return st;
   // fbar_p = fbar^ + Gbar_K^R (FB - Gbar fbar^).
   work_nv_ = FB;

@@ -131,6 +131,8 @@ class ForceDistribution {
 
  private:
   DistributionStatus Fail(const DistributionStatus& status);
+  // The checks both ParticularSolution overloads share (fbar_p's size, ready, FB's size); zeroes fbar_p.
+  DistributionStatus CheckParticularInputs(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> fbar_p) const;
   // out = Gbar_K^R FB through the factorisation (no matrix formed, no allocation).
   void ApplyWeightedRightInverse(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> out) const;
   DistributionStatus CheckInput(const char* name, const MatrixRef& A, Index rows, Index cols) const;
@@ -170,6 +172,8 @@ class ForceDistribution {
   OrthonormalBasis b_basis_;  // on B_ (m x nv): rank(Gbar), Householder reflectors of Q
   OrthonormalBasis w_basis_;  // on W_ (h x q): range(W) and its complement
   Index gbar_rank_ = 0, e_ = 0, p_ = 0;
+  bool stiffness_factored_ = false;  // Kbar_, Lbar_ hold a checked, factored K and Kt
+  bool stiffness_diagonal_ = false;  // ... and both are diagonal
 };
 
 }  // namespace biomorph

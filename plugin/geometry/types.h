@@ -8,6 +8,7 @@ namespace biomorph {
 
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
+using Vec5 = Eigen::Matrix<double, 5, 1>;  // contact coordinates (alpha_f, alpha_o, psi)
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Mat2 = Eigen::Matrix2d;
 using Mat3 = Eigen::Matrix3d;

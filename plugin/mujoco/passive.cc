@@ -98,24 +98,12 @@ void StoreRates(mjtNum* s, const ContactCoordinateRates& rates) {
   s[kEtaDot + 4] = rates.psi_dot;
 }
 
-using Vec5 = Eigen::Matrix<double, 5, 1>;  // packed contact coordinates (alpha_f, alpha_o, psi)
-
-// The spring's elastic energy at deflection dx (constrained components, as EvaluateVirtualSpring
-// reports it).
-double SpringEnergy(const VirtualSpringParameters& p, const Vec6& deflection) {
-  const Vec6 mask = ConstraintMask(p);
-  Vec6 stiffness;
-  stiffness << p.mu_t, p.mu_t, p.mu_t, p.mu_r, p.mu_r, p.mu_r;
-  const Vec6 dx = mask.cwiseProduct(deflection);
-  return 0.5 * dx.dot(stiffness.cwiseProduct(dx)) - mask.cwiseProduct(p.preload).dot(dx);
-}
-
 // The spring's energy with the anchors at eta and the bodies where they are.
 double EnergyAt(const ContactInstance& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
                 const ContactCoordinates& eta) {
   const RigidTransform X_W_Cf = FrameOf(X_W_Sf, ci.surface[0]->Geometry(eta.alpha_f));
   const RigidTransform X_W_Co = FrameOf(X_W_So, ci.surface[1]->Geometry(eta.alpha_o));
-  return SpringEnergy(ci.config.spring, ContactDeflection(X_W_Cf, X_W_Co, eta.psi));
+  return VirtualSpringEnergy(ci.config.spring, ContactDeflection(X_W_Cf, X_W_Co, eta.psi));
 }
 
 // passive_rolling (plugin/README.md). Montana's equations assume touching surfaces: with the
@@ -218,7 +206,7 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
       eta.psi += dt * rates.psi_dot;
       if (c.passive_rolling) {
         const double energy_before =
-            SpringEnergy(c.spring, ContactDeflection(X_W_Lf, X_W_Lo, before.psi));
+            VirtualSpringEnergy(c.spring, ContactDeflection(X_W_Lf, X_W_Lo, before.psi));
         RemoveRollingWork(ci, X_W_Sf, X_W_So, energy_before, before, &eta);
       }
     }

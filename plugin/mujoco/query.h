@@ -24,7 +24,6 @@
 
 namespace biomorph {
 
-using Vec5 = Eigen::Matrix<double, 5, 1>;
 using RowMajorMatrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
 
 struct ContactView {

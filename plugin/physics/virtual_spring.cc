@@ -30,6 +30,14 @@ Vec6 ContactDeflection(const RigidTransform& X_W_Cf, const RigidTransform& X_W_C
   return dx;
 }
 
+double VirtualSpringEnergy(const VirtualSpringParameters& p, const Vec6& deflection) {
+  const Vec6 mask = ConstraintMask(p);
+  Vec6 stiffness;
+  stiffness << p.mu_t, p.mu_t, p.mu_t, p.mu_r, p.mu_r, p.mu_r;
+  const Vec6 dx = mask.cwiseProduct(deflection);
+  return 0.5 * dx.dot(stiffness.cwiseProduct(dx)) - mask.cwiseProduct(p.preload).dot(dx);
+}
+
 VirtualSpringResult EvaluateVirtualSpring(const VirtualSpringParameters& p,
                                           const RigidTransform& X_W_Cf,
                                           const RigidTransform& X_W_Co, double psi,
@@ -75,9 +83,7 @@ VirtualSpringResult EvaluateVirtualSpring(const VirtualSpringParameters& p,
   const Mat3 R_Cf = X_W_Cf.linear();
   r.force_O_W = R_Cf * force.head<3>();
   r.moment_O_W = R_Cf * force.tail<3>();
-  // V = sum over constrained components of 1/2 K dx^2 - f^ dx (so -dV/ddx is the elastic force).
-  const Vec6 dx = mask.cwiseProduct(r.deflection);
-  r.energy = 0.5 * dx.dot(stiffness.cwiseProduct(dx)) - preload.dot(dx);
+  r.energy = VirtualSpringEnergy(p, r.deflection);
   return r;
 }
 

@@ -56,6 +56,10 @@ struct VirtualSpringParameters {
   double friction = 1.0;  // mu, for the slip option
 };
 
+// The spring's elastic energy V = sum over the constrained components of 1/2 K dx^2 - f^ dx at
+// deflection dx (so that -dV/ddx is the elastic force), as VirtualSpringResult::energy reports it.
+double VirtualSpringEnergy(const VirtualSpringParameters& parameters, const Vec6& deflection);
+
 // Number of constrained components c (4 or 5).
 int ConstraintCount(ContactType type);
 // 1 for the constrained components of (f_x, f_y, f_z, m_x, m_y, m_z), 0 otherwise (B^T).

@@ -10,6 +10,7 @@
 
 #include "controller/mujoco/hand_controller.h"
 #include "plugin/mujoco/plugin.h"
+#include "tests/control/hand_scenario.h"
 
 namespace biomorph {
 namespace {
@@ -126,13 +127,10 @@ namespace {
 // The default hand at its initial configuration: the thesis's counts, an exact split of FB, and a
 // strictly feasible choice of internal forces (eqs. 2.32-2.48, 3.25-3.36).
 TEST(HandInitialDistribution, IsExactAndStrictlyFeasible) {
-  const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
-  ModelPtr model = LoadModel(path);
-  const mjModel* m = model.get();
-  HandController controller(m, *FindInstance(m), ReadControllerSettings(m, path));
-  mjData* d = mj_makeData(m);
-  mj_forward(m, d);
-  controller.Reset(d);
+  HandAtStart hand(HandModelPath());
+  const mjModel* m = hand.m;
+  mjData* d = hand.d;
+  HandController& controller = hand.controller;
   controller.UpdateNow(m, d);
   const ControlReport& r = controller.report();
   ASSERT_TRUE(r.ok) << r.message;
@@ -156,7 +154,6 @@ TEST(HandInitialDistribution, IsExactAndStrictlyFeasible) {
                            t.law.damping * d->ten_velocity[t.config.tendon] + t.law.preload;
     EXPECT_NEAR(tension, controller.commanded()(54 + static_cast<int>(h)), 1e-9) << t.config.name;
   }
-  mj_deleteData(d);
 }
 
 }  // namespace

@@ -29,14 +29,11 @@ nlohmann::json ReadPreloadFile() {
 // Regenerate with:  build/cli/biomorph analyze models/hand3.xml --preload > models/hand3_preload.json
 //                   /usr/bin/python3 scripts/make_hand.py --out models/hand3.xml
 TEST(HandPreload, IsTheControllersFirstRequestAtTheInitialPose) {
-  const std::string path = HandModelPath();
-  ModelPtr model = LoadModel(path);
-  const mjModel* m = model.get();
-  const PluginInstance& plugin = *FindInstance(m);
-  HandController controller(m, plugin, ReadControllerSettings(m, path));
-  mjData* d = mj_makeData(m);
-  mj_forward(m, d);
-  controller.Reset(d);
+  HandAtStart hand(HandModelPath());
+  const mjModel* m = hand.m;
+  mjData* d = hand.d;
+  const PluginInstance& plugin = hand.plugin;
+  HandController& controller = hand.controller;
   controller.UpdateNow(m, d);
   ASSERT_TRUE(controller.report().ok) << controller.report().message;
   const nlohmann::json file = ReadPreloadFile();
@@ -62,7 +59,6 @@ TEST(HandPreload, IsTheControllersFirstRequestAtTheInitialPose) {
     EXPECT_NEAR(file["tendons"].at(t.config.name).get<double>(), now, 1e-6 * (1.0 + now)) << t.config.name;
     EXPECT_NEAR(t.law.preload, now, 1e-8 * (1.0 + now)) << t.config.name;
   }
-  mj_deleteData(d);
 }
 
 // The plant alone (motors at q = 0, no controller) at the initial pose: with the preload every
@@ -107,16 +103,12 @@ TEST(HandPreload, ThePreloadedHandStartsInStaticEquilibrium) {
 // (lateral_tip): the smallest singular value is then ~2.6e-3 of the largest (units m and rad;
 // exactly 0 at lateral_tip = 0, ~1e-3 after the hand settled under gravity).
 TEST(HandJacobian, IsWellConditionedAtTheInitialPose) {
-  const std::string path = HandModelPath();
-  ModelPtr model = LoadModel(path);
-  const mjModel* m = model.get();
-  const PluginInstance& plugin = *FindInstance(m);
-  HandController controller(m, plugin, ReadControllerSettings(m, path));
-  mjData* d = mj_makeData(m);
-  mj_forward(m, d);
-  ContactJacobian jacobian(m, plugin);
+  HandAtStart hand(HandModelPath());
+  const mjModel* m = hand.m;
+  const HandController& controller = hand.controller;
+  ContactJacobian jacobian(m, hand.plugin);
   Eigen::MatrixXd Jc(jacobian.rows(), m->nv);
-  jacobian.Compute(m, d, Jc);
+  jacobian.Compute(m, hand.d, Jc);
   Eigen::MatrixXd A_h(jacobian.rows(), jacobian.rows());
   int k = 0;
   for (int i = 0; i < m->nv; ++i) {
@@ -128,7 +120,6 @@ TEST(HandJacobian, IsWellConditionedAtTheInitialPose) {
   const double ratio = svd.singularValues().minCoeff() / svd.singularValues().maxCoeff();
   std::printf("hand Jacobian: smallest / largest singular value = %.3g\n", ratio);
   EXPECT_GT(ratio, 1e-3);
-  mj_deleteData(d);
 }
 
 #ifdef BIOMORPH_MAKE_HAND
@@ -140,19 +131,16 @@ TEST(HandJacobian, PlanarFingersAreASingularHandJacobianAndAClearFailure) {
   const std::string command = std::string(BIOMORPH_PYTHON3) + " " + BIOMORPH_MAKE_HAND +
                               " --set lateral_tip=0 --preload none --out " + path;
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  ModelPtr model = LoadModel(path);
-  const mjModel* m = model.get();
-  HandController controller(m, *FindInstance(m), ReadControllerSettings(m, path));
-  mjData* d = mj_makeData(m);
-  mj_forward(m, d);
-  controller.Reset(d);
+  HandAtStart hand(path);
+  const mjModel* m = hand.m;
+  mjData* d = hand.d;
+  HandController& controller = hand.controller;
   for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 0.0;
   controller.UpdateNow(m, d);
   EXPECT_FALSE(controller.report().ok);
   EXPECT_NE(controller.report().message.find("hand Jacobian A_h is singular"), std::string::npos)
       << controller.report().message;
   for (int a = 0; a < m->nu; ++a) EXPECT_EQ(d->ctrl[a], 0.0) << "motors left unchanged";
-  mj_deleteData(d);
 }
 #endif
 

@@ -34,9 +34,9 @@ void Print(const char* name, const ScenarioResult& r) {
       r.max_orientation_error_after_transient * 180.0 / M_PI, r.infeasible_updates);
 }
 
-TEST(HandManipulation, PlantForcesStayWithinEveryBound) {
-  const ScenarioResult r = RunHandScenario(HandModelPath(), kDuration, kTransient);
-  Print("bilateral", r);
+// The checks of issue 4 on one run: no NaN, the whole duration, every plant bound at every control
+// step, no separation, the tracking bounds.
+void ExpectEveryBoundAndTheTracking(const ScenarioResult& r) {
   EXPECT_FALSE(r.non_finite);
   EXPECT_NEAR(r.simulated, kDuration, 1e-6);
   EXPECT_GE(r.worst_contact, 0.0) << r.worst_contact_where;
@@ -46,26 +46,22 @@ TEST(HandManipulation, PlantForcesStayWithinEveryBound) {
   EXPECT_LT(r.max_orientation_error_after_transient * 180.0 / M_PI, kOrientationBound);
 }
 
+TEST(HandManipulation, PlantForcesStayWithinEveryBound) {
+  const ScenarioResult r = RunHandScenario(HandModelPath(), kDuration, kTransient);
+  Print("bilateral", r);
+  ExpectEveryBoundAndTheTracking(r);
+}
+
 TEST(HandManipulation, HoldsWithUnilateralAndSlipContacts) {
   int edited = 0;
   const std::string path = EditedHandModel("unilateral_slip", [&edited](std::string xml) {
-    for (size_t at = xml.find("unilateral=false slip=false"); at != std::string::npos;
-         at = xml.find("unilateral=false slip=false", at + 1)) {
-      ++edited;
-    }
-    return ReplaceAll(xml, "unilateral=false slip=false", "unilateral=true slip=true");
+    return ReplaceAll(xml, "unilateral=false slip=false", "unilateral=true slip=true", &edited);
   });
   ASSERT_EQ(edited, 12) << "every contact of the hand gets both options";
   const RemoveOnExit cleanup{path};
   const ScenarioResult r = RunHandScenario(path, kDuration, kTransient);
   Print("unilateral+slip", r);
-  EXPECT_FALSE(r.non_finite);
-  EXPECT_NEAR(r.simulated, kDuration, 1e-6);
-  EXPECT_GE(r.worst_contact, 0.0) << r.worst_contact_where;
-  EXPECT_GE(r.worst_tendon, 0.0) << r.worst_tendon_where;
-  EXPECT_EQ(r.separations, 0);
-  EXPECT_LT(r.max_position_error_after_transient, kPositionBound);
-  EXPECT_LT(r.max_orientation_error_after_transient * 180.0 / M_PI, kOrientationBound);
+  ExpectEveryBoundAndTheTracking(r);
 }
 
 TEST(HandManipulation, WithoutTheOptimizerABoundIsViolated) {

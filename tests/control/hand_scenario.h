@@ -40,10 +40,38 @@ struct RemoveOnExit {
   ~RemoveOnExit() { std::remove(path.c_str()); }
 };
 
-inline std::string ReplaceAll(std::string s, const std::string& from, const std::string& to) {
-  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+// s with every `from` replaced by `to`; *replaced (if given) counts them.
+inline std::string ReplaceAll(std::string s, const std::string& from, const std::string& to, int* replaced = nullptr) {
+  if (replaced) *replaced = 0;
+  for (size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {
+    s.replace(at, from.size(), to);
+    if (replaced) ++*replaced;
+  }
   return s;
 }
+
+// A model loaded with the plugin and its controller, at its initial state: mj_forward done and the
+// controller reset there (nothing updated yet).
+struct HandAtStart {
+  explicit HandAtStart(const std::string& path)
+      : model(LoadModel(path)),
+        m(model.get()),
+        plugin(*FindInstance(m)),
+        controller(m, plugin, ReadControllerSettings(m, path)),
+        d(mj_makeData(m)) {
+    mj_forward(m, d);
+    controller.Reset(d);
+  }
+  ~HandAtStart() { mj_deleteData(d); }
+  HandAtStart(const HandAtStart&) = delete;
+  HandAtStart& operator=(const HandAtStart&) = delete;
+
+  ModelPtr model;
+  const mjModel* m;
+  const PluginInstance& plugin;
+  HandController controller;
+  mjData* d;
+};
 
 struct ScenarioResult {
   double worst_contact = 0.0, worst_tendon = 0.0;

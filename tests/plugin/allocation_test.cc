@@ -87,14 +87,10 @@ TEST(PluginAllocation, NoOperatorNewWhileAUnilateralContactIsOpen) {
 
 TEST(PluginAllocation, NoOperatorNewWithPassiveRolling) {
   // The saddle pressed by its tendons: the energy projection of the rolling advance runs.
-  std::ifstream in(test::ModelPath("saddle_joint.xml"));
-  std::stringstream xml;
-  xml << in.rdbuf();
-  const std::string text = xml.str();
-  const size_t data = text.find("data=\"", text.find("biomorph:contact:"));
-  ASSERT_NE(data, std::string::npos);
-  const std::string path = test::WriteModel(
-      "saddle_passive_alloc.xml", text.substr(0, data + 6) + "passive_rolling=true " + text.substr(data + 6));
+  int edited = 0;
+  const std::string path =
+      test::WithKeyOnEveryContact("saddle_joint.xml", "passive_rolling=true", "saddle_passive_alloc.xml", &edited);
+  ASSERT_GT(edited, 0);
   EXPECT_EQ(CountNewsWhileStepping(path, mjINT_EULER), 0);
 }
 

@@ -40,22 +40,12 @@ double TotalEnergy(const mjModel* m, mjData* d, const PluginInstance& p) {
 
 // relative_bound: largest allowed one-step rise as a fraction of the energy scale (round-off:
 // 1e-12, a sum of terms of that size accumulated over one step's arithmetic).
-// The scene `file` with passive_rolling=true on every contact, written to the test's temporary
-// directory; returns its path.
+// The scene `file` with passive_rolling=true on every contact; returns its path.
 std::string WithPassiveRolling(const std::string& file) {
-  std::ifstream in(test::ModelPath(file));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string xml = text.str();
   int edited = 0;
-  for (size_t at = xml.find("biomorph:contact:"); at != std::string::npos; at = xml.find("biomorph:contact:", at + 1)) {
-    const size_t data = xml.find("data=\"", at);
-    if (data == std::string::npos) break;
-    xml.insert(data + 6, "passive_rolling=true ");
-    ++edited;
-  }
+  const std::string path = test::WithKeyOnEveryContact(file, "passive_rolling=true", "passive_" + file, &edited);
   EXPECT_GT(edited, 0) << file;
-  return test::WriteModel("passive_" + file, xml);
+  return path;
 }
 
 void CheckEnergyNeverRises(const std::string& file, double motor, double seconds,

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,25 @@ inline std::string WriteModel(const std::string& file, const std::string& xml) {
   std::ofstream out(path);
   out << xml;
   return path;
+}
+
+// The scene `file` (in models/) with `key_value` (e.g. "passive_rolling=true") added to every
+// biomorph:contact element, written to the test's temporary directory as `written`; returns its
+// path and sets *edited to the number of contacts changed.
+inline std::string WithKeyOnEveryContact(const std::string& file, const std::string& key_value,
+                                         const std::string& written, int* edited) {
+  std::ifstream in(ModelPath(file));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  *edited = 0;
+  for (size_t at = xml.find("biomorph:contact:"); at != std::string::npos; at = xml.find("biomorph:contact:", at + 1)) {
+    const size_t data = xml.find("data=\"", at);
+    if (data == std::string::npos) break;
+    xml.insert(data + 6, key_value + " ");
+    ++*edited;
+  }
+  return WriteModel(written, xml);
 }
 
 // Replaces every occurrence of `key` in `text` by `value`.

@@ -60,12 +60,11 @@ RollResult Roll(const mjModel* m, mjData* d, double revolutions) {
 // it while the torque shears the contact).
 TEST(SphereRolling, PassiveRollingCreepsLessThanTheCompressionOverTheRadius) {
   const double R = 0.02;
-  std::ifstream in(test::ModelPath("sphere_plane.xml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string xml = test::Substitute(text.str(), "geom1=floor geom2=ball", "passive_rolling=true geom1=floor geom2=ball");
-  ASSERT_NE(xml.find("passive_rolling=true"), std::string::npos);
-  ModelPtr model = LoadModel(test::WriteModel("sphere_plane_passive.xml", xml));
+  int edited = 0;
+  const std::string path =
+      test::WithKeyOnEveryContact("sphere_plane.xml", "passive_rolling=true", "sphere_plane_passive.xml", &edited);
+  ASSERT_GT(edited, 0);
+  ModelPtr model = LoadModel(path);
   DataPtr d = MakeData(model.get());
   const PluginInstance& p = *FindInstance(model.get());
   mj_forward(model.get(), d.get());
