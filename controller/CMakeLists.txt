@@ -18,7 +18,7 @@ install(TARGETS biomorph_controller_core EXPORT biomorphTargets
 
 
 # biomorph::controller - the MuJoCo adapter: contact Jacobians from the plugin's state, the hand
-# controller and its mjcb_control callback.
+# controller (with its optional background worker) and its mjcb_control callback.
 file(GLOB BIOMORPH_CONTROLLER_SOURCES CONFIGURE_DEPENDS mujoco/*.cc)
 file(GLOB BIOMORPH_CONTROLLER_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} mujoco/*.h)
 add_library(biomorph_controller SHARED ${BIOMORPH_CONTROLLER_SOURCES})
@@ -26,7 +26,9 @@ add_library(biomorph::controller ALIAS biomorph_controller)
 set_target_properties(biomorph_controller PROPERTIES EXPORT_NAME controller OUTPUT_NAME biomorph_controller
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 biomorph_target_includes(biomorph_controller)
-target_link_libraries(biomorph_controller PUBLIC biomorph_controller_core biomorph_plugin mujoco::mujoco)
+find_package(Threads REQUIRED)
+target_link_libraries(biomorph_controller PUBLIC biomorph_controller_core biomorph_plugin mujoco::mujoco
+                      PRIVATE Threads::Threads)
 biomorph_install_headers(${BIOMORPH_CONTROLLER_HEADERS})
 install(TARGETS biomorph_controller EXPORT biomorphTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

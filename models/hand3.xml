@@ -82,6 +82,7 @@
        motor_range      0.05           m        ctrl range of every motor (+-): pays out or pulls in 50 mm
      [controller]
        control_rate     1000           Hz       thesis Fig. 3.2 loop at 1 kHz (5 physics steps)
+       command_delay    1              periods  1: the command of the state at t applies at t + 1/rate, the update running on a second core while the physics steps (delay=period); 0: at t (delay=none)
        kp               1600           1/s^2    object pose gain: natural frequency 40 rad/s (the tracking lag scales ~1/kp)
        kv               80             1/s      object velocity gain: critically damped with kp
        traj_start       0.5            s        hold the grasp for 0.5 s, then move
@@ -575,6 +576,6 @@
     <text name="biomorph:tendon:f3_dip_extensor" data="stiffness=3000 damping=8 rest_length=auto preload=2.07096824 motor=f3_dip_extensor_motor tmin=1 tmax=20"/>
     <!-- controller (controller/mujoco/controller_settings.h): computed torque on the object,
          the hand by the rolling constraints, internal forces by the barrier optimizer -->
-    <text name="biomorph:controller" data="object=object rate=1000 kp=1600 kv=80 start=0.5 duration=2.5 translation=0,0,0.005 axis=0,0,1 angle_deg=10 kappa=0.5 internal=optimize"/>
+    <text name="biomorph:controller" data="object=object rate=1000 kp=1600 kv=80 start=0.5 duration=2.5 translation=0,0,0.005 axis=0,0,1 angle_deg=10 kappa=0.5 internal=optimize delay=period"/>
   </custom>
 </mujoco>

@@ -152,6 +152,8 @@ param("tendons", "h_lateral", 11 * MM, "m", "lateral offset of the two abduction
 param("tendons", "w_lane", 3.5 * MM, "m", "lateral spacing of the pip and dip tendons from the mcp lane")
 param("tendons", "motor_range", 0.05, "m", "ctrl range of every motor (+-): pays out or pulls in 50 mm")
 param("controller", "control_rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (5 physics steps)")
+param("controller", "command_delay", 1, "periods",
+      "1: the command of the state at t applies at t + 1/rate, the update running on a second core while the physics steps (delay=period); 0: at t (delay=none)")
 param("controller", "kp", 1600.0, "1/s^2", "object pose gain: natural frequency 40 rad/s (the tracking lag scales ~1/kp)")
 param("controller", "kv", 80.0, "1/s", "object velocity gain: critically damped with kp")
 param("controller", "traj_start", 0.5, "s", "hold the grasp for 0.5 s, then move")
@@ -1094,9 +1096,10 @@ def generate():
     w_('    <!-- controller (controller/mujoco/controller_settings.h): computed torque on the object,')
     w_('         the hand by the rolling constraints, internal forces by the barrier optimizer -->')
     w_('    <text name="biomorph:controller" data="object=object rate=%s kp=%s kv=%s start=%s duration=%s '
-       'translation=0,0,%s axis=0,0,1 angle_deg=%s kappa=%s internal=optimize"/>'
+       'translation=0,0,%s axis=0,0,1 angle_deg=%s kappa=%s internal=optimize delay=%s"/>'
        % (num(P["control_rate"]), num(P["kp"]), num(P["kv"]), num(P["traj_start"]),
-          num(P["traj_duration"]), num(P["lift"]), num(P["turn"]), num(P["kappa"])))
+          num(P["traj_duration"]), num(P["lift"]), num(P["turn"]), num(P["kappa"]),
+          "period" if P["command_delay"] else "none"))
     w_('  </custom>')
     w_('</mujoco>')
     return "\n".join(out) + "\n"

@@ -1,6 +1,6 @@
 // The controller's cost on the default hand (models/hand3.xml): one whole control update (contact
 // Jacobians, J_c' q', mass matrix, computed torque, force distribution, warm-started barrier
-// solve, motor commands), and the closed-loop real-time factor (simulated seconds per wall
+// solve, motor commands), one force distribution by either method, and the closed-loop real-time factor (simulated seconds per wall
 // second) with physics (dt from the model) and control (rate from the model) together.
 //   build/bench/controller/bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <chrono>
@@ -45,6 +45,32 @@ void BM_ControlUpdate(benchmark::State& state) {
   state.counters["newton_iterations"] = hand.controller.report().iterations;
 }
 BENCHMARK(BM_ControlUpdate)->Unit(benchmark::kMicrosecond);
+
+// One ForceDistribution::Update on the hand's matrices at a loaded grasp: arg 0 the default method
+// (the normal equations there), arg 1 the column-pivoted QR path.
+void BM_ForceDistribution(benchmark::State& state) {
+  Hand hand;
+  const mjModel* m = hand.model.get();
+  for (int i = 0; i < 200; ++i) mj_step(m, hand.d);
+  mj_forward(m, hand.d);
+  hand.controller.UpdateNow(m, hand.d);
+  const biomorph::ForceDistribution& source = hand.controller.distribution();
+  const Eigen::Index nv = source.nv(), s = source.s(), r = source.r(), q = source.q();
+  const Eigen::MatrixXd G = source.Gbar().leftCols(s), T = source.Gbar().rightCols(r);
+  const Eigen::MatrixXd K = source.Kbar().topLeftCorner(s, s), Kt = source.Kbar().bottomRightCorner(r, r);
+  Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(q, r);
+  for (Eigen::Index h = 0, row = 0; h < r; ++h) {
+    if (hand.controller.motor_of(static_cast<int>(h)) >= 0) Gamma(row++, h) = 1.0;
+  }
+  biomorph::ForceDistributionOptions options;
+  options.method = state.range(0) == 0 ? biomorph::ForceDistributionMethod::kAuto : biomorph::ForceDistributionMethod::kQR;
+  biomorph::ForceDistribution fd(nv, s, r, q, options);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(fd.Update(G, T, K, Kt, Gamma).ok());
+  }
+  state.counters["normal_equations"] = fd.used_normal_equations();
+}
+BENCHMARK(BM_ForceDistribution)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_ClosedLoop(benchmark::State& state) {
   Hand hand;

@@ -102,10 +102,21 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   llt_Kt_.compute(Eigen::MatrixXd::Identity(r, r));
   b_basis_.Resize(m, nv);
   w_basis_.Resize(h, q);
+  S_.setZero(nv, nv);
+  llt_S_.compute(Eigen::MatrixXd::Identity(nv, nv));  // sizes it (and its status, see above)
+  Bt_.setZero(nv, m);
+  row_nz_.setZero(nv, m);
+  row_nnz_.setZero(m);
+  Y_.setZero(nv, q);
+  Zt_.setZero(q, nv);
+  Pt_.setZero(q, m);
+  P_.setZero(m, q);
+  p_basis_.Resize(m, q);
 }
 
 DistributionStatus ForceDistribution::Fail(const DistributionStatus& status) {
   status_ = status;
+  normal_path_ = false;
   gbar_rank_ = 0;
   e_ = 0;
   p_ = 0;
@@ -202,6 +213,11 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     const double norm = B_.col(i).norm();
     column_scale_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
     B_.col(i) *= column_scale_(i);
+  }
+  normal_path_ = false;
+  if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations(Gamma)) {
+    status_ = Ok();
+    return status_;
   }
   b_basis_.Compute(B_, tol, /*form_q=*/false, /*reference=*/1.0);
   gbar_rank_ = b_basis_.rank();
@@ -315,6 +331,90 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   return status_;
 }
 
+bool ForceDistribution::TryNormalEquations(const MatrixRef& Gamma) {
+  const Index m = s_ + r_;
+  const Index h = m - nv_;
+  if (h < 0) return false;  // Gbar cannot have full row rank: the QR path names the motion
+  // The rows of B stored contiguously (Bt_ = B^T) and the nonzero columns of every row (a contact
+  // joins two bodies, a tendon the few it crosses): row i's are row_nz_(0..row_nnz_(i)-1, i).
+  Bt_ = B_.transpose();
+  for (Index i = 0; i < m; ++i) {
+    int nnz = 0;
+    const double* b = Bt_.col(i).data();
+    int* nz = row_nz_.col(i).data();
+    for (Index j = 0; j < nv_; ++j) {
+      if (b[j] != 0.0) nz[nnz++] = static_cast<int>(j);
+    }
+    row_nnz_(i) = nnz;
+  }
+  // S = B^T B = sum over rows of b_i b_i^T, upper triangle written down its columns.
+  S_.setZero();
+  for (Index i = 0; i < m; ++i) {
+    const int nnz = row_nnz_(i);
+    const int* nz = row_nz_.col(i).data();
+    const double* b = Bt_.col(i).data();
+    for (int a = 0; a < nnz; ++a) {
+      const double ba = b[nz[a]];
+      double* column = S_.col(nz[a]).data();
+      for (int k = 0; k <= a; ++k) column[nz[k]] += ba * b[nz[k]];
+    }
+  }
+  llt_S_.compute(S_);
+  if (llt_S_.info() != Eigen::Success) return false;
+  const auto pivots = llt_S_.matrixLLT().diagonal();
+  if (!(pivots.minCoeff() > 1e-5 * pivots.maxCoeff())) return false;  // cond(B) above ~1e5
+
+  // Z = S^-1 B^T X with X = [0; Lt^T Gamma^T] = L^T Gamma_T^T; N = [-D Z; I_q] (eqs. 2.38-2.39).
+  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();  // r x q
+  Y_.noalias() = B_.bottomRows(r_).transpose() * LtGam_;
+  llt_S_.solveInPlace(Y_);
+  for (Index i = 0; i < nv_; ++i) N_.row(i).head(q_) = -column_scale_(i) * Y_.row(i);
+  N_.bottomRows(q_).setIdentity();
+  if (!N_.allFinite()) return false;
+
+  Index e = 0;
+  if (h > 0) {
+    // Q2 W = X - B Z (eq. 2.40 before the stiffness: Kbar Mx N = -L (X - B Z)), each motor's
+    // column relative to its own square-root stiffness as on the QR path. Formed transposed
+    // (Pt_ = P^T, Zt_ = Z^T) so that every row of B is a few contiguous axpys.
+    Zt_ = Y_.transpose();
+    Pt_.leftCols(s_).setZero();
+    Pt_.rightCols(r_) = LtGam_.transpose();
+    for (Index i = 0; i < m; ++i) {
+      const int* nz = row_nz_.col(i).data();
+      const double* b = Bt_.col(i).data();
+      for (int a = 0; a < row_nnz_(i); ++a) Pt_.col(i).noalias() -= b[nz[a]] * Zt_.col(nz[a]);
+    }
+    P_ = Pt_.transpose();
+    for (Index j = 0; j < q_; ++j) {
+      const double norm = LtGam_.col(j).norm();
+      P_.col(j) *= norm > 0.0 ? 1.0 / norm : 0.0;
+    }
+    p_basis_.Compute(P_, options_.rank_tolerance, /*form_q=*/false, /*reference=*/1.0);
+    e = p_basis_.rank();
+    if (e != h) return false;  // a preload subspace (p > 0): the QR path forms Ep
+    const auto& perm = p_basis_.qr().colsPermutation().indices();
+    for (Index k = 0; k < e; ++k) {
+      if (stiffness_diagonal_) {
+        F_.col(k) = Lbar_.diagonal().cwiseProduct(P_.col(perm(k)));
+      } else {
+        F_.col(k).noalias() = Lbar_.triangularView<Eigen::Lower>() * P_.col(perm(k));
+      }
+    }
+    Orthonormalise(F_.leftCols(e), E_.leftCols(e));
+  }
+  // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
+  Mx_.leftCols(nv_) = -Gbar_.transpose();
+  Mx_.rightCols(q_).topRows(s_).setZero();
+  Mx_.rightCols(q_).bottomRows(r_) = -Gamma.transpose();
+  gbar_rank_ = nv_;
+  e_ = e;
+  p_ = 0;
+  gr_valid_ = false;
+  normal_path_ = true;
+  return true;
+}
+
 void ForceDistribution::Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& A,
                                        Eigen::Ref<Eigen::MatrixXd> Q) {
   // Classical Gram-Schmidt with one reorthogonalisation (columns of A independent: L Q2 U has the
@@ -334,11 +434,23 @@ void ForceDistribution::Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& 
 }
 
 void ForceDistribution::ApplyWeightedRightInverse(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> out) const {
+  const Index m = s_ + r_;
+  if (normal_path_) {
+    // Gbar_K^R FB = L B S^-1 D FB.
+    work_nv2_ = column_scale_.cwiseProduct(FB);
+    llt_S_.solveInPlace(work_nv2_);
+    work_m3_.noalias() = B_ * work_nv2_;
+    if (stiffness_diagonal_) {
+      out = Lbar_.diagonal().cwiseProduct(work_m3_);
+    } else {
+      out.noalias() = Lbar_.triangularView<Eigen::Lower>() * work_m3_;
+    }
+    return;
+  }
   // Gbar_K^R FB = L Q1 R^-T P^T D FB (see Update).
   const auto& qr = b_basis_.qr();
   const auto& QR = qr.matrixQR();
   const auto& perm = qr.colsPermutation().indices();
-  const Index m = s_ + r_;
   for (Index k = 0; k < nv_; ++k) work_nv2_(k) = column_scale_(perm(k)) * FB(perm(k));
   QR.topLeftCorner(nv_, nv_).triangularView<Eigen::Upper>().transpose().solveInPlace(work_nv2_);
   work_m3_.head(nv_) = work_nv2_;

@@ -52,6 +52,16 @@
 //    round-off times cond(B), not cond(B)^2. Q is never formed: the particular solution is one
 //    triangular solve and nv reflectors on a vector, N and W come from Q^T applied to the m x q
 //    motor columns, L Q2 from the reflectors applied to [0; U] (m x h).
+//  - Fast path (options.method = kAuto, the default): the normal equations S = B^T B (the
+//    weighted Gbar Kbar Gbar^T in the scaled coordinates), accumulated row by row over the
+//    nonzeros of B (a contact or tendon row touches the few bodies it joins, so S costs ~nnz^2
+//    per row, not m nv^2) and factored by Cholesky. Then Gbar_K^R FB = L B S^-1 D FB; with
+//    X = [0; Lt^T Gamma^T] and Z = S^-1 B^T X, N's top block is -D Z and Q2 W = X - B Z (the
+//    same matrix the QR path reaches, so e is the rank of the same columns); E = orth(L of its e
+//    pivot columns). Taken when the Cholesky pivots are within 1e-5 of each other (cond(B) below
+//    ~1e5, so the squared condition number of S costs at most ~1e-6 relative) and when p = 0 (no
+//    preload forces); otherwise (rank deficiency, ill conditioning, a preload subspace) the QR
+//    path below runs, and it alone names an unresisted coordinate. kQR always takes the QR path.
 //  - Rank decisions: column-pivoted QR with a relative tolerance (options.rank_tolerance) against
 //    the scale 1 of normalised columns: rank(Gbar) = rank(B) (columns: the stiffness-weighted rows
 //    of Gbar, normalised, so the units of the generalized coordinates do not matter; a motion is
@@ -75,7 +85,13 @@
 
 namespace biomorph {
 
+enum class ForceDistributionMethod {
+  kAuto,  // the normal equations when well conditioned and p = 0, else the QR path (see above)
+  kQR,    // always the column-pivoted QR of B
+};
+
 struct ForceDistributionOptions {
+  ForceDistributionMethod method = ForceDistributionMethod::kAuto;
   double rank_tolerance = 1e-9;       // on column-normalised matrices (see above)
   double symmetry_tolerance = 1e-10;  // |K_ij - K_ji| <= tol * max |K| (likewise Kt)
 };
@@ -124,6 +140,8 @@ class ForceDistribution {
   Index gbar_rank() const { return gbar_rank_; }
   Index active_dimension() const { return e_; }   // e
   Index preload_dimension() const { return p_; }  // p
+  // True when the last successful Update took the normal-equations fast path.
+  bool used_normal_equations() const { return normal_path_; }
   // E (m x e), orthonormal, Gbar E = 0 (eq. 2.40).
   ColumnBlock ActiveInternalBasis() const { return E_.leftCols(e_); }
   // Ep (m x p), orthonormal, Gbar Ep = 0 and Gamma_T Ep = 0 (eq. 2.47).
@@ -138,6 +156,8 @@ class ForceDistribution {
   DistributionStatus CheckInput(const char* name, const MatrixRef& A, Index rows, Index cols) const;
   DistributionStatus CheckStiffness(const char* name, const MatrixRef& A,
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
+  // The fast path (see above); false (nothing committed) when it does not apply.
+  bool TryNormalEquations(const MatrixRef& Gamma);
   // Q = orthonormal basis of range(A) (same shape; A of full column rank), no allocation.
   void Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::Ref<Eigen::MatrixXd> Q);
 
@@ -171,6 +191,18 @@ class ForceDistribution {
   Eigen::LLT<Eigen::MatrixXd> llt_K_, llt_Kt_;
   OrthonormalBasis b_basis_;  // on B_ (m x nv): rank(Gbar), Householder reflectors of Q
   OrthonormalBasis w_basis_;  // on W_ (h x q): range(W) and its complement
+  // Normal-equations path.
+  Eigen::MatrixXd Bt_;            // nv x m, B^T (the rows of B, contiguous)
+  Eigen::MatrixXd S_;             // nv x nv, B^T B (upper triangle)
+  Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt_S_;
+  Eigen::MatrixXi row_nz_;        // nv x m: column i lists row i's nonzero columns (row_nnz_(i))
+  Eigen::VectorXi row_nnz_;       // m
+  Eigen::MatrixXd Y_;             // nv x q, B^T X, then Z = S^-1 B^T X
+  Eigen::MatrixXd Zt_;            // q x nv, Z^T
+  Eigen::MatrixXd Pt_;            // q x m, (X - B Z)^T
+  Eigen::MatrixXd P_;             // m x q, X - B Z = Q2 W (columns scaled per motor)
+  OrthonormalBasis p_basis_;      // on P_ (m x q): e = rank(P) and its pivot columns
+  bool normal_path_ = false;
   Index gbar_rank_ = 0, e_ = 0, p_ = 0;
   bool stiffness_factored_ = false;  // Kbar_, Lbar_ hold a checked, factored K and Kt
   bool stiffness_diagonal_ = false;  // ... and both are diagonal

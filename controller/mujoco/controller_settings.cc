@@ -46,7 +46,7 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   const ConfigElement e(model_path, kElement,
                         std::string(m->text_data + m->text_adr[id], m->text_size[id] > 0 ? m->text_size[id] - 1 : 0));
   e.CheckKeys({"object", "rate", "kp", "kv", "start", "duration", "translation", "axis", "angle_deg", "kappa",
-               "beta", "jdot_step", "internal", "warm_start"});
+               "beta", "jdot_step", "internal", "warm_start", "delay", "worker"});
   ControllerSettings s;
   if (!e.Has("object")) e.Missing("object", "the manipulated body's name");
   s.object = e.Raw("object");
@@ -73,6 +73,17 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
     }
   }
   s.warm_start = e.Bool("warm_start", s.warm_start);
+  if (e.Has("delay")) {
+    const std::string& text = e.Raw("delay");
+    if (text == "none") {
+      s.delay = CommandDelay::kNone;
+    } else if (text == "period") {
+      s.delay = CommandDelay::kPeriod;
+    } else {
+      e.Fail("delay", text, "must be none or period");
+    }
+  }
+  s.worker = e.Bool("worker", s.worker);
   return s;
 }
 

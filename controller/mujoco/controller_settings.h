@@ -15,6 +15,14 @@ enum class InternalForceMode {
   kZero,      // y = 0: the particular solution alone (for the checks that must fail)
 };
 
+// When the command computed from the state at t takes effect.
+enum class CommandDelay {
+  kNone,    // at t (the thesis's loop, Fig. 3.2: the update is instantaneous)
+  kPeriod,  // at the next update, t + 1/rate: the update of the state at t runs while the physics
+            // steps on to t + 1/rate (on a background thread when `worker`), and the controller
+            // predicts the object's pose error and the tendon lengths to t + 1/rate
+};
+
 struct ControllerSettings {
   std::string object;           // the manipulated object's body name (a free body)
   double rate = 1000.0;         // control updates per simulated second (Hz)
@@ -26,6 +34,9 @@ struct ControllerSettings {
   double beta = 0.0;            // torsional coefficient of the friction constraint (1/m)
   bool warm_start = true;
   double jdot_step = 1e-6;      // time step of the J_c' q' finite difference (s)
+  CommandDelay delay = CommandDelay::kNone;
+  bool worker = true;           // delay = period: run the update on a background thread (false: on
+                                // the calling thread; the same numbers, no overlap)
 };
 
 // True when m has a biomorph:controller element.

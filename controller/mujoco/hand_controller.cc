@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "plugin/mujoco/config.h"
+#include "plugin/mujoco/passive.h"
 #include "plugin/mujoco/state_layout.h"
 
 namespace biomorph {
@@ -67,6 +68,8 @@ HandController::HandController(const mjModel* m, const PluginInstance& plugin,
   if (!(settings_.rate > 0.0)) {
     throw ConfigError(ConfigMessage(path, kElement, "rate", Fmt(settings_.rate), "must be positive"));
   }
+  model_ = m;
+  latency_ = settings_.delay == CommandDelay::kPeriod ? 1.0 / settings_.rate : 0.0;
   trajectory_ = std::make_unique<ObjectTrajectory>(RigidTransform::Identity(), settings_.trajectory);
 
   // Motors (eq. 2.30): one row of Gamma per motorised tendon.
@@ -121,6 +124,8 @@ HandController::HandController(const mjModel* m, const PluginInstance& plugin,
   qacc_o_.resize(6);
   rhs_.resize(s_);
   qacc_h_.resize(s_);
+  qvel_ref_h_.resize(s_);
+  qvel_ref_.setZero(nv_);
   FB_.resize(nv_);
   fbar_p_.resize(s_ + r_);
   fbar_.resize(s_ + r_);
@@ -129,9 +134,16 @@ HandController::HandController(const mjModel* m, const PluginInstance& plugin,
   y_.resize(0);
   scratch_ = mj_makeData(m);
   report_.message.reserve(kMessageCapacity);
+  published_.message.reserve(kMessageCapacity);
+  if (latency_ > 0.0) {
+    snapshot_ = mj_makeData(m);
+    if (settings_.worker) worker_ = std::make_unique<BackgroundWorker>([this] { ComputeSnapshot(); });
+  }
 }
 
 HandController::~HandController() {
+  worker_.reset();  // waits for a running update, joins the thread
+  if (snapshot_) mj_deleteData(snapshot_);
   if (scratch_) mj_deleteData(scratch_);
 }
 
@@ -140,19 +152,72 @@ void HandController::Reset(const mjData* d) {
   const mjtNum* qpos = d->qpos + object_qpos_;
   X_WO.translation() = Vec3(qpos[0], qpos[1], qpos[2]);
   X_WO.linear() = Eigen::Quaterniond(qpos[3], qpos[4], qpos[5], qpos[6]).normalized().toRotationMatrix();
+  if (worker_) worker_->Wait();
+  pending_ = false;
   trajectory_ = std::make_unique<ObjectTrajectory>(X_WO, settings_.trajectory);
   next_update_ = d->time;
   y_.setZero();
   report_ = ControlReport{};
   report_.message.reserve(kMessageCapacity);
+  published_ = ControlReport{};
+  published_.message.reserve(kMessageCapacity);
 }
 
 bool HandController::Update(const mjModel* m, mjData* d) {
   if (d->time + 1e-9 < next_update_) return false;
-  UpdateNow(m, d);
+  if (latency_ > 0.0) {
+    CollectPending(d);  // the command of the state one period ago takes effect now
+    // The next update works on a copy of this instant's state while the physics steps on.
+    mjData* s = snapshot_;
+    s->time = d->time;
+    mju_copy(s->qpos, d->qpos, m->nq);
+    mju_copy(s->qvel, d->qvel, m->nv);
+    if (m->nmocap) {
+      mju_copy(s->mocap_pos, d->mocap_pos, 3 * m->nmocap);
+      mju_copy(s->mocap_quat, d->mocap_quat, 4 * m->nmocap);
+    }
+    if (m->na) mju_copy(s->act, d->act, m->na);
+    mju_copy(s->ctrl, d->ctrl, m->nu);
+    mju_copy(s->userdata, d->userdata, m->nuserdata);
+    pending_ = true;
+    if (worker_) {
+      worker_->Start();
+    } else {
+      ComputeSnapshot();
+    }
+  } else {
+    Compute(m, d);
+  }
   const double period = 1.0 / settings_.rate;
   while (next_update_ <= d->time + 1e-9) next_update_ += period;
   return true;
+}
+
+void HandController::CollectPending(mjData* d) {
+  if (!pending_) return;
+  if (worker_) worker_->Wait();
+  pending_ = false;
+  // Compute wrote the motors' commands into the snapshot (or left them, on a failed update, at the
+  // values d had when the snapshot was taken: unchanged).
+  for (int h = 0; h < r_; ++h) {
+    if (motor_[h] >= 0) d->ctrl[motor_[h]] = snapshot_->ctrl[motor_[h]];
+  }
+  published_ = report_;  // copy-assignment keeps published_'s reserved message capacity
+}
+
+void HandController::ComputeSnapshot() {
+  // The snapshot carries the state and the plugin's contact coordinates (stamped at its time, so
+  // the passive callback only recomputes the frames); forward its position and velocity stages.
+  mj_fwdPosition(model_, snapshot_);
+  mj_fwdVelocity(model_, snapshot_);
+  Compute(model_, snapshot_);
+}
+
+void HandController::UpdateNow(const mjModel* m, mjData* d) {
+  if (worker_) worker_->Wait();
+  pending_ = false;  // a pending update is dropped
+  Compute(m, d);
+  if (latency_ > 0.0) published_ = report_;
 }
 
 void HandController::ComputeJdotQdot(const mjModel* m, const mjData* d) {
@@ -175,8 +240,13 @@ void HandController::ComputeJdotQdot(const mjModel* m, const mjData* d) {
     mjtNum* state = s->userdata + layout::ContactOffset(static_cast<int>(j));
     for (int k = 0; k < 5; ++k) state[layout::kEta + k] += h * state[layout::kEtaDot + k];
   }
-  mj_fwdPosition(m, s);
-  mj_fwdVelocity(m, s);  // the plugin's passive callback recomputes the contact frames
+  // J_c needs the body poses, MuJoCo's com-based dof axes (mj_jac) and the plugin's contact frames:
+  // kinematics, com positions and the plugin's evaluation at the stamped time (it only recomputes;
+  // its forces on the scratch data are not used). Cheaper than mj_fwdPosition + mj_fwdVelocity.
+  mj_kinematics(m, s);
+  mj_comPos(m, s);
+  mju_zero(s->qfrc_passive, m->nv);
+  ComputePassive(*plugin_, m, s);
   jacobian_.Compute(m, s, Jc2_);
   Jdot_qdot_.noalias() = Jc2_ * qvel_;
   Jdot_qdot_.noalias() -= Jc_ * qvel_;
@@ -185,21 +255,36 @@ void HandController::ComputeJdotQdot(const mjModel* m, const mjData* d) {
 
 bool HandController::ComputeReferenceAccelerations(const mjModel* m, const mjData* d) {
   (void)m;
+  // The object's pose error (position in the world, rotation vector of R_r^T R in the body frame,
+  // as MuJoCo's mj_differentiatePos does).
+  auto pose_error = [](const Vec3& p, const mjtNum quat[4], const ObjectReference& ref, Vec3& e_p, Vec3& e_w) {
+    const Eigen::Quaterniond quat_r(ref.X_WO.linear());
+    mjtNum q_r[4] = {quat_r.w(), quat_r.x(), quat_r.y(), quat_r.z()}, q_r_inv[4], dq[4], e_r[3];
+    mju_negQuat(q_r_inv, q_r);
+    mju_mulQuat(dq, q_r_inv, quat);
+    mju_quat2Vel(e_r, dq, 1.0);
+    e_p = p - ref.X_WO.translation();
+    e_w = Vec3(e_r[0], e_r[1], e_r[2]);
+  };
   report_.reference = trajectory_->Evaluate(d->time);
-  const ObjectReference& ref = report_.reference;
   const mjtNum* qpos = d->qpos + object_qpos_;
-  const Vec3 p(qpos[0], qpos[1], qpos[2]);
-  const Eigen::Quaterniond quat_r(ref.X_WO.linear());
-  mjtNum q_r[4] = {quat_r.w(), quat_r.x(), quat_r.y(), quat_r.z()}, q_r_inv[4], dq[4], e_r[3];
-  mju_negQuat(q_r_inv, q_r);
-  mju_mulQuat(dq, q_r_inv, qpos + 3);  // R_r^T R, as MuJoCo's mj_differentiatePos does
-  mju_quat2Vel(e_r, dq, 1.0);          // body-frame rotation vector of the error
-  const Vec3 e_p = p - ref.X_WO.translation();
-  const Vec3 e_w(e_r[0], e_r[1], e_r[2]);
   const Vec3 v(d->qvel[object_dof_], d->qvel[object_dof_ + 1], d->qvel[object_dof_ + 2]);
   const Vec3 w(d->qvel[object_dof_ + 3], d->qvel[object_dof_ + 4], d->qvel[object_dof_ + 5]);
-  report_.position_error = e_p.norm();
+  Vec3 e_p, e_w;
+  pose_error(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report_.reference, e_p, e_w);
+  report_.position_error = e_p.norm();  // measured, at d->time
   report_.orientation_error = e_w.norm();
+  ObjectReference ref = report_.reference;
+  if (latency_ > 0.0) {
+    // The command takes effect at t + tau: predict the pose there (constant velocity) and aim at
+    // the reference of that time.
+    const double tau = latency_;
+    ref = trajectory_->Evaluate(d->time + tau);
+    mjtNum quat[4] = {qpos[3], qpos[4], qpos[5], qpos[6]};
+    const mjtNum w_B[3] = {w(0), w(1), w(2)};
+    mju_quatIntegrate(quat, w_B, tau);
+    pose_error(Vec3(qpos[0], qpos[1], qpos[2]) + tau * v, quat, ref, e_p, e_w);
+  }
   // Eq. 3.17 on the object's coordinates.
   qacc_o_.head<3>() = ref.a_W - settings_.kv * (v - ref.v_W) - settings_.kp * e_p;
   qacc_o_.tail<3>() = ref.dw_B - settings_.kv * (w - ref.w_B) - settings_.kp * e_w;
@@ -215,6 +300,15 @@ bool HandController::ComputeReferenceAccelerations(const mjModel* m, const mjDat
   hand_jacobian_pivot_ratio_ = pivots.maxCoeff() > 0.0 ? pivots.minCoeff() / pivots.maxCoeff() : 0.0;
   if (!(hand_jacobian_pivot_ratio_ > kSingularHandJacobian)) return false;
   qacc_h_ = lu_h_.solve(rhs_);
+  if (latency_ > 0.0) {
+    // The reference velocities at t + tau (hand by the rolling constraints, eq. 3.12): the tendon
+    // lengths move along them while the command holds.
+    qvel_ref_.segment<3>(object_dof_) = ref.v_W;
+    qvel_ref_.segment<3>(object_dof_ + 3) = ref.w_B;
+    rhs_.noalias() = A_o_ * qvel_ref_.segment<6>(object_dof_);
+    qvel_ref_h_ = lu_h_.solve(rhs_);
+    for (int k = 0; k < s_; ++k) qvel_ref_(hand_dofs_[k]) = -qvel_ref_h_(k);
+  }
   for (int k = 0; k < s_; ++k) qacc_(hand_dofs_[k]) = -qacc_h_(k);
   qacc_.segment<6>(object_dof_) = qacc_o_;
   return true;
@@ -240,7 +334,11 @@ void HandController::CommandMotors(const mjModel* m, mjData* d) {
     const int id = tendon.config.tendon;
     const double t_star = fbar_(s_ + h);
     // Eq. 2.31 solved for the motor displacement: t = k_t (L - L0 - q) + d_t L' + t^.
-    double q = d->ten_length[id] - tendon.law.rest_length -
+    // With delay = period the command holds from t + tau: the tendon length predicted to then
+    // along the reference velocities, L + tau J_t q'_r (J_t = -T^T; the measured L' would feed
+    // the fingers' vibration back one period late, which destabilises the loop).
+    const double length = latency_ > 0.0 ? d->ten_length[id] - latency_ * T_.col(h).dot(qvel_ref_) : d->ten_length[id];
+    double q = length - tendon.law.rest_length -
                (t_star - tendon.law.preload - tendon.law.damping * d->ten_velocity[id]) / tendon.law.stiffness;
     if (m->actuator_ctrllimited[a]) {
       const double lo = m->actuator_ctrlrange[2 * a], hi = m->actuator_ctrlrange[2 * a + 1];
@@ -253,7 +351,7 @@ void HandController::CommandMotors(const mjModel* m, mjData* d) {
   }
 }
 
-void HandController::UpdateNow(const mjModel* m, mjData* d) {
+void HandController::Compute(const mjModel* m, mjData* d) {
   report_.time = d->time;
   report_.ok = true;
   report_.message.clear();

@@ -13,6 +13,17 @@
 // the hand's follows from the constraint, and FB = M q'' + bias (MuJoCo's mass matrix and
 // qfrc_bias: Coriolis, centrifugal and gravity). J_c' q' is a finite difference of J_c along the
 // motion (bodies and contact coordinates advanced together) on a scratch mjData.
+//
+// Command delay (settings.delay). With `none` the command computed from the state at t drives
+// the motors from t on. With `period` it drives them from the next update, t + 1/rate: Update
+// copies the state into its own mjData and computes the update there (on a background thread when
+// settings.worker, overlapping the physics steps of the period) while the previous update's
+// command is applied. To make up for the latency the update predicts the object's pose error to
+// t + 1/rate (p + tau v, R exp(tau w), the reference at t + tau) and commands the motors for the
+// tendon lengths L + tau J_t q'_r (tau = 1/rate; q'_r the reference velocities at t + tau, the
+// hand's from the rolling constraints). The results do not depend on the thread: worker =
+// false gives the same numbers on the calling thread. report() then describes the update whose
+// command was applied last.
 #pragma once
 
 #include <memory>
@@ -24,6 +35,7 @@
 #include <mujoco/mujoco.h>
 
 #include "controller/distribution/force_distribution.h"
+#include "controller/mujoco/background_worker.h"
 #include "controller/mujoco/contact_jacobian.h"
 #include "controller/mujoco/controller_settings.h"
 #include "controller/optimizer/barrier_optimizer.h"
@@ -63,15 +75,19 @@ class HandController {
   void Reset(const mjData* d);
 
   // Runs one control update if one is due at d->time (the rate in the settings); writes the motor
-  // commands into d->ctrl. Returns true if it updated. Never writes a non-finite command.
+  // commands into d->ctrl (with delay = period: the previous update's). Returns true if it
+  // updated. Never writes a non-finite command.
   bool Update(const mjModel* m, mjData* d);
-  // Runs an update now, whatever the schedule. It reads d's mass matrix, bias forces, Jacobians
-  // and the plugin's contact frames as mj_forward (or mjcb_control inside mj_step) leaves them:
-  // after a bare mj_step those describe the state before the last integration, so call
-  // mj_forward(m, d) first (driving the update from a stale state destabilises the loop).
+  // Runs an update now, whatever the schedule, on the calling thread, and writes its command into
+  // d->ctrl (with delay = period it still predicts to t + 1/rate). It reads d's mass matrix, bias
+  // forces, Jacobians and the plugin's contact frames as mj_forward (or mjcb_control inside
+  // mj_step) leaves them: after a bare mj_step those describe the state before the last
+  // integration, so call mj_forward(m, d) first (driving the update from a stale state
+  // destabilises the loop). With delay = period it first waits for a pending update and drops it.
   void UpdateNow(const mjModel* m, mjData* d);
 
-  const ControlReport& report() const { return report_; }
+  // The last update's report (delay = period: of the update whose command was applied last).
+  const ControlReport& report() const { return latency_ > 0.0 ? published_ : report_; }
   const ControllerSettings& settings() const { return settings_; }
   const ContactJacobian& contact_jacobian() const { return jacobian_; }
   const ForceDistribution& distribution() const { return distribution_; }
@@ -84,8 +100,16 @@ class HandController {
   int object_dof() const { return object_dof_; }
   // Tendon index h's motor actuator (or -1).
   int motor_of(int h) const { return motor_[h]; }
+  // The time from an update's state to its command taking effect: 0 or 1/rate (settings.delay).
+  double latency() const { return latency_; }
 
  private:
+  // The update itself (the thesis's loop) on d; the report goes to report_.
+  void Compute(const mjModel* m, mjData* d);
+  // delay = period: the pending update's command into d->ctrl and its report into published_.
+  void CollectPending(mjData* d);
+  // delay = period: the update of the snapshot's state (the background worker's job).
+  void ComputeSnapshot();
   bool ComputeReferenceAccelerations(const mjModel* m, const mjData* d);  // false: A_h singular
   void ComputeJdotQdot(const mjModel* m, const mjData* d);
   void FillBarrierProblem();
@@ -107,11 +131,18 @@ class HandController {
   BarrierProblem problem_;
   BarrierOptimizer optimizer_;
   mjData* scratch_ = nullptr;
+  // delay = period: the state the pending update works on, and whether one is pending.
+  const mjModel* model_ = nullptr;
+  mjData* snapshot_ = nullptr;
+  bool pending_ = false;
+  double latency_ = 0.0;
+  std::unique_ptr<BackgroundWorker> worker_;
 
   Eigen::MatrixXd M_, Jc_, Jc2_, A_h_, A_o_, G_, T_, K_, Kt_, Gamma_;
-  Eigen::VectorXd bias_, qvel_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, FB_, fbar_p_, fbar_, y_;
+  Eigen::VectorXd bias_, qvel_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_, qvel_ref_h_, FB_, fbar_p_, fbar_, y_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_h_;
-  ControlReport report_;
+  ControlReport report_;     // written by Compute
+  ControlReport published_;  // what report() shows
 };
 
 }  // namespace biomorph

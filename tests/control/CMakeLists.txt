@@ -1,5 +1,5 @@
 biomorph_add_test(control_unit_test
-  SOURCES controller_settings_test.cc force_margins_test.cc hand_initial_state_test.cc
+  SOURCES command_delay_test.cc controller_settings_test.cc force_margins_test.cc hand_initial_state_test.cc
   LINK biomorph_controller
   LABELS unit)
 biomorph_add_test(control_hand_manipulation_test
@@ -14,3 +14,7 @@ if(BIOMORPH_PYTHON3)
   target_compile_definitions(control_unit_test PRIVATE BIOMORPH_PYTHON3="${BIOMORPH_PYTHON3}"
                              BIOMORPH_MAKE_HAND="${BIOMORPH_SOURCE_ROOT}/scripts/make_hand.py")
 endif()
+biomorph_add_test(control_no_allocation_test
+  SOURCES controller_no_allocation_test.cc
+  LINK biomorph_controller
+  LABELS unit)

@@ -47,7 +47,7 @@ std::string ErrorOf(const std::string& data) {
 TEST(ControllerSettings, ReadsEveryKey) {
   TextModel model(
       "object=ball rate=500 kp=100 kv=20 start=0.2 duration=1.5 translation=0,0,0.01 axis=1,0,0 angle_deg=90 "
-      "kappa=0.2 beta=0.01 internal=zero warm_start=false jdot_step=1e-5");
+      "kappa=0.2 beta=0.01 internal=zero warm_start=false jdot_step=1e-5 delay=period worker=false");
   ASSERT_NE(model.m, nullptr);
   ASSERT_TRUE(HasControllerConfig(model.m));
   const ControllerSettings s = ReadControllerSettings(model.m, "x.xml");
@@ -65,6 +65,8 @@ TEST(ControllerSettings, ReadsEveryKey) {
   EXPECT_EQ(s.internal, InternalForceMode::kZero);
   EXPECT_FALSE(s.warm_start);
   EXPECT_DOUBLE_EQ(s.jdot_step, 1e-5);
+  EXPECT_EQ(s.delay, CommandDelay::kPeriod);
+  EXPECT_FALSE(s.worker);
 }
 
 TEST(ControllerSettings, DefaultsNeedOnlyTheObject) {
@@ -72,6 +74,8 @@ TEST(ControllerSettings, DefaultsNeedOnlyTheObject) {
   const ControllerSettings s = ReadControllerSettings(model.m, "x.xml");
   EXPECT_DOUBLE_EQ(s.rate, 1000.0);
   EXPECT_EQ(s.internal, InternalForceMode::kOptimize);
+  EXPECT_EQ(s.delay, CommandDelay::kNone);  // the thesis's instantaneous loop
+  EXPECT_TRUE(s.worker);
 }
 
 TEST(ControllerSettings, ErrorsNameFileElementFieldAndValue) {
@@ -84,6 +88,10 @@ TEST(ControllerSettings, ErrorsNameFileElementFieldAndValue) {
   EXPECT_NE(vector.find("translation: \"1,2\" must be three"), std::string::npos) << vector;
   const std::string mode = ErrorOf("object=ball internal=random");
   EXPECT_NE(mode.find("internal: \"random\" must be optimize or zero"), std::string::npos) << mode;
+  const std::string delay = ErrorOf("object=ball delay=2");
+  EXPECT_NE(delay.find("delay: \"2\" must be none or period"), std::string::npos) << delay;
+  const std::string worker = ErrorOf("object=ball worker=maybe");
+  EXPECT_NE(worker.find("worker"), std::string::npos) << worker;
   const std::string number = ErrorOf("object=ball kp=fast");
   EXPECT_NE(number.find("kp: \"fast\" is not a number"), std::string::npos) << number;
 }

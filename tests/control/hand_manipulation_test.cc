@@ -1,6 +1,7 @@
 // Issue 4's checks on the default hand: the plant's own forces stay inside every bound over a
-// whole manipulation; the same holds with the plugin's unilateral and slip options on; and the
-// checks can fail: without the optimizer (internal forces zero) a bound is violated.
+// whole manipulation, with the default pipelined loop and with the thesis's instantaneous one; the
+// same holds with the plugin's unilateral and slip options on; and the checks can fail: without
+// the optimizer (internal forces zero) a bound is violated.
 #include <cstdio>
 
 #include "tests/control/hand_scenario.h"
@@ -16,7 +17,8 @@ constexpr double kDuration = 3.5;
 // every bound and the tracking error are checked from the first control step on.
 constexpr double kTransient = 0.0;
 // Tracking bounds. The error is a lag that follows the reference velocity (it peaks mid-motion,
-// 0.09 mm and 0.31 deg with kp = 1600, kv = 80) and scales like 1/kp (measured with dt = 1e-4 s:
+// 0.09 mm and 0.31 deg with kp = 1600, kv = 80 and delay=none; 0.11 mm and 0.40 deg with the
+// default delay=period, whose prediction makes up for most of the extra period) and scales like 1/kp (measured with dt = 1e-4 s:
 // kp = 400: 0.34 mm, 1.27 deg; 900: 0.17 mm, 0.62 deg; 1600: 0.10 mm, 0.36 deg): the computed
 // torque treats the hand as rigid, and the
 // object (80 g, I = 2.5e-5 kg m^2) is light against the grasp's internal forces, so ~1e-4 N m of
@@ -61,6 +63,16 @@ TEST(HandManipulation, HoldsWithUnilateralAndSlipContacts) {
   const RemoveOnExit cleanup{path};
   const ScenarioResult r = RunHandScenario(path, kDuration, kTransient);
   Print("unilateral+slip", r);
+  ExpectEveryBoundAndTheTracking(r);
+}
+
+// The default hand runs the pipelined loop (delay=period: each command applies one period after
+// the state it was computed from); the thesis's instantaneous loop passes the same checks.
+TEST(HandManipulation, TheInstantaneousLoopStaysWithinEveryBound) {
+  const ScenarioResult r = RunHandScenario(HandModelPath(), kDuration, kTransient, [](ControllerSettings& s) {
+    s.delay = CommandDelay::kNone;
+  });
+  Print("delay=none", r);
   ExpectEveryBoundAndTheTracking(r);
 }
 

@@ -293,6 +293,8 @@ TEST(ForceDistributionTest, RandomMatricesInvariants) {
     EXPECT_LT((E.transpose() * E - MatrixXd::Identity(e, e)).norm(), 1e-12);
     EXPECT_EQ(e + Ep.cols(), m - nv);
     EXPECT_EQ(e, std::min(q, m - nv));  // generic
+    // Full rank and well conditioned: the fast path exactly when no preload subspace is left.
+    EXPECT_EQ(fd.used_normal_equations(), Ep.cols() == 0);
 
     // Thesis recipe: N by SVD of Gbar Kbar Mx, E = range(Kbar Mx N).
     const MatrixXd KMx = Kbar * fd.MotionMatrix();
@@ -310,6 +312,54 @@ TEST(ForceDistributionTest, RandomMatricesInvariants) {
     Mx.bottomRightCorner(r, q) = -Gamma.transpose();
     EXPECT_EQ((fd.MotionMatrix() - Mx).norm(), 0.0);
   }
+}
+
+// The two methods are independent computations of the same quantities: the normal equations
+// (Cholesky of B^T B over B's sparse rows) and the column-pivoted QR of B. They agree, and kAuto
+// takes the fast path exactly when Gbar has full rank and there is no preload subspace.
+TEST(ForceDistributionTest, NormalEquationsAndQRAgree) {
+  std::mt19937 rng(11);
+  std::vector<std::pair<std::string, SpringNetwork>> nets = {
+      {"hand-like, 4 motors", HandLikeNetwork(4)}, {"hand-like, 1 motor", HandLikeNetwork(1)}};
+  for (int trial = 0; trial < 8; ++trial) {
+    std::mt19937 net_rng(200 + trial);
+    const int n = 1 + trial % 3, tendons = 3 + trial % 3;
+    nets.emplace_back("random network " + std::to_string(trial),
+                      RandomNetwork(net_rng, n, /*extra_contacts=*/n, tendons, tendons));
+  }
+  int fast = 0;
+  for (const auto& [name, net] : nets) {
+    SCOPED_TRACE(name);
+    ForceDistributionOptions qr_options;
+    qr_options.method = ForceDistributionMethod::kQR;
+    ForceDistribution automatic(net.nv(), net.s(), net.r(), net.q());
+    ForceDistribution qr(net.nv(), net.s(), net.r(), net.q(), qr_options);
+    const DistributionStatus a = automatic.Update(net.G(), net.T(), net.K(), net.Kt(), net.Gamma);
+    const DistributionStatus b = qr.Update(net.G(), net.T(), net.K(), net.Kt(), net.Gamma);
+    ASSERT_EQ(a.ok(), b.ok()) << a.Describe() << " / " << b.Describe();
+    if (!a.ok()) continue;
+    EXPECT_FALSE(qr.used_normal_equations());
+    EXPECT_EQ(automatic.used_normal_equations(), qr.preload_dimension() == 0);
+    fast += automatic.used_normal_equations();
+    EXPECT_EQ(automatic.active_dimension(), qr.active_dimension());
+    EXPECT_EQ(automatic.preload_dimension(), qr.preload_dimension());
+    const int m = static_cast<int>(automatic.m());
+    for (int trial = 0; trial < 2; ++trial) {
+      const VectorXd FB = RandomWrench(rng, net.nv());
+      VectorXd fa(m), fq(m);
+      ASSERT_TRUE(automatic.ParticularSolution(FB, fa).ok());
+      ASSERT_TRUE(qr.ParticularSolution(FB, fq).ok());
+      EXPECT_LT((fa - fq).norm(), 1e-9 * fq.norm());
+    }
+    EXPECT_LT((automatic.WeightedRightInverse() - qr.WeightedRightInverse()).norm(),
+              1e-9 * qr.WeightedRightInverse().norm());
+    EXPECT_LT((automatic.NullSpace() - qr.NullSpace()).norm(), 1e-9 * qr.NullSpace().norm());
+    if (qr.active_dimension() > 0) {
+      EXPECT_LT((Projector(MatrixXd(automatic.ActiveInternalBasis())) - Projector(MatrixXd(qr.ActiveInternalBasis()))).norm(),
+                1e-8);
+    }
+  }
+  EXPECT_GE(fast, 1) << "networks that took the normal equations";
 }
 
 TEST(ForceDistributionTest, RankDeficientGbarIsReportedNotNaN) {

@@ -1,0 +1,72 @@
+#include "controller/mujoco/background_worker.h"
+
+#include <chrono>
+
+namespace biomorph {
+namespace {
+
+// How long either side polls before it sleeps on the condition variable.
+constexpr std::chrono::microseconds kSpin{200};
+
+template <typename Done>
+bool SpinUntil(Done done) {
+  const auto until = std::chrono::steady_clock::now() + kSpin;
+  do {
+    for (int i = 0; i < 64; ++i) {
+      if (done()) return true;
+    }
+  } while (std::chrono::steady_clock::now() < until);
+  return done();
+}
+
+}  // namespace
+
+BackgroundWorker::BackgroundWorker(std::function<void()> job) : job_(std::move(job)), thread_([this] { Loop(); }) {}
+
+BackgroundWorker::~BackgroundWorker() {
+  Wait();
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_.store(kStop, std::memory_order_release);
+  }
+  cv_.notify_all();
+  thread_.join();
+}
+
+void BackgroundWorker::Start() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    state_.store(kQueued, std::memory_order_release);
+  }
+  cv_.notify_all();
+}
+
+void BackgroundWorker::Wait() {
+  auto idle = [this] { return state_.load(std::memory_order_acquire) == kIdle; };
+  if (SpinUntil(idle)) return;
+  std::unique_lock<std::mutex> lock(mutex_);
+  cv_.wait(lock, idle);
+}
+
+void BackgroundWorker::Loop() {
+  auto has_work = [this] {
+    const int s = state_.load(std::memory_order_acquire);
+    return s == kQueued || s == kStop;
+  };
+  for (;;) {
+    if (!SpinUntil(has_work)) {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, has_work);
+    }
+    if (state_.load(std::memory_order_acquire) == kStop) return;
+    state_.store(kRunning, std::memory_order_release);
+    job_();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      state_.store(kIdle, std::memory_order_release);
+    }
+    cv_.notify_all();
+  }
+}
+
+}  // namespace biomorph

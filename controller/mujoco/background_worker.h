@@ -1,0 +1,42 @@
+// One background thread that runs a fixed job on request: Start() hands the job over, Wait()
+// returns when it has finished. The job is given once, at construction (nothing is allocated per
+// request). Both sides spin briefly before blocking on a condition variable, so a hand-over costs
+// microseconds when the job is short and no core is burnt while the other side is busy for long.
+//
+// The pipelined controller (HandController with delay=period) runs its control update here while
+// the calling thread steps the physics.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+namespace biomorph {
+
+class BackgroundWorker {
+ public:
+  explicit BackgroundWorker(std::function<void()> job);
+  ~BackgroundWorker();  // waits for a running job, then joins the thread
+  BackgroundWorker(const BackgroundWorker&) = delete;
+  BackgroundWorker& operator=(const BackgroundWorker&) = delete;
+
+  // Runs the job once on the worker thread. Precondition: no job in flight (call Wait first).
+  void Start();
+  // Blocks until the job started last has finished (returns at once when none is in flight).
+  void Wait();
+  bool busy() const { return state_.load(std::memory_order_acquire) != kIdle; }
+
+ private:
+  enum State : int { kIdle = 0, kQueued = 1, kRunning = 2, kStop = 3 };
+  void Loop();
+
+  std::function<void()> job_;
+  std::atomic<int> state_{kIdle};
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::thread thread_;
+};
+
+}  // namespace biomorph

@@ -1,0 +1,105 @@
+// The closed loop allocates nothing after attach: the default hand stepped with its controller
+// (the pipelined loop with its background worker, and the instantaneous loop), every malloc /
+// calloc / realloc of the process counted by interposing them in this executable (glibc; the
+// worker thread's too). Skipped under AddressSanitizer, which owns malloc.
+#include <atomic>
+#include <cstddef>
+
+#include "tests/control/hand_scenario.h"
+
+#if defined(__SANITIZE_ADDRESS__)
+#define BIOMORPH_NO_MALLOC_HOOK 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
+#define BIOMORPH_NO_MALLOC_HOOK 1
+#endif
+#endif
+
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t count, size_t size);
+void* __libc_realloc(void* pointer, size_t size);
+void* malloc(size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(size_t count, size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* pointer, size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(pointer, size);
+}
+}
+#endif
+
+namespace biomorph {
+namespace {
+
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+// Allocations while stepping the attached hand for `steps` steps (after `warmup` steps).
+long AllocationsWhileStepping(CommandDelay delay, int warmup, int steps, int* updates) {
+  ModelPtr model = LoadModel(HandModelPath());
+  const mjModel* m = model.get();
+  ControllerSettings settings = ReadControllerSettings(m, HandModelPath());
+  settings.delay = delay;
+  HandController controller(m, *FindInstance(m), settings);
+  mjData* d = mj_makeData(m);
+  mj_forward(m, d);
+  controller.Reset(d);
+  AttachController(m, d, &controller);
+  for (int i = 0; i < warmup; ++i) mj_step(m, d);
+  const int before = controller.report().updates;
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < steps; ++i) mj_step(m, d);
+  g_counting = false;
+  *updates = controller.report().updates - before;
+  DetachController(d);
+  mj_deleteData(d);
+  return g_allocations.load();
+}
+#endif
+
+TEST(ControllerNoAllocation, ThePipelinedLoopDoesNotAllocate) {
+#ifdef BIOMORPH_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
+  int updates = 0;
+  EXPECT_EQ(AllocationsWhileStepping(CommandDelay::kPeriod, 10, 500, &updates), 0);
+  EXPECT_EQ(updates, 100);
+#endif
+}
+
+TEST(ControllerNoAllocation, TheInstantaneousLoopDoesNotAllocate) {
+#ifdef BIOMORPH_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
+  int updates = 0;
+  EXPECT_EQ(AllocationsWhileStepping(CommandDelay::kNone, 10, 500, &updates), 0);
+  EXPECT_EQ(updates, 100);
+#endif
+}
+
+TEST(ControllerNoAllocation, TheCounterSeesAllocations) {
+#ifdef BIOMORPH_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
+  g_allocations = 0;
+  g_counting = true;
+  void* volatile p = malloc(64);
+  g_counting = false;
+  free(p);
+  EXPECT_EQ(g_allocations.load(), 1);
+#endif
+}
+
+}  // namespace
+}  // namespace biomorph
