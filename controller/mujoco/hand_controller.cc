@@ -24,6 +24,21 @@ constexpr size_t kMessageCapacity = 256;
 // planar fingers with a soft-finger pad: ~1e-17).
 constexpr double kSingularHandJacobian = 1e-10;
 
+// The simulation state of `from` into `to`: time, positions, velocities, mocap, activations,
+// controls and the plugin's state in userdata (its contact coordinates, stamped at that time).
+void CopyState(const mjModel* m, const mjData* from, mjData* to) {
+  to->time = from->time;
+  mju_copy(to->qpos, from->qpos, m->nq);
+  mju_copy(to->qvel, from->qvel, m->nv);
+  if (m->nmocap) {
+    mju_copy(to->mocap_pos, from->mocap_pos, 3 * m->nmocap);
+    mju_copy(to->mocap_quat, from->mocap_quat, 4 * m->nmocap);
+  }
+  if (m->na) mju_copy(to->act, from->act, m->na);
+  mju_copy(to->ctrl, from->ctrl, m->nu);
+  mju_copy(to->userdata, from->userdata, m->nuserdata);
+}
+
 }  // namespace
 
 HandController::HandController(const mjModel* m, const PluginInstance& plugin,
@@ -167,18 +182,7 @@ bool HandController::Update(const mjModel* m, mjData* d) {
   if (d->time + 1e-9 < next_update_) return false;
   if (latency_ > 0.0) {
     CollectPending(d);  // the command of the state one period ago takes effect now
-    // The next update works on a copy of this instant's state while the physics steps on.
-    mjData* s = snapshot_;
-    s->time = d->time;
-    mju_copy(s->qpos, d->qpos, m->nq);
-    mju_copy(s->qvel, d->qvel, m->nv);
-    if (m->nmocap) {
-      mju_copy(s->mocap_pos, d->mocap_pos, 3 * m->nmocap);
-      mju_copy(s->mocap_quat, d->mocap_quat, 4 * m->nmocap);
-    }
-    if (m->na) mju_copy(s->act, d->act, m->na);
-    mju_copy(s->ctrl, d->ctrl, m->nu);
-    mju_copy(s->userdata, d->userdata, m->nuserdata);
+    CopyState(m, d, snapshot_);  // the next update works on this instant's state
     pending_ = true;
     if (worker_) {
       worker_->Start();
@@ -225,16 +229,7 @@ void HandController::ComputeJdotQdot(const mjModel* m, const mjData* d) {
   // difference J_c q' (the contact frames roll with eta, so both parts of J_c' matter).
   const double h = settings_.jdot_step;
   mjData* s = scratch_;
-  s->time = d->time;
-  mju_copy(s->qpos, d->qpos, m->nq);
-  mju_copy(s->qvel, d->qvel, m->nv);
-  if (m->nmocap) {
-    mju_copy(s->mocap_pos, d->mocap_pos, 3 * m->nmocap);
-    mju_copy(s->mocap_quat, d->mocap_quat, 4 * m->nmocap);
-  }
-  if (m->na) mju_copy(s->act, d->act, m->na);
-  mju_copy(s->ctrl, d->ctrl, m->nu);
-  mju_copy(s->userdata, d->userdata, m->nuserdata);
+  CopyState(m, d, s);
   mj_integratePos(m, s->qpos, d->qvel, h);
   for (size_t j = 0; j < plugin_->contacts.size(); ++j) {
     mjtNum* state = s->userdata + layout::ContactOffset(static_cast<int>(j));

@@ -2,43 +2,9 @@
 // (the pipelined loop with its background worker, and the instantaneous loop), every malloc /
 // calloc / realloc of the process counted by interposing them in this executable (glibc; the
 // worker thread's too). Skipped under AddressSanitizer, which owns malloc.
-#include <atomic>
-#include <cstddef>
-
 #include "tests/control/hand_scenario.h"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define BIOMORPH_NO_MALLOC_HOOK 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
-#define BIOMORPH_NO_MALLOC_HOOK 1
-#endif
-#endif
-
-#ifndef BIOMORPH_NO_MALLOC_HOOK
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t count, size_t size);
-void* __libc_realloc(void* pointer, size_t size);
-void* malloc(size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(size_t count, size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
+#include "tests/malloc_counter.h"
 
 namespace biomorph {
 namespace {

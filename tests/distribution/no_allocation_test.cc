@@ -8,38 +8,7 @@
 
 #include "controller/distribution/force_distribution.h"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define BIOMORPH_NO_MALLOC_HOOK 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer)
-#define BIOMORPH_NO_MALLOC_HOOK 1
-#endif
-#endif
-
-#ifndef BIOMORPH_NO_MALLOC_HOOK
-namespace {
-bool g_counting = false;
-long g_allocations = 0;
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t count, size_t size);
-void* __libc_realloc(void* pointer, size_t size);
-void* malloc(size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_malloc(size);
-}
-void* calloc(size_t count, size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, size_t size) {
-  if (g_counting) ++g_allocations;
-  return __libc_realloc(pointer, size);
-}
-}
-#endif
+#include "tests/malloc_counter.h"
 
 namespace biomorph {
 namespace {
@@ -83,7 +52,7 @@ TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
     g_counting = false;
     ASSERT_TRUE(st1.ok()) << st1.Describe();
     ASSERT_TRUE(st2.ok() && st3.ok() && st4.ok() && st5.ok());
-    EXPECT_EQ(g_allocations, 0) << "nv = " << nv;
+    EXPECT_EQ(g_allocations.load(), 0) << "nv = " << nv;
     EXPECT_LT((G * fbar_p.head(s) + T * fbar_p.tail(r) - FB).norm(), 1e-8 * FB.norm() * nv);
   }
 #endif
