@@ -1,10 +1,10 @@
 # biomorph::controller_core - the MuJoCo-free controller mathematics: barrier optimizer (optimizer/),
 #                             force distribution (distribution/), dynamics (dynamics/), reference
-#                             trajectory (trajectory/). Each part adds its folder to the globs below.
+#                             trajectory (trajectory/), block-diagonal LU (linalg/). Each part adds its folder to the globs below.
 file(GLOB BIOMORPH_CONTROLLER_CORE_SOURCES CONFIGURE_DEPENDS
-  optimizer/*.cc distribution/*.cc dynamics/*.cc trajectory/*.cc checks/*.cc)
+  optimizer/*.cc distribution/*.cc dynamics/*.cc trajectory/*.cc checks/*.cc linalg/*.cc)
 file(GLOB BIOMORPH_CONTROLLER_CORE_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
-  optimizer/*.h distribution/*.h dynamics/*.h trajectory/*.h checks/*.h)
+  optimizer/*.h distribution/*.h dynamics/*.h trajectory/*.h checks/*.h linalg/*.h)
 
 add_library(biomorph_controller_core ${BIOMORPH_CONTROLLER_CORE_SOURCES})
 add_library(biomorph::controller_core ALIAS biomorph_controller_core)

@@ -39,6 +39,57 @@ void CopyState(const mjModel* m, const mjData* from, mjData* to) {
   mju_copy(to->userdata, from->userdata, m->nuserdata);
 }
 
+// The independent blocks of the hand Jacobian A_h (columns: hand_dofs): a contact's rows move the
+// dofs of its two bodies and their ancestors, so hand columns that a contact moves together are in
+// one block, with that contact's rows. Empty when some contact moves no hand column or a block is
+// not square (then A_h is factored whole, and a singular one is reported as such).
+std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const PluginInstance& plugin,
+                                                       const ContactJacobian& jacobian,
+                                                       const std::vector<int>& hand_dofs) {
+  const int n = static_cast<int>(hand_dofs.size());
+  std::vector<int> column_of_dof(m->nv, -1), parent(n);
+  for (int k = 0; k < n; ++k) column_of_dof[hand_dofs[k]] = k;
+  for (int k = 0; k < n; ++k) parent[k] = k;
+  auto find = [&](int k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  std::vector<int> first_column(plugin.contacts.size(), -1);
+  for (size_t j = 0; j < plugin.contacts.size(); ++j) {
+    for (int side = 0; side < 2; ++side) {
+      for (int b = plugin.contacts[j].config.side[side].body; b > 0; b = m->body_parentid[b]) {
+        for (int dof = m->body_dofadr[b]; dof < m->body_dofadr[b] + m->body_dofnum[b]; ++dof) {
+          const int k = column_of_dof[dof];
+          if (k < 0) continue;
+          if (first_column[j] < 0) first_column[j] = k;
+          parent[find(k)] = find(first_column[j]);
+        }
+      }
+    }
+    if (first_column[j] < 0) return {};
+  }
+  std::vector<int> block_of_root(n, -1);
+  std::vector<BlockDiagonalLU::Block> blocks;
+  auto block_of = [&](int k) {
+    const int root = find(k);
+    if (block_of_root[root] < 0) {
+      block_of_root[root] = static_cast<int>(blocks.size());
+      blocks.emplace_back();
+    }
+    return block_of_root[root];
+  };
+  for (int k = 0; k < n; ++k) blocks[block_of(k)].cols.push_back(k);
+  for (size_t j = 0; j < plugin.contacts.size(); ++j) {
+    BlockDiagonalLU::Block& block = blocks[block_of(first_column[j])];
+    const int offset = jacobian.row_offset(static_cast<int>(j));
+    for (int i = offset; i < offset + jacobian.row_count(static_cast<int>(j)); ++i) block.rows.push_back(i);
+  }
+  for (const BlockDiagonalLU::Block& block : blocks) {
+    if (block.rows.size() != block.cols.size()) return {};
+  }
+  return blocks;
+}
+
 }  // namespace
 
 HandController::HandController(const mjModel* m, const PluginInstance& plugin,
@@ -144,7 +195,8 @@ HandController::HandController(const mjModel* m, const PluginInstance& plugin,
   FB_.resize(nv_);
   fbar_p_.resize(s_ + r_);
   fbar_.resize(s_ + r_);
-  lu_h_ = Eigen::PartialPivLU<Eigen::MatrixXd>(s_);
+  const std::vector<BlockDiagonalLU::Block> blocks = HandJacobianBlocks(m, plugin, jacobian_, hand_dofs_);
+  lu_h_ = blocks.empty() ? BlockDiagonalLU::Dense(s_) : BlockDiagonalLU(s_, blocks);
   problem_.Resize(static_cast<int>(plugin.contacts.size()), r_, 0);
   y_.resize(0);
   scratch_ = mj_makeData(m);
@@ -288,20 +340,19 @@ bool HandController::ComputeReferenceAccelerations(const mjModel* m, const mjDat
   A_o_ = Jc_.middleCols(object_dof_, 6);
   rhs_.noalias() = A_o_ * qacc_o_;
   rhs_ += Jdot_qdot_;
-  lu_h_.compute(A_h_);
+  lu_h_.Compute(A_h_);
   // A singular A_h (a finger motion that no constrained component sees, e.g. planar fingers whose
   // pad normal lies in the flexion plane) has no reference: say so instead of dividing by ~0.
-  const auto pivots = lu_h_.matrixLU().diagonal().cwiseAbs();
-  hand_jacobian_pivot_ratio_ = pivots.maxCoeff() > 0.0 ? pivots.minCoeff() / pivots.maxCoeff() : 0.0;
+  hand_jacobian_pivot_ratio_ = lu_h_.pivot_ratio();
   if (!(hand_jacobian_pivot_ratio_ > kSingularHandJacobian)) return false;
-  qacc_h_ = lu_h_.solve(rhs_);
+  lu_h_.Solve(rhs_, qacc_h_);
   if (latency_ > 0.0) {
     // The reference velocities at t + tau (hand by the rolling constraints, eq. 3.12): the tendon
     // lengths move along them while the command holds.
     qvel_ref_.segment<3>(object_dof_) = ref.v_W;
     qvel_ref_.segment<3>(object_dof_ + 3) = ref.w_B;
     rhs_.noalias() = A_o_ * qvel_ref_.segment<6>(object_dof_);
-    qvel_ref_h_ = lu_h_.solve(rhs_);
+    lu_h_.Solve(rhs_, qvel_ref_h_);
     for (int k = 0; k < s_; ++k) qvel_ref_(hand_dofs_[k]) = -qvel_ref_h_(k);
   }
   for (int k = 0; k < s_; ++k) qacc_(hand_dofs_[k]) = -qacc_h_(k);

@@ -31,10 +31,10 @@
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 #include <mujoco/mujoco.h>
 
 #include "controller/distribution/force_distribution.h"
+#include "controller/linalg/block_diagonal_lu.h"
 #include "controller/mujoco/background_worker.h"
 #include "controller/mujoco/contact_jacobian.h"
 #include "controller/mujoco/controller_settings.h"
@@ -100,6 +100,8 @@ class HandController {
   int object_dof() const { return object_dof_; }
   // Tendon index h's motor actuator (or -1).
   int motor_of(int h) const { return motor_[h]; }
+  // The factorisation of the hand Jacobian A_h (eq. 3.12) and its blocks (one per finger).
+  const BlockDiagonalLU& hand_jacobian_factor() const { return lu_h_; }
   // The time from an update's state to its command taking effect: 0 or 1/rate (settings.delay).
   double latency() const { return latency_; }
 
@@ -140,7 +142,7 @@ class HandController {
 
   Eigen::MatrixXd M_, Jc_, Jc2_, A_h_, A_o_, G_, T_, K_, Kt_, Gamma_;
   Eigen::VectorXd bias_, qvel_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_, qvel_ref_h_, FB_, fbar_p_, fbar_, y_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_h_;
+  BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
   ControlReport report_;     // written by Compute
   ControlReport published_;  // what report() shows
 };

@@ -122,6 +122,41 @@ TEST(HandJacobian, IsWellConditionedAtTheInitialPose) {
   EXPECT_GT(ratio, 1e-3);
 }
 
+// A_h splits into one square block per finger (its four contacts' 18 rows, its three bones' 18
+// columns), which the controller factors separately: every entry outside the blocks is exactly zero
+// in MuJoCo's Jacobians, and the blocked factorisation solves like a dense one.
+TEST(HandJacobian, IsBlockDiagonalPerFinger) {
+  HandAtStart hand(HandModelPath());
+  const mjModel* m = hand.m;
+  const HandController& controller = hand.controller;
+  const BlockDiagonalLU& factor = controller.hand_jacobian_factor();
+  ASSERT_EQ(factor.block_count(), 3);
+  ContactJacobian jacobian(m, hand.plugin);
+  Eigen::MatrixXd Jc(jacobian.rows(), m->nv);
+  jacobian.Compute(m, hand.d, Jc);
+  Eigen::MatrixXd A_h(jacobian.rows(), jacobian.rows());
+  for (int i = 0, k = 0; i < m->nv; ++i) {
+    if (i < controller.object_dof() || i >= controller.object_dof() + 6) A_h.col(k++) = Jc.col(i);
+  }
+  Eigen::MatrixXi in_block = Eigen::MatrixXi::Zero(A_h.rows(), A_h.cols());
+  for (Eigen::Index b = 0; b < factor.block_count(); ++b) {
+    EXPECT_EQ(factor.block_rows(b).size(), 18u);
+    for (Eigen::Index i : factor.block_rows(b))
+      for (Eigen::Index j : factor.block_cols(b)) in_block(i, j) = 1;
+  }
+  int nonzero_outside = 0;
+  for (Eigen::Index j = 0; j < A_h.cols(); ++j)
+    for (Eigen::Index i = 0; i < A_h.rows(); ++i) nonzero_outside += !in_block(i, j) && A_h(i, j) != 0.0;
+  EXPECT_EQ(nonzero_outside, 0);
+  BlockDiagonalLU blocked = factor;
+  blocked.Compute(A_h);
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A_h.rows(), -1.0, 1.0);
+  Eigen::VectorXd x(A_h.rows());
+  blocked.Solve(b, x);
+  const Eigen::VectorXd dense = A_h.partialPivLu().solve(b);
+  EXPECT_LT((x - dense).norm(), 1e-9 * dense.norm());
+}
+
 #ifdef BIOMORPH_MAKE_HAND
 // The same hand with the pad contact in the flexion plane (make_hand.py --set lateral_tip=0): A_h
 // is singular there, and the controller says so instead of commanding anything.

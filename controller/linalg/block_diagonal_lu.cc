@@ -1,0 +1,90 @@
+#include "controller/linalg/block_diagonal_lu.h"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace biomorph {
+
+BlockDiagonalLU::BlockDiagonalLU(Index n, const std::vector<Block>& blocks) : n_(n) {
+  if (n < 0) throw std::invalid_argument("BlockDiagonalLU: negative size " + std::to_string(n));
+  std::vector<int> row_seen(n, 0), col_seen(n, 0);
+  for (size_t k = 0; k < blocks.size(); ++k) {
+    const Block& block = blocks[k];
+    if (block.rows.empty() || block.rows.size() != block.cols.size()) {
+      throw std::invalid_argument("BlockDiagonalLU: block " + std::to_string(k) + " has " +
+                                  std::to_string(block.rows.size()) + " rows and " +
+                                  std::to_string(block.cols.size()) + " columns (must be square, non-empty)");
+    }
+    for (Index i : block.rows) {
+      if (i < 0 || i >= n) throw std::invalid_argument("BlockDiagonalLU: row " + std::to_string(i) + " out of range");
+      ++row_seen[i];
+    }
+    for (Index j : block.cols) {
+      if (j < 0 || j >= n) throw std::invalid_argument("BlockDiagonalLU: column " + std::to_string(j) + " out of range");
+      ++col_seen[j];
+    }
+  }
+  for (Index i = 0; i < n; ++i) {
+    if (row_seen[i] != 1 || col_seen[i] != 1) {
+      throw std::invalid_argument("BlockDiagonalLU: row/column " + std::to_string(i) + " is in " +
+                                  std::to_string(row_seen[i]) + "/" + std::to_string(col_seen[i]) +
+                                  " blocks (must be in exactly one)");
+    }
+  }
+  blocks_.resize(blocks.size());
+  for (size_t k = 0; k < blocks.size(); ++k) {
+    Factor& f = blocks_[k];
+    const Index size = static_cast<Index>(blocks[k].rows.size());
+    f.rows = blocks[k].rows;
+    f.cols = blocks[k].cols;
+    f.A.setIdentity(size, size);
+    f.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(size);
+    f.lu.compute(f.A);  // sizes every member
+    f.b.setZero(size);
+    f.x.setZero(size);
+  }
+}
+
+BlockDiagonalLU BlockDiagonalLU::Dense(Index n) {
+  if (n == 0) return BlockDiagonalLU(0, {});
+  Block all;
+  for (Index i = 0; i < n; ++i) {
+    all.rows.push_back(i);
+    all.cols.push_back(i);
+  }
+  return BlockDiagonalLU(n, {all});
+}
+
+void BlockDiagonalLU::Compute(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  if (A.rows() != n_ || A.cols() != n_) {
+    throw std::invalid_argument("BlockDiagonalLU::Compute: matrix is " + std::to_string(A.rows()) + " x " +
+                                std::to_string(A.cols()) + ", expected " + std::to_string(n_) + " x " +
+                                std::to_string(n_));
+  }
+  double smallest = 0.0, largest = 0.0;
+  bool first = true;
+  for (Factor& f : blocks_) {
+    const Index size = f.A.rows();
+    for (Index b = 0; b < size; ++b) {
+      for (Index a = 0; a < size; ++a) f.A(a, b) = A(f.rows[a], f.cols[b]);
+    }
+    f.lu.compute(f.A);
+    const auto pivots = f.lu.matrixLU().diagonal().cwiseAbs();
+    smallest = first ? pivots.minCoeff() : std::min(smallest, pivots.minCoeff());
+    largest = first ? pivots.maxCoeff() : std::max(largest, pivots.maxCoeff());
+    first = false;
+  }
+  pivot_ratio_ = largest > 0.0 ? smallest / largest : 0.0;
+}
+
+void BlockDiagonalLU::Solve(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> x) {
+  for (Factor& f : blocks_) {
+    const Index size = f.A.rows();
+    for (Index a = 0; a < size; ++a) f.b(a) = b(f.rows[a]);
+    f.x = f.lu.solve(f.b);
+    for (Index a = 0; a < size; ++a) x(f.cols[a]) = f.x(a);
+  }
+}
+
+}  // namespace biomorph

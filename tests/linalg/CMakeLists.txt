@@ -1,0 +1,4 @@
+biomorph_add_test(linalg_test
+  SOURCES block_diagonal_lu_test.cc
+  LINK biomorph_controller_core
+  LABELS unit)
