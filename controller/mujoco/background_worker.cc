@@ -8,12 +8,23 @@ namespace {
 // How long either side polls before it sleeps on the condition variable.
 constexpr std::chrono::microseconds kSpin{200};
 
+// A polling pause: tells the core (or its hyper-thread sibling, which may be the other side) that
+// this is a spin loop.
+inline void Pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
 template <typename Done>
 bool SpinUntil(Done done) {
   const auto until = std::chrono::steady_clock::now() + kSpin;
   do {
     for (int i = 0; i < 64; ++i) {
       if (done()) return true;
+      Pause();
     }
   } while (std::chrono::steady_clock::now() < until);
   return done();
