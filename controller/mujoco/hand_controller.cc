@@ -90,6 +90,31 @@ std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const P
   return blocks;
 }
 
+// CopyState and the forward results a control update reads (Compute and the ContactJacobian):
+// body poses, com positions and dof axes (mj_jac), the mass matrix, the bias forces and the
+// tendons' lengths, velocities and Jacobians. A copy of a few kB instead of mj_fwdPosition +
+// mj_fwdVelocity on the copy (the plugin's contact frames travel in userdata).
+void CopyForwardResults(const mjModel* m, const mjData* from, mjData* to) {
+  CopyState(m, from, to);
+  mju_copy(to->xpos, from->xpos, 3 * m->nbody);
+  mju_copy(to->xquat, from->xquat, 4 * m->nbody);
+  mju_copy(to->xmat, from->xmat, 9 * m->nbody);
+  mju_copy(to->xipos, from->xipos, 3 * m->nbody);
+  mju_copy(to->ximat, from->ximat, 9 * m->nbody);
+  mju_copy(to->subtree_com, from->subtree_com, 3 * m->nbody);
+  mju_copy(to->cdof, from->cdof, 6 * m->nv);
+  mju_copy(to->qM, from->qM, m->nM);
+  mju_copy(to->qfrc_bias, from->qfrc_bias, m->nv);
+  if (m->ntendon) {
+    mju_copy(to->ten_length, from->ten_length, m->ntendon);
+    mju_copy(to->ten_velocity, from->ten_velocity, m->ntendon);
+    mju_copy(to->ten_J, from->ten_J, m->ntendon * m->nv);
+    std::copy(from->ten_J_rownnz, from->ten_J_rownnz + m->ntendon, to->ten_J_rownnz);
+    std::copy(from->ten_J_rowadr, from->ten_J_rowadr + m->ntendon, to->ten_J_rowadr);
+    std::copy(from->ten_J_colind, from->ten_J_colind + m->ntendon * m->nv, to->ten_J_colind);
+  }
+}
+
 }  // namespace
 
 HandController::HandController(const mjModel* m, const PluginInstance& plugin,
@@ -234,7 +259,7 @@ bool HandController::Update(const mjModel* m, mjData* d) {
   if (d->time + 1e-9 < next_update_) return false;
   if (latency_ > 0.0) {
     CollectPending(d);  // the command of the state one period ago takes effect now
-    CopyState(m, d, snapshot_);  // the next update works on this instant's state
+    CopyForwardResults(m, d, snapshot_);  // the next update works on this instant's state
     pending_ = true;
     if (worker_) {
       worker_->Start();
@@ -262,10 +287,7 @@ void HandController::CollectPending(mjData* d) {
 }
 
 void HandController::ComputeSnapshot() {
-  // The snapshot carries the state and the plugin's contact coordinates (stamped at its time, so
-  // the passive callback only recomputes the frames); forward its position and velocity stages.
-  mj_fwdPosition(model_, snapshot_);
-  mj_fwdVelocity(model_, snapshot_);
+  // The snapshot carries the state, the plugin's contact frames and the forward results (Update).
   Compute(model_, snapshot_);
 }
 

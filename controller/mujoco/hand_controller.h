@@ -16,7 +16,9 @@
 //
 // Command delay (settings.delay). With `none` the command computed from the state at t drives
 // the motors from t on. With `period` it drives them from the next update, t + 1/rate: Update
-// copies the state into its own mjData and computes the update there (on a background thread when
+// copies the state and the forward results the update reads (poses, dof axes, mass matrix, bias
+// forces, tendon lengths, velocities and Jacobians, the plugin's state) into its own mjData and
+// computes the update there (on a background thread when
 // settings.worker, overlapping the physics steps of the period) while the previous update's
 // command is applied. To make up for the latency the update predicts the object's pose error to
 // t + 1/rate (p + tau v, R exp(tau w), the reference at t + tau) and commands the motors for the
