@@ -92,6 +92,9 @@ class HandController {
   const ControlReport& report() const { return latency_ > 0.0 ? published_ : report_; }
   const ControllerSettings& settings() const { return settings_; }
   const ContactJacobian& contact_jacobian() const { return jacobian_; }
+  // The accessors below describe the last update computed. With delay = period and the worker,
+  // that update may be running on the worker while the physics steps: read them after UpdateNow (or
+  // Reset), not during a run (report() is always safe).
   const ForceDistribution& distribution() const { return distribution_; }
   // The commanded contact forces and tensions of the last update, fbar = fbar_p + E y*.
   const Eigen::VectorXd& commanded() const { return fbar_; }

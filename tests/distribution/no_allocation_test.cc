@@ -30,35 +30,36 @@ TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
   std::mt19937 rng(21);
   // Sizes of a three-finger hand: 10 bodies, 12 contacts, 20 tendons, 12 motors; and a small one.
   const int sizes[][4] = {{60, 52, 20, 12}, {12, 10, 4, 4}};
-  for (const ForceDistributionMethod method : {ForceDistributionMethod::kAuto, ForceDistributionMethod::kQR})
-  for (const auto& size : sizes) {
-    const int nv = size[0], s = size[1], r = size[2], q = size[3];
-    const Eigen::MatrixXd G = Gaussian(rng, nv, s), T = Gaussian(rng, nv, r);
-    const Eigen::MatrixXd A = Gaussian(rng, s, s);
-    const Eigen::MatrixXd K = A * A.transpose() + Eigen::MatrixXd::Identity(s, s);
-    const Eigen::MatrixXd Kt = Eigen::MatrixXd::Identity(r, r) * 1e3;
-    Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(q, r);
-    for (int i = 0; i < q; ++i) Gamma(i, i) = 1.0;
-    const Eigen::VectorXd FB = Gaussian(rng, nv, 1), fhat = Gaussian(rng, s + r, 1);
-    Eigen::VectorXd fbar_p(s + r), fbar(s + r), y = Gaussian(rng, q, 1);
+  for (const ForceDistributionMethod method : {ForceDistributionMethod::kAuto, ForceDistributionMethod::kQR}) {
+    for (const auto& size : sizes) {
+      const int nv = size[0], s = size[1], r = size[2], q = size[3];
+      const Eigen::MatrixXd G = Gaussian(rng, nv, s), T = Gaussian(rng, nv, r);
+      const Eigen::MatrixXd A = Gaussian(rng, s, s);
+      const Eigen::MatrixXd K = A * A.transpose() + Eigen::MatrixXd::Identity(s, s);
+      const Eigen::MatrixXd Kt = Eigen::MatrixXd::Identity(r, r) * 1e3;
+      Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(q, r);
+      for (int i = 0; i < q; ++i) Gamma(i, i) = 1.0;
+      const Eigen::VectorXd FB = Gaussian(rng, nv, 1), fhat = Gaussian(rng, s + r, 1);
+      Eigen::VectorXd fbar_p(s + r), fbar(s + r), y = Gaussian(rng, q, 1);
 
-    ForceDistributionOptions options;
-    options.method = method;
-    ForceDistribution fd(nv, s, r, q, options);
-    g_allocations = 0;
-    g_counting = true;
-    DistributionStatus st1 = fd.Update(G, T, K, Kt, Gamma);
-    DistributionStatus st2 = fd.ParticularSolution(FB, fbar_p);
-    DistributionStatus st3 = fd.ParticularSolution(FB, fhat, fbar_p);
-    DistributionStatus st4 = fd.Compose(fbar_p, y.head(fd.active_dimension()), fbar);
-    DistributionStatus st5 = fd.Update(G, T, K, Kt, Gamma);
-    g_counting = false;
-    ASSERT_TRUE(st1.ok()) << st1.Describe();
-    ASSERT_TRUE(st2.ok() && st3.ok() && st4.ok() && st5.ok());
-    EXPECT_EQ(g_allocations.load(), 0) << "nv = " << nv;
-    // Both paths are covered: these sizes leave no preload subspace (q >= s + r - nv).
-    EXPECT_EQ(fd.used_normal_equations(), method == ForceDistributionMethod::kAuto) << "nv = " << nv;
-    EXPECT_LT((G * fbar_p.head(s) + T * fbar_p.tail(r) - FB).norm(), 1e-8 * FB.norm() * nv);
+      ForceDistributionOptions options;
+      options.method = method;
+      ForceDistribution fd(nv, s, r, q, options);
+      g_allocations = 0;
+      g_counting = true;
+      DistributionStatus st1 = fd.Update(G, T, K, Kt, Gamma);
+      DistributionStatus st2 = fd.ParticularSolution(FB, fbar_p);
+      DistributionStatus st3 = fd.ParticularSolution(FB, fhat, fbar_p);
+      DistributionStatus st4 = fd.Compose(fbar_p, y.head(fd.active_dimension()), fbar);
+      DistributionStatus st5 = fd.Update(G, T, K, Kt, Gamma);
+      g_counting = false;
+      ASSERT_TRUE(st1.ok()) << st1.Describe();
+      ASSERT_TRUE(st2.ok() && st3.ok() && st4.ok() && st5.ok());
+      EXPECT_EQ(g_allocations.load(), 0) << "nv = " << nv;
+      // Both paths are covered: these sizes leave no preload subspace (q >= s + r - nv).
+      EXPECT_EQ(fd.used_normal_equations(), method == ForceDistributionMethod::kAuto) << "nv = " << nv;
+      EXPECT_LT((G * fbar_p.head(s) + T * fbar_p.tail(r) - FB).norm(), 1e-8 * FB.norm() * nv);
+    }
   }
 #endif
 }
