@@ -198,13 +198,19 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   // Gbar = [G T] (eq. 2.32).
   Gbar_.leftCols(s_) = G;
   Gbar_.rightCols(r_) = T;
+  // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
+  Mx_.leftCols(nv_) = -Gbar_.transpose();
+  Mx_.rightCols(q_).topRows(s_).setZero();
+  Mx_.rightCols(q_).bottomRows(r_) = -Gamma.transpose();
+  // Lt^T Gamma^T (r x q): X = L^T Gamma_T^T = [0; Lt^T Gamma^T], the motor columns both paths use.
+  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();
+  gr_valid_ = false;
 
   // B = L^T Gbar^T with unit columns (column i: the stiffness-weighted row i of Gbar, so the units
   // of the generalized coordinates drop out); its column-pivoted QR B D = Q R P^T gives the rank.
   // Diagonal stiffnesses (the usual case: one spring per component) give a diagonal L, and the
   // product is a row scaling instead of an m x m x nv matrix product.
-  const bool diagonal = stiffness_diagonal_;
-  if (diagonal) {
+  if (stiffness_diagonal_) {
     B_.noalias() = Lbar_.diagonal().asDiagonal() * Gbar_.transpose();
   } else {
     B_.noalias() = Lbar_.transpose() * Gbar_.transpose();
@@ -215,7 +221,7 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     B_.col(i) *= column_scale_(i);
   }
   normal_path_ = false;
-  if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations(Gamma)) {
+  if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations()) {
     status_ = Ok();
     return status_;
   }
@@ -257,15 +263,8 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     status.input = "Gbar";
     return Fail(status);
   }
-  gr_valid_ = false;
-
-  // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
-  Mx_.leftCols(nv_) = -Gbar_.transpose();
-  Mx_.rightCols(q_).topRows(s_).setZero();
-  Mx_.rightCols(q_).bottomRows(r_) = -Gamma.transpose();
 
   // Q^T L^T Gamma_T^T = Q^T [0; Lt^T Gamma^T] (m x q): its top nv rows give N, the others W.
-  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();  // r x q
   QtGam_.topRows(s_).setZero();
   QtGam_.bottomRows(r_) = LtGam_;
   for (Index k = 0; k < nv_; ++k) {
@@ -315,11 +314,7 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
       QZ_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1), qr.hCoeffs().coeff(k),
                                                       work_m_.data());
     }
-    if (diagonal) {
-      F_.noalias() = Lbar_.diagonal().asDiagonal() * QZ_;
-    } else {
-      F_.noalias() = Lbar_.triangularView<Eigen::Lower>() * QZ_;
-    }
+    MultiplyByL(QZ_, F_);
     Orthonormalise(F_.leftCols(e_), E_.leftCols(e_));
     Orthonormalise(F_.rightCols(p_), Ep_.leftCols(p_));
   } else {
@@ -331,7 +326,7 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   return status_;
 }
 
-bool ForceDistribution::TryNormalEquations(const MatrixRef& Gamma) {
+bool ForceDistribution::TryNormalEquations() {
   const Index m = s_ + r_;
   const Index h = m - nv_;
   if (h < 0) return false;  // Gbar cannot have full row rank: the QR path names the motion
@@ -365,7 +360,6 @@ bool ForceDistribution::TryNormalEquations(const MatrixRef& Gamma) {
   if (!(pivots.minCoeff() > 1e-5 * pivots.maxCoeff())) return false;  // cond(B) above ~1e5
 
   // Z = S^-1 B^T X with X = [0; Lt^T Gamma^T] = L^T Gamma_T^T; N = [-D Z; I_q] (eqs. 2.38-2.39).
-  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();  // r x q
   Y_.noalias() = B_.bottomRows(r_).transpose() * LtGam_;
   llt_S_.solveInPlace(Y_);
   for (Index i = 0; i < nv_; ++i) N_.row(i).head(q_) = -column_scale_(i) * Y_.row(i);
@@ -394,23 +388,12 @@ bool ForceDistribution::TryNormalEquations(const MatrixRef& Gamma) {
     e = p_basis_.rank();
     if (e != h) return false;  // a preload subspace (p > 0): the QR path forms Ep
     const auto& perm = p_basis_.qr().colsPermutation().indices();
-    for (Index k = 0; k < e; ++k) {
-      if (stiffness_diagonal_) {
-        F_.col(k) = Lbar_.diagonal().cwiseProduct(P_.col(perm(k)));
-      } else {
-        F_.col(k).noalias() = Lbar_.triangularView<Eigen::Lower>() * P_.col(perm(k));
-      }
-    }
+    for (Index k = 0; k < e; ++k) MultiplyByL(P_.col(perm(k)), F_.col(k));
     Orthonormalise(F_.leftCols(e), E_.leftCols(e));
   }
-  // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
-  Mx_.leftCols(nv_) = -Gbar_.transpose();
-  Mx_.rightCols(q_).topRows(s_).setZero();
-  Mx_.rightCols(q_).bottomRows(r_) = -Gamma.transpose();
   gbar_rank_ = nv_;
   e_ = e;
   p_ = 0;
-  gr_valid_ = false;
   normal_path_ = true;
   return true;
 }
@@ -440,11 +423,7 @@ void ForceDistribution::ApplyWeightedRightInverse(const VectorRef& FB, Eigen::Re
     work_nv2_ = column_scale_.cwiseProduct(FB);
     llt_S_.solveInPlace(work_nv2_);
     work_m3_.noalias() = B_ * work_nv2_;
-    if (stiffness_diagonal_) {
-      out = Lbar_.diagonal().cwiseProduct(work_m3_);
-    } else {
-      out.noalias() = Lbar_.triangularView<Eigen::Lower>() * work_m3_;
-    }
+    MultiplyByL(work_m3_, out);
     return;
   }
   // Gbar_K^R FB = L Q1 R^-T P^T D FB (see Update).
@@ -459,7 +438,15 @@ void ForceDistribution::ApplyWeightedRightInverse(const VectorRef& FB, Eigen::Re
     work_m3_.tail(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1), qr.hCoeffs().coeff(k),
                                                    &householder_scratch_);
   }
-  out.noalias() = Lbar_.triangularView<Eigen::Lower>() * work_m3_;
+  MultiplyByL(work_m3_, out);
+}
+
+void ForceDistribution::MultiplyByL(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> out) const {
+  if (stiffness_diagonal_) {
+    out.noalias() = Lbar_.diagonal().asDiagonal() * x;
+  } else {
+    out.noalias() = Lbar_.triangularView<Eigen::Lower>() * x;
+  }
 }
 
 const Eigen::MatrixXd& ForceDistribution::WeightedRightInverse() const {

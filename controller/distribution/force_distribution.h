@@ -157,7 +157,9 @@ class ForceDistribution {
   DistributionStatus CheckStiffness(const char* name, const MatrixRef& A,
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
   // The fast path (see above); false (nothing committed) when it does not apply.
-  bool TryNormalEquations(const MatrixRef& Gamma);
+  bool TryNormalEquations();
+  // out = Lbar x (a row scaling when the stiffnesses are diagonal).
+  void MultiplyByL(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> out) const;
   // Q = orthonormal basis of range(A) (same shape; A of full column rank), no allocation.
   void Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& A, Eigen::Ref<Eigen::MatrixXd> Q);
 

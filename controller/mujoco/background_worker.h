@@ -26,7 +26,6 @@ class BackgroundWorker {
   void Start();
   // Blocks until the job started last has finished (returns at once when none is in flight).
   void Wait();
-  bool busy() const { return state_.load(std::memory_order_acquire) != kIdle; }
 
  private:
   enum State : int { kIdle = 0, kQueued = 1, kRunning = 2, kStop = 3 };

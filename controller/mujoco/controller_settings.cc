@@ -62,27 +62,10 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   s.kappa = Number(e, "kappa", s.kappa, 0.0, false);
   s.beta = Number(e, "beta", s.beta, 0.0, true);
   s.jdot_step = Number(e, "jdot_step", s.jdot_step, 0.0, false);
-  if (e.Has("internal")) {
-    const std::string& text = e.Raw("internal");
-    if (text == "optimize") {
-      s.internal = InternalForceMode::kOptimize;
-    } else if (text == "zero") {
-      s.internal = InternalForceMode::kZero;
-    } else {
-      e.Fail("internal", text, "must be optimize or zero");
-    }
-  }
+  s.internal = e.Choice("internal", s.internal,
+                        {{"optimize", InternalForceMode::kOptimize}, {"zero", InternalForceMode::kZero}});
   s.warm_start = e.Bool("warm_start", s.warm_start);
-  if (e.Has("delay")) {
-    const std::string& text = e.Raw("delay");
-    if (text == "none") {
-      s.delay = CommandDelay::kNone;
-    } else if (text == "period") {
-      s.delay = CommandDelay::kPeriod;
-    } else {
-      e.Fail("delay", text, "must be none or period");
-    }
-  }
+  s.delay = e.Choice("delay", s.delay, {{"none", CommandDelay::kNone}, {"period", CommandDelay::kPeriod}});
   s.worker = e.Bool("worker", s.worker);
   return s;
 }

@@ -91,16 +91,11 @@ std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const P
 }
 
 // CopyState and the forward results a control update reads (Compute and the ContactJacobian):
-// body poses, com positions and dof axes (mj_jac), the mass matrix, the bias forces and the
-// tendons' lengths, velocities and Jacobians. A copy of a few kB instead of mj_fwdPosition +
+// com positions and dof axes (mj_jac), the mass matrix, the bias forces and the tendons' lengths,
+// velocities and Jacobians. A copy of a few kB instead of mj_fwdPosition +
 // mj_fwdVelocity on the copy (the plugin's contact frames travel in userdata).
 void CopyForwardResults(const mjModel* m, const mjData* from, mjData* to) {
   CopyState(m, from, to);
-  mju_copy(to->xpos, from->xpos, 3 * m->nbody);
-  mju_copy(to->xquat, from->xquat, 4 * m->nbody);
-  mju_copy(to->xmat, from->xmat, 9 * m->nbody);
-  mju_copy(to->xipos, from->xipos, 3 * m->nbody);
-  mju_copy(to->ximat, from->ximat, 9 * m->nbody);
   mju_copy(to->subtree_com, from->subtree_com, 3 * m->nbody);
   mju_copy(to->cdof, from->cdof, 6 * m->nv);
   mju_copy(to->qM, from->qM, m->nM);
@@ -229,7 +224,8 @@ HandController::HandController(const mjModel* m, const PluginInstance& plugin,
   published_.message.reserve(kMessageCapacity);
   if (latency_ > 0.0) {
     snapshot_ = mj_makeData(m);
-    if (settings_.worker) worker_ = std::make_unique<BackgroundWorker>([this] { ComputeSnapshot(); });
+    // The snapshot carries the state, the plugin's contact frames and the forward results (Update).
+    if (settings_.worker) worker_ = std::make_unique<BackgroundWorker>([this] { Compute(model_, snapshot_); });
   }
 }
 
@@ -264,7 +260,7 @@ bool HandController::Update(const mjModel* m, mjData* d) {
     if (worker_) {
       worker_->Start();
     } else {
-      ComputeSnapshot();
+      Compute(m, snapshot_);
     }
   } else {
     Compute(m, d);
@@ -284,11 +280,6 @@ void HandController::CollectPending(mjData* d) {
     if (motor_[h] >= 0) d->ctrl[motor_[h]] = snapshot_->ctrl[motor_[h]];
   }
   published_ = report_;  // copy-assignment keeps published_'s reserved message capacity
-}
-
-void HandController::ComputeSnapshot() {
-  // The snapshot carries the state, the plugin's contact frames and the forward results (Update).
-  Compute(model_, snapshot_);
 }
 
 void HandController::UpdateNow(const mjModel* m, mjData* d) {
@@ -365,8 +356,7 @@ bool HandController::ComputeReferenceAccelerations(const mjModel* m, const mjDat
   lu_h_.Compute(A_h_);
   // A singular A_h (a finger motion that no constrained component sees, e.g. planar fingers whose
   // pad normal lies in the flexion plane) has no reference: say so instead of dividing by ~0.
-  hand_jacobian_pivot_ratio_ = lu_h_.pivot_ratio();
-  if (!(hand_jacobian_pivot_ratio_ > kSingularHandJacobian)) return false;
+  if (!(lu_h_.pivot_ratio() > kSingularHandJacobian)) return false;
   lu_h_.Solve(rhs_, qacc_h_);
   if (latency_ > 0.0) {
     // The reference velocities at t + tau (hand by the rolling constraints, eq. 3.12): the tendon
@@ -434,7 +424,7 @@ void HandController::Compute(const mjModel* m, mjData* d) {
     std::snprintf(text, sizeof(text),
                   "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "
                   "constrained contact component, so eq. 3.12 gives no reference; motors left unchanged",
-                  hand_jacobian_pivot_ratio_);
+                  lu_h_.pivot_ratio());
     report_.message.assign(text);
     return;
   }

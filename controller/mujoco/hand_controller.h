@@ -16,11 +16,10 @@
 //
 // Command delay (settings.delay). With `none` the command computed from the state at t drives
 // the motors from t on. With `period` it drives them from the next update, t + 1/rate: Update
-// copies the state and the forward results the update reads (poses, dof axes, mass matrix, bias
-// forces, tendon lengths, velocities and Jacobians, the plugin's state) into its own mjData and
-// computes the update there (on a background thread when
-// settings.worker, overlapping the physics steps of the period) while the previous update's
-// command is applied. To make up for the latency the update predicts the object's pose error to
+// copies the state and the forward results the update reads (com positions, dof axes, mass
+// matrix, bias forces, tendon lengths, velocities and Jacobians, the plugin's state) into its own
+// mjData and computes the update there (on a background thread when settings.worker, overlapping
+// the physics steps of the period) while the previous update's command is applied. To make up for the latency the update predicts the object's pose error to
 // t + 1/rate (p + tau v, R exp(tau w), the reference at t + tau) and commands the motors for the
 // tendon lengths L + tau J_t q'_r (tau = 1/rate; q'_r the reference velocities at t + tau, the
 // hand's from the rolling constraints). The results do not depend on the thread: worker =
@@ -115,8 +114,6 @@ class HandController {
   void Compute(const mjModel* m, mjData* d);
   // delay = period: the pending update's command into d->ctrl and its report into published_.
   void CollectPending(mjData* d);
-  // delay = period: the update of the snapshot's state (the background worker's job).
-  void ComputeSnapshot();
   bool ComputeReferenceAccelerations(const mjModel* m, const mjData* d);  // false: A_h singular
   void ComputeJdotQdot(const mjModel* m, const mjData* d);
   void FillBarrierProblem();
@@ -131,7 +128,6 @@ class HandController {
   std::vector<int> motor_;       // tendon -> actuator id or -1
   std::vector<int> motor_row_;   // tendon -> row of Gamma or -1
   double next_update_ = 0.0;
-  double hand_jacobian_pivot_ratio_ = 1.0;
 
   ContactJacobian jacobian_;
   ForceDistribution distribution_;

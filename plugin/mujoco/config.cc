@@ -188,27 +188,11 @@ ContactConfig ReadContact(const mjModel* m, const ConfigElement& e, const std::s
   }
 
   VirtualSpringParameters& s = c.spring;
-  if (e.Has("type")) {
-    const std::string& type = e.Raw("type");
-    if (type == "rolling") {
-      s.type = ContactType::kRolling;
-    } else if (type == "hinge") {
-      s.type = ContactType::kHinge;
-    } else {
-      e.Fail("type", type, "must be rolling or hinge");
-    }
+  s.type = e.Choice("type", s.type, {{"rolling", ContactType::kRolling}, {"hinge", ContactType::kHinge}});
+  if (e.Has("hinge_axis") && s.type != ContactType::kHinge) {
+    e.Fail("hinge_axis", e.Raw("hinge_axis"), "is only for type=hinge");
   }
-  if (e.Has("hinge_axis")) {
-    const std::string& axis = e.Raw("hinge_axis");
-    if (s.type != ContactType::kHinge) e.Fail("hinge_axis", axis, "is only for type=hinge");
-    if (axis == "x") {
-      s.hinge_axis = 0;
-    } else if (axis == "y") {
-      s.hinge_axis = 1;
-    } else {
-      e.Fail("hinge_axis", axis, "must be x or y");
-    }
-  }
+  s.hinge_axis = e.Choice("hinge_axis", s.hinge_axis, {{"x", 0}, {"y", 1}});
 
   if (!e.Has("stiffness")) e.Missing("stiffness", "mu_t,mu_r");
   {

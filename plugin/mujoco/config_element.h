@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <initializer_list>
 #include <map>
 #include <set>
 #include <sstream>
@@ -102,6 +103,22 @@ class ConfigElement {
     const double x = Scalar(key, allow_infinite);
     if (x < 0.0) Fail(key, Raw(key), "must be non-negative");
     return x;
+  }
+
+  // The value of `key` as one of the named `choices` (fallback when absent); any other value fails
+  // with "must be a, b or c".
+  template <typename T>
+  T Choice(const std::string& key, T fallback, std::initializer_list<std::pair<const char*, T>> choices) const {
+    if (!Has(key)) return fallback;
+    const std::string& v = Raw(key);
+    std::string list;
+    size_t i = 0;
+    for (const auto& [name, value] : choices) {
+      if (v == name) return value;
+      list += (i == 0 ? "" : (i + 1 == choices.size() ? " or " : ", ")) + std::string(name);
+      ++i;
+    }
+    Fail(key, v, "must be " + list);
   }
 
   bool Bool(const std::string& key, bool fallback) const {

@@ -34,23 +34,16 @@ long AllocationsWhileStepping(CommandDelay delay, int warmup, int steps, int* up
 }
 #endif
 
-TEST(ControllerNoAllocation, ThePipelinedLoopDoesNotAllocate) {
+TEST(ControllerNoAllocation, TheClosedLoopDoesNotAllocate) {
 #ifdef BIOMORPH_NO_MALLOC_HOOK
   GTEST_SKIP() << "malloc is owned by the sanitizer";
 #else
-  int updates = 0;
-  EXPECT_EQ(AllocationsWhileStepping(CommandDelay::kPeriod, 10, 500, &updates), 0);
-  EXPECT_EQ(updates, 100);
-#endif
-}
-
-TEST(ControllerNoAllocation, TheInstantaneousLoopDoesNotAllocate) {
-#ifdef BIOMORPH_NO_MALLOC_HOOK
-  GTEST_SKIP() << "malloc is owned by the sanitizer";
-#else
-  int updates = 0;
-  EXPECT_EQ(AllocationsWhileStepping(CommandDelay::kNone, 10, 500, &updates), 0);
-  EXPECT_EQ(updates, 100);
+  for (const CommandDelay delay : {CommandDelay::kPeriod, CommandDelay::kNone}) {
+    SCOPED_TRACE(delay == CommandDelay::kPeriod ? "delay=period (background worker)" : "delay=none");
+    int updates = 0;
+    EXPECT_EQ(AllocationsWhileStepping(delay, 10, 500, &updates), 0);
+    EXPECT_EQ(updates, 100);
+  }
 #endif
 }
 
