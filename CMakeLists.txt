@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(biomorph VERSION 0.1.0 LANGUAGES C CXX
+project(biomorph VERSION 0.2.0 LANGUAGES C CXX
         DESCRIPTION "Biomorphic hands on MuJoCo: rolling virtual-spring contacts, elastic tendons, internal-force control")
 
 set(CMAKE_CXX_STANDARD 17)
@@ -28,6 +28,7 @@ endfunction()
 function(biomorph_target_includes target)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${BIOMORPH_SOURCE_ROOT}>
+    $<BUILD_INTERFACE:${BIOMORPH_GENERATED_ROOT}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biomorph>)
 endfunction()
 
@@ -45,22 +46,25 @@ endfunction()
 
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(mujoco 2.2 REQUIRED)
-# Debian's mujocoTargets.cmake lists /usr/include/libqhull_r/ (from libqhull-dev, which
-# libmujoco-dev does not depend on); CMake refuses a missing interface include directory, so keep
-# only the directories that exist. The same file is installed for the exported package.
-set(BIOMORPH_MUJOCO_FIX ${CMAKE_CURRENT_BINARY_DIR}/biomorphMujocoIncludes.cmake)
-file(WRITE ${BIOMORPH_MUJOCO_FIX} [=[
-get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
-set(_mujoco_existing_includes "")
-foreach(dir ${_mujoco_includes})
-  if(EXISTS "${dir}")
-    list(APPEND _mujoco_existing_includes "${dir}")
-  endif()
-endforeach()
-set_property(TARGET mujoco::mujoco PROPERTY INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
-]=])
-include(${BIOMORPH_MUJOCO_FIX})
+
+# MuJoCo: the wheel pinned in requirements.txt, found through the project's virtual environment
+# (scripts/setup.sh makes it) or given directly as BIOMORPH_MUJOCO_DIR (the wheel's mujoco folder).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/BiomorphMuJoCo.cmake)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/requirements.txt BIOMORPH_MUJOCO_PIN REGEX "^mujoco==")
+string(REGEX REPLACE "^mujoco==([0-9]+\\.[0-9]+\\.[0-9]+).*" "\\1" BIOMORPH_MUJOCO_VERSION "${BIOMORPH_MUJOCO_PIN}")
+set(BIOMORPH_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
+    "Python whose mujoco package provides MuJoCo's headers and library")
+set(BIOMORPH_MUJOCO_DIR "" CACHE PATH "The mujoco package folder of the wheel (default: asked of BIOMORPH_PYTHON)")
+if(NOT BIOMORPH_MUJOCO_DIR)
+  biomorph_find_mujoco_wheel("${BIOMORPH_PYTHON}" "${BIOMORPH_MUJOCO_VERSION}" found_mujoco_dir)
+  set(BIOMORPH_MUJOCO_DIR "${found_mujoco_dir}" CACHE PATH
+      "The mujoco package folder of the wheel (default: asked of BIOMORPH_PYTHON)" FORCE)
+endif()
+biomorph_import_mujoco("${BIOMORPH_MUJOCO_DIR}" "${BIOMORPH_MUJOCO_VERSION}")
+message(STATUS "MuJoCo ${BIOMORPH_MUJOCO_VERSION} from ${BIOMORPH_MUJOCO_DIR}")
+
+# Installed programs and libraries find biomorph's libraries next to them and MuJoCo's in the wheel.
+set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};${BIOMORPH_MUJOCO_DIR}")
 
 add_compile_options(-Wall -Wextra)
 if(BIOMORPH_SANITIZE)
@@ -71,6 +75,8 @@ endif()
 # Every target includes from the repository root: #include "plugin/geometry/se3.h".
 set(BIOMORPH_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 set(BIOMORPH_MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models)
+# Generated headers (plugin/mujoco/version.h) live under build/generated, included the same way.
+set(BIOMORPH_GENERATED_ROOT ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_subdirectory(plugin)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/controller/CMakeLists.txt)
@@ -91,14 +97,17 @@ if(BIOMORPH_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 
-# Exported package: find_package(biomorph) gives biomorph::core, biomorph::plugin, ...
+# Exported package: find_package(biomorph) gives biomorph::core, biomorph::plugin, ... and the
+# mujoco::mujoco of the wheel this build used (biomorph_MUJOCO_VERSION, biomorph_MUJOCO_DIR).
 include(CMakePackageConfigHelpers)
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/biomorphConfig.cmake.in [=[
 @PACKAGE_INIT@
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.4 NO_MODULE)
-find_dependency(mujoco 2.2)
-include("${CMAKE_CURRENT_LIST_DIR}/biomorphMujocoIncludes.cmake")
+set(biomorph_MUJOCO_VERSION "@BIOMORPH_MUJOCO_VERSION@")
+set(biomorph_MUJOCO_DIR "@BIOMORPH_MUJOCO_DIR@")
+include("${CMAKE_CURRENT_LIST_DIR}/BiomorphMuJoCo.cmake")
+biomorph_import_mujoco("${biomorph_MUJOCO_DIR}" "${biomorph_MUJOCO_VERSION}")
 include("${CMAKE_CURRENT_LIST_DIR}/biomorphTargets.cmake")
 check_required_components(biomorph)
 ]=])
@@ -111,6 +120,6 @@ install(EXPORT biomorphTargets NAMESPACE biomorph::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/biomorph)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/biomorphConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/biomorphConfigVersion.cmake
-              ${BIOMORPH_MUJOCO_FIX}
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/BiomorphMuJoCo.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/biomorph)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/biomorph/models)

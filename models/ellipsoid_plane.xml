@@ -8,7 +8,6 @@
 <mujoco model="ellipsoid_plane">
   <compiler angle="radian"/>
   <option timestep="1e-4" integrator="Euler"/>
-  <size nuserdata="42"/>
   <worldbody>
     <light pos="0 0 1" dir="0 0 -1"/>
     <geom name="floor" type="plane" size="0.5 0.5 0.01"/>
@@ -22,8 +21,14 @@
             contype="0" conaffinity="0"/>
     </body>
   </worldbody>
-  <custom>
-    <text name="biomorph:contact:egg_floor"
-          data="geom1=floor geom2=egg stiffness=1e4,0.1 damping=2,2e-4"/>
-  </custom>
+  <extension>
+    <plugin plugin="biomorph.contact">
+      <instance name="egg_floor">
+        <config key="geom1" value="floor"/>
+        <config key="geom2" value="egg"/>
+        <config key="stiffness" value="1e4,0.1"/>
+        <config key="damping" value="2,2e-4"/>
+      </instance>
+    </plugin>
+  </extension>
 </mujoco>

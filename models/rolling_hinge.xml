@@ -10,8 +10,6 @@
      Units: m, kg, s, N; stiffness N/m and N m/rad, damping N s/m and N m s/rad. -->
 <mujoco model="rolling_hinge">
   <option timestep="1e-4" integrator="Euler"/>
-  <!-- 4 + 38 x 1 contact + 4 x 2 tendons = 50 -->
-  <size nuserdata="50"/>
   <worldbody>
     <light pos="0 0 1" dir="0 0 -1"/>
     <body name="metacarpal">
@@ -42,11 +40,31 @@
     <general name="flexor_motor" tendon="flexor" gainprm="0" ctrllimited="true" ctrlrange="-0.005 0.005"/>
     <general name="extensor_motor" tendon="extensor" gainprm="0" ctrllimited="true" ctrlrange="-0.005 0.005"/>
   </actuator>
-  <custom>
-    <text name="biomorph:contact:mcp"
-          data="geom1=head geom2=base type=hinge hinge_axis=y stiffness=1e4,5 damping=2,2e-3"/>
-    <!-- k_t = 1000 N/m, preload 3 N, damping 1 N s/m -->
-    <text name="biomorph:tendon:flexor" data="stiffness=1000 preload=3 damping=1 motor=flexor_motor"/>
-    <text name="biomorph:tendon:extensor" data="stiffness=1000 preload=3 damping=1 motor=extensor_motor"/>
-  </custom>
+  <extension>
+    <plugin plugin="biomorph.contact">
+      <instance name="mcp">
+        <config key="geom1" value="head"/>
+        <config key="geom2" value="base"/>
+        <config key="type" value="hinge"/>
+        <config key="hinge_axis" value="y"/>
+        <config key="stiffness" value="1e4,5"/>
+        <config key="damping" value="2,2e-3"/>
+      </instance>
+    </plugin>
+    <plugin plugin="biomorph.tendon">
+      <!-- k_t = 1000 N/m, preload 3 N, damping 1 N s/m -->
+      <instance name="flexor">
+        <config key="stiffness" value="1000"/>
+        <config key="preload" value="3"/>
+        <config key="damping" value="1"/>
+        <config key="motor" value="flexor_motor"/>
+      </instance>
+      <instance name="extensor">
+        <config key="stiffness" value="1000"/>
+        <config key="preload" value="3"/>
+        <config key="damping" value="1"/>
+        <config key="motor" value="extensor_motor"/>
+      </instance>
+    </plugin>
+  </extension>
 </mujoco>

@@ -8,8 +8,6 @@
      Units: m, kg, s, N; stiffness N/m and N m/rad, damping N s/m and N m s/rad. -->
 <mujoco model="saddle_joint">
   <option timestep="1e-4" integrator="Euler"/>
-  <!-- 4 + 38 x 1 contact + 4 x 4 tendons = 58 -->
-  <size nuserdata="58"/>
   <worldbody>
     <light pos="0 0 1" dir="0 0 -1"/>
     <body name="metacarpal">
@@ -38,17 +36,45 @@
     <spatial name="t_py"><site site="mc_py"/><site site="pp_py"/></spatial>
     <spatial name="t_ny"><site site="mc_ny"/><site site="pp_ny"/></spatial>
   </tendon>
-  <custom>
-    <text name="biomorph:contact:cmc"
-          data="geom1=metacarpal surface1=saddle params1=0.01,20,0.016 pos1=0,0,0.02
-                quat1=0.7071067811865476,0,0.7071067811865476,0
-                geom2=proximal surface2=saddle params2=0.01,20,0.016 pos2=0,0,-0.0125
-                quat2=0.7071067811865476,-0.7071067811865476,0,0
-                stiffness=5e3,0.05 damping=2,1e-4"/>
-    <!-- k_t = 500 N/m, preloads 1.0 .. 1.6 N, damping 2 N s/m -->
-    <text name="biomorph:tendon:t_px" data="stiffness=500 preload=1.0 damping=2"/>
-    <text name="biomorph:tendon:t_nx" data="stiffness=500 preload=1.6 damping=2"/>
-    <text name="biomorph:tendon:t_py" data="stiffness=500 preload=1.2 damping=2"/>
-    <text name="biomorph:tendon:t_ny" data="stiffness=500 preload=1.4 damping=2"/>
-  </custom>
+  <extension>
+    <plugin plugin="biomorph.contact">
+      <instance name="cmc">
+        <config key="geom1" value="metacarpal"/>
+        <config key="surface1" value="saddle"/>
+        <config key="params1" value="0.01,20,0.016"/>
+        <config key="pos1" value="0,0,0.02"/>
+        <config key="quat1" value="0.7071067811865476,0,0.7071067811865476,0"/>
+        <config key="geom2" value="proximal"/>
+        <config key="surface2" value="saddle"/>
+        <config key="params2" value="0.01,20,0.016"/>
+        <config key="pos2" value="0,0,-0.0125"/>
+        <config key="quat2" value="0.7071067811865476,-0.7071067811865476,0,0"/>
+        <config key="stiffness" value="5e3,0.05"/>
+        <config key="damping" value="2,1e-4"/>
+      </instance>
+    </plugin>
+    <plugin plugin="biomorph.tendon">
+      <!-- k_t = 500 N/m, preloads 1.0 .. 1.6 N, damping 2 N s/m -->
+      <instance name="t_px">
+        <config key="stiffness" value="500"/>
+        <config key="preload" value="1.0"/>
+        <config key="damping" value="2"/>
+      </instance>
+      <instance name="t_nx">
+        <config key="stiffness" value="500"/>
+        <config key="preload" value="1.6"/>
+        <config key="damping" value="2"/>
+      </instance>
+      <instance name="t_py">
+        <config key="stiffness" value="500"/>
+        <config key="preload" value="1.2"/>
+        <config key="damping" value="2"/>
+      </instance>
+      <instance name="t_ny">
+        <config key="stiffness" value="500"/>
+        <config key="preload" value="1.4"/>
+        <config key="damping" value="2"/>
+      </instance>
+    </plugin>
+  </extension>
 </mujoco>

@@ -1,6 +1,7 @@
 # biomorph::core   - the MuJoCo-free mathematics: rigid motions, surfaces, contact kinematics,
 #                    virtual springs, elastic tendons (geometry/, surfaces/, kinematics/, physics/).
-# biomorph::plugin - the MuJoCo 2.2.2 adapter: MJCF configuration, callbacks, state in mjData (mujoco/).
+# biomorph::plugin - the MuJoCo engine plugins biomorph.contact and biomorph.tendon (mujoco/): a shared
+#                    library that registers them when loaded (mj_loadPluginLibrary or linking).
 file(GLOB BIOMORPH_CORE_SOURCES CONFIGURE_DEPENDS
   geometry/*.cc surfaces/*.cc kinematics/*.cc physics/*.cc)
 file(GLOB BIOMORPH_CORE_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}

@@ -7,9 +7,9 @@
 #include <limits>
 #include <vector>
 
-#include "render/bound_color.h"
+#include "plugin/mujoco/bound_color.h"
 #include "render/overlay.h"
-#include "render/scene_geoms.h"
+#include "plugin/mujoco/scene_geoms.h"
 
 namespace biomorph {
 

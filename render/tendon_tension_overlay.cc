@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "render/scene_geoms.h"
+#include "plugin/mujoco/scene_geoms.h"
 
 namespace biomorph {
 

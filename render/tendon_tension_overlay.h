@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "render/bound_color.h"
+#include "plugin/mujoco/bound_color.h"
 #include "render/overlay.h"
 
 namespace biomorph {

@@ -1,19 +1,23 @@
 #!/usr/bin/env bash
-# Installs every Debian bookworm package biomorph needs, then configures and builds it in ./build.
+# Sets biomorph up on a fresh Debian bookworm machine and builds it in ./build:
+#  1. the Debian packages (compiler, Eigen, OSMesa, ffmpeg, CLI11, nlohmann-json, libpng,
+#     GoogleTest, Google Benchmark, python3-venv);
+#  2. the project's virtual environment .venv with requirements.txt from the Python Package Index
+#     (MuJoCo: its wheel carries the C headers and libmujoco.so; matplotlib for the plots);
+#  3. cmake configure + build (CMake finds MuJoCo through .venv/bin/python).
 # Run from anywhere, as root or with sudo available. Extra arguments go to the cmake configure step.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(
   build-essential cmake pkg-config
-  libmujoco-dev libmujoco-samples      # MuJoCo 2.2.2 and its mujoco-record sample (render benchmark)
   libeigen3-dev                        # fixed-size linear algebra
   libosmesa6-dev                       # headless offscreen OpenGL
   ffmpeg                               # H.264 encoding, ffprobe in the tests
   libpng-dev                           # PNG snapshots
   libcli11-dev nlohmann-json3-dev      # command-line parsing, machine-readable output
   libgtest-dev googletest libbenchmark-dev
-  python3 python3-matplotlib           # plots from the simulation log
+  python3 python3-venv                 # the project's virtual environment
 )
 
 sudo=""
@@ -28,5 +32,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@"
+# Debian's own Python (not a pyenv or conda one on PATH), so the environment is the same everywhere.
+if [ ! -x .venv/bin/python ]; then /usr/bin/python3 -m venv .venv; fi
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -r requirements.txt
+
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBIOMORPH_PYTHON="$PWD/.venv/bin/python" "$@"
 cmake --build build -j"$(nproc)"

@@ -14,20 +14,45 @@
 
 namespace biomorph {
 
+std::string ConfigLocation(const std::string& model_path, const std::string& element, const std::string& field) {
+  std::string location;
+  for (const std::string* part : {&model_path, &element, &field}) {
+    if (part->empty()) continue;
+    if (!location.empty()) location += ": ";
+    location += *part;
+  }
+  return location;
+}
+
 std::string ConfigMessage(const std::string& model_path, const std::string& element,
                           const std::string& field, const std::string& value,
                           const std::string& problem) {
-  std::string message = model_path;
-  if (!element.empty()) message += ": " + element;
-  if (!field.empty()) message += ": " + field;
-  message += ": \"" + value + "\" " + problem;
-  return message;
+  return ConfigLocation(model_path, element, field) + ": \"" + value + "\" " + problem;
 }
 
 namespace {
 
-bool StartsWith(const std::string& s, const char* prefix) {
-  return s.compare(0, std::strlen(prefix), prefix) == 0;
+// The instance's <config> pairs (those of the plugin's declared keys that are given).
+template <size_t N>
+ConfigElement InstanceElement(const mjModel* m, int instance, const char* plugin, const char* const (&keys)[N]) {
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (const char* key : keys) {
+    const char* value = mj_getPluginConfig(m, instance, key);
+    pairs.emplace_back(key, value ? value : "");
+  }
+  const char* name = mj_id2name(m, mjOBJ_PLUGIN, instance);
+  return ConfigElement("", std::string(plugin) + " \"" + (name ? name : "") + "\"", pairs);
+}
+
+// The plugin instances of m that run `plugin`, before `instance`.
+std::vector<int> EarlierInstances(const mjModel* m, int instance, const char* plugin) {
+  int slot = -1;
+  std::vector<int> earlier;
+  if (!mjp_getPlugin(plugin, &slot)) return earlier;
+  for (int j = 0; j < instance; ++j) {
+    if (m->plugin[j] == slot) earlier.push_back(j);
+  }
+  return earlier;
 }
 
 const char* GeomTypeName(int type) {
@@ -173,10 +198,6 @@ SurfaceConfig ReadSide(const mjModel* m, const ConfigElement& e, int index) {
 }
 
 ContactConfig ReadContact(const mjModel* m, const ConfigElement& e, const std::string& name) {
-  e.CheckKeys({"geom1", "geom2", "surface1", "surface2", "params1", "params2", "pos1", "quat1",
-               "pos2", "quat2", "type", "hinge_axis", "stiffness", "damping", "preload",
-               "friction", "fmin", "fmax", "alpha1", "alpha2", "psi", "unilateral", "slip",
-               "passive_rolling", "tolerance"});
   ContactConfig c;
   c.name = name;
   c.element = e.element();
@@ -247,12 +268,11 @@ ContactConfig ReadContact(const mjModel* m, const ConfigElement& e, const std::s
 }
 
 TendonConfig ReadTendon(const mjModel* m, const ConfigElement& e, const std::string& name) {
-  e.CheckKeys({"stiffness", "rest_length", "preload", "damping", "motor", "tmin", "tmax"});
   TendonConfig t;
   t.name = name;
   t.element = e.element();
   t.tendon = mj_name2id(m, mjOBJ_TENDON, name.c_str());
-  if (t.tendon < 0) e.Fail("name", name, "is not a tendon of the model");
+  if (t.tendon < 0) e.Fail("name", name, "is not a tendon of the model (the instance name names the spatial tendon)");
   // A spatial tendon through sites (the thesis's tendon): no joint wraps, at least two sites.
   int sites = 0;
   for (int w = m->tendon_adr[t.tendon]; w < m->tendon_adr[t.tendon] + m->tendon_num[t.tendon];
@@ -280,6 +300,8 @@ TendonConfig ReadTendon(const mjModel* m, const ConfigElement& e, const std::str
     const std::string& motor = e.Raw("motor");
     t.motor = mj_name2id(m, mjOBJ_ACTUATOR, motor.c_str());
     if (t.motor < 0) e.Fail("motor", motor, "is not an actuator of the model");
+    if (m->actuator_ctrlnum[t.motor] != 1) e.Fail("motor", motor, "must have exactly one control");
+    t.motor_ctrl = m->actuator_ctrladr[t.motor];
     const mjtNum* gain = m->actuator_gainprm + mjNGAIN * t.motor;
     const mjtNum* bias = m->actuator_biasprm + mjNBIAS * t.motor;
     const bool no_gain = m->actuator_gaintype[t.motor] == mjGAIN_FIXED && gain[0] == 0.0;
@@ -297,61 +319,36 @@ TendonConfig ReadTendon(const mjModel* m, const ConfigElement& e, const std::str
 
 }  // namespace
 
-int CountContactElements(const mjModel* m) {
-  int n = 0;
-  for (int i = 0; i < m->ntext; ++i) {
-    if (StartsWith(m->names + m->name_textadr[i], kContactPrefix)) ++n;
-  }
-  return n;
-}
-
-int CountTendonElements(const mjModel* m) {
-  int n = 0;
-  for (int i = 0; i < m->ntext; ++i) {
-    if (StartsWith(m->names + m->name_textadr[i], kTendonPrefix)) ++n;
-  }
-  return n;
-}
-
-PluginConfig ReadConfig(const mjModel* m, const std::string& model_path) {
-  PluginConfig config;
-  config.model_path = model_path;
-  std::map<std::pair<int, int>, std::string> pairs;
-  std::map<int, std::string> tendons;
-  for (int i = 0; i < m->ntext; ++i) {
-    const std::string element = m->names + m->name_textadr[i];
-    if (!StartsWith(element, kConfigPrefix)) continue;
-    const std::string data = m->text_data + m->text_adr[i];
-    if (StartsWith(element, kContactPrefix)) {
-      const std::string name = element.substr(std::strlen(kContactPrefix));
-      if (name.empty()) {
-        throw ConfigError(ConfigMessage(model_path, element, "name", name, "is empty"));
-      }
-      ConfigElement e(model_path, element, data);
-      ContactConfig c = ReadContact(m, e, name);
-      const int g1 = c.side[0].geom, g2 = c.side[1].geom;
-      const auto key = std::make_pair(std::min(g1, g2), std::max(g1, g2));
-      if (pairs.count(key)) {
-        e.Fail("geom2", e.Raw("geom2"), "pairs the same geoms as " + pairs[key]);
-      }
-      pairs[key] = element;
-      config.contacts.push_back(std::move(c));
-    } else if (StartsWith(element, kTendonPrefix)) {
-      const std::string name = element.substr(std::strlen(kTendonPrefix));
-      ConfigElement e(model_path, element, data);
-      TendonConfig t = ReadTendon(m, e, name);
-      if (tendons.count(t.tendon)) e.Fail("name", name, "is configured twice");
-      tendons[t.tendon] = element;
-      config.tendons.push_back(std::move(t));
-    } else if (StartsWith(element, "biomorph:contact") || StartsWith(element, "biomorph:tendon")) {
-      // A misspelt contact / tendon element (other biomorph: elements, e.g. biomorph:controller,
-      // belong to other parts of the project and are left alone).
-      throw ConfigError(ConfigMessage(model_path, element, "name", element,
-                                      "is not a plugin element (biomorph:contact:NAME or "
-                                      "biomorph:tendon:NAME)"));
+ContactConfig ReadContactConfig(const mjModel* m, int instance) {
+  const ConfigElement e = InstanceElement(m, instance, kContactPluginName, kContactKeys);
+  const char* name = mj_id2name(m, mjOBJ_PLUGIN, instance);
+  ContactConfig c = ReadContact(m, e, name ? name : "");
+  // One contact per geom pair.
+  const auto pair = std::minmax(c.side[0].geom, c.side[1].geom);
+  for (int j : EarlierInstances(m, instance, kContactPluginName)) {
+    const char* g1 = mj_getPluginConfig(m, j, "geom1");
+    const char* g2 = mj_getPluginConfig(m, j, "geom2");
+    if (!g1 || !g2) continue;
+    const auto other = std::minmax(mj_name2id(m, mjOBJ_GEOM, g1), mj_name2id(m, mjOBJ_GEOM, g2));
+    if (other == pair) {
+      const char* other_name = mj_id2name(m, mjOBJ_PLUGIN, j);
+      e.Fail("geom2", e.Raw("geom2"), std::string("pairs the same geoms as ") + kContactPluginName + " \"" +
+                                          (other_name ? other_name : "") + "\"");
     }
   }
-  return config;
+  return c;
+}
+
+TendonConfig ReadTendonConfig(const mjModel* m, int instance) {
+  const ConfigElement e = InstanceElement(m, instance, kTendonPluginName, kTendonKeys);
+  const char* name = mj_id2name(m, mjOBJ_PLUGIN, instance);
+  if (!name || !*name) {
+    e.Fail("name", "", "is missing: a biomorph.tendon instance is named after its MuJoCo spatial tendon");
+  }
+  TendonConfig t = ReadTendon(m, e, name);
+  // MuJoCo's names are unique per type, so two instances cannot name the same tendon; an instance
+  // name is checked against the tendons above.
+  return t;
 }
 
 }  // namespace biomorph

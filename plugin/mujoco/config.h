@@ -1,8 +1,11 @@
-// The MJCF configuration reader: the `biomorph:contact:NAME` and `biomorph:tendon:NAME` custom
-// text elements of a compiled mjModel (schema: plugin/README.md). Every key is validated; a bad
-// value throws ConfigError whose message names the model file, the element, the field and the
-// value, e.g.
-//   models/x.xml: biomorph:contact:tip1: stiffness: "-3" must be non-negative
+// The configuration of biomorph's plugin instances (schema: plugin/README.md):
+//   <extension>
+//     <plugin plugin="biomorph.contact"><instance name="tip"><config key="geom1" value="pad"/>...
+//     <plugin plugin="biomorph.tendon"><instance name="flexor"><config key="stiffness" value="1000"/>...
+// Every key is validated; a bad value throws ConfigError whose message names the instance, the key
+// and the value, e.g.
+//   biomorph.contact "tip1": stiffness: "-3,0.1" must be non-negative
+// (the plugin turns it into a load error: plugin/mujoco/register.cc).
 #pragma once
 
 #include <limits>
@@ -22,14 +25,25 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Formats "<model>: <element>: <field>: \"<value>\" <problem>" (element/field may be empty).
+// "<model>: <element>: <field>", leaving out the empty parts.
+std::string ConfigLocation(const std::string& model_path, const std::string& element, const std::string& field);
+// ConfigLocation + ": \"<value>\" <problem>".
 std::string ConfigMessage(const std::string& model_path, const std::string& element,
                           const std::string& field, const std::string& value,
                           const std::string& problem);
 
-inline constexpr const char* kConfigPrefix = "biomorph:";
-inline constexpr const char* kContactPrefix = "biomorph:contact:";
-inline constexpr const char* kTendonPrefix = "biomorph:tendon:";
+inline constexpr const char* kContactPluginName = "biomorph.contact";
+inline constexpr const char* kTendonPluginName = "biomorph.tendon";
+
+// The configuration keys of the two plugins (their mjpPlugin attributes: MuJoCo's compiler rejects
+// any other key).
+inline constexpr const char* kContactKeys[] = {
+    "geom1",     "geom2",   "surface1", "surface2", "params1", "params2",   "pos1",
+    "quat1",     "pos2",    "quat2",    "type",     "hinge_axis", "stiffness", "damping",
+    "preload",   "friction", "fmin",    "fmax",     "alpha1",  "alpha2",    "psi",
+    "unilateral", "slip",   "passive_rolling", "tolerance"};
+inline constexpr const char* kTendonKeys[] = {"stiffness", "rest_length", "preload", "damping",
+                                              "motor",     "tmin",        "tmax"};
 
 // One side of a contact: the geom, its surface and the surface frame S in the geom frame G.
 struct SurfaceConfig {
@@ -42,8 +56,8 @@ struct SurfaceConfig {
 };
 
 struct ContactConfig {
-  std::string name;     // NAME of biomorph:contact:NAME
-  std::string element;  // the full text element name
+  std::string name;       // the instance name
+  std::string element;    // how messages name it: biomorph.contact "NAME"
   SurfaceConfig side[2];  // [0]: f (geom1), [1]: o (geom2)
   VirtualSpringParameters spring;
   double fmin = 0.0;
@@ -52,16 +66,16 @@ struct ContactConfig {
   bool has_alpha[2] = {false, false};
   Vec2 alpha[2] = {Vec2::Zero(), Vec2::Zero()};
   bool has_psi = false;
-  // The anchors' rolling advance does no work on the spring (passive.cc, RemoveRollingWork): the
-  // energy never rises, and a pressed, sheared contact creeps. Off: Montana's exact rolling.
-  bool passive_rolling = false;
   double psi = 0.0;
+  // The anchors' rolling advance does no work on the spring (contact_plugin.cc, RemoveRollingWork):
+  // the energy never rises, and a pressed, sheared contact creeps. Off: Montana's exact rolling.
+  bool passive_rolling = false;
   double tolerance = 1e-4;  // max distance between the two initial contact points (m)
 };
 
 struct TendonConfig {
-  std::string name;
-  std::string element;
+  std::string name;     // the instance name, which names the MuJoCo spatial tendon
+  std::string element;  // biomorph.tendon "NAME"
   int tendon = -1;
   double stiffness = 0.0;
   bool rest_length_auto = true;
@@ -69,24 +83,14 @@ struct TendonConfig {
   double preload = 0.0;
   double damping = 0.0;
   int motor = -1;  // actuator id, -1 for a ligament
+  int motor_ctrl = -1;  // the motor's entry of d->ctrl (actuator_ctrladr)
   double tmin = 0.0;
   double tmax = std::numeric_limits<double>::infinity();
 };
 
-struct PluginConfig {
-  std::string model_path;
-  std::vector<ContactConfig> contacts;
-  std::vector<TendonConfig> tendons;
-};
-
-// Reads and validates the biomorph:contact:NAME and biomorph:tendon:NAME elements of m (other
-// biomorph: elements, such as biomorph:controller, belong to other parts and are ignored; a
-// name starting with biomorph:contact or biomorph:tendon without ":NAME" is an error).
-// Throws ConfigError.
-PluginConfig ReadConfig(const mjModel* m, const std::string& model_path);
-
-// Numbers of biomorph:contact: and biomorph:tendon: elements of m (no validation).
-int CountContactElements(const mjModel* m);
-int CountTendonElements(const mjModel* m);
+// Reads and validates the configuration of plugin instance `instance` of m (a biomorph.contact /
+// biomorph.tendon instance). Throws ConfigError.
+ContactConfig ReadContactConfig(const mjModel* m, int instance);
+TendonConfig ReadTendonConfig(const mjModel* m, int instance);
 
 }  // namespace biomorph

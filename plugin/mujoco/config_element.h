@@ -1,7 +1,8 @@
-// The key=value pairs of one configuration element (a <custom><text> of the model), with the
-// helpers that validate and convert them. Every failure throws ConfigError with a message that
-// names the model file, the element, the field and the value (ConfigMessage). Shared by the
-// plugin's reader (config.cc) and the controller's (controller/mujoco/controller_settings.cc).
+// The key=value pairs of one configuration element, with the helpers that validate and convert
+// them: the <config key value/> pairs of a plugin instance (config.cc), or the "key=value ..." text
+// of a <custom><text> element (the controller's, controller/mujoco/controller_settings.cc). Every
+// failure throws ConfigError with a message that names the element, the field and the value, and
+// the model file when it is known (ConfigMessage).
 #pragma once
 
 #include <cerrno>
@@ -24,6 +25,15 @@ std::vector<std::string> SplitList(const std::string& s, char separator);
 
 class ConfigElement {
  public:
+  // From given pairs (keys unique; empty values are left out: MuJoCo reports an absent key as "").
+  ConfigElement(std::string model_path, std::string element,
+                const std::vector<std::pair<std::string, std::string>>& pairs)
+      : model_path_(std::move(model_path)), element_(std::move(element)) {
+    for (const auto& [key, value] : pairs) {
+      if (!value.empty()) values_.emplace(key, value);
+    }
+  }
+  // From white-space separated key=value tokens.
   ConfigElement(std::string model_path, std::string element, const std::string& data)
       : model_path_(std::move(model_path)), element_(std::move(element)) {
     std::istringstream in(data);
@@ -45,8 +55,7 @@ class ConfigElement {
     throw ConfigError(ConfigMessage(model_path_, element_, field, value, problem));
   }
   [[noreturn]] void Missing(const std::string& field, const std::string& expected) const {
-    throw ConfigError(model_path_ + ": " + element_ + ": " + field + ": missing (required: " +
-                      expected + ")");
+    throw ConfigError(ConfigLocation(model_path_, element_, field) + ": missing (required: " + expected + ")");
   }
 
   bool Has(const std::string& key) const { return values_.count(key) != 0; }

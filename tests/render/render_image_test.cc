@@ -10,7 +10,7 @@
 
 #include "render/contact_force_overlay.h"
 #include "render/offscreen_renderer.h"
-#include "render/scene_geoms.h"
+#include "plugin/mujoco/scene_geoms.h"
 #include "render/status_text_overlay.h"
 #include "render/tendon_tension_overlay.h"
 #include "tests/render/test_scene.h"

@@ -3,7 +3,6 @@
      contact must stay). Units: m, kg, s, N. -->
 <mujoco model="filter_scene">
   <option timestep="1e-4" integrator="Euler"/>
-  <size nuserdata="42"/>
   <worldbody>
     <geom name="floor" type="plane" size="1 1 0.01"/>
     <geom name="table" type="box" pos="0.3 0 0.05" size="0.1 0.1 0.05"/>
@@ -16,7 +15,14 @@
       <geom name="box" type="box" size="0.02 0.02 0.02" mass="0.05"/>
     </body>
   </worldbody>
-  <custom>
-    <text name="biomorph:contact:ball_floor" data="geom1=floor geom2=ball stiffness=1e4,0.1 damping=2,2e-4"/>
-  </custom>
+  <extension>
+    <plugin plugin="biomorph.contact">
+      <instance name="ball_floor">
+        <config key="geom1" value="floor"/>
+        <config key="geom2" value="ball"/>
+        <config key="stiffness" value="1e4,0.1"/>
+        <config key="damping" value="2,2e-4"/>
+      </instance>
+    </plugin>
+  </extension>
 </mujoco>

@@ -5,7 +5,6 @@
 <mujoco model="pendulum_contact">
   <compiler angle="radian"/>
   <option timestep="1e-4" integrator="Euler"/>
-  <size nuserdata="80"/>
   <worldbody>
     <geom name="floor" type="plane" size="1 1 0.01" contype="0" conaffinity="0"/>
     <body name="arm" pos="0 0 0.1">
@@ -18,8 +17,20 @@
       <geom name="block_top" type="sphere" size="0.02" mass="0.05" contype="0" conaffinity="0"/>
     </body>
   </worldbody>
-  <custom>
-    <text name="biomorph:contact:tip_block" data="geom1=tip geom2=block_top stiffness=5e3,0.05 damping=1,1e-4"/>
-    <text name="biomorph:contact:block_floor" data="geom1=floor geom2=block_top stiffness=1e4,0.1 damping=2,2e-4"/>
-  </custom>
+  <extension>
+    <plugin plugin="biomorph.contact">
+      <instance name="tip_block">
+        <config key="geom1" value="tip"/>
+        <config key="geom2" value="block_top"/>
+        <config key="stiffness" value="5e3,0.05"/>
+        <config key="damping" value="1,1e-4"/>
+      </instance>
+      <instance name="block_floor">
+        <config key="geom1" value="floor"/>
+        <config key="geom2" value="block_top"/>
+        <config key="stiffness" value="1e4,0.1"/>
+        <config key="damping" value="2,2e-4"/>
+      </instance>
+    </plugin>
+  </extension>
 </mujoco>

@@ -4,7 +4,6 @@
      non-positive force range, driven with ctrl = L0 + q. Units: m, kg, s, N. -->
 <mujoco model="tendon_actuator">
   <option timestep="1e-4" integrator="Euler"/>
-  <size nuserdata="12"/>
   <worldbody>
     <site name="hook" pos="0 0 0.3"/>
     <body name="bead" pos="0.05 0 0.2">
@@ -20,7 +19,12 @@
     <general name="string_motor" tendon="string" gainprm="0"/>
     <position name="reference" tendon="string" kp="200" forcelimited="true" forcerange="-1e6 0"/>
   </actuator>
-  <custom>
-    <text name="biomorph:tendon:string" data="stiffness=200 motor=string_motor"/>
-  </custom>
+  <extension>
+    <plugin plugin="biomorph.tendon">
+      <instance name="string">
+        <config key="stiffness" value="200"/>
+        <config key="motor" value="string_motor"/>
+      </instance>
+    </plugin>
+  </extension>
 </mujoco>

@@ -1,4 +1,4 @@
-#include "render/scene_geoms.h"
+#include "plugin/mujoco/scene_geoms.h"
 
 #include <cmath>
 
@@ -15,10 +15,8 @@ bool AddArrow(mjvScene* scn, const Point3& from, const Point3& to, double width,
   mjvGeom* g = scn->geoms + scn->ngeom;
   const float rgba_f[4] = {rgba[0], rgba[1], rgba[2], rgba[3]};
   mjv_initGeom(g, mjGEOM_ARROW, nullptr, nullptr, nullptr, rgba_f);
-  mjv_makeConnector(g, mjGEOM_ARROW, width, from[0], from[1], from[2], to[0], to[1], to[2]);
-  // MuJoCo 2.2.2's OpenGL renderer draws an mjGEOM_ARROW of size[2] = L as a shaft L/3 long and a
-  // head L/6 long, i.e. L/2 in all; double it so that the tip is at `to` (checked by an image test).
-  g->size[2] *= 2.0f;
+  const mjtNum from_W[3] = {from[0], from[1], from[2]}, to_W[3] = {to[0], to[1], to[2]};
+  mjv_connector(g, mjGEOM_ARROW, width, from_W, to_W);
   g->category = mjCAT_DECOR;
   g->objtype = mjOBJ_UNKNOWN;
   g->objid = -1;

@@ -1,18 +1,16 @@
-#include "plugin/mujoco/passive.h"
+#include "plugin/mujoco/contact_plugin.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "plugin/mujoco/initial_contact.h"
 #include "plugin/mujoco/mujoco_eigen.h"
-#include "plugin/mujoco/state_layout.h"
-#include "plugin/physics/elastic_tendon.h"
 #include "plugin/physics/virtual_spring.h"
 
 namespace biomorph {
 namespace {
 
-using namespace layout;
+namespace cs = contact_state;
 
 RigidTransform FrameOf(const RigidTransform& X_W_S, const SurfaceGeometry& g) {
   RigidTransform X = RigidTransform::Identity();
@@ -47,13 +45,29 @@ double WrapAngle(double a) {
   return a;
 }
 
-int StatusCode(ContactKinematicsStatus status) {
+ContactStatus StatusOf(ContactKinematicsStatus status) {
   switch (status) {
-    case ContactKinematicsStatus::kOk: return kStatusOk;
-    case ContactKinematicsStatus::kSingularRelativeCurvature: return kStatusSingular;
-    case ContactKinematicsStatus::kIndefiniteRelativeCurvature: return kStatusIndefinite;
-    default: return kStatusSingularChart;
+    case ContactKinematicsStatus::kOk: return ContactStatus::kOk;
+    case ContactKinematicsStatus::kSingularRelativeCurvature: return ContactStatus::kSingular;
+    case ContactKinematicsStatus::kIndefiniteRelativeCurvature: return ContactStatus::kIndefinite;
+    default: return ContactStatus::kSingularChart;
   }
+}
+
+ContactCoordinates ReadEta(const mjtNum* s) {
+  ContactCoordinates eta;
+  eta.alpha_f = Vec2(s[cs::kEta + 0], s[cs::kEta + 1]);
+  eta.alpha_o = Vec2(s[cs::kEta + 2], s[cs::kEta + 3]);
+  eta.psi = s[cs::kEta + 4];
+  return eta;
+}
+
+void WriteEta(const ContactCoordinates& eta, mjtNum* s) {
+  s[cs::kEta + 0] = eta.alpha_f(0);
+  s[cs::kEta + 1] = eta.alpha_f(1);
+  s[cs::kEta + 2] = eta.alpha_o(0);
+  s[cs::kEta + 3] = eta.alpha_o(1);
+  s[cs::kEta + 4] = eta.psi;
 }
 
 // Adds the wrench (F, M) applied at world point p to the body's generalized forces.
@@ -77,29 +91,8 @@ void ApplyWrench(const mjModel* m, mjData* d, const BodyAccess& a, const Vec3& F
   }
 }
 
-// qfrc_passive += scale * ten_J(row tendon), dense or sparse Jacobian.
-void AddTendonForce(const mjModel* m, mjData* d, int tendon, double scale) {
-  if (mj_isSparse(m)) {
-    const int adr = d->ten_J_rowadr[tendon];
-    for (int k = 0; k < d->ten_J_rownnz[tendon]; ++k) {
-      d->qfrc_passive[d->ten_J_colind[adr + k]] += scale * d->ten_J[adr + k];
-    }
-  } else {
-    const mjtNum* row = d->ten_J + static_cast<long>(tendon) * m->nv;
-    for (int j = 0; j < m->nv; ++j) d->qfrc_passive[j] += scale * row[j];
-  }
-}
-
-void StoreRates(mjtNum* s, const ContactCoordinateRates& rates) {
-  s[kEtaDot + 0] = rates.alpha_f_dot(0);
-  s[kEtaDot + 1] = rates.alpha_f_dot(1);
-  s[kEtaDot + 2] = rates.alpha_o_dot(0);
-  s[kEtaDot + 3] = rates.alpha_o_dot(1);
-  s[kEtaDot + 4] = rates.psi_dot;
-}
-
 // The spring's energy with the anchors at eta and the bodies where they are.
-double EnergyAt(const ContactInstance& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+double EnergyAt(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
                 const ContactCoordinates& eta) {
   const RigidTransform X_W_Cf = FrameOf(X_W_Sf, ci.surface[0]->Geometry(eta.alpha_f));
   const RigidTransform X_W_Co = FrameOf(X_W_So, ci.surface[1]->Geometry(eta.alpha_o));
@@ -114,7 +107,7 @@ double EnergyAt(const ContactInstance& ci, const RigidTransform& X_W_Sf, const R
 // step itself): the advance then does no work, to second order. Nothing changes when the
 // surfaces touch or the spring is relaxed; a pressed, sheared contact creeps instead (~h / R per
 // unit rolled for a ball on a plane).
-void RemoveRollingWork(const ContactInstance& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+void RemoveRollingWork(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
                        double energy_before, const ContactCoordinates& before, ContactCoordinates* eta) {
   auto pack = [](const ContactCoordinates& e) {
     Vec5 x;
@@ -158,20 +151,28 @@ void RemoveRollingWork(const ContactInstance& ci, const RigidTransform& X_W_Sf, 
   *eta = unpack(x);
 }
 
-void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjtNum* s,
-                     double dt) {
+void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum* s, double dt,
+                     ContactOutputs* out) {
   const ContactConfig& c = ci.config;
-  ContactCoordinates eta;
-  eta.alpha_f = Vec2(s[kEta + 0], s[kEta + 1]);
-  eta.alpha_o = Vec2(s[kEta + 2], s[kEta + 3]);
-  eta.psi = s[kEta + 4];
+  ContactCoordinates eta = ReadEta(s);
   const RigidTransform X_W_Sf = SurfacePose(d, c.side[0]);
   const RigidTransform X_W_So = SurfacePose(d, c.side[1]);
   const BodyMotion motion_f = MotionOf(m, d, c.side[0].body);
   const BodyMotion motion_o = MotionOf(m, d, c.side[1].body);
-  int status = kStatusOk;
+  ContactStatus status = ContactStatus::kOk;
 
-  if (dt > 0.0 && s[kSeparated] != 0.0) {
+  if (s[cs::kSeated] == 0.0) {
+    // Seat the anchors at this pose's contact point (contact_plugin.h); nothing to integrate.
+    const ContactSearchResult found = SearchContact(ci, d);
+    if (found.gap <= c.tolerance && found.normal_dot <= -std::cos(1e-2) && ci.domain[0].Contains(found.eta.alpha_f) &&
+        ci.domain[1].Contains(found.eta.alpha_o)) {
+      eta = found.eta;
+    } else {
+      eta = ci.eta0;
+      status = ContactStatus::kNotSeated;
+    }
+    s[cs::kSeated] = 1.0;
+  } else if (dt > 0.0 && s[cs::kSeparated] != 0.0) {
     // An open unilateral contact has no anchors to roll: they are re-seated at the surfaces'
     // nearest points each step (and psi at the present relative orientation), so that the
     // contact closes again without a tangential or spin jump.
@@ -182,7 +183,7 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
     eta = FindContactCoordinates(*ci.surface[0], X_W_Sf, *ci.surface[1], X_W_So, input).eta;
     const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
     const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);
-    if (!inside_f || !inside_o) status = kStatusOutOfDomain;
+    if (!inside_f || !inside_o) status = ContactStatus::kOutOfDomain;
   } else if (dt > 0.0) {
     // Semi-implicit advance (passive.h): rate at the previous coordinates, current velocities.
     const SurfaceGeometry gf = ci.surface[0]->Geometry(eta.alpha_f);
@@ -196,8 +197,8 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
     // by the previous call is rolled away within this step: O rolling by phi relative to F is
     // the twist -phi / dt of L_f relative to L_o (first order; exact rolling leaves phi = 0).
     const Vec6 free = Vec6::Ones() - ConstraintMask(c.spring);
-    twist(3) -= free(3) * s[kDeflection + 3] / dt;
-    twist(4) -= free(4) * s[kDeflection + 4] / dt;
+    twist(3) -= free(3) * s[cs::kMisalignment + 0] / dt;
+    twist(4) -= free(4) * s[cs::kMisalignment + 1] / dt;
     ContactCoordinateRates rates;
     if (MontanaRates(gf, go, eta.psi, twist, ci.montana, &rates) == ContactKinematicsStatus::kOk) {
       const ContactCoordinates before = eta;
@@ -212,7 +213,7 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
     }
     const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
     const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);
-    if (!inside_f || !inside_o) status = kStatusOutOfDomain;
+    if (!inside_f || !inside_o) status = ContactStatus::kOutOfDomain;
     eta.psi = WrapAngle(eta.psi);
   }
 
@@ -238,7 +239,7 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
       MontanaRates(gf, go, eta.psi, twist, ci.montana, &rates);
   if (kinematics != ContactKinematicsStatus::kOk) {
     rates = ContactCoordinateRates();
-    if (status == kStatusOk) status = StatusCode(kinematics);
+    if (status == ContactStatus::kOk) status = StatusOf(kinematics);
   }
 
   // Coulomb slip: the anchor on o slides (first order in the tangent plane of o).
@@ -250,7 +251,7 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
                       go.gauss_frame.col(1).dot(delta_So) / go.metric(1, 1));
     if (dalpha.allFinite()) {
       eta.alpha_o += dalpha;
-      if (!KeepInDomain(ci.domain[1], &eta.alpha_o)) status = kStatusOutOfDomain;
+      if (!KeepInDomain(ci.domain[1], &eta.alpha_o)) status = ContactStatus::kOutOfDomain;
     }
   }
 
@@ -258,27 +259,22 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
   const bool finite = r.force.allFinite() && point.allFinite() && r.deflection.allFinite();
   if (!finite) {
     r = VirtualSpringResult();
-    status = kStatusSingularChart;
+    status = ContactStatus::kSingularChart;
   }
 
-  s[kEta + 0] = eta.alpha_f(0);
-  s[kEta + 1] = eta.alpha_f(1);
-  s[kEta + 2] = eta.alpha_o(0);
-  s[kEta + 3] = eta.alpha_o(1);
-  s[kEta + 4] = eta.psi;
-  StoreRates(s, rates);
-  for (int i = 0; i < 3; ++i) s[kFrameOrigin + i] = finite ? point(i) : 0.0;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) s[kFrameRotation + 3 * i + j] = R_Cf(i, j);
-  }
-  for (int i = 0; i < 6; ++i) {
-    s[kForce + i] = r.force(i);
-    s[kDeflection + i] = r.deflection(i);
-  }
-  s[kSeparated] = r.separated ? 1.0 : 0.0;
-  s[kSlipping] = r.slipping ? 1.0 : 0.0;
-  s[kStatus] = status;
-  s[kEnergy] = r.energy;
+  WriteEta(eta, s);
+  s[cs::kSeparated] = r.separated ? 1.0 : 0.0;
+  const Vec6 free = Vec6::Ones() - ConstraintMask(c.spring);
+  s[cs::kMisalignment + 0] = free(3) * r.deflection(3);
+  s[cs::kMisalignment + 1] = free(4) * r.deflection(4);
+  out->eta_dot << rates.alpha_f_dot, rates.alpha_o_dot, rates.psi_dot;
+  out->p_WC = finite ? point : Vec3::Zero();
+  out->R_WC = R_Cf;
+  out->force = r.force;
+  out->deflection = r.deflection;
+  out->slipping = r.slipping;
+  out->status = status;
+  out->energy = r.energy;
 
   if (finite && !r.separated) {
     ApplyWrench(m, d, ci.access[1], r.force_O_W, r.moment_O_W, point);
@@ -286,75 +282,55 @@ void EvaluateContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjt
   }
 }
 
-void StepContact(const ContactInstance& ci, const mjModel* m, mjData* d, mjtNum* s, double dt) {
-  try {
-    EvaluateContact(ci, m, d, s, dt);
-  } catch (const SurfaceError&) {
-    // A chart singularity (Surface::Geometry throws there): keep eta, apply nothing, say so.
-    for (int i = kEtaDot; i < kContactSize; ++i) s[i] = 0.0;
-    s[kStatus] = kStatusSingularChart;
-  }
-}
-
-void StepTendon(const TendonInstance& ti, const mjModel* m, mjData* d, mjtNum* s) {
-  const int id = ti.config.tendon;
-  double q = 0.0;
-  const int motor = ti.config.motor;
-  if (motor >= 0) {
-    q = d->ctrl[motor];
-    if (!(m->opt.disableflags & mjDSBL_CLAMPCTRL) && m->actuator_ctrllimited[motor]) {
-      q = std::clamp(q, m->actuator_ctrlrange[2 * motor], m->actuator_ctrlrange[2 * motor + 1]);
-    }
-    if (!std::isfinite(q)) q = 0.0;
-  }
-  const ElasticTendonResult r =
-      EvaluateElasticTendon(ti.law, d->ten_length[id], d->ten_velocity[id], q);
-  s[kLength] = d->ten_length[id];
-  s[kStretch] = r.stretch;
-  s[kTension] = r.tension;
-  s[kTendonEnergy] = r.energy;
-  // Generalized force of the tension: -ten_J^T t (eq. 2.26 with T = -ten_J^T).
-  if (r.tension > 0.0 && std::isfinite(r.tension)) AddTendonForce(m, d, id, -r.tension);
-}
-
 }  // namespace
 
-void WriteInitialState(const PluginInstance& instance, mjData* d,
-                       const ContactCoordinates* etas) {
-  mjtNum* ud = d->userdata;
-  std::fill(ud, ud + instance.userdata_size, 0.0);
-  ud[kHeaderMagic] = kMagic;
-  ud[kHeaderTime] = d->time;
-  ud[kHeaderContacts] = static_cast<double>(instance.contacts.size());
-  ud[kHeaderTendons] = static_cast<double>(instance.tendons.size());
-  for (size_t k = 0; k < instance.contacts.size(); ++k) {
-    const ContactCoordinates& eta = etas ? etas[k] : instance.contacts[k].eta0;
-    mjtNum* s = ud + ContactOffset(static_cast<int>(k));
-    s[kEta + 0] = eta.alpha_f(0);
-    s[kEta + 1] = eta.alpha_f(1);
-    s[kEta + 2] = eta.alpha_o(0);
-    s[kEta + 3] = eta.alpha_o(1);
-    s[kEta + 4] = eta.psi;
+const char* ToString(ContactStatus status) {
+  switch (status) {
+    case ContactStatus::kOk: return "ok";
+    case ContactStatus::kSingular: return "singular relative curvature";
+    case ContactStatus::kIndefinite: return "indefinite relative curvature (the surfaces interpenetrate)";
+    case ContactStatus::kOutOfDomain: return "a contact point left its chart domain (clamped)";
+    case ContactStatus::kSingularChart: return "singular chart point or non-finite state (no force)";
+    case ContactStatus::kNotSeated: return "no closed contact at the pose it was seated at";
+  }
+  return "unknown";
+}
+
+ContactPlugin::ContactPlugin(const mjModel* m, const mjData* d, int instance)
+    : model_(BuildContactModel(m, d, instance)) {}
+
+void ContactPlugin::Reset(mjtNum* state) {
+  for (int i = 0; i < contact_state::kSize; ++i) state[i] = 0.0;
+  WriteEta(model_.eta0, state);
+  outputs_ = ContactOutputs();
+}
+
+void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* s) {
+  double dt = 0.0;
+  if (s[cs::kSeated] == 0.0) {
+    s[cs::kStamp] = d->time;
+  } else {
+    const double elapsed = d->time - s[cs::kStamp];
+    dt = elapsed > 0.0 ? elapsed : 0.0;  // a rewound clock (or NaN): re-stamp only
+    s[cs::kStamp] = d->time;
+  }
+  try {
+    EvaluateContact(model_, m, d, s, dt, &outputs_);
+  } catch (...) {
+    // A chart singularity (Surface::Geometry throws SurfaceError there): keep eta, apply nothing,
+    // say so. Nothing may cross MuJoCo's C frames.
+    outputs_ = ContactOutputs();
+    outputs_.status = ContactStatus::kSingularChart;
+    s[cs::kSeated] = 1.0;
   }
 }
 
-void ComputePassive(const PluginInstance& instance, const mjModel* m, mjData* d) {
-  mjtNum* ud = d->userdata;
-  double dt = 0.0;
-  if (ud[kHeaderMagic] != kMagic) {
-    WriteInitialState(instance, d);  // fresh or reset mjData
-  } else {
-    const double elapsed = d->time - ud[kHeaderTime];
-    dt = elapsed > 0.0 ? elapsed : 0.0;  // rewound clock (or NaN): re-stamp only
-    ud[kHeaderTime] = d->time;
-  }
-  const int nc = static_cast<int>(instance.contacts.size());
-  for (int k = 0; k < nc; ++k) {
-    StepContact(instance.contacts[k], m, d, ud + ContactOffset(k), dt);
-  }
-  for (size_t j = 0; j < instance.tendons.size(); ++j) {
-    StepTendon(instance.tendons[j], m, d, ud + TendonOffset(nc, static_cast<int>(j)));
-  }
+RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const ContactCoordinates& eta) {
+  const RigidTransform X_W_Cf = FrameOf(SurfacePose(d, model.config.side[0]), model.surface[0]->Geometry(eta.alpha_f));
+  const RigidTransform X_W_Co = FrameOf(SurfacePose(d, model.config.side[1]), model.surface[1]->Geometry(eta.alpha_o));
+  RigidTransform X_W_C = X_W_Cf;
+  X_W_C.translation() = 0.5 * (X_W_Cf.translation() + X_W_Co.translation());
+  return X_W_C;
 }
 
 }  // namespace biomorph

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers that edit an mjvScene with plain numbers: append an arrow (e.g. a contact force),
-// recolour the geoms MuJoCo made for a tendon. Usable from any Overlay or scene hook.
+// recolour the geoms MuJoCo made for a tendon. Used by the contact plugin's visualize callback and
+// by the renderer's overlays.
 
 #include <array>
 

@@ -1,4 +1,4 @@
-#include "render/bound_color.h"
+#include "plugin/mujoco/bound_color.h"
 
 #include <algorithm>
 #include <cmath>

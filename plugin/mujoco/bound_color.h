@@ -2,7 +2,7 @@
 // How close a value is to its bounds, and a colour for it: green well inside, yellow half-way,
 // red at a bound, magenta outside. Used for contact forces and tendon tensions.
 
-#include "render/scene_geoms.h"
+#include "plugin/mujoco/scene_geoms.h"
 
 namespace biomorph {
 

@@ -1,0 +1,75 @@
+#include "plugin/mujoco/plant.h"
+
+#include <stdexcept>
+
+#include "plugin/mujoco/contact_plugin.h"
+#include "plugin/mujoco/tendon_plugin.h"
+
+namespace biomorph {
+
+ContactCoordinates ContactView::coordinates() const {
+  ContactCoordinates c;
+  c.alpha_f = eta().head<2>();
+  c.alpha_o = eta().segment<2>(2);
+  c.psi = eta()(4);
+  return c;
+}
+
+RigidTransform ContactView::X_W_C() const {
+  RigidTransform X = RigidTransform::Identity();
+  X.linear() = rotation();
+  X.translation() = origin();
+  return X;
+}
+
+Plant::Plant(const mjModel* m) : m_(m) {
+  int contact_slot = -1, tendon_slot = -1;
+  mjp_getPlugin(kContactPluginName, &contact_slot);
+  mjp_getPlugin(kTendonPluginName, &tendon_slot);
+  for (int i = 0; i < m->nplugin; ++i) {
+    if (contact_slot >= 0 && m->plugin[i] == contact_slot) contacts_.push_back(i);
+    if (tendon_slot >= 0 && m->plugin[i] == tendon_slot) tendons_.push_back(i);
+  }
+}
+
+namespace {
+
+int IndexOf(const mjModel* m, const std::vector<int>& instances, const std::string& name) {
+  for (size_t k = 0; k < instances.size(); ++k) {
+    const char* n = mj_id2name(m, mjOBJ_PLUGIN, instances[k]);
+    if (n && name == n) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+}  // namespace
+
+int Plant::ContactIndex(const std::string& name) const { return IndexOf(m_, contacts_, name); }
+int Plant::TendonIndex(const std::string& name) const { return IndexOf(m_, tendons_, name); }
+
+ContactView Plant::contact(const mjData* d, int k) const {
+  const int instance = contacts_.at(k);
+  const auto* plugin = reinterpret_cast<const ContactPlugin*>(d->plugin_data[instance]);
+  return ContactView{&plugin->model(), d->plugin_state + m_->plugin_stateadr[instance], &plugin->outputs()};
+}
+
+TendonView Plant::tendon(const mjData* d, int j) const {
+  const auto* plugin = reinterpret_cast<const TendonPlugin*>(d->plugin_data[tendons_.at(j)]);
+  return TendonView{&plugin->model(), &plugin->outputs()};
+}
+
+double Plant::PotentialEnergy(const mjData* d) const {
+  double energy = 0.0;
+  for (int k = 0; k < num_contacts(); ++k) energy += contact(d, k).energy();
+  for (int j = 0; j < num_tendons(); ++j) energy += tendon(d, j).energy();
+  return energy;
+}
+
+void ReseatContacts(const mjModel* m, mjData* d) {
+  const Plant plant(m);
+  for (int k = 0; k < plant.num_contacts(); ++k) {
+    d->plugin_state[m->plugin_stateadr[plant.contact_instance(k)] + contact_state::kSeated] = 0.0;
+  }
+}
+
+}  // namespace biomorph

@@ -1,0 +1,167 @@
+// The registration layer: the two mjpPlugin structs and their callbacks, forwarding to
+// ContactPlugin and TendonPlugin (contact_plugin.h, tendon_plugin.h).
+#include "plugin/mujoco/register.h"
+
+#include <exception>
+#include <iterator>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+#include "plugin/mujoco/config.h"
+#include "plugin/mujoco/contact_plugin.h"
+#include "plugin/mujoco/tendon_plugin.h"
+#include "plugin/mujoco/visualize.h"
+
+// The MuJoCo version the registration accepts; the tests build a variant of the library that
+// expects another one, to check the refusal (tests/plugin/CMakeLists.txt).
+#ifndef BIOMORPH_EXPECTED_MUJOCO_VERSION
+#define BIOMORPH_EXPECTED_MUJOCO_VERSION mjVERSION_HEADER
+#endif
+
+namespace biomorph {
+namespace {
+
+// Reports a failed init: the message goes to mju_warning (which MuJoCo's compiler appends to its
+// error, and the Python bindings raise), then MuJoCo is told with -1.
+int InitFailed(const char* message) {
+  mju_warning("%s", message);
+  return -1;
+}
+
+// Puts d's kinematics at the initial pose qpos0: init runs on a raw mjData, before mj_resetData.
+void InitialPose(const mjModel* m, mjData* d) {
+  mju_copy(d->qpos, m->qpos0, m->nq);
+  for (int b = 0; b < m->nbody; ++b) {
+    const int id = m->body_mocapid[b];
+    if (id < 0) continue;
+    mju_copy3(d->mocap_pos + 3 * id, m->body_pos + 3 * b);
+    mju_copy4(d->mocap_quat + 4 * id, m->body_quat + 4 * b);
+  }
+  mj_kinematics(m, d);
+}
+
+template <typename T>
+T* Instance(const mjData* d, int instance) {
+  return reinterpret_cast<T*>(d->plugin_data[instance]);
+}
+
+mjpPlugin ContactPluginStruct() {
+  mjpPlugin p;
+  mjp_defaultPlugin(&p);
+  p.name = kContactPluginName;
+  p.nattribute = static_cast<int>(std::size(kContactKeys));
+  p.attributes = kContactKeys;
+  p.capabilityflags = mjPLUGIN_PASSIVE;
+  p.nstate = +[](const mjModel*, int) { return contact_state::kSize; };
+  p.init = +[](const mjModel* m, mjData* d, int instance) {
+    try {
+      InitialPose(m, d);
+      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(new ContactPlugin(m, d, instance));
+      return 0;
+    } catch (const std::exception& e) {
+      return InitFailed(e.what());
+    } catch (...) {
+      return InitFailed("biomorph.contact: unknown error while building the instance");
+    }
+  };
+  p.destroy = +[](mjData* d, int instance) {
+    delete Instance<ContactPlugin>(d, instance);
+    d->plugin_data[instance] = 0;
+  };
+  p.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
+    if (data) static_cast<ContactPlugin*>(data)->Reset(state);
+  };
+  p.copy = +[](mjData* dest, const mjModel*, const mjData* src, int instance) {
+    Instance<ContactPlugin>(dest, instance)->mutable_outputs() = Instance<ContactPlugin>(src, instance)->outputs();
+  };
+  p.compute = +[](const mjModel* m, mjData* d, int instance, int) {
+    Instance<ContactPlugin>(d, instance)->Compute(m, d, d->plugin_state + m->plugin_stateadr[instance]);
+  };
+  p.visualize = +[](const mjModel* m, mjData* d, const mjvOption* opt, mjvScene* scn, int instance) {
+    const ContactPlugin* plugin = Instance<ContactPlugin>(d, instance);
+    try {
+      DrawContact(m, opt, plugin->model(), plugin->outputs(), scn);
+    } catch (...) {
+      // Drawing never stops MuJoCo's scene update.
+    }
+  };
+  return p;
+}
+
+mjpPlugin TendonPluginStruct() {
+  mjpPlugin p;
+  mjp_defaultPlugin(&p);
+  p.name = kTendonPluginName;
+  p.nattribute = static_cast<int>(std::size(kTendonKeys));
+  p.attributes = kTendonKeys;
+  p.capabilityflags = mjPLUGIN_PASSIVE;
+  p.nstate = +[](const mjModel*, int) { return 0; };
+  p.init = +[](const mjModel* m, mjData* d, int instance) {
+    try {
+      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(new TendonPlugin(m, instance));
+      return 0;
+    } catch (const std::exception& e) {
+      return InitFailed(e.what());
+    } catch (...) {
+      return InitFailed("biomorph.tendon: unknown error while building the instance");
+    }
+  };
+  p.destroy = +[](mjData* d, int instance) {
+    delete Instance<TendonPlugin>(d, instance);
+    d->plugin_data[instance] = 0;
+  };
+  p.reset = +[](const mjModel*, mjtNum*, void* data, int) {
+    if (data) static_cast<TendonPlugin*>(data)->Reset();
+  };
+  p.copy = +[](mjData* dest, const mjModel*, const mjData* src, int instance) {
+    Instance<TendonPlugin>(dest, instance)->mutable_outputs() = Instance<TendonPlugin>(src, instance)->outputs();
+  };
+  p.compute = +[](const mjModel* m, mjData* d, int instance, int) {
+    Instance<TendonPlugin>(d, instance)->Compute(m, d);
+  };
+  return p;
+}
+
+void Register() {
+  const std::string mismatch = internal::VersionMismatch(mj_version(), BIOMORPH_EXPECTED_MUJOCO_VERSION);
+  if (!mismatch.empty()) {
+    mju_warning("%s", mismatch.c_str());
+    return;
+  }
+  const mjpPlugin contact = ContactPluginStruct();
+  const mjpPlugin tendon = TendonPluginStruct();
+  mjp_registerPlugin(&contact);
+  mjp_registerPlugin(&tendon);
+}
+
+}  // namespace
+
+bool PluginsRegistered() {
+  int slot = -1;
+  return mjp_getPlugin(kContactPluginName, &slot) != nullptr && mjp_getPlugin(kTendonPluginName, &slot) != nullptr;
+}
+
+int BuiltMujocoVersion() { return BIOMORPH_EXPECTED_MUJOCO_VERSION; }
+
+std::string BuiltMujocoVersionString() {
+  const int v = BuiltMujocoVersion();
+  return std::to_string(v / 1000000) + "." + std::to_string(v / 1000 % 1000) + "." + std::to_string(v % 1000);
+}
+
+namespace internal {
+
+std::string VersionMismatch(int library, int headers) {
+  if (library == headers) return "";
+  auto text = [](int v) {
+    return std::to_string(v / 1000000) + "." + std::to_string(v / 1000 % 1000) + "." + std::to_string(v % 1000);
+  };
+  return "biomorph: not registering biomorph.contact and biomorph.tendon: built against MuJoCo " + text(headers) +
+         " headers, but the loaded libmujoco is " + text(library) +
+         " (mj_version); rebuild biomorph against this MuJoCo (requirements.txt pins the version)";
+}
+
+}  // namespace internal
+}  // namespace biomorph
+
+mjPLUGIN_LIB_INIT(biomorph) { biomorph::Register(); }

@@ -1,0 +1,45 @@
+#include "plugin/mujoco/visualize.h"
+
+#include "plugin/mujoco/bound_color.h"
+#include "plugin/mujoco/scene_geoms.h"
+
+namespace biomorph {
+
+int DrawContact(const mjModel* m, const mjvOption* opt, const ContactModel& model, const ContactOutputs& outputs,
+                mjvScene* scn) {
+  int added = 0;
+  const Vec3 offset(opt->offset[0], opt->offset[1], opt->offset[2]);
+  const Vec3 p_W = outputs.p_WC + offset;
+  const double meansize = m->stat.meansize;
+  if (opt->flags[mjVIS_CONTACTPOINT] && scn->ngeom < scn->maxgeom) {
+    const mjtNum size[3] = {m->vis.scale.contactwidth * meansize, m->vis.scale.contactwidth * meansize,
+                            m->vis.scale.contactheight * meansize};
+    const mjtNum pos[3] = {p_W(0), p_W(1), p_W(2)};
+    mjtNum mat[9];
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) mat[3 * i + j] = outputs.R_WC(i, j);
+    }
+    mjvGeom* g = scn->geoms + scn->ngeom;
+    mjv_initGeom(g, mjGEOM_CYLINDER, size, pos, mat, m->vis.rgba.contactpoint);
+    g->category = mjCAT_DECOR;
+    g->objtype = mjOBJ_UNKNOWN;
+    g->objid = -1;
+    g->segid = scn->ngeom;
+    ++scn->ngeom;
+    ++added;
+  }
+  if (opt->flags[mjVIS_CONTACTFORCE]) {
+    const Vec3 f_W = outputs.R_WC * outputs.force.head<3>();
+    const Vec3 n_W = outputs.R_WC.col(2);
+    const Point3 force = {f_W(0), f_W(1), f_W(2)}, normal = {n_W(0), n_W(1), n_W(2)};
+    const Point3 point = {p_W(0), p_W(1), p_W(2)};
+    const double margin = ContactForceMargin(force, normal, model.config.fmin, model.config.fmax, 1.0);
+    const double per_newton = m->stat.meanmass > 0 ? m->vis.map.force / m->stat.meanmass : 0.0;
+    if (AddForceArrow(scn, point, force, per_newton, m->vis.scale.forcewidth * meansize, MarginColor(margin))) {
+      ++added;
+    }
+  }
+  return added;
+}
+
+}  // namespace biomorph
