@@ -9,7 +9,6 @@
 #include "cli/cli_error.h"
 #include "cli/model_session.h"
 #include "controller/checks/force_margins.h"
-#include "controller/mujoco/control_callback.h"
 
 namespace biomorph {
 
@@ -29,13 +28,13 @@ int RunAnalyze(const AnalyzeOptions& o) {
   }
   const mjModel* m = session.model.get();
   mjData* d = session.data;
-  DetachController(d);  // one explicit update at the initial state
-  controller->UpdateNow(m, d);
+  controller->UpdateNow(m, d);  // one explicit update at the initial state
   const ControlReport& r = controller->report();
-  const ForceDistribution& dist = controller->distribution();
-  const ContactJacobian& jac = controller->contact_jacobian();
-  const Eigen::VectorXd& fbar = controller->commanded();
-  const PluginInstance& plugin = *session.plugin;
+  const ControlUpdate& update = controller->update();
+  const ForceDistribution& dist = update.distribution();
+  const ContactJacobian& jac = update.contact_jacobian();
+  const Eigen::VectorXd& fbar = update.commanded();
+  const Plant& plant = *session.plant;
   const int s = jac.rows();
 
   if (o.preload) {
@@ -44,15 +43,13 @@ int RunAnalyze(const AnalyzeOptions& o) {
                    " (biomorph analyze --preload): contact preload components in the key's order "
                    "(rolling f_x,f_y,f_z,m_z; hinge f_x,f_y,f_z,m_blocked,m_z), tendon preload t^ in N";
     pre["contacts"] = nlohmann::json::object();
-    for (size_t j = 0; j < plugin.contacts.size(); ++j) {
-      const int o_j = jac.row_offset(static_cast<int>(j));
-      std::vector<double> components(fbar.data() + o_j, fbar.data() + o_j + jac.row_count(static_cast<int>(j)));
-      pre["contacts"][plugin.contacts[j].config.name] = components;
+    for (int j = 0; j < plant.num_contacts(); ++j) {
+      const int o_j = jac.row_offset(j);
+      std::vector<double> components(fbar.data() + o_j, fbar.data() + o_j + jac.row_count(j));
+      pre["contacts"][plant.contact(d, j).name()] = components;
     }
     pre["tendons"] = nlohmann::json::object();
-    for (size_t h = 0; h < plugin.tendons.size(); ++h) {
-      pre["tendons"][plugin.tendons[h].config.name] = fbar(s + static_cast<int>(h));
-    }
+    for (int h = 0; h < plant.num_tendons(); ++h) pre["tendons"][plant.tendon(d, h).name()] = fbar(s + h);
     std::printf("%s\n", pre.dump(2).c_str());
     return kExitOk;
   }
@@ -61,7 +58,7 @@ int RunAnalyze(const AnalyzeOptions& o) {
   out["model"] = o.model;
   out["nv"] = m->nv;
   out["s"] = s;
-  out["r"] = static_cast<int>(plugin.tendons.size());
+  out["r"] = plant.num_tendons();
   out["q"] = static_cast<int>(dist.q());
   out["rank_Gbar"] = static_cast<int>(dist.gbar_rank());
   out["dim_E"] = r.internal_dimension;
@@ -72,10 +69,10 @@ int RunAnalyze(const AnalyzeOptions& o) {
                       {"worst", r.worst.kind == BarrierConstraintKind::kNone ? "" : ToString(r.worst.kind)},
                       {"worst_index", r.worst.index}};
   out["contacts"] = nlohmann::json::array();
-  for (size_t j = 0; j < plugin.contacts.size(); ++j) {
-    const ContactConfig& c = plugin.contacts[j].config;
-    const Vec3 p = fbar.segment<3>(jac.row_offset(static_cast<int>(j)));
-    const double spin = fbar(jac.row_offset(static_cast<int>(j)) + jac.row_count(static_cast<int>(j)) - 1);
+  for (int j = 0; j < plant.num_contacts(); ++j) {
+    const ContactConfig& c = plant.contact(d, j).constants->config;
+    const Vec3 p = fbar.segment<3>(jac.row_offset(j));
+    const double spin = fbar(jac.row_offset(j) + jac.row_count(j) - 1);
     const ContactMargins mg = EvaluateContactMargins(p, {c.fmin, c.fmax, c.spring.friction});
     out["contacts"].push_back({{"name", c.name},
                                {"p_n", p.z()},
@@ -86,9 +83,9 @@ int RunAnalyze(const AnalyzeOptions& o) {
                                {"margin_module", std::isinf(mg.module) ? nlohmann::json(nullptr) : nlohmann::json(mg.module)}});
   }
   out["tendons"] = nlohmann::json::array();
-  for (size_t h = 0; h < plugin.tendons.size(); ++h) {
-    const TendonConfig& t = plugin.tendons[h].config;
-    const double tension = fbar(s + static_cast<int>(h));
+  for (int h = 0; h < plant.num_tendons(); ++h) {
+    const TendonConfig& t = plant.tendon(d, h).constants->config;
+    const double tension = fbar(s + h);
     const TendonMargins mg = EvaluateTendonMargins(tension, {t.tmin, t.tmax});
     out["tendons"].push_back({{"name", t.name},
                               {"tension", tension},
@@ -100,8 +97,8 @@ int RunAnalyze(const AnalyzeOptions& o) {
     return kExitOk;
   }
   std::printf("%s: force distribution at the initial configuration\n", o.model.c_str());
-  std::printf("  nv = %d generalized coordinates, s = %d contact components, r = %zu tendons, q = %d motors\n", m->nv, s,
-              plugin.tendons.size(), static_cast<int>(dist.q()));
+  std::printf("  nv = %d generalized coordinates, s = %d contact components, r = %d tendons, q = %d motors\n", m->nv, s,
+              plant.num_tendons(), static_cast<int>(dist.q()));
   std::printf("  rank Gbar = %d, dim E (active internal forces) = %d, preload subspace = %d\n",
               static_cast<int>(dist.gbar_rank()), r.internal_dimension, static_cast<int>(dist.preload_dimension()));
   std::printf("  optimizer: %s after %d Newton steps, smallest margin %+.4g N%s%s\n\n", ToString(r.optimizer_status),

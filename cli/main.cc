@@ -3,13 +3,19 @@
 #include <exception>
 
 #include <CLI/CLI.hpp>
+#include <mujoco/mujoco.h>
 
 #include "cli/analyze_command.h"
 #include "cli/cli_error.h"
 #include "cli/simulate_command.h"
+#include "plugin/mujoco/register.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"biomorph: biomorphic hands on MuJoCo 2.2.2 (rolling virtual-spring contacts, elastic tendons)"};
+  CLI::App app{"biomorph: biomorphic hands on MuJoCo (rolling virtual-spring contacts, elastic tendons)"};
+  // Which MuJoCo the program was built for, and which library it runs with.
+  app.set_version_flag("--version", std::string("biomorph ") + BIOMORPH_VERSION + ", built for MuJoCo " +
+                                        biomorph::BuiltMujocoVersionString() + " (running libmujoco " +
+                                        mj_versionString() + ")");
   app.require_subcommand(1);
   biomorph::SimulateOptions simulate;
   biomorph::AnalyzeOptions analyze;

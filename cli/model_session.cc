@@ -3,7 +3,6 @@
 #include <sys/stat.h>
 
 #include "cli/cli_error.h"
-#include "controller/mujoco/control_callback.h"
 #include "controller/mujoco/controller_settings.h"
 
 namespace biomorph {
@@ -15,28 +14,26 @@ ModelSession::ModelSession(const std::string& path, bool with_controller) {
   }
   try {
     model = LoadModel(path);
-    plugin = FindInstance(model.get());
-    data = mj_makeData(model.get());
+    data_owner = MakeData(model.get());
+    data = data_owner.get();
+    plant = std::make_unique<Plant>(model.get());
     if (with_controller && HasControllerConfig(model.get())) {
-      controller = std::make_unique<HandController>(model.get(), *plugin,
-                                                    ReadControllerSettings(model.get(), path));
+      controller = std::make_unique<HandController>(model.get(), ReadControllerSettings(model.get(), path), path);
     }
   } catch (const CliError&) {
     throw;
   } catch (const std::exception& e) {
     throw CliError(kExitUsage, e.what());
   }
-  mj_forward(model.get(), data);  // initialises the plugin's state at the initial pose
-  if (controller) {
-    controller->Reset(data);
-    AttachController(model.get(), data, controller.get());
-  }
+  mj_forward(model.get(), data);  // the plugin's evaluation at the initial pose
+  if (controller) controller->Reset(data);
 }
 
-ModelSession::~ModelSession() {
-  if (data) {
-    DetachController(data);
-    mj_deleteData(data);
+void ModelSession::Step() {
+  if (controller) {
+    controller->Step(model.get(), data);
+  } else {
+    mj_step(model.get(), data);
   }
 }
 

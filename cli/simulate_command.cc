@@ -14,10 +14,10 @@
 
 #include "cli/cli_error.h"
 #include "cli/model_session.h"
+#include "cli/run_program.h"
 #include "cli/simulation_log.h"
 #include "controller/mujoco/plant_monitor.h"
-#include "plugin/mujoco/query.h"
-#include "render/contact_force_overlay.h"
+#include "plugin/mujoco/plant.h"
 #include "render/frame_clock.h"
 #include "render/frame_sink.h"
 #include "render/offscreen_renderer.h"
@@ -111,13 +111,12 @@ int RunSimulate(const SimulateOptions& o) {
   ModelSession session(o.model, !o.no_controller);
   const mjModel* m = session.model.get();
   mjData* d = session.data;
-  const PluginInstance& plugin = *session.plugin;
+  const Plant& plant = *session.plant;
   HandController* controller = session.controller.get();
 
   // Rendering.
   std::unique_ptr<OffscreenRenderer> renderer;
   std::unique_ptr<FrameSink> sink;
-  std::shared_ptr<ContactForceOverlay> arrows;
   std::shared_ptr<TendonTensionOverlay> tendon_colors;
   std::shared_ptr<StatusTextOverlay> status;
   const bool rendering = video != "none" || !o.snapshot.empty();
@@ -135,14 +134,11 @@ int RunSimulate(const SimulateOptions& o) {
     } catch (const std::invalid_argument& e) {
       throw CliError(kExitUsage, e.what());
     }
-    if (!o.no_forces) {
-      arrows = std::make_shared<ContactForceOverlay>();
-      arrows->contacts().resize(plugin.contacts.size());
-      renderer->AddOverlay(arrows);
-    }
+    // The contact force arrows are the plugin's own (its visualize callback, in mjv_updateScene).
+    renderer->vis_options().flags[mjVIS_CONTACTFORCE] = o.no_forces ? 0 : 1;
     if (!o.no_tendons) {
       tendon_colors = std::make_shared<TendonTensionOverlay>();
-      tendon_colors->tensions().resize(plugin.tendons.size());
+      tendon_colors->tensions().resize(plant.num_tendons());
       renderer->AddOverlay(tendon_colors);
     }
     if (!o.no_text) {
@@ -158,9 +154,9 @@ int RunSimulate(const SimulateOptions& o) {
     }
   }
 
-  PlantMonitor monitor(plugin);
+  PlantMonitor monitor(m, d);
   std::unique_ptr<SimulationLog> log;
-  if (log_path != "none") log = std::make_unique<SimulationLog>(log_path, m, plugin, controller);
+  if (log_path != "none") log = std::make_unique<SimulationLog>(log_path, m, d, plant, controller);
   int log_every = o.log_every;
   if (log_every <= 0) {
     const double period = controller ? 1.0 / controller->settings().rate : 1e-3;
@@ -168,24 +164,9 @@ int RunSimulate(const SimulateOptions& o) {
   }
 
   auto draw = [&]() {
-    if (arrows) {
-      for (size_t j = 0; j < plugin.contacts.size(); ++j) {
-        const ContactView c = GetContact(plugin, d, static_cast<int>(j));
-        ContactForceArrow& a = arrows->contacts()[j];
-        const Vec3 f_W = c.rotation() * c.force().head<3>();
-        const Vec3 n_W = c.rotation().col(2);
-        for (int k = 0; k < 3; ++k) {
-          a.point[k] = c.origin()(k);
-          a.force[k] = f_W(k);
-          a.normal[k] = n_W(k);
-        }
-        a.fmin = c.constants->config.fmin;
-        a.fmax = c.constants->config.fmax;
-      }
-    }
     if (tendon_colors) {
-      for (size_t h = 0; h < plugin.tendons.size(); ++h) {
-        const TendonView t = GetTendon(plugin, d, static_cast<int>(h));
+      for (int h = 0; h < plant.num_tendons(); ++h) {
+        const TendonView t = plant.tendon(d, h);
         tendon_colors->tensions()[h] = {t.constants->config.tendon, t.tension(), t.constants->config.tmin,
                                         t.constants->config.tmax};
       }
@@ -229,7 +210,7 @@ int RunSimulate(const SimulateOptions& o) {
   double time_before_step = d->time;
   for (; step < steps; ++step) {
     time_before_step = d->time;
-    mj_step(m, d);
+    session.Step();
     monitor.Observe(m, d);
     if (monitor.non_finite()) break;
     if (controller && !controller->report().message.empty()) ++warnings[controller->report().message.substr(0, 60)];
@@ -289,8 +270,13 @@ int RunSimulate(const SimulateOptions& o) {
       std::printf("plots: skipped (scripts/plot_log.py not found)\n");
     } else {
       const std::string plots = (fs::path(log_path).parent_path() / "plots").string();
-      const std::string command = "/usr/bin/python3 '" + script + "' '" + log_path + "' --out '" + plots + "'";
-      if (std::system(command.c_str()) != 0) throw CliError(kExitRuntime, "plotting failed: " + command);
+      std::string error;
+      const int status = RunProgram({BIOMORPH_PYTHON_FOR_PLOTS, script, log_path, "--out", plots}, &error);
+      if (status != 0) {
+        throw CliError(kExitRuntime, "plotting failed: " + std::string(BIOMORPH_PYTHON_FOR_PLOTS) + " " + script + " " +
+                                         log_path + " --out " + plots + ": " +
+                                         (status < 0 ? error : "exit status " + std::to_string(status)));
+      }
       std::printf("plots: %s\n", plots.c_str());
     }
   }

@@ -6,13 +6,12 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "plugin/mujoco/query.h"
 
 namespace biomorph {
 
-SimulationLog::SimulationLog(const std::string& csv_path, const mjModel* m, const PluginInstance& plugin,
+SimulationLog::SimulationLog(const std::string& csv_path, const mjModel* m, const mjData* d, const Plant& plant,
                              const HandController* controller)
-    : path_(csv_path), temporary_(csv_path + ".partial"), plugin_(&plugin), controller_(controller) {
+    : path_(csv_path), temporary_(csv_path + ".partial"), plant_(&plant), controller_(controller) {
   (void)m;
   file_ = std::fopen(temporary_.c_str(), "w");
   if (!file_) throw std::runtime_error("cannot write the log " + csv_path + ": " + std::strerror(errno));
@@ -22,25 +21,27 @@ SimulationLog::SimulationLog(const std::string& csv_path, const mjModel* m, cons
                  ",px,py,pz,qw,qx,qy,qz,ref_px,ref_py,ref_pz,ref_qw,ref_qx,ref_qy,ref_qz,"
                  "position_error_mm,orientation_error_deg,iterations,commanded_margin");
   }
-  for (const TendonInstance& t : plugin.tendons) std::fprintf(file_, ",tension:%s", t.config.name.c_str());
-  for (const ContactInstance& c : plugin.contacts) {
-    const char* n = c.config.name.c_str();
+  for (int h = 0; h < plant.num_tendons(); ++h) std::fprintf(file_, ",tension:%s", plant.tendon(d, h).name().c_str());
+  for (int j = 0; j < plant.num_contacts(); ++j) {
+    const char* n = plant.contact(d, j).name().c_str();
     std::fprintf(file_, ",pn:%s,pt:%s,spin:%s,margin_normal:%s,margin_friction:%s,margin_module:%s", n, n, n, n, n,
                  n);
   }
   std::fprintf(file_, "\n");
   bounds_["contacts"] = nlohmann::json::array();
-  for (const ContactInstance& c : plugin.contacts) {
-    bounds_["contacts"].push_back({{"name", c.config.name},
-                                   {"fmin", c.config.fmin},
-                                   {"fmax", std::isinf(c.config.fmax) ? nlohmann::json(nullptr) : nlohmann::json(c.config.fmax)},
-                                   {"friction", c.config.spring.friction}});
+  for (int j = 0; j < plant.num_contacts(); ++j) {
+    const ContactConfig& c = plant.contact(d, j).constants->config;
+    bounds_["contacts"].push_back({{"name", c.name},
+                                   {"fmin", c.fmin},
+                                   {"fmax", std::isinf(c.fmax) ? nlohmann::json(nullptr) : nlohmann::json(c.fmax)},
+                                   {"friction", c.spring.friction}});
   }
   bounds_["tendons"] = nlohmann::json::array();
-  for (const TendonInstance& t : plugin.tendons) {
-    bounds_["tendons"].push_back({{"name", t.config.name},
-                                  {"tmin", t.config.tmin},
-                                  {"tmax", std::isinf(t.config.tmax) ? nlohmann::json(nullptr) : nlohmann::json(t.config.tmax)}});
+  for (int h = 0; h < plant.num_tendons(); ++h) {
+    const TendonConfig& t = plant.tendon(d, h).constants->config;
+    bounds_["tendons"].push_back({{"name", t.name},
+                                  {"tmin", t.tmin},
+                                  {"tmax", std::isinf(t.tmax) ? nlohmann::json(nullptr) : nlohmann::json(t.tmax)}});
   }
 }
 
@@ -54,7 +55,7 @@ SimulationLog::~SimulationLog() {
 void SimulationLog::WriteRow(const mjModel* m, const mjData* d, const PlantMonitor& monitor) {
   std::fprintf(file_, "%.6f", d->time);
   if (controller_) {
-    const mjtNum* q = d->qpos + m->jnt_qposadr[m->body_jntadr[controller_->object_body()]];
+    const mjtNum* q = d->qpos + m->jnt_qposadr[m->body_jntadr[controller_->update().object_body()]];
     const ControlReport& r = controller_->report();
     const Eigen::Quaterniond qr(r.reference.X_WO.linear());
     const Vec3 pr = r.reference.X_WO.translation();
@@ -62,11 +63,9 @@ void SimulationLog::WriteRow(const mjModel* m, const mjData* d, const PlantMonit
                  q[0], q[1], q[2], q[3], q[4], q[5], q[6], pr.x(), pr.y(), pr.z(), qr.w(), qr.x(), qr.y(), qr.z(),
                  r.position_error * 1e3, r.orientation_error * 180.0 / M_PI, r.iterations, r.commanded_margin);
   }
-  for (size_t h = 0; h < plugin_->tendons.size(); ++h) {
-    std::fprintf(file_, ",%.6g", GetTendon(*plugin_, d, static_cast<int>(h)).tension());
-  }
-  for (size_t j = 0; j < plugin_->contacts.size(); ++j) {
-    const ContactView c = GetContact(*plugin_, d, static_cast<int>(j));
+  for (int h = 0; h < plant_->num_tendons(); ++h) std::fprintf(file_, ",%.6g", plant_->tendon(d, h).tension());
+  for (int j = 0; j < plant_->num_contacts(); ++j) {
+    const ContactView c = plant_->contact(d, j);
     const ContactMargins& mg = monitor.contacts()[j];
     std::fprintf(file_, ",%.6g,%.6g,%.6g,%.6g,%.6g,%.6g", c.force()(2), std::hypot(c.force()(0), c.force()(1)), c.force()(5),
                  mg.normal, mg.friction, mg.module);

@@ -13,14 +13,14 @@
 
 #include "controller/mujoco/hand_controller.h"
 #include "controller/mujoco/plant_monitor.h"
-#include "plugin/mujoco/instance.h"
+#include "plugin/mujoco/plant.h"
 
 namespace biomorph {
 
 class SimulationLog {
  public:
   // Throws std::runtime_error naming the path if it cannot be created.
-  SimulationLog(const std::string& csv_path, const mjModel* m, const PluginInstance& plugin,
+  SimulationLog(const std::string& csv_path, const mjModel* m, const mjData* d, const Plant& plant,
                 const HandController* controller);
   ~SimulationLog();
   SimulationLog(const SimulationLog&) = delete;
@@ -35,7 +35,7 @@ class SimulationLog {
  private:
   std::string path_, temporary_;
   std::FILE* file_ = nullptr;
-  const PluginInstance* plugin_;
+  const Plant* plant_;
   const HandController* controller_;
   long rows_ = 0;
   nlohmann::json bounds_;

@@ -17,8 +17,9 @@ install(TARGETS biomorph_controller_core EXPORT biomorphTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
 
-# biomorph::controller - the MuJoCo adapter: contact Jacobians from the plugin's state, the hand
-# controller (with its optional background worker) and its mjcb_control callback.
+# biomorph::controller - the MuJoCo adapter: the inputs an update reads (control_inputs), contact
+# Jacobians, the update (control_update), the pipelined loop (command_pipeline + background worker),
+# the explicitly stepped HandController and the plant monitor.
 file(GLOB BIOMORPH_CONTROLLER_SOURCES CONFIGURE_DEPENDS mujoco/*.cc)
 file(GLOB BIOMORPH_CONTROLLER_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} mujoco/*.h)
 add_library(biomorph_controller SHARED ${BIOMORPH_CONTROLLER_SOURCES})

@@ -1,9 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# One folder per part of the project; each has its own CMakeLists.txt.
+# One folder per part of the project; each has its own CMakeLists.txt. BIOMORPH_TEST_FOLDERS limits
+# the build to some of them (a semicolon list, e.g. "control;dynamics"; empty: all).
+set(BIOMORPH_TEST_FOLDERS "" CACHE STRING "Test folders to build (empty: all)")
 file(GLOB children RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT children)
 foreach(child ${children})
+  if(BIOMORPH_TEST_FOLDERS AND NOT child IN_LIST BIOMORPH_TEST_FOLDERS)
+    continue()
+  endif()
   if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${child} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
     add_subdirectory(${child})
   endif()

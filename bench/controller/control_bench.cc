@@ -9,10 +9,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include "controller/mujoco/control_callback.h"
 #include "controller/mujoco/controller_settings.h"
 #include "controller/mujoco/hand_controller.h"
-#include "plugin/mujoco/plugin.h"
+#include "plugin/mujoco/model_loader.h"
 
 namespace {
 
@@ -20,23 +19,21 @@ const std::string kHand = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
 
 struct Hand {
   biomorph::ModelPtr model = biomorph::LoadModel(kHand);
-  mjData* d = mj_makeData(model.get());
-  biomorph::HandController controller{model.get(), *biomorph::FindInstance(model.get()),
-                                      biomorph::ReadControllerSettings(model.get(), kHand)};
+  biomorph::DataPtr data = biomorph::MakeData(model.get());
+  mjData* d = data.get();
+  biomorph::HandController controller{model.get(), biomorph::ReadControllerSettings(model.get(), kHand), kHand};
   Hand() {
     mj_forward(model.get(), d);
     controller.Reset(d);
   }
-  ~Hand() {
-    biomorph::DetachController(d);
-    mj_deleteData(d);
-  }
+  void Step() { controller.Step(model.get(), d); }
 };
 
 void BM_ControlUpdate(benchmark::State& state) {
   Hand hand;
   const mjModel* m = hand.model.get();
-  for (int i = 0; i < 200; ++i) mj_step(m, hand.d);  // a realistic, already-loaded grasp
+  for (int i = 0; i < 200; ++i) mj_step(m, hand.d);  // a realistic, already-loaded grasp (plant alone)
+  mj_forward(m, hand.d);
   hand.controller.UpdateNow(m, hand.d);              // warm start available
   for (auto _ : state) {
     hand.controller.UpdateNow(m, hand.d);
@@ -54,13 +51,13 @@ void BM_ForceDistribution(benchmark::State& state) {
   for (int i = 0; i < 200; ++i) mj_step(m, hand.d);
   mj_forward(m, hand.d);
   hand.controller.UpdateNow(m, hand.d);
-  const biomorph::ForceDistribution& source = hand.controller.distribution();
+  const biomorph::ForceDistribution& source = hand.controller.update().distribution();
   const Eigen::Index nv = source.nv(), s = source.s(), r = source.r(), q = source.q();
   const Eigen::MatrixXd G = source.Gbar().leftCols(s), T = source.Gbar().rightCols(r);
   const Eigen::MatrixXd K = source.Kbar().topLeftCorner(s, s), Kt = source.Kbar().bottomRightCorner(r, r);
   Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(q, r);
   for (Eigen::Index h = 0, row = 0; h < r; ++h) {
-    if (hand.controller.motor_of(static_cast<int>(h)) >= 0) Gamma(row++, h) = 1.0;
+    if (hand.controller.update().motor_of(static_cast<int>(h)) >= 0) Gamma(row++, h) = 1.0;
   }
   biomorph::ForceDistributionOptions options;
   options.method = state.range(0) == 0 ? biomorph::ForceDistributionMethod::kAuto : biomorph::ForceDistributionMethod::kQR;
@@ -75,12 +72,11 @@ BENCHMARK(BM_ForceDistribution)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 void BM_ClosedLoop(benchmark::State& state) {
   Hand hand;
   const mjModel* m = hand.model.get();
-  biomorph::AttachController(m, hand.d, &hand.controller);
   const int steps = static_cast<int>(0.1 / m->opt.timestep);  // 0.1 s of simulated time
   double simulated = 0.0, wall = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < steps; ++i) mj_step(m, hand.d);
+    for (int i = 0; i < steps; ++i) hand.Step();
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     simulated += steps * m->opt.timestep;
     state.PauseTiming();

@@ -1,14 +1,15 @@
 #include "controller/mujoco/contact_jacobian.h"
 
-#include "plugin/mujoco/state_layout.h"
+#include <utility>
+
 #include "plugin/physics/virtual_spring.h"
 
 namespace biomorph {
 
-ContactJacobian::ContactJacobian(const mjModel* m, const PluginInstance& plugin)
-    : plugin_(&plugin), nv_(m->nv) {
-  for (const ContactInstance& contact : plugin.contacts) {
-    const Vec6 mask = ConstraintMask(contact.config.spring);
+ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactModel*> contacts)
+    : contacts_(std::move(contacts)), nv_(m->nv) {
+  for (const ContactModel* contact : contacts_) {
+    const Vec6 mask = ConstraintMask(contact->config.spring);
     offset_.push_back(rows_);
     int count = 0;
     for (int k = 0; k < 6; ++k) {
@@ -26,14 +27,13 @@ ContactJacobian::ContactJacobian(const mjModel* m, const PluginInstance& plugin)
   jacr_o_.resize(3, nv_);
 }
 
-void ContactJacobian::Compute(const mjModel* m, const mjData* d, Eigen::Ref<Eigen::MatrixXd> Jc) {
-  for (size_t j = 0; j < plugin_->contacts.size(); ++j) {
-    const ContactInstance& contact = plugin_->contacts[j];
-    const mjtNum* state = d->userdata + layout::ContactOffset(static_cast<int>(j));
-    const mjtNum* point = state + layout::kFrameOrigin;
-    // Row-major rotation whose columns are C_f's axes.
-    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_W_C(
-        state + layout::kFrameRotation);
+void ContactJacobian::Compute(const mjModel* m, const mjData* d, const std::vector<ContactInput>& frames,
+                              Eigen::Ref<Eigen::MatrixXd> Jc) {
+  for (size_t j = 0; j < contacts_.size(); ++j) {
+    const ContactModel& contact = *contacts_[j];
+    const Vec3& p = frames[j].X_W_C.translation();
+    const mjtNum point[3] = {p(0), p(1), p(2)};
+    const auto R_W_C = frames[j].X_W_C.linear();  // columns: C_f's axes
     mj_jac(m, d, jacp_f_.data(), jacr_f_.data(), point, contact.config.side[0].body);
     mj_jac(m, d, jacp_o_.data(), jacr_o_.data(), point, contact.config.side[1].body);
     jacp_o_ -= jacp_f_;  // relative: O's point velocity minus F's

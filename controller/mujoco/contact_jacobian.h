@@ -1,11 +1,11 @@
-// The constrained contact-frame Jacobian J_c (s x nv) of a model's plugin contacts, and the
+// The constrained contact-frame Jacobian J_c (s x nv) of a model's biomorph contacts, and the
 // grasp-map blocks the controller needs (thesis 2.5.1, eqs. 2.13-2.22 in MuJoCo's coordinates).
 //
 // Row i of J_c maps qvel to one constrained component of the velocity of O relative to F at the
 // contact's application point (linear) or of their relative angular velocity, in the contact frame
-// C_f that the plugin reports (plugin/mujoco/state_layout.h). The plugin's contact wrench on O,
-// f (the same components), enters the dynamics as J_c^T f, so G = J_c^T (eq. 2.21) and the
-// components of fbar line up with the plugin's reported forces.
+// C_f that the plugin reports (plugin/mujoco/plant.h). The plugin's contact wrench on O, f (the
+// same components), enters the dynamics as J_c^T f, so G = J_c^T (eq. 2.21) and the components of
+// fbar line up with the plugin's reported forces.
 #pragma once
 
 #include <vector>
@@ -13,14 +13,15 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
-#include "plugin/mujoco/instance.h"
+#include "controller/mujoco/control_inputs.h"
+#include "plugin/mujoco/contact_model.h"
 
 namespace biomorph {
 
 class ContactJacobian {
  public:
-  // Precomputes the row layout. Allocates; Compute does not.
-  ContactJacobian(const mjModel* m, const PluginInstance& plugin);
+  // Precomputes the row layout of `contacts` (the plant's, in plant order). Allocates; Compute does not.
+  ContactJacobian(const mjModel* m, std::vector<const ContactModel*> contacts);
 
   int rows() const { return rows_; }  // s
   int cols() const { return nv_; }    // nv
@@ -30,12 +31,13 @@ class ContactJacobian {
   // Component (0..5 of f_tx, f_ty, p_n, m_x, m_y, m_spin) of row i.
   int component(int i) const { return component_[i]; }
 
-  // J_c at d's state; the contact frames are read from d->userdata, so the plugin's passive
-  // callback must have run for d's current state (mj_forward or a step does that).
-  void Compute(const mjModel* m, const mjData* d, Eigen::Ref<Eigen::MatrixXd> Jc);
+  // J_c with contact j's frame X_W_C[j].X_W_C (origin: the application point), on d's kinematics:
+  // mj_kinematics and mj_comPos must have run for d's qpos (MuJoCo's mj_jac reads them).
+  void Compute(const mjModel* m, const mjData* d, const std::vector<ContactInput>& frames,
+               Eigen::Ref<Eigen::MatrixXd> Jc);
 
  private:
-  const PluginInstance* plugin_;
+  std::vector<const ContactModel*> contacts_;
   int nv_ = 0, rows_ = 0;
   std::vector<int> offset_, count_, component_;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jacp_f_, jacr_f_, jacp_o_,

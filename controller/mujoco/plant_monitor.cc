@@ -2,15 +2,18 @@
 
 #include <cmath>
 
-#include "plugin/mujoco/query.h"
 
 namespace biomorph {
 
-PlantMonitor::PlantMonitor(const PluginInstance& plugin) : plugin_(&plugin) {
-  for (const ContactInstance& c : plugin.contacts) {
-    contact_bounds_.push_back({c.config.fmin, c.config.fmax, c.config.spring.friction});
+PlantMonitor::PlantMonitor(const mjModel* m, const mjData* d) : plant_(m) {
+  for (int k = 0; k < plant_.num_contacts(); ++k) {
+    const ContactConfig& c = plant_.contact(d, k).constants->config;
+    contact_bounds_.push_back({c.fmin, c.fmax, c.spring.friction});
   }
-  for (const TendonInstance& t : plugin.tendons) tendon_bounds_.push_back({t.config.tmin, t.config.tmax});
+  for (int h = 0; h < plant_.num_tendons(); ++h) {
+    const TendonConfig& t = plant_.tendon(d, h).constants->config;
+    tendon_bounds_.push_back({t.tmin, t.tmax});
+  }
   contacts_.resize(contact_bounds_.size());
   tendons_.resize(tendon_bounds_.size());
 }
@@ -23,7 +26,7 @@ void PlantMonitor::Observe(const mjModel* m, const mjData* d) {
   for (int i = 0; i < m->nv && !non_finite_; ++i) non_finite_ |= !std::isfinite(d->qvel[i]);
   bool separated = false;
   for (size_t j = 0; j < contacts_.size(); ++j) {
-    const ContactView c = GetContact(*plugin_, d, static_cast<int>(j));
+    const ContactView c = plant_.contact(d, static_cast<int>(j));
     non_finite_ |= !c.force().allFinite();
     separated |= c.separated();
     contacts_[j] = EvaluateContactMargins(c.force().head<3>(), contact_bounds_[j]);
@@ -33,7 +36,7 @@ void PlantMonitor::Observe(const mjModel* m, const mjData* d) {
   }
   separations_ += separated;
   for (size_t h = 0; h < tendons_.size(); ++h) {
-    const TendonView t = GetTendon(*plugin_, d, static_cast<int>(h));
+    const TendonView t = plant_.tendon(d, static_cast<int>(h));
     non_finite_ |= !std::isfinite(t.tension());
     tendons_[h] = EvaluateTendonMargins(t.tension(), tendon_bounds_[h]);
     worst_tendon_.Consider(tendons_[h].lower, "tendon", t.name(), "lower (t - t_min)", d->time);

@@ -9,13 +9,14 @@
 #include <mujoco/mujoco.h>
 
 #include "controller/checks/force_margins.h"
-#include "plugin/mujoco/instance.h"
+#include "plugin/mujoco/plant.h"
 
 namespace biomorph {
 
 class PlantMonitor {
  public:
-  explicit PlantMonitor(const PluginInstance& plugin);
+  // The bounds of m's biomorph contacts and tendons (read from d's plugin instances).
+  PlantMonitor(const mjModel* m, const mjData* d);
 
   // Reads d's plugin state (the values of the last mj_forward / mj_step) and updates the worst
   // margins seen so far. Does not allocate unless a new worst margin is found.
@@ -36,7 +37,7 @@ class PlantMonitor {
   const TendonBounds& tendon_bounds(int h) const { return tendon_bounds_[h]; }
 
  private:
-  const PluginInstance* plugin_;
+  Plant plant_;
   std::vector<ContactBounds> contact_bounds_;
   std::vector<TendonBounds> tendon_bounds_;
   std::vector<ContactMargins> contacts_;

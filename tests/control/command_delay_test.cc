@@ -8,26 +8,23 @@
 namespace biomorph {
 namespace {
 
-// The default hand with its controller under `settings`, at its initial state, attached.
+// The default hand with its controller under `settings`, at its initial state.
 struct PipelinedHand {
   explicit PipelinedHand(const std::function<void(ControllerSettings&)>& tweak)
       : model(LoadModel(HandModelPath())), m(model.get()), settings(ReadControllerSettings(m, HandModelPath())) {
     tweak(settings);
-    controller = std::make_unique<HandController>(m, *FindInstance(m), settings);
-    d = mj_makeData(m);
+    controller = std::make_unique<HandController>(m, settings);
+    data = MakeData(m);
+    d = data.get();
     mj_forward(m, d);
     controller->Reset(d);
-    AttachController(m, d, controller.get());
   }
-  ~PipelinedHand() {
-    DetachController(d);
-    controller.reset();
-    mj_deleteData(d);
-  }
+  void Step() { controller->Step(m, d); }
   ModelPtr model;
   const mjModel* m;
   ControllerSettings settings;
   std::unique_ptr<HandController> controller;
+  DataPtr data;
   mjData* d = nullptr;
 };
 
@@ -45,8 +42,8 @@ TEST(CommandDelay, TheWorkerThreadGivesTheSameCommandsAsTheCallingThread) {
   const int steps = static_cast<int>(std::lround(0.2 / m->opt.timestep));
   int differing = 0;
   for (int i = 0; i < steps; ++i) {
-    mj_step(m, threaded.d);
-    mj_step(inline_.m, inline_.d);
+    threaded.Step();
+    inline_.Step();
     if (std::memcmp(threaded.d->ctrl, inline_.d->ctrl, sizeof(mjtNum) * m->nu) != 0 ||
         std::memcmp(threaded.d->qpos, inline_.d->qpos, sizeof(mjtNum) * m->nq) != 0) {
       ++differing;
@@ -68,7 +65,7 @@ TEST(CommandDelay, EachCommandAppliesOnePeriodAfterItsState) {
   EXPECT_DOUBLE_EQ(hand.controller->latency(), period);
   // An independent controller computes, on a copy of the state at the first update (t = 0), the
   // command that the pipelined one must apply at its second update (t = period).
-  HandController reference(m, *FindInstance(m), hand.settings);
+  HandController reference(m, hand.settings);
   mjData* d0 = mj_copyData(nullptr, m, d);
   reference.Reset(d0);
   reference.UpdateNow(m, d0);
@@ -76,11 +73,11 @@ TEST(CommandDelay, EachCommandAppliesOnePeriodAfterItsState) {
   const std::vector<mjtNum> initial(d->ctrl, d->ctrl + m->nu);
   const int per_period = static_cast<int>(std::lround(period / m->opt.timestep));
   for (int i = 0; i < per_period; ++i) {
-    mj_step(m, d);
+    hand.Step();
     // Nothing is applied before t = period (the first update's command is still pending).
     for (int a = 0; a < m->nu; ++a) ASSERT_EQ(d->ctrl[a], initial[a]) << "step " << i << " actuator " << a;
   }
-  mj_step(m, d);  // the step at t = period runs the second update
+  hand.Step();  // the step at t = period runs the second update
   EXPECT_EQ(hand.controller->report().updates, 1);  // the report of the command now applied
   EXPECT_NEAR(hand.controller->report().time, 0.0, 1e-12);
   double worst = 0.0, scale = 0.0;
@@ -95,14 +92,14 @@ TEST(CommandDelay, EachCommandAppliesOnePeriodAfterItsState) {
 TEST(CommandDelay, ResetDropsThePendingUpdate) {
   PipelinedHand hand([](ControllerSettings& s) { s.delay = CommandDelay::kPeriod; });
   const mjModel* m = hand.m;
-  for (int i = 0; i < 7; ++i) mj_step(m, hand.d);  // updates at steps 0 and 5: one applied, one pending
+  for (int i = 0; i < 7; ++i) hand.Step();  // updates at steps 0 and 5: one applied, one pending
   EXPECT_EQ(hand.controller->report().updates, 1);
   mj_resetData(m, hand.d);
   mj_forward(m, hand.d);
   hand.controller->Reset(hand.d);
   EXPECT_EQ(hand.controller->report().updates, 0);
   const std::vector<mjtNum> initial(hand.d->ctrl, hand.d->ctrl + m->nu);
-  for (int i = 0; i < 3; ++i) mj_step(m, hand.d);  // the update at t = 0 after the reset: pending
+  for (int i = 0; i < 3; ++i) hand.Step();  // the update at t = 0 after the reset: pending
   for (int a = 0; a < m->nu; ++a) EXPECT_EQ(hand.d->ctrl[a], initial[a]) << "actuator " << a;
 }
 

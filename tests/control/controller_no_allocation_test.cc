@@ -1,4 +1,4 @@
-// The closed loop allocates nothing after attach: the default hand stepped with its controller
+// The closed loop allocates nothing once running: the default hand stepped with its controller
 // (the pipelined loop with its background worker, and the instantaneous loop), every malloc /
 // calloc / realloc of the process counted by interposing them in this executable (glibc; the
 // worker thread's too). Skipped under AddressSanitizer, which owns malloc.
@@ -10,26 +10,24 @@ namespace biomorph {
 namespace {
 
 #ifndef BIOMORPH_NO_MALLOC_HOOK
-// Allocations while stepping the attached hand for `steps` steps (after `warmup` steps).
+// Allocations while stepping the hand for `steps` steps (after `warmup` steps).
 long AllocationsWhileStepping(CommandDelay delay, int warmup, int steps, int* updates) {
   ModelPtr model = LoadModel(HandModelPath());
   const mjModel* m = model.get();
   ControllerSettings settings = ReadControllerSettings(m, HandModelPath());
   settings.delay = delay;
-  HandController controller(m, *FindInstance(m), settings);
-  mjData* d = mj_makeData(m);
+  HandController controller(m, settings);
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
   mj_forward(m, d);
   controller.Reset(d);
-  AttachController(m, d, &controller);
-  for (int i = 0; i < warmup; ++i) mj_step(m, d);
+  for (int i = 0; i < warmup; ++i) controller.Step(m, d);
   const int before = controller.report().updates;
   g_allocations = 0;
   g_counting = true;
-  for (int i = 0; i < steps; ++i) mj_step(m, d);
+  for (int i = 0; i < steps; ++i) controller.Step(m, d);
   g_counting = false;
   *updates = controller.report().updates - before;
-  DetachController(d);
-  mj_deleteData(d);
   return g_allocations.load();
 }
 #endif

@@ -9,7 +9,7 @@
 #include <mujoco/mujoco.h>
 
 #include "controller/mujoco/hand_controller.h"
-#include "plugin/mujoco/plugin.h"
+#include "plugin/mujoco/model_loader.h"
 #include "tests/control/hand_scenario.h"
 
 namespace biomorph {
@@ -24,8 +24,7 @@ struct TextModel {
                             "'/></custom></mujoco>";
     mjVFS vfs;
     mj_defaultVFS(&vfs);
-    mj_makeEmptyFileVFS(&vfs, "settings.xml", static_cast<int>(xml.size()));
-    std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs.filedata[0]));
+    mj_addBufferVFS(&vfs, "settings.xml", xml.data(), static_cast<int>(xml.size()));
     char error[1000];
     m = mj_loadXML("settings.xml", &vfs, error, sizeof(error));
     mj_deleteVFS(&vfs);
@@ -99,11 +98,10 @@ TEST(ControllerSettings, ErrorsNameFileElementFieldAndValue) {
 TEST(HandControllerChecks, UnknownObjectAndNonSquareHandJacobianAreErrors) {
   const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
   ModelPtr model = LoadModel(path);
-  const PluginInstance& plugin = *FindInstance(model.get());
   ControllerSettings s = ReadControllerSettings(model.get(), path);
   s.object = "no_such_body";
   try {
-    HandController controller(model.get(), plugin, s);
+    HandController controller(model.get(), s, path);
     FAIL() << "accepted an unknown object";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("object: \"no_such_body\" is not a body"), std::string::npos) << e.what();
@@ -117,12 +115,30 @@ TEST(HandControllerChecks, NonSquareHandJacobianIsAnError) {
   ControllerSettings s;
   s.object = "ball";
   try {
-    HandController controller(model.get(), *FindInstance(model.get()), s);
+    HandController controller(model.get(), s, path);
     FAIL() << "accepted a non-square hand Jacobian";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("non-square hand Jacobian: the contacts constrain 4 components but the hand has 0"),
               std::string::npos)
         << e.what();
+  }
+}
+
+TEST(HandControllerChecks, AnRK4ModelIsAnError) {
+  // Step runs mj_step1 / mj_step2, which integrate RK4 as Euler.
+  int replaced = 0;
+  const std::string path = EditedHandModel("rk4", [&replaced](std::string xml) {
+    return ReplaceAll(xml, "integrator=\"Euler\"", "integrator=\"RK4\"", &replaced);
+  });
+  const RemoveOnExit cleanup{path};
+  ASSERT_EQ(replaced, 1);
+  ModelPtr model = LoadModel(path);
+  try {
+    HandController controller(model.get(), ReadControllerSettings(model.get(), path), path);
+    FAIL() << "accepted an RK4 model";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("integrator: \"RK4\" cannot run the controller"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
   }
 }
 
@@ -142,25 +158,25 @@ TEST(HandInitialDistribution, IsExactAndStrictlyFeasible) {
   controller.UpdateNow(m, d);
   const ControlReport& r = controller.report();
   ASSERT_TRUE(r.ok) << r.message;
-  const ForceDistribution& dist = controller.distribution();
+  const ForceDistribution& dist = controller.update().distribution();
   EXPECT_EQ(dist.nv(), 60);
   EXPECT_EQ(dist.s(), 54);  // 3 x (4 + 5 + 5 + 4)
   EXPECT_EQ(dist.r(), 24);
   EXPECT_EQ(dist.gbar_rank(), 60);
   EXPECT_EQ(r.internal_dimension, 54 + 24 - 60);
   // Gbar fbar = FB to round-off, and FB is the computed-torque wrench M qacc + bias.
-  const Eigen::VectorXd residual = dist.Gbar() * controller.commanded() - controller.generalized_force();
-  EXPECT_LT(residual.norm(), 1e-9 * controller.generalized_force().norm());
+  const Eigen::VectorXd residual = dist.Gbar() * controller.update().commanded() - controller.update().generalized_force();
+  EXPECT_LT(residual.norm(), 1e-9 * controller.update().generalized_force().norm());
   EXPECT_EQ(r.optimizer_status, BarrierStatus::kConverged);
   EXPECT_GT(r.commanded_margin, 0.0) << ToString(r.worst.kind) << " " << r.worst.index;
   // The motor commands reproduce the commanded tensions through the tendon law (eq. 2.31).
-  const PluginInstance& plugin = *FindInstance(m);
-  for (size_t h = 0; h < plugin.tendons.size(); ++h) {
-    const TendonInstance& t = plugin.tendons[h];
-    const double q = d->ctrl[controller.motor_of(static_cast<int>(h))];
+  const Plant& plant = controller.plant();
+  for (int h = 0; h < plant.num_tendons(); ++h) {
+    const TendonModel& t = *plant.tendon(d, h).constants;
+    const double q = d->ctrl[m->actuator_ctrladr[controller.update().motor_of(h)]];
     const double tension = t.law.stiffness * (d->ten_length[t.config.tendon] - t.law.rest_length - q) +
                            t.law.damping * d->ten_velocity[t.config.tendon] + t.law.preload;
-    EXPECT_NEAR(tension, controller.commanded()(54 + static_cast<int>(h)), 1e-9) << t.config.name;
+    EXPECT_NEAR(tension, controller.update().commanded()(54 + h), 1e-9) << t.config.name;
   }
 }
 

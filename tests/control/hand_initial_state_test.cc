@@ -1,6 +1,6 @@
 // The default hand at its initial pose. Its preload (models/hand3_preload.json, written into models/hand3.xml by
 // scripts/make_hand.py) is the controller's first request at the initial pose, and with it the
-// plant starts in static equilibrium: the checks of issue 4 then need no start-up transient.
+// plant starts in static equilibrium: the manipulation checks then need no start-up transient.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -13,8 +13,8 @@
 
 #include "controller/mujoco/controller_settings.h"
 #include "controller/mujoco/hand_controller.h"
-#include "plugin/mujoco/plugin.h"
-#include "plugin/mujoco/query.h"
+#include "plugin/mujoco/model_loader.h"
+#include "plugin/mujoco/plant.h"
 #include "tests/control/hand_scenario.h"
 
 namespace biomorph {
@@ -32,17 +32,17 @@ TEST(HandPreload, IsTheControllersFirstRequestAtTheInitialPose) {
   HandAtStart hand(HandModelPath());
   const mjModel* m = hand.m;
   mjData* d = hand.d;
-  const PluginInstance& plugin = hand.plugin;
   HandController& controller = hand.controller;
+  const Plant& plant = controller.plant();
   controller.UpdateNow(m, d);
   ASSERT_TRUE(controller.report().ok) << controller.report().message;
   const nlohmann::json file = ReadPreloadFile();
-  const ContactJacobian& jac = controller.contact_jacobian();
-  const Eigen::VectorXd& fbar = controller.commanded();
-  ASSERT_EQ(file["contacts"].size(), plugin.contacts.size());
-  ASSERT_EQ(file["tendons"].size(), plugin.tendons.size());
-  for (size_t j = 0; j < plugin.contacts.size(); ++j) {
-    const ContactConfig& c = plugin.contacts[j].config;
+  const ContactJacobian& jac = controller.update().contact_jacobian();
+  const Eigen::VectorXd& fbar = controller.update().commanded();
+  ASSERT_EQ(file["contacts"].size(), static_cast<size_t>(plant.num_contacts()));
+  ASSERT_EQ(file["tendons"].size(), static_cast<size_t>(plant.num_tendons()));
+  for (int j = 0; j < plant.num_contacts(); ++j) {
+    const ContactConfig& c = plant.contact(d, j).constants->config;
     const auto& stored = file["contacts"].at(c.name);
     ASSERT_EQ(static_cast<int>(stored.size()), jac.row_count(static_cast<int>(j))) << c.name;
     for (int k = 0; k < jac.row_count(static_cast<int>(j)); ++k) {
@@ -53,8 +53,8 @@ TEST(HandPreload, IsTheControllersFirstRequestAtTheInitialPose) {
       EXPECT_NEAR(c.spring.preload(component), now, 1e-8 * (1.0 + std::abs(now))) << c.name << " component " << k;
     }
   }
-  for (size_t h = 0; h < plugin.tendons.size(); ++h) {
-    const TendonInstance& t = plugin.tendons[h];
+  for (int h = 0; h < plant.num_tendons(); ++h) {
+    const TendonModel& t = *plant.tendon(d, h).constants;
     const double now = fbar(jac.rows() + static_cast<int>(h));
     EXPECT_NEAR(file["tendons"].at(t.config.name).get<double>(), now, 1e-6 * (1.0 + now)) << t.config.name;
     EXPECT_NEAR(t.law.preload, now, 1e-8 * (1.0 + now)) << t.config.name;
@@ -68,20 +68,20 @@ TEST(HandPreload, ThePreloadedHandStartsInStaticEquilibrium) {
   auto largest_acceleration = [](const std::string& path) {
     ModelPtr model = LoadModel(path);
     const mjModel* m = model.get();
-    mjData* d = mj_makeData(m);
+    DataPtr data = MakeData(m);
+    mjData* d = data.get();
     mj_forward(m, d);
     double largest = 0.0;
     for (int i = 0; i < m->nv; ++i) largest = std::max(largest, std::abs(d->qacc[i]));
-    mj_deleteData(d);
     return largest;
   };
   const double preloaded = largest_acceleration(HandModelPath());
   int stripped = 0;
   const std::string unloaded_path = EditedHandModel("unloaded", [&stripped](std::string xml) {
-    // Drop every preload key (contacts: " preload=a,b,...", tendons: " preload=t"): default 0.
-    for (size_t at = xml.find(" preload="); at != std::string::npos; at = xml.find(" preload=", at)) {
-      const size_t end = xml.find_first_of(" \"", at + 1);
-      xml.erase(at, end - at);
+    // Drop every preload key (contacts and tendons: <config key="preload" value="..."/>): default 0.
+    const std::string key = "<config key=\"preload\"";
+    for (size_t at = xml.find(key); at != std::string::npos; at = xml.find(key, at)) {
+      xml.erase(at, xml.find("/>", at) + 2 - at);
       ++stripped;
     }
     return xml;
@@ -105,14 +105,14 @@ TEST(HandPreload, ThePreloadedHandStartsInStaticEquilibrium) {
 TEST(HandJacobian, IsWellConditionedAtTheInitialPose) {
   HandAtStart hand(HandModelPath());
   const mjModel* m = hand.m;
-  const HandController& controller = hand.controller;
-  ContactJacobian jacobian(m, hand.plugin);
-  Eigen::MatrixXd Jc(jacobian.rows(), m->nv);
-  jacobian.Compute(m, hand.d, Jc);
+  HandController& controller = hand.controller;
+  controller.UpdateNow(m, hand.d);
+  const ContactJacobian& jacobian = controller.update().contact_jacobian();
+  const Eigen::MatrixXd& Jc = controller.update().Jc();
   Eigen::MatrixXd A_h(jacobian.rows(), jacobian.rows());
   int k = 0;
   for (int i = 0; i < m->nv; ++i) {
-    if (i >= controller.object_dof() && i < controller.object_dof() + 6) continue;
+    if (i >= controller.update().object_dof() && i < controller.update().object_dof() + 6) continue;
     A_h.col(k++) = Jc.col(i);
   }
   ASSERT_EQ(k, jacobian.rows()) << "square hand Jacobian";
@@ -128,15 +128,16 @@ TEST(HandJacobian, IsWellConditionedAtTheInitialPose) {
 TEST(HandJacobian, IsBlockDiagonalPerFinger) {
   HandAtStart hand(HandModelPath());
   const mjModel* m = hand.m;
-  const HandController& controller = hand.controller;
-  const BlockDiagonalLU& factor = controller.hand_jacobian_factor();
+  HandController& controller = hand.controller;
+  controller.UpdateNow(m, hand.d);
+  const BlockDiagonalLU& factor = controller.update().hand_jacobian_factor();
   ASSERT_EQ(factor.block_count(), 3);
-  ContactJacobian jacobian(m, hand.plugin);
-  Eigen::MatrixXd Jc(jacobian.rows(), m->nv);
-  jacobian.Compute(m, hand.d, Jc);
+  const ContactJacobian& jacobian = controller.update().contact_jacobian();
+  const Eigen::MatrixXd& Jc = controller.update().Jc();
   Eigen::MatrixXd A_h(jacobian.rows(), jacobian.rows());
+  const int object_dof = controller.update().object_dof();
   for (int i = 0, k = 0; i < m->nv; ++i) {
-    if (i < controller.object_dof() || i >= controller.object_dof() + 6) A_h.col(k++) = Jc.col(i);
+    if (i < object_dof || i >= object_dof + 6) A_h.col(k++) = Jc.col(i);
   }
   Eigen::MatrixXi in_block = Eigen::MatrixXi::Zero(A_h.rows(), A_h.cols());
   for (Eigen::Index b = 0; b < factor.block_count(); ++b) {

@@ -1,4 +1,4 @@
-// Issue 4's checks on the default hand: the plant's own forces stay inside every bound over a
+// The manipulation checks on the default hand: the plant's own forces stay inside every bound over a
 // whole manipulation, with the default pipelined loop and with the thesis's instantaneous one; the
 // same holds with the plugin's unilateral and slip options on; and the checks can fail: without
 // the optimizer (internal forces zero) a bound is violated.
@@ -36,7 +36,7 @@ void Print(const char* name, const ScenarioResult& r) {
       r.max_orientation_error_after_transient * 180.0 / M_PI, r.infeasible_updates);
 }
 
-// The checks of issue 4 on one run: no NaN, the whole duration, every plant bound at every control
+// The checks on one run: no NaN, the whole duration, every plant bound at every control
 // step, no separation, the tracking bounds.
 void ExpectEveryBoundAndTheTracking(const ScenarioResult& r) {
   EXPECT_FALSE(r.non_finite);
@@ -57,7 +57,12 @@ TEST(HandManipulation, PlantForcesStayWithinEveryBound) {
 TEST(HandManipulation, HoldsWithUnilateralAndSlipContacts) {
   int edited = 0;
   const std::string path = EditedHandModel("unilateral_slip", [&edited](std::string xml) {
-    return ReplaceAll(xml, "unilateral=false slip=false", "unilateral=true slip=true", &edited);
+    int slips = 0;
+    xml = ReplaceAll(xml, "<config key=\"slip\" value=\"false\"/>", "<config key=\"slip\" value=\"true\"/>", &slips);
+    xml = ReplaceAll(xml, "<config key=\"unilateral\" value=\"false\"/>", "<config key=\"unilateral\" value=\"true\"/>",
+                     &edited);
+    edited = std::min(edited, slips);
+    return xml;
   });
   ASSERT_EQ(edited, 12) << "every contact of the hand gets both options";
   const RemoveOnExit cleanup{path};

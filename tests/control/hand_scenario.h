@@ -1,6 +1,6 @@
-// Runs the default three-finger hand (models/hand3.xml) in closed loop and records what the checks
-// of issue 4 need: the plant's own force margins at every control step, separations, NaN, and the
-// object's tracking error.
+// Runs the default three-finger hand (models/hand3.xml) in closed loop and records what the
+// manipulation checks need: the plant's own force margins at every control step, separations, NaN,
+// and the object's tracking error.
 #pragma once
 
 #include <cstdio>
@@ -13,11 +13,11 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
-#include "controller/mujoco/control_callback.h"
 #include "controller/mujoco/controller_settings.h"
 #include "controller/mujoco/hand_controller.h"
 #include "controller/mujoco/plant_monitor.h"
-#include "plugin/mujoco/plugin.h"
+#include "plugin/mujoco/model_loader.h"
+#include "plugin/mujoco/plant.h"
 
 namespace biomorph {
 
@@ -50,26 +50,25 @@ inline std::string ReplaceAll(std::string s, const std::string& from, const std:
   return s;
 }
 
-// A model loaded with the plugin and its controller, at its initial state: mj_forward done and the
+// A model with the plugin and its controller, at its initial state: mj_forward done and the
 // controller reset there (nothing updated yet).
 struct HandAtStart {
   explicit HandAtStart(const std::string& path)
       : model(LoadModel(path)),
         m(model.get()),
-        plugin(*FindInstance(m)),
-        controller(m, plugin, ReadControllerSettings(m, path)),
-        d(mj_makeData(m)) {
+        controller(m, ReadControllerSettings(m, path), path),
+        data(MakeData(m)),
+        d(data.get()) {
     mj_forward(m, d);
     controller.Reset(d);
   }
-  ~HandAtStart() { mj_deleteData(d); }
   HandAtStart(const HandAtStart&) = delete;
   HandAtStart& operator=(const HandAtStart&) = delete;
 
   ModelPtr model;
   const mjModel* m;
-  const PluginInstance& plugin;
   HandController controller;
+  DataPtr data;
   mjData* d;
 };
 
@@ -90,20 +89,19 @@ inline ScenarioResult RunHandScenario(const std::string& path, double duration, 
                                       const std::function<void(ControllerSettings&)>& tweak = {}) {
   ModelPtr model = LoadModel(path);
   const mjModel* m = model.get();
-  const PluginInstance& plugin = *FindInstance(m);
   ControllerSettings settings = ReadControllerSettings(m, path);
   if (tweak) tweak(settings);
-  HandController controller(m, plugin, settings);
-  mjData* d = mj_makeData(m);
+  HandController controller(m, settings, path);
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
   mj_forward(m, d);
   controller.Reset(d);
-  AttachController(m, d, &controller);
-  PlantMonitor monitor(plugin);
+  PlantMonitor monitor(m, d);
   ScenarioResult r;
   const long steps = std::lround(duration / m->opt.timestep);
   int last_update = 0;
   for (long i = 0; i < steps; ++i) {
-    mj_step(m, d);
+    controller.Step(m, d);
     const ControlReport& report = controller.report();
     if (report.updates != last_update) {  // a control step happened during this step
       last_update = report.updates;
@@ -117,7 +115,6 @@ inline ScenarioResult RunHandScenario(const std::string& path, double duration, 
     }
     if (monitor.non_finite()) break;
   }
-  DetachController(d);
   r.worst_contact = monitor.worst_contact().value;
   r.worst_contact_where = monitor.worst_contact().where + " at t = " + std::to_string(monitor.worst_contact().time);
   r.worst_tendon = monitor.worst_tendon().value;
@@ -126,7 +123,6 @@ inline ScenarioResult RunHandScenario(const std::string& path, double duration, 
   r.non_finite = monitor.non_finite();
   r.updates = controller.report().updates;
   r.simulated = d->time;
-  mj_deleteData(d);
   return r;
 }
 

@@ -51,16 +51,12 @@ struct DataDeleter {
 };
 
 std::unique_ptr<mjModel, ModelDeleter> LoadModel() {
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  const int size = static_cast<int>(std::strlen(kModel));
-  EXPECT_EQ(mj_makeEmptyFileVFS(vfs.get(), "free_bodies.xml", size), 0);
-  const int index = mj_findFileVFS(vfs.get(), "free_bodies.xml");
-  std::memcpy(vfs->filedata[index], kModel, size);
   char error[1000] = "";
-  mjModel* m = mj_loadXML("free_bodies.xml", vfs.get(), error, sizeof(error));
-  mj_deleteVFS(vfs.get());
-  EXPECT_NE(m, nullptr) << error;
+  mjSpec* spec = mj_parseXMLString(kModel, nullptr, error, sizeof(error));
+  EXPECT_NE(spec, nullptr) << error;
+  mjModel* m = spec ? mj_compile(spec, nullptr) : nullptr;
+  EXPECT_NE(m, nullptr) << (spec ? mjs_getError(spec) : error);
+  mj_deleteSpec(spec);
   return std::unique_ptr<mjModel, ModelDeleter>(m);
 }
 
@@ -104,7 +100,7 @@ TEST(MujocoFreeBodyTest, MappedChainDynamicsEqualsMujoco) {
     }
     mj_forward(m, d);
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M_mj(m->nv, m->nv);
-    mj_fullM(m, M_mj.data(), d->qM);
+    mj_fullM(m, d, M_mj.data());
     const Eigen::Map<const Eigen::VectorXd> bias_mj(d->qfrc_bias, m->nv);
 
     Eigen::MatrixXd M_chain = Eigen::MatrixXd::Zero(m->nv, m->nv);

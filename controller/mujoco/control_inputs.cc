@@ -1,0 +1,39 @@
+#include "controller/mujoco/control_inputs.h"
+
+#include "plugin/mujoco/tendon_plugin.h"
+
+namespace biomorph {
+
+void ControlInputs::Resize(const mjModel* m, const Plant& plant) {
+  qpos.resize(m->nq);
+  qvel.resize(m->nv);
+  M.resize(m->nv, m->nv);
+  bias.resize(m->nv);
+  tendon_length.resize(plant.num_tendons());
+  tendon_velocity.resize(plant.num_tendons());
+  T.resize(m->nv, plant.num_tendons());
+  contacts.resize(plant.num_contacts());
+}
+
+void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plant) {
+  time = d->time;
+  qpos = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
+  qvel = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+  mj_fullM(m, d, M.data());  // symmetric: MuJoCo's row-major layout reads the same
+  bias = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, m->nv);
+  T.setZero();
+  for (int h = 0; h < plant.num_tendons(); ++h) {
+    const int id = plant.tendon(d, h).constants->config.tendon;
+    tendon_length(h) = d->ten_length[id];
+    tendon_velocity(h) = d->ten_velocity[id];
+    AddTendonRow(m, d, id, -1.0, T.col(h).data());
+  }
+  for (int k = 0; k < plant.num_contacts(); ++k) {
+    const ContactView c = plant.contact(d, k);
+    contacts[k].X_W_C = c.X_W_C();
+    contacts[k].eta = c.eta();
+    contacts[k].eta_dot = c.eta_dot();
+  }
+}
+
+}  // namespace biomorph

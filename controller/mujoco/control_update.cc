@@ -1,0 +1,435 @@
+#include "controller/mujoco/control_update.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include "plugin/mujoco/config.h"
+#include "plugin/mujoco/contact_plugin.h"
+
+namespace biomorph {
+namespace {
+
+std::string Fmt(double x) {
+  std::ostringstream out;
+  out << x;
+  return out.str();
+}
+
+const char* kElement = "biomorph:controller";
+constexpr size_t kMessageCapacity = 256;
+// Smallest |pivot| / largest |pivot| of the LU of A_h accepted as regular (the default hand: ~1e-3;
+// planar fingers with a soft-finger pad: ~1e-17).
+constexpr double kSingularHandJacobian = 1e-10;
+
+std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const std::vector<const ContactModel*>& contacts,
+                                                       const ContactJacobian& jacobian,
+                                                       const std::vector<int>& hand_dofs) {
+  const int n = static_cast<int>(hand_dofs.size());
+  std::vector<int> column_of_dof(m->nv, -1), parent(n);
+  for (int k = 0; k < n; ++k) column_of_dof[hand_dofs[k]] = k;
+  for (int k = 0; k < n; ++k) parent[k] = k;
+  auto find = [&](int k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  std::vector<int> first_column(contacts.size(), -1);
+  for (size_t j = 0; j < contacts.size(); ++j) {
+    for (int side = 0; side < 2; ++side) {
+      for (int b = contacts[j]->config.side[side].body; b > 0; b = m->body_parentid[b]) {
+        for (int dof = m->body_dofadr[b]; dof < m->body_dofadr[b] + m->body_dofnum[b]; ++dof) {
+          const int k = column_of_dof[dof];
+          if (k < 0) continue;
+          if (first_column[j] < 0) first_column[j] = k;
+          parent[find(k)] = find(first_column[j]);
+        }
+      }
+    }
+    if (first_column[j] < 0) return {};
+  }
+  std::vector<int> block_of_root(n, -1);
+  std::vector<BlockDiagonalLU::Block> blocks;
+  auto block_of = [&](int k) {
+    const int root = find(k);
+    if (block_of_root[root] < 0) {
+      block_of_root[root] = static_cast<int>(blocks.size());
+      blocks.emplace_back();
+    }
+    return block_of_root[root];
+  };
+  for (int k = 0; k < n; ++k) blocks[block_of(k)].cols.push_back(k);
+  for (size_t j = 0; j < contacts.size(); ++j) {
+    BlockDiagonalLU::Block& block = blocks[block_of(first_column[j])];
+    const int offset = jacobian.row_offset(static_cast<int>(j));
+    for (int i = offset; i < offset + jacobian.row_count(static_cast<int>(j)); ++i) block.rows.push_back(i);
+  }
+  for (const BlockDiagonalLU::Block& block : blocks) {
+    if (block.rows.size() != block.cols.size()) return {};
+  }
+  return blocks;
+}
+
+std::vector<const ContactModel*> ContactModels(const Plant& plant, const mjData* d) {
+  std::vector<const ContactModel*> out;
+  for (int j = 0; j < plant.num_contacts(); ++j) out.push_back(plant.contact(d, j).constants);
+  return out;
+}
+
+std::vector<const TendonModel*> TendonModels(const Plant& plant, const mjData* d) {
+  std::vector<const TendonModel*> out;
+  for (int h = 0; h < plant.num_tendons(); ++h) out.push_back(plant.tendon(d, h).constants);
+  return out;
+}
+
+// The object's pose error at position p, orientation quat against the reference: position in the
+// world, rotation vector of R_r^T R in the body frame (as MuJoCo's mj_differentiatePos does).
+void PoseError(const Vec3& p, const mjtNum quat[4], const ObjectReference& ref, Vec3* e_p, Vec3* e_w) {
+  const Eigen::Quaterniond quat_r(ref.X_WO.linear());
+  mjtNum q_r[4] = {quat_r.w(), quat_r.x(), quat_r.y(), quat_r.z()}, q_r_inv[4], dq[4], e_r[3];
+  mju_negQuat(q_r_inv, q_r);
+  mju_mulQuat(dq, q_r_inv, quat);
+  mju_quat2Vel(e_r, dq, 1.0);
+  *e_p = p - ref.X_WO.translation();
+  *e_w = Vec3(e_r[0], e_r[1], e_r[2]);
+}
+
+}  // namespace
+
+ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& settings, const std::string& model_path)
+    : m_(m),
+      scratch_(MakeData(m)),
+      plant_(m),
+      contacts_(ContactModels(plant_, scratch_.get())),
+      tendons_(TendonModels(plant_, scratch_.get())),
+      settings_(settings),
+      nv_(m->nv),
+      s_(0),
+      r_(plant_.num_tendons()),
+      q_(0),
+      jacobian_(m, contacts_),
+      distribution_(m->nv, jacobian_.rows(), plant_.num_tendons(), [&] {
+        int q = 0;
+        for (const TendonModel* t : tendons_) q += t->config.motor >= 0;
+        return q;
+      }()) {
+  const std::string& path = model_path;
+  s_ = jacobian_.rows();
+  object_body_ = mj_name2id(m, mjOBJ_BODY, settings_.object.c_str());
+  if (object_body_ < 0) {
+    throw ConfigError(ConfigMessage(path, kElement, "object", settings_.object, "is not a body of the model"));
+  }
+  if (m->body_jntnum[object_body_] != 1 || m->jnt_type[m->body_jntadr[object_body_]] != mjJNT_FREE) {
+    throw ConfigError(ConfigMessage(path, kElement, "object", settings_.object,
+                                    "must be a free body (one <freejoint/>)"));
+  }
+  object_joint_ = m->body_jntadr[object_body_];
+  object_dof_ = m->jnt_dofadr[object_joint_];
+  object_qpos_ = m->jnt_qposadr[object_joint_];
+  for (int i = 0; i < nv_; ++i) {
+    if (i < object_dof_ || i >= object_dof_ + 6) hand_dofs_.push_back(i);
+  }
+  if (s_ != static_cast<int>(hand_dofs_.size())) {
+    // Eq. 3.12 needs a square hand Jacobian (u = D for every finger).
+    throw ConfigError(ConfigMessage(
+        path, kElement, "object", settings_.object,
+        "leaves a non-square hand Jacobian: the contacts constrain " + std::to_string(s_) +
+            " components but the hand has " + std::to_string(hand_dofs_.size()) +
+            " degrees of freedom (the reference by the rolling constraints, eqs. 3.12-3.16, needs them equal)"));
+  }
+  if (!(settings_.rate > 0.0)) {
+    throw ConfigError(ConfigMessage(path, kElement, "rate", Fmt(settings_.rate), "must be positive"));
+  }
+  latency_ = settings_.delay == CommandDelay::kPeriod ? 1.0 / settings_.rate : 0.0;
+  trajectory_ = std::make_unique<ObjectTrajectory>(RigidTransform::Identity(), settings_.trajectory);
+
+  // Motors (eq. 2.30): one row of Gamma per motorised tendon.
+  motor_.assign(r_, -1);
+  std::vector<int> motor_row(r_, -1);
+  for (int h = 0; h < r_; ++h) {
+    const TendonModel& tendon = *tendons_[h];
+    if (tendon.config.motor < 0) continue;
+    if (!(tendon.law.stiffness > 0.0)) {
+      throw ConfigError(ConfigMessage(path, tendon.config.element, "stiffness", Fmt(tendon.law.stiffness),
+                                      "must be positive for a motorised tendon under the controller"));
+    }
+    motor_[h] = tendon.config.motor;
+    motor_row[h] = q_++;
+  }
+
+  // Constant stiffness matrices (eqs. 2.16, 2.28) and motor map.
+  K_ = Eigen::MatrixXd::Zero(s_, s_);
+  for (size_t j = 0; j < contacts_.size(); ++j) {
+    const VirtualSpringParameters& spring = contacts_[j]->config.spring;
+    for (int i = jacobian_.row_offset(j); i < jacobian_.row_offset(j) + jacobian_.row_count(j); ++i) {
+      K_(i, i) = jacobian_.component(i) < 3 ? spring.mu_t : spring.mu_r;
+      if (!(K_(i, i) > 0.0)) {
+        throw ConfigError(ConfigMessage(path, contacts_[j]->config.element, "stiffness", Fmt(K_(i, i)),
+                                        "must be positive under the controller (Kbar must be invertible)"));
+      }
+    }
+  }
+  Kt_ = Eigen::MatrixXd::Zero(r_, r_);
+  Gamma_ = Eigen::MatrixXd::Zero(q_, r_);
+  for (int h = 0; h < r_; ++h) {
+    Kt_(h, h) = tendons_[h]->law.stiffness;
+    if (!(Kt_(h, h) > 0.0)) {
+      throw ConfigError(ConfigMessage(path, tendons_[h]->config.element, "stiffness", Fmt(Kt_(h, h)),
+                                      "must be positive under the controller (Kbar must be invertible)"));
+    }
+    if (motor_row[h] >= 0) Gamma_(motor_row[h], h) = 1.0;
+  }
+
+  // Workspace.
+  Jc_.resize(s_, nv_);
+  Jc2_.resize(s_, nv_);
+  A_h_.resize(s_, s_);
+  A_o_.resize(s_, 6);
+  G_.resize(nv_, s_);
+  Jdot_qdot_.resize(s_);
+  qacc_.resize(nv_);
+  qacc_o_.resize(6);
+  rhs_.resize(s_);
+  qacc_h_.resize(s_);
+  qvel_ref_h_.resize(s_);
+  qvel_ref_.setZero(nv_);
+  FB_.resize(nv_);
+  fbar_p_.resize(s_ + r_);
+  fbar_.resize(s_ + r_);
+  advanced_.resize(contacts_.size());
+  const std::vector<BlockDiagonalLU::Block> blocks = HandJacobianBlocks(m, contacts_, jacobian_, hand_dofs_);
+  lu_h_ = blocks.empty() ? BlockDiagonalLU::Dense(s_) : BlockDiagonalLU(s_, blocks);
+  problem_.Resize(static_cast<int>(contacts_.size()), r_, 0);
+  y_.resize(0);
+  report_.message.reserve(kMessageCapacity);
+}
+
+void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
+  RigidTransform X_WO = RigidTransform::Identity();
+  const double* q = qpos.data() + object_qpos_;
+  X_WO.translation() = Vec3(q[0], q[1], q[2]);
+  X_WO.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
+  trajectory_ = std::make_unique<ObjectTrajectory>(X_WO, settings_.trajectory);
+  y_.setZero();
+  report_ = ControlReport{};
+  report_.message.reserve(kMessageCapacity);
+}
+
+bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
+  // J_c at the inputs' state, then at the state advanced along the present motion by h (the bodies
+  // by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of J_c'
+  // matter), differenced. mj_jac needs the body poses and MuJoCo's com-based dof axes: kinematics
+  // and com positions on the scratch data.
+  const mjModel* m = m_;
+  mjData* s = scratch_.get();
+  mju_copy(s->qpos, in.qpos.data(), m->nq);
+  mj_kinematics(m, s);
+  mj_comPos(m, s);
+  jacobian_.Compute(m, s, in.contacts, Jc_);
+  const double h = settings_.jdot_step;
+  mj_integratePos(m, s->qpos, in.qvel.data(), h);
+  mj_kinematics(m, s);
+  mj_comPos(m, s);
+  try {
+    for (size_t j = 0; j < contacts_.size(); ++j) {
+      const Vec5 eta = in.contacts[j].eta + h * in.contacts[j].eta_dot;
+      ContactCoordinates c;
+      c.alpha_f = eta.head<2>();
+      c.alpha_o = eta.segment<2>(2);
+      c.psi = eta(4);
+      advanced_[j].X_W_C = ContactFrameAt(*contacts_[j], s, c);
+    }
+  } catch (const std::exception&) {
+    return false;  // a singular chart point on the way
+  }
+  jacobian_.Compute(m, s, advanced_, Jc2_);
+  Jdot_qdot_.noalias() = Jc2_ * in.qvel;
+  Jdot_qdot_.noalias() -= Jc_ * in.qvel;
+  Jdot_qdot_ /= h;
+  return true;
+}
+
+bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in) {
+  report_.reference = trajectory_->Evaluate(in.time);
+  const double* qpos = in.qpos.data() + object_qpos_;
+  const Vec3 v = in.qvel.segment<3>(object_dof_);
+  const Vec3 w = in.qvel.segment<3>(object_dof_ + 3);
+  Vec3 e_p, e_w;
+  PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report_.reference, &e_p, &e_w);
+  report_.position_error = e_p.norm();  // measured, at in.time
+  report_.orientation_error = e_w.norm();
+  ObjectReference ref = report_.reference;
+  if (latency_ > 0.0) {
+    // The command takes effect at t + tau: predict the pose there (constant velocity) and aim at
+    // the reference of that time.
+    const double tau = latency_;
+    ref = trajectory_->Evaluate(in.time + tau);
+    mjtNum quat[4] = {qpos[3], qpos[4], qpos[5], qpos[6]};
+    const mjtNum w_B[3] = {w(0), w(1), w(2)};
+    mju_quatIntegrate(quat, w_B, tau);
+    PoseError(Vec3(qpos[0], qpos[1], qpos[2]) + tau * v, quat, ref, &e_p, &e_w);
+  }
+  // Eq. 3.17 on the object's coordinates.
+  qacc_o_.head<3>() = ref.a_W - settings_.kv * (v - ref.v_W) - settings_.kp * e_p;
+  qacc_o_.tail<3>() = ref.dw_B - settings_.kv * (w - ref.w_B) - settings_.kp * e_w;
+  // The hand's accelerations from the rolling constraints: A_h q_h'' = -(A_o q_o'' + J_c' q').
+  for (int k = 0; k < s_; ++k) A_h_.col(k) = Jc_.col(hand_dofs_[k]);
+  A_o_ = Jc_.middleCols(object_dof_, 6);
+  rhs_.noalias() = A_o_ * qacc_o_;
+  rhs_ += Jdot_qdot_;
+  lu_h_.Compute(A_h_);
+  // A singular A_h (a finger motion that no constrained component sees, e.g. planar fingers whose
+  // pad normal lies in the flexion plane) has no reference: say so instead of dividing by ~0.
+  if (!(lu_h_.pivot_ratio() > kSingularHandJacobian)) return false;
+  lu_h_.Solve(rhs_, qacc_h_);
+  if (latency_ > 0.0) {
+    // The reference velocities at t + tau (hand by the rolling constraints, eq. 3.12): the tendon
+    // lengths move along them while the command holds.
+    qvel_ref_.segment<3>(object_dof_) = ref.v_W;
+    qvel_ref_.segment<3>(object_dof_ + 3) = ref.w_B;
+    rhs_.noalias() = A_o_ * qvel_ref_.segment<6>(object_dof_);
+    lu_h_.Solve(rhs_, qvel_ref_h_);
+    for (int k = 0; k < s_; ++k) qvel_ref_(hand_dofs_[k]) = -qvel_ref_h_(k);
+  }
+  for (int k = 0; k < s_; ++k) qacc_(hand_dofs_[k]) = -qacc_h_(k);
+  qacc_.segment<6>(object_dof_) = qacc_o_;
+  return true;
+}
+
+void ControlUpdate::FillBarrierProblem() {
+  const auto E = distribution_.ActiveInternalBasis();
+  for (size_t j = 0; j < contacts_.size(); ++j) {
+    const int o = jacobian_.row_offset(j);
+    const int spin = o + jacobian_.row_count(j) - 1;  // component 5 is always the last row
+    problem_.SetContact(static_cast<int>(j), fbar_p_.segment<3>(o), E.middleRows(o, 3), fbar_p_(spin),
+                        E.row(spin));
+  }
+  for (int h = 0; h < r_; ++h) problem_.SetTendon(h, fbar_p_(s_ + h), E.row(s_ + h));
+}
+
+void ControlUpdate::CommandMotors(const ControlInputs& in, ControlCommand* command) {
+  report_.clamped_motors = 0;
+  for (int h = 0; h < r_; ++h) {
+    const int a = motor_[h];
+    if (a < 0) continue;
+    const ElasticTendonParameters& law = tendons_[h]->law;
+    const double t_star = fbar_(s_ + h);
+    // Eq. 2.31 solved for the motor displacement: t = k_t (L - L0 - q) + d_t L' + t^.
+    // With a latency the command holds from t + tau: the tendon length predicted to then along
+    // the reference velocities, L + tau J_t q'_r (J_t = -T^T; the measured L' would feed the
+    // fingers' vibration back one period late, which destabilises the loop).
+    const double length =
+        latency_ > 0.0 ? in.tendon_length(h) - latency_ * in.T.col(h).dot(qvel_ref_) : in.tendon_length(h);
+    double q = length - law.rest_length - (t_star - law.preload - law.damping * in.tendon_velocity(h)) / law.stiffness;
+    if (m_->actuator_ctrllimited[a]) {
+      const double lo = m_->actuator_ctrlrange[2 * a], hi = m_->actuator_ctrlrange[2 * a + 1];
+      if (q < lo || q > hi) {
+        ++report_.clamped_motors;
+        q = std::clamp(q, lo, hi);
+      }
+    }
+    if (std::isfinite(q)) command->motor(h) = q;
+  }
+}
+
+void ControlUpdate::Fail(const char* message, ControlCommand* command) {
+  report_.ok = false;
+  report_.message.assign(message);
+  command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
+}
+
+void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
+  report_.time = in.time;
+  report_.ok = true;
+  report_.message.clear();
+  command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
+  if (!ComputeJdotQdot(in)) {
+    Fail("a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged", command);
+    return;
+  }
+  if (!ComputeReferenceAccelerations(in)) {
+    char text[kMessageCapacity];
+    std::snprintf(text, sizeof(text),
+                  "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "
+                  "constrained contact component, so eq. 3.12 gives no reference; motors left unchanged",
+                  lu_h_.pivot_ratio());
+    Fail(text, command);
+    return;
+  }
+  FB_.noalias() = in.M * qacc_;  // eq. 3.17
+  FB_ += in.bias;
+
+  // Gbar = [G T] with G = J_c^T and T = -ten_J^T (eq. 2.32).
+  G_ = Jc_.transpose();
+  const DistributionStatus& status = distribution_.Update(G_, in.T, K_, Kt_, Gamma_);
+  if (!status.ok()) {
+    Fail("force distribution failed; motors left unchanged", command);
+    return;
+  }
+  if (!distribution_.ParticularSolution(FB_, fbar_p_).ok()) {  // eq. 2.36
+    Fail("particular solution failed; motors left unchanged", command);
+    return;
+  }
+
+  const int e = static_cast<int>(distribution_.active_dimension());
+  if (e != problem_.num_internal()) {  // only when the rank changes (first update)
+    problem_.Resize(static_cast<int>(contacts_.size()), r_, e);
+    for (size_t j = 0; j < contacts_.size(); ++j) {
+      const ContactConfig& c = contacts_[j]->config;
+      ContactLimits limits;
+      limits.f_min = c.fmin;
+      limits.f_max = c.fmax;
+      limits.mu = c.spring.friction;
+      limits.beta = settings_.beta;
+      problem_.SetContactLimits(static_cast<int>(j), limits);
+    }
+    for (int h = 0; h < r_; ++h) {
+      TendonLimits limits;
+      limits.t_min = tendons_[h]->config.tmin;
+      limits.t_max = tendons_[h]->config.tmax;
+      problem_.SetTendonLimits(h, limits);
+    }
+    problem_.set_kappa(settings_.kappa);
+    optimizer_.Resize(static_cast<int>(contacts_.size()), r_, e);
+    y_ = Eigen::VectorXd::Zero(e);
+  }
+  report_.internal_dimension = e;
+  FillBarrierProblem();
+  if (settings_.internal == InternalForceMode::kOptimize) {
+    if (!settings_.warm_start) y_.setZero();
+    const BarrierResult& result = optimizer_.Solve(problem_, y_);
+    y_ = result.y;
+    report_.iterations = result.iterations;
+    report_.optimizer_status = result.status;
+    report_.commanded_margin = result.smallest_margin;
+    report_.worst = result.worst;
+  } else {
+    y_.setZero();
+    const BarrierMargin margin = optimizer_.Margin(problem_, y_);
+    report_.iterations = 0;
+    report_.commanded_margin = margin.value;
+    report_.worst = margin.worst;
+  }
+  distribution_.Compose(fbar_p_, y_, fbar_);  // eq. 2.48
+  if (!fbar_.allFinite()) {
+    Fail("non-finite force request; motors left unchanged", command);
+    return;
+  }
+  if (report_.commanded_margin < 0.0 && report_.worst.kind != BarrierConstraintKind::kNone) {
+    const bool contact = report_.worst.kind == BarrierConstraintKind::kContactMaxForce ||
+                         report_.worst.kind == BarrierConstraintKind::kContactMinNormal ||
+                         report_.worst.kind == BarrierConstraintKind::kContactFriction;
+    const std::string& name = contact ? contacts_[report_.worst.index]->config.name
+                                      : tendons_[report_.worst.index]->config.name;
+    // Formatted into the capacity reserved at Reset: no allocation in the control update.
+    char text[kMessageCapacity];
+    std::snprintf(text, sizeof(text), "infeasible force request: best effort violates %s of %s by %g N",
+                  ToString(report_.worst.kind), name.c_str(), -report_.commanded_margin);
+    report_.message.assign(text);
+  }
+  CommandMotors(in, command);
+  ++report_.updates;
+}
+
+}  // namespace biomorph

@@ -1,0 +1,140 @@
+// One update of the thesis's controller (chapter 3, Fig. 3.2), as a function of ControlInputs:
+//   state -> computed-torque wrench FB (eq. 3.17) -> K-weighted particular solution + internal
+//   forces fbar = fbar_p + E y (eq. 2.48) -> y* by the barrier optimizer (eqs. 3.25-3.36) ->
+//   tendon tensions -> motor displacements through the tendon elasticity (eq. 2.31).
+//
+// Reference (eqs. 3.10-3.16): the object follows ObjectTrajectory; the hand follows the rolling
+// constraints. With A = J_c = [A_h A_o] (hand and object columns), a motion that keeps every
+// constrained relative velocity at zero has A_h q_h' = -A_o q_o' (the hand Jacobian A_h must be
+// square: soft-finger fingertips on 4-DoF fingers), and differentiating once more
+//   q_h'' = -A_h^-1 (A_o q_o'' + J_c' q').
+// The object's desired acceleration is the computed-torque law on its pose error,
+//   q_o'' = q_o^r'' - Kv (q_o' - q_o^r') - Kp (q_o (-) q_o^r),
+// the hand's follows from the constraint, and FB = M q'' + bias (MuJoCo's mass matrix and
+// qfrc_bias). J_c' q' is a finite difference of J_c along the motion: the bodies advanced by
+// h q' and the contact coordinates by h eta', their frames from the plugin (ContactFrameAt).
+//
+// Latency (settings.delay = period): the command computed from the inputs at t takes effect at
+// t + tau, tau = 1/rate. The update then predicts the object's pose error to t + tau
+// (p + tau v, R exp(tau w), the reference at t + tau) and commands the motors for the tendon
+// lengths L + tau J_t q'_r (q'_r the reference velocities at t + tau, the hand's from the rolling
+// constraints).
+//
+// The update keeps state between calls: the reference trajectory (started by Reset) and the
+// optimizer's warm start. It owns a scratch mjData for MuJoCo's kinematics and Jacobians; nothing
+// else of MuJoCo's is touched, so it may run on any one thread at a time.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <mujoco/mujoco.h>
+
+#include "controller/distribution/force_distribution.h"
+#include "controller/linalg/block_diagonal_lu.h"
+#include "controller/mujoco/contact_jacobian.h"
+#include "controller/mujoco/control_inputs.h"
+#include "controller/mujoco/controller_settings.h"
+#include "controller/optimizer/barrier_optimizer.h"
+#include "controller/optimizer/barrier_problem.h"
+#include "controller/trajectory/object_trajectory.h"
+#include "plugin/mujoco/model_loader.h"
+#include "plugin/mujoco/plant.h"
+
+namespace biomorph {
+
+// What one control update produced (valid after the first update).
+struct ControlReport {
+  double time = 0.0;
+  int updates = 0;
+  ObjectReference reference;
+  double position_error = 0.0;     // |p - p_r| (m)
+  double orientation_error = 0.0;  // angle of R_r^T R (rad)
+  int internal_dimension = 0;      // dim E
+  int iterations = 0;              // optimizer Newton steps
+  BarrierStatus optimizer_status = BarrierStatus::kConverged;
+  double commanded_margin = 0.0;   // smallest margin of the commanded fbar (N)
+  BarrierConstraintId worst;       // where
+  int clamped_motors = 0;          // motor commands clipped to their ctrlrange
+  bool ok = true;                  // false: the update failed (see message); motors left alone
+  std::string message;             // the last warning or failure, empty if none
+};
+
+// The motor displacements an update commands: motor(h) for tendon h (plant order); NaN where the
+// tendon has no motor or the update failed (the motor then keeps its command).
+struct ControlCommand {
+  Eigen::VectorXd motor;
+};
+
+class ControlUpdate {
+ public:
+  // Validates the settings against the model (object body, square hand Jacobian, motorised
+  // tendons with positive stiffness). Throws ConfigError naming the model file and field.
+  ControlUpdate(const mjModel* m, const ControllerSettings& settings, const std::string& model_path);
+  ControlUpdate(const ControlUpdate&) = delete;
+  ControlUpdate& operator=(const ControlUpdate&) = delete;
+
+  // Starts the reference at the object pose in qpos and clears the warm start.
+  void Reset(const Eigen::VectorXd& qpos);
+
+  // One update from `in`; writes the command and the report. No allocation, no exception.
+  void Compute(const ControlInputs& in, ControlCommand* command);
+
+  const ControlReport& report() const { return report_; }
+  const Plant& plant() const { return plant_; }
+  const ControllerSettings& settings() const { return settings_; }
+  const ContactJacobian& contact_jacobian() const { return jacobian_; }
+  const ForceDistribution& distribution() const { return distribution_; }
+  // The commanded contact forces and tensions of the last update, fbar = fbar_p + E y*.
+  const Eigen::VectorXd& commanded() const { return fbar_; }
+  const Eigen::VectorXd& particular() const { return fbar_p_; }
+  const Eigen::VectorXd& internal_coefficients() const { return y_; }
+  const Eigen::VectorXd& generalized_force() const { return FB_; }
+  // The last update's constrained contact Jacobian J_c (s x nv).
+  const Eigen::MatrixXd& Jc() const { return Jc_; }
+  // The last update's J_c' q' (s).
+  const Eigen::VectorXd& Jdot_qdot() const { return Jdot_qdot_; }
+  int object_body() const { return object_body_; }
+  int object_dof() const { return object_dof_; }
+  int motor_of(int h) const { return motor_[h]; }  // tendon h's motor actuator, or -1
+  const BlockDiagonalLU& hand_jacobian_factor() const { return lu_h_; }
+  double latency() const { return latency_; }
+  // The plant's constants (the scratch data's plugin instances).
+  const ContactModel& contact(int j) const { return *contacts_[j]; }
+  const TendonModel& tendon(int h) const { return *tendons_[h]; }
+
+ private:
+  bool ComputeJdotQdot(const ControlInputs& in);
+  bool ComputeReferenceAccelerations(const ControlInputs& in);  // false: A_h singular
+  void FillBarrierProblem();
+  void CommandMotors(const ControlInputs& in, ControlCommand* command);
+  void Fail(const char* message, ControlCommand* command);
+
+  const mjModel* m_;
+  DataPtr scratch_;  // kinematics for mj_jac; its plugin instances hold the constants below
+  Plant plant_;
+  std::vector<const ContactModel*> contacts_;
+  std::vector<const TendonModel*> tendons_;
+  ControllerSettings settings_;
+  std::unique_ptr<ObjectTrajectory> trajectory_;
+  int nv_, s_, r_, q_;
+  int object_body_ = -1, object_joint_ = -1, object_dof_ = -1, object_qpos_ = -1;
+  std::vector<int> hand_dofs_;   // every dof but the object's, in order
+  std::vector<int> motor_;       // tendon -> actuator id or -1
+  double latency_ = 0.0;
+
+  ContactJacobian jacobian_;
+  ForceDistribution distribution_;
+  BarrierProblem problem_;
+  BarrierOptimizer optimizer_;
+  std::vector<ContactInput> advanced_;  // the contact frames advanced along the motion (J_c' q')
+
+  Eigen::MatrixXd Jc_, Jc2_, A_h_, A_o_, G_, K_, Kt_, Gamma_;
+  Eigen::VectorXd Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_, qvel_ref_h_, FB_, fbar_p_, fbar_, y_;
+  BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
+  ControlReport report_;
+};
+
+}  // namespace biomorph
