@@ -1,5 +1,6 @@
-# bench_plugin: mj_step time of MuJoCo alone and with the plugin, side by side, for a model with
-# the three-finger hand's counts (models/hand3.xml, or a generated one).
+# bench_plugin: mj_step time of MuJoCo alone (the model without its <extension>) and with the
+# plugins, side by side, for a model with the three-finger hand's counts (models/hand3.xml, or a
+# generated one).
 add_executable(bench_plugin plugin_step_bench.cc)
 target_link_libraries(bench_plugin PRIVATE biomorph::plugin benchmark::benchmark)
 target_compile_definitions(bench_plugin PRIVATE BIOMORPH_MODEL_DIR="${BIOMORPH_MODEL_DIR}")

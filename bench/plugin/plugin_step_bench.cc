@@ -1,16 +1,16 @@
-// mj_step time of MuJoCo alone and with the biomorph plugin, side by side in one run, for a
+// mj_step time of MuJoCo alone and with the biomorph plugins, side by side in one run, for a
 // model with the three-finger hand's counts (10 free bodies, 12 contacts, 24 tendons):
-// models/hand3.xml when it exists and attaches, else a hand-like model generated here.
+// models/hand3.xml, or a hand-like model generated here (BIOMORPH_BENCH_GENERATED=1).
 //
-// Both benchmarks step copies of the same recorded states (a plugin trajectory with the motors
-// moving), with manual timing of mj_step alone:
-//  - MuJoCoAlone: no passive callback, and a contact filter that rejects exactly the plugin's
-//    pairs (so MuJoCo does the same collision and constraint work as with the plugin);
-//  - WithPlugin: the plugin's callbacks (ComputePassive + its filter).
-// The summary prints the medians and the plugin's added time as a fraction of MuJoCo's step
+// Both benchmarks step copies of the same recorded states (a trajectory of the model with its
+// plugins, the motors moving; each state set with mj_setState before the timed mj_step):
+//  - MuJoCoAlone: the same model without its <extension> (its owned geom pairs are excluded in
+//    the model itself, so MuJoCo does the same collision and constraint work as with the plugins);
+//  - WithPlugin: the model with its biomorph.contact and biomorph.tendon instances.
+// The summary prints the medians and the plugins' added time as a fraction of MuJoCo's step
 // (the project's budget: at most 1.0).
 //
-//   build-plugin/bench/plugin/bench_plugin --benchmark_repetitions=10
+//   build-plugin/bench/plugin/bench_plugin --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   BIOMORPH_BENCH_GENERATED=1 build-plugin/bench/plugin/bench_plugin   # the generated model
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
@@ -27,13 +27,19 @@
 #include <string>
 #include <vector>
 
-#include "plugin/mujoco/contact_filter.h"
-#include "plugin/mujoco/plugin.h"
+#include "plugin/mujoco/model_loader.h"
+#include "plugin/mujoco/plant.h"
 
 namespace biomorph {
 namespace {
 
 // ---- a generated hand-like model ---------------------------------------------------------
+
+// A biomorph.contact instance between two geoms.
+std::string Contact(const std::string& name, const std::string& geom1, const std::string& geom2) {
+  return "<instance name=\"" + name + "\"><config key=\"geom1\" value=\"" + geom1 + "\"/><config key=\"geom2\" value=\"" +
+         geom2 + "\"/><config key=\"stiffness\" value=\"5e3,0.05\"/><config key=\"damping\" value=\"2,1e-4\"/></instance>";
+}
 
 // Three fingers of three free phalanges stand around a free ball that touches the three
 // fingertips; each finger: palm-p1, p1-p2, p2-p3 sphere-on-sphere rolling contacts and a tip
@@ -41,9 +47,8 @@ namespace {
 std::string GeneratedHand() {
   std::ostringstream x;
   const double r = 0.008, L = 0.03, R_finger = 0.04;
-  x << "<mujoco model=\"generated_hand\"><option timestep=\"1e-4\" gravity=\"0 0 0\"/>"
-    << "<size nuserdata=\"2000\"/><worldbody>";
-  std::ostringstream tendons, custom, actuators;
+  x << "<mujoco model=\"generated_hand\"><option timestep=\"1e-4\" gravity=\"0 0 0\"/><worldbody>";
+  std::ostringstream tendons, contacts, tendon_instances, actuators;
   for (int f = 0; f < 3; ++f) {
     const double a = 2.0 * M_PI * f / 3.0, cx = R_finger * std::cos(a), cy = R_finger * std::sin(a);
     const std::string F = "f" + std::to_string(f);
@@ -71,8 +76,7 @@ std::string GeneratedHand() {
       }
       x << "</body>";
       const std::string g1 = b == 1 ? F + "_palm" : F + "_p" + std::to_string(b - 1) + "_head";
-      custom << "<text name=\"biomorph:contact:" << B << "\" data=\"geom1=" << g1 << " geom2="
-             << B << "_base stiffness=5e3,0.05 damping=2,1e-4\"/>";
+      contacts << Contact(B, g1, B + "_base");
       z += L + 2 * r;
     }
     // Tendons: from the palm's sites to phalanges 1..3 (flexor / extensor pairs) and an
@@ -83,8 +87,9 @@ std::string GeneratedHand() {
       tendons << "<spatial name=\"" << T << "\"><site site=\"" << F << "_palm_s" << palm_site
               << "\"/><site site=\"" << F << "_p" << bone << "_s" << site << "\"/></spatial>";
       actuators << "<general name=\"" << T << "_motor\" tendon=\"" << T << "\" gainprm=\"0\"/>";
-      custom << "<text name=\"biomorph:tendon:" << T << "\" data=\"stiffness=500 preload=1 "
-             << "damping=1 motor=" << T << "_motor\"/>";
+      tendon_instances << "<instance name=\"" << T << "\"><config key=\"stiffness\" value=\"500\"/>"
+                       << "<config key=\"preload\" value=\"1\"/><config key=\"damping\" value=\"1\"/>"
+                       << "<config key=\"motor\" value=\"" << T << "_motor\"/></instance>";
     };
     for (int bone = 1; bone <= 3; ++bone) {
       tendon(0, bone, 0);
@@ -100,24 +105,39 @@ std::string GeneratedHand() {
     << "</body>";
   for (int f = 0; f < 3; ++f) {
     const std::string F = "f" + std::to_string(f);
-    custom << "<text name=\"biomorph:contact:" << F << "_tip\" data=\"geom1=" << F
-           << "_p3_head geom2=object stiffness=5e3,0.05 damping=2,1e-4\"/>";
+    contacts << Contact(F + "_tip", F + "_p3_head", "object");
   }
   x << "</worldbody><tendon>" << tendons.str() << "</tendon><actuator>" << actuators.str()
-    << "</actuator><custom>" << custom.str() << "</custom></mujoco>";
+    << "</actuator><extension><plugin plugin=\"biomorph.contact\">" << contacts.str()
+    << "</plugin><plugin plugin=\"biomorph.tendon\">" << tendon_instances.str() << "</plugin></extension></mujoco>";
   return x.str();
 }
 
 // ---- shared setup ---------------------------------------------------------------------------
 
+// The MJCF text without its comments and its <extension> element: the model for MuJoCo alone.
+std::string WithoutExtension(std::string xml) {
+  for (size_t at = xml.find("<!--"); at != std::string::npos; at = xml.find("<!--", at)) {
+    xml.erase(at, xml.find("-->", at) + 3 - at);
+  }
+  const size_t begin = xml.find("<extension>"), end = xml.find("</extension>");
+  if (begin != std::string::npos && end != std::string::npos) xml.erase(begin, end + 12 - begin);
+  return xml;
+}
+
 struct Setup {
-  ModelPtr model;
+  ModelPtr model;  // with the plugins
+  ModelPtr plain;  // the same without its <extension>
   std::string name;
-  std::vector<mjData*> states;  // recorded along a plugin trajectory
-  mjData* work = nullptr;
+  // Recorded along a trajectory with the plugins: the full integration state, and the same
+  // without the plugins' state (for the plain model).
+  std::vector<std::vector<mjtNum>> states, plain_states;
+  DataPtr work, plain_work;
   int free_bodies = 0, contacts = 0, tendons = 0;
-  std::vector<std::pair<int, int>> owned;
 };
+
+constexpr int kWithPlugin = mjSTATE_INTEGRATION;
+constexpr int kWithoutPlugin = mjSTATE_INTEGRATION & ~mjSTATE_PLUGIN;
 
 Setup* g_setup = nullptr;
 
@@ -130,74 +150,88 @@ ModelPtr TryLoad(const std::string& path) {
   }
 }
 
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 Setup& GetSetup() {
   if (g_setup) return *g_setup;
   g_setup = new Setup;
   Setup& s = *g_setup;
   const std::string hand = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
+  std::string xml;
   if (std::ifstream(hand).good() && !std::getenv("BIOMORPH_BENCH_GENERATED")) {
     s.model = TryLoad(hand);
     s.name = "models/hand3.xml";
+    xml = ReadText(hand);
   }
   if (!s.model) {
     const std::string path = "/tmp/biomorph_bench_generated_hand.xml";
-    std::ofstream(path) << GeneratedHand();
+    xml = GeneratedHand();
+    std::ofstream(path) << xml;
     s.model = TryLoad(path);
     s.name = "generated hand-like model";
   }
   if (!s.model) std::abort();
+  const std::string plain_path = "/tmp/biomorph_bench_plain.xml";
+  std::ofstream(plain_path) << WithoutExtension(xml);
+  s.plain = TryLoad(plain_path);
+  if (!s.plain) std::abort();
   const mjModel* m = s.model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const mjModel* p = s.plain.get();
+  if (p->nq != m->nq || p->nv != m->nv || p->nu != m->nu || p->nplugin != 0 ||
+      mj_stateSize(p, kWithoutPlugin) != mj_stateSize(m, kWithoutPlugin)) {
+    std::fprintf(stderr, "bench_plugin: the model without <extension> does not match\n");
+    std::abort();
+  }
+  const Plant plant(m);
   for (int j = 0; j < m->njnt; ++j) s.free_bodies += m->jnt_type[j] == mjJNT_FREE;
-  s.contacts = static_cast<int>(p.contacts.size());
-  s.tendons = static_cast<int>(p.tendons.size());
-  s.owned = p.owned_pairs;
+  s.contacts = plant.num_contacts();
+  s.tendons = plant.num_tendons();
   // Record states along a trajectory with the motors moving.
-  mjData* d = mj_makeData(m);
+  DataPtr d = MakeData(m);
+  std::vector<mjtNum> state(mj_stateSize(m, kWithPlugin)), plain_state(mj_stateSize(m, kWithoutPlugin));
   for (int i = 0; i < 4000; ++i) {
     for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 1e-3 * std::sin(3.0 * d->time + a);
-    mj_step(m, d);
-    if (i % 20 == 19) s.states.push_back(mj_copyData(nullptr, m, d));
+    mj_step(m, d.get());
+    if (i % 20 == 19) {
+      mj_getState(m, d.get(), state.data(), kWithPlugin);
+      mj_getState(m, d.get(), plain_state.data(), kWithoutPlugin);
+      s.states.push_back(state);
+      s.plain_states.push_back(plain_state);
+    }
   }
-  mj_deleteData(d);
-  s.work = mj_makeData(m);
+  s.work = MakeData(m);
+  s.plain_work = MakeData(p);
   return s;
 }
 
-int FilterOwnedPairs(const mjModel* m, mjData*, int g1, int g2) {
-  const std::pair<int, int> key(std::min(g1, g2), std::max(g1, g2));
-  for (const auto& pair : g_setup->owned) {
-    if (pair == key) return 1;
-  }
-  return DefaultContactFilter(m, g1, g2);
-}
-
-double StepTime(Setup& s, size_t index) {
-  const mjModel* m = s.model.get();
-  mj_copyData(s.work, m, s.states[index % s.states.size()]);
+// The time of one mj_step from recorded state `index`.
+double StepTime(const mjModel* m, mjData* d, const std::vector<std::vector<mjtNum>>& states, int signature,
+                size_t index) {
+  mj_setState(m, d, states[index % states.size()].data(), signature);
   const auto t0 = std::chrono::steady_clock::now();
-  mj_step(m, s.work);
+  mj_step(m, d);
   const auto t1 = std::chrono::steady_clock::now();
   return std::chrono::duration<double>(t1 - t0).count();
 }
 
 void BM_MuJoCoAlone(benchmark::State& state) {
   Setup& s = GetSetup();
-  mjfGeneric passive = mjcb_passive;
-  mjfConFilt filter = mjcb_contactfilter;
-  mjcb_passive = nullptr;
-  mjcb_contactfilter = &FilterOwnedPairs;
   size_t i = 0;
-  for (auto _ : state) state.SetIterationTime(StepTime(s, i++));
-  mjcb_passive = passive;
-  mjcb_contactfilter = filter;
-  state.SetLabel(s.name);
+  for (auto _ : state) {
+    state.SetIterationTime(StepTime(s.plain.get(), s.plain_work.get(), s.plain_states, kWithoutPlugin, i++));
+  }
+  state.SetLabel(s.name + " without <extension>");
 }
 
 void BM_WithPlugin(benchmark::State& state) {
   Setup& s = GetSetup();
   size_t i = 0;
-  for (auto _ : state) state.SetIterationTime(StepTime(s, i++));
+  for (auto _ : state) state.SetIterationTime(StepTime(s.model.get(), s.work.get(), s.states, kWithPlugin, i++));
   state.counters["contacts"] = s.contacts;
   state.counters["tendons"] = s.tendons;
   state.counters["free_bodies"] = s.free_bodies;
@@ -244,10 +278,10 @@ int main(int argc, char** argv) {
   const double alone = reporter.Get("BM_MuJoCoAlone"), with = reporter.Get("BM_WithPlugin");
   const biomorph::Setup& s = biomorph::GetSetup();
   std::printf("\nmodel: %s (%d free bodies, %d contacts, %d tendons, nv = %d)\n", s.name.c_str(),
-              s.free_bodies, s.contacts, s.tendons, s.model->nv);
+              s.free_bodies, s.contacts, s.tendons, static_cast<int>(s.model->nv));
   std::printf("mj_step %s: MuJoCo alone %.2f us | with plugin %.2f us | plugin adds %.2f us = "
               "%.2f x MuJoCo's step (budget 1.00)\n",
-              reporter.HasMedians() ? "medians" : "(single run; use --benchmark_repetitions=10 "
+              reporter.HasMedians() ? "medians" : "(single run; use --benchmark_repetitions=5 "
                                                   "for medians)",
               alone, with, with - alone, (with - alone) / alone);
   benchmark::Shutdown();

@@ -17,8 +17,8 @@
 //    1/2 d^T Kbar d, with d the spring deflections and fbar = -dU/dd):
 //        delta fbar = Kbar Mx [dtheta; dq],   Mx = -[Gbar^T | Gamma_T^T],  Gamma_T = [0 Gamma],
 //    i.e. Mx = [[-G^T, 0], [-T^T, -Gamma^T]] = [[-J_c, 0], [J_t, -Gamma^T]] with J_t = ten_J
-//    stacked (= -T^T). The tendon row is DESIGN.md's [J_t, -Gamma^T] (t = kt (L - L0 - q) + t^:
-//    q > 0 pays out). The contact row is -J_c when G = +J_c^T: DESIGN.md's "J_c" in Mx is the
+//    stacked (= -T^T). The tendon row is [J_t, -Gamma^T] (t = kt (L - L0 - q) + t^:
+//    q > 0 pays out). The contact row is -J_c when G = +J_c^T: the "J_c" of eq. 2.33's Mx is the
 //    Jacobian of the deflection the force resists, which with FB = G f is -G^T (the thesis's own
 //    G = Ad^T B of the force exerted by k on i is minus the Jacobian of k's displacement relative
 //    to i, so its block reads +J_c). With +G^T the "response" would be anti-restoring.

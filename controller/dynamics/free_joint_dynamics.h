@@ -1,4 +1,4 @@
-// The virtual-chain dynamics of one free body (chain_dynamics.h) mapped to MuJoCo 2.2.2's
+// The virtual-chain dynamics of one free body (chain_dynamics.h) mapped to MuJoCo's
 // free-joint coordinates, so that it can stand in for (and be tested against) mj_fullM and
 // qfrc_bias. MuJoCo-free: the caller copies qpos/qvel in (Eigen::Map over d->qpos + jnt_qposadr).
 //

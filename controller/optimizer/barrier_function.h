@@ -6,7 +6,7 @@ namespace biomorph {
 // V(s) = 1 / (2 s^2)          for s < -kappa   (the inverse-square barrier, inside the margin)
 // V(s) = a s^2 + b s + c      for s >= -kappa  (its quadratic extension beyond the margin)
 // with a = 3 / (2 kappa^4), b = 4 / kappa^3, c = 3 / kappa^2. The extraction of the thesis garbled
-// a and b (shared/DESIGN.md section 3); these are the unique values that make V, V' and V''
+// a and b; these are the unique values that make V, V' and V''
 // continuous at s = -kappa:
 //   V(-kappa)   = 1 / (2 kappa^2)  on both sides,
 //   V'(-kappa)  = 1 / kappa^3      (inside: -s^-3; outside: 2 a s + b),

@@ -20,7 +20,8 @@
 //    F's material point at the contact minus that of O's, and w = w_F - w_O, both in C_f axes.
 //  - Torsion T (surfaces/surface.cc) is such that T M alpha' = y . dx/dt, the rate at which the
 //    Gauss frame's x axis turns toward y as the point moves on the surface.
-// With these, eq. 1.45 holds exactly as restated in DESIGN.md section 3:
+// With these, eq. 1.45 holds exactly as follows (the extracted thesis text drops the inverse on
+// K_f + K~_o and the R_psi in alpha_o'; the units show both belong there):
 //   alpha_f' = M_f^-1 (K_f + K~_o)^-1 ([-w_y, w_x] - K~_o [v_x, v_y])
 //   alpha_o' = M_o^-1 R_psi (K_f + K~_o)^-1 ([-w_y, w_x] + K_f [v_x, v_y])
 //   psi'     = w_z + T_f M_f alpha_f' + T_o M_o alpha_o',     K~_o = R_psi K_o R_psi (2x2).

@@ -1,5 +1,6 @@
 #include "plugin/mujoco/config.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -323,13 +324,15 @@ ContactConfig ReadContactConfig(const mjModel* m, int instance) {
   const ConfigElement e = InstanceElement(m, instance, kContactPluginName, kContactKeys);
   const char* name = mj_id2name(m, mjOBJ_PLUGIN, instance);
   ContactConfig c = ReadContact(m, e, name ? name : "");
-  // One contact per geom pair.
-  const auto pair = std::minmax(c.side[0].geom, c.side[1].geom);
+  // One contact per geom pair. (Pairs of values, not std::minmax's pair of references, which
+  // would refer to the temporaries of mj_name2id.)
+  auto unordered = [](int a, int b) { return std::pair<int, int>(std::min(a, b), std::max(a, b)); };
+  const std::pair<int, int> pair = unordered(c.side[0].geom, c.side[1].geom);
   for (int j : EarlierInstances(m, instance, kContactPluginName)) {
     const char* g1 = mj_getPluginConfig(m, j, "geom1");
     const char* g2 = mj_getPluginConfig(m, j, "geom2");
     if (!g1 || !g2) continue;
-    const auto other = std::minmax(mj_name2id(m, mjOBJ_GEOM, g1), mj_name2id(m, mjOBJ_GEOM, g2));
+    const std::pair<int, int> other = unordered(mj_name2id(m, mjOBJ_GEOM, g1), mj_name2id(m, mjOBJ_GEOM, g2));
     if (other == pair) {
       const char* other_name = mj_id2name(m, mjOBJ_PLUGIN, j);
       e.Fail("geom2", e.Raw("geom2"), std::string("pairs the same geoms as ") + kContactPluginName + " \"" +

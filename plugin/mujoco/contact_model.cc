@@ -96,19 +96,21 @@ ContactModel BuildContactModel(const mjModel* m, const mjData* d, int instance) 
                                     std::string("has no regular contact point with geom2 at "
                                                 "the initial pose: ") + error.what()));
   }
-  const std::string where = " (alpha1=" + FormatAlpha(found.eta.alpha_f) +
-                            ", alpha2=" + FormatAlpha(found.eta.alpha_o) + ")";
+  // Where, for the messages (formatted only when one is needed).
+  auto where = [&found] {
+    return " (alpha1=" + FormatAlpha(found.eta.alpha_f) + ", alpha2=" + FormatAlpha(found.eta.alpha_o) + ")";
+  };
   if (!(found.gap <= cc.tolerance)) {
     throw ConfigError(ConfigMessage(
         "", element, "tolerance", FormatNumber(cc.tolerance),
         "is exceeded: the two contact points are " + FormatNumber(found.gap) +
-            " m apart at the initial pose" + where + "; move the bodies into contact or give alpha1/alpha2"));
+            " m apart at the initial pose" + where() + "; move the bodies into contact or give alpha1/alpha2"));
   }
   if (!(found.normal_dot <= -std::cos(1e-2))) {
     throw ConfigError(ConfigMessage(
         "", element, "geom2", mj_id2name(m, mjOBJ_GEOM, cc.side[1].geom),
         "does not touch geom1 with opposite normals at the initial pose (n1 . n2 = " +
-            FormatNumber(found.normal_dot) + ")" + where));
+            FormatNumber(found.normal_dot) + ")" + where()));
   }
   for (int s = 0; s < 2; ++s) {
     const Vec2& a = s == 0 ? found.eta.alpha_f : found.eta.alpha_o;
@@ -130,7 +132,7 @@ ContactModel BuildContactModel(const mjModel* m, const mjData* d, int instance) 
         std::string(status == ContactKinematicsStatus::kSingularRelativeCurvature
                         ? "has a singular relative curvature K1 + K~2"
                         : std::string("has an unusable contact geometry (") + ToString(status) + ")") +
-        " at the initial contact" + where;
+        " at the initial contact" + where();
     if (rolling && status == ContactKinematicsStatus::kSingularRelativeCurvature) {
       problem += "; a 1-DoF (hinge) contact needs type=hinge";
     }

@@ -185,7 +185,7 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);
     if (!inside_f || !inside_o) status = ContactStatus::kOutOfDomain;
   } else if (dt > 0.0) {
-    // Semi-implicit advance (passive.h): rate at the previous coordinates, current velocities.
+    // Semi-implicit advance (contact_plugin.h): rate at the previous coordinates, current velocities.
     const SurfaceGeometry gf = ci.surface[0]->Geometry(eta.alpha_f);
     const SurfaceGeometry go = ci.surface[1]->Geometry(eta.alpha_o);
     const RigidTransform X_W_Lf = FrameOf(X_W_Sf, gf), X_W_Lo = FrameOf(X_W_So, go);

@@ -26,7 +26,8 @@ inline RigidTransform GeomPose(const mjData* d, int geom) {
 }
 
 // A body's velocity field from MuJoCo's com-based velocity d->cvel = [w; v at the subtree com
-// of the body's root], both in world coordinates (valid after mj_comVel, i.e. in mjcb_passive).
+// of the body's root], both in world coordinates (valid after mj_comVel, i.e. in a passive-force
+// plugin's compute).
 struct BodyMotion {
   Vec3 w = Vec3::Zero();
   Vec3 v_reference = Vec3::Zero();

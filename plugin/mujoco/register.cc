@@ -2,6 +2,7 @@
 // ContactPlugin and TendonPlugin (contact_plugin.h, tendon_plugin.h).
 #include "plugin/mujoco/register.h"
 
+#include <atomic>
 #include <exception>
 #include <iterator>
 #include <string>
@@ -21,6 +22,8 @@
 
 namespace biomorph {
 namespace {
+
+std::atomic<int> g_live_instances{0};
 
 // Reports a failed init: the message goes to mju_warning (which MuJoCo's compiler appends to its
 // error, and the Python bindings raise), then MuJoCo is told with -1.
@@ -58,6 +61,7 @@ mjpPlugin ContactPluginStruct() {
     try {
       InitialPose(m, d);
       d->plugin_data[instance] = reinterpret_cast<uintptr_t>(new ContactPlugin(m, d, instance));
+      ++g_live_instances;
       return 0;
     } catch (const std::exception& e) {
       return InitFailed(e.what());
@@ -66,8 +70,10 @@ mjpPlugin ContactPluginStruct() {
     }
   };
   p.destroy = +[](mjData* d, int instance) {
+    if (!d->plugin_data[instance]) return;
     delete Instance<ContactPlugin>(d, instance);
     d->plugin_data[instance] = 0;
+    --g_live_instances;
   };
   p.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
     if (data) static_cast<ContactPlugin*>(data)->Reset(state);
@@ -100,6 +106,7 @@ mjpPlugin TendonPluginStruct() {
   p.init = +[](const mjModel* m, mjData* d, int instance) {
     try {
       d->plugin_data[instance] = reinterpret_cast<uintptr_t>(new TendonPlugin(m, instance));
+      ++g_live_instances;
       return 0;
     } catch (const std::exception& e) {
       return InitFailed(e.what());
@@ -108,8 +115,10 @@ mjpPlugin TendonPluginStruct() {
     }
   };
   p.destroy = +[](mjData* d, int instance) {
+    if (!d->plugin_data[instance]) return;
     delete Instance<TendonPlugin>(d, instance);
     d->plugin_data[instance] = 0;
+    --g_live_instances;
   };
   p.reset = +[](const mjModel*, mjtNum*, void* data, int) {
     if (data) static_cast<TendonPlugin*>(data)->Reset();
@@ -160,6 +169,8 @@ std::string VersionMismatch(int library, int headers) {
          " headers, but the loaded libmujoco is " + text(library) +
          " (mj_version); rebuild biomorph against this MuJoCo (requirements.txt pins the version)";
 }
+
+int LiveInstances() { return g_live_instances.load(); }
 
 }  // namespace internal
 }  // namespace biomorph

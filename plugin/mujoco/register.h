@@ -30,5 +30,9 @@ namespace internal {
 // biomorph was built against `headers` (mj_version encoding); empty when they are equal.
 std::string VersionMismatch(int library, int headers);
 
+// The number of biomorph.contact and biomorph.tendon instances alive in this process (made by an
+// init, not yet destroyed): one per instance per mjData.
+int LiveInstances();
+
 }  // namespace internal
 }  // namespace biomorph

@@ -8,12 +8,12 @@ namespace biomorph {
 int DrawContact(const mjModel* m, const mjvOption* opt, const ContactModel& model, const ContactOutputs& outputs,
                 mjvScene* scn) {
   int added = 0;
-  const Vec3 offset(opt->offset[0], opt->offset[1], opt->offset[2]);
-  const Vec3 p_W = outputs.p_WC + offset;
+  // World coordinates: mjv_updateScene adds opt->offset to every scene geom, these included.
+  const Vec3& p_W = outputs.p_WC;
   const double meansize = m->stat.meansize;
   if (opt->flags[mjVIS_CONTACTPOINT] && scn->ngeom < scn->maxgeom) {
-    const mjtNum size[3] = {m->vis.scale.contactwidth * meansize, m->vis.scale.contactwidth * meansize,
-                            m->vis.scale.contactheight * meansize};
+    // mjv_initGeom takes a cylinder's (radius, half height), as a model geom's size.
+    const mjtNum size[3] = {m->vis.scale.contactwidth * meansize, m->vis.scale.contactheight * meansize, 0.0};
     const mjtNum pos[3] = {p_W(0), p_W(1), p_W(2)};
     mjtNum mat[9];
     for (int i = 0; i < 3; ++i) {

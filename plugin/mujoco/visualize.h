@@ -6,8 +6,10 @@
 //    m->stat.meansize wide, coloured by how close the force is to its bounds (bound_color.h:
 //    green well inside, red at a bound, magenta outside);
 //  - mjVIS_CONTACTPOINT: a flat cylinder at the origin, across the contact normal, in
-//    m->vis.rgba.contactpoint, m->vis.scale.contactwidth/contactheight * meansize.
-// Geoms are decorations (mjCAT_DECOR), shifted by opt->offset; a full scene drops them.
+//    m->vis.rgba.contactpoint, radius m->vis.scale.contactwidth * meansize, half height
+//    m->vis.scale.contactheight * meansize (MuJoCo's own contact points' sizes).
+// Geoms are decorations (mjCAT_DECOR) in world coordinates (mjv_updateScene shifts every scene
+// geom by opt->offset afterwards, these too); a full scene drops them.
 #pragma once
 
 #include <mujoco/mujoco.h>

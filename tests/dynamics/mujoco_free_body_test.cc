@@ -1,4 +1,4 @@
-// The virtual-chain dynamics (thesis eqs. 2.49-2.61) mapped to MuJoCo 2.2.2's free-joint
+// The virtual-chain dynamics (thesis eqs. 2.49-2.61) mapped to MuJoCo's free-joint
 // coordinates equals MuJoCo's own mass matrix (mj_fullM) and bias force (qfrc_bias: Coriolis,
 // centrifugal and gravity) for several free bodies whose inertial frames are offset and rotated
 // from their body frames (body_ipos, body_iquat), at random states away from the Euler XYZ

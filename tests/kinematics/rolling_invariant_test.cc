@@ -1,4 +1,4 @@
-// The invariant test that settles Montana's sign and frame conventions (DESIGN.md section 3):
+// The invariant test that settles Montana's sign and frame conventions (contact_kinematics.h):
 // drive two bodies through a prescribed relative motion at the contact, integrate the poses
 // together with the contact coordinates, and check that c_f(alpha_f) and c_o(alpha_o) stay
 // coincident in the world, the normals opposite and the tangent frames related by R_psi, with

@@ -1,21 +1,23 @@
-# models/: the default hand (models/hand3.xml) against its specification (issue 4).
+# models/: the default hand (models/hand3.xml) against its specification. The model is compiled by
+# MuJoCo with the plugin library loaded at run time (mj_loadPluginLibrary), and its configuration
+# read back with MuJoCo's mj_getPluginConfig: no adapter code is linked.
 biomorph_add_test(models_hand3_test
   SOURCES hand3_test.cc
   LINK biomorph_core mujoco::mujoco
   LABELS unit)
+target_compile_definitions(models_hand3_test PRIVATE BIOMORPH_PLUGIN_LIBRARY="$<TARGET_FILE:biomorph_plugin>")
+add_dependencies(models_hand3_test biomorph_plugin)
 
-# The hand with the plugin attached: the plugin's reader accepts it and finds the configured
-# coordinates from the pose alone (unit); the passive hand hangs together (scenario).
-if(TARGET biomorph_plugin)
-  biomorph_add_test(models_hand3_plugin_test
-    SOURCES hand3_plugin_test.cc
-    LINK biomorph_plugin
-    LABELS unit)
-  biomorph_add_test(models_hand3_passive_test
-    SOURCES hand3_passive_test.cc
-    LINK biomorph_plugin
-    LABELS scenario)
-endif()
+# The hand with the plugins: the plugin's reader accepts it and finds the configured coordinates
+# from the pose alone (unit); the passive hand hangs together (scenario).
+biomorph_add_test(models_hand3_plugin_test
+  SOURCES hand3_plugin_test.cc
+  LINK biomorph_plugin
+  LABELS unit)
+biomorph_add_test(models_hand3_passive_test
+  SOURCES hand3_passive_test.cc
+  LINK biomorph_plugin
+  LABELS scenario)
 
 # The committed hand3.xml is the output of scripts/make_hand.py (the source of truth), and the
 # parameter table of models/README.md is the script's --table.

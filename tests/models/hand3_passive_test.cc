@@ -10,8 +10,8 @@
 #include <cmath>
 #include <string>
 
-#include "plugin/mujoco/plugin.h"
-#include "plugin/mujoco/query.h"
+#include "plugin/mujoco/model_loader.h"
+#include "plugin/mujoco/plant.h"
 
 namespace biomorph {
 namespace {
@@ -20,7 +20,7 @@ TEST(Hand3PassiveTest, HangsTogetherUnderGravityWithMotorsAtRest) {
   ModelPtr model = LoadModel(std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml");
   const mjModel* m = model.get();
   mjData* d = mj_makeData(m);
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   const int object = mj_name2id(m, mjOBJ_BODY, "object");
   ASSERT_GE(object, 0);
   mj_forward(m, d);
@@ -32,8 +32,8 @@ TEST(Hand3PassiveTest, HangsTogetherUnderGravityWithMotorsAtRest) {
   for (int s = 0; s < steps; ++s) {
     mj_step(m, d);
     for (int i = 0; i < m->nv; ++i) ASSERT_TRUE(std::isfinite(d->qvel[i])) << "step " << s;
-    for (size_t c = 0; c < p.contacts.size(); ++c) {
-      const ContactView v = GetContact(p, d, static_cast<int>(c));
+    for (int c = 0; c < p.num_contacts(); ++c) {
+      const ContactView v = p.contact(d, c);
       worst_deflection = std::max(worst_deflection, v.deflection().head<3>().norm());
     }
     worst_travel = std::max(worst_travel, std::abs(d->xpos[3 * object + 2] - z0));

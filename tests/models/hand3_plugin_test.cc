@@ -1,6 +1,6 @@
-// models/hand3.xml with the plugin attached (plugin/mujoco): its reader accepts the configuration,
-// and the initial pose alone (without the configured alpha1, alpha2, psi) gives the plugin the
-// same contact coordinates the generator computed.
+// models/hand3.xml with the plugins: the plant has the hand's contacts and tendons, and the initial
+// pose alone (without the configured alpha1, alpha2, psi) gives the plugin the same contact
+// coordinates the generator computed.
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
@@ -10,8 +10,8 @@
 #include <sstream>
 #include <string>
 
-#include "plugin/mujoco/plugin.h"
-#include "plugin/mujoco/query.h"
+#include "plugin/mujoco/model_loader.h"
+#include "plugin/mujoco/plant.h"
 
 namespace biomorph {
 namespace {
@@ -24,40 +24,40 @@ std::string WriteModelWithoutCoordinates() {
   std::stringstream text;
   text << in.rdbuf();
   const std::string stripped =
-      std::regex_replace(text.str(), std::regex(R"( (alpha1|alpha2|psi)=[^ "]+)"), "");
-  EXPECT_EQ(stripped.find("psi="), std::string::npos);
+      std::regex_replace(text.str(), std::regex(R"re(<config key="(alpha1|alpha2|psi)" value="[^"]*"/>)re"), "");
+  EXPECT_EQ(stripped.find("\"psi\""), std::string::npos);
+  EXPECT_NE(text.str().find("\"psi\""), std::string::npos);
   const std::string path = ::testing::TempDir() + "hand3_without_coordinates.xml";
   std::ofstream out(path);
   out << stripped;
   return path;
 }
 
-TEST(Hand3PluginTest, ThePluginReadsTheHand) {
+TEST(Hand3PluginTest, ThePlantHasTheHandsContactsAndTendons) {
   ModelPtr model = LoadModel(ModelPath());
-  const PluginInstance* instance = FindInstance(model.get());
-  ASSERT_NE(instance, nullptr);
-  EXPECT_EQ(instance->contacts.size(), 12u);
-  EXPECT_EQ(instance->tendons.size(), 24u);
-  for (const char* name : {"f1_mcp", "f2_pip", "f3_dip", "f1_tip"}) EXPECT_GE(instance->ContactIndex(name), 0);
+  const Plant plant(model.get());
+  EXPECT_EQ(plant.num_contacts(), 12);
+  EXPECT_EQ(plant.num_tendons(), 24);
+  for (const char* name : {"f1_mcp", "f2_pip", "f3_dip", "f1_tip"}) EXPECT_GE(plant.ContactIndex(name), 0) << name;
   for (const char* name : {"f1_mcp_palmar", "f2_pip_extensor", "f3_dip_flexor"}) {
-    EXPECT_GE(instance->TendonIndex(name), 0);
+    EXPECT_GE(plant.TendonIndex(name), 0) << name;
   }
 }
 
 TEST(Hand3PluginTest, ThePoseAloneGivesTheConfiguredCoordinates) {
   ModelPtr configured = LoadModel(ModelPath());
   ModelPtr from_pose = LoadModel(WriteModelWithoutCoordinates());
-  mjData* d1 = mj_makeData(configured.get());
-  mjData* d2 = mj_makeData(from_pose.get());
-  mj_forward(configured.get(), d1);
-  mj_forward(from_pose.get(), d2);
-  const PluginInstance& p1 = *FindInstance(configured.get());
-  const PluginInstance& p2 = *FindInstance(from_pose.get());
-  ASSERT_EQ(p1.contacts.size(), p2.contacts.size());
-  for (size_t i = 0; i < p1.contacts.size(); ++i) {
-    const ContactView a = GetContact(p1, d1, static_cast<int>(i));
-    const ContactView b = GetContact(p2, d2, static_cast<int>(i));
+  DataPtr d1 = MakeData(configured.get());
+  DataPtr d2 = MakeData(from_pose.get());
+  mj_forward(configured.get(), d1.get());
+  mj_forward(from_pose.get(), d2.get());
+  const Plant p1(configured.get()), p2(from_pose.get());
+  ASSERT_EQ(p1.num_contacts(), p2.num_contacts());
+  for (int i = 0; i < p1.num_contacts(); ++i) {
+    const ContactView a = p1.contact(d1.get(), i);
+    const ContactView b = p2.contact(d2.get(), i);
     ASSERT_EQ(a.name(), b.name());
+    EXPECT_FALSE(b.constants->config.has_psi);
     // The same contact point and normal.
     EXPECT_LT((a.origin() - b.origin()).norm(), 1e-9) << a.name();
     EXPECT_LT((a.rotation().col(2) - b.rotation().col(2)).norm(), 1e-9) << a.name();
@@ -74,8 +74,6 @@ TEST(Hand3PluginTest, ThePoseAloneGivesTheConfiguredCoordinates) {
     EXPECT_LT(a.deflection().norm(), 1e-9) << a.name();
     EXPECT_LT(b.deflection().norm(), 1e-9) << b.name();
   }
-  mj_deleteData(d1);
-  mj_deleteData(d2);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
-# The virtual-spring contact and elastic-tendon laws, and the MuJoCo 2.2.2 adapter (issue 3).
-# Test-only models live in tests/plugin/models (BIOMORPH_PLUGIN_TEST_MODEL_DIR); the scenes are
-# the repository's models/ (BIOMORPH_MODEL_DIR).
+# The virtual-spring contact and elastic-tendon laws, and the MuJoCo engine plugins biomorph.contact
+# and biomorph.tendon. Test-only models live in tests/plugin/models (BIOMORPH_PLUGIN_TEST_MODEL_DIR);
+# the scenes are the repository's models/ (BIOMORPH_MODEL_DIR).
+find_package(Threads REQUIRED)
+
 function(biomorph_plugin_test name)
   biomorph_add_test(${name} ${ARGN})
   target_compile_definitions(${name} PRIVATE
@@ -10,13 +12,35 @@ endfunction()
 biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_tendon_test.cc
                      LINK biomorph_core LABELS unit)
 biomorph_plugin_test(plugin_config_test SOURCES config_test.cc LINK biomorph_plugin LABELS unit)
-biomorph_plugin_test(plugin_callbacks_test SOURCES callbacks_test.cc contact_filter_test.cc
+biomorph_plugin_test(plugin_registration_test SOURCES registration_test.cc collision_check_test.cc
                      LINK biomorph_plugin LABELS unit)
-biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc
-                     contact_options_test.cc
+biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc contact_options_test.cc
+                     visualize_test.cc
                      LINK biomorph_plugin LABELS unit)
+biomorph_plugin_test(plugin_threads_test SOURCES threads_test.cc LINK biomorph_plugin Threads::Threads LABELS unit)
 biomorph_plugin_test(plugin_allocation_test SOURCES allocation_test.cc
                      LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_scenario_test SOURCES sphere_rolling_test.cc static_equilibrium_test.cc
                      rolling_hinge_test.cc tendon_test.cc energy_test.cc
                      LINK biomorph_plugin LABELS scenario)
+
+# Plain MuJoCo loads the plugin: a program that links only MuJoCo (not biomorph) loads the built
+# library with mj_loadPluginLibrary and simulates models/hand3.xml.
+biomorph_plugin_test(plugin_plain_mujoco_test SOURCES plain_mujoco_test.cc LINK mujoco::mujoco LABELS scenario)
+target_compile_definitions(plugin_plain_mujoco_test PRIVATE
+  BIOMORPH_PLUGIN_LIBRARY="$<TARGET_FILE:biomorph_plugin>")
+add_dependencies(plugin_plain_mujoco_test biomorph_plugin)
+
+# The version check: the plugin's own sources built as a library that expects MuJoCo 0.0.1
+# (BIOMORPH_EXPECTED_MUJOCO_VERSION, register.cc), loaded by a MuJoCo-only program, must refuse
+# to register. Built for this test only, never installed.
+get_target_property(biomorph_plugin_sources biomorph_plugin SOURCES)
+add_library(biomorph_plugin_expecting_other_mujoco MODULE ${biomorph_plugin_sources})
+biomorph_target_includes(biomorph_plugin_expecting_other_mujoco)
+target_link_libraries(biomorph_plugin_expecting_other_mujoco PRIVATE biomorph_core mujoco::mujoco)
+target_compile_definitions(biomorph_plugin_expecting_other_mujoco PRIVATE BIOMORPH_EXPECTED_MUJOCO_VERSION=1)
+biomorph_plugin_test(plugin_version_refusal_test SOURCES version_refusal_test.cc LINK mujoco::mujoco LABELS unit)
+target_compile_definitions(plugin_version_refusal_test PRIVATE
+  BIOMORPH_OTHER_VERSION_LIBRARY="$<TARGET_FILE:biomorph_plugin_expecting_other_mujoco>"
+  BIOMORPH_PLUGIN_LIBRARY="$<TARGET_FILE:biomorph_plugin>")
+add_dependencies(plugin_version_refusal_test biomorph_plugin_expecting_other_mujoco biomorph_plugin)

@@ -1,105 +1,128 @@
-// No heap allocation after Attach: this executable replaces the global operator new to count
-// calls, then steps attached models (passive callback, contact filter, queries).
-#include <atomic>
-#include <cstdlib>
-#include <fstream>
-#include <new>
-#include <sstream>
+// No heap allocation per step: this executable counts every malloc / calloc / realloc of the
+// process (tests/malloc_counter.h) while it steps models with the plugins, under Euler and RK4,
+// with every contact option (hinge, rolling, unilateral and open, slip, passive_rolling, a body on
+// a joint) and motor-driven tendons, and reads the outputs through the plant's views.
+#include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "tests/malloc_counter.h"
 #include "tests/plugin/plugin_test_util.h"
-
-namespace {
-std::atomic<long> g_news{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  g_news.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace biomorph {
 namespace {
 
-using test::DataPtr;
-using test::MakeData;
+#ifndef BIOMORPH_NO_MALLOC_HOOK
 
-long CountNewsWhileStepping(const std::string& path, int integrator, double toss = 0.0) {
+// Allocations while stepping `path` 500 times after a first step (toss: an upward velocity given
+// to the last free body after it, to open a unilateral contact).
+long CountAllocationsWhileStepping(const std::string& path, int integrator, double toss = 0.0) {
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   m->opt.integrator = integrator;
-  const PluginInstance& p = *FindInstance(m);
+  const Plant plant(m);
   DataPtr d = MakeData(m);
-  mj_step(m, d.get());  // first step initialises the state
-  d->qvel[m->nv - 4] += toss;  // a free body's z velocity: separate a unilateral contact
-  const long before = g_news.load();
+  mj_step(m, d.get());  // the first evaluation seats the anchors
+  d->qvel[m->nv - 4] += toss;
   double sink = 0.0;
+  g_allocations = 0;
+  g_counting = true;
   for (int i = 0; i < 500; ++i) {
     for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 1e-3 * std::sin(1e-2 * i + a);
     mj_step(m, d.get());
-    for (size_t k = 0; k < p.contacts.size(); ++k) {
-      sink += GetContact(p, d.get(), static_cast<int>(k)).force()(2);
-    }
-    for (size_t j = 0; j < p.tendons.size(); ++j) {
-      sink += GetTendon(p, d.get(), static_cast<int>(j)).tension();
-    }
-    sink += PotentialEnergy(p, d.get());
+    for (int k = 0; k < plant.num_contacts(); ++k) sink += plant.contact(d.get(), k).force()(2);
+    for (int j = 0; j < plant.num_tendons(); ++j) sink += plant.tendon(d.get(), j).tension();
+    sink += plant.PotentialEnergy(d.get());
   }
-  const long news = g_news.load() - before;
+  g_counting = false;
   EXPECT_TRUE(std::isfinite(sink));
-  return news;
+  return g_allocations.load();
 }
 
-TEST(PluginAllocation, NoOperatorNewWhileStepping) {
-  std::vector<std::string> models = {test::ModelPath("rolling_hinge.xml"),
-                                     test::ModelPath("saddle_joint.xml"),
-                                     test::ModelPath("sphere_plane.xml")};
-  if (std::ifstream(test::ModelPath("hand3.xml")).good()) {
-    models.push_back(test::ModelPath("hand3.xml"));
-  }
-  for (const std::string& path : models) {
-    for (int integrator : {mjINT_EULER, mjINT_RK4}) {
-      EXPECT_EQ(CountNewsWhileStepping(path, integrator), 0) << path << " integrator " << integrator;
-    }
-  }
+struct AllocationCase {
+  const char* sentence;
+  std::string path;
+  double toss = 0.0;
+};
+
+std::string BouncingBall(const std::string& file, const std::string& configs) {
+  return test::WriteModel(file, test::Substitute(test::ReadFile(test::TestModelPath("bouncing_ball.xml")), "@SLIP@", configs));
 }
 
-TEST(PluginAllocation, NoOperatorNewWhileAUnilateralContactIsOpen) {
-  // The ball is tossed: while in the air its anchors are re-seated by the contact search.
-  std::ifstream in(std::string(BIOMORPH_PLUGIN_TEST_MODEL_DIR) + "/bouncing_ball.xml");
-  std::stringstream xml;
-  xml << in.rdbuf();
-  const std::string path = test::WriteModel(
-      "bouncing_ball_alloc.xml", test::Substitute(xml.str(), "@SLIP@", "slip=true friction=0.3"));
-  EXPECT_EQ(CountNewsWhileStepping(path, mjINT_EULER, 0.3), 0);
-}
-
-TEST(PluginAllocation, NoOperatorNewWithPassiveRolling) {
-  // The saddle pressed by its tendons: the energy projection of the rolling advance runs.
+std::vector<AllocationCase> Cases() {
   int edited = 0;
-  const std::string path =
-      test::WithKeyOnEveryContact("saddle_joint.xml", "passive_rolling=true", "saddle_passive_alloc.xml", &edited);
-  ASSERT_GT(edited, 0);
-  EXPECT_EQ(CountNewsWhileStepping(path, mjINT_EULER), 0);
+  std::vector<AllocationCase> cases = {
+      {"AHingeAndMotorDrivenTendons", test::ModelPath("rolling_hinge.xml")},
+      {"ASaddleHeldByTendons", test::ModelPath("saddle_joint.xml")},
+      {"ABallRollingOnAPlane", test::ModelPath("sphere_plane.xml")},
+      {"AnEllipsoidRocking", test::ModelPath("ellipsoid_plane.xml")},
+      {"ABodyOnAJoint", test::TestModelPath("pendulum_contact.xml")},
+      {"TheHand", test::ModelPath("hand3.xml")},
+      {"AnOpenUnilateralContact", BouncingBall("alloc_unilateral.xml", ""), 0.3},
+      {"AnOpenUnilateralContactThatSlips",
+       BouncingBall("alloc_slip.xml", "<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0.3\"/>"),
+       0.3},
+      {"ASlippingContact",
+       BouncingBall("alloc_slipping.xml", "<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0\"/>")},
+      {"PassiveRolling",
+       test::WithKeyOnEveryContact("saddle_joint.xml", "passive_rolling", "true", "alloc_passive.xml", &edited)},
+      {"PassiveRollingOnTheHinge",
+       test::WithKeyOnEveryContact("rolling_hinge.xml", "passive_rolling", "true", "alloc_passive_hinge.xml", &edited)},
+  };
+  return cases;
 }
 
-TEST(PluginAllocation, CounterSeesAllocations) {  // the replaced operator new is in effect
-  const long before = g_news.load();
-  std::vector<int>* v = new std::vector<int>(100);
-  delete v;
-  EXPECT_GE(g_news.load() - before, 2);
+TEST(PluginAllocation, NoAllocationWhileSteppingWithEuler) {
+  for (const AllocationCase& c : Cases()) {
+    EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_EULER, c.toss), 0) << c.sentence;
+  }
 }
+
+TEST(PluginAllocation, NoAllocationWhileSteppingWithRk4) {
+  for (const AllocationCase& c : Cases()) {
+    EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_RK4, c.toss), 0) << c.sentence;
+  }
+}
+
+// The cases do reach the options they are named after.
+TEST(PluginAllocation, TheOptionCasesReachTheirOptions) {
+  ModelPtr model = LoadModel(BouncingBall("alloc_check_slip.xml",
+                                          "<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0\"/>"));
+  const mjModel* m = model.get();
+  const Plant plant(m);
+  DataPtr d = MakeData(m);
+  d->qvel[0] = 0.1;  // sliding on a frictionless contact
+  bool slipped = false, separated = false;
+  for (int i = 0; i < 100; ++i) {
+    mj_step(m, d.get());
+    slipped = slipped || plant.contact(d.get(), 0).slipping();
+  }
+  d->qvel[m->nv - 4] += 0.3;
+  for (int i = 0; i < 500; ++i) {
+    mj_step(m, d.get());
+    separated = separated || plant.contact(d.get(), 0).separated();
+  }
+  EXPECT_TRUE(slipped);
+  EXPECT_TRUE(separated);
+}
+
+// The counter itself sees allocations (so a zero above means something), also MuJoCo's and the
+// plugins' (mj_makeData builds the instances).
+TEST(PluginAllocation, TheCounterSeesAllocations) {
+  ModelPtr model = LoadModel(test::ModelPath("sphere_plane.xml"));
+  g_allocations = 0;
+  g_counting = true;
+  mjData* d = mj_makeData(model.get());
+  g_counting = false;
+  EXPECT_GE(g_allocations.load(), 2);
+  mj_deleteData(d);
+}
+
+#else
+TEST(PluginAllocation, SkippedUnderASanitizer) { GTEST_SKIP() << "malloc is the sanitizer's"; }
+#endif
 
 }  // namespace
 }  // namespace biomorph

@@ -1,6 +1,7 @@
 // The generalized forces the plugin adds to qfrc_passive are exactly the reported wrenches
 // (equal and opposite, at the reported point) and tendon tensions: recomputed here with
-// MuJoCo's mj_applyFT and ten_J, for free bodies (the plugin's direct path) and for a body on a
+// MuJoCo's mj_applyFT and ten_J on top of MuJoCo's own passive forces (the same state on the
+// scene without its <extension>), for free bodies (the plugin's direct path) and for a body on a
 // hinge joint (the plugin's mj_applyFT path).
 #include <cmath>
 #include <random>
@@ -13,23 +14,11 @@
 namespace biomorph {
 namespace {
 
-using test::DataPtr;
-using test::MakeData;
-
-// qfrc_passive of MuJoCo alone (no plugin callback) at d's state.
-std::vector<double> MuJoCoPassive(const mjModel* m, mjData* d) {
-  mjfGeneric saved = mjcb_passive;
-  mjcb_passive = nullptr;
-  mj_forward(m, d);
-  std::vector<double> q(d->qfrc_passive, d->qfrc_passive + m->nv);
-  mjcb_passive = saved;
-  return q;
-}
-
 void CheckAppliedForces(const std::string& path, int steps) {
   ModelPtr model = LoadModel(path);
+  ModelPtr plain = test::LoadPlain(path, false);
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   DataPtr d = MakeData(m);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -41,11 +30,10 @@ void CheckAppliedForces(const std::string& path, int steps) {
   mj_forward(m, d.get());
   const std::vector<double> plugin(d->qfrc_passive, d->qfrc_passive + m->nv);
 
-  std::vector<double> expected = MuJoCoPassive(m, d.get());
-  mj_forward(m, d.get());  // the plugin's outputs again (same time: no integration)
+  std::vector<double> expected = test::MuJoCoPassive(plain.get(), m, d.get());
   double scale = 0.0;
-  for (size_t k = 0; k < p.contacts.size(); ++k) {
-    const ContactView c = GetContact(p, d.get(), static_cast<int>(k));
+  for (int k = 0; k < p.num_contacts(); ++k) {
+    const ContactView c = p.contact(d.get(), k);
     const Mat3 R = c.rotation();
     const Vec3 F = R * c.force().head<3>(), M = R * c.force().tail<3>();
     scale = std::max(scale, F.norm());
@@ -59,8 +47,8 @@ void CheckAppliedForces(const std::string& path, int steps) {
     }
     mj_applyFT(m, d.get(), f, t, pt, body_f, expected.data());
   }
-  for (size_t j = 0; j < p.tendons.size(); ++j) {
-    const TendonView t = GetTendon(p, d.get(), static_cast<int>(j));
+  for (int j = 0; j < p.num_tendons(); ++j) {
+    const TendonView t = p.tendon(d.get(), j);
     test::AddTendonRow(m, d.get(), t.constants->config.tendon, -t.tension(), &expected);
     scale = std::max(scale, t.tension());
   }
@@ -76,7 +64,7 @@ TEST(PluginAppliedForces, FreeBodiesAndTendons) {
 }
 
 TEST(PluginAppliedForces, JointedBodyThroughMjApplyFT) {
-  CheckAppliedForces(std::string(BIOMORPH_PLUGIN_TEST_MODEL_DIR) + "/pendulum_contact.xml", 300);
+  CheckAppliedForces(test::TestModelPath("pendulum_contact.xml"), 300);
 }
 
 }  // namespace

@@ -1,12 +1,17 @@
-// The MJCF configuration reader and Attach's validation: every bad configuration gives a
-// ConfigError naming the model file, the field and the value; nothing crashes.
+// The instances' configuration as MuJoCo's compiler sees it: a valid model compiles and its
+// instances hold the given (or default) values; every bad key, value, geom, surface or tendon makes
+// mj_loadXML fail with an error that names the instance, the key and the value; keys the plugins do
+// not declare are rejected by MuJoCo's compiler itself.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "plugin/mujoco/config.h"
-#include "plugin/mujoco/plugin.h"
-#include "plugin/mujoco/state_layout.h"
+#include "plugin/mujoco/contact_state.h"
 #include "tests/plugin/plugin_test_util.h"
 
 namespace biomorph {
@@ -16,15 +21,16 @@ using test::Substitute;
 using test::WriteModel;
 
 // A valid model: a sphere on a plane (contact "c"), a string from the world to the sphere's top
-// (tendon "string"), a fixed tendon and two actuators. Placeholders: @NUSERDATA@, @CONTACT@,
-// @TENDONS@, @BALLZ@.
+// (tendon "string"), a fixed tendon and two actuators. No geom collides in MuJoCo (the default
+// class sets contype = conaffinity = 0). Placeholders: @CONTACT@ (the contact's <config>
+// elements), @TENDONS@ (biomorph.tendon instances), @BALLZ@.
 const char* kBase = R"(<mujoco model="config_base">
   <compiler angle="radian"/>
   <option timestep="1e-4"/>
-  <size nuserdata="@NUSERDATA@"/>
+  <default><geom contype="0" conaffinity="0"/></default>
   <worldbody>
     <geom name="floor" type="plane" size="1 1 0.01"/>
-    <geom name="post" type="cylinder" size="0.01 0.05" pos="0.5 0 0.05"/>
+    <body name="pedestal" pos="0.5 0 0.05"><geom name="post" type="cylinder" size="0.01 0.05"/></body>
     <site name="anchor" pos="0 0 0.2"/>
     <body name="ball" pos="0 0 @BALLZ@">
       <freejoint/>
@@ -45,98 +51,136 @@ const char* kBase = R"(<mujoco model="config_base">
     <general name="motor_ok" tendon="string" gainprm="0"/>
     <position name="motor_force" tendon="string" kp="10"/>
   </actuator>
-  <custom>
-    <text name="biomorph:contact:c" data="@CONTACT@"/>
+  <extension>
+    <plugin plugin="biomorph.contact">
+      <instance name="c">@CONTACT@</instance>
+    </plugin>
     @TENDONS@
-  </custom>
+  </extension>
+  <custom><text name="biomorph:controller" data="object=ball"/></custom>
 </mujoco>
 )";
 
 const char* kGoodContact = "geom1=floor geom2=ball stiffness=1e4,0.1";
 
-struct Case {
+// "key=value key=value" (values without spaces) as <config> elements.
+std::string Configs(const std::string& pairs) {
+  std::istringstream in(pairs);
+  std::string token, out;
+  while (in >> token) {
+    const size_t eq = token.find('=');
+    out += "<config key=\"" + token.substr(0, eq) + "\" value=\"" + token.substr(eq + 1) + "\"/>";
+  }
+  return out;
+}
+
+// One biomorph.tendon instance per (name, "key=value ...").
+std::string Tendons(const std::vector<std::pair<std::string, std::string>>& tendons) {
+  if (tendons.empty()) return "";
+  std::string out = "<plugin plugin=\"biomorph.tendon\">";
+  for (const auto& [name, pairs] : tendons) out += "<instance name=\"" + name + "\">" + Configs(pairs) + "</instance>";
+  return out + "</plugin>";
+}
+
+struct Scene {
   std::string contact = kGoodContact;
-  std::string tendons;
-  std::string nuserdata = "200";
+  std::vector<std::pair<std::string, std::string>> tendons;
   std::string ball_z = "0.02";
 };
 
-std::string Build(const Case& c) {
+std::string Build(const Scene& s) {
   std::string xml = kBase;
-  xml = Substitute(xml, "@NUSERDATA@", c.nuserdata);
-  xml = Substitute(xml, "@CONTACT@", c.contact);
-  xml = Substitute(xml, "@TENDONS@", c.tendons);
-  xml = Substitute(xml, "@BALLZ@", c.ball_z);
+  xml = Substitute(xml, "@CONTACT@", Configs(s.contact));
+  xml = Substitute(xml, "@TENDONS@", Tendons(s.tendons));
+  xml = Substitute(xml, "@BALLZ@", s.ball_z);
   return xml;
 }
 
-// Loads the case with the plugin and returns the ConfigError message ("" if none was thrown).
-std::string ErrorOf(const std::string& file, const Case& c) {
-  const std::string path = WriteModel(file, Build(c));
-  try {
-    ModelPtr model = LoadModel(path);
-  } catch (const ConfigError& e) {
-    return e.what();
+// mj_loadXML's error for the scene ("" when it compiles).
+std::string LoadError(const std::string& file, const std::string& xml) {
+  const std::string path = WriteModel(file, xml);
+  char error[4096] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
+  if (m) {
+    mj_deleteModel(m);
+    return "";
   }
-  return "";
+  EXPECT_NE(error[0], '\0') << "mj_loadXML failed without a message";
+  return error;
 }
 
-// The message names the model file, the field and the value.
-void ExpectNames(const std::string& message, const std::string& file, const std::string& field,
-                 const std::string& value) {
-  EXPECT_NE(message.find(file), std::string::npos) << message;
-  EXPECT_NE(message.find(field), std::string::npos) << message;
-  EXPECT_NE(message.find(value), std::string::npos) << message;
-}
+// A compiled valid scene with one mjData, and the plant's view of it.
+struct Loaded {
+  ModelPtr model;
+  DataPtr data;
+  explicit Loaded(const std::string& xml, const std::string& file = "valid.xml")
+      : model(LoadModel(WriteModel(file, xml))), data(MakeData(model.get())) {}
+  Plant plant() const { return Plant(model.get()); }
+  const ContactModel& contact(int k = 0) const { return *plant().contact(data.get(), k).constants; }
+  const TendonModel& tendon(int j = 0) const { return *plant().tendon(data.get(), j).constants; }
+};
 
-TEST(PluginConfig, ValidModelAttaches) {
-  Case c;
-  c.tendons = R"(<text name="biomorph:tendon:string" data="stiffness=100 motor=motor_ok tmax=5"/>)";
-  const std::string path = WriteModel("valid.xml", Build(c));
-  ModelPtr model = LoadModel(path);
-  const PluginInstance* p = FindInstance(model.get());
-  ASSERT_NE(p, nullptr);
-  ASSERT_EQ(p->contacts.size(), 1u);
-  ASSERT_EQ(p->tendons.size(), 1u);
-  EXPECT_EQ(p->ContactIndex("c"), 0);
-  EXPECT_EQ(p->ContactIndex("nope"), -1);
-  EXPECT_EQ(p->TendonIndex("string"), 0);
-  EXPECT_EQ(RequiredUserdata(model.get()), layout::Required(1, 1));
-  EXPECT_EQ(p->userdata_size, 4 + 38 + 4);
-  const ContactConfig& cc = p->contacts[0].config;
+TEST(PluginConfig, AValidModelCompilesWithItsDefaults) {
+  Scene s;
+  s.tendons = {{"string", "stiffness=100 motor=motor_ok tmax=5"}};
+  Loaded l(Build(s));
+  const mjModel* m = l.model.get();
+  const Plant plant = l.plant();
+  ASSERT_EQ(plant.num_contacts(), 1);
+  ASSERT_EQ(plant.num_tendons(), 1);
+  EXPECT_EQ(plant.ContactIndex("c"), 0);
+  EXPECT_EQ(plant.ContactIndex("nope"), -1);
+  EXPECT_EQ(plant.TendonIndex("string"), 0);
+  EXPECT_EQ(plant.TendonIndex("c"), -1);
+  // The state MuJoCo keeps: contact_state::kSize numbers per contact, none per tendon.
+  EXPECT_EQ(m->plugin_statenum[plant.contact_instance(0)], contact_state::kSize);
+  EXPECT_EQ(m->plugin_statenum[plant.tendon_instance(0)], 0);
+  EXPECT_EQ(m->npluginstate, contact_state::kSize);
+  const ContactConfig& cc = l.contact().config;
+  EXPECT_EQ(cc.name, "c");
   EXPECT_EQ(cc.side[0].kind, "plane");
+  EXPECT_EQ(cc.side[0].params, std::vector<double>({1.0, 1.0}));  // the plane's half sizes
   EXPECT_EQ(cc.side[1].kind, "sphere");
   EXPECT_DOUBLE_EQ(cc.side[1].params[0], 0.02);
   EXPECT_DOUBLE_EQ(cc.spring.friction, 1.0);
   EXPECT_EQ(cc.spring.type, ContactType::kRolling);
+  EXPECT_EQ(cc.spring.d_t, 0.0);
+  EXPECT_EQ(cc.spring.preload.norm(), 0.0);
+  EXPECT_EQ(cc.fmin, 0.0);
+  EXPECT_TRUE(std::isinf(cc.fmax));
+  EXPECT_DOUBLE_EQ(cc.tolerance, 1e-4);
   EXPECT_FALSE(cc.spring.unilateral);
   EXPECT_FALSE(cc.spring.slip);
-  EXPECT_EQ(p->tendons[0].config.motor, mj_name2id(model.get(), mjOBJ_ACTUATOR, "motor_ok"));
-  EXPECT_DOUBLE_EQ(p->tendons[0].config.tmax, 5.0);
+  EXPECT_FALSE(cc.passive_rolling);
+  const TendonModel& t = l.tendon();
+  EXPECT_EQ(t.config.tendon, mj_name2id(m, mjOBJ_TENDON, "string"));
+  EXPECT_EQ(t.config.motor, mj_name2id(m, mjOBJ_ACTUATOR, "motor_ok"));
+  EXPECT_DOUBLE_EQ(t.config.tmax, 5.0);
+  EXPECT_EQ(t.config.preload, 0.0);
+  EXPECT_EQ(t.config.damping, 0.0);
   // rest_length=auto: the length at qpos0 (anchor at z = 0.2, top of the ball at z = 0.04).
-  EXPECT_NEAR(p->tendons[0].law.rest_length, 0.16, 1e-12);
+  EXPECT_NEAR(t.law.rest_length, 0.16, 1e-12);
   // The contact point: the bottom of the ball. The ball's frame was not given, so the sphere
   // chart is turned to put that point on its equator (u = 0, v = 0), away from the poles.
-  EXPECT_LT(p->contacts[0].initial_gap, 1e-12);
-  EXPECT_NEAR(p->contacts[0].eta0.alpha_o(0), 0.0, 1e-9);
-  EXPECT_NEAR(p->contacts[0].eta0.alpha_o(1), 0.0, 1e-9);
+  const ContactModel& c = l.contact();
+  EXPECT_LT(c.initial_gap, 1e-12);
+  EXPECT_NEAR(c.eta0.alpha_o(0), 0.0, 1e-9);
+  EXPECT_NEAR(c.eta0.alpha_o(1), 0.0, 1e-9);
   const Mat3 R_G_S = cc.side[1].X_G_S.linear();
   EXPECT_LT((R_G_S.col(0) - Vec3(0, 0, -1)).norm(), 1e-9);  // chart point (0, 0) at the bottom
   EXPECT_NEAR(R_G_S.determinant(), 1.0, 1e-12);
 }
 
-TEST(PluginConfig, AllKeysParse) {
-  Case c;
-  c.contact =
+TEST(PluginConfig, EveryKeyIsRead) {
+  Scene s;
+  s.contact =
       "geom1=floor geom2=ball surface2=sphere params2=0.02 pos2=0,0,0 "
       "quat2=0.5,-0.5,-0.5,-0.5 type=rolling stiffness=1e4,0.1 damping=2,0.001 "
       "preload=0.1,0,0.5,0.01 friction=0.7 fmin=0.1 fmax=20 unilateral=true slip=true "
-      "tolerance=1e-3";
-  c.tendons = R"(<text name="biomorph:tendon:string" data="stiffness=100 rest_length=0.15 preload=0.5 damping=0.2 tmin=0.1 tmax=inf"/>)";
-  const std::string path = WriteModel("all_keys.xml", Build(c));
-  ModelPtr model = LoadModel(path);
-  const PluginInstance& p = *FindInstance(model.get());
-  const ContactConfig& cc = p.contacts[0].config;
+      "passive_rolling=true tolerance=1e-3";
+  s.tendons = {{"string", "stiffness=100 rest_length=0.15 preload=0.5 damping=0.2 tmin=0.1 tmax=inf"}};
+  Loaded l(Build(s), "all_keys.xml");
+  const ContactConfig& cc = l.contact().config;
   EXPECT_DOUBLE_EQ(cc.spring.mu_t, 1e4);
   EXPECT_DOUBLE_EQ(cc.spring.mu_r, 0.1);
   EXPECT_DOUBLE_EQ(cc.spring.d_t, 2.0);
@@ -149,47 +193,61 @@ TEST(PluginConfig, AllKeysParse) {
   EXPECT_DOUBLE_EQ(cc.fmax, 20.0);
   EXPECT_TRUE(cc.spring.unilateral);
   EXPECT_TRUE(cc.spring.slip);
+  EXPECT_TRUE(cc.passive_rolling);
   EXPECT_DOUBLE_EQ(cc.tolerance, 1e-3);
   // quat2 turns the chart's pole axis onto the geom's y axis: the bottom is on the equator.
-  EXPECT_NEAR(p.contacts[0].eta0.alpha_o(1), 0.0, 1e-9);
-  const TendonConfig& t = p.tendons[0].config;
-  EXPECT_DOUBLE_EQ(p.tendons[0].law.rest_length, 0.15);
-  EXPECT_DOUBLE_EQ(t.preload, 0.5);
-  EXPECT_DOUBLE_EQ(t.damping, 0.2);
-  EXPECT_DOUBLE_EQ(t.tmin, 0.1);
-  EXPECT_TRUE(std::isinf(t.tmax));
-  EXPECT_EQ(t.motor, -1);
+  EXPECT_NEAR(l.contact().eta0.alpha_o(1), 0.0, 1e-9);
+  const TendonModel& t = l.tendon();
+  EXPECT_DOUBLE_EQ(t.law.rest_length, 0.15);
+  EXPECT_DOUBLE_EQ(t.config.preload, 0.5);
+  EXPECT_DOUBLE_EQ(t.config.damping, 0.2);
+  EXPECT_DOUBLE_EQ(t.config.tmin, 0.1);
+  EXPECT_TRUE(std::isinf(t.config.tmax));
+  EXPECT_EQ(t.config.motor, -1);
+}
+
+TEST(PluginConfig, GivenInitialCoordinatesAreKept) {
+  Scene s;
+  s.contact = "geom1=floor geom2=ball alpha1=0,0 psi=0.25 stiffness=1e4,0.1";
+  Loaded l(Build(s), "given_coordinates.xml");
+  const ContactModel& c = l.contact();
+  EXPECT_TRUE(c.config.has_alpha[0]);
+  EXPECT_FALSE(c.config.has_alpha[1]);
+  EXPECT_EQ(c.eta0.alpha_f, Vec2(0, 0));
+  EXPECT_EQ(c.eta0.psi, 0.25);
+  EXPECT_LT(c.initial_gap, 1e-12);
 }
 
 TEST(PluginConfig, HingePreloadOrderAndAxis) {
-  Case c;
-  c.contact =
-      "geom1=floor geom2=ball type=hinge hinge_axis=x stiffness=1e4,0.1 preload=1,2,3,4,5 "
-      "tolerance=1e-3";
-  const std::string path = WriteModel("hinge_keys.xml", Build(c));
+  Scene s;
+  s.contact = "geom1=floor geom2=ball type=hinge hinge_axis=x stiffness=1e4,0.1 preload=1,2,3,4,5 tolerance=1e-3";
   // A sphere on a plane has a regular relative curvature: a hinge is allowed (it just blocks more).
-  ModelPtr model = LoadModel(path);
-  const ContactConfig& cc = FindInstance(model.get())->contacts[0].config;
+  Loaded l(Build(s), "hinge_keys.xml");
+  const ContactConfig& cc = l.contact().config;
   EXPECT_EQ(cc.spring.hinge_axis, 0);
   // (f_x, f_y, f_z, m_blocked, m_z): rolling about x blocks the rotation about y.
+  EXPECT_DOUBLE_EQ(cc.spring.preload(0), 1.0);
+  EXPECT_DOUBLE_EQ(cc.spring.preload(1), 2.0);
+  EXPECT_DOUBLE_EQ(cc.spring.preload(2), 3.0);
   EXPECT_DOUBLE_EQ(cc.spring.preload(3), 0.0);
   EXPECT_DOUBLE_EQ(cc.spring.preload(4), 4.0);
   EXPECT_DOUBLE_EQ(cc.spring.preload(5), 5.0);
 }
 
-TEST(PluginConfig, DefaultSurfaceOfASpheroidTurnsItsAxisOntoZ) {
+TEST(PluginConfig, TheDefaultSurfaceOfASpheroidTurnsItsAxisOntoZ) {
   // An ellipsoid geom with sizes (c, a, a): revolution axis x.
   const std::string xml = R"(<mujoco>
-  <size nuserdata="42"/>
   <worldbody>
-    <geom name="floor" type="plane" size="1 1 0.01"/>
+    <geom name="floor" type="plane" size="1 1 0.01" contype="0" conaffinity="0"/>
     <body name="egg" pos="0 0 0.015"><freejoint/>
-      <geom name="egg" type="ellipsoid" size="0.025 0.015 0.015"/></body>
+      <geom name="egg" type="ellipsoid" size="0.025 0.015 0.015" contype="0" conaffinity="0"/></body>
   </worldbody>
-  <custom><text name="biomorph:contact:e" data="geom1=floor geom2=egg stiffness=1e4,0.1"/></custom>
+  <extension><plugin plugin="biomorph.contact"><instance name="e">
+    <config key="geom1" value="floor"/><config key="geom2" value="egg"/><config key="stiffness" value="1e4,0.1"/>
+  </instance></plugin></extension>
 </mujoco>)";
-  ModelPtr model = LoadModel(WriteModel("spheroid_x.xml", xml));
-  const ContactInstance& c = FindInstance(model.get())->contacts[0];
+  Loaded l(xml, "spheroid_x.xml");
+  const ContactModel& c = l.contact();
   EXPECT_EQ(c.config.side[1].kind, "ellipsoid");
   EXPECT_DOUBLE_EQ(c.config.side[1].params[0], 0.015);  // equatorial radius
   EXPECT_DOUBLE_EQ(c.config.side[1].params[1], 0.025);  // polar semi-axis
@@ -198,213 +256,240 @@ TEST(PluginConfig, DefaultSurfaceOfASpheroidTurnsItsAxisOntoZ) {
   EXPECT_LT(c.initial_gap, 1e-9);
 }
 
-// ---- Bad configurations, each with its own test -------------------------------------------
+// ---- Bad configurations: mj_loadXML fails, naming the instance, the key and the value ----------
 
-TEST(PluginConfigError, UnknownGeomName) {
-  Case c;
-  c.contact = "geom1=floor geom2=nosuchgeom stiffness=1e4,0.1";
-  const std::string message = ErrorOf("unknown_geom.xml", c);
-  ExpectNames(message, "unknown_geom.xml", "geom2", "\"nosuchgeom\"");
-  EXPECT_NE(message.find("biomorph:contact:c"), std::string::npos) << message;
+struct BadCase {
+  const char* sentence;  // the test's name
+  Scene scene;
+  const char* instance;  // how the message names the instance
+  const char* key;
+  const char* value;     // as quoted in the message
+  const char* problem;   // a part of the explanation
+};
+
+Scene Contact(const std::string& config) {
+  Scene s;
+  s.contact = config;
+  return s;
+}
+Scene Tendon(const std::string& name, const std::string& config) {
+  Scene s;
+  s.tendons = {{name, config}};
+  return s;
+}
+Scene BallAt(const std::string& z, const std::string& config = kGoodContact) {
+  Scene s = Contact(config);
+  s.ball_z = z;
+  return s;
 }
 
-TEST(PluginConfigError, UnknownTendonName) {
-  Case c;
-  c.tendons = R"(<text name="biomorph:tendon:nosuchtendon" data="stiffness=100"/>)";
-  const std::string message = ErrorOf("unknown_tendon.xml", c);
-  ExpectNames(message, "unknown_tendon.xml", "biomorph:tendon:nosuchtendon", "\"nosuchtendon\"");
-  EXPECT_NE(message.find("not a tendon"), std::string::npos) << message;
+const char* kContact = "biomorph.contact \"c\"";
+
+const BadCase kBadCases[] = {
+    {"UnknownGeom", Contact("geom1=floor geom2=nosuchgeom stiffness=1e4,0.1"), kContact, "geom2", "\"nosuchgeom\"",
+     "is not a geom"},
+    {"MissingGeom", Contact("geom2=ball stiffness=1e4,0.1"), kContact, "geom1", "missing", "name of a geom"},
+    {"UnknownSurfaceKind", Contact("geom1=floor geom2=ball surface2=torus params2=0.02 stiffness=1e4,0.1"), kContact,
+     "surface2", "\"torus\"", "is not a surface kind"},
+    {"MissingStiffness", Contact("geom1=floor geom2=ball damping=1,0"), kContact, "stiffness", "missing", "mu_t,mu_r"},
+    {"NegativeStiffness", Contact("geom1=floor geom2=ball stiffness=-3,0.1"), kContact, "stiffness", "\"-3,0.1\"",
+     "must be non-negative"},
+    {"NegativeDamping", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 damping=1,-1"), kContact, "damping",
+     "\"1,-1\"", "must be non-negative"},
+    {"NegativeRadius", Contact("geom1=floor geom2=ball surface2=sphere params2=-0.02 stiffness=1e4,0.1"), kContact,
+     "params2", "\"-0.02\"", "is invalid"},
+    {"ZeroRadius", Contact("geom1=floor geom2=ball surface2=sphere params2=0 stiffness=1e4,0.1"), kContact, "params2",
+     "\"0\"", "is invalid"},
+    {"NotANumber", Contact("geom1=floor geom2=ball stiffness=1e4,abc"), kContact, "stiffness", "\"1e4,abc\"",
+     "is not a number"},
+    {"NaN", Contact("geom1=floor geom2=ball stiffness=1e4,nan"), kContact, "stiffness", "\"1e4,nan\"",
+     "is not a number"},
+    {"InfiniteStiffness", Contact("geom1=floor geom2=ball stiffness=inf,1"), kContact, "stiffness", "\"inf,1\"",
+     "must be finite"},
+    {"ShortVector", Contact("geom1=floor geom2=ball stiffness=1e4"), kContact, "stiffness", "\"1e4\"",
+     "two numbers"},
+    {"BadHingeAxis", Contact("geom1=floor geom2=ball type=hinge hinge_axis=z stiffness=1e4,0.1"), kContact,
+     "hinge_axis", "\"z\"", "must be x or y"},
+    {"BadType", Contact("geom1=floor geom2=ball type=slider stiffness=1e4,0.1"), kContact, "type", "\"slider\"",
+     "must be rolling or hinge"},
+    {"HingeAxisOnARollingContact", Contact("geom1=floor geom2=ball hinge_axis=x stiffness=1e4,0.1"), kContact,
+     "hinge_axis", "\"x\"", "only for type=hinge"},
+    {"BadBool", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 unilateral=yes"), kContact, "unilateral", "\"yes\"",
+     "must be true or false"},
+    {"BadSlip", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 slip=1"), kContact, "slip", "\"1\"",
+     "must be true or false"},
+    {"BadPassiveRolling", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 passive_rolling=on"), kContact,
+     "passive_rolling", "\"on\"", "must be true or false"},
+    {"ShortPreload", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 preload=1,2"), kContact, "preload", "\"1,2\"",
+     "4 numbers"},
+    {"ShortHingePreload", Contact("geom1=floor geom2=ball type=hinge stiffness=1e4,0.1 preload=1,2,3,4"), kContact,
+     "preload", "\"1,2,3,4\"", "5 numbers"},
+    {"ZeroQuaternion", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 quat2=0,0,0,0"), kContact, "quat2",
+     "\"0,0,0,0\"", "non-zero quaternion"},
+    {"ShortPosition", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 pos1=0,0"), kContact, "pos1", "\"0,0\"",
+     "three numbers"},
+    {"NegativeFriction", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 friction=-0.5"), kContact, "friction",
+     "\"-0.5\"", "must be non-negative"},
+    {"FmaxBelowFmin", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 fmin=2 fmax=1"), kContact, "fmax", "\"1\"",
+     "must not be below fmin"},
+    {"ZeroTolerance", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 tolerance=0"), kContact, "tolerance", "\"0\"",
+     "must be positive"},
+    {"ACapsuleHasNoDefaultSurface", Contact("geom1=floor geom2=rod stiffness=1e4,0.1"), kContact, "geom2", "\"rod\"",
+     "has no default surface"},
+    {"TheSameGeomTwice", Contact("geom1=floor geom2=floor stiffness=1e4,0.1"), kContact, "geom2", "\"floor\"",
+     "is the same as geom1"},
+    {"GeomsOfOneBody", Contact("geom1=ball geom2=rod surface2=sphere params2=0.002 stiffness=1e4,0.1"), kContact,
+     "geom2", "\"rod\"", "same body"},
+    {"BothGeomsFixedToTheWorld", Contact("geom1=floor geom2=post stiffness=1e4,0.1"), kContact, "geom2", "\"post\"",
+     "both fixed to the world"},
+    {"ASaddleWithoutParameters", Contact("geom1=floor geom2=ball surface2=saddle stiffness=1e4,0.1"), kContact,
+     "params2", "missing", "saddle parameters"},
+    {"BodiesApartAtTheInitialPose", BallAt("0.03"), kContact, "tolerance", "\"0.0001\"", "0.01 m apart"},
+    {"GivenCoordinatesApartFromTheTouchingPoint",
+     Contact("geom1=floor geom2=ball alpha1=0.1,0 alpha2=0,0 stiffness=1e4,0.1"), kContact, "tolerance",
+     "\"0.0001\"", "m apart"},
+    {"UnknownTendon", Tendon("nosuchtendon", "stiffness=100"), "biomorph.tendon \"nosuchtendon\"", "name",
+     "\"nosuchtendon\"", "is not a tendon"},
+    {"AFixedTendon", Tendon("fixed", "stiffness=100"), "biomorph.tendon \"fixed\"", "name", "\"fixed\"",
+     "fixed tendon"},
+    {"MissingTendonStiffness", Tendon("string", "preload=1"), "biomorph.tendon \"string\"", "stiffness", "missing",
+     "k_t"},
+    {"NegativeTendonStiffness", Tendon("string", "stiffness=-5"), "biomorph.tendon \"string\"", "stiffness", "\"-5\"",
+     "must be non-negative"},
+    {"NonPositiveRestLength", Tendon("string", "stiffness=5 rest_length=0"), "biomorph.tendon \"string\"",
+     "rest_length", "\"0\"", "must be positive or auto"},
+    {"TmaxBelowTmin", Tendon("string", "stiffness=5 tmin=3 tmax=2"), "biomorph.tendon \"string\"", "tmax", "\"2\"",
+     "must not be below tmin"},
+    {"AMotorThatProducesForce", Tendon("string", "stiffness=100 motor=motor_force"), "biomorph.tendon \"string\"",
+     "motor", "\"motor_force\"", "would produce MuJoCo force"},
+    {"UnknownMotor", Tendon("string", "stiffness=100 motor=nosuchmotor"), "biomorph.tendon \"string\"", "motor",
+     "\"nosuchmotor\"", "is not an actuator"},
+};
+
+// How gtest names a case in its output (instead of its bytes).
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.sentence; }
+
+class PluginConfigError : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(PluginConfigError, FailsTheLoadNamingInstanceKeyAndValue) {
+  const BadCase& c = GetParam();
+  const std::string message = LoadError(std::string(c.sentence) + ".xml", Build(c.scene));
+  ASSERT_NE(message, "") << "the model compiled";
+  EXPECT_NE(message.find(c.instance), std::string::npos) << message;
+  EXPECT_NE(message.find(std::string(c.key) + ":"), std::string::npos) << message;
+  EXPECT_NE(message.find(c.value), std::string::npos) << message;
+  EXPECT_NE(message.find(c.problem), std::string::npos) << message;
 }
 
-TEST(PluginConfigError, UnknownSurfaceKind) {
-  Case c;
-  c.contact = "geom1=floor geom2=ball surface2=torus params2=0.02 stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("unknown_surface.xml", c), "unknown_surface.xml", "surface2", "\"torus\"");
-}
+INSTANTIATE_TEST_SUITE_P(BadConfigurations, PluginConfigError, ::testing::ValuesIn(kBadCases),
+                         [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.sentence; });
 
-TEST(PluginConfigError, MissingStiffness) {
-  Case c;
-  c.contact = "geom1=floor geom2=ball damping=1,0";
-  const std::string message = ErrorOf("missing_stiffness.xml", c);
-  ExpectNames(message, "missing_stiffness.xml", "stiffness", "missing");
-}
-
-TEST(PluginConfigError, NegativeStiffness) {
-  Case c;
-  c.contact = "geom1=floor geom2=ball stiffness=-3,0.1";
-  const std::string message = ErrorOf("negative_stiffness.xml", c);
-  ExpectNames(message, "negative_stiffness.xml", "stiffness", "\"-3,0.1\"");
-  EXPECT_NE(message.find("non-negative"), std::string::npos) << message;
-}
-
-TEST(PluginConfigError, MissingTendonStiffness) {
-  Case c;
-  c.tendons = R"(<text name="biomorph:tendon:string" data="preload=1"/>)";
-  ExpectNames(ErrorOf("missing_tendon_stiffness.xml", c), "missing_tendon_stiffness.xml",
-              "stiffness", "missing");
-}
-
-TEST(PluginConfigError, NegativeTendonStiffness) {
-  Case c;
-  c.tendons = R"(<text name="biomorph:tendon:string" data="stiffness=-5"/>)";
-  ExpectNames(ErrorOf("negative_tendon_stiffness.xml", c), "negative_tendon_stiffness.xml",
-              "stiffness", "\"-5\"");
-}
-
-TEST(PluginConfigError, NonPositiveRadius) {
-  Case c;
-  c.contact = "geom1=floor geom2=ball surface2=sphere params2=-0.02 stiffness=1e4,0.1";
-  const std::string message = ErrorOf("negative_radius.xml", c);
-  ExpectNames(message, "negative_radius.xml", "params2", "\"-0.02\"");
-  c.contact = "geom1=floor geom2=ball surface2=sphere params2=0 stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("zero_radius.xml", c), "zero_radius.xml", "params2", "\"0\"");
-}
-
-TEST(PluginConfigError, SingularRelativeCurvatureAtTheInitialContact) {
-  // A cylinder lying on a plane: K1 + K~2 = diag(1/R, 0) is singular; a rolling (2-DoF) contact
-  // cannot use it.
-  const std::string xml = R"(<mujoco>
-  <compiler angle="radian"/>
-  <size nuserdata="42"/>
-  <worldbody>
-    <geom name="floor" type="plane" size="1 1 0.01"/>
-    <body name="roller" pos="0 0 0.01" quat="0.7071067811865476 0.7071067811865476 0 0"><freejoint/>
-      <geom name="roller" type="cylinder" size="0.01 0.02"/></body>
-  </worldbody>
-  <custom><text name="biomorph:contact:roll" data="geom1=floor geom2=roller stiffness=1e4,0.1"/></custom>
-</mujoco>)";
-  const std::string path = WriteModel("singular_curvature.xml", xml);
-  std::string message;
+// The same errors through LoadModel: a ConfigError that adds the file.
+TEST(PluginConfigLoadModel, ABadConfigurationThrowsAConfigErrorNamingTheFile) {
+  const std::string path = WriteModel("negative_stiffness.xml", Build(Contact("geom1=floor geom2=ball stiffness=-3,0.1")));
   try {
     LoadModel(path);
+    FAIL() << "no error";
   } catch (const ConfigError& e) {
-    message = e.what();
+    const std::string message = e.what();
+    EXPECT_NE(message.find("negative_stiffness.xml"), std::string::npos) << message;
+    EXPECT_NE(message.find("biomorph.contact \"c\": stiffness: \"-3,0.1\" must be non-negative"), std::string::npos)
+        << message;
   }
-  ExpectNames(message, "singular_curvature.xml", "type", "\"rolling\"");
-  EXPECT_NE(message.find("singular relative curvature"), std::string::npos) << message;
-  EXPECT_NE(message.find("biomorph:contact:roll"), std::string::npos) << message;
-  // The same pair as a hinge is fine.
-  ModelPtr hinge = LoadModel(WriteModel(
-      "singular_curvature_hinge.xml",
-      Substitute(xml, "stiffness=1e4,0.1", "type=hinge stiffness=1e4,0.1")));
-  EXPECT_NE(FindInstance(hinge.get()), nullptr);
 }
 
-TEST(PluginConfigError, TooLittleNuserdata) {
-  Case c;
-  c.nuserdata = "10";
-  const std::string message = ErrorOf("small_userdata.xml", c);
-  ExpectNames(message, "small_userdata.xml", "nuserdata", "\"10\"");
-  EXPECT_NE(message.find("nuserdata >= " + std::to_string(layout::Required(1, 0))),
-            std::string::npos)
-      << message;
-}
-
-TEST(PluginConfigError, TendonWithoutSites) {
-  Case c;
-  c.tendons = R"(<text name="biomorph:tendon:fixed" data="stiffness=100"/>)";
-  const std::string message = ErrorOf("fixed_tendon.xml", c);
-  ExpectNames(message, "fixed_tendon.xml", "biomorph:tendon:fixed", "\"fixed\"");
-  EXPECT_NE(message.find("sites"), std::string::npos) << message;
-}
-
-TEST(PluginConfigError, MotorThatProducesForce) {
-  Case c;
-  c.tendons = R"(<text name="biomorph:tendon:string" data="stiffness=100 motor=motor_force"/>)";
-  ExpectNames(ErrorOf("motor_force.xml", c), "motor_force.xml", "motor", "\"motor_force\"");
-  c.tendons = R"(<text name="biomorph:tendon:string" data="stiffness=100 motor=nosuchmotor"/>)";
-  ExpectNames(ErrorOf("motor_unknown.xml", c), "motor_unknown.xml", "motor", "\"nosuchmotor\"");
-}
-
-TEST(PluginConfigError, UnknownKeyBadNumberAndBadEnums) {
-  Case c;
-  c.contact = std::string(kGoodContact) + " stifness=3";
-  ExpectNames(ErrorOf("unknown_key.xml", c), "unknown_key.xml", "stifness", "\"3\"");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4,abc";
-  ExpectNames(ErrorOf("bad_number.xml", c), "bad_number.xml", "stiffness", "\"1e4,abc\"");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4,nan";
-  ExpectNames(ErrorOf("nan_number.xml", c), "nan_number.xml", "stiffness", "\"1e4,nan\"");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4";
-  ExpectNames(ErrorOf("short_vector.xml", c), "short_vector.xml", "stiffness", "\"1e4\"");
-  c.contact = "geom1=floor geom2=ball type=hinge hinge_axis=z stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("bad_axis.xml", c), "bad_axis.xml", "hinge_axis", "\"z\"");
-  c.contact = "geom1=floor geom2=ball type=slider stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("bad_type.xml", c), "bad_type.xml", "type", "\"slider\"");
-  c.contact = "geom1=floor geom2=ball hinge_axis=x stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("axis_rolling.xml", c), "axis_rolling.xml", "hinge_axis", "\"x\"");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 unilateral=yes";
-  ExpectNames(ErrorOf("bad_bool.xml", c), "bad_bool.xml", "unilateral", "\"yes\"");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 passive_rolling=on";
-  ExpectNames(ErrorOf("bad_passive.xml", c), "bad_passive.xml", "passive_rolling", "\"on\"");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 stiffness=1,1";
-  ExpectNames(ErrorOf("twice.xml", c), "twice.xml", "stiffness", "twice");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 junk";
-  ExpectNames(ErrorOf("not_pair.xml", c), "not_pair.xml", "junk", "key=value");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 preload=1,2";
-  ExpectNames(ErrorOf("short_preload.xml", c), "short_preload.xml", "preload", "\"1,2\"");
-  c.contact = "geom1=floor geom2=ball stiffness=1e4,0.1 quat2=0,0,0,0";
-  ExpectNames(ErrorOf("zero_quat.xml", c), "zero_quat.xml", "quat2", "\"0,0,0,0\"");
-}
-
-TEST(PluginConfigError, GeomsThatCannotMakeAContact) {
-  Case c;
-  c.contact = "geom1=floor geom2=rod stiffness=1e4,0.1";  // a capsule has no default surface
-  ExpectNames(ErrorOf("capsule.xml", c), "capsule.xml", "geom2", "\"rod\"");
-  c.contact = "geom1=floor geom2=floor stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("same_geom.xml", c), "same_geom.xml", "geom2", "\"floor\"");
-  c.contact = "geom1=ball geom2=rod surface2=sphere params2=0.002 stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("same_body.xml", c), "same_body.xml", "geom2", "\"rod\"");
-  c.contact = "geom1=floor geom2=post stiffness=1e4,0.1";  // both fixed to the world
-  ExpectNames(ErrorOf("both_fixed.xml", c), "both_fixed.xml", "geom2", "\"post\"");
-  c.contact = "geom1=floor geom2=ball surface2=saddle stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("saddle_no_params.xml", c), "saddle_no_params.xml", "params2", "missing");
-}
-
-TEST(PluginConfigError, BodiesNotInContact) {
-  Case c;
-  c.ball_z = "0.03";  // 10 mm above the floor
-  const std::string message = ErrorOf("apart.xml", c);
-  ExpectNames(message, "apart.xml", "tolerance", "\"0.0001\"");
-  EXPECT_NE(message.find("0.01 m apart"), std::string::npos) << message;
-  // Given coordinates far from the touching point are rejected too.
-  Case given;
-  given.contact = "geom1=floor geom2=ball alpha1=0.1,0 alpha2=0,0 stiffness=1e4,0.1";
-  ExpectNames(ErrorOf("given_apart.xml", given), "given_apart.xml", "tolerance", "\"0.0001\"");
-}
-
-TEST(PluginConfigError, MisspeltPluginElement) {
-  Case c;
-  c.tendons = R"(<text name="biomorph:contacts:x" data="stiffness=1"/>)";
-  ExpectNames(ErrorOf("misspelt_element.xml", c), "misspelt_element.xml", "biomorph:contacts:x",
-              "not a plugin element");
-  c.tendons = R"(<text name="biomorph:tendon" data="stiffness=1"/>)";
-  ExpectNames(ErrorOf("nameless_tendon.xml", c), "nameless_tendon.xml", "biomorph:tendon",
-              "not a plugin element");
-  // Other parts' elements are left alone.
-  c.tendons = R"(<text name="biomorph:controller" data="object=ball rate=100"/>)";
-  EXPECT_EQ(ErrorOf("controller_element.xml", c), "");
-}
-
-TEST(PluginConfigError, MuJoCoLoadErrorIsWrapped) {
+TEST(PluginConfigLoadModel, MuJoCosOwnLoadErrorsAreWrapped) {
   const std::string path = WriteModel("broken.xml", "<mujoco><worldbody><geom type=\"nosuch\"/>");
   try {
     LoadModel(path);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("broken.xml"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("MuJoCo"), std::string::npos) << e.what();
   }
   EXPECT_THROW(LoadModel(::testing::TempDir() + "/does_not_exist.xml"), ConfigError);
 }
 
-TEST(PluginConfigError, FailedAttachLeavesNothingInstalled) {
-  mjcb_passive = nullptr;
-  mjcb_contactfilter = nullptr;
-  Case c;
-  c.contact = "geom1=floor geom2=nosuchgeom stiffness=1e4,0.1";
-  EXPECT_NE(ErrorOf("failed_attach.xml", c), "");
-  EXPECT_EQ(mjcb_passive, nullptr);
-  EXPECT_EQ(mjcb_contactfilter, nullptr);
+// Keys the plugins do not declare (their mjpPlugin attributes) are MuJoCo's compiler's error.
+TEST(PluginConfigMuJoCo, AnUndeclaredContactKeyIsRejectedByMuJoCosCompiler) {
+  const std::string message =
+      LoadError("unknown_key.xml", Build(Contact(std::string(kGoodContact) + " stifness=3")));
+  EXPECT_NE(message.find("stifness"), std::string::npos) << message;
+  EXPECT_NE(message.find("biomorph.contact"), std::string::npos) << message;
+}
+
+TEST(PluginConfigMuJoCo, AnUndeclaredTendonKeyIsRejectedByMuJoCosCompiler) {
+  const std::string message = LoadError("unknown_tendon_key.xml", Build(Tendon("string", "stiffness=1 length=2")));
+  EXPECT_NE(message.find("length"), std::string::npos) << message;
+  EXPECT_NE(message.find("biomorph.tendon"), std::string::npos) << message;
+}
+
+TEST(PluginConfigMuJoCo, AKeyGivenTwiceIsRejectedByMuJoCosParser) {
+  const std::string message =
+      LoadError("twice.xml", Build(Contact(std::string(kGoodContact) + " stiffness=1,1")));
+  EXPECT_NE(message.find("stiffness"), std::string::npos) << message;
+}
+
+TEST(PluginConfigMuJoCo, AMisspeltPluginNameIsRejectedByMuJoCosParser) {
+  std::string xml = Substitute(Build(Scene()), "plugin=\"biomorph.contact\"", "plugin=\"biomorph.contacts\"");
+  const std::string message = LoadError("misspelt_plugin.xml", xml);
+  EXPECT_NE(message.find("biomorph.contacts"), std::string::npos) << message;
+  // An instance without a name is MuJoCo's error too.
+  xml = Substitute(Build(Scene()), "<instance name=\"c\">", "<instance>");
+  EXPECT_NE(LoadError("nameless_instance.xml", xml).find("name"), std::string::npos);
+}
+
+TEST(PluginConfigMuJoCo, OtherPartsCustomElementsAreLeftAlone) {
+  // kBase carries the controller's <custom><text name="biomorph:controller">.
+  EXPECT_EQ(LoadError("controller_element.xml", Build(Scene())), "");
+}
+
+// A cylinder lying on a plane: K1 + K~2 = diag(1/R, 0) is singular; a rolling (2-DoF) contact
+// cannot use it, a hinge can.
+TEST(PluginConfigGeometry, ASingularRelativeCurvatureNeedsAHinge) {
+  const std::string xml = R"(<mujoco>
+  <compiler angle="radian"/>
+  <worldbody>
+    <geom name="floor" type="plane" size="1 1 0.01" contype="0" conaffinity="0"/>
+    <body name="roller" pos="0 0 0.01" quat="0.7071067811865476 0.7071067811865476 0 0"><freejoint/>
+      <geom name="roller" type="cylinder" size="0.01 0.02" contype="0" conaffinity="0"/></body>
+  </worldbody>
+  <extension><plugin plugin="biomorph.contact"><instance name="roll">
+    <config key="geom1" value="floor"/><config key="geom2" value="roller"/><config key="stiffness" value="1e4,0.1"/>
+    @TYPE@
+  </instance></plugin></extension>
+</mujoco>)";
+  const std::string message = LoadError("singular_curvature.xml", Substitute(xml, "@TYPE@", ""));
+  EXPECT_NE(message.find("biomorph.contact \"roll\": type: \"rolling\""), std::string::npos) << message;
+  EXPECT_NE(message.find("singular relative curvature"), std::string::npos) << message;
+  EXPECT_NE(message.find("type=hinge"), std::string::npos) << message;
+  EXPECT_EQ(LoadError("singular_curvature_hinge.xml",
+                      Substitute(xml, "@TYPE@", "<config key=\"type\" value=\"hinge\"/>")),
+            "");
+}
+
+// The plugin owns its geom pairs: a pair MuJoCo would collide too is a load error that says how
+// to exclude it, and the same model with the pair excluded compiles.
+TEST(PluginConfigGeometry, AContactWhosePairMuJoCoAlsoCollidesFails) {
+  std::string xml = Substitute(Build(Scene()), "<geom name=\"ball\" type=\"sphere\"",
+                               "<geom name=\"ball\" contype=\"1\" conaffinity=\"1\" type=\"sphere\"");
+  xml = Substitute(xml, "<geom name=\"floor\" type=\"plane\"",
+                   "<geom name=\"floor\" contype=\"1\" conaffinity=\"1\" type=\"plane\"");
+  const std::string message = LoadError("collided.xml", xml);
+  EXPECT_NE(message.find("biomorph.contact \"c\": geom2: \"ball\""), std::string::npos) << message;
+  EXPECT_NE(message.find("also collided by MuJoCo"), std::string::npos) << message;
+  EXPECT_NE(message.find("<exclude"), std::string::npos) << message;
+  xml = Substitute(xml, "</worldbody>", "</worldbody><contact><exclude body1=\"world\" body2=\"ball\"/></contact>");
+  EXPECT_EQ(LoadError("collided_excluded.xml", xml), "");
+}
+
+TEST(PluginConfigGeometry, TwoContactsOnTheSameGeomPairFail) {
+  std::string xml = Build(Scene());
+  xml = Substitute(xml, "</instance>",
+                   "</instance><instance name=\"again\">" + Configs("geom1=ball geom2=floor stiffness=1,1") +
+                       "</instance>");
+  const std::string message = LoadError("same_pair.xml", xml);
+  EXPECT_NE(message.find("biomorph.contact \"again\": geom2: \"floor\""), std::string::npos) << message;
+  EXPECT_NE(message.find("pairs the same geoms as biomorph.contact \"c\""), std::string::npos) << message;
 }
 
 }  // namespace

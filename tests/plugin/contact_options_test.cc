@@ -3,8 +3,6 @@
 // slides with its tangential force on the cone boundary, `slipping`).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -13,31 +11,27 @@
 namespace biomorph {
 namespace {
 
-using test::DataPtr;
-using test::MakeData;
 
+// tests/plugin/models/bouncing_ball.xml with the given <config> elements in place of @SLIP@.
 std::string BallModel(const std::string& slip) {
-  std::ifstream in(std::string(BIOMORPH_PLUGIN_TEST_MODEL_DIR) + "/bouncing_ball.xml");
-  std::stringstream xml;
-  xml << in.rdbuf();
   return test::WriteModel("bouncing_ball_" + std::to_string(slip.size()) + ".xml",
-                          test::Substitute(xml.str(), "@SLIP@", slip));
+                          test::Substitute(test::ReadFile(test::TestModelPath("bouncing_ball.xml")), "@SLIP@", slip));
 }
 
 TEST(ContactOptions, UnilateralContactSeparatesAndLandsAgain) {
   ModelPtr model = LoadModel(BallModel(""));
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   DataPtr d = MakeData(m);
   for (int i = 0; i < 2000; ++i) mj_step(m, d.get());  // settle
-  EXPECT_NEAR(GetContact(p, d.get(), 0).force()(2), 0.03 * 9.81, 1e-3);
+  EXPECT_NEAR(p.contact(d.get(), 0).force()(2), 0.03 * 9.81, 1e-3);
   d->qvel[2] = 0.3;  // toss: up 4.6 mm, back after 61 ms
   d->qvel[4] = 20.0;  // and spin it about y while in the air
   int separated_steps = 0;
   double highest = 0.0;
   for (int i = 0; i < 3000; ++i) {
     mj_step(m, d.get());
-    const ContactView c = GetContact(p, d.get(), 0);
+    const ContactView c = p.contact(d.get(), 0);
     if (c.separated()) {
       ++separated_steps;
       EXPECT_EQ(c.force().norm(), 0.0);
@@ -53,7 +47,7 @@ TEST(ContactOptions, UnilateralContactSeparatesAndLandsAgain) {
   // where it took off).
   for (int i = 0; i < 5000; ++i) mj_step(m, d.get());
   mj_forward(m, d.get());  // outputs at the present state (mj_step's are from its start)
-  const ContactView c = GetContact(p, d.get(), 0);
+  const ContactView c = p.contact(d.get(), 0);
   EXPECT_FALSE(c.separated());
   EXPECT_NEAR(c.force()(2), 0.03 * 9.81, 1e-3);
   EXPECT_LT(c.deflection().head<2>().norm(), 1e-6);
@@ -62,9 +56,9 @@ TEST(ContactOptions, UnilateralContactSeparatesAndLandsAgain) {
 
 TEST(ContactOptions, SlipKeepsTheTangentialForceOnTheCone) {
   const double mu = 0.2, weight = 0.03 * 9.81;
-  ModelPtr model = LoadModel(BallModel("slip=true friction=0.2"));
+  ModelPtr model = LoadModel(BallModel("<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0.2\"/>"));
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   const int ball = mj_name2id(m, mjOBJ_BODY, "ball");
   DataPtr d = MakeData(m);
   for (int i = 0; i < 2000; ++i) mj_step(m, d.get());
@@ -78,7 +72,7 @@ TEST(ContactOptions, SlipKeepsTheTangentialForceOnTheCone) {
     d->xfrc_applied[6 * ball + 0] = 0.2;      // N along +x
     d->xfrc_applied[6 * ball + 4] = -0.004;   // N m about -y: against the rolling
     mj_step(m, d.get());
-    const ContactView c = GetContact(p, d.get(), 0);
+    const ContactView c = p.contact(d.get(), 0);
     if (c.slipping()) {
       ++slipping_steps;
       EXPECT_NEAR(c.force().head<2>().norm(), mu * c.force()(2), 1e-9);
@@ -93,7 +87,7 @@ TEST(ContactOptions, SlipKeepsTheTangentialForceOnTheCone) {
               0.02 * angle);
   EXPECT_GT(slipping_steps, 2000);
   EXPECT_GT(distance - 0.02 * angle, 0.01);  // it slid, not rolled
-  EXPECT_NEAR(GetContact(p, d.get(), 0).force()(2), weight, 0.02 * weight);
+  EXPECT_NEAR(p.contact(d.get(), 0).force()(2), weight, 0.02 * weight);
 }
 
 }  // namespace

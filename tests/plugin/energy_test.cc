@@ -17,8 +17,6 @@
 // Measured: at most 2.6e-12 of the energy in one step.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -28,14 +26,11 @@
 namespace biomorph {
 namespace {
 
-using test::DataPtr;
-using test::MakeData;
-
-double TotalEnergy(const mjModel* m, mjData* d, const PluginInstance& p) {
+double TotalEnergy(const mjModel* m, mjData* d, const Plant& p) {
   mj_forward(m, d);  // the plugin's potentials and MuJoCo's mass matrix at this state
   mj_energyPos(m, d);
   mj_energyVel(m, d);
-  return d->energy[0] + d->energy[1] + PotentialEnergy(p, d);
+  return d->energy[0] + d->energy[1] + p.PotentialEnergy(d);
 }
 
 // relative_bound: largest allowed one-step rise as a fraction of the energy scale (round-off:
@@ -43,7 +38,7 @@ double TotalEnergy(const mjModel* m, mjData* d, const PluginInstance& p) {
 // The scene `file` with passive_rolling=true on every contact; returns its path.
 std::string WithPassiveRolling(const std::string& file) {
   int edited = 0;
-  const std::string path = test::WithKeyOnEveryContact(file, "passive_rolling=true", "passive_" + file, &edited);
+  const std::string path = test::WithKeyOnEveryContact(file, "passive_rolling", "true", "passive_" + file, &edited);
   EXPECT_GT(edited, 0) << file;
   return path;
 }
@@ -54,7 +49,7 @@ void CheckEnergyNeverRises(const std::string& file, double motor, double seconds
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   m->opt.enableflags |= mjENBL_ENERGY;  // mj_energyPos / mj_energyVel compute only when enabled
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   DataPtr d = MakeData(m);
   for (int a = 0; a < m->nu; ++a) d->ctrl[a] = (a % 2 ? motor : -motor);  // fixed
   // Kick the free body: a roll, a push and a twist.
@@ -73,7 +68,7 @@ void CheckEnergyNeverRises(const std::string& file, double motor, double seconds
     const double next = TotalEnergy(m, d.get(), p);
     max_rise = std::max(max_rise, next - E);
     scale = std::max(scale, std::abs(d->energy[0]) + std::abs(d->energy[1]) +
-                                std::abs(PotentialEnergy(p, d.get())));
+                                std::abs(p.PotentialEnergy(d.get())));
     E = next;
   }
   const double bound = relative_bound * scale;

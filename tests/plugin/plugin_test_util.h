@@ -1,8 +1,10 @@
-// Helpers shared by the plugin tests.
+// Helpers shared by the plugin tests: model paths, MJCF text edits (a key on every contact, the
+// scene without its plugins), and small computations done here independently of the adapter.
 #pragma once
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -12,34 +14,25 @@
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
 
+#include "plugin/mujoco/model_loader.h"
 #include "plugin/mujoco/mujoco_eigen.h"
-#include "plugin/mujoco/plugin.h"
-#include "plugin/mujoco/query.h"
+#include "plugin/mujoco/plant.h"
 
 namespace biomorph::test {
 
-inline std::string ModelPath(const std::string& file) {
-  return std::string(BIOMORPH_MODEL_DIR) + "/" + file;
+// A scene of the repository's models/.
+inline std::string ModelPath(const std::string& file) { return std::string(BIOMORPH_MODEL_DIR) + "/" + file; }
+// A test-only model of tests/plugin/models/.
+inline std::string TestModelPath(const std::string& file) {
+  return std::string(BIOMORPH_PLUGIN_TEST_MODEL_DIR) + "/" + file;
 }
 
-struct DataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using DataPtr = std::unique_ptr<mjData, DataDeleter>;
-
-struct PlainModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-using PlainModelPtr = std::unique_ptr<mjModel, PlainModelDeleter>;
-
-inline DataPtr MakeData(const mjModel* m) { return DataPtr(mj_makeData(m)); }
-
-// Loads a model WITHOUT attaching the plugin (MuJoCo alone).
-inline PlainModelPtr LoadPlain(const std::string& path) {
-  char error[1000] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
-  EXPECT_NE(m, nullptr) << error;
-  return PlainModelPtr(m);
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << "cannot read " << path;
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
 }
 
 // Writes xml to a file in the test's temporary directory; returns its path.
@@ -50,31 +43,77 @@ inline std::string WriteModel(const std::string& file, const std::string& xml) {
   return path;
 }
 
-// The scene `file` (in models/) with `key_value` (e.g. "passive_rolling=true") added to every
-// biomorph:contact element, written to the test's temporary directory as `written`; returns its
-// path and sets *edited to the number of contacts changed.
-inline std::string WithKeyOnEveryContact(const std::string& file, const std::string& key_value,
-                                         const std::string& written, int* edited) {
-  std::ifstream in(ModelPath(file));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string xml = text.str();
-  *edited = 0;
-  for (size_t at = xml.find("biomorph:contact:"); at != std::string::npos; at = xml.find("biomorph:contact:", at + 1)) {
-    const size_t data = xml.find("data=\"", at);
-    if (data == std::string::npos) break;
-    xml.insert(data + 6, key_value + " ");
-    ++*edited;
-  }
-  return WriteModel(written, xml);
-}
-
 // Replaces every occurrence of `key` in `text` by `value`.
 inline std::string Substitute(std::string text, const std::string& key, const std::string& value) {
   for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + value.size())) {
     text.replace(at, key.size(), value);
   }
   return text;
+}
+
+// Adds <config key="key" value="value"/> to every instance of `plugin` in the MJCF text; sets
+// *edited to the number of instances changed.
+inline std::string WithConfigOnEveryInstance(std::string xml, const std::string& plugin, const std::string& key,
+                                             const std::string& value, int* edited) {
+  *edited = 0;
+  const std::string open = "<plugin plugin=\"" + plugin + "\"";
+  for (size_t at = xml.find(open); at != std::string::npos; at = xml.find(open, at + 1)) {
+    const size_t end = xml.find("</plugin>", at);
+    for (size_t instance = xml.find("<instance", at); instance != std::string::npos && instance < end;
+         instance = xml.find("<instance", instance + 1)) {
+      const size_t close = xml.find('>', instance);
+      const std::string config = "<config key=\"" + key + "\" value=\"" + value + "\"/>";
+      xml.insert(close + 1, config);
+      ++*edited;
+    }
+  }
+  return xml;
+}
+
+// The scene `file` (in models/) with <config key value/> added to every biomorph.contact instance,
+// written to the test's temporary directory as `written`; returns its path.
+inline std::string WithKeyOnEveryContact(const std::string& file, const std::string& key, const std::string& value,
+                                         const std::string& written, int* edited) {
+  return WriteModel(written, WithConfigOnEveryInstance(ReadFile(ModelPath(file)), "biomorph.contact", key, value, edited));
+}
+
+// The MJCF text without its comments.
+inline std::string WithoutComments(std::string xml) {
+  for (size_t at = xml.find("<!--"); at != std::string::npos; at = xml.find("<!--", at)) {
+    xml.erase(at, xml.find("-->", at) + 3 - at);
+  }
+  return xml;
+}
+
+// Removes every element <tag ...>...</tag> (or <tag .../>) from the MJCF text (without comments).
+inline std::string WithoutElements(std::string xml, const std::string& tag) {
+  for (size_t at = xml.find("<" + tag); at != std::string::npos; at = xml.find("<" + tag, at)) {
+    const size_t close = xml.find('>', at);
+    size_t end;
+    if (xml[close - 1] == '/') {
+      end = close + 1;
+    } else {
+      end = xml.find("</" + tag + ">", close) + tag.size() + 3;
+    }
+    xml.erase(at, end - at);
+  }
+  return xml;
+}
+
+// The same scene for MuJoCo alone: without its <extension> (the plugin instances) and, when
+// `drop_excludes`, without its <exclude> elements (so MuJoCo collides the pairs the plugin owned).
+inline std::string PlainScene(const std::string& xml, bool drop_excludes) {
+  std::string plain = WithoutElements(WithoutComments(xml), "extension");
+  if (drop_excludes) plain = WithoutElements(plain, "exclude");
+  EXPECT_EQ(plain.find("biomorph."), std::string::npos);
+  return plain;
+}
+
+// Loads the scene at `path` as MuJoCo alone (PlainScene).
+inline ModelPtr LoadPlain(const std::string& path, bool drop_excludes) {
+  const std::string file = path.substr(path.find_last_of('/') + 1);
+  return LoadModel(WriteModel("plain_" + std::string(drop_excludes ? "noexclude_" : "") + file,
+                              PlainScene(ReadFile(path), drop_excludes)));
 }
 
 // Relative rotation vector of body b from orientation R0 (world frame).
@@ -84,18 +123,27 @@ inline Vec3 RotationFrom(const Mat3& R0, const mjData* d, int body) {
   return aa.angle() * aa.axis();
 }
 
-// Generalized force of a tendon tension t computed from MuJoCo's ten_J (dense or sparse):
-// out += scale * ten_J(row)
-inline void AddTendonRow(const mjModel* m, const mjData* d, int tendon, double scale,
-                         std::vector<double>* out) {
-  if (mj_isSparse(m)) {
-    const int adr = d->ten_J_rowadr[tendon];
-    for (int k = 0; k < d->ten_J_rownnz[tendon]; ++k) {
-      (*out)[d->ten_J_colind[adr + k]] += scale * d->ten_J[adr + k];
-    }
-  } else {
-    for (int j = 0; j < m->nv; ++j) (*out)[j] += scale * d->ten_J[tendon * m->nv + j];
-  }
+// out += scale * ten_J(row): MuJoCo's tendon Jacobian (compressed rows) made dense here, with
+// MuJoCo's own conversion.
+inline void AddTendonRow(const mjModel* m, const mjData* d, int tendon, double scale, std::vector<double>* out) {
+  std::vector<mjtNum> dense(static_cast<size_t>(m->ntendon) * m->nv);
+  mju_sparse2dense(dense.data(), d->ten_J, m->ntendon, m->nv, m->ten_J_rownnz, m->ten_J_rowadr, m->ten_J_colind);
+  for (int j = 0; j < m->nv; ++j) (*out)[j] += scale * dense[static_cast<size_t>(tendon) * m->nv + j];
 }
+
+// MuJoCo's own passive forces at d's state (joint springs and damping, ...), without the plugins':
+// the same state evaluated on `plain`, the scene without its <extension>.
+inline std::vector<double> MuJoCoPassive(const mjModel* plain, const mjModel* m, const mjData* d) {
+  DataPtr p = MakeData(plain);
+  mju_copy(p->qpos, d->qpos, m->nq);
+  mju_copy(p->qvel, d->qvel, m->nv);
+  mju_copy(p->ctrl, d->ctrl, m->nu);
+  p->time = d->time;
+  mj_forward(plain, p.get());
+  return std::vector<double>(p->qfrc_passive, p->qfrc_passive + m->nv);
+}
+
+// Bitwise comparison of n numbers.
+inline bool SameBits(const mjtNum* a, const mjtNum* b, int n) { return std::memcmp(a, b, sizeof(mjtNum) * n) == 0; }
 
 }  // namespace biomorph::test

@@ -12,21 +12,18 @@
 namespace biomorph {
 namespace {
 
-using test::DataPtr;
-using test::MakeData;
-
 TEST(RollingHinge, MotorsRotateTheBoneAboutTheRollingAxisOnly) {
   ModelPtr model = LoadModel(test::ModelPath("rolling_hinge.xml"));
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   DataPtr d = MakeData(m);
   const int phalanx = mj_name2id(m, mjOBJ_BODY, "phalanx");
   const int flexor = p.TendonIndex("flexor"), extensor = p.TendonIndex("extensor");
   ASSERT_GE(flexor, 0);
   ASSERT_GE(extensor, 0);
-  const int flexor_motor = p.tendons[flexor].config.motor;
-  const int extensor_motor = p.tendons[extensor].config.motor;
-  const double mu_r = p.contacts[0].config.spring.mu_r;
+  const int flexor_motor = p.tendon(d.get(), flexor).constants->config.motor;
+  const int extensor_motor = p.tendon(d.get(), extensor).constants->config.motor;
+  const double mu_r = p.contact(d.get(), 0).constants->config.spring.mu_r;
   const double axial_offset = 0.003;  // the insertions' offset along the axis (m), see the model
 
   for (int i = 0; i < 1000; ++i) mj_step(m, d.get());  // settle onto the preloads
@@ -49,8 +46,7 @@ TEST(RollingHinge, MotorsRotateTheBoneAboutTheRollingAxisOnly) {
       max_blocked = std::max(max_blocked, std::hypot(r.x(), r.z()));
       max_roll = std::max(max_roll, std::abs(r.y()));
       max_axial = std::max(max_axial, std::abs(d->xpos[3 * phalanx + 1] - x0.y()));
-      const double tensions = GetTendon(p, d.get(), flexor).tension() +
-                              GetTendon(p, d.get(), extensor).tension();
+      const double tensions = p.tendon(d.get(), flexor).tension() + p.tendon(d.get(), extensor).tension();
       bound = std::max(bound, 2.0 * tensions * axial_offset / mu_r);
     }
   };
@@ -73,8 +69,8 @@ TEST(RollingHinge, MotorsRotateTheBoneAboutTheRollingAxisOnly) {
   EXPECT_LT(max_blocked, bound);
   EXPECT_LT(bound, 0.01);          // the stated bound is itself small
   EXPECT_LT(max_axial, 1e-4);      // no sliding along the axis (translations are springs too)
-  const ContactView c = GetContact(p, d.get(), 0);
-  EXPECT_EQ(c.status(), 0);
+  const ContactView c = p.contact(d.get(), 0);
+  EXPECT_EQ(c.status(), ContactStatus::kOk);
   EXPECT_GT(c.force()(2), 0.0);
 }
 

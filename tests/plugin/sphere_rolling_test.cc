@@ -1,11 +1,10 @@
 // A sphere (R = 0.02 m) rolled on a plane by an applied torque for more than 10 revolutions:
 // with the plugin's rolling contact the distance travelled by the centre equals R times the
 // rotation angle to 1e-6 relative (no creep). The same scene on MuJoCo's own condim-6 soft
-// contact is run beside it and its slip printed (not asserted).
+// contact (the file without its <extension> and <exclude>) is run beside it and its slip printed
+// (not asserted).
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -14,9 +13,6 @@
 
 namespace biomorph {
 namespace {
-
-using test::DataPtr;
-using test::MakeData;
 
 struct RollResult {
   double distance = 0.0;  // x travelled by the centre (m)
@@ -62,14 +58,14 @@ TEST(SphereRolling, PassiveRollingCreepsLessThanTheCompressionOverTheRadius) {
   const double R = 0.02;
   int edited = 0;
   const std::string path =
-      test::WithKeyOnEveryContact("sphere_plane.xml", "passive_rolling=true", "sphere_plane_passive.xml", &edited);
+      test::WithKeyOnEveryContact("sphere_plane.xml", "passive_rolling", "true", "sphere_plane_passive.xml", &edited);
   ASSERT_GT(edited, 0);
   ModelPtr model = LoadModel(path);
   DataPtr d = MakeData(model.get());
-  const PluginInstance& p = *FindInstance(model.get());
+  const Plant p(model.get());
   mj_forward(model.get(), d.get());
   const RollResult r = Roll(model.get(), d.get(), 10.5);
-  const double delta = -GetContact(p, d.get(), 0).deflection()(2);  // compression under the ball's weight
+  const double delta = -p.contact(d.get(), 0).deflection()(2);  // compression under the ball's weight
   ASSERT_GT(delta, 0.0);
   const double creep = (R * r.angle - r.distance) / r.distance;
   std::printf("passive_rolling: creep %.3e of the distance, delta / R = %.3e\n", creep, delta / R);
@@ -84,11 +80,11 @@ TEST(SphereRolling, DistanceEqualsRadiusTimesAngleWithoutCreep) {
   const RollResult plugin = Roll(model.get(), d.get(), 10.5);
   ASSERT_GE(plugin.angle, 10.0 * 2.0 * M_PI);
   const double slip = plugin.distance - R * plugin.angle;
-  const PluginInstance& p = *FindInstance(model.get());
-  const ContactView c = GetContact(p, d.get(), 0);
+  const ContactView c = Plant(model.get()).contact(d.get(), 0);
 
-  // MuJoCo's own contact: the same file loaded without the plugin (condim 6, soft contact).
-  test::PlainModelPtr plain = test::LoadPlain(test::ModelPath("sphere_plane.xml"));
+  // MuJoCo's own contact: the same scene without its <extension> and <exclude> (condim 6, soft
+  // contact).
+  ModelPtr plain = test::LoadPlain(test::ModelPath("sphere_plane.xml"), true);
   DataPtr dp = MakeData(plain.get());
   mj_step(plain.get(), dp.get());  // settle onto MuJoCo's contact a little first
   const RollResult mujoco = Roll(plain.get(), dp.get(), 10.5);
@@ -111,14 +107,14 @@ TEST(SphereRolling, DistanceEqualsRadiusTimesAngleWithoutCreep) {
   // half the normal deflection delta above the sphere's anchor): |dx_t| = d_t w delta / (2 mu_t).
   EXPECT_NEAR(c.deflection()(0), slip, 1e-10);
   // The anchor on the sphere is its lowest point (C_o's normal exactly opposite the plane's):
-  // eta is integrated with the velocities MuJoCo integrates the pose with (passive.h). A rate
+  // eta is integrated with the velocities MuJoCo integrates the pose with (contact_plugin.h). A rate
   // lagging one step would leave both anchors R h w behind the true contact point.
   EXPECT_LT(c.deflection().segment<2>(3).norm(), 1e-9);
   EXPECT_LT(std::abs(c.deflection()(1)), 1e-12);
   const double w = d->qvel[4], delta = -c.deflection()(2);
   EXPECT_NEAR(std::abs(slip), 2.0 * w * delta / (2.0 * 1e4), 0.05 * std::abs(slip));
   EXPECT_NEAR(c.force()(2), 0.03 * 9.81, 1e-3);
-  EXPECT_EQ(c.status(), 0);
+  EXPECT_EQ(c.status(), ContactStatus::kOk);
 }
 
 }  // namespace

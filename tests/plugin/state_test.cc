@@ -1,77 +1,173 @@
-// The state in d->userdata: copy and reset, integration once per unit of simulated time,
-// Euler and RK4 agreeing as the step shrinks, re-initialisation from a pose.
+// The contacts' state in d->plugin_state, as MuJoCo handles it: mj_copyData, mj_getState /
+// mj_setState(mjSTATE_FULLPHYSICS), mj_resetData and mj_resetDataKeyframe give bitwise the same
+// continuations; the anchors are seated at the pose of a reset (a keyframe's springs are relaxed);
+// the coordinates are integrated once per unit of simulated time (a repeated mj_forward, RK4's
+// stages); Euler and RK4 agree as the step shrinks; ReseatContacts for a pose set by hand.
 #include <cmath>
 #include <cstring>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "plugin/mujoco/state_layout.h"
+#include "plugin/mujoco/contact_state.h"
 #include "tests/plugin/plugin_test_util.h"
 
 namespace biomorph {
 namespace {
 
-using test::DataPtr;
-using test::MakeData;
 using test::ModelPath;
+using test::SameBits;
 
-void DriveHinge(const mjModel* m, mjData* d) {
+namespace cs = contact_state;
+
+void DriveHinge(mjData* d) {
   const double q = 0.002 * std::sin(20.0 * d->time);
   d->ctrl[0] = -q;
   d->ctrl[1] = q;
-  (void)m;
 }
 
-bool Identical(const mjModel* m, const mjData* a, const mjData* b) {
-  return a->time == b->time &&
-         std::memcmp(a->qpos, b->qpos, sizeof(mjtNum) * m->nq) == 0 &&
-         std::memcmp(a->qvel, b->qvel, sizeof(mjtNum) * m->nv) == 0 &&
-         std::memcmp(a->qfrc_passive, b->qfrc_passive, sizeof(mjtNum) * m->nv) == 0 &&
-         std::memcmp(a->userdata, b->userdata, sizeof(mjtNum) * m->nuserdata) == 0;
+void StepHinge(const mjModel* m, mjData* d, int steps) {
+  for (int i = 0; i < steps; ++i) {
+    DriveHinge(d);
+    mj_step(m, d);
+  }
 }
 
-TEST(PluginState, CopiesStayBitIdentical) {
+// Bitwise equality of what the next steps depend on and of the last step's passive forces.
+::testing::AssertionResult Identical(const mjModel* m, const mjData* a, const mjData* b) {
+  if (a->time != b->time) return ::testing::AssertionFailure() << "time " << a->time << " vs " << b->time;
+  if (!SameBits(a->qpos, b->qpos, m->nq)) return ::testing::AssertionFailure() << "qpos differs";
+  if (!SameBits(a->qvel, b->qvel, m->nv)) return ::testing::AssertionFailure() << "qvel differs";
+  if (!SameBits(a->qfrc_passive, b->qfrc_passive, m->nv)) return ::testing::AssertionFailure() << "qfrc_passive differs";
+  if (!SameBits(a->plugin_state, b->plugin_state, m->npluginstate)) {
+    return ::testing::AssertionFailure() << "plugin_state differs";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(PluginState, CopyDataContinuesBitwiseTheSame) {
   ModelPtr model = LoadModel(ModelPath("rolling_hinge.xml"));
   const mjModel* m = model.get();
   DataPtr a = MakeData(m);
-  for (int i = 0; i < 500; ++i) {
-    DriveHinge(m, a.get());
-    mj_step(m, a.get());
-  }
-  DataPtr b(mj_copyData(nullptr, m, a.get()));
+  StepHinge(m, a.get(), 500);
+  DataPtr b(mj_copyData(nullptr, m, a.get()));  // into a new mjData
+  DataPtr c = MakeData(m);
+  mj_copyData(c.get(), m, a.get());  // into an existing one
   EXPECT_TRUE(Identical(m, a.get(), b.get()));
-  for (int i = 0; i < 1500; ++i) {
-    DriveHinge(m, a.get());
-    mj_step(m, a.get());
-    DriveHinge(m, b.get());
-    mj_step(m, b.get());
-  }
+  EXPECT_TRUE(Identical(m, a.get(), c.get()));
+  for (mjData* d : {a.get(), b.get(), c.get()}) StepHinge(m, d, 1500);
   EXPECT_TRUE(Identical(m, a.get(), b.get()));
-  // The copy did carry the contact coordinates: they moved since the copy was made.
-  EXPECT_GT(std::abs(a->userdata[layout::ContactOffset(0) + layout::kEta]), 0.0);
+  EXPECT_TRUE(Identical(m, a.get(), c.get()));
+  // The copy did carry the contact coordinates: they have moved from their initial values.
+  const Plant plant(m);
+  EXPECT_NE(plant.contact(a.get(), 0).coordinates().alpha_f, plant.contact(a.get(), 0).constants->eta0.alpha_f);
+}
+
+TEST(PluginState, GetStateAndSetStateOfFullPhysicsContinueBitwiseTheSame) {
+  ModelPtr model = LoadModel(ModelPath("rolling_hinge.xml"));
+  const mjModel* m = model.get();
+  DataPtr a = MakeData(m);
+  StepHinge(m, a.get(), 700);
+  const int size = mj_stateSize(m, mjSTATE_FULLPHYSICS);
+  std::vector<mjtNum> state(size);
+  mj_getState(m, a.get(), state.data(), mjSTATE_FULLPHYSICS);
+  DataPtr b = MakeData(m);
+  StepHinge(m, b.get(), 123);  // b is elsewhere; setState brings it back
+  mj_setState(m, b.get(), state.data(), mjSTATE_FULLPHYSICS);
+  // Without the plugin's state the continuation differs (the anchors are seated anew): the
+  // comparison below can fail.
+  DataPtr without = MakeData(m);
+  const int partial = mjSTATE_FULLPHYSICS & ~mjSTATE_PLUGIN;
+  std::vector<mjtNum> state_without(mj_stateSize(m, partial));
+  mj_getState(m, a.get(), state_without.data(), partial);
+  mj_setState(m, without.get(), state_without.data(), partial);
+
+  for (mjData* d : {a.get(), b.get(), without.get()}) StepHinge(m, d, 1300);
+  EXPECT_TRUE(Identical(m, a.get(), b.get()));
+  EXPECT_FALSE(SameBits(a->qpos, without->qpos, m->nq));
+  // And the state read back is the state of a.
+  std::vector<mjtNum> again(size), from_b(size);
+  mj_getState(m, a.get(), again.data(), mjSTATE_FULLPHYSICS);
+  mj_getState(m, b.get(), from_b.data(), mjSTATE_FULLPHYSICS);
+  EXPECT_TRUE(SameBits(again.data(), from_b.data(), size));
 }
 
 TEST(PluginState, ResetDataStartsAgainLikeFreshData) {
   ModelPtr model = LoadModel(ModelPath("rolling_hinge.xml"));
   const mjModel* m = model.get();
+  const Plant plant(m);
   DataPtr a = MakeData(m);
-  EXPECT_FALSE(StateInitialized(a.get()));
-  for (int i = 0; i < 700; ++i) {
-    DriveHinge(m, a.get());
-    mj_step(m, a.get());
-  }
-  EXPECT_TRUE(StateInitialized(a.get()));
+  EXPECT_EQ(plant.contact(a.get(), 0).state[cs::kSeated], 0.0);
+  StepHinge(m, a.get(), 700);
+  EXPECT_EQ(plant.contact(a.get(), 0).state[cs::kSeated], 1.0);
   mj_resetData(m, a.get());
-  EXPECT_FALSE(StateInitialized(a.get()));
+  EXPECT_EQ(plant.contact(a.get(), 0).state[cs::kSeated], 0.0);
   DataPtr fresh = MakeData(m);
-  for (int i = 0; i < 1000; ++i) {
-    DriveHinge(m, a.get());
-    mj_step(m, a.get());
-    DriveHinge(m, fresh.get());
-    mj_step(m, fresh.get());
-  }
+  EXPECT_TRUE(SameBits(a->plugin_state, fresh->plugin_state, m->npluginstate));
+  StepHinge(m, a.get(), 1000);
+  StepHinge(m, fresh.get(), 1000);
   EXPECT_TRUE(Identical(m, a.get(), fresh.get()));
+}
+
+// sphere_plane.xml with keyframes: the ball moved along the floor and turned, rolling; and the
+// ball lifted off the floor.
+std::string SphereWithKeyframes() {
+  const std::string xml = test::ReadFile(ModelPath("sphere_plane.xml"));
+  // qpos: x y z, the quaternion (w x y z) of a 0.7 rad turn about z. qvel: rolling along x at
+  // 0.1 m/s, i.e. 5 rad/s about the world's y axis, given in the (turned) body frame.
+  const std::string key =
+      "<keyframe><key name=\"moved\" time=\"0.25\" qpos=\"0.1 -0.05 0.02 " + std::to_string(std::cos(0.35)) +
+      " 0 0 " + std::to_string(std::sin(0.35)) + "\" qvel=\"0.1 0 0 " + std::to_string(5 * std::sin(0.7)) + " " +
+      std::to_string(5 * std::cos(0.7)) + " 0\"/><key name=\"lifted\" qpos=\"0 0 0.05 1 0 0 0\"/></keyframe>";
+  return test::Substitute(xml, "</mujoco>", key + "</mujoco>");
+}
+
+TEST(PluginState, ResetDataKeyframeSeatsTheAnchorsAtTheKeyframePose) {
+  ModelPtr model = LoadModel(test::WriteModel("sphere_keyframes.xml", SphereWithKeyframes()));
+  const mjModel* m = model.get();
+  const Plant plant(m);
+  DataPtr d = MakeData(m);
+  for (int i = 0; i < 300; ++i) mj_step(m, d.get());
+  mj_resetDataKeyframe(m, d.get(), 0);
+  EXPECT_EQ(d->time, 0.25);
+  mj_forward(m, d.get());
+  const ContactView c = plant.contact(d.get(), 0);
+  EXPECT_EQ(c.status(), ContactStatus::kOk);
+  // The plane's anchor under the ball, the spring relaxed.
+  EXPECT_NEAR(c.eta()(0), 0.1, 1e-12);
+  EXPECT_NEAR(c.eta()(1), -0.05, 1e-12);
+  EXPECT_LT(c.deflection().norm(), 1e-12);
+  EXPECT_EQ(c.state[cs::kStamp], 0.25);
+  // The same as a reset with the keyframe's values set by hand.
+  DataPtr e = MakeData(m);
+  mj_resetData(m, e.get());
+  e->time = m->key_time[0];
+  mju_copy(e->qpos, m->key_qpos, m->nq);
+  mju_copy(e->qvel, m->key_qvel, m->nv);
+  for (int i = 0; i < 2000; ++i) {
+    mj_step(m, d.get());
+    mj_step(m, e.get());
+  }
+  EXPECT_TRUE(Identical(m, d.get(), e.get()));
+  // It rolled on from there: the anchor followed the ball.
+  mj_forward(m, d.get());
+  EXPECT_GT(plant.contact(d.get(), 0).eta()(0), 0.1 + 0.01);
+  EXPECT_NEAR(plant.contact(d.get(), 0).eta()(0), d->qpos[0], 1e-5);
+}
+
+TEST(PluginState, AKeyframeWithoutAClosedContactKeepsTheInitialCoordinatesAndSaysSo) {
+  ModelPtr model = LoadModel(test::WriteModel("sphere_keyframes.xml", SphereWithKeyframes()));
+  const mjModel* m = model.get();
+  const Plant plant(m);
+  DataPtr d = MakeData(m);
+  mj_resetDataKeyframe(m, d.get(), 1);  // 30 mm above the floor
+  mj_forward(m, d.get());
+  const ContactView c = plant.contact(d.get(), 0);
+  EXPECT_EQ(c.status(), ContactStatus::kNotSeated);
+  EXPECT_EQ(c.coordinates().alpha_f, c.constants->eta0.alpha_f);
+  EXPECT_EQ(c.coordinates().alpha_o, c.constants->eta0.alpha_o);
+  // The spring (bilateral) pulls the ball down.
+  EXPECT_LT(c.normal_force(), 0.0);
 }
 
 double MaxDifference(const mjtNum* a, const mjtNum* b, int n) {
@@ -86,35 +182,29 @@ TEST(PluginState, ForwardAtTheSameTimeIsIdempotent) {
   ModelPtr model = LoadModel(ModelPath("rolling_hinge.xml"));
   const mjModel* m = model.get();
   DataPtr d = MakeData(m);
-  for (int i = 0; i < 300; ++i) {
-    DriveHinge(m, d.get());
-    mj_step(m, d.get());
-  }
+  StepHinge(m, d.get(), 300);
   mj_forward(m, d.get());
   DataPtr copy(mj_copyData(nullptr, m, d.get()));
   for (int k = 0; k < 3; ++k) mj_forward(m, d.get());
-  const int s = layout::ContactOffset(0);
-  EXPECT_EQ(std::memcmp(d->userdata + s + layout::kEta, copy->userdata + s + layout::kEta,
-                        5 * sizeof(mjtNum)),
-            0);
-  EXPECT_EQ(d->userdata[layout::kHeaderTime], copy->userdata[layout::kHeaderTime]);
-  EXPECT_LT(MaxDifference(d->userdata, copy->userdata, m->nuserdata), 1e-12);
+  EXPECT_TRUE(SameBits(d->plugin_state + cs::kEta, copy->plugin_state + cs::kEta, 5));
+  EXPECT_EQ(d->plugin_state[cs::kStamp], copy->plugin_state[cs::kStamp]);
+  EXPECT_LT(MaxDifference(d->plugin_state, copy->plugin_state, m->npluginstate), 1e-12);
   EXPECT_LT(MaxDifference(d->qfrc_passive, copy->qfrc_passive, m->nv), 1e-12);
   // A forward between steps does what the next step's forward would do: stepping with or
   // without an extra mj_forward gives the same trajectory (to MuJoCo's own round-off).
   DataPtr e(mj_copyData(nullptr, m, d.get()));
   for (int i = 0; i < 200; ++i) {
-    DriveHinge(m, d.get());
+    DriveHinge(d.get());
     mj_step(m, d.get());
     mj_forward(m, d.get());
-    DriveHinge(m, e.get());
+    DriveHinge(e.get());
     mj_step(m, e.get());
   }
   mj_forward(m, e.get());
   EXPECT_EQ(d->time, e->time);
   EXPECT_LT(MaxDifference(d->qpos, e->qpos, m->nq), 1e-12);
-  EXPECT_LT(MaxDifference(d->userdata, e->userdata, m->nuserdata), 1e-9);
-  EXPECT_GT(std::abs(d->userdata[s + layout::kEta] - copy->userdata[s + layout::kEta]), 1e-6);
+  EXPECT_LT(MaxDifference(d->plugin_state, e->plugin_state, m->npluginstate), 1e-9);
+  EXPECT_GT(std::abs(d->plugin_state[cs::kEta] - copy->plugin_state[cs::kEta]), 1e-6);
 }
 
 TEST(PluginState, CoordinatesIntegrateOncePerUnitOfTime) {
@@ -123,7 +213,7 @@ TEST(PluginState, CoordinatesIntegrateOncePerUnitOfTime) {
   // same amount as one forward over dt.
   ModelPtr model = LoadModel(ModelPath("sphere_plane.xml"));
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const Plant plant(m);
   DataPtr a = MakeData(m), b = MakeData(m);
   for (mjData* d : {a.get(), b.get()}) {
     d->qvel[0] = 0.02 * 10.0;  // rolling without slip: v = R w
@@ -140,18 +230,40 @@ TEST(PluginState, CoordinatesIntegrateOncePerUnitOfTime) {
     advance(b.get(), 0.0025);
     mj_forward(m, b.get());  // same time again: no integration
   }
-  const double ua = GetContact(p, a.get(), 0).eta()(0), ub = GetContact(p, b.get(), 0).eta()(0);
+  const double ua = plant.contact(a.get(), 0).eta()(0), ub = plant.contact(b.get(), 0).eta()(0);
   EXPECT_NEAR(ua, 0.02 * 10.0 * 0.01, 1e-12);  // R w dt along the plane
   EXPECT_NEAR(ua, ub, 1e-14);
-  EXPECT_LT(GetContact(p, a.get(), 0).deflection().norm(), 1e-6);  // the anchors followed
+  EXPECT_LT(plant.contact(a.get(), 0).deflection().norm(), 1e-6);  // the anchors followed
   // Rewinding the clock re-stamps without integrating.
-  const double before = GetContact(p, a.get(), 0).eta()(0);
+  const double before = plant.contact(a.get(), 0).eta()(0);
   a->time = 0.001;
   mj_forward(m, a.get());
-  EXPECT_EQ(GetContact(p, a.get(), 0).eta()(0), before);
-  EXPECT_EQ(a->userdata[layout::kHeaderTime], 0.001);
+  EXPECT_EQ(plant.contact(a.get(), 0).eta()(0), before);
+  EXPECT_EQ(plant.contact(a.get(), 0).state[cs::kStamp], 0.001);
   advance(a.get(), 0.001);
-  EXPECT_NEAR(GetContact(p, a.get(), 0).eta()(0) - before, 0.02 * 10.0 * 0.001, 1e-12);
+  EXPECT_NEAR(plant.contact(a.get(), 0).eta()(0) - before, 0.02 * 10.0 * 0.001, 1e-12);
+}
+
+// Under RK4 (four evaluations per step, at t, t + h/2 twice and t + h) a ball rolling freely at
+// v = R w for 0.1 s carries the plane's anchor exactly as far as its centre travels: once per
+// unit of time, not once per stage.
+TEST(PluginState, UnderRk4TheCoordinatesIntegrateOncePerUnitOfTime) {
+  ModelPtr model = LoadModel(ModelPath("sphere_plane.xml"));
+  mjModel* m = model.get();
+  m->opt.integrator = mjINT_RK4;
+  const Plant plant(m);
+  DataPtr d = MakeData(m);
+  d->qvel[0] = 0.02 * 10.0;
+  d->qvel[4] = 10.0;
+  mj_forward(m, d.get());
+  const double x0 = d->qpos[0];
+  for (int i = 0; i < 1000; ++i) mj_step(m, d.get());
+  mj_forward(m, d.get());
+  const ContactView c = plant.contact(d.get(), 0);
+  const double travelled = d->qpos[0] - x0;
+  EXPECT_NEAR(travelled, 0.02, 2e-4);  // it rolled R w t (gravity pushes it into the floor a little)
+  EXPECT_NEAR(c.eta()(0), travelled, 1e-6);  // twice that if the stages each integrated
+  EXPECT_LT(c.deflection().head<2>().norm(), 1e-6);
 }
 
 // Final state of the rocking ellipsoid after `duration` with a given integrator and step.
@@ -165,8 +277,7 @@ std::vector<double> EllipsoidFinal(int integrator, double h, double duration) {
   for (int i = 0; i < n; ++i) mj_step(m, d.get());
   std::vector<double> x(d->qpos, d->qpos + m->nq);
   x.insert(x.end(), d->qvel, d->qvel + m->nv);
-  const PluginInstance& p = *FindInstance(m);
-  const ContactView c = GetContact(p, d.get(), 0);
+  const ContactView c = Plant(m).contact(d.get(), 0);
   for (int i = 0; i < 5; ++i) x.push_back(c.eta()(i));
   return x;
 }
@@ -185,8 +296,7 @@ TEST(PluginState, Rk4AndEulerConvergeToEachOther) {
     const auto rk4 = EllipsoidFinal(mjINT_RK4, h, duration);
     // Positions (7) and contact coordinates (last 5).
     const double gap = std::max(Distance(euler, rk4, 0, 7),
-                                Distance(euler, rk4, static_cast<int>(euler.size()) - 5,
-                                         static_cast<int>(euler.size())));
+                                Distance(euler, rk4, static_cast<int>(euler.size()) - 5, static_cast<int>(euler.size())));
     gaps.push_back(gap);
     std::printf("h = %.2e  max |Euler - RK4| = %.3e\n", h, gap);
   }
@@ -196,28 +306,32 @@ TEST(PluginState, Rk4AndEulerConvergeToEachOther) {
   EXPECT_LT(gaps[2], 2e-4);
 }
 
-TEST(PluginState, InitializeContactsFromTheCurrentPose) {
+TEST(PluginState, ReseatContactsSeatsTheAnchorsAtAPoseSetByHand) {
   ModelPtr model = LoadModel(ModelPath("sphere_plane.xml"));
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
-  DataPtr d = MakeData(m);
-  d->qpos[0] = 0.1;  // moved along the floor, away from qpos0
-  d->qpos[1] = -0.05;
-  InitializeContacts(m, d.get());
-  EXPECT_TRUE(StateInitialized(d.get()));
+  const Plant plant(m);
+  DataPtr d = MakeData(m), stale = MakeData(m);
+  for (mjData* data : {d.get(), stale.get()}) {
+    for (int i = 0; i < 100; ++i) mj_step(m, data);  // seated at qpos0, settled a little
+    data->qpos[0] = 0.1;                              // moved along the floor by hand
+    data->qpos[1] = -0.05;
+    mju_zero(data->qvel, m->nv);
+  }
+  ReseatContacts(m, d.get());
+  EXPECT_EQ(plant.contact(d.get(), 0).state[cs::kSeated], 0.0);
   mj_forward(m, d.get());
-  const ContactView c = GetContact(p, d.get(), 0);
+  const ContactView c = plant.contact(d.get(), 0);
   EXPECT_NEAR(c.eta()(0), 0.1, 1e-12);
   EXPECT_NEAR(c.eta()(1), -0.05, 1e-12);
-  EXPECT_LT(c.deflection().norm(), 1e-12);
-  // Without re-initialisation the spring would pull the ball back to qpos0's contact point.
-  DataPtr stale = MakeData(m);
-  stale->qpos[0] = 0.1;
+  EXPECT_LT(c.deflection().head<2>().norm(), 1e-12);
+  // Without reseating, the spring pulls the ball back to where its anchors were.
   mj_forward(m, stale.get());
-  EXPECT_NEAR(GetContact(p, stale.get(), 0).deflection()(0), 0.1, 1e-9);
-  // A pose where the bodies do not touch is an error naming the contact.
+  EXPECT_NEAR(plant.contact(stale.get(), 0).deflection()(0), 0.1, 1e-4);
+  // A pose where the bodies do not touch: the anchors stay at eta0, and the status says so.
   d->qpos[2] = 0.05;
-  EXPECT_THROW(InitializeContacts(m, d.get()), ConfigError);
+  ReseatContacts(m, d.get());
+  mj_forward(m, d.get());
+  EXPECT_EQ(plant.contact(d.get(), 0).status(), ContactStatus::kNotSeated);
 }
 
 }  // namespace

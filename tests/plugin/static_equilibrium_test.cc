@@ -3,6 +3,7 @@
 // independently from MuJoCo's data (within 1%): the tensions from ten_length, and the contact
 // wrench that balances gravity (qfrc_bias), MuJoCo's own passive forces and the tendons'
 // generalized forces (ten_J) on the free body, through the contact point's Jacobian (mj_jac).
+// MuJoCo's own passive forces are those of the same state on the scene without its <extension>.
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -14,9 +15,6 @@
 
 namespace biomorph {
 namespace {
-
-using test::DataPtr;
-using test::MakeData;
 
 struct Equilibrium {
   Vec6 contact_wrench;          // independent: on O, contact-frame components
@@ -35,30 +33,25 @@ double Settle(const mjModel* m, mjData* d, double still, double t_max) {
   return d->time;
 }
 
-Equilibrium Independent(const mjModel* m, mjData* d, const PluginInstance& p) {
+Equilibrium Independent(const mjModel* plain, const mjModel* m, mjData* d, const Plant& p) {
   Equilibrium e;
   // Tendon tensions from MuJoCo's lengths; rest lengths from a fresh mjData at qpos0.
   DataPtr rest = MakeData(m);
   mj_forward(m, rest.get());
   std::vector<double> generalized(m->nv, 0.0);
-  for (const TendonInstance& t : p.tendons) {
-    const int id = t.config.tendon;
-    const double L0 = t.config.rest_length_auto ? rest->ten_length[id] : t.config.rest_length;
-    const double tension =
-        std::max(0.0, t.config.stiffness * (d->ten_length[id] - L0) + t.config.preload);
+  for (int j = 0; j < p.num_tendons(); ++j) {
+    const TendonConfig& t = p.tendon(d, j).constants->config;
+    const int id = t.tendon;
+    const double L0 = t.rest_length_auto ? rest->ten_length[id] : t.rest_length;
+    const double tension = std::max(0.0, t.stiffness * (d->ten_length[id] - L0) + t.preload);
     e.tensions.push_back(tension);
     test::AddTendonRow(m, d, id, -tension, &generalized);
   }
-  // MuJoCo's own passive forces (joint damping), without the plugin.
-  mjfGeneric saved = mjcb_passive;
-  mjcb_passive = nullptr;
-  mj_forward(m, d);
-  std::vector<double> own(d->qfrc_passive, d->qfrc_passive + m->nv);
-  mjcb_passive = saved;
-  mj_forward(m, d);
+  // MuJoCo's own passive forces (joint damping): the same state on the scene without the plugin.
+  const std::vector<double> own = test::MuJoCoPassive(plain, m, d);
 
   // Balance on O's dofs: J^T w = qfrc_bias - own passive - tendons (qacc = 0 at rest).
-  const ContactView c = GetContact(p, d, 0);
+  const ContactView c = p.contact(d, 0);
   const int body = c.constants->config.side[1].body;
   const int dof = m->jnt_dofadr[m->body_jntadr[body]];
   std::vector<mjtNum> jacp(3 * m->nv), jacr(3 * m->nv);
@@ -97,44 +90,46 @@ void ExpectMatches(const Vec6& reported, const Vec6& independent, double length)
 
 TEST(StaticEquilibrium, EllipsoidSettlesOnThePlane) {
   ModelPtr model = LoadModel(test::ModelPath("ellipsoid_plane.xml"));
+  ModelPtr plain = test::LoadPlain(test::ModelPath("ellipsoid_plane.xml"), false);
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   DataPtr d = MakeData(m);
   const double t = Settle(m, d.get(), 1e-5, 6.0);
   std::printf("ellipsoid settled at t = %.2f s\n", t);
-  const ContactView c = GetContact(p, d.get(), 0);
+  const ContactView c = p.contact(d.get(), 0);
   // It rolled: the contact point moved from the meridian (v = -0.476) to the equator.
   EXPECT_LT(std::abs(c.eta()(3)), 1e-3);
-  EXPECT_NEAR(p.contacts[0].eta0.alpha_o(1), -0.476, 1e-3);
-  const Equilibrium e = Independent(m, d.get(), p);
+  EXPECT_NEAR(c.constants->eta0.alpha_o(1), -0.476, 1e-3);
+  const Equilibrium e = Independent(plain.get(), m, d.get(), p);
   ExpectMatches(c.force(), e.contact_wrench, 0.015);
   // And the closed form: p_n = m g.
-  const double mg = m->body_subtreemass[m->geom_bodyid[p.contacts[0].config.side[1].geom]] * 9.81;
+  const double mg = m->body_subtreemass[m->geom_bodyid[c.constants->config.side[1].geom]] * 9.81;
   EXPECT_NEAR(c.force()(2), mg, 1e-3 * mg);
 }
 
 TEST(StaticEquilibrium, SaddleJointHeldByFourTendons) {
   ModelPtr model = LoadModel(test::ModelPath("saddle_joint.xml"));
+  ModelPtr plain = test::LoadPlain(test::ModelPath("saddle_joint.xml"), false);
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   DataPtr d = MakeData(m);
   const double t = Settle(m, d.get(), 1e-5, 6.0);
   std::printf("saddle joint settled at t = %.2f s, tilt %.4f rad\n", t,
               2.0 * std::acos(std::min(1.0, std::abs(d->qpos[3]))));
-  const Equilibrium e = Independent(m, d.get(), p);
-  const ContactView c = GetContact(p, d.get(), 0);
+  const Equilibrium e = Independent(plain.get(), m, d.get(), p);
+  const ContactView c = p.contact(d.get(), 0);
   ExpectMatches(c.force(), e.contact_wrench, 0.02);
   ASSERT_EQ(e.tensions.size(), 4u);
-  for (size_t j = 0; j < 4; ++j) {
-    const double reported = GetTendon(p, d.get(), static_cast<int>(j)).tension();
-    std::printf("  tendon %-5s reported %.6f independent %.6f\n", p.tendons[j].config.name.c_str(),
-                reported, e.tensions[j]);
+  for (int j = 0; j < 4; ++j) {
+    const double reported = p.tendon(d.get(), j).tension();
+    std::printf("  tendon %-5s reported %.6f independent %.6f\n", p.tendon(d.get(), j).name().c_str(), reported,
+                e.tensions[j]);
     EXPECT_GT(reported, 0.0);
     EXPECT_NEAR(reported, e.tensions[j], 0.01 * e.tensions[j]);
   }
   // The unequal preloads tilt the bone: a tangential contact force is part of the balance.
   EXPECT_GT(c.force().head<2>().norm(), 1e-3);
-  EXPECT_EQ(c.status(), 0);
+  EXPECT_EQ(c.status(), ContactStatus::kOk);
 }
 
 }  // namespace

@@ -11,19 +11,15 @@
 namespace biomorph {
 namespace {
 
-using test::DataPtr;
-using test::MakeData;
-
 TEST(PluginTendon, TensionMatchesMuJoCosLengthAndAPositionActuator) {
-  ModelPtr model =
-      LoadModel(std::string(BIOMORPH_PLUGIN_TEST_MODEL_DIR) + "/tendon_actuator.xml");
+  ModelPtr model = LoadModel(test::TestModelPath("tendon_actuator.xml"));
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
-  const TendonInstance& t = p.tendons[0];
+  const Plant p(m);
+  DataPtr d = MakeData(m);
+  const TendonModel& t = *p.tendon(d.get(), 0).constants;
   ASSERT_EQ(t.config.preload, 0.0);
   const int reference = mj_name2id(m, mjOBJ_ACTUATOR, "reference");
   const int motor = t.config.motor;
-  DataPtr d = MakeData(m);
   mj_forward(m, d.get());
   const double L0 = d->ten_length[t.config.tendon];  // rest_length=auto: the length at qpos0
   EXPECT_DOUBLE_EQ(t.law.rest_length, L0);
@@ -37,7 +33,7 @@ TEST(PluginTendon, TensionMatchesMuJoCosLengthAndAPositionActuator) {
     mj_forward(m, d.get());  // outputs at the new state
     const double L = d->ten_length[t.config.tendon];
     const double expected = std::max(0.0, t.config.stiffness * (L - L0 - q));
-    const TendonView view = GetTendon(p, d.get(), 0);
+    const TendonView view = p.tendon(d.get(), 0);
     EXPECT_NEAR(view.length(), L, 1e-15);
     EXPECT_NEAR(view.stretch(), L - L0 - q, 1e-15);
     EXPECT_NEAR(view.tension(), expected, 1e-12);
@@ -54,23 +50,23 @@ TEST(PluginTendon, TensionMatchesMuJoCosLengthAndAPositionActuator) {
 TEST(PluginTendon, PreloadedTendonsOfTheHingeFollowTheirLengths) {
   ModelPtr model = LoadModel(test::ModelPath("rolling_hinge.xml"));
   const mjModel* m = model.get();
-  const PluginInstance& p = *FindInstance(m);
+  const Plant p(m);
   DataPtr d = MakeData(m);
   mj_forward(m, d.get());
   std::vector<double> L0;
-  for (const TendonInstance& t : p.tendons) L0.push_back(d->ten_length[t.config.tendon]);
+  for (int j = 0; j < p.num_tendons(); ++j) L0.push_back(d->ten_length[p.tendon(d.get(), j).constants->config.tendon]);
   for (int i = 0; i < 2000; ++i) {
     const double q = 0.002 * std::sin(2.0 * M_PI * 3.0 * d->time);
-    d->ctrl[p.tendons[0].config.motor] = -q;
-    d->ctrl[p.tendons[1].config.motor] = q;
+    d->ctrl[p.tendon(d.get(), 0).constants->config.motor] = -q;
+    d->ctrl[p.tendon(d.get(), 1).constants->config.motor] = q;
     mj_step(m, d.get());
     mj_forward(m, d.get());
-    for (size_t j = 0; j < p.tendons.size(); ++j) {
-      const TendonConfig& c = p.tendons[j].config;
+    for (int j = 0; j < p.num_tendons(); ++j) {
+      const TendonConfig& c = p.tendon(d.get(), j).constants->config;
       const double qj = d->ctrl[c.motor];
       const double elastic = c.stiffness * (d->ten_length[c.tendon] - L0[j] - qj) + c.preload;
       const double expected = std::max(0.0, elastic + c.damping * d->ten_velocity[c.tendon]);
-      EXPECT_NEAR(GetTendon(p, d.get(), static_cast<int>(j)).tension(), expected, 1e-12);
+      EXPECT_NEAR(p.tendon(d.get(), j).tension(), expected, 1e-12);
     }
   }
 }

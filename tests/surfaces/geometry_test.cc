@@ -210,7 +210,7 @@ TEST(Geometry, TorsionMatchesFiniteDifferenceOfTheGaussFrame) {
   }
 }
 
-// With the unit y in place of c_v (as DESIGN.md once restated eq. 1.39), T would carry an extra
+// With the unit y in place of c_v (a tempting reading of eq. 1.39), T would carry an extra
 // 1/|c_v| and disagree with the frame rotation wherever |c_v| != 1: the ellipsoid shows it.
 TEST(Geometry, TorsionWithUnitYInsteadOfCvWouldBeWrong) {
   const Ellipsoid ellipsoid(0.5, 0.8);
