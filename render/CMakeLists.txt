@@ -1,8 +1,11 @@
-# biomorph::render - OSMesa offscreen rendering of MuJoCo 2.2.2 scenes, overlays, video/PNG output.
-# Only OSMesa is linked for OpenGL: libmujoco's GL loader looks for GLX, then GL, then EGL, then OSMesa
-# in the process, so linking GLX or EGL would make it resolve GL functions against the wrong library.
-# The library is shared and links OSMesa and libpng privately, so the installed export names only
-# mujoco::mujoco (found by biomorphConfig.cmake).
+# biomorph::render - OSMesa offscreen rendering of MuJoCo scenes, overlays, video/PNG output.
+# OpenGL comes from OSMesa only; nothing links EGL, GLX or libGL. MuJoCo resolves its GL functions
+# through the first *GetProcAddress it finds (mujoco_gl_loader.h), so a linked EGL or GLX would be
+# chosen over, or instead of, the OSMesa context the renderer draws into
+# (tests/render/check_gl_linkage.cmake checks the linked libraries).
+# The library is shared and links OSMesa and libpng privately; it links biomorph::plugin publicly
+# (scene_geoms.h and bound_color.h, shared with the contact plugin's visualize callback), so
+# loading it registers biomorph.contact and biomorph.tendon too.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(PNG REQUIRED)
@@ -15,7 +18,8 @@ add_library(biomorph::render ALIAS biomorph_render)
 set_target_properties(biomorph_render PROPERTIES EXPORT_NAME render OUTPUT_NAME biomorph_render
                       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 biomorph_target_includes(biomorph_render)
-target_link_libraries(biomorph_render PUBLIC mujoco::mujoco PRIVATE PkgConfig::OSMESA PNG::PNG)
+target_link_libraries(biomorph_render PUBLIC biomorph_plugin mujoco::mujoco
+                      PRIVATE PkgConfig::OSMESA PNG::PNG ${CMAKE_DL_LIBS})
 biomorph_install_headers(${BIOMORPH_RENDER_HEADERS})
 install(TARGETS biomorph_render EXPORT biomorphTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

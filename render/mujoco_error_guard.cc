@@ -6,11 +6,27 @@
 namespace biomorph {
 
 namespace {
-void ThrowMujocoError(const char* msg) { throw std::runtime_error(std::string("MuJoCo error: ") + msg); }
+
+// The handler that was active before the outermost live guard: it receives what is not an error.
+mjfLogHandler g_forward = nullptr;
+
+void GuardHandler(const mjLogMessage* msg) {
+  if (msg->level == mjLOG_ERROR) {
+    std::string text = "MuJoCo error: ";
+    if (msg->func != nullptr) text += std::string(msg->func) + ": ";
+    text += msg->subject;
+    throw std::runtime_error(text);
+  }
+  if (g_forward != nullptr) g_forward(msg);
+}
+
 }  // namespace
 
-MujocoErrorGuard::MujocoErrorGuard() : previous_(mju_user_error) { mju_user_error = &ThrowMujocoError; }
+MujocoErrorGuard::MujocoErrorGuard() : previous_(mju_setLogHandler(&GuardHandler)) {
+  // A nested guard finds GuardHandler installed already and keeps forwarding where the outer one does.
+  if (previous_ != &GuardHandler) g_forward = previous_;
+}
 
-MujocoErrorGuard::~MujocoErrorGuard() { mju_user_error = previous_; }
+MujocoErrorGuard::~MujocoErrorGuard() { mju_setLogHandler(previous_); }
 
 }  // namespace biomorph

@@ -5,9 +5,11 @@
 
 namespace biomorph {
 
-// Scoped replacement of mju_user_error by a handler that throws std::runtime_error(message).
-// The previous handler is restored on destruction. Not thread-safe (mju_user_error is global);
-// use only around set-up calls such as mjr_makeContext, never around per-step code.
+// Scoped MuJoCo log handler (mju_setLogHandler): a message of level mjLOG_ERROR throws
+// std::runtime_error("MuJoCo error: <message>"); warnings and info messages go to the handler that
+// was active before, unchanged. The previous handler is restored on destruction. MuJoCo's log
+// handler is global, so the guard is not thread-safe: use it only around set-up calls such as
+// mjr_makeContext, never around per-step code, and not while other threads run MuJoCo.
 class MujocoErrorGuard {
  public:
   MujocoErrorGuard();
@@ -16,7 +18,7 @@ class MujocoErrorGuard {
   MujocoErrorGuard& operator=(const MujocoErrorGuard&) = delete;
 
  private:
-  void (*previous_)(const char*);
+  mjfLogHandler previous_;
 };
 
 }  // namespace biomorph

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "render/mujoco_error_guard.h"
+#include "render/mujoco_gl_loader.h"
 
 namespace biomorph {
 
@@ -67,6 +68,13 @@ OffscreenContext::OffscreenContext(const mjModel* m, const OffscreenContextOptio
   sized.vis.global.offwidth = width_;
   sized.vis.global.offheight = height_;
   sized.vis.quality.offsamples = samples;
+  try {
+    SelectOsMesaForMujocoGl();
+  } catch (const std::exception& e) {
+    OSMesaDestroyContext(osmesa_->ctx);
+    osmesa_->ctx = nullptr;
+    throw std::runtime_error(std::string("OffscreenContext: ") + e.what());
+  }
   try {
     MujocoErrorGuard guard;
     mjr_makeContext(&sized, &con_, options.font_scale);

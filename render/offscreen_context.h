@@ -1,6 +1,8 @@
 #pragma once
 // An OSMesa OpenGL context together with the MuJoCo render context (mjrContext) that draws into
-// MuJoCo's offscreen framebuffer. No display, X server, GLX or EGL is involved.
+// MuJoCo's offscreen framebuffer. No display, X server, GLX or EGL is involved: before its
+// mjr_makeContext the context makes sure MuJoCo's GL loader resolves through OSMesa
+// (SelectOsMesaForMujocoGl, mujoco_gl_loader.h).
 
 #include <memory>
 

@@ -63,7 +63,7 @@ class OffscreenRenderer {
   std::vector<OverlayText> texts_;
   std::vector<uint8_t> bottom_up_;  // mjr_readPixels output, rows bottom-up
   std::vector<uint8_t> rgb_;        // returned image, rows top-down
-  int nbody_, ngeom_, nmesh_, ntex_, ncam_;  // structure of the model the context was made for
+  mjtSize nbody_, ngeom_, nmesh_, ntex_, ncam_;  // structure of the model the context was made for
 };
 
 }  // namespace biomorph

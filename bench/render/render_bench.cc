@@ -1,29 +1,35 @@
-// Render and render+encode throughput of biomorph::render, and a side-by-side run of Debian's
-// mujoco-record on the same model at the same size.
+// Render and render+encode throughput of biomorph::render, and a side-by-side run of MuJoCo's own
+// Python renderer (mujoco.Renderer on OSMesa, from the same wheel) on the same model, image size
+// and frame schedule.
 //
 //   render_bench [--model=PATH] [--width=640] [--height=480] [--fps=30] [--seconds=2]
-//                [--samples=N] [--no_record] [Google Benchmark flags]
+//                [--samples=N] [--python=PATH] [--no_python] [--no_side_by_side]
+//                [Google Benchmark flags]
 //
 // Wall-clock time is what counts (OSMesa's llvmpipe renders in its own threads), so the
 // benchmarks use real time; "fps" is frames per wall-clock second.
 //
 // Default model: the first models/*.xml with "hand" in its name, else the first models/*.xml,
-// else tests/render/scene.xml. The model is simulated with plain MuJoCo (no plugin callbacks).
+// else tests/render/scene.xml. The model is simulated with mj_step; the biomorph plugins are
+// registered (this program links them; the Python side loads the same library with
+// mj_loadPluginLibrary), so the hand's contacts and tendons work on both sides.
 #include <benchmark/benchmark.h>
 #include <dirent.h>
 #include <fcntl.h>
 #include <spawn.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,8 +48,10 @@ struct Config {
   int height = 480;
   double fps = 30;
   double seconds = 2;
-  int samples = -1;  // multisamples; -1: the model's offsamples (mujoco-record always uses the model's)
-  bool record = true;
+  int samples = -1;  // multisamples; -1: the model's offsamples (what mujoco.Renderer uses)
+  std::string python = BIOMORPH_PYTHON_EXE;
+  bool run_python = true;
+  bool side_by_side = true;
 } g_config;
 
 mjModel* g_model = nullptr;
@@ -70,6 +78,22 @@ std::string DefaultModel() {
   return BIOMORPH_RENDER_TEST_SCENE;
 }
 
+// A whole-string number, or a one-line error naming the flag.
+double ParseNumber(const std::string& flag, const char* text) {
+  char* end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(v)) {
+    throw std::invalid_argument(flag + " needs a number, got '" + text + "'");
+  }
+  return v;
+}
+
+int ParseInt(const std::string& flag, const char* text) {
+  const double v = ParseNumber(flag, text);
+  if (v != std::floor(v) || std::abs(v) > 1e6) throw std::invalid_argument(flag + " needs an integer, got '" + text + "'");
+  return static_cast<int>(v);
+}
+
 // Removes --model= etc. from argv (before Google Benchmark sees it).
 void ParseOwnFlags(int* argc, char** argv) {
   int out = 1;
@@ -82,23 +106,35 @@ void ParseOwnFlags(int* argc, char** argv) {
     if (const char* v = value("--model=")) {
       g_config.model = v;
     } else if (const char* v = value("--width=")) {
-      g_config.width = std::atoi(v);
+      g_config.width = ParseInt("--width", v);
     } else if (const char* v = value("--height=")) {
-      g_config.height = std::atoi(v);
+      g_config.height = ParseInt("--height", v);
     } else if (const char* v = value("--fps=")) {
-      g_config.fps = std::atof(v);
+      g_config.fps = ParseNumber("--fps", v);
     } else if (const char* v = value("--seconds=")) {
-      g_config.seconds = std::atof(v);
+      g_config.seconds = ParseNumber("--seconds", v);
     } else if (const char* v = value("--samples=")) {
-      g_config.samples = std::atoi(v);
-    } else if (a == "--no_record") {
-      g_config.record = false;
+      g_config.samples = ParseInt("--samples", v);
+    } else if (const char* v = value("--python=")) {
+      g_config.python = v;
+    } else if (a == "--no_python") {
+      g_config.run_python = false;
+    } else if (a == "--no_side_by_side") {
+      g_config.side_by_side = false;
     } else {
       argv[out++] = argv[i];
     }
   }
   *argc = out;
   if (g_config.model.empty()) g_config.model = DefaultModel();
+  // Absolute, because the Python side runs in a scratch directory.
+  if (char* absolute = ::realpath(g_config.model.c_str(), nullptr)) {
+    g_config.model = absolute;
+    std::free(absolute);
+  }
+  if (g_config.width <= 0 || g_config.height <= 0 || !(g_config.fps > 0) || !(g_config.seconds > 0)) {
+    throw std::invalid_argument("--width, --height, --fps and --seconds must be positive");
+  }
 }
 
 struct Data {
@@ -108,7 +144,7 @@ struct Data {
 };
 
 biomorph::RenderOptions Options() {
-  biomorph::RenderOptions o;  // default free camera, as mujoco-record uses
+  biomorph::RenderOptions o;  // the default free camera, as mujoco.Renderer.update_scene(data) uses
   o.width = g_config.width;
   o.height = g_config.height;
   o.samples = g_config.samples;
@@ -155,142 +191,167 @@ void BM_RenderEncode(benchmark::State& state) {
 }
 BENCHMARK(BM_RenderEncode)->Unit(benchmark::kMillisecond)->MinTime(3.0)->UseRealTime();
 
-// ---- side-by-side run against mujoco-record -------------------------------------------------
+// ---- side by side with MuJoCo's Python renderer ----------------------------------------------
 
-struct RunResult {
-  bool ok = false;
-  double wall = 0;
-  std::string output;
+// The figures of one simulate+render run (the key=value line mujoco_renderer_fps.py prints).
+struct RunFigures {
+  long frames = 0;
+  double setup = 0;          // s, model load to ready renderer
+  double render = 0;         // s, sum over frames of scene update + render + read-back
+  double render_median = 0;  // s per frame
+  double loop = 0;           // s, the whole simulate+render (+encode) loop
+  std::string note;
 };
 
-// Runs argv with stdin from /dev/null, stdout+stderr to a file; extra_env is prepended to environ.
-RunResult Run(const std::vector<std::string>& args, const std::vector<std::string>& extra_env = {}) {
-  RunResult r;
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// biomorph: simulate `seconds`, render at the frame clock (the instants mujoco_renderer_fps.py uses
+// too), optionally encode to H.264.
+RunFigures RunBiomorph(bool encode) {
+  RunFigures f;
+  const auto start = Clock::now();
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(g_config.model.c_str(), nullptr, err, sizeof err);
+  if (m == nullptr) throw std::runtime_error(std::string("cannot load the model: ") + err);
+  Data data(m);
+  std::unique_ptr<biomorph::VideoWriter> video;
+  {
+    biomorph::OffscreenRenderer renderer(m, Options());
+    const std::string path = g_tmpdir + "/side_by_side.mp4";
+    if (encode) video = std::make_unique<biomorph::VideoWriter>(path, renderer.width(), renderer.height(), g_config.fps);
+    f.setup = Seconds(start, Clock::now());
+    biomorph::FrameClock clock(g_config.fps);
+    std::vector<double> per_frame;
+    const auto loop_start = Clock::now();
+    while (data.d->time < g_config.seconds) {
+      for (int n = clock.Take(data.d->time); n > 0; --n) {
+        const auto t0 = Clock::now();
+        const std::vector<uint8_t>& rgb = renderer.Render(m, data.d);
+        per_frame.push_back(Seconds(t0, Clock::now()));
+        if (video) video->WriteFrame(rgb);
+      }
+      mj_step(m, data.d);
+    }
+    if (video) video->Close();
+    f.loop = Seconds(loop_start, Clock::now());
+    f.frames = static_cast<long>(per_frame.size());
+    for (double t : per_frame) f.render += t;
+    f.render_median = Median(per_frame);
+    std::remove(path.c_str());
+  }
+  mj_deleteModel(m);
+  return f;
+}
+
+// Runs argv (no shell) with stdin from /dev/null and stdout+stderr into a file; returns the output.
+std::string Run(const std::vector<std::string>& args, int* status) {
   const std::string log = g_tmpdir + "/run.log";
-  std::vector<std::string> a = args, env = extra_env;
-  std::vector<char*> argv, envp;
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
   for (std::string& s : a) argv.push_back(s.data());
   argv.push_back(nullptr);
-  for (std::string& s : env) envp.push_back(s.data());
-  for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
-  envp.push_back(nullptr);
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  // Run in the scratch directory: mujoco-record's errors write MUJOCO_LOG.TXT into its cwd.
+  // In the scratch directory: a MuJoCo error writes MUJOCO_LOG.TXT into the working directory.
   posix_spawn_file_actions_addchdir_np(&fa, g_tmpdir.c_str());
   pid_t pid;
-  const auto start = Clock::now();
-  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
+  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) {
-    r.output = std::string("cannot run ") + args[0] + ": " + std::strerror(rc);
-    return r;
+    *status = -1;
+    return std::string("cannot run ") + args[0] + ": " + std::strerror(rc);
   }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.wall = Seconds(start, Clock::now());
+  while (waitpid(pid, status, 0) < 0 && errno == EINTR) {
+  }
+  std::string out;
   if (FILE* f = std::fopen(log.c_str(), "r")) {
     char buf[512];
     size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && r.output.size() < 4096) r.output.append(buf, n);
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0 && out.size() < 16384) out.append(buf, n);
     std::fclose(f);
   }
   std::remove(log.c_str());
-  // mujoco-record returns 1 on success (its main ends with "return 1").
-  r.ok = WIFEXITED(status);
-  return r;
-}
-
-long FileSize(const std::string& path) {
-  struct stat st;
-  return stat(path.c_str(), &st) == 0 ? static_cast<long>(st.st_size) : -1;
-}
-
-void PrintRow(const char* what, long frames, double wall, const std::string& note) {
-  if (frames > 0 && wall > 0) {
-    std::printf("  %-40s %7ld %9.3f %8.1f  %s\n", what, frames, wall, frames / wall, note.c_str());
-  } else {
-    std::printf("  %-40s %7s %9s %8s  %s\n", what, "-", "-", "-", note.c_str());
-  }
-}
-
-void CompareWithMujocoRecord() {
-  const int W = g_config.width, H = g_config.height;
-  std::printf("\nSide by side: %s, %dx%d, %.4g fps, %.4g s simulated (wall time includes set-up)\n",
-              g_config.model.c_str(), W, H, g_config.fps, g_config.seconds);
-  std::printf("  %-40s %7s %9s %8s\n", "", "frames", "wall [s]", "fps");
-
-  // biomorph: simulate, render at the frame clock, encode H.264 MP4.
-  {
-    const auto start = Clock::now();
-    Data data(g_model);
-    biomorph::OffscreenRenderer renderer(g_model, Options());
-    const std::string path = g_tmpdir + "/side_by_side.mp4";
-    biomorph::VideoWriter video(path, W, H, g_config.fps);
-    biomorph::FrameClock clock(g_config.fps);
-    while (data.d->time < g_config.seconds) {
-      for (int n = clock.Take(data.d->time); n > 0; --n) video.WriteFrame(renderer.Render(g_model, data.d));
-      mj_step(g_model, data.d);
-    }
-    video.Close();
-    PrintRow("biomorph: simulate+render+H.264 MP4", video.frames(), Seconds(start, Clock::now()), "");
-    std::remove(path.c_str());
-  }
-
-  // mujoco-record sizes its offscreen buffer from the model: give it a binary copy of the model
-  // (assets included) with offwidth x offheight set to the benchmark size.
-  const std::string mjb = g_tmpdir + "/model.mjb", rgb = g_tmpdir + "/record.rgb";
-  mjModel* sized = mj_copyModel(nullptr, g_model);
-  sized->vis.global.offwidth = W;
-  sized->vis.global.offheight = H;
-  if (g_config.samples >= 0) sized->vis.quality.offsamples = g_config.samples;
-  mj_saveModel(sized, mjb.c_str(), nullptr, 0);
-  mj_deleteModel(sized);
-  char seconds[32], fps[32];
-  std::snprintf(seconds, sizeof seconds, "%.10g", g_config.seconds);
-  std::snprintf(fps, sizeof fps, "%.10g", g_config.fps);
-  const std::vector<std::string> cmd = {"mujoco-record", mjb, seconds, fps, rgb};
-  RunResult rec = Run(cmd);
-  std::string note = "renders to raw bottom-up RGB (and reads depth), no encoding";
-  if (FileSize(rgb) <= 0 && rec.output.find("GLFW") != std::string::npos) {
-    // No X display: rerun with the GLFW -> OSMesa shim.
-    std::remove(rgb.c_str());
-    rec = Run(cmd, {std::string("LD_PRELOAD=") + BIOMORPH_GLFW_SHIM});
-    note += "; via GLFW->OSMesa LD_PRELOAD shim (no X display)";
-  }
-  const long bytes = FileSize(rgb);
-  const long frames = bytes > 0 ? bytes / (3L * W * H) : 0;
-  if (!rec.ok || frames <= 0) {
-    std::string out = rec.output;
-    std::replace(out.begin(), out.end(), '\n', ' ');
-    PrintRow("mujoco-record", 0, 0, "failed: " + out.substr(0, 200));
-  } else {
-    PrintRow("mujoco-record: simulate+render+raw RGB", frames, rec.wall, note);
-    // The same H.264 settings as VideoWriter on its raw output (rows bottom-up: vflip).
-    const std::string mp4 = g_tmpdir + "/record.mp4";
-    char size[32];
-    std::snprintf(size, sizeof size, "%dx%d", W, H);
-    const RunResult enc = Run({"ffmpeg", "-hide_banner", "-loglevel", "error", "-y", "-f", "rawvideo", "-pix_fmt",
-                               "rgb24", "-video_size", size, "-framerate", fps, "-i", rgb, "-vf", "vflip", "-c:v",
-                               "libx264", "-preset", "medium", "-crf", "18", "-pix_fmt", "yuv420p", "-movflags",
-                               "+faststart", mp4});
-    if (enc.ok && FileSize(mp4) > 0) {
-      PrintRow("mujoco-record + ffmpeg H.264 afterwards", frames, rec.wall + enc.wall, "sum of both wall times");
-    }
-    std::remove(mp4.c_str());
-  }
-  std::remove(rgb.c_str());
-  std::remove(mjb.c_str());
   std::remove((g_tmpdir + "/MUJOCO_LOG.TXT").c_str());
+  return out;
+}
+
+RunFigures RunMujocoPython() {
+  char number[64];
+  auto text = [&](double v) {
+    std::snprintf(number, sizeof number, "%.10g", v);
+    return std::string(number);
+  };
+  const std::vector<std::string> cmd = {g_config.python,
+                                        BIOMORPH_RENDER_BENCH_SCRIPT,
+                                        "--model=" + g_config.model,
+                                        std::string("--plugin=") + BIOMORPH_PLUGIN_LIBRARY,
+                                        "--width=" + std::to_string(g_config.width),
+                                        "--height=" + std::to_string(g_config.height),
+                                        "--fps=" + text(g_config.fps),
+                                        "--seconds=" + text(g_config.seconds)};
+  int status = 0;
+  const std::string out = Run(cmd, &status);
+  RunFigures f;
+  std::map<std::string, std::string> kv;
+  std::istringstream words(out);
+  for (std::string w; words >> w;) {
+    const size_t eq = w.find('=');
+    if (eq != std::string::npos) kv[w.substr(0, eq)] = w.substr(eq + 1);
+  }
+  if (!(WIFEXITED(status) && WEXITSTATUS(status) == 0) || kv.count("frames") == 0) {
+    std::string one_line = out;
+    std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+    f.note = "failed: " + one_line.substr(0, 300);
+    return f;
+  }
+  f.frames = std::atol(kv["frames"].c_str());
+  f.setup = std::atof(kv["setup_s"].c_str());
+  f.render = std::atof(kv["render_s"].c_str());
+  f.render_median = 1e-3 * std::atof(kv["render_median_ms"].c_str());
+  f.loop = std::atof(kv["loop_s"].c_str());
+  f.note = "mujoco " + kv["mujoco"] + ", " + kv["renderer"] + " renderer";
+  return f;
+}
+
+void PrintRow(const char* what, const RunFigures& f) {
+  if (f.frames > 0) {
+    std::printf("  %-38s %6ld %8.2f %9.1f %7.2f %9.2f %7.2f  %s\n", what, f.frames, f.setup, 1e3 * f.render_median,
+                f.frames / f.render, f.loop, f.frames / f.loop, f.note.c_str());
+  } else {
+    std::printf("  %-38s %6s %8s %9s %7s %9s %7s  %s\n", what, "-", "-", "-", "-", "-", "-", f.note.c_str());
+  }
+  std::fflush(stdout);
+}
+
+void SideBySide() {
+  std::printf("\nSide by side: %s, %dx%d, frames at %.4g fps over %.4g s simulated\n", g_config.model.c_str(),
+              g_config.width, g_config.height, g_config.fps, g_config.seconds);
+  std::printf("  %-38s %6s %8s %9s %7s %9s %7s\n", "", "frames", "setup s", "median ms", "fps", "loop s", "loop fps");
+  std::printf("  (median ms and fps: scene update + render + read-back per frame; loop: simulate + render [+ encode])\n");
+  PrintRow("biomorph OffscreenRenderer", RunBiomorph(false));
+  PrintRow("biomorph OffscreenRenderer + H.264 MP4", RunBiomorph(true));
+  if (g_config.run_python) {
+    PrintRow("MuJoCo Python mujoco.Renderer (OSMesa)", RunMujocoPython());
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  ParseOwnFlags(&argc, argv);
+  try {
+    ParseOwnFlags(&argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "render_bench: %s\n", e.what());
+    return 2;
+  }
   char err[1000] = "";
   g_model = mj_loadXML(g_config.model.c_str(), nullptr, err, sizeof err);
   if (g_model == nullptr) {
@@ -303,14 +364,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   g_tmpdir = tmpl;
-  std::printf("model: %s  size %dx%d  fps %.4g\n", g_config.model.c_str(), g_config.width, g_config.height,
-              g_config.fps);
+  std::printf("model: %s  size %dx%d  fps %.4g  MuJoCo %s\n", g_config.model.c_str(), g_config.width,
+              g_config.height, g_config.fps, mj_versionString());
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   int rc = 0;
   try {
     benchmark::RunSpecifiedBenchmarks();
-    if (g_config.record) CompareWithMujocoRecord();
+    if (g_config.side_by_side) SideBySide();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "render_bench: %s\n", e.what());
     rc = 1;

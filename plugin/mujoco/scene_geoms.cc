@@ -17,6 +17,9 @@ bool AddArrow(mjvScene* scn, const Point3& from, const Point3& to, double width,
   mjv_initGeom(g, mjGEOM_ARROW, nullptr, nullptr, nullptr, rgba_f);
   const mjtNum from_W[3] = {from[0], from[1], from[2]}, to_W[3] = {to[0], to[1], to[2]};
   mjv_connector(g, mjGEOM_ARROW, width, from_W, to_W);
+  // mjv_connector sets size[2] to |to - from|, but MuJoCo's renderer draws an mjGEOM_ARROW of
+  // size[2] = s as s/2 long (shaft s/3, head s/6): doubling it puts the drawn tip at `to`.
+  g->size[2] *= 2;
   g->category = mjCAT_DECOR;
   g->objtype = mjOBJ_UNKNOWN;
   g->objid = -1;

@@ -12,12 +12,15 @@ namespace biomorph {
 using Rgba = std::array<float, 4>;
 using Point3 = std::array<double, 3>;
 
-// Appends an arrow from `from` to `to` (world frame, m; the drawn tip is at `to`), shaft `width` (m), coloured rgba,
-// as a decoration geom (mjCAT_DECOR, objtype mjOBJ_UNKNOWN). Returns false and leaves the scene
-// unchanged when the scene is full, the arrow has zero length, or a value is not finite.
+// Appends an arrow from `from` to `to` (world frame, m), coloured rgba, as a decoration geom
+// (mjCAT_DECOR, objtype mjOBJ_UNKNOWN): the drawn tip is at `to`, the shaft's radius is `width`
+// (m; the head's is 1.75 width), as MuJoCo's connector width. MuJoCo's renderer draws an
+// mjGEOM_ARROW at half its size[2], so size[2] is twice the length (MuJoCo's own contact-force
+// arrows, which do not compensate, appear half as long as vis.map.force says). Returns false and
+// leaves the scene unchanged when the scene is full, the arrow has zero length, or a value is not finite.
 bool AddArrow(mjvScene* scn, const Point3& from, const Point3& to, double width, const Rgba& rgba);
 
-// An arrow drawn at `point` along `force` (N), `length_per_newton` (m/N) long per newton.
+// An arrow drawn at `point` along `force` (N), `length_per_newton` (m/N) long per newton (as drawn).
 bool AddForceArrow(mjvScene* scn, const Point3& point, const Point3& force, double length_per_newton,
                    double width, const Rgba& rgba);
 

@@ -1,5 +1,8 @@
 // Images of the known scene tests/render/scene.xml rendered with OSMesa: properties checked against
-// an independent pinhole projection of the scene's objects (test_scene.h).
+// an independent pinhole projection of the scene's objects (test_scene.h). MuJoCo 4.1 draws this
+// scene as 2.2.2 did up to silhouette pixels; what changed and is checked here: decoration geoms
+// cast no shadow (ArrowsCastNoShadow), while an mjGEOM_ARROW is still drawn at half its size[2]
+// (ArrowTipIsAtTheEndPoint).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -8,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "render/contact_force_overlay.h"
+#include "render/mujoco_gl_loader.h"
 #include "render/offscreen_renderer.h"
 #include "plugin/mujoco/scene_geoms.h"
 #include "render/status_text_overlay.h"
@@ -206,6 +209,8 @@ TEST(OffscreenRenderer, RejectsAModelOfDifferentStructure) {
   mj_deleteModel(copy);
 }
 
+// In this process (not only in the link lines, which check_gl_linkage.cmake reads): no EGL, GLX
+// or libGL is loaded, OSMesa is, and MuJoCo's renderer is the classic OpenGL one.
 TEST(OffscreenRenderer, LinksNoGlxOrEgl) {
   Scene s;
   OffscreenRenderer r(s.m, FrontCamera());
@@ -217,9 +222,16 @@ TEST(OffscreenRenderer, LinksNoGlxOrEgl) {
     EXPECT_EQ(line.find("libGLX"), std::string::npos) << line;
     EXPECT_EQ(line.find("libEGL"), std::string::npos) << line;
     EXPECT_EQ(line.find("libGL.so"), std::string::npos) << line;
+    EXPECT_EQ(line.find("libOpenGL"), std::string::npos) << line;
     osmesa = osmesa || line.find("libOSMesa") != std::string::npos;
   }
   EXPECT_TRUE(osmesa);
+  EXPECT_EQ(PredictMujocoGlPlatform(), GlPlatform::kOsMesa);
+  mjrRendererInfo info;
+  mjr_defaultRendererInfo(&info);
+  mjr_getRendererInfo(&info);
+  ASSERT_NE(info.renderer, nullptr);
+  EXPECT_STREQ(info.renderer, "classic");
 }
 
 TEST(Overlays, SceneHookArrowCoversTheSphereAndCanBeSwitchedOff) {
@@ -241,6 +253,8 @@ TEST(Overlays, SceneHookArrowCoversTheSphereAndCanBeSwitchedOff) {
   EXPECT_TRUE(test::RedDominant(PixelAt(s, r, centre)));
 }
 
+// The drawn arrow starts at `from` and ends at `to`: MuJoCo draws an mjGEOM_ARROW at half its
+// size[2], which AddArrow compensates. Scanned along the arrow's image row against the background.
 TEST(Overlays, ArrowTipIsAtTheEndPoint) {
   Scene s;
   OffscreenRenderer r(s.m, FrontCamera());
@@ -248,10 +262,40 @@ TEST(Overlays, ArrowTipIsAtTheEndPoint) {
   const Point3 from = {-0.3, -0.3, 0.45}, to = {0.2, -0.3, 0.45};
   r.AddOverlay(MakeSceneHook([&](mjvScene* scn) { AddArrow(scn, from, to, 0.02, {0, 1, 0, 1}); }));
   r.Render(s.m, s.d);
-  const double shaft[3] = {-0.2, -0.3, 0.45}, near_tip[3] = {0.18, -0.3, 0.45}, beyond[3] = {0.23, -0.3, 0.45};
-  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, shaft)));
-  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, near_tip)));
-  EXPECT_FALSE(test::GreenDominant(PixelAt(s, r, beyond)));
+  const int cam = s.Id(mjOBJ_CAMERA, "front");
+  const auto a = test::Project(s.m, s.d, cam, from.data(), r.width(), r.height());
+  const auto b = test::Project(s.m, s.d, cam, to.data(), r.width(), r.height());
+  const int row = static_cast<int>(a[1]);
+  ASSERT_EQ(row, static_cast<int>(b[1]));
+  int first = -1, last = -1;
+  for (int c = 0; c < r.width(); ++c) {
+    if (!test::GreenDominant(At(r.rgb(), r.width(), row, c))) continue;
+    if (first < 0) first = c;
+    last = c;
+  }
+  // One pixel is 1 / 322 m here (0.9 m from the camera, fovy 45, 240 rows).
+  EXPECT_NEAR(first, a[0], 2.5) << "the arrow's tail";
+  EXPECT_NEAR(last, b[0], 2.5) << "the arrow's tip (an uncompensated arrow ends half-way, at column "
+                               << 0.5 * (a[0] + b[0]) << ")";
+  // The shaft is continuous in between.
+  for (int c = first; c <= last; ++c) EXPECT_TRUE(test::GreenDominant(At(r.rgb(), r.width(), row, c))) << c;
+}
+
+// MuJoCo's renderer leaves decorations (mjCAT_DECOR, as AddArrow makes) out of the shadow map: an
+// arrow above the floor casts no shadow (MuJoCo 2.2.2 drew one). The sphere, a model geom, does.
+TEST(Overlays, ArrowsCastNoShadow) {
+  Scene s;
+  OffscreenRenderer plain(s.m, FrontCamera()), with_arrow(s.m, FrontCamera());
+  // A wide arrow 8 cm above the floor; the light's direction (0, 0.5, -1) puts its shadow 4 cm behind it.
+  const Point3 from = {-0.35, -0.5, 0.08}, to = {-0.05, -0.5, 0.08};
+  with_arrow.AddOverlay(MakeSceneHook([&](mjvScene* scn) { AddArrow(scn, from, to, 0.02, {0, 1, 0, 1}); }));
+  plain.Render(s.m, s.d);
+  with_arrow.Render(s.m, s.d);
+  const double arrow[3] = {-0.2, -0.5, 0.08}, shadow[3] = {-0.2, -0.46, 0};
+  EXPECT_TRUE(test::GreenDominant(PixelAt(s, with_arrow, arrow)));
+  const Pixel lit = PixelAt(s, plain, shadow), under = PixelAt(s, with_arrow, shadow);
+  EXPECT_GT(lit.g, 40);
+  EXPECT_NEAR(under.g, lit.g, 3) << "the floor where the arrow's shadow would fall";
 }
 
 TEST(Overlays, AddArrowRespectsSceneCapacityAndRejectsDegenerateArrows) {
@@ -267,36 +311,15 @@ TEST(Overlays, AddArrowRespectsSceneCapacityAndRejectsDegenerateArrows) {
   EXPECT_EQ(scn.ngeom, 1);
   // The arrow starts at the point; it is length_per_newton * |f| = 0.1 long, which MuJoCo's renderer
   // draws from size[2] = 0.2 (the image test ArrowTipIsAtTheEndPoint checks the drawn length).
+  // It points along the force: the geom's z axis (third column of mat) is +z.
   EXPECT_NEAR(scn.geoms[0].pos[0], 1, 1e-6);
   EXPECT_NEAR(scn.geoms[0].pos[2], 3, 1e-6);
   EXPECT_NEAR(scn.geoms[0].size[2], 0.2, 1e-6);
+  EXPECT_NEAR(scn.geoms[0].mat[8], 1, 1e-6);
+  EXPECT_EQ(scn.geoms[0].category, mjCAT_DECOR);
   EXPECT_FALSE(AddArrow(&scn, {0, 0, 0}, {0, 0, 1}, 0.01, c));  // full
   EXPECT_EQ(scn.ngeom, 1);
   mjv_freeScene(&scn);
-}
-
-TEST(Overlays, ContactForceArrowColourFollowsTheBounds) {
-  Scene s;
-  OffscreenRenderer r(s.m, FrontCamera());
-  auto contacts = std::make_shared<ContactForceOverlay>();
-  r.AddOverlay(contacts);
-  const double* ball = s.d->geom_xpos + 3 * s.Id(mjOBJ_GEOM, "ball");
-  ContactForceArrow c;
-  c.point = {ball[0] - 0.3, ball[1] - 0.3, ball[2]};
-  c.force = {60, 0, 0};  // 0.6 m long with the default 0.01 m/N
-  c.normal = {1, 0, 0};
-  c.fmin = 0;
-  c.fmax = 120;  // |f| in the middle of [0, 120]: green
-  contacts->style().width = 0.05;
-  contacts->contacts().push_back(c);
-  const double mid[3] = {ball[0], ball[1] - 0.3, ball[2]};
-  r.Render(s.m, s.d);
-  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, mid)));
-  contacts->contacts()[0].fmax = 60;  // at the upper bound: red
-  r.Render(s.m, s.d);
-  const Pixel at_bound = PixelAt(s, r, mid);
-  EXPECT_TRUE(at_bound.r > 2 * at_bound.g && at_bound.r > 2 * at_bound.b) << at_bound.r << " " << at_bound.g;
-  EXPECT_EQ(contacts->dropped(), 0);
 }
 
 TEST(Overlays, TendonColouredByTension) {

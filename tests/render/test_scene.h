@@ -87,23 +87,47 @@ inline bool RedDominant(Pixel p) { return p.r > 60 && p.r > 2 * p.g && p.r > 2 *
 inline bool GreenDominant(Pixel p) { return p.g > 60 && p.g > 2 * p.r && p.g > 2 * p.b; }
 inline bool BlueDominant(Pixel p) { return p.b > 60 && p.b > 2 * p.r && p.b > 1.5 * p.g; }
 
-// Image coordinates (column, row from the top, in pixels) of world point p seen by model camera
-// cam in a width x height image: pinhole with MuJoCo's conventions (camera looks along its -z,
-// image up is its +y, fovy is the vertical field of view, aspect from the image size).
+// Image coordinates (column, row from the top, in pixels) of world point p in a width x height
+// image of a pinhole camera at `eye` looking along `forward`, image right `right` and up `up`
+// (unit vectors), vertical field of view fovy (degrees), aspect ratio from the image size.
+inline std::array<double, 2> ProjectPinhole(const double eye[3], const double right[3], const double up[3],
+                                            const double forward[3], double fovy, const double p[3], int width,
+                                            int height) {
+  double x = 0, y = 0, z = 0;
+  for (int i = 0; i < 3; ++i) {
+    x += right[i] * (p[i] - eye[i]);
+    y += up[i] * (p[i] - eye[i]);
+    z += forward[i] * (p[i] - eye[i]);
+  }
+  const double t = std::tan(fovy * M_PI / 360.0);
+  const double aspect = static_cast<double>(width) / height;
+  const double x_ndc = x / z / (t * aspect);
+  const double y_ndc = y / z / t;
+  return {(x_ndc + 1) * 0.5 * width, (1 - y_ndc) * 0.5 * height};
+}
+
+// ... seen by model camera cam, with MuJoCo's conventions: the camera looks along its -z, image up
+// is its +y, fovy is the model's cam_fovy.
 inline std::array<double, 2> Project(const mjModel* m, const mjData* d, int cam, const double p[3], int width,
                                      int height) {
   const double* c = d->cam_xpos + 3 * cam;
   const double* R = d->cam_xmat + 9 * cam;  // columns: camera axes in world
-  double q[3];
-  for (int j = 0; j < 3; ++j) {
-    q[j] = 0;
-    for (int i = 0; i < 3; ++i) q[j] += R[3 * i + j] * (p[i] - c[i]);
-  }
-  const double t = std::tan(m->cam_fovy[cam] * M_PI / 360.0);
-  const double aspect = static_cast<double>(width) / height;
-  const double x_ndc = q[0] / (-q[2]) / (t * aspect);
-  const double y_ndc = q[1] / (-q[2]) / t;
-  return {(x_ndc + 1) * 0.5 * width, (1 - y_ndc) * 0.5 * height};
+  const double right[3] = {R[0], R[3], R[6]}, up[3] = {R[1], R[4], R[7]}, forward[3] = {-R[2], -R[5], -R[8]};
+  return ProjectPinhole(c, right, up, forward, m->cam_fovy[cam], p, width, height);
+}
+
+// ... seen by a free camera (MuJoCo's conventions: forward (cos e cos a, cos e sin a, sin e) for
+// azimuth a and elevation e, right (sin a, -cos a, 0), the eye `distance` behind `lookat`, the
+// model's <visual><global fovy>).
+inline std::array<double, 2> ProjectFree(const mjModel* m, const double lookat[3], double distance, double azimuth,
+                                         double elevation, const double p[3], int width, int height) {
+  const double a = azimuth * M_PI / 180.0, e = elevation * M_PI / 180.0;
+  const double forward[3] = {std::cos(e) * std::cos(a), std::cos(e) * std::sin(a), std::sin(e)};
+  const double right[3] = {std::sin(a), -std::cos(a), 0};
+  const double up[3] = {-std::sin(e) * std::cos(a), -std::sin(e) * std::sin(a), std::cos(e)};
+  const double eye[3] = {lookat[0] - distance * forward[0], lookat[1] - distance * forward[1],
+                         lookat[2] - distance * forward[2]};
+  return ProjectPinhole(eye, right, up, forward, m->vis.global.fovy, p, width, height);
 }
 
 }  // namespace biomorph::test
