@@ -28,7 +28,6 @@ endfunction()
 function(biomorph_target_includes target)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${BIOMORPH_SOURCE_ROOT}>
-    $<BUILD_INTERFACE:${BIOMORPH_GENERATED_ROOT}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biomorph>)
 endfunction()
 
@@ -38,7 +37,9 @@ function(biomorph_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE BIOMORPH_MODEL_DIR="${BIOMORPH_MODEL_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  # Escaped so that a test with several labels ("render;unit") gets them all.
+  string(REPLACE ";" "\\;" labels "${T_LABELS}")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
   foreach(label ${T_LABELS})
     set_property(GLOBAL APPEND PROPERTY BIOMORPH_TESTS_${label} ${name})
   endforeach()
@@ -75,8 +76,6 @@ endif()
 # Every target includes from the repository root: #include "plugin/geometry/se3.h".
 set(BIOMORPH_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 set(BIOMORPH_MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models)
-# Generated headers (plugin/mujoco/version.h) live under build/generated, included the same way.
-set(BIOMORPH_GENERATED_ROOT ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 add_subdirectory(plugin)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/controller/CMakeLists.txt)
@@ -104,6 +103,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/biomorphConfig.cmake.in [=[
 @PACKAGE_INIT@
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.4 NO_MODULE)
+find_dependency(Threads)
 set(biomorph_MUJOCO_VERSION "@BIOMORPH_MUJOCO_VERSION@")
 set(biomorph_MUJOCO_DIR "@BIOMORPH_MUJOCO_DIR@")
 include("${CMAKE_CURRENT_LIST_DIR}/BiomorphMuJoCo.cmake")

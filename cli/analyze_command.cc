@@ -97,7 +97,7 @@ int RunAnalyze(const AnalyzeOptions& o) {
     return kExitOk;
   }
   std::printf("%s: force distribution at the initial configuration\n", o.model.c_str());
-  std::printf("  nv = %d generalized coordinates, s = %d contact components, r = %d tendons, q = %d motors\n", m->nv, s,
+  std::printf("  nv = %d generalized coordinates, s = %d contact components, r = %d tendons, q = %d motors\n", static_cast<int>(m->nv), s,
               plant.num_tendons(), static_cast<int>(dist.q()));
   std::printf("  rank Gbar = %d, dim E (active internal forces) = %d, preload subspace = %d\n",
               static_cast<int>(dist.gbar_rank()), r.internal_dimension, static_cast<int>(dist.preload_dimension()));

@@ -114,7 +114,8 @@
     <global offwidth="1280" offheight="720"/>
     <quality shadowsize="4096" offsamples="4"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.45 0.45 0.45" specular="0.1 0.1 0.1"/>
-    <map znear="0.005"/>
+    <map znear="0.005" force="0.000173"/>
+    <scale forcewidth="0.15"/>
   </visual>
 
   <default>

@@ -927,7 +927,10 @@ def generate():
     w_('    <global offwidth="1280" offheight="720"/>')
     w_('    <quality shadowsize="4096" offsamples="4"/>')
     w_('    <headlight ambient="0.35 0.35 0.35" diffuse="0.45 0.45 0.45" specular="0.1 0.1 0.1"/>')
-    w_('    <map znear="0.005"/>')
+    # Contact force arrows (drawn by the plugin, MuJoCo's scale: map.force / stat.meanmass m/N):
+    # 0.01 m/N for this hand's mean body mass of 0.0173 kg, 4 mm wide.
+    w_('    <map znear="0.005" force="0.000173"/>')
+    w_('    <scale forcewidth="0.15"/>')
     w_('  </visual>')
     w_('')
     w_('  <default>')

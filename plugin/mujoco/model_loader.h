@@ -22,8 +22,9 @@ struct DataDeleter {
 };
 using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 
-// mj_loadXML; on failure throws ConfigError "<path>: <MuJoCo's error>" (which names the plugin
-// instance, key and value for a bad biomorph configuration).
+// mj_loadXML; on failure throws ConfigError "<path>: MuJoCo could not load the model: <MuJoCo's
+// error on one line>" (which names the plugin instance, key and value for a bad biomorph
+// configuration).
 ModelPtr LoadModel(const std::string& path);
 
 // mj_makeData; throws std::runtime_error when MuJoCo cannot make it.

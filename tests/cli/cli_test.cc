@@ -114,6 +114,24 @@ TEST(Simulate, ErrorsGiveOneLineAndANonZeroExitCode) {
   run = Execute("simulate '" + bad + "' --quiet --out '" + out + "'");
   EXPECT_EQ(run.code, 2);
   EXPECT_NE(run.out.find("MuJoCo could not load the model"), std::string::npos) << run.out;
+  EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 1) << run.out;  // MuJoCo's lines folded
+
+  // A bad plugin configuration: MuJoCo's load error, on one line, naming the instance, key and value.
+  std::ifstream scene(Model("sphere_plane.xml"));
+  std::stringstream text;
+  text << scene.rdbuf();
+  std::string xml = text.str();
+  const std::string stiffness = "<config key=\"stiffness\" value=\"1e4,0.1\"/>";
+  ASSERT_NE(xml.find(stiffness), std::string::npos);
+  xml.replace(xml.find(stiffness), stiffness.size(), "<config key=\"stiffness\" value=\"-3,0.1\"/>");
+  const std::string negative = std::string(BIOMORPH_MODEL_DIR) + "/.cli_negative_stiffness_" + std::to_string(getpid()) + ".xml";
+  std::ofstream(negative) << xml;
+  run = Execute("simulate '" + negative + "' --quiet --out '" + out + "'");
+  std::remove(negative.c_str());
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.out.find("biomorph.contact \"ball_floor\": stiffness: \"-3,0.1\" must be non-negative"),
+            std::string::npos) << run.out;
+  EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 1) << run.out;
 
   run = Execute("simulate '" + Model("sphere_plane.xml") + "' --camera nosuchcam --quiet --out '" + out + "'");
   EXPECT_EQ(run.code, 2);

@@ -1,0 +1,10 @@
+# The installed package (label "install"): cmake --install into a temporary prefix, the installed
+# program's RPATH and version, and find_package(biomorph) from another project.
+if(NOT TARGET biomorph)  # the CLI is part of what gets installed
+  return()
+endif()
+add_test(NAME install.find_package_builds_and_runs
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${BIOMORPH_SOURCE_ROOT}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work -DMUJOCO_VERSION=${BIOMORPH_MUJOCO_VERSION}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+set_tests_properties(install.find_package_builds_and_runs PROPERTIES LABELS install TIMEOUT 300)

@@ -1,0 +1,29 @@
+# Installs the build into a fresh prefix, then checks what a user of the installed package sees:
+# the installed `biomorph` runs (install RPATH) and says which MuJoCo it was built for, and a project
+# of one's own (consumer/) finds the package, builds against it and holds the ball with it.
+#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DMUJOCO_VERSION=... -P install_test.cmake
+file(REMOVE_RECURSE "${WORK_DIR}")
+set(prefix "${WORK_DIR}/prefix")
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "failed (${status}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(output "${out}" PARENT_SCOPE)
+endfunction()
+
+run(${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
+# Without LD_LIBRARY_PATH: the programs find biomorph's and MuJoCo's libraries by their RPATH.
+run(${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${prefix}/bin/biomorph" --version)
+message(STATUS "${output}")
+if(NOT output MATCHES "built for MuJoCo ${MUJOCO_VERSION} \\(running libmujoco ${MUJOCO_VERSION}\\)")
+  message(FATAL_ERROR "the installed biomorph does not say it was built for MuJoCo ${MUJOCO_VERSION}: ${output}")
+endif()
+run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer"
+    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
+message(STATUS "${output}")
+run(${CMAKE_COMMAND} --build "${WORK_DIR}/consumer" -j2)
+run(${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${WORK_DIR}/consumer/hold_the_ball"
+    "${prefix}/share/biomorph/models/hand3.xml" 0.3)
+message(STATUS "${output}")
