@@ -49,6 +49,35 @@ T* Instance(const mjData* d, int instance) {
   return reinterpret_cast<T*>(d->plugin_data[instance]);
 }
 
+// init: builds the instance's object (make() returns it) into d's plugin data. A bad configuration
+// (any exception) is reported the way MuJoCo asks for: nothing thrown into its C frames.
+template <typename Make>
+int Init(mjData* d, int instance, const char* plugin, Make make) {
+  try {
+    d->plugin_data[instance] = reinterpret_cast<uintptr_t>(make());
+    ++g_live_instances;
+    return 0;
+  } catch (const std::exception& e) {
+    return InitFailed(e.what());
+  } catch (...) {
+    return InitFailed((std::string(plugin) + ": unknown error while building the instance").c_str());
+  }
+}
+
+template <typename T>
+void Destroy(mjData* d, int instance) {
+  if (!d->plugin_data[instance]) return;
+  delete Instance<T>(d, instance);
+  d->plugin_data[instance] = 0;
+  --g_live_instances;
+}
+
+// copy: mj_copyData has copied the state and kept dest's own plugin data; the outputs follow.
+template <typename T>
+void CopyOutputs(mjData* dest, const mjModel*, const mjData* src, int instance) {
+  Instance<T>(dest, instance)->mutable_outputs() = Instance<T>(src, instance)->outputs();
+}
+
 mjpPlugin ContactPluginStruct() {
   mjpPlugin p;
   mjp_defaultPlugin(&p);
@@ -58,29 +87,16 @@ mjpPlugin ContactPluginStruct() {
   p.capabilityflags = mjPLUGIN_PASSIVE;
   p.nstate = +[](const mjModel*, int) { return contact_state::kSize; };
   p.init = +[](const mjModel* m, mjData* d, int instance) {
-    try {
+    return Init(d, instance, kContactPluginName, [&] {
       InitialPose(m, d);
-      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(new ContactPlugin(m, d, instance));
-      ++g_live_instances;
-      return 0;
-    } catch (const std::exception& e) {
-      return InitFailed(e.what());
-    } catch (...) {
-      return InitFailed("biomorph.contact: unknown error while building the instance");
-    }
+      return new ContactPlugin(m, d, instance);
+    });
   };
-  p.destroy = +[](mjData* d, int instance) {
-    if (!d->plugin_data[instance]) return;
-    delete Instance<ContactPlugin>(d, instance);
-    d->plugin_data[instance] = 0;
-    --g_live_instances;
-  };
+  p.destroy = &Destroy<ContactPlugin>;
   p.reset = +[](const mjModel*, mjtNum* state, void* data, int) {
     if (data) static_cast<ContactPlugin*>(data)->Reset(state);
   };
-  p.copy = +[](mjData* dest, const mjModel*, const mjData* src, int instance) {
-    Instance<ContactPlugin>(dest, instance)->mutable_outputs() = Instance<ContactPlugin>(src, instance)->outputs();
-  };
+  p.copy = &CopyOutputs<ContactPlugin>;
   p.compute = +[](const mjModel* m, mjData* d, int instance, int) {
     Instance<ContactPlugin>(d, instance)->Compute(m, d, d->plugin_state + m->plugin_stateadr[instance]);
   };
@@ -104,28 +120,13 @@ mjpPlugin TendonPluginStruct() {
   p.capabilityflags = mjPLUGIN_PASSIVE;
   p.nstate = +[](const mjModel*, int) { return 0; };
   p.init = +[](const mjModel* m, mjData* d, int instance) {
-    try {
-      d->plugin_data[instance] = reinterpret_cast<uintptr_t>(new TendonPlugin(m, instance));
-      ++g_live_instances;
-      return 0;
-    } catch (const std::exception& e) {
-      return InitFailed(e.what());
-    } catch (...) {
-      return InitFailed("biomorph.tendon: unknown error while building the instance");
-    }
+    return Init(d, instance, kTendonPluginName, [&] { return new TendonPlugin(m, instance); });
   };
-  p.destroy = +[](mjData* d, int instance) {
-    if (!d->plugin_data[instance]) return;
-    delete Instance<TendonPlugin>(d, instance);
-    d->plugin_data[instance] = 0;
-    --g_live_instances;
-  };
+  p.destroy = &Destroy<TendonPlugin>;
   p.reset = +[](const mjModel*, mjtNum*, void* data, int) {
     if (data) static_cast<TendonPlugin*>(data)->Reset();
   };
-  p.copy = +[](mjData* dest, const mjModel*, const mjData* src, int instance) {
-    Instance<TendonPlugin>(dest, instance)->mutable_outputs() = Instance<TendonPlugin>(src, instance)->outputs();
-  };
+  p.copy = &CopyOutputs<TendonPlugin>;
   p.compute = +[](const mjModel* m, mjData* d, int instance, int) {
     Instance<TendonPlugin>(d, instance)->Compute(m, d);
   };
