@@ -1,8 +1,7 @@
 // Images of the known scene tests/render/scene.xml rendered with OSMesa: properties checked against
-// an independent pinhole projection of the scene's objects (test_scene.h). MuJoCo 4.1 draws this
-// scene as 2.2.2 did up to silhouette pixels; what changed and is checked here: decoration geoms
-// cast no shadow (ArrowsCastNoShadow), while an mjGEOM_ARROW is still drawn at half its size[2]
-// (ArrowTipIsAtTheEndPoint).
+// an independent pinhole projection of the scene's objects (test_scene.h), including two facts of
+// MuJoCo's renderer that the overlays rely on: decoration geoms cast no shadow (ArrowsCastNoShadow),
+// and an mjGEOM_ARROW is drawn at half its size[2] (ArrowTipIsAtTheEndPoint).
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -282,7 +281,7 @@ TEST(Overlays, ArrowTipIsAtTheEndPoint) {
 }
 
 // MuJoCo's renderer leaves decorations (mjCAT_DECOR, as AddArrow makes) out of the shadow map: an
-// arrow above the floor casts no shadow (MuJoCo 2.2.2 drew one). The sphere, a model geom, does.
+// arrow above the floor casts no shadow. The sphere, a model geom, does.
 TEST(Overlays, ArrowsCastNoShadow) {
   Scene s;
   OffscreenRenderer plain(s.m, FrontCamera()), with_arrow(s.m, FrontCamera());
