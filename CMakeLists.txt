@@ -13,6 +13,11 @@ endif()
 option(BIOMORPH_BUILD_TESTS "Build the unit and scenario tests" ON)
 option(BIOMORPH_BUILD_BENCH "Build the benchmarks" ON)
 option(BIOMORPH_BUILD_RENDER "Build the OSMesa renderer and the command-line program" ON)
+option(BIOMORPH_BUILD_PYTHON "Build the biomorph Python package (pybind11 from BIOMORPH_PYTHON)" ON)
+# Unity build: each target compiles as a few large translation units (a clean build in ~60% of
+# the time: Eigen, GoogleTest and MuJoCo are parsed once per chunk instead of once per file).
+option(BIOMORPH_UNITY_BUILD "Compile each target as a few combined translation units" ON)
+set(CMAKE_UNITY_BUILD ${BIOMORPH_UNITY_BUILD})
 option(BIOMORPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 include(GNUInstallDirs)
@@ -31,11 +36,16 @@ function(biomorph_target_includes target)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/biomorph>)
 endfunction()
 
-# biomorph_add_test(<name> SOURCES ... LINK ... LABELS ...)
+# biomorph_add_test(<name> SOURCES ... LINK ... LABELS ... [NO_PCH])
+# NO_PCH: a test compiled with settings that change what the common headers mean (e.g. Eigen's
+# allocation check) parses them itself.
 function(biomorph_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LINK;LABELS" ${ARGN})
+  cmake_parse_arguments(T "NO_PCH" "" "SOURCES;LINK;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LINK} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LINK} Eigen3::Eigen GTest::gtest GTest::gtest_main)
+  if(NOT T_NO_PCH)
+    target_precompile_headers(${name} REUSE_FROM biomorph_test_pch)
+  endif()
   target_compile_definitions(${name} PRIVATE BIOMORPH_MODEL_DIR="${BIOMORPH_MODEL_DIR}")
   # Escaped so that a test with several labels ("render;unit") gets them all.
   string(REPLACE ";" "\\;" labels "${T_LABELS}")
@@ -53,8 +63,14 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/BiomorphMuJoCo.cmake)
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/requirements.txt BIOMORPH_MUJOCO_PIN REGEX "^mujoco==")
 string(REGEX REPLACE "^mujoco==([0-9]+\\.[0-9]+\\.[0-9]+).*" "\\1" BIOMORPH_MUJOCO_VERSION "${BIOMORPH_MUJOCO_PIN}")
-set(BIOMORPH_PYTHON "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python" CACHE FILEPATH
-    "Python whose mujoco package provides MuJoCo's headers and library")
+# pip install . (scikit-build-core sets SKBUILD): the Python that builds the wheel.
+if(SKBUILD)
+  set(default_python "${Python_EXECUTABLE}")
+else()
+  set(default_python "${CMAKE_CURRENT_SOURCE_DIR}/.venv/bin/python")
+endif()
+set(BIOMORPH_PYTHON "${default_python}" CACHE FILEPATH
+    "Python whose mujoco package provides MuJoCo's headers and library (and pybind11, for the Python package)")
 set(BIOMORPH_MUJOCO_DIR "" CACHE PATH "The mujoco package folder of the wheel (default: asked of BIOMORPH_PYTHON)")
 if(NOT BIOMORPH_MUJOCO_DIR)
   biomorph_find_mujoco_wheel("${BIOMORPH_PYTHON}" "${BIOMORPH_MUJOCO_VERSION}" found_mujoco_dir)
@@ -64,14 +80,22 @@ endif()
 biomorph_import_mujoco("${BIOMORPH_MUJOCO_DIR}" "${BIOMORPH_MUJOCO_VERSION}")
 message(STATUS "MuJoCo ${BIOMORPH_MUJOCO_VERSION} from ${BIOMORPH_MUJOCO_DIR}")
 
-# Installed programs and libraries find biomorph's libraries next to them and MuJoCo's in the wheel.
-set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};${BIOMORPH_MUJOCO_DIR}")
+# Installed programs and libraries find biomorph's libraries next to them and MuJoCo's in the wheel;
+# in biomorph's own wheel (pip install .) the libraries sit in site-packages/biomorph, next to
+# site-packages/mujoco.
+if(SKBUILD)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../mujoco")
+else()
+  set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/../${CMAKE_INSTALL_LIBDIR};${BIOMORPH_MUJOCO_DIR}")
+endif()
 
 add_compile_options(-Wall -Wextra)
 if(BIOMORPH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/BiomorphPch.cmake)
 
 # Every target includes from the repository root: #include "plugin/geometry/se3.h".
 set(BIOMORPH_SOURCE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
@@ -86,6 +110,10 @@ if(BIOMORPH_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeList
 endif()
 if(BIOMORPH_BUILD_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
+endif()
+
+if(BIOMORPH_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(BIOMORPH_BUILD_TESTS)

@@ -12,6 +12,7 @@ set_target_properties(biomorph_controller_core PROPERTIES
   EXPORT_NAME controller_core OUTPUT_NAME biomorph_controller_core)
 biomorph_target_includes(biomorph_controller_core)
 target_link_libraries(biomorph_controller_core PUBLIC biomorph_core Eigen3::Eigen)
+biomorph_use_library_pch(biomorph_controller_core)
 biomorph_install_headers(${BIOMORPH_CONTROLLER_CORE_HEADERS})
 install(TARGETS biomorph_controller_core EXPORT biomorphTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
@@ -30,6 +31,7 @@ biomorph_target_includes(biomorph_controller)
 find_package(Threads REQUIRED)
 target_link_libraries(biomorph_controller PUBLIC biomorph_controller_core biomorph_plugin mujoco::mujoco
                       PRIVATE Threads::Threads)
+biomorph_use_library_pch(biomorph_controller)
 biomorph_install_headers(${BIOMORPH_CONTROLLER_HEADERS})
 install(TARGETS biomorph_controller EXPORT biomorphTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -20,6 +20,7 @@ set_target_properties(biomorph_render PROPERTIES EXPORT_NAME render OUTPUT_NAME 
 biomorph_target_includes(biomorph_render)
 target_link_libraries(biomorph_render PUBLIC biomorph_plugin mujoco::mujoco
                       PRIVATE PkgConfig::OSMESA PNG::PNG ${CMAKE_DL_LIBS})
+biomorph_use_library_pch(biomorph_render)
 biomorph_install_headers(${BIOMORPH_RENDER_HEADERS})
 install(TARGETS biomorph_render EXPORT biomorphTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Sets biomorph up on a fresh Debian bookworm machine and builds it in ./build:
 #  1. the Debian packages (compiler, Eigen, OSMesa, ffmpeg, CLI11, nlohmann-json, libpng,
-#     GoogleTest, Google Benchmark, python3-venv);
+#     GoogleTest, Google Benchmark, python3-venv and -dev, Xvfb for the viewer test);
 #  2. the project's virtual environment .venv with requirements.txt from the Python Package Index
-#     (MuJoCo: its wheel carries the C headers and libmujoco.so; matplotlib for the plots);
-#  3. cmake configure + build (CMake finds MuJoCo through .venv/bin/python).
+#     (MuJoCo: its wheel carries the C headers and libmujoco.so; matplotlib for the plots;
+#     pybind11, scikit-build-core and pytest for the Python package);
+#  3. cmake configure + build (CMake finds MuJoCo and pybind11 through .venv/bin/python);
+#  4. the build's Python package (build/python/biomorph) on .venv's path, as an editable install
+#     would put it: .venv/bin/python can `import biomorph`.
 # Run from anywhere, as root or with sudo available. Extra arguments go to the cmake configure step.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +20,8 @@ packages=(
   libpng-dev                           # PNG snapshots
   libcli11-dev nlohmann-json3-dev      # command-line parsing, machine-readable output
   libgtest-dev googletest libbenchmark-dev
-  python3 python3-venv                 # the project's virtual environment
+  python3 python3-venv python3-dev     # the project's virtual environment, the Python package
+  xvfb                                 # a virtual X display for the viewer test
 )
 
 sudo=""
@@ -38,3 +42,6 @@ if [ ! -x .venv/bin/python ]; then /usr/bin/python3 -m venv .venv; fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DBIOMORPH_PYTHON="$PWD/.venv/bin/python" "$@"
 cmake --build build -j"$(nproc)"
+
+site_packages=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')
+echo "$PWD/build/python" > "$site_packages/biomorph-build.pth"

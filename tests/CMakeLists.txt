@@ -1,5 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The precompiled headers every test reuses (biomorph_add_test): GoogleTest, Eigen, MuJoCo.
+add_executable(biomorph_test_pch test_pch.cc)
+target_link_libraries(biomorph_test_pch PRIVATE Eigen3::Eigen mujoco::mujoco GTest::gtest)
+target_precompile_headers(biomorph_test_pch PRIVATE <gtest/gtest.h> <Eigen/Dense> <Eigen/Geometry>
+                          <mujoco/mujoco.h> <algorithm> <cmath> <memory> <string> <vector>)
 # One folder per part of the project; each has its own CMakeLists.txt. BIOMORPH_TEST_FOLDERS limits
 # the build to some of them (a semicolon list, e.g. "control;dynamics"; empty: all).
 set(BIOMORPH_TEST_FOLDERS "" CACHE STRING "Test folders to build (empty: all)")

@@ -18,8 +18,6 @@ std::string Fmt(double x) {
   return out.str();
 }
 
-const char* kElement = "biomorph:controller";
-constexpr size_t kMessageCapacity = 256;
 // Smallest |pivot| / largest |pivot| of the LU of A_h accepted as regular (the default hand: ~1e-3;
 // planar fingers with a soft-finger pad: ~1e-17).
 constexpr double kSingularHandJacobian = 1e-10;
@@ -118,10 +116,10 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   s_ = jacobian_.rows();
   object_body_ = mj_name2id(m, mjOBJ_BODY, settings_.object.c_str());
   if (object_body_ < 0) {
-    throw ConfigError(ConfigMessage(path, kElement, "object", settings_.object, "is not a body of the model"));
+    throw ConfigError(ConfigMessage(path, kControllerElement, "object", settings_.object, "is not a body of the model"));
   }
   if (m->body_jntnum[object_body_] != 1 || m->jnt_type[m->body_jntadr[object_body_]] != mjJNT_FREE) {
-    throw ConfigError(ConfigMessage(path, kElement, "object", settings_.object,
+    throw ConfigError(ConfigMessage(path, kControllerElement, "object", settings_.object,
                                     "must be a free body (one <freejoint/>)"));
   }
   object_joint_ = m->body_jntadr[object_body_];
@@ -133,13 +131,13 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   if (s_ != static_cast<int>(hand_dofs_.size())) {
     // Eq. 3.12 needs a square hand Jacobian (u = D for every finger).
     throw ConfigError(ConfigMessage(
-        path, kElement, "object", settings_.object,
+        path, kControllerElement, "object", settings_.object,
         "leaves a non-square hand Jacobian: the contacts constrain " + std::to_string(s_) +
             " components but the hand has " + std::to_string(hand_dofs_.size()) +
             " degrees of freedom (the reference by the rolling constraints, eqs. 3.12-3.16, needs them equal)"));
   }
   if (!(settings_.rate > 0.0)) {
-    throw ConfigError(ConfigMessage(path, kElement, "rate", Fmt(settings_.rate), "must be positive"));
+    throw ConfigError(ConfigMessage(path, kControllerElement, "rate", Fmt(settings_.rate), "must be positive"));
   }
   latency_ = settings_.delay == CommandDelay::kPeriod ? 1.0 / settings_.rate : 0.0;
   trajectory_ = std::make_unique<ObjectTrajectory>(RigidTransform::Identity(), settings_.trajectory);
@@ -202,7 +200,7 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   lu_h_ = blocks.empty() ? BlockDiagonalLU::Dense(s_) : BlockDiagonalLU(s_, blocks);
   problem_.Resize(static_cast<int>(contacts_.size()), r_, 0);
   y_.resize(0);
-  report_.message.reserve(kMessageCapacity);
+  report_.message.reserve(kReportMessageCapacity);
 }
 
 void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
@@ -213,7 +211,7 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   trajectory_ = std::make_unique<ObjectTrajectory>(X_WO, settings_.trajectory);
   y_.setZero();
   report_ = ControlReport{};
-  report_.message.reserve(kMessageCapacity);
+  report_.message.reserve(kReportMessageCapacity);
 }
 
 bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
@@ -349,7 +347,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
     return;
   }
   if (!ComputeReferenceAccelerations(in)) {
-    char text[kMessageCapacity];
+    char text[kReportMessageCapacity];
     std::snprintf(text, sizeof(text),
                   "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "
                   "constrained contact component, so eq. 3.12 gives no reference; motors left unchanged",
@@ -423,7 +421,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
     const std::string& name = contact ? contacts_[report_.worst.index]->config.name
                                       : tendons_[report_.worst.index]->config.name;
     // Formatted into the capacity reserved at Reset: no allocation in the control update.
-    char text[kMessageCapacity];
+    char text[kReportMessageCapacity];
     std::snprintf(text, sizeof(text), "infeasible force request: best effort violates %s of %s by %g N",
                   ToString(report_.worst.kind), name.c_str(), -report_.commanded_margin);
     report_.message.assign(text);

@@ -45,6 +45,9 @@
 
 namespace biomorph {
 
+// The capacity reserved for ControlReport::message, so that an update's message never allocates.
+inline constexpr size_t kReportMessageCapacity = 256;
+
 // What one control update produced (valid after the first update).
 struct ControlReport {
   double time = 0.0;

@@ -9,7 +9,6 @@
 namespace biomorph {
 namespace {
 
-constexpr const char* kElement = "biomorph:controller";
 
 // A number of the element (fallback when absent) that must be above min (or at least min).
 double Number(const ConfigElement& e, const std::string& key, double fallback, double min, bool min_inclusive) {
@@ -29,7 +28,7 @@ Vec3 Vector3(const ConfigElement& e, const std::string& key, const Vec3& fallbac
 
 int FindElement(const mjModel* m) {
   for (int i = 0; i < m->ntext; ++i) {
-    if (std::string(m->names + m->name_textadr[i]) == kElement) return i;
+    if (std::string(m->names + m->name_textadr[i]) == kControllerElement) return i;
   }
   return -1;
 }
@@ -41,9 +40,9 @@ bool HasControllerConfig(const mjModel* m) { return FindElement(m) >= 0; }
 ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& model_path) {
   const int id = FindElement(m);
   if (id < 0) {
-    throw ConfigError(ConfigMessage(model_path, kElement, "", "", "is missing (add <custom><text name=\"biomorph:controller\" data=\"object=...\"/>)"));
+    throw ConfigError(ConfigMessage(model_path, kControllerElement, "", "", "is missing (add <custom><text name=\"biomorph:controller\" data=\"object=...\"/>)"));
   }
-  const ConfigElement e(model_path, kElement,
+  const ConfigElement e(model_path, kControllerElement,
                         std::string(m->text_data + m->text_adr[id], m->text_size[id] > 0 ? m->text_size[id] - 1 : 0));
   e.CheckKeys({"object", "rate", "kp", "kv", "start", "duration", "translation", "axis", "angle_deg", "kappa",
                "beta", "jdot_step", "internal", "warm_start", "delay", "worker"});

@@ -23,6 +23,9 @@ enum class CommandDelay {
             // predicts the object's pose error and the tendon lengths to t + 1/rate
 };
 
+// The name of the model's custom text element that configures the controller.
+inline constexpr const char* kControllerElement = "biomorph:controller";
+
 struct ControllerSettings {
   std::string object;           // the manipulated object's body name (a free body)
   double rate = 1000.0;         // control updates per simulated second (Hz)

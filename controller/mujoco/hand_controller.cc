@@ -5,12 +5,6 @@
 #include "plugin/mujoco/config.h"
 
 namespace biomorph {
-namespace {
-
-constexpr size_t kMessageCapacity = 256;
-
-}  // namespace
-
 HandController::HandController(const mjModel* m, const ControllerSettings& settings, const std::string& model_path) {
   if (m->opt.integrator == mjINT_RK4) {
     throw ConfigError(ConfigMessage(model_path, "option", "integrator", "RK4",
@@ -21,7 +15,7 @@ HandController::HandController(const mjModel* m, const ControllerSettings& setti
   inputs_.Resize(m, update_->plant());
   command_.motor.resize(update_->plant().num_tendons());
   if (update_->latency() > 0.0) pipeline_ = std::make_unique<CommandPipeline>(update_.get(), m, settings.worker);
-  published_.message.reserve(kMessageCapacity);
+  published_.message.reserve(kReportMessageCapacity);
 }
 
 HandController::~HandController() { pipeline_.reset(); }  // joins the worker before the update goes
@@ -31,7 +25,7 @@ void HandController::Reset(const mjData* d) {
   update_->Reset(Eigen::Map<const Eigen::VectorXd>(d->qpos, inputs_.qpos.size()));
   next_update_ = d->time;
   published_ = ControlReport{};
-  published_.message.reserve(kMessageCapacity);
+  published_.message.reserve(kReportMessageCapacity);
 }
 
 void HandController::Step(const mjModel* m, mjData* d) {

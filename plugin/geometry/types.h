@@ -16,6 +16,8 @@ using Mat4 = Eigen::Matrix4d;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 using RowVec2 = Eigen::RowVector2d;
 
+inline constexpr double kPi = 3.141592653589793238462643383279502884;
+
 // A rigid motion g in SE(3). Names follow Drake: X_AB is the pose of frame B in frame A
 // (maps B-coordinates to A-coordinates).
 using RigidTransform = Eigen::Isometry3d;

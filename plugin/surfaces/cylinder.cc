@@ -7,10 +7,6 @@
 
 namespace biomorph {
 
-namespace {
-constexpr double kPi = 3.141592653589793238462643383279502884;
-}
-
 Cylinder::Cylinder(double radius, double half_length)
     : radius_(radius), half_length_(half_length) {
   surface_detail::RequirePositive("cylinder", "radius", radius);

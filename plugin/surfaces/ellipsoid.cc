@@ -6,10 +6,6 @@
 
 namespace biomorph {
 
-namespace {
-constexpr double kPi = 3.141592653589793238462643383279502884;
-}
-
 Ellipsoid::Ellipsoid(double equatorial_radius, double polar_semi_axis)
     : a_(equatorial_radius), c_(polar_semi_axis) {
   surface_detail::RequirePositive("ellipsoid", "equatorial_radius", equatorial_radius);

@@ -7,10 +7,6 @@
 
 namespace biomorph {
 
-namespace {
-constexpr double kPi = 3.141592653589793238462643383279502884;
-}
-
 Saddle::Saddle(double r_c, double a, double length) : r_c_(r_c), a_(a), length_(length) {
   surface_detail::RequirePositive("saddle", "r_c", r_c);
   surface_detail::RequireFinite("saddle", "a", a);

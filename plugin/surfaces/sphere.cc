@@ -7,10 +7,6 @@
 
 namespace biomorph {
 
-namespace {
-constexpr double kPi = 3.141592653589793238462643383279502884;
-}
-
 Sphere::Sphere(double radius) : radius_(radius) {
   surface_detail::RequirePositive("sphere", "radius", radius);
 }

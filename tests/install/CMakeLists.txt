@@ -8,3 +8,11 @@ add_test(NAME install.find_package_builds_and_runs
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work -DMUJOCO_VERSION=${BIOMORPH_MUJOCO_VERSION}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install.find_package_builds_and_runs PROPERTIES LABELS install TIMEOUT 300)
+
+# pip install . (the Python package's wheel build) into a temporary folder, imported from there.
+if(TARGET biomorph_python)
+  add_test(NAME install.pip_install_imports_and_runs
+           COMMAND ${BIOMORPH_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/pip_install_test.py ${BIOMORPH_SOURCE_ROOT}
+                   ${CMAKE_CURRENT_BINARY_DIR}/pip_work)
+  set_tests_properties(install.pip_install_imports_and_runs PROPERTIES LABELS install TIMEOUT 900)
+endif()

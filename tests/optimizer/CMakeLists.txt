@@ -10,7 +10,8 @@ biomorph_add_test(optimizer_no_alloc_test
           ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/barrier_optimizer.cc
           ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/barrier_problem.cc
   LINK Eigen3::Eigen
-  LABELS unit)
+  LABELS unit
+  NO_PCH)
 target_include_directories(optimizer_no_alloc_test PRIVATE ${BIOMORPH_SOURCE_ROOT})
 target_compile_definitions(optimizer_no_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(optimizer_no_alloc_test PRIVATE -UNDEBUG)

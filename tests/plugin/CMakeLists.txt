@@ -34,11 +34,12 @@ add_dependencies(plugin_plain_mujoco_test biomorph_plugin)
 # The version check: the plugin's own sources built as a library that expects MuJoCo 0.0.1
 # (BIOMORPH_EXPECTED_MUJOCO_VERSION, register.cc), loaded by a MuJoCo-only program, must refuse
 # to register. Built for this test only, never installed.
-get_target_property(biomorph_plugin_sources biomorph_plugin SOURCES)
-add_library(biomorph_plugin_expecting_other_mujoco MODULE ${biomorph_plugin_sources})
+add_library(biomorph_plugin_expecting_other_mujoco MODULE ${BIOMORPH_PLUGIN_REGISTRATION}
+            $<TARGET_OBJECTS:biomorph_plugin_objects>)
 biomorph_target_includes(biomorph_plugin_expecting_other_mujoco)
 target_link_libraries(biomorph_plugin_expecting_other_mujoco PRIVATE biomorph_core mujoco::mujoco)
 target_compile_definitions(biomorph_plugin_expecting_other_mujoco PRIVATE BIOMORPH_EXPECTED_MUJOCO_VERSION=1)
+biomorph_use_library_pch(biomorph_plugin_expecting_other_mujoco)
 biomorph_plugin_test(plugin_version_refusal_test SOURCES version_refusal_test.cc LINK mujoco::mujoco LABELS unit)
 target_compile_definitions(plugin_version_refusal_test PRIVATE
   BIOMORPH_OTHER_VERSION_LIBRARY="$<TARGET_FILE:biomorph_plugin_expecting_other_mujoco>"

@@ -16,7 +16,6 @@ namespace {
 using testing_surfaces::AllCases;
 using testing_surfaces::DomainGrid;
 
-constexpr double kPi = 3.141592653589793238462643383279502884;
 
 // Global minimum of |c(alpha) - p| over the domain: a 101 x 101 grid of surface points (sampled
 // once per surface), then a 31 x 31 grid over the 5 x 5 cells around the best node.

@@ -1,0 +1,15 @@
+"""Type stubs of the biomorph package."""
+
+import os
+from typing import Union
+
+import mujoco
+
+from biomorph._biomorph import (ConfigError as ConfigError, ControlReport as ControlReport,
+                                HandController as HandController, Plant as Plant, PlantMonitor as PlantMonitor,
+                                has_controller as has_controller, plugins_registered as plugins_registered)
+
+__version__: str
+MUJOCO_VERSION: str
+
+def load_model(path: Union[str, os.PathLike]) -> mujoco.MjModel: ...

@@ -1,0 +1,89 @@
+"""The plugin's state through MuJoCo's own Python API: mj_resetData, mj_getState / mj_setState
+(mjSTATE_INTEGRATION, whose FULLPHYSICS part holds plugin_state) and MjData copies give bitwise the same
+continuations, with the controller re-started from the restored state."""
+
+import copy
+
+import mujoco
+import numpy as np
+
+import biomorph
+
+# Everything a bitwise continuation needs: FULLPHYSICS (which holds plugin_state) is not enough
+# here, because the tendons read their motor displacements from ctrl when mj_step1 computes the
+# passive forces, before the controller writes the new command; INTEGRATION adds the controls.
+FULL = mujoco.mjtState.mjSTATE_INTEGRATION
+
+
+def run(model, data, controller, steps):
+    """Steps in closed loop; the qpos and contact forces after every 10th step."""
+    trace = []
+    for step in range(steps):
+        controller.step(data)
+        if step % 10 == 9:
+            trace.append((data.qpos.copy(), biomorph.Plant(model).contact_forces(data)))
+    return trace
+
+
+def same(a, b):
+    return len(a) == len(b) and all(np.array_equal(qa, qb) and np.array_equal(fa, fb)
+                                    for (qa, fa), (qb, fb) in zip(a, b))
+
+
+def start(model, data):
+    mujoco.mj_forward(model, data)
+    controller = biomorph.HandController(model, delay="none")
+    controller.reset(data)
+    return controller
+
+
+def saved(model, data, spec=FULL):
+    state = np.empty(mujoco.mj_stateSize(model, spec))
+    mujoco.mj_getState(model, data, state, spec)
+    return state
+
+
+def test_set_state_replays_the_run_from_the_saved_state(hand_path):
+    model = biomorph.load_model(hand_path)
+    data = mujoco.MjData(model)
+    initial_plugin_state = saved(model, mujoco.MjData(model), mujoco.mjtState.mjSTATE_PLUGIN)
+    run(model, data, start(model, data), 100)
+    state = saved(model, data)
+    first = run(model, data, start(model, data), 100)
+    mujoco.mj_setState(model, data, state, FULL)
+    assert same(run(model, data, start(model, data), 100), first)
+    other = mujoco.MjData(model)
+    mujoco.mj_setState(model, other, state, FULL)
+    assert same(run(model, other, start(model, other), 100), first)
+    # The plugin's state is part of it: restored with the contacts' initial anchors, the run differs.
+    assert model.npluginstate > 0
+    mujoco.mj_setState(model, other, state, FULL)
+    mujoco.mj_setState(model, other, initial_plugin_state, mujoco.mjtState.mjSTATE_PLUGIN)
+    assert not same(run(model, other, start(model, other), 100), first)
+
+
+def test_reset_data_gives_the_fresh_run(hand_path):
+    model = biomorph.load_model(hand_path)
+    fresh = mujoco.MjData(model)
+    expected = run(model, fresh, start(model, fresh), 150)
+    data = mujoco.MjData(model)
+    run(model, data, start(model, data), 77)
+    mujoco.mj_resetData(model, data)
+    assert same(run(model, data, start(model, data), 150), expected)
+
+
+def test_a_copy_of_the_data_continues_like_the_original(hand_path):
+    model = biomorph.load_model(hand_path)
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    for _ in range(60):
+        mujoco.mj_step(model, data)
+    twin = copy.copy(data)
+    for d in (data, twin):
+        for _ in range(60):
+            mujoco.mj_step(model, d)
+        mujoco.mj_forward(model, d)
+    plant = biomorph.Plant(model)
+    assert np.array_equal(data.qpos, twin.qpos)
+    assert np.array_equal(plant.contact_coordinates(data), plant.contact_coordinates(twin))
+    assert np.array_equal(plant.contact_forces(data), plant.contact_forces(twin))
