@@ -12,14 +12,6 @@
 
 namespace biomorph {
 
-void AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& o) {
-  CLI::App* cmd = app.add_subcommand("analyze", "force distribution at the initial configuration");
-  cmd->add_option("model", o.model, "MJCF model with biomorph: and biomorph:controller configuration")->required();
-  cmd->add_flag("--json", o.json, "machine-readable output");
-  cmd->add_flag("--preload", o.preload,
-                "print only the commanded forces and tensions as the plugin's preload keys (JSON)");
-}
-
 int RunAnalyze(const AnalyzeOptions& o) {
   ModelSession session(o.model, true);
   HandController* controller = session.controller.get();

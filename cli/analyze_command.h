@@ -6,19 +6,10 @@
 // forces at the reference equilibrium). scripts/make_hand.py reads them from models/hand3_preload.json.
 #pragma once
 
-#include <string>
-
-#include <CLI/CLI.hpp>
+#include "cli/command_line.h"
 
 namespace biomorph {
 
-struct AnalyzeOptions {
-  std::string model;
-  bool json = false;
-  bool preload = false;
-};
-
-void AddAnalyzeCommand(CLI::App& app, AnalyzeOptions& options);
 int RunAnalyze(const AnalyzeOptions& options);  // throws CliError
 
 }  // namespace biomorph

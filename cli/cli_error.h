@@ -9,7 +9,9 @@ namespace biomorph {
 enum ExitCode : int {
   kExitOk = 0,
   kExitUsage = 2,    // bad input: options, model file, configuration, camera, output path
-  kExitRuntime = 3,  // the run failed: divergence, ffmpeg failure, plotting failure
+  kExitRuntime = 3,  // the run failed: divergence, a controller that never succeeded, ffmpeg
+                     // failure, plotting failure
+  kExitInterrupted = 130,  // stopped by SIGINT, SIGTERM or SIGHUP (no output kept)
 };
 
 class CliError : public std::runtime_error {

@@ -1,35 +1,52 @@
 // biomorph: simulate and analyse biomorphic hands on MuJoCo (see README.md, "Command line").
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <string>
 
-#include <CLI/CLI.hpp>
 #include <mujoco/mujoco.h>
 
 #include "cli/analyze_command.h"
 #include "cli/cli_error.h"
+#include "cli/command_line.h"
 #include "cli/simulate_command.h"
-#include "plugin/mujoco/register.h"
+
+namespace {
+
+// MuJoCo's text on one line.
+std::string OneLine(const char* text) {
+  std::string s(text ? text : "");
+  for (char& c : s) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  return s;
+}
+
+// MuJoCo's warnings and errors go to standard error, one line each, and no MUJOCO_LOG.TXT is
+// written (MuJoCo's own handlers print to standard output and append to that file).
+void Warning(const char* message) { std::fprintf(stderr, "biomorph: MuJoCo warning: %s\n", OneLine(message).c_str()); }
+void Error(const char* message) {
+  std::fprintf(stderr, "biomorph: MuJoCo error: %s\n", OneLine(message).c_str());
+  std::exit(biomorph::kExitRuntime);  // MuJoCo's error handlers must not return
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"biomorph: biomorphic hands on MuJoCo (rolling virtual-spring contacts, elastic tendons)"};
-  // Which MuJoCo the program was built for, and which library it runs with.
-  app.set_version_flag("--version", std::string("biomorph ") + BIOMORPH_VERSION + ", built for MuJoCo " +
-                                        biomorph::BuiltMujocoVersionString() + " (running libmujoco " +
-                                        mj_versionString() + ")");
-  app.require_subcommand(1);
-  biomorph::SimulateOptions simulate;
-  biomorph::AnalyzeOptions analyze;
-  biomorph::AddSimulateCommand(app, simulate);
-  biomorph::AddAnalyzeCommand(app, analyze);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : biomorph::kExitUsage;
+  mju_user_warning = Warning;
+  mju_user_error = Error;
+  const biomorph::ParsedCommandLine parsed = biomorph::ParseCommandLine(argc, argv);
+  if (parsed.exit_code) {
+    if (*parsed.exit_code == 0) {
+      std::fputs(parsed.message.c_str(), stdout);
+    } else {
+      std::fprintf(stderr, "biomorph: %s\n", parsed.message.c_str());
+    }
+    return *parsed.exit_code;
   }
   try {
-    if (app.got_subcommand("simulate")) return biomorph::RunSimulate(simulate);
-    if (app.got_subcommand("analyze")) return biomorph::RunAnalyze(analyze);
+    if (parsed.command == biomorph::Command::kSimulate) return biomorph::RunSimulate(parsed.simulate);
+    if (parsed.command == biomorph::Command::kAnalyze) return biomorph::RunAnalyze(parsed.analyze);
   } catch (const biomorph::CliError& e) {
     std::fprintf(stderr, "biomorph: %s\n", e.what());
     return e.code();

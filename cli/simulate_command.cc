@@ -13,46 +13,24 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_error.h"
+#include "cli/interrupt.h"
 #include "cli/model_session.h"
+#include "cli/output_paths.h"
 #include "cli/run_program.h"
 #include "cli/simulation_log.h"
 #include "controller/mujoco/plant_monitor.h"
+#include "plugin/mujoco/config.h"
 #include "plugin/mujoco/plant.h"
 #include "render/frame_clock.h"
 #include "render/frame_sink.h"
 #include "render/offscreen_renderer.h"
+#include "render/png_sequence_writer.h"
 #include "render/png_writer.h"
 #include "render/status_text_overlay.h"
 #include "render/tendon_tension_overlay.h"
 
 namespace biomorph {
 namespace fs = std::filesystem;
-
-void AddSimulateCommand(CLI::App& app, SimulateOptions& o) {
-  CLI::App* cmd = app.add_subcommand("simulate", "simulate a model, write its video, log and plots");
-  cmd->add_option("model", o.model, "MJCF model with biomorph: configuration")->required();
-  cmd->add_option("--duration", o.duration, "simulated seconds")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--out", o.out, "output folder (default out/<model name>)");
-  cmd->add_option("--video", o.video, "video path (.mp4), a PNG pattern such as frames/f_%05d.png, or none");
-  cmd->add_option("--log", o.log, "CSV log path, or none (default <out>/log.csv)");
-  cmd->add_option("--snapshot", o.snapshot, "also write the last frame as a PNG");
-  cmd->add_option("--fps", o.fps, "video frames per simulated second")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--width", o.width, "image width (default: the model's offwidth)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--height", o.height, "image height (default: the model's offheight)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--camera", o.camera, "a named camera of the model");
-  cmd->add_option("--lookat", o.lookat, "free camera: point looked at (x y z, m)")->expected(3);
-  cmd->add_option("--distance", o.distance, "free camera: distance (m)");
-  cmd->add_option("--azimuth", o.azimuth, "free camera: azimuth (deg)");
-  cmd->add_option("--elevation", o.elevation, "free camera: elevation (deg)");
-  cmd->add_option("--log-every", o.log_every, "physics steps between log rows (default: one control period)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--no-controller", o.no_controller, "run the plant alone (motors held at their initial commands)");
-  cmd->add_flag("--no-force-arrows", o.no_forces, "no contact force arrows in the video");
-  cmd->add_flag("--no-tendon-colors", o.no_tendons, "no tension colours in the video");
-  cmd->add_flag("--no-text", o.no_text, "no status line in the video");
-  cmd->add_flag("--no-plots", o.no_plots, "do not run scripts/plot_log.py on the log");
-  cmd->add_flag("--quiet", o.quiet, "no progress bar");
-}
 
 namespace {
 
@@ -62,17 +40,6 @@ std::string PlotScript() {
     if (fs::exists(path)) return path;
   }
   return "";
-}
-
-void EnsureFolder(const fs::path& file) {
-  const fs::path dir = file.parent_path();
-  if (dir.empty()) return;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw CliError(kExitUsage, "cannot create the output folder " + dir.string() + ": " + ec.message());
-  }
-  if (access(dir.c_str(), W_OK) != 0) throw CliError(kExitUsage, "the output folder " + dir.string() + " is not writable");
 }
 
 class ProgressBar {
@@ -104,15 +71,34 @@ int RunSimulate(const SimulateOptions& o) {
   const fs::path out = o.out.empty() ? fs::path("out") / model_path.stem() : fs::path(o.out);
   const std::string video = o.video.empty() ? (out / "video.mp4").string() : o.video;
   const std::string log_path = o.log.empty() ? (out / "log.csv").string() : o.log;
-  if (video != "none") EnsureFolder(video);
-  if (log_path != "none") EnsureFolder(log_path);
-  if (!o.snapshot.empty()) EnsureFolder(o.snapshot);
 
+  // The model first: nothing is created for a run that cannot start.
   ModelSession session(o.model, !o.no_controller);
   const mjModel* m = session.model.get();
   mjData* d = session.data;
   const Plant& plant = *session.plant;
   HandController* controller = session.controller.get();
+  const double dt = m->opt.timestep;
+  if (o.duration < dt) {
+    throw CliError(kExitUsage, "--duration " + FormatNumber(o.duration) + " s is shorter than one timestep (" +
+                                   FormatNumber(dt) + " s of " + o.model + ")");
+  }
+
+  // The outputs: never an input, only regular files replaced, their folders made and held.
+  std::vector<std::pair<std::string, std::string>> outputs;  // option, path
+  if (video != "none") outputs.push_back({"--video", video});
+  if (log_path != "none") {
+    outputs.push_back({"--log", log_path});
+    outputs.push_back({"--log (its sidecar)", SimulationLog::SidecarPath(log_path)});
+  }
+  if (!o.snapshot.empty()) outputs.push_back({"--snapshot", o.snapshot});
+  OutputFolders folders;
+  for (const auto& [option, path] : outputs) {
+    if (!IsSequencePattern(path)) CheckOutput(option, path, o.model);
+    EnsureFolder(path);
+    folders.Claim(path);
+  }
+  InterruptGuard interrupts;
 
   // Rendering.
   std::unique_ptr<OffscreenRenderer> renderer;
@@ -157,8 +143,10 @@ int RunSimulate(const SimulateOptions& o) {
   PlantMonitor monitor(m, d);
   std::unique_ptr<SimulationLog> log;
   if (log_path != "none") log = std::make_unique<SimulationLog>(log_path, m, d, plant, controller);
-  int log_every = o.log_every;
-  if (log_every <= 0) {
+  int log_every = 0;
+  if (o.log_every) {
+    log_every = *o.log_every;
+  } else {
     const double period = controller ? 1.0 / controller->settings().rate : 1e-3;
     log_every = std::max(1, static_cast<int>(std::lround(period / m->opt.timestep)));
   }
@@ -208,12 +196,22 @@ int RunSimulate(const SimulateOptions& o) {
   take_frames();
   long step = 0;
   double time_before_step = d->time;
+  int seen_attempts = 0, successful_updates = 0;
   for (; step < steps; ++step) {
+    if (const int signal = InterruptSignal()) {
+      throw CliError(kExitInterrupted, "interrupted by signal " + std::to_string(signal) + " at t = " +
+                                           std::to_string(d->time) + " s; no output was kept");
+    }
     time_before_step = d->time;
     session.Step();
     monitor.Observe(m, d);
     if (monitor.non_finite()) break;
-    if (controller && !controller->report().message.empty()) ++warnings[controller->report().message.substr(0, 60)];
+    if (controller && controller->report().attempts != seen_attempts) {
+      const ControlReport& r = controller->report();
+      seen_attempts = r.attempts;
+      successful_updates += r.ok;
+      if (!r.message.empty()) ++warnings[r.message];
+    }
     if (log && (step + 1) % log_every == 0) log->WriteRow(m, d, monitor);
     take_frames();
     if ((step & 63) == 0) {
@@ -243,6 +241,20 @@ int RunSimulate(const SimulateOptions& o) {
     throw CliError(kExitRuntime, "the simulation diverged (non-finite state) in the step from t = " +
                                      std::to_string(time_before_step) + " s; " + kept);
   }
+  if (controller && successful_updates == 0) {
+    // A controlled run whose controller never worked computed nothing worth a video; the log up
+    // to the end says why.
+    std::string kept = "no video or log was kept";
+    if (log) {
+      log->Close(log_info(d->time));
+      kept = "no video was kept; the log is " + log_path;
+    }
+    const ControlReport& r = controller->report();
+    throw CliError(kExitRuntime, r.attempts == 0
+                                     ? "the controller made no update in " + FormatNumber(d->time) + " s; " + kept
+                                     : "the controller never succeeded in " + std::to_string(r.attempts) +
+                                           " updates (last: " + r.message + "); " + kept);
+  }
   if (!o.snapshot.empty()) WritePng(o.snapshot, draw(), renderer->width(), renderer->height());
   if (sink) sink->Close();
   if (log) log->Close(log_info(d->time));
@@ -257,8 +269,9 @@ int RunSimulate(const SimulateOptions& o) {
   std::printf("steps with a separated contact: %d\n", monitor.separations());
   if (controller) {
     const ControlReport& r = controller->report();
-    std::printf("final tracking error: %.3f mm, %.3f deg; %d control updates; dim E = %d\n", r.position_error * 1e3,
-                r.orientation_error * 180.0 / M_PI, r.updates, r.internal_dimension);
+    std::printf("final tracking error: %.3f mm, %.3f deg; %d control updates (%d successful); dim E = %d\n",
+                r.position_error * 1e3, r.orientation_error * 180.0 / M_PI, r.updates, successful_updates,
+                r.internal_dimension);
   }
   for (const auto& [text, count] : warnings) std::printf("warning (%d updates): %s\n", count, text.c_str());
   if (sink) std::printf("video: %s (%lld frames at %g fps)\n", video.c_str(), static_cast<long long>(sink->frames()), o.fps);

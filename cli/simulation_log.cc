@@ -1,20 +1,36 @@
 #include "cli/simulation_log.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <filesystem>
 #include <stdexcept>
 
 
 namespace biomorph {
 
+std::string SimulationLog::SidecarPath(const std::string& csv_path) {
+  return std::filesystem::path(csv_path).replace_extension(".json").string();
+}
+
 SimulationLog::SimulationLog(const std::string& csv_path, const mjModel* m, const mjData* d, const Plant& plant,
                              const HandController* controller)
-    : path_(csv_path), temporary_(csv_path + ".partial"), plant_(&plant), controller_(controller) {
+    : path_(csv_path), plant_(&plant), controller_(controller) {
   (void)m;
-  file_ = std::fopen(temporary_.c_str(), "w");
+  if (SidecarPath(csv_path) == csv_path) {
+    throw std::runtime_error("the log " + csv_path + " would be its own .json sidecar: give it another extension");
+  }
+  try {
+    csv_ = std::make_unique<PendingFile>(csv_path);
+    json_ = std::make_unique<PendingFile>(SidecarPath(csv_path));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("the log: ") + e.what());
+  }
+  file_ = ::fdopen(csv_->fd(), "w");
   if (!file_) throw std::runtime_error("cannot write the log " + csv_path + ": " + std::strerror(errno));
+  csv_->ReleaseFd();  // the stream owns the descriptor now
   std::fprintf(file_, "time");
   if (controller_) {
     std::fprintf(file_,
@@ -46,10 +62,7 @@ SimulationLog::SimulationLog(const std::string& csv_path, const mjModel* m, cons
 }
 
 SimulationLog::~SimulationLog() {
-  if (file_) {
-    std::fclose(file_);
-    std::remove(temporary_.c_str());
-  }
+  if (file_) std::fclose(file_);  // the pending files remove themselves
 }
 
 void SimulationLog::WriteRow(const mjModel* m, const mjData* d, const PlantMonitor& monitor) {
@@ -76,21 +89,19 @@ void SimulationLog::WriteRow(const mjModel* m, const mjData* d, const PlantMonit
 
 void SimulationLog::Close(const nlohmann::json& info) {
   if (!file_) return;
-  const bool ok = std::fclose(file_) == 0;
+  const bool ok = std::fflush(file_) == 0 && !std::ferror(file_);
+  std::fclose(file_);
   file_ = nullptr;
-  if (!ok || std::rename(temporary_.c_str(), path_.c_str()) != 0) {
-    std::remove(temporary_.c_str());
-    throw std::runtime_error("cannot finish the log " + path_ + ": " + std::strerror(errno));
-  }
+  if (!ok) throw std::runtime_error("cannot write the log " + path_ + ": " + std::strerror(errno));
   nlohmann::json sidecar = info;
   sidecar["bounds"] = bounds_;
   sidecar["rows"] = rows_;
-  std::string json_path = path_;
-  const auto dot = json_path.rfind('.');
-  json_path = (dot == std::string::npos ? json_path : json_path.substr(0, dot)) + ".json";
-  std::ofstream out(json_path);
-  out << sidecar.dump(2) << "\n";
-  if (!out) throw std::runtime_error("cannot write " + json_path);
+  const std::string text = sidecar.dump(2) + "\n";
+  if (::write(json_->fd(), text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
+    throw std::runtime_error("cannot write " + json_->target() + ": " + std::strerror(errno));
+  }
+  csv_->Commit();
+  json_->Commit();
 }
 
 }  // namespace biomorph

@@ -1,11 +1,12 @@
 // The simulation log: a CSV with one row every N physics steps (time, object pose and reference,
 // tracking error, optimizer iterations and commanded margin, every tendon tension, every contact's
 // force components and bound margins), and a JSON sidecar with the bounds and the run's settings.
-// Both are written under a temporary name and renamed by Close(): a file under the final name is
-// complete.
+// Both are written under unique hidden temporary names (PendingFile) and renamed by Close(): a
+// file under the final name is complete, and a log never closed leaves nothing behind.
 #pragma once
 
 #include <cstdio>
+#include <memory>
 #include <string>
 
 #include <mujoco/mujoco.h>
@@ -14,11 +15,14 @@
 #include "controller/mujoco/hand_controller.h"
 #include "controller/mujoco/plant_monitor.h"
 #include "plugin/mujoco/plant.h"
+#include "render/pending_file.h"
 
 namespace biomorph {
 
 class SimulationLog {
  public:
+  // The JSON sidecar of a CSV log: its path with the extension .json.
+  static std::string SidecarPath(const std::string& csv_path);
   // Throws std::runtime_error naming the path if it cannot be created.
   SimulationLog(const std::string& csv_path, const mjModel* m, const mjData* d, const Plant& plant,
                 const HandController* controller);
@@ -27,14 +31,15 @@ class SimulationLog {
   SimulationLog& operator=(const SimulationLog&) = delete;
 
   void WriteRow(const mjModel* m, const mjData* d, const PlantMonitor& monitor);
-  // Renames the CSV onto its final name and writes the sidecar `<csv stem>.json` with `info`.
+  // Writes the sidecar (SidecarPath) with `info` and renames both onto their final names.
   void Close(const nlohmann::json& info);
   long rows() const { return rows_; }
   const std::string& path() const { return path_; }
 
  private:
-  std::string path_, temporary_;
-  std::FILE* file_ = nullptr;
+  std::string path_;
+  std::unique_ptr<PendingFile> csv_, json_;
+  std::FILE* file_ = nullptr;  // writes csv_'s descriptor
   const Plant* plant_;
   const HandController* controller_;
   long rows_ = 0;

@@ -10,7 +10,8 @@ class PendingFile {
  public:
   // Creates (O_EXCL) a hidden temporary file ".<name>.XXXXXX" in the target's directory.
   // Throws std::runtime_error naming the target and the system error when that is impossible
-  // (missing directory, no permission, target is a directory, ...).
+  // (missing directory, no permission), and when the target exists but is not a regular file (a
+  // directory, a symbolic link, a FIFO, a device: only regular files are ever replaced).
   explicit PendingFile(const std::string& target);
   ~PendingFile();  // removes the temporary file unless committed
   PendingFile(const PendingFile&) = delete;
@@ -25,7 +26,8 @@ class PendingFile {
   // Forgets the descriptor after the caller closed it (e.g. through fclose of an fdopen stream).
   void ReleaseFd() { fd_ = -1; }
 
-  // Renames the temporary file onto the target. Throws std::runtime_error on failure (and removes it).
+  // Renames the temporary file onto the target (checked again to be absent or a regular file).
+  // Throws std::runtime_error on failure (and removes the temporary file).
   void Commit();
   // Removes the temporary file now.
   void Discard();

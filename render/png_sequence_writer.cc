@@ -65,8 +65,15 @@ std::string PngSequenceWriter::PathFor(int64_t k) const {
 }
 
 void PngSequenceWriter::WriteFrame(const uint8_t* rgb) {
-  WritePng(PathFor(first_ + frames_), rgb, width_, height_);
+  auto file = std::make_unique<PendingFile>(PathFor(first_ + frames_));
+  WritePng(file.get(), rgb, width_, height_);
+  pending_.push_back(std::move(file));
   ++frames_;
+}
+
+void PngSequenceWriter::Close() {
+  for (auto& file : pending_) file->Commit();
+  pending_.clear();
 }
 
 }  // namespace biomorph

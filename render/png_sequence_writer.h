@@ -1,8 +1,15 @@
 #pragma once
 // A PNG frame sequence: frame k (k = 0, 1, ...) goes to the pattern with its one %d / %0Nd
 // replaced by k, e.g. "out/frame_%05d.png" -> out/frame_00000.png, out/frame_00001.png, ...
+// Frames are written under hidden temporary names and take their names together in Close(), so a
+// sequence under its final names is complete; one never closed (an error, an interrupt) leaves
+// nothing behind.
 
+#include <memory>
 #include <string>
+#include <vector>
+
+#include "render/pending_file.h"
 
 #include "render/frame_sink.h"
 
@@ -16,7 +23,8 @@ class PngSequenceWriter : public FrameSink {
 
   void WriteFrame(const uint8_t* rgb) override;
   using FrameSink::WriteFrame;
-  void Close() override {}
+  // Renames every frame onto its name. Throws std::runtime_error naming the frame that failed.
+  void Close() override;
   int64_t frames() const override { return frames_; }
   int width() const override { return width_; }
   int height() const override { return height_; }
@@ -30,6 +38,7 @@ class PngSequenceWriter : public FrameSink {
   int width_, height_;
   int64_t first_;
   int64_t frames_ = 0;
+  std::vector<std::unique_ptr<PendingFile>> pending_;  // the frames written, until Close
 };
 
 // True if s contains a %d or %0Nd conversion (the form PngSequenceWriter expects).

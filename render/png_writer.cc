@@ -59,6 +59,13 @@ bool EncodePng(FILE* fp, const uint8_t* rgb, int width, int height, int level, P
 }  // namespace
 
 void WritePng(const std::string& path, const uint8_t* rgb, int width, int height, int compression_level) {
+  PendingFile file(path);
+  WritePng(&file, rgb, width, height, compression_level);
+  file.Commit();
+}
+
+void WritePng(PendingFile* file, const uint8_t* rgb, int width, int height, int compression_level) {
+  const std::string& path = file->target();
   if (rgb == nullptr || width <= 0 || height <= 0) {
     throw std::invalid_argument("WritePng('" + path + "'): invalid image " + std::to_string(width) + "x" +
                                 std::to_string(height));
@@ -67,19 +74,17 @@ void WritePng(const std::string& path, const uint8_t* rgb, int width, int height
     throw std::invalid_argument("WritePng('" + path + "'): compression_level " + std::to_string(compression_level) +
                                 " not in 0..9");
   }
-  PendingFile file(path);
-  FILE* fp = ::fdopen(file.fd(), "wb");
+  FILE* fp = ::fdopen(file->fd(), "wb");
   if (fp == nullptr) throw std::runtime_error("WritePng('" + path + "'): fdopen failed");
   PngErrorState state;
   const bool ok = EncodePng(fp, rgb, width, height, compression_level, &state);
   const bool flushed = std::fflush(fp) == 0 && !std::ferror(fp);
-  std::fclose(fp);  // closes file.fd()
+  std::fclose(fp);  // closes file->fd()
   // The descriptor now belongs to nobody: tell PendingFile not to close it again.
-  file.ReleaseFd();
+  file->ReleaseFd();
   if (!ok || !flushed) {
     throw std::runtime_error("WritePng('" + path + "'): " + (ok ? std::string("write error") : state.message));
   }
-  file.Commit();
 }
 
 void WritePng(const std::string& path, const std::vector<uint8_t>& rgb, int width, int height, int compression_level) {

@@ -339,6 +339,7 @@ void ControlUpdate::Fail(const char* message, ControlCommand* command) {
 
 void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
   report_.time = in.time;
+  ++report_.attempts;
   report_.ok = true;
   report_.message.clear();
   command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());

@@ -51,7 +51,8 @@ inline constexpr size_t kReportMessageCapacity = 256;
 // What one control update produced (valid after the first update).
 struct ControlReport {
   double time = 0.0;
-  int updates = 0;
+  int updates = 0;                 // completed updates since reset (a failed one is not counted)
+  int attempts = 0;                // updates run since reset, failed ones included
   ObjectReference reference;
   double position_error = 0.0;     // |p - p_r| (m)
   double orientation_error = 0.0;  // angle of R_r^T R (rad)

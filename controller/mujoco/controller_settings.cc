@@ -1,5 +1,7 @@
 #include "controller/mujoco/controller_settings.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <vector>
 
@@ -9,36 +11,75 @@
 namespace biomorph {
 namespace {
 
-
-// A number of the element (fallback when absent) that must be above min (or at least min).
-double Number(const ConfigElement& e, const std::string& key, double fallback, double min, bool min_inclusive) {
+Vec3 Vector3(const ConfigElement& e, const std::string& key, const Vec3& fallback, double max_norm) {
   if (!e.Has(key)) return fallback;
-  const double x = e.Scalar(key);
-  if (min_inclusive ? x < min : x <= min) {
-    e.Fail(key, e.Raw(key), std::string("must be ") + (min_inclusive ? ">= " : "> ") + std::to_string(min));
-  }
+  const std::vector<double> v = e.Vector(key, 3, "three comma-separated numbers");
+  const Vec3 x(v[0], v[1], v[2]);
+  if (!(x.norm() <= max_norm)) e.Fail(key, e.Raw(key), "must have a length of at most " + std::to_string(max_norm));
   return x;
 }
 
-Vec3 Vector3(const ConfigElement& e, const std::string& key, const Vec3& fallback) {
-  if (!e.Has(key)) return fallback;
-  const std::vector<double> v = e.Vector(key, 3, "three comma-separated numbers");
-  return Vec3(v[0], v[1], v[2]);
+std::string Lowercase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
-int FindElement(const mjModel* m) {
-  for (int i = 0; i < m->ntext; ++i) {
-    if (std::string(m->names + m->name_textadr[i]) == kControllerElement) return i;
+// Edit distance of two short names (a misspelling is a distance of one or two).
+size_t Distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
   }
-  return -1;
+  return row[b.size()];
+}
+
+// The custom element names of m: text, numeric and tuple elements.
+std::vector<std::string> CustomNames(const mjModel* m) {
+  std::vector<std::string> names;
+  for (int i = 0; i < m->ntext; ++i) names.emplace_back(m->names + m->name_textadr[i]);
+  for (int i = 0; i < m->nnumeric; ++i) names.emplace_back(m->names + m->name_numericadr[i]);
+  for (int i = 0; i < m->ntuple; ++i) names.emplace_back(m->names + m->name_tupleadr[i]);
+  return names;
+}
+
+int FindElement(const mjModel* m, const std::string& model_path) {
+  // Every custom element whose name starts with "biomorph" (in any case) is meant for biomorph: one
+  // that is not the controller's own is an error, so a misspelt name does not run without a word.
+  int found = -1;
+  for (const std::string& name : CustomNames(m)) {
+    if (Lowercase(name.substr(0, 8)) != "biomorph") continue;
+    if (name == kControllerElement) continue;
+    std::string hint;
+    if (Lowercase(name).rfind("biomorph:contact:", 0) == 0 || Lowercase(name).rfind("biomorph:tendon:", 0) == 0) {
+      hint = "contacts and tendons are configured as <extension><plugin plugin=\"biomorph.contact\"> (or "
+             "biomorph.tendon) instances (plugin/README.md)";
+    } else if (Distance(Lowercase(name), kControllerElement) <= 3) {
+      hint = std::string("did you mean \"") + kControllerElement + "\"?";
+    } else {
+      hint = std::string("the only biomorph custom element is \"") + kControllerElement + "\"";
+    }
+    throw ConfigError(ConfigLocation(model_path, "custom element \"" + Shortened(name) + "\"", "") +
+                      " is not a biomorph element: " + hint);
+  }
+  for (int i = 0; i < m->ntext; ++i) {
+    if (std::string(m->names + m->name_textadr[i]) == kControllerElement) found = i;
+  }
+  return found;
 }
 
 }  // namespace
 
-bool HasControllerConfig(const mjModel* m) { return FindElement(m) >= 0; }
+bool HasControllerConfig(const mjModel* m, const std::string& model_path) { return FindElement(m, model_path) >= 0; }
 
 ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& model_path) {
-  const int id = FindElement(m);
+  const int id = FindElement(m, model_path);
   if (id < 0) {
     throw ConfigError(ConfigMessage(model_path, kControllerElement, "", "", "is missing (add <custom><text name=\"biomorph:controller\" data=\"object=...\"/>)"));
   }
@@ -49,18 +90,24 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   ControllerSettings s;
   if (!e.Has("object")) e.Missing("object", "the manipulated body's name");
   s.object = e.Raw("object");
-  s.rate = Number(e, "rate", s.rate, 0.0, false);
-  s.kp = Number(e, "kp", s.kp, 0.0, true);
-  s.kv = Number(e, "kv", s.kv, 0.0, true);
-  s.trajectory.start = Number(e, "start", s.trajectory.start, 0.0, true);
-  s.trajectory.duration = Number(e, "duration", s.trajectory.duration, 0.0, false);
-  s.trajectory.translation_W = Vector3(e, "translation", s.trajectory.translation_W);
-  s.trajectory.axis_B = Vector3(e, "axis", s.trajectory.axis_B);
+  // The valid ranges (README.md, "The controller's settings"): at most one update per physics step.
+  const double max_rate = 1.0 / m->opt.timestep;
+  s.rate = e.InRange("rate", s.rate, 1.0, true, max_rate, true, "Hz (1 Hz to one update per timestep)");
+  if (!e.Has("rate") && s.rate > max_rate) {
+    e.Fail("rate", FormatNumber(s.rate) + " (the default)",
+           "is more than one update per timestep (" + FormatNumber(max_rate) + " Hz): give rate");
+  }
+  s.kp = e.InRange("kp", s.kp, 0.0, true, 1e8, true, "1/s^2");
+  s.kv = e.InRange("kv", s.kv, 0.0, true, 1e5, true, "1/s");
+  s.trajectory.start = e.InRange("start", s.trajectory.start, 0.0, true, 1e6, true, "s");
+  s.trajectory.duration = e.InRange("duration", s.trajectory.duration, 0.0, false, 1e6, true, "s");
+  s.trajectory.translation_W = Vector3(e, "translation", s.trajectory.translation_W, 10.0);
+  s.trajectory.axis_B = Vector3(e, "axis", s.trajectory.axis_B, 1e6);
   if (s.trajectory.axis_B.norm() < 1e-12) e.Fail("axis", e.Raw("axis"), "must be a non-zero vector");
-  s.trajectory.angle = Number(e, "angle_deg", 0.0, -INFINITY, true) * M_PI / 180.0;
-  s.kappa = Number(e, "kappa", s.kappa, 0.0, false);
-  s.beta = Number(e, "beta", s.beta, 0.0, true);
-  s.jdot_step = Number(e, "jdot_step", s.jdot_step, 0.0, false);
+  s.trajectory.angle = e.InRange("angle_deg", 0.0, -360.0, true, 360.0, true, "deg") * M_PI / 180.0;
+  s.kappa = e.InRange("kappa", s.kappa, 0.0, false, 1e6, true, "N");
+  s.beta = e.InRange("beta", s.beta, 0.0, true, 1e3, true, "1/m");
+  s.jdot_step = e.InRange("jdot_step", s.jdot_step, 0.0, false, 1e-2, true, "s");
   s.internal = e.Choice("internal", s.internal,
                         {{"optimize", InternalForceMode::kOptimize}, {"zero", InternalForceMode::kZero}});
   s.warm_start = e.Bool("warm_start", s.warm_start);

@@ -42,8 +42,10 @@ struct ControllerSettings {
                                 // the calling thread; the same numbers, no overlap)
 };
 
-// True when m has a biomorph:controller element.
-bool HasControllerConfig(const mjModel* m);
+// True when m has a biomorph:controller element. Any other custom element whose name starts with
+// "biomorph" (any case: a misspelling, or the 2.2.2-era biomorph:contact:... elements) throws
+// ConfigError naming it, with a suggestion.
+bool HasControllerConfig(const mjModel* m, const std::string& model_path = "");
 // Reads and validates the element (ConfigError names the model file, element, field and value).
 ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& model_path);
 

@@ -53,8 +53,9 @@ bool HandController::Update(const mjModel* m, mjData* d) {
     update_->Compute(inputs_, &command_);
     Apply(command_, d);
   }
+  // The next update: one period on, or as many as have passed (a bounded step for any rate).
   const double period = 1.0 / update_->settings().rate;
-  while (next_update_ <= d->time + 1e-9) next_update_ += period;
+  next_update_ += (std::floor((d->time + 1e-9 - next_update_) / period) + 1.0) * period;
   return true;
 }
 

@@ -15,7 +15,20 @@
 
 namespace biomorph {
 
-std::string ConfigLocation(const std::string& model_path, const std::string& element, const std::string& field) {
+std::string FormatNumber(double x) {
+  std::ostringstream s;
+  s.precision(6);
+  s << x;
+  return s.str();
+}
+
+std::string Shortened(const std::string& text, size_t shown) {
+  if (text.size() <= shown) return text;
+  return text.substr(0, shown) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
+std::string ConfigLocation(const std::string& model_path, const std::string& element, const std::string& field_text) {
+  const std::string field = Shortened(field_text);
   std::string location;
   for (const std::string* part : {&model_path, &element, &field}) {
     if (part->empty()) continue;
@@ -28,7 +41,7 @@ std::string ConfigLocation(const std::string& model_path, const std::string& ele
 std::string ConfigMessage(const std::string& model_path, const std::string& element,
                           const std::string& field, const std::string& value,
                           const std::string& problem) {
-  return ConfigLocation(model_path, element, field) + ": \"" + value + "\" " + problem;
+  return ConfigLocation(model_path, element, field) + ": \"" + Shortened(value) + "\" " + problem;
 }
 
 namespace {

@@ -25,6 +25,11 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A number as messages show it: six significant digits ("1e+06", "0.0002", "inf").
+std::string FormatNumber(double x);
+// A text longer than `shown` characters (a line) as its start and its length: how messages show
+// values and fields.
+std::string Shortened(const std::string& text, size_t shown = 60);
 // "<model>: <element>: <field>", leaving out the empty parts.
 std::string ConfigLocation(const std::string& model_path, const std::string& element, const std::string& field);
 // ConfigLocation + ": \"<value>\" <problem>".

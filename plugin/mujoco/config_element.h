@@ -85,6 +85,7 @@ class ConfigElement {
     if (text.empty() || end != begin + text.size() || std::isnan(x)) {
       Fail(key, Raw(key), "is not a number");
     }
+    if (errno == ERANGE && std::isinf(x)) Fail(key, Raw(key), "is out of range (beyond a double's largest value)");
     if (!allow_infinite && !std::isfinite(x)) Fail(key, Raw(key), "must be finite");
     return x;
   }
@@ -105,6 +106,22 @@ class ConfigElement {
     const std::vector<double> v = Numbers(key, allow_infinite);
     if (v.size() != 1) Fail(key, Raw(key), "must be one number");
     return v[0];
+  }
+
+  // The number of `key` (fallback when absent) within [lo, hi], each end closed or open as
+  // lo_closed / hi_closed say; `unit` follows the interval in the message ("must be in (0, 5000] Hz").
+  double InRange(const std::string& key, double fallback, double lo, bool lo_closed, double hi, bool hi_closed,
+                 const std::string& unit) const {
+    if (!Has(key)) return fallback;
+    const double x = Scalar(key);
+    const bool above = lo_closed ? x >= lo : x > lo;
+    const bool below = hi_closed ? x <= hi : x < hi;
+    if (!above || !below) Fail(key, Raw(key), "must be in " + Interval(lo, lo_closed, hi, hi_closed, unit));
+    return x;
+  }
+  static std::string Interval(double lo, bool lo_closed, double hi, bool hi_closed, const std::string& unit) {
+    return std::string(lo_closed ? "[" : "(") + FormatNumber(lo) + ", " + FormatNumber(hi) + (hi_closed ? "]" : ")") +
+           (unit.empty() ? "" : " " + unit);
   }
 
   double NonNegative(const std::string& key, double fallback, bool allow_infinite = false) const {

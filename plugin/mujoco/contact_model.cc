@@ -37,13 +37,6 @@ std::string FormatAlpha(const Vec2& a) {
   return s.str();
 }
 
-std::string FormatNumber(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 }  // namespace
 
 ContactModel BuildContactModel(const mjModel* m, const mjData* d, int instance) {
@@ -111,6 +104,14 @@ ContactModel BuildContactModel(const mjModel* m, const mjData* d, int instance) 
         "", element, "geom2", mj_id2name(m, mjOBJ_GEOM, cc.side[1].geom),
         "does not touch geom1 with opposite normals at the initial pose (n1 . n2 = " +
             FormatNumber(found.normal_dot) + ")" + where()));
+  }
+  // A given psi is the springs' rest angle: it must be the pose's own (a mismatch would start the
+  // run with a twisted spring), within the same 0.01 rad as the normals.
+  if (cc.has_psi && !(std::abs(found.psi_error) <= 1e-2)) {
+    throw ConfigError(ConfigMessage("", element, "psi", FormatNumber(cc.psi),
+                                    "does not match the initial pose: the contact frames' angle there is " +
+                                        FormatNumber(cc.psi - found.psi_error) + " rad" + where() +
+                                        "; leave psi out to take it from the pose"));
   }
   for (int s = 0; s < 2; ++s) {
     const Vec2& a = s == 0 ? found.eta.alpha_f : found.eta.alpha_o;

@@ -180,7 +180,9 @@ ContactSearchResult FindContactCoordinates(const Surface& surface_f, const Rigid
   const Mat3 R_W_Co = X_W_So.linear() * go.gauss_frame;
   result.gap = (p_f - p_o).norm();
   result.normal_dot = R_W_Cf.col(2).dot(R_W_Co.col(2));
-  result.eta.psi = input.has_psi ? input.psi : PsiFromFrames(R_W_Cf, R_W_Co);
+  const double psi_of_frames = PsiFromFrames(R_W_Cf, R_W_Co);
+  result.eta.psi = input.has_psi ? input.psi : psi_of_frames;
+  result.psi_error = std::remainder(result.eta.psi - psi_of_frames, 2.0 * kPi);
   return result;
 }
 

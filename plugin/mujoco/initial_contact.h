@@ -23,6 +23,8 @@ struct ContactSearchResult {
   ContactCoordinates eta;
   double gap = 0.0;         // |p_f - p_o| at the result (m)
   double normal_dot = 0.0;  // n_f . n_o (-1 for opposite normals)
+  double psi_error = 0.0;   // a given psi minus the frames' own angle at the result, wrapped to
+                            // (-pi, pi] (rad); 0 when psi is found from the frames
 };
 
 // X_W_Sf, X_W_So: world poses of the two surface frames.

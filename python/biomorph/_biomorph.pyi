@@ -72,6 +72,7 @@ class PlantMonitor:
 class ControlReport:
     time: float
     updates: int
+    attempts: int
     position_error: float     # m
     orientation_error: float  # rad
     internal_dimension: int

@@ -23,7 +23,7 @@ struct PyController {
   PyController(py::object model_, const std::string& model_path, const py::object& delay, const py::object& worker)
       : model(std::move(model_)) {
     const mjModel* m = ModelOf(model, "model");
-    if (!HasControllerConfig(m)) {
+    if (!HasControllerConfig(m, model_path)) {
       throw py::value_error((model_path.empty() ? std::string("model") : model_path) + ": no <custom><text name=\"" +
                             kControllerElement + "\"> element configures the controller");
     }
@@ -72,7 +72,8 @@ void BindController(py::module_& m) {
         py::arg("model"), "True if the model has a biomorph:controller element");
   py::class_<ControlReport>(m, "ControlReport", "What the last control update did (HandController.report).")
       .def_readonly("time", &ControlReport::time, "simulated time of the update (s)")
-      .def_readonly("updates", &ControlReport::updates, "updates since reset")
+      .def_readonly("updates", &ControlReport::updates, "completed updates since reset (failed ones not counted)")
+      .def_readonly("attempts", &ControlReport::attempts, "updates run since reset, failed ones included")
       .def_readonly("position_error", &ControlReport::position_error, "|p - p_r| of the object (m)")
       .def_readonly("orientation_error", &ControlReport::orientation_error, "angle of R_r^T R (rad)")
       .def_readonly("internal_dimension", &ControlReport::internal_dimension, "dim E, the internal forces")

@@ -19,7 +19,8 @@ namespace {
 struct TextModel {
   mjModel* m = nullptr;
   explicit TextModel(const std::string& data) {
-    const std::string xml = "<mujoco><worldbody><body name='ball'><freejoint/><geom size='0.01'/></body>"
+    const std::string xml = "<mujoco><option timestep='0.0005'/>"
+                            "<worldbody><body name='ball'><freejoint/><geom size='0.01'/></body>"
                             "</worldbody><custom><text name='biomorph:controller' data='" + data +
                             "'/></custom></mujoco>";
     mjVFS vfs;
@@ -94,6 +95,108 @@ TEST(ControllerSettings, ErrorsNameFileElementFieldAndValue) {
   const std::string number = ErrorOf("object=ball kp=fast");
   EXPECT_NE(number.find("kp: \"fast\" is not a number"), std::string::npos) << number;
 }
+
+// Every number has a documented range (README.md): values that once made a run hang, compute
+// nothing or print NaN are refused naming the key, the value and the range.
+struct RangeCase {
+  const char* sentence;
+  const char* data;
+  const char* expected;  // a part of the message
+};
+
+const RangeCase kRangeCases[] = {
+    {"ARateBeyondOneUpdatePerStepWouldHang", "object=ball rate=1e308",
+     "rate: \"1e308\" must be in [1, 2000] Hz (1 Hz to one update per timestep)"},
+    {"ARateThatNeverUpdates", "object=ball rate=1e-300", "rate: \"1e-300\" must be in [1, 2000] Hz"},
+    {"AnAngleOfNoMeaning", "object=ball angle_deg=1e308", "angle_deg: \"1e308\" must be in [-360, 360] deg"},
+    {"ANumberBeyondTheLargestDouble", "object=ball kp=1e400", "kp: \"1e400\" is out of range"},
+    {"ANegativeDuration", "object=ball duration=-1", "duration: \"-1\" must be in (0, 1e+06] s"},
+    {"ATranslationOfAKilometre", "object=ball translation=0,0,1000", "translation: \"0,0,1000\" must have a length"},
+    {"AZeroKappa", "object=ball kappa=0", "kappa: \"0\" must be in (0, 1e+06] N"},
+    {"ALargeJdotStep", "object=ball jdot_step=1", "jdot_step: \"1\" must be in (0, 0.01] s"},
+};
+
+void PrintTo(const RangeCase& c, std::ostream* os) { *os << c.sentence; }
+
+class ControllerSettingsRange : public ::testing::TestWithParam<RangeCase> {};
+
+TEST_P(ControllerSettingsRange, IsRefusedNamingKeyValueAndRange) {
+  const std::string message = ErrorOf(GetParam().data);
+  EXPECT_NE(message.find(std::string("x.xml: biomorph:controller: ") + GetParam().expected), std::string::npos)
+      << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(Ranges, ControllerSettingsRange, ::testing::ValuesIn(kRangeCases),
+                         [](const auto& info) { return std::string(info.param.sentence); });
+
+TEST(ControllerSettings, TheDefaultRateMustFitTheTimestep) {
+  // 1000 Hz by default, but this model steps at 2 ms: the rate must then be given.
+  const std::string xml = "<mujoco><option timestep='0.002'/><worldbody><body name='ball'><freejoint/>"
+                          "<geom size='0.01'/></body></worldbody><custom><text name='biomorph:controller' "
+                          "data='object=ball'/></custom></mujoco>";
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  mj_addBufferVFS(&vfs, "slow.xml", xml.data(), static_cast<int>(xml.size()));
+  char error[1000];
+  mjModel* m = mj_loadXML("slow.xml", &vfs, error, sizeof(error));
+  mj_deleteVFS(&vfs);
+  ASSERT_NE(m, nullptr) << error;
+  try {
+    ReadControllerSettings(m, "slow.xml");
+    ADD_FAILURE() << "accepted 1000 Hz at a 2 ms timestep";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("rate: \"1000 (the default)\" is more than one update per timestep (500 Hz)"),
+              std::string::npos)
+        << e.what();
+  }
+  mj_deleteModel(m);
+}
+
+// A custom element meant for biomorph but not named as one of its own is an error with a hint, so
+// a misspelling does not silently run without the controller.
+struct ElementCase {
+  const char* sentence;
+  const char* name;
+  const char* hint;
+};
+
+const ElementCase kElementCases[] = {
+    {"AMisspeltControllerElement", "biomorph:controler", "did you mean \"biomorph:controller\"?"},
+    {"TheControllerElementInAnotherCase", "Biomorph:Controller", "did you mean \"biomorph:controller\"?"},
+    {"AnElementOfTheOldContactSchema", "biomorph:Contact:x", "<extension><plugin plugin=\"biomorph.contact\">"},
+    {"AnyOtherBiomorphElement", "biomorph:gains", "the only biomorph custom element is"},
+};
+
+void PrintTo(const ElementCase& c, std::ostream* os) { *os << c.sentence; }
+
+class ControllerElementName : public ::testing::TestWithParam<ElementCase> {};
+
+TEST_P(ControllerElementName, IsAnErrorWithAHint) {
+  const std::string xml = std::string("<mujoco><worldbody><body name='ball'><freejoint/><geom size='0.01'/></body>"
+                                      "</worldbody><custom><text name='") +
+                          GetParam().name + "' data='object=ball'/></custom></mujoco>";
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  mj_addBufferVFS(&vfs, "named.xml", xml.data(), static_cast<int>(xml.size()));
+  char error[1000];
+  mjModel* m = mj_loadXML("named.xml", &vfs, error, sizeof(error));
+  mj_deleteVFS(&vfs);
+  ASSERT_NE(m, nullptr) << error;
+  try {
+    HasControllerConfig(m, "named.xml");
+    ADD_FAILURE() << "accepted " << GetParam().name;
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(std::string("named.xml: custom element \"") + GetParam().name + "\" is not a biomorph element"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find(GetParam().hint), std::string::npos) << message;
+  }
+  mj_deleteModel(m);
+}
+
+INSTANTIATE_TEST_SUITE_P(Names, ControllerElementName, ::testing::ValuesIn(kElementCases),
+                         [](const auto& info) { return std::string(info.param.sentence); });
 
 TEST(HandControllerChecks, UnknownObjectAndNonSquareHandJacobianAreErrors) {
   const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";

@@ -208,13 +208,15 @@ TEST(PluginConfig, EveryKeyIsRead) {
 
 TEST(PluginConfig, GivenInitialCoordinatesAreKept) {
   Scene s;
-  s.contact = "geom1=floor geom2=ball alpha1=0,0 psi=0.25 stiffness=1e4,0.1";
+  // The ball's frame faces the floor so that the frames' own angle is -pi/2 here; a given psi is
+  // kept within the 0.01 rad it may differ from it.
+  s.contact = "geom1=floor geom2=ball alpha1=0,0 psi=-1.5658 stiffness=1e4,0.1";
   Loaded l(Build(s), "given_coordinates.xml");
   const ContactModel& c = l.contact();
   EXPECT_TRUE(c.config.has_alpha[0]);
   EXPECT_FALSE(c.config.has_alpha[1]);
   EXPECT_EQ(c.eta0.alpha_f, Vec2(0, 0));
-  EXPECT_EQ(c.eta0.psi, 0.25);
+  EXPECT_EQ(c.eta0.psi, -1.5658);
   EXPECT_LT(c.initial_gap, 1e-12);
 }
 
@@ -348,6 +350,10 @@ const BadCase kBadCases[] = {
     {"GivenCoordinatesApartFromTheTouchingPoint",
      Contact("geom1=floor geom2=ball alpha1=0.1,0 alpha2=0,0 stiffness=1e4,0.1"), kContact, "tolerance",
      "\"0.0001\"", "m apart"},
+    {"APsiApartFromThePose", Contact("geom1=floor geom2=ball psi=-1.55 stiffness=1e4,0.1"), kContact, "psi",
+     "\"-1.55\"", "does not match the initial pose: the contact frames' angle there is -1.5708 rad"},
+    {"AnFmaxBeyondTheLargestDouble", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 fmax=1e400"), kContact, "fmax",
+     "\"1e400\"", "is out of range"},
     {"UnknownTendon", Tendon("nosuchtendon", "stiffness=100"), "biomorph.tendon \"nosuchtendon\"", "name",
      "\"nosuchtendon\"", "is not a tendon"},
     {"AFixedTendon", Tendon("fixed", "stiffness=100"), "biomorph.tendon \"fixed\"", "name", "\"fixed\"",
@@ -365,6 +371,15 @@ const BadCase kBadCases[] = {
     {"UnknownMotor", Tendon("string", "stiffness=100 motor=nosuchmotor"), "biomorph.tendon \"string\"", "motor",
      "\"nosuchmotor\"", "is not an actuator"},
 };
+
+TEST(PluginConfig, AMegabyteValueIsShownByItsStartAndLength) {
+  const std::string huge(1000000, '7');
+  const std::string message =
+      LoadError("huge_value.xml", Build(Contact("geom1=floor geom2=ball stiffness=1e4,0.1 fmax=" + huge)));
+  EXPECT_NE(message.find("fmax: \"7777777"), std::string::npos) << message.substr(0, 300);
+  EXPECT_NE(message.find("(1000000 characters)"), std::string::npos) << message.substr(0, 300);
+  EXPECT_LT(message.size(), 600u);
+}
 
 // How gtest names a case in its output (instead of its bytes).
 void PrintTo(const BadCase& c, std::ostream* os) { *os << c.sentence; }
