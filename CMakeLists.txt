@@ -19,6 +19,7 @@ option(BIOMORPH_BUILD_PYTHON "Build the biomorph Python package (pybind11 from B
 option(BIOMORPH_UNITY_BUILD "Compile each target as a few combined translation units" ON)
 set(CMAKE_UNITY_BUILD ${BIOMORPH_UNITY_BUILD})
 option(BIOMORPH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(BIOMORPH_BUILD_FUZZERS "Build the libFuzzer targets (clang; tests/fuzz)" OFF)
 
 include(GNUInstallDirs)
 
@@ -47,9 +48,11 @@ function(biomorph_add_test name)
     target_precompile_headers(${name} REUSE_FROM biomorph_test_pch)
   endif()
   target_compile_definitions(${name} PRIVATE BIOMORPH_MODEL_DIR="${BIOMORPH_MODEL_DIR}")
-  # Escaped so that a test with several labels ("render;unit") gets them all.
-  string(REPLACE ";" "\\;" labels "${T_LABELS}")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  # Several labels become one, joined by "_" ("unit;asan" -> unit_asan): GoogleTest's discovery
+  # writes a list as separate properties, and `ctest -L` matches a regular expression, so -L unit
+  # and -L asan both find unit_asan.
+  string(REPLACE ";" "_" label "${T_LABELS}")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${label}" DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
   foreach(label ${T_LABELS})
     set_property(GLOBAL APPEND PROPERTY BIOMORPH_TESTS_${label} ${name})
   endforeach()
@@ -93,6 +96,13 @@ add_compile_options(-Wall -Wextra)
 if(BIOMORPH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(BIOMORPH_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "BIOMORPH_BUILD_FUZZERS needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for the fuzzers, in every library
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/BiomorphPch.cmake)

@@ -19,7 +19,11 @@ foreach(child ${children})
   endif()
 endforeach()
 
-# `cmake --build build --target unit_tests` builds only the executables labelled unit (CI's
-# sanitizer build uses it).
+# `cmake --build build --target unit_tests` builds only the executables labelled unit.
 get_property(unit_tests GLOBAL PROPERTY BIOMORPH_TESTS_unit)
 add_custom_target(unit_tests DEPENDS ${unit_tests})
+# `--target asan_tests`: the executables labelled asan, which CI runs again under ASan + UBSan +
+# LeakSanitizer: the plugin's lifecycle, state, threads and load errors, the controller settings
+# and pipelined worker, the command line's error paths.
+get_property(asan_tests GLOBAL PROPERTY BIOMORPH_TESTS_asan)
+add_custom_target(asan_tests DEPENDS ${asan_tests})

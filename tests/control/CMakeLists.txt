@@ -1,7 +1,7 @@
 biomorph_add_test(control_unit_test
   SOURCES command_delay_test.cc controller_settings_test.cc force_margins_test.cc hand_initial_state_test.cc
   LINK biomorph_controller
-  LABELS unit)
+  LABELS unit asan)
 biomorph_add_test(control_hand_manipulation_test
   SOURCES hand_manipulation_test.cc
   LINK biomorph_controller

@@ -11,13 +11,13 @@ endfunction()
 
 biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_tendon_test.cc
                      LINK biomorph_core LABELS unit)
-biomorph_plugin_test(plugin_config_test SOURCES config_test.cc LINK biomorph_plugin LABELS unit)
+biomorph_plugin_test(plugin_config_test SOURCES config_test.cc LINK biomorph_plugin LABELS unit asan)
 biomorph_plugin_test(plugin_registration_test SOURCES registration_test.cc collision_check_test.cc
-                     LINK biomorph_plugin LABELS unit)
+                     LINK biomorph_plugin LABELS unit asan)
 biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc contact_options_test.cc
                      visualize_test.cc
-                     LINK biomorph_plugin LABELS unit)
-biomorph_plugin_test(plugin_threads_test SOURCES threads_test.cc LINK biomorph_plugin Threads::Threads LABELS unit)
+                     LINK biomorph_plugin LABELS unit asan)
+biomorph_plugin_test(plugin_threads_test SOURCES threads_test.cc LINK biomorph_plugin Threads::Threads LABELS unit asan)
 biomorph_plugin_test(plugin_allocation_test SOURCES allocation_test.cc
                      LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_scenario_test SOURCES sphere_rolling_test.cc static_equilibrium_test.cc

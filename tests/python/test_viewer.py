@@ -43,9 +43,17 @@ def screenshot(display, model, path, *extra):
     try:
         line = viewer.stdout.readline()
         assert "simulated to" in line, f"viewer said {line!r}, stderr: {viewer.stderr.read()}"
-        time.sleep(3.0)  # a few frames of the final state
-        subprocess.run(["ffmpeg", "-loglevel", "error", "-y", "-f", "x11grab", "-i", display, "-frames:v", "1",
-                        str(path)], check=True, env=env, timeout=60)
+        # The final state is drawn once two pictures a second apart agree (a loaded machine may
+        # take a while to show the first frames).
+        previous = None
+        for attempt in range(30):
+            time.sleep(1.0)
+            subprocess.run(["ffmpeg", "-loglevel", "error", "-y", "-f", "x11grab", "-i", display, "-frames:v", "1",
+                            str(path)], check=True, env=env, timeout=60)
+            picture = matplotlib.image.imread(str(path))[:, :, :3]
+            if previous is not None and np.array_equal(picture, previous):
+                break
+            previous = picture
     finally:
         viewer.terminate()
         viewer.wait(timeout=30)
