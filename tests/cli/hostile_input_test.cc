@@ -32,13 +32,14 @@ fs::path ScratchFolder() {
   return fs::path(mkdtemp(pattern));
 }
 
-// A started program: its output (stdout and stderr together) goes to a file in the scratch folder.
+// A started program: its output goes to a file in the scratch folder (stderr too, unless
+// `stderr_file` is given).
 struct Process {
   pid_t pid = -1;
   fs::path output;
 };
 
-Process Start(const std::vector<std::string>& args, const fs::path& cwd) {
+Process Start(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& stderr_file = "") {
   static int started = 0;
   Process p;
   p.output = cwd / (".output" + std::to_string(++started) + ".txt");
@@ -51,7 +52,11 @@ Process Start(const std::vector<std::string>& args, const fs::path& cwd) {
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
   posix_spawn_file_actions_addopen(&actions, 1, p.output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  if (stderr_file.empty()) {
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  } else {
+    posix_spawn_file_actions_addopen(&actions, 2, stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  }
   EXPECT_EQ(posix_spawn(&p.pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
   return p;
@@ -297,28 +302,14 @@ TEST(HostileOutputs, MujocoWarningsGoToStandardErrorAndNoLogFileIsWritten) {
   // A timestep of 0.05 s makes the sphere scene diverge: MuJoCo warns of a bad acceleration.
   const fs::path dir = ScratchFolder();
   Edited(Model("sphere_plane.xml"), "timestep=\"1e-4\"", "timestep=\"0.05\"", dir, "fast.xml");
-  const fs::path out_file = dir / "stdout.txt";
-  // stdout and stderr apart: a shell-free run with stdout to a file, stderr to another.
-  std::vector<std::string> argv_strings = {BIOMORPH_CLI, "simulate", (dir / "fast.xml").string(), "--duration", "5",
-                                           "--video", "none", "--no-plots", "--quiet", "--out", (dir / "o").string()};
-  std::vector<char*> argv;
-  for (std::string& a : argv_strings) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
-  posix_spawn_file_actions_addopen(&actions, 1, out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, (dir / "stderr.txt").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  EXPECT_EQ(WEXITSTATUS(status), 3);
-  std::ifstream out(out_file), err(dir / "stderr.txt");
-  std::stringstream out_text, err_text;
-  out_text << out.rdbuf();
+  const Result r = Finish(Start({"simulate", (dir / "fast.xml").string(), "--duration", "5", "--video", "none",
+                                  "--no-plots", "--quiet", "--out", (dir / "o").string()},
+                                 dir, dir / "stderr.txt"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  std::ifstream err(dir / "stderr.txt");
+  std::stringstream err_text;
   err_text << err.rdbuf();
+  std::stringstream out_text(r.out);
   EXPECT_EQ(out_text.str().find("WARNING"), std::string::npos) << out_text.str();
   EXPECT_NE(err_text.str().find("biomorph: MuJoCo warning: "), std::string::npos) << err_text.str();
   EXPECT_FALSE(fs::exists(dir / "MUJOCO_LOG.TXT"));

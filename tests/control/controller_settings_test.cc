@@ -16,20 +16,29 @@ namespace biomorph {
 namespace {
 
 // A model with only a custom text element (no plugin configuration needed to read settings).
+// A model from MJCF text (nullptr, with the error in the test's output, if it does not load).
+mjModel* LoadString(const std::string& name, const std::string& xml) {
+  mjVFS vfs;
+  mj_defaultVFS(&vfs);
+  mj_addBufferVFS(&vfs, name.c_str(), xml.data(), static_cast<int>(xml.size()));
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(name.c_str(), &vfs, error, sizeof(error));
+  mj_deleteVFS(&vfs);
+  EXPECT_NE(m, nullptr) << error;
+  return m;
+}
+
+// A free ball, a timestep and one custom text element `name` with `data`.
+std::string BallModel(const std::string& data, const std::string& timestep = "0.0005",
+                      const std::string& name = "biomorph:controller") {
+  return "<mujoco><option timestep='" + timestep +
+         "'/><worldbody><body name='ball'><freejoint/><geom size='0.01'/></body></worldbody><custom><text name='" +
+         name + "' data='" + data + "'/></custom></mujoco>";
+}
+
 struct TextModel {
   mjModel* m = nullptr;
-  explicit TextModel(const std::string& data) {
-    const std::string xml = "<mujoco><option timestep='0.0005'/>"
-                            "<worldbody><body name='ball'><freejoint/><geom size='0.01'/></body>"
-                            "</worldbody><custom><text name='biomorph:controller' data='" + data +
-                            "'/></custom></mujoco>";
-    mjVFS vfs;
-    mj_defaultVFS(&vfs);
-    mj_addBufferVFS(&vfs, "settings.xml", xml.data(), static_cast<int>(xml.size()));
-    char error[1000];
-    m = mj_loadXML("settings.xml", &vfs, error, sizeof(error));
-    mj_deleteVFS(&vfs);
-  }
+  explicit TextModel(const std::string& data) : m(LoadString("settings.xml", BallModel(data))) {}
   ~TextModel() { mj_deleteModel(m); }
 };
 
@@ -131,16 +140,8 @@ INSTANTIATE_TEST_SUITE_P(Ranges, ControllerSettingsRange, ::testing::ValuesIn(kR
 
 TEST(ControllerSettings, TheDefaultRateMustFitTheTimestep) {
   // 1000 Hz by default, but this model steps at 2 ms: the rate must then be given.
-  const std::string xml = "<mujoco><option timestep='0.002'/><worldbody><body name='ball'><freejoint/>"
-                          "<geom size='0.01'/></body></worldbody><custom><text name='biomorph:controller' "
-                          "data='object=ball'/></custom></mujoco>";
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  mj_addBufferVFS(&vfs, "slow.xml", xml.data(), static_cast<int>(xml.size()));
-  char error[1000];
-  mjModel* m = mj_loadXML("slow.xml", &vfs, error, sizeof(error));
-  mj_deleteVFS(&vfs);
-  ASSERT_NE(m, nullptr) << error;
+  mjModel* m = LoadString("slow.xml", BallModel("object=ball", "0.002"));
+  ASSERT_NE(m, nullptr);
   try {
     ReadControllerSettings(m, "slow.xml");
     ADD_FAILURE() << "accepted 1000 Hz at a 2 ms timestep";
@@ -172,16 +173,8 @@ void PrintTo(const ElementCase& c, std::ostream* os) { *os << c.sentence; }
 class ControllerElementName : public ::testing::TestWithParam<ElementCase> {};
 
 TEST_P(ControllerElementName, IsAnErrorWithAHint) {
-  const std::string xml = std::string("<mujoco><worldbody><body name='ball'><freejoint/><geom size='0.01'/></body>"
-                                      "</worldbody><custom><text name='") +
-                          GetParam().name + "' data='object=ball'/></custom></mujoco>";
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  mj_addBufferVFS(&vfs, "named.xml", xml.data(), static_cast<int>(xml.size()));
-  char error[1000];
-  mjModel* m = mj_loadXML("named.xml", &vfs, error, sizeof(error));
-  mj_deleteVFS(&vfs);
-  ASSERT_NE(m, nullptr) << error;
+  mjModel* m = LoadString("named.xml", BallModel("object=ball", "0.0005", GetParam().name));
+  ASSERT_NE(m, nullptr);
   try {
     HasControllerConfig(m, "named.xml");
     ADD_FAILURE() << "accepted " << GetParam().name;
