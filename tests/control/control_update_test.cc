@@ -1,0 +1,219 @@
+// One control update of the default hand (control_update.h) against computations that share no
+// code with it.
+//
+// The reference motion (eqs. 3.12-3.16), checked with:
+//   v_c, the constrained components of the velocity of O relative to F at every contact point in
+//   the contact frame the plugin reports, from MuJoCo's body velocities (mj_objectVelocity);
+//   its rate along a motion of constant q', a central difference over +-dt, the contact frames
+//   rolled there by the plugin's own integration of Montana's equations (an mj_forward at a later
+//   time advances them), which at constant q' is J_c' q'.
+// At a state moving with the rolling constraints (v_c = 0), the update's J_c' q' must equal that
+// rate, and its accelerations q'' = M^-1 (FB - bias) must keep the constraints at second order:
+// J_c q'' + J_c' q' = 0 (the derivative of J_c q' = 0).
+//
+// The motor commands: eq. 2.31 solved for the displacement, q = L - L0 - (t* - t^ - d_t L') / k_t,
+// from MuJoCo's tendon lengths and rates and the commanded tensions t*, clipped to the actuator's
+// ctrlrange when it is limited.
+#include "tests/control/hand_scenario.h"
+
+namespace biomorph {
+namespace {
+
+// v_c at d's state (after mj_forward), rows in the order of the update's J_c.
+Eigen::VectorXd ConstrainedRelativeVelocity(const mjModel* m, const mjData* d, const ControlUpdate& update) {
+  const Plant& plant = update.plant();
+  const ContactJacobian& layout = update.contact_jacobian();
+  Eigen::VectorXd v(layout.rows());
+  for (int j = 0; j < plant.num_contacts(); ++j) {
+    const ContactView c = plant.contact(d, j);
+    const Vec3 p = c.origin();
+    Vec3 linear[2], angular[2];
+    for (int side = 0; side < 2; ++side) {
+      const int body = c.constants->config.side[side].body;
+      mjtNum velocity[6];  // [angular; linear of the body frame's origin], world axes
+      mj_objectVelocity(m, d, mjOBJ_XBODY, body, velocity, 0);
+      angular[side] = Vec3(velocity[0], velocity[1], velocity[2]);
+      linear[side] = Vec3(velocity[3], velocity[4], velocity[5]) + angular[side].cross(p - Vec3(d->xpos + 3 * body));
+    }
+    const Vec3 dv = c.rotation().transpose() * (linear[1] - linear[0]);
+    const Vec3 dw = c.rotation().transpose() * (angular[1] - angular[0]);
+    for (int i = layout.row_offset(j); i < layout.row_offset(j) + layout.row_count(j); ++i) {
+      const int k = layout.component(i);
+      v(i) = k < 3 ? dv(k) : dw(k - 3);
+    }
+  }
+  return v;
+}
+
+// d moved along its velocity for `dt` (direction +1 or -1) at constant q': positions by
+// mj_integratePos, contact coordinates by the plugin (rolling over dt at the moved pose), then
+// evaluated there with d's velocity.
+DataPtr MovedAlongTheMotion(const mjModel* m, const mjData* d, double dt, double direction) {
+  DataPtr moved(mj_copyData(nullptr, m, d));
+  mju_scl(moved->qvel, d->qvel, direction, m->nv);
+  mj_integratePos(m, moved->qpos, moved->qvel, dt);
+  moved->time += dt;
+  mj_forward(m, moved.get());  // the plugin integrates eta over dt
+  mju_copy(moved->qvel, d->qvel, m->nv);
+  mj_forward(m, moved.get());  // same time: no integration, the frames at the rolled eta
+  return moved;
+}
+
+// The default hand at its initial pose, moving: the object with a twist of a few cm/s and ~1 rad/s,
+// the bones with the velocities that keep every constrained component at zero,
+// q_h' = -A_h^-1 A_o q_o' (eq. 3.12); one update done there (UpdateNow).
+struct MovingHand {
+  explicit MovingHand(CommandDelay delay = CommandDelay::kPeriod)
+      : model(LoadModel(HandModelPath())),
+        m(model.get()),
+        controller(m, SettingsWith(m, delay), HandModelPath()),
+        data(MakeData(m)),
+        d(data.get()) {
+    mj_forward(m, d);
+    controller.Reset(d);
+    controller.UpdateNow(m, d);  // J_c at the initial pose
+    const ControlUpdate& u = controller.update();
+    const Eigen::MatrixXd& Jc = u.Jc();
+    const int o = u.object_dof();
+    Eigen::VectorXd q_o(6);
+    q_o << 0.03, -0.02, 0.04, 0.6, -0.4, 0.9;  // m/s (world), rad/s (body frame)
+    Eigen::MatrixXd A_h(Jc.rows(), Jc.rows());
+    std::vector<int> hand_dofs;
+    for (int i = 0; i < m->nv; ++i) {
+      if (i < o || i >= o + 6) hand_dofs.push_back(i);
+    }
+    for (size_t k = 0; k < hand_dofs.size(); ++k) A_h.col(k) = Jc.col(hand_dofs[k]);
+    const Eigen::VectorXd q_h = -A_h.partialPivLu().solve(Jc.middleCols(o, 6) * q_o);
+    for (size_t k = 0; k < hand_dofs.size(); ++k) d->qvel[hand_dofs[k]] = q_h(k);
+    for (int k = 0; k < 6; ++k) d->qvel[o + k] = q_o(k);
+    mj_forward(m, d);  // the plugin's contact rates eta' at this velocity (same time: no integration)
+    controller.UpdateNow(m, d);
+  }
+  static ControllerSettings SettingsWith(const mjModel* m, CommandDelay delay) {
+    ControllerSettings settings = ReadControllerSettings(m, HandModelPath());
+    settings.delay = delay;
+    return settings;
+  }
+
+  ModelPtr model;
+  mjModel* m;
+  HandController controller;
+  DataPtr data;
+  mjData* d;
+};
+
+TEST(ReferenceAcceleration, TheRollingVelocityLeavesEveryConstrainedComponentAtRest) {
+  MovingHand moving;
+  const ControlUpdate& u = moving.controller.update();
+  ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
+  const Eigen::VectorXd v_c = ConstrainedRelativeVelocity(moving.m, moving.d, u);
+  const Eigen::Map<const Eigen::VectorXd> qvel(moving.d->qvel, moving.m->nv);
+  // MuJoCo's body velocities agree with J_c q' = 0: the contact Jacobian describes the plant's
+  // contact frames (round-off of a 54 x 54 solve with pivot ratio ~1e-3).
+  EXPECT_LT(v_c.norm(), 1e-12 * qvel.norm()) << "|v_c| with |q'| = " << qvel.norm();
+}
+
+TEST(ReferenceAcceleration, JcDotQdotIsTheRateOfTheConstrainedVelocityAlongTheMotion) {
+  MovingHand moving;
+  const mjModel* m = moving.m;
+  const ControlUpdate& u = moving.controller.update();
+  ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
+  const double dt = 1e-5;  // s: the central difference's error (dt w)^2 ~ 1e-10
+  const DataPtr ahead = MovedAlongTheMotion(m, moving.d, dt, +1.0);
+  const DataPtr behind = MovedAlongTheMotion(m, moving.d, dt, -1.0);
+  const Eigen::VectorXd rate =
+      (ConstrainedRelativeVelocity(m, ahead.get(), u) - ConstrainedRelativeVelocity(m, behind.get(), u)) / (2 * dt);
+  const Eigen::VectorXd& Jdot_qdot = u.Jdot_qdot();
+  ASSERT_EQ(Jdot_qdot.size(), rate.size());
+  std::printf("|J_c' q'| = %.4g, |rate of v_c| = %.4g, difference %.3g\n", Jdot_qdot.norm(), rate.norm(),
+              (Jdot_qdot - rate).norm());
+  // Centripetal-size terms |q'|^2 R ~ 1e-2 m/s^2 (so zero would not pass); the update's forward
+  // difference (jdot_step = 1e-6 s) agrees to O(jdot_step |w|) ~ 1e-6 of them.
+  EXPECT_GT(rate.norm(), 1e-3);
+  EXPECT_LT((Jdot_qdot - rate).norm(), 1e-5 * rate.norm());
+}
+
+TEST(ReferenceAcceleration, TheCommandedAccelerationsKeepTheRollingConstraintsAtSecondOrder) {
+  MovingHand moving;
+  const mjModel* m = moving.m;
+  const mjData* d = moving.d;
+  const ControlUpdate& u = moving.controller.update();
+  ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
+  const double dt = 1e-5;
+  const DataPtr ahead = MovedAlongTheMotion(m, d, dt, +1.0);
+  const DataPtr behind = MovedAlongTheMotion(m, d, dt, -1.0);
+  const Eigen::VectorXd rate =
+      (ConstrainedRelativeVelocity(m, ahead.get(), u) - ConstrainedRelativeVelocity(m, behind.get(), u)) / (2 * dt);
+  // The accelerations the computed torque asks for: FB = M q'' + bias (eq. 3.17).
+  Eigen::MatrixXd M(m->nv, m->nv);
+  mj_fullM(m, d, M.data());
+  const Eigen::Map<const Eigen::VectorXd> bias(d->qfrc_bias, m->nv);
+  const Eigen::VectorXd qacc = M.ldlt().solve(u.generalized_force() - bias);
+  const Eigen::VectorXd constraint_acceleration = u.Jc() * qacc + rate;
+  std::printf("|J_c q''| = %.4g, |J_c q'' + J_c' q'| = %.3g\n", (u.Jc() * qacc).norm(),
+              constraint_acceleration.norm());
+  EXPECT_LT(constraint_acceleration.norm(), 1e-5 * rate.norm());
+}
+
+// q = L - L0 - (t* - t^ - d_t L') / k_t for tendon h at d's state, with the update's t* (eq. 2.31).
+double UnclippedMotorCommand(const mjData* d, const ControlUpdate& u, int h) {
+  const ElasticTendonParameters& law = u.tendon(h).law;
+  const int id = u.tendon(h).config.tendon;
+  const double t_star = u.commanded()(u.contact_jacobian().rows() + h);
+  return d->ten_length[id] - law.rest_length -
+         (t_star - law.preload - law.damping * d->ten_velocity[id]) / law.stiffness;
+}
+
+// With delay=none the command is for the present lengths and rates (no prediction). The hand is
+// moving (tendon rates of a few cm/s), so the rate term d_t L' / k_t counts (~1e-4 m).
+TEST(MotorCommand, IsTheTendonLawSolvedForTheDisplacement) {
+  MovingHand moving(CommandDelay::kNone);
+  const ControlUpdate& u = moving.controller.update();
+  ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
+  double largest_rate_term = 0.0;
+  for (int h = 0; h < u.plant().num_tendons(); ++h) {
+    const int a = u.motor_of(h);
+    ASSERT_GE(a, 0);
+    const double expected = UnclippedMotorCommand(moving.d, u, h);
+    EXPECT_NEAR(moving.d->ctrl[a], expected, 1e-12) << u.tendon(h).config.name;
+    const ElasticTendonParameters& law = u.tendon(h).law;
+    largest_rate_term = std::max(largest_rate_term,
+                                 std::abs(law.damping * moving.d->ten_velocity[u.tendon(h).config.tendon] / law.stiffness));
+  }
+  EXPECT_GT(largest_rate_term, 1e-5) << "m: the rates should matter here";
+  EXPECT_EQ(moving.controller.report().clamped_motors, 0);
+}
+
+// Ranges put below, above and around each command (and a narrow range that is not limited): the
+// command is the nearest end of a limited range, and the report counts the clipped motors.
+TEST(MotorCommand, IsClippedToTheActuatorsCtrlrange) {
+  MovingHand moving(CommandDelay::kNone);
+  mjModel* m = moving.m;
+  const ControlUpdate& u = moving.controller.update();
+  const int r = u.plant().num_tendons();
+  std::vector<int> kind(r);  // 0: range above the command, 1: below, 2: around, 3: not limited
+  for (int h = 0; h < r; ++h) {
+    const int a = u.motor_of(h);
+    const double q = UnclippedMotorCommand(moving.d, u, h);
+    mjtNum* range = m->actuator_ctrlrange + 2 * a;
+    kind[h] = h % 4;
+    m->actuator_ctrllimited[a] = kind[h] == 3 ? 0 : 1;
+    const double offset[4][2] = {{1e-3, 2e-3}, {-2e-3, -1e-3}, {-1e-3, 1e-3}, {1e-3, 2e-3}};
+    range[0] = q + offset[kind[h]][0];
+    range[1] = q + offset[kind[h]][1];
+  }
+  moving.controller.UpdateNow(m, moving.d);  // the same state: commands within 1e-9 of the last ones
+  ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
+  int clipped = 0;
+  for (int h = 0; h < r; ++h) {
+    const int a = u.motor_of(h);
+    const double q = UnclippedMotorCommand(moving.d, u, h);
+    const double expected = kind[h] == 0 ? m->actuator_ctrlrange[2 * a] : kind[h] == 1 ? m->actuator_ctrlrange[2 * a + 1] : q;
+    clipped += kind[h] < 2;
+    EXPECT_NEAR(moving.d->ctrl[a], expected, 1e-12) << u.tendon(h).config.name << " case " << kind[h];
+  }
+  EXPECT_EQ(moving.controller.report().clamped_motors, clipped);
+}
+
+}  // namespace
+}  // namespace biomorph
