@@ -23,6 +23,7 @@
 
 #include "plugin/geometry/types.h"
 #include "plugin/surfaces/surfaces.h"
+#include "tests/tendon_path_util.h"
 
 namespace biomorph {
 namespace {
@@ -101,12 +102,15 @@ class Hand3Test : public ::testing::Test {
     load_error_ = error;
     if (!model_) return;
     data_ = mj_makeData(model_);
-    mj_forward(model_, data_);  // qpos = qpos0: poses, ten_J, MuJoCo contacts
+    scratch_ = mj_makeData(model_);
+    mj_forward(model_, data_);  // qpos = qpos0: poses, tendon lengths, MuJoCo contacts
     contact_configs_ = InstancesOf(model_, "biomorph.contact", kContactKeys);
     tendon_configs_ = InstancesOf(model_, "biomorph.tendon", kTendonKeys);
   }
   static void TearDownTestSuite() {
     if (data_) mj_deleteData(data_);
+    if (scratch_) mj_deleteData(scratch_);
+    scratch_ = nullptr;
     if (model_) mj_deleteModel(model_);
     data_ = nullptr;
     model_ = nullptr;
@@ -205,15 +209,18 @@ class Hand3Test : public ::testing::Test {
     return model_->body_jntnum[body] == 1 && model_->jnt_type[model_->body_jntadr[body]] == mjJNT_FREE;
   }
 
-  // Row `tendon` of ten_J as a dense vector (MuJoCo stores ten_J in compressed rows, their
-  // structure in mjModel).
-  static std::vector<double> TendonJacobianRow(int tendon) {
-    std::vector<double> row(model_->nv, 0.0);
-    const int adr = model_->ten_J_rowadr[tendon];
-    for (int k = 0; k < model_->ten_J_rownnz[tendon]; ++k) {
-      row[model_->ten_J_colind[adr + k]] = data_->ten_J[adr + k];
+  // The rate of change of tendon `tendon`'s length when the bodies move with qvel, from its site
+  // path alone (a central difference of SitePathLength along qvel, independent of MuJoCo's ten_J).
+  static double LengthRate(int tendon, const std::vector<double>& qvel) {
+    const double h = 1e-6;
+    double length[2];
+    for (int side = 0; side < 2; ++side) {
+      mju_copy(scratch_->qpos, data_->qpos, model_->nq);
+      mj_integratePos(model_, scratch_->qpos, qvel.data(), side == 0 ? h : -h);
+      mj_kinematics(model_, scratch_);
+      length[side] = test::SitePathLength(model_, scratch_, tendon);
     }
-    return row;
+    return (length[0] - length[1]) / (2 * h);
   }
 
   static int LastSiteBody(int tendon) {
@@ -223,12 +230,14 @@ class Hand3Test : public ::testing::Test {
 
   static mjModel* model_;
   static mjData* data_;
+  static mjData* scratch_;  // for poses other than qpos0
   static std::string load_error_;
   static std::vector<Config> contact_configs_, tendon_configs_;
 };
 
 mjModel* Hand3Test::model_ = nullptr;
 mjData* Hand3Test::data_ = nullptr;
+mjData* Hand3Test::scratch_ = nullptr;
 std::string Hand3Test::load_error_;
 std::vector<Config> Hand3Test::contact_configs_;
 std::vector<Config> Hand3Test::tendon_configs_;
@@ -529,17 +538,19 @@ TEST(Hand3CheckTest, InterpenetrationCheckDetectsUncrossedSaddles) {
 
 // Every DoF has an agonist and an antagonist: rotating the bone distal to a joint about the joint's
 // rolling axis through the contact point (a free joint's qvel: linear velocity of the body origin
-// in world, angular velocity in the body frame) changes the lengths dL = ten_J qvel of the tendons
-// inserting on it with both signs, by more than 1 mm per rad (a real moment arm). The rolling axes:
+// in world, angular velocity in the body frame) changes the lengths of the tendons inserting on it
+// (LengthRate: their site paths) with both signs, by more than 1 mm per rad (a real moment arm),
+// and every tendon has such a moment arm about some axis of its joint. The rolling axes:
 // a hinge's hinge_axis direction of C_1, and both tangent axes of the saddle's C_1 (x: abduction,
 // y: flexion; y is the metacarpal saddle's axis). The names say the intended sign: a flexion
 // (positive rotation about the lateral axis y) shortens flexors and palmar tendons.
 TEST_F(Hand3Test, EveryDofHasAnAgonistAndAnAntagonist) {
   for (int t = 0; t < model_->ntendon; ++t) {
-    double row = 0.0;
-    for (double value : TendonJacobianRow(t)) row += std::abs(value);
-    EXPECT_GT(row, 0.0) << mj_id2name(model_, mjOBJ_TENDON, t) << ": zero ten_J row";
+    // The site path is the tendon MuJoCo measures.
+    ASSERT_FALSE(test::TendonSites(model_, t).empty()) << mj_id2name(model_, mjOBJ_TENDON, t);
+    EXPECT_NEAR(test::SitePathLength(model_, data_, t), data_->ten_length[t], 1e-12);
   }
+  std::vector<double> largest_arm(model_->ntendon, 0.0);
   const int object = mj_name2id(model_, mjOBJ_BODY, "object");
   int dofs = 0;
   for (const Contact& c : Contacts()) {
@@ -572,9 +583,8 @@ TEST_F(Hand3Test, EveryDofHasAnAgonistAndAnAntagonist) {
       for (int t = 0; t < model_->ntendon; ++t) {
         if (LastSiteBody(t) != body) continue;
         ++inserting;
-        const std::vector<double> J = TendonJacobianRow(t);
-        double dL = 0.0;
-        for (int j = 0; j < model_->nv; ++j) dL += J[j] * qvel[j];
+        const double dL = LengthRate(t, qvel);
+        largest_arm[t] = std::max(largest_arm[t], std::abs(dL));
         shortest = std::min(shortest, dL);
         longest = std::max(longest, dL);
         const std::string name = mj_id2name(model_, mjOBJ_TENDON, t);
@@ -598,6 +608,9 @@ TEST_F(Hand3Test, EveryDofHasAnAgonistAndAnAntagonist) {
     }
   }
   EXPECT_EQ(dofs, 12);
+  for (int t = 0; t < model_->ntendon; ++t) {
+    EXPECT_GT(largest_arm[t], 1e-3) << mj_id2name(model_, mjOBJ_TENDON, t) << ": no moment arm";
+  }
 }
 
 // The stiffness and damping respect the explicit integration of the plugin's springs: for every

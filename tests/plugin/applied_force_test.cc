@@ -1,8 +1,13 @@
 // The generalized forces the plugin adds to qfrc_passive are exactly the reported wrenches
 // (equal and opposite, at the reported point) and tendon tensions: recomputed here with
-// MuJoCo's mj_applyFT and ten_J on top of MuJoCo's own passive forces (the same state on the
-// scene without its <extension>), for free bodies (the plugin's direct path) and for a body on a
-// hinge joint (the plugin's mj_applyFT path).
+// MuJoCo's mj_applyFT on top of MuJoCo's own passive forces (the same state on the scene without
+// its <extension>), for free bodies (the plugin's direct path) and for a body on a hinge joint
+// (the plugin's mj_applyFT path). A tendon's force is recomputed from its sites alone: the
+// tension pulling every site toward its neighbours on the path (tests/tendon_path_util.h), not
+// from MuJoCo's tendon Jacobian, whose compressed rows the plugin walks. The default hand (24
+// tendons through sheath sites on up to three bones each) runs with MuJoCo's dense and sparse
+// Jacobian settings; MuJoCo 4.1 keeps ten_J in compressed rows under both, so the plugin has one
+// row walk, and both settings are run so that a split would be seen.
 #include <cmath>
 #include <random>
 #include <vector>
@@ -10,14 +15,20 @@
 #include <gtest/gtest.h>
 
 #include "tests/plugin/plugin_test_util.h"
+#include "tests/tendon_path_util.h"
 
 namespace biomorph {
 namespace {
 
-void CheckAppliedForces(const std::string& path, int steps) {
+// jacobian: MuJoCo's mjtJacobian setting for the run (mjJAC_AUTO: the model's).
+void CheckAppliedForces(const std::string& path, int steps, int jacobian = mjJAC_AUTO) {
   ModelPtr model = LoadModel(path);
   ModelPtr plain = test::LoadPlain(path, false);
-  const mjModel* m = model.get();
+  mjModel* m = model.get();
+  if (jacobian != mjJAC_AUTO) {
+    m->opt.jacobian = jacobian;
+    ASSERT_EQ(mj_isSparse(m), jacobian == mjJAC_SPARSE);
+  }
   const Plant p(m);
   DataPtr d = MakeData(m);
   std::mt19937 rng(7);
@@ -47,10 +58,19 @@ void CheckAppliedForces(const std::string& path, int steps) {
     }
     mj_applyFT(m, d.get(), f, t, pt, body_f, expected.data());
   }
+  int taut = 0;
   for (int j = 0; j < p.num_tendons(); ++j) {
     const TendonView t = p.tendon(d.get(), j);
-    test::AddTendonRow(m, d.get(), t.constants->config.tendon, -t.tension(), &expected);
+    const int tendon = t.constants->config.tendon;
+    ASSERT_FALSE(test::TendonSites(m, tendon).empty()) << "a tendon through sites only";
+    // The site path is the tendon MuJoCo measures.
+    EXPECT_NEAR(test::SitePathLength(m, d.get(), tendon), d->ten_length[tendon], 1e-12);
+    test::AddSitePathForce(m, d.get(), tendon, t.tension(), expected.data());
     scale = std::max(scale, t.tension());
+    taut += t.tension() > 0.0;
+  }
+  if (p.num_tendons() > 0) {
+    EXPECT_GT(taut, 0) << "some tendon should pull";
   }
   ASSERT_GT(scale, 1e-3) << "the scene should load its springs";
   for (int i = 0; i < m->nv; ++i) {
@@ -61,6 +81,11 @@ void CheckAppliedForces(const std::string& path, int steps) {
 TEST(PluginAppliedForces, FreeBodiesAndTendons) {
   CheckAppliedForces(test::ModelPath("saddle_joint.xml"), 300);
   CheckAppliedForces(test::ModelPath("rolling_hinge.xml"), 300);
+}
+
+TEST(PluginAppliedForces, TheHandsTendonsWithDenseAndSparseJacobians) {
+  CheckAppliedForces(test::ModelPath("hand3.xml"), 100, mjJAC_DENSE);
+  CheckAppliedForces(test::ModelPath("hand3.xml"), 100, mjJAC_SPARSE);
 }
 
 TEST(PluginAppliedForces, JointedBodyThroughMjApplyFT) {

@@ -123,14 +123,6 @@ inline Vec3 RotationFrom(const Mat3& R0, const mjData* d, int body) {
   return aa.angle() * aa.axis();
 }
 
-// out += scale * ten_J(row): MuJoCo's tendon Jacobian (compressed rows) made dense here, with
-// MuJoCo's own conversion.
-inline void AddTendonRow(const mjModel* m, const mjData* d, int tendon, double scale, std::vector<double>* out) {
-  std::vector<mjtNum> dense(static_cast<size_t>(m->ntendon) * m->nv);
-  mju_sparse2dense(dense.data(), d->ten_J, m->ntendon, m->nv, m->ten_J_rownnz, m->ten_J_rowadr, m->ten_J_colind);
-  for (int j = 0; j < m->nv; ++j) (*out)[j] += scale * dense[static_cast<size_t>(tendon) * m->nv + j];
-}
-
 // MuJoCo's own passive forces at d's state (joint springs and damping, ...), without the plugins':
 // the same state evaluated on `plain`, the scene without its <extension>.
 inline std::vector<double> MuJoCoPassive(const mjModel* plain, const mjModel* m, const mjData* d) {

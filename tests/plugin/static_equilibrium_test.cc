@@ -2,7 +2,8 @@
 // at rest the contact wrench and the tendon tensions match the static equilibrium computed
 // independently from MuJoCo's data (within 1%): the tensions from ten_length, and the contact
 // wrench that balances gravity (qfrc_bias), MuJoCo's own passive forces and the tendons'
-// generalized forces (ten_J) on the free body, through the contact point's Jacobian (mj_jac).
+// generalized forces (the tensions pulling their sites, tests/tendon_path_util.h) on the free
+// body, through the contact point's Jacobian (mj_jac).
 // MuJoCo's own passive forces are those of the same state on the scene without its <extension>.
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/plugin/plugin_test_util.h"
+#include "tests/tendon_path_util.h"
 
 namespace biomorph {
 namespace {
@@ -45,7 +47,7 @@ Equilibrium Independent(const mjModel* plain, const mjModel* m, mjData* d, const
     const double L0 = t.rest_length_auto ? rest->ten_length[id] : t.rest_length;
     const double tension = std::max(0.0, t.stiffness * (d->ten_length[id] - L0) + t.preload);
     e.tensions.push_back(tension);
-    test::AddTendonRow(m, d, id, -tension, &generalized);
+    test::AddSitePathForce(m, d, id, tension, generalized.data());
   }
   // MuJoCo's own passive forces (joint damping): the same state on the scene without the plugin.
   const std::vector<double> own = test::MuJoCoPassive(plain, m, d);

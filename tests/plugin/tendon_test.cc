@@ -1,6 +1,7 @@
 // Tendon tension equals an independent computation from MuJoCo's own ten_length, and, for a
 // tendon without preload, the force of a MuJoCo position actuator on the same tendon with a
-// non-positive force range (kp = k_t, ctrl = L0 + q).
+// non-positive force range (kp = k_t, ctrl = L0 + q); a limited motor's displacement is its
+// control clipped to the ctrlrange, unless MuJoCo's control clamping is disabled.
 #include <cmath>
 #include <vector>
 
@@ -68,6 +69,41 @@ TEST(PluginTendon, PreloadedTendonsOfTheHingeFollowTheirLengths) {
       const double expected = std::max(0.0, elastic + c.damping * d->ten_velocity[c.tendon]);
       EXPECT_NEAR(p.tendon(d.get(), j).tension(), expected, 1e-12);
     }
+  }
+}
+
+struct MotorCase {
+  const char* sentence;
+  double ctrl;          // m
+  bool clamp_disabled;  // mjDSBL_CLAMPCTRL
+  double q;             // the motor displacement the tension must follow (m)
+};
+
+TEST(PluginTendon, ALimitedMotorsDisplacementIsItsControlClippedToTheCtrlrange) {
+  ModelPtr model = LoadModel(test::TestModelPath("tendon_actuator.xml"));
+  mjModel* m = model.get();
+  const Plant p(m);
+  DataPtr d = MakeData(m);
+  const TendonConfig& c = p.tendon(d.get(), 0).constants->config;
+  m->actuator_ctrllimited[c.motor] = 1;
+  m->actuator_ctrlrange[2 * c.motor] = -0.002;
+  m->actuator_ctrlrange[2 * c.motor + 1] = 0.002;
+  const MotorCase cases[] = {
+      {"InsideTheRange", -0.001, false, -0.001},
+      {"BelowTheRange", -0.01, false, -0.002},
+      {"BelowTheRangeWithClampingDisabled", -0.01, true, -0.01},
+  };
+  for (const MotorCase& k : cases) {
+    SCOPED_TRACE(k.sentence);
+    m->opt.disableflags = k.clamp_disabled ? mjDSBL_CLAMPCTRL : 0;
+    mj_resetData(m, d.get());
+    d->ctrl[c.motor] = k.ctrl;
+    mj_forward(m, d.get());  // at qpos0: L = L0, so the tension is -k_t q (the motor pulls in)
+    const double L = d->ten_length[c.tendon];
+    const double expected = std::max(0.0, c.stiffness * (L - p.tendon(d.get(), 0).constants->law.rest_length - k.q));
+    EXPECT_GT(expected, 0.1);
+    EXPECT_NEAR(p.tendon(d.get(), 0).tension(), expected, 1e-12);
+    EXPECT_NEAR(p.tendon(d.get(), 0).stretch(), L - p.tendon(d.get(), 0).constants->law.rest_length - k.q, 1e-15);
   }
 }
 
