@@ -1,29 +1,14 @@
 // Solve and Evaluate allocate nothing once the optimizer is sized: Eigen's run-time heap check is
-// armed (EIGEN_RUNTIME_NO_MALLOC, assertions on) and global operator new is counted.
-#include <atomic>
+// armed (EIGEN_RUNTIME_NO_MALLOC, assertions on), and every malloc / calloc / realloc of the
+// process is counted (tests/malloc_counter.h; operator new allocates through malloc). The count is
+// skipped under AddressSanitizer, which owns malloc.
 #include <cstdlib>
-#include <new>
 
 #include <gtest/gtest.h>
 
 #include "controller/optimizer/barrier_optimizer.h"
+#include "tests/malloc_counter.h"
 #include "tests/optimizer/optimizer_test_util.h"
-
-namespace {
-std::atomic<long> g_new_calls{0};
-}  // namespace
-
-// A counting replacement of the global allocation functions (malloc/free underneath).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  ++g_new_calls;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace biomorph {
 namespace {
@@ -39,7 +24,10 @@ TEST(BarrierNoAlloc, SolveAndEvaluateDoNotAllocate) {
   p0.array() += 0.01;
   double cost = 0.0;
 
-  const long before = g_new_calls.load();
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+  g_allocations = 0;
+  g_counting = true;
+#endif
   Eigen::internal::set_is_malloc_allowed(false);
   const bool cold_converged = optimizer.Solve(P, start).converged;
   P.SetContactForces(p0, P.Ep());  // the per-step refill
@@ -47,13 +35,32 @@ TEST(BarrierNoAlloc, SolveAndEvaluateDoNotAllocate) {
   optimizer.Evaluate(P, warm.y, &cost, &grad, &hess);
   const BarrierMargin margin = optimizer.Margin(P, warm.y);
   Eigen::internal::set_is_malloc_allowed(true);
-  const long after = g_new_calls.load();
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+#endif
 
-  EXPECT_EQ(after, before);
   EXPECT_TRUE(cold_converged);
   EXPECT_TRUE(warm.converged);
   EXPECT_GT(margin.value, 0.0);
   EXPECT_GT(cost, 0.0);
+}
+
+// The counter sees an allocation, also one made through operator new (so a zero above means
+// something).
+TEST(BarrierNoAlloc, TheCounterSeesAllocations) {
+#ifdef BIOMORPH_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
+  g_allocations = 0;
+  g_counting = true;
+  double* volatile through_new = new double[64];
+  void* volatile through_malloc = std::malloc(64);
+  g_counting = false;
+  delete[] through_new;
+  std::free(through_malloc);
+  EXPECT_EQ(g_allocations.load(), 2);
+#endif
 }
 
 }  // namespace
