@@ -1,6 +1,8 @@
 // Newton's method on the barrier cost: convergence from infeasible starts to strictly feasible
-// points, agreement with an independent slow minimiser, warm starts, infeasible problems, bad input.
+// points, agreement with an independent slow minimiser, warm starts, infeasible problems, bad input,
+// the line search (sufficient decrease, its failure) and numerical failures.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -338,6 +340,118 @@ TEST(BarrierSolve, DegenerateProblems) {
   EXPECT_EQ(r3.status, BarrierStatus::kMaxIterations);
   EXPECT_TRUE(r3.y.allFinite());
   EXPECT_GT(r3.smallest_margin, 0.0);
+}
+
+// The iterates y_k of a solve (k = 0 the start, then one per Newton step), by stopping the same
+// solve after k steps (max_iterations = k; the solve is deterministic).
+std::vector<Eigen::VectorXd> Iterates(const BarrierProblem& P, const Eigen::VectorXd& start, BarrierOptions options) {
+  std::vector<Eigen::VectorXd> iterates = {start};
+  BarrierOptimizer full(P, options);
+  const int steps = full.Solve(P, start).iterations;
+  for (int k = 1; k <= steps; ++k) {
+    options.max_iterations = k;
+    BarrierOptimizer stopped(P, options);
+    iterates.push_back(stopped.Solve(P, start).y);
+  }
+  return iterates;
+}
+
+// Armijo's condition (eq. 3.36 with a step length): every accepted step lowers the cost (the
+// independent reference cost), from far infeasible starts, with a demanding constant.
+TEST(BarrierLineSearch, EveryStepLowersTheCost) {
+  BarrierOptions options;
+  options.armijo = 0.4;
+  int steps = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    Instance inst = MakeFeasibleInstance(3, 4, 5, 7000 + seed);
+    const std::vector<Eigen::VectorXd> y = Iterates(inst.problem, FarStart(inst, seed, 10.0), options);
+    for (size_t k = 1; k + 1 < y.size(); ++k) {  // the last step is the closing full Newton step
+      ++steps;
+      EXPECT_LT(testing::ReferenceCost(inst.problem, y[k]), testing::ReferenceCost(inst.problem, y[k - 1]))
+          << "seed " << seed << " step " << k;
+    }
+  }
+  // Measured: 201 steps.
+  EXPECT_GT(steps, 100);
+}
+
+// With no backtracking allowed the full Newton step must already decrease the cost sufficiently;
+// from far starts it often does not, and the solve stops there with kLineSearchFailed: at a
+// finite y that the accepted steps lowered, from which the full Newton step (computed here from the
+// optimizer's Hessian) indeed fails Armijo's condition by the reference cost. The same start
+// converges with backtracking.
+TEST(BarrierLineSearch, AFullNewtonStepWithoutSufficientDecreaseIsALineSearchFailure) {
+  BarrierOptions no_backtracking;
+  no_backtracking.max_backtracks = 0;
+  int failures = 0;
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    Instance inst = MakeFeasibleInstance(3, 4, 8, 8000 + seed);
+    const BarrierProblem& P = inst.problem;
+    const Eigen::VectorXd start = FarStart(inst, seed, 10.0);
+    BarrierOptimizer optimizer(P, no_backtracking);
+    const BarrierResult& r = optimizer.Solve(P, start);
+    if (r.status != BarrierStatus::kLineSearchFailed) {
+      EXPECT_TRUE(r.status == BarrierStatus::kConverged || r.status == BarrierStatus::kConvergedInfeasible)
+          << "seed " << seed << ": " << ToString(r.status);
+      continue;
+    }
+    ++failures;
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    EXPECT_FALSE(r.converged);
+    ASSERT_TRUE(r.y.allFinite());
+    EXPECT_LE(testing::ReferenceCost(P, r.y), testing::ReferenceCost(P, start));
+    EXPECT_NEAR(r.cost, testing::ReferenceCost(P, r.y), 1e-12 * r.cost);
+    double cost = 0.0;
+    Eigen::VectorXd grad;
+    Eigen::MatrixXd hess;
+    optimizer.Evaluate(P, r.y, &cost, &grad, &hess);
+    const Eigen::VectorXd step = -hess.ldlt().solve(grad);
+    const double lambda2 = -grad.dot(step);
+    ASSERT_GT(lambda2, 0.0);
+    EXPECT_GT(testing::ReferenceCost(P, r.y + step), cost - no_backtracking.armijo * lambda2);
+    BarrierOptimizer backtracking(P);
+    EXPECT_EQ(backtracking.Solve(P, start).status, BarrierStatus::kConverged);
+  }
+  // Measured: 13 of the 20 starts.
+  std::printf("line-search failures: %d of 20 starts\n", failures);
+  EXPECT_GE(failures, 7);
+}
+
+// A cost or gradient that overflows (finite data and start) is a numerical failure: reported, the
+// start kept, never a non-finite y.
+TEST(BarrierSolve, OverflowIsANumericalFailure) {
+  // The cost overflows at the start: y = 1e200 puts the tension at 1e200 N, V ~ a s^2 = inf.
+  BarrierProblem huge_start(0, 1, 1);
+  TendonLimits limits;
+  limits.t_min = 1.0;
+  limits.t_max = 2.0;
+  huge_start.SetTendonLimits(0, limits);
+  huge_start.SetTendon(0, 1.5, Eigen::RowVectorXd::Constant(1, 1.0));
+  // The cost is finite (t = 5 N: V(3) = 28.5 with kappa = 1) but its gradient V'(3) Et = 13e308
+  // overflows.
+  BarrierProblem huge_gradient(0, 1, 1);
+  huge_gradient.set_kappa(1.0);
+  huge_gradient.SetTendonLimits(0, limits);
+  huge_gradient.SetTendon(0, 5.0, Eigen::RowVectorXd::Constant(1, 1e308));
+  struct Case {
+    const char* sentence;
+    const BarrierProblem* problem;
+    Eigen::VectorXd start;
+    bool finite_cost;
+  };
+  const Case cases[] = {{"TheCostOverflowsAtTheStart", &huge_start, Eigen::VectorXd::Constant(1, 1e200), false},
+                        {"TheGradientOverflowsWhereTheCostIsFinite", &huge_gradient, Eigen::VectorXd::Zero(1), true}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.sentence);
+    BarrierOptimizer optimizer(*c.problem);
+    const BarrierResult& r = optimizer.Solve(*c.problem, c.start);
+    EXPECT_EQ(r.status, BarrierStatus::kNumericalFailure) << ToString(r.status);
+    EXPECT_FALSE(r.converged);
+    EXPECT_EQ(r.iterations, 0);
+    EXPECT_EQ(r.y, c.start);
+    EXPECT_EQ(std::isfinite(r.cost), c.finite_cost) << r.cost;
+    EXPECT_STREQ(ToString(r.status), "numerical failure");
+  }
 }
 
 }  // namespace
