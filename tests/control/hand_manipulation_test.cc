@@ -16,16 +16,28 @@ constexpr double kDuration = 3.5;
 // request (its contacts and tendons carry that request as preload, models/hand3_preload.json), so
 // every bound and the tracking error are checked from the first control step on.
 constexpr double kTransient = 0.0;
-// Tracking bounds. The error is a lag that follows the reference velocity (it peaks mid-motion,
-// 0.09 mm and 0.31 deg with kp = 1600, kv = 80 and delay=none; 0.11 mm and 0.40 deg with the
-// default delay=period, whose prediction makes up for most of the extra period) and scales like 1/kp (measured with dt = 1e-4 s:
-// kp = 400: 0.34 mm, 1.27 deg; 900: 0.17 mm, 0.62 deg; 1600: 0.10 mm, 0.36 deg): the computed
-// torque treats the hand as rigid, and the
-// object (80 g, I = 2.5e-5 kg m^2) is light against the grasp's internal forces, so ~1e-4 N m of
-// unmodelled torque from the compliant contacts (the pad's torsion spring is 0.02 N m/rad) costs
-// I kp e, i.e. tenths of a degree. The bounds leave a factor of ~3 over the measured peaks.
-constexpr double kPositionBound = 0.3e-3;   // m
-constexpr double kOrientationBound = 1.0;   // deg
+// The error is a lag that follows the reference velocity (it peaks mid-motion) and scales like
+// 1/kp (measured with dt = 1e-4 s: kp = 400: 0.34 mm, 1.27 deg; 900: 0.17 mm, 0.62 deg; 1600:
+// 0.10 mm, 0.36 deg): the computed torque treats the hand as rigid, and the object (80 g,
+// I = 2.5e-5 kg m^2) is light against the grasp's internal forces, so ~1e-4 N m of unmodelled
+// torque from the compliant contacts (the pad's torsion spring is 0.02 N m/rad) costs I kp e, i.e.
+// tenths of a degree. The pipelined loop's prediction makes up for most of its extra period.
+//
+// What the runs measure (kp = 1600, kv = 80), and the bounds: kHeadroom over each, so that a
+// tracking error 1.5 times the measured one, or a plant margin down by a third (a regression of
+// half the margin), fails. The smallest contact margin is the fingertips' friction margin in the
+// first milliseconds (the preloaded grasp), the smallest tendon margin a dip extensor's lower
+// bound as the motion starts (t ~ 0.54 s).
+constexpr double kHeadroom = 1.5;
+struct Measured {
+  double position_mm, orientation_deg;  // peak tracking error
+  double contact_margin, tendon_margin;  // smallest plant margins (N)
+};
+constexpr Measured kPipelined{0.1144, 0.3955, 1.1322, 1.0710};     // delay=period, the default
+constexpr Measured kInstantaneous{0.0898, 0.3111, 1.1322, 1.0710};  // delay=none
+// With unilateral and slipping contacts the run measures the same (no contact opens or leaves its
+// cone).
+constexpr Measured kUnilateralSlip = kPipelined;
 
 void Print(const char* name, const ScenarioResult& r) {
   std::printf(
@@ -36,22 +48,23 @@ void Print(const char* name, const ScenarioResult& r) {
       r.max_orientation_error_after_transient * 180.0 / M_PI, r.infeasible_updates);
 }
 
-// The checks on one run: no NaN, the whole duration, every plant bound at every control
-// step, no separation, the tracking bounds.
-void ExpectEveryBoundAndTheTracking(const ScenarioResult& r) {
+// The checks on one run: no NaN, the whole duration, every plant bound at every control step
+// with a margin, no separation, the tracking bounds.
+void ExpectEveryBoundAndTheTracking(const ScenarioResult& r, const Measured& measured) {
   EXPECT_FALSE(r.non_finite);
   EXPECT_NEAR(r.simulated, kDuration, 1e-6);
-  EXPECT_GE(r.worst_contact, 0.0) << r.worst_contact_where;
-  EXPECT_GE(r.worst_tendon, 0.0) << r.worst_tendon_where;
+  EXPECT_GE(r.worst_contact, measured.contact_margin / kHeadroom) << r.worst_contact_where;
+  EXPECT_GE(r.worst_tendon, measured.tendon_margin / kHeadroom) << r.worst_tendon_where;
   EXPECT_EQ(r.separations, 0);
-  EXPECT_LT(r.max_position_error_after_transient, kPositionBound);
-  EXPECT_LT(r.max_orientation_error_after_transient * 180.0 / M_PI, kOrientationBound);
+  EXPECT_EQ(r.infeasible_updates, 0);
+  EXPECT_LT(r.max_position_error_after_transient * 1e3, measured.position_mm * kHeadroom);
+  EXPECT_LT(r.max_orientation_error_after_transient * 180.0 / M_PI, measured.orientation_deg * kHeadroom);
 }
 
 TEST(HandManipulation, PlantForcesStayWithinEveryBound) {
   const ScenarioResult r = RunHandScenario(HandModelPath(), kDuration, kTransient);
   Print("bilateral", r);
-  ExpectEveryBoundAndTheTracking(r);
+  ExpectEveryBoundAndTheTracking(r, kPipelined);
 }
 
 TEST(HandManipulation, HoldsWithUnilateralAndSlipContacts) {
@@ -68,7 +81,7 @@ TEST(HandManipulation, HoldsWithUnilateralAndSlipContacts) {
   const RemoveOnExit cleanup{path};
   const ScenarioResult r = RunHandScenario(path, kDuration, kTransient);
   Print("unilateral+slip", r);
-  ExpectEveryBoundAndTheTracking(r);
+  ExpectEveryBoundAndTheTracking(r, kUnilateralSlip);
 }
 
 // The default hand runs the pipelined loop (delay=period: each command applies one period after
@@ -78,7 +91,7 @@ TEST(HandManipulation, TheInstantaneousLoopStaysWithinEveryBound) {
     s.delay = CommandDelay::kNone;
   });
   Print("delay=none", r);
-  ExpectEveryBoundAndTheTracking(r);
+  ExpectEveryBoundAndTheTracking(r, kInstantaneous);
 }
 
 TEST(HandManipulation, WithoutTheOptimizerABoundIsViolated) {
@@ -86,7 +99,8 @@ TEST(HandManipulation, WithoutTheOptimizerABoundIsViolated) {
     s.internal = InternalForceMode::kZero;
   });
   Print("no optimizer", r);
-  // The particular solution alone leaves tendons slack or pushing and contacts below f_min.
+  // The particular solution alone leaves tendons slack or pushing and contacts below f_min: the
+  // grasp falls apart (measured: diverged at 0.27 s, margins -3.5e3 N and -7.1e3 N).
   EXPECT_TRUE(r.worst_contact < 0.0 || r.worst_tendon < 0.0)
       << "contact " << r.worst_contact << ", tendon " << r.worst_tendon;
 }

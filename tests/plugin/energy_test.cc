@@ -14,7 +14,15 @@
 // That is a power, not an integration error: the one-step rise halves with the timestep
 // (saddle: 1.8e-14, 9.4e-15, 4.8e-15 J at dt = 1e-4, 5e-5, 2.5e-5 s), and it shows when the
 // bodies are nearly at rest, where it is linear in the speed and the damping quadratic.
-// Measured: at most 2.6e-12 of the energy in one step.
+//
+// The bounds, as fractions of the energy scale (the largest total energy of the run), with what
+// was measured:
+//   round-off (planes; passive_rolling everywhere): 0 on the planes, 1.4e-14 (hinge) and 1.7e-14
+//     (saddle) with passive_rolling, i.e. ~70 units in the last place of the energy; bound 5e-14,
+//     3x the largest: round-off moves with the compiler's contraction of floating-point
+//     expressions, so it gets twice the 1.5x headroom of the physical bounds;
+//   the rolling power without passive_rolling: 5.3e-13 (hinge) and 2.5e-12 (saddle); bounds
+//     8e-13 and 3.8e-12, 1.5x (a rise that grew by half fails).
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -33,8 +41,6 @@ double TotalEnergy(const mjModel* m, mjData* d, const Plant& p) {
   return d->energy[0] + d->energy[1] + p.PotentialEnergy(d);
 }
 
-// relative_bound: largest allowed one-step rise as a fraction of the energy scale (round-off:
-// 1e-12, a sum of terms of that size accumulated over one step's arithmetic).
 // The scene `file` with passive_rolling=true on every contact; returns its path.
 std::string WithPassiveRolling(const std::string& file) {
   int edited = 0;
@@ -43,8 +49,11 @@ std::string WithPassiveRolling(const std::string& file) {
   return path;
 }
 
+constexpr double kRoundOff = 5e-14;
+
+// relative_bound: largest allowed one-step rise as a fraction of the energy scale.
 void CheckEnergyNeverRises(const std::string& file, double motor, double seconds,
-                           double relative_bound = 1e-12, bool passive_rolling = false) {
+                           double relative_bound = kRoundOff, bool passive_rolling = false) {
   const std::string path = passive_rolling ? WithPassiveRolling(file) : test::ModelPath(file);
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
@@ -72,8 +81,8 @@ void CheckEnergyNeverRises(const std::string& file, double motor, double seconds
     E = next;
   }
   const double bound = relative_bound * scale;
-  std::printf("%s%s: E0 = %.6e J, E_end = %.6e J, largest one-step rise %.3e J (bound %.1e J)\n",
-              file.c_str(), passive_rolling ? " (passive_rolling)" : "", E0, E, max_rise, bound);
+  std::printf("%s%s: E0 = %.6e J, E_end = %.6e J, largest one-step rise %.3e J = %.2g of the scale (bound %.1e J)\n",
+              file.c_str(), passive_rolling ? " (passive_rolling)" : "", E0, E, max_rise, max_rise / scale, bound);
   EXPECT_LT(E, E0 - 1e-3 * std::abs(E0));  // it did dissipate
   EXPECT_LE(max_rise, bound);
 }
@@ -84,15 +93,15 @@ TEST(PluginEnergy, NeverRisesBeyondRoundOffOnAPlane) {
 }
 
 TEST(PluginEnergy, WithPassiveRollingNeverRisesBeyondRoundOffAnywhere) {
-  CheckEnergyNeverRises("rolling_hinge.xml", 0.001, 1.0, 1e-12, true);
-  CheckEnergyNeverRises("saddle_joint.xml", 0.0, 1.0, 1e-12, true);
-  CheckEnergyNeverRises("sphere_plane.xml", 0.0, 1.0, 1e-12, true);
-  CheckEnergyNeverRises("ellipsoid_plane.xml", 0.0, 1.0, 1e-12, true);
+  CheckEnergyNeverRises("rolling_hinge.xml", 0.001, 1.0, kRoundOff, true);
+  CheckEnergyNeverRises("saddle_joint.xml", 0.0, 1.0, kRoundOff, true);
+  CheckEnergyNeverRises("sphere_plane.xml", 0.0, 1.0, kRoundOff, true);
+  CheckEnergyNeverRises("ellipsoid_plane.xml", 0.0, 1.0, kRoundOff, true);
 }
 
 TEST(PluginEnergy, CompressedCurvedContactsStayWithinTheStatedBound) {
-  CheckEnergyNeverRises("rolling_hinge.xml", 0.001, 1.0, 1e-10);  // hinge, motors fixed
-  CheckEnergyNeverRises("saddle_joint.xml", 0.0, 1.0, 1e-10);     // saddle, four tendons
+  CheckEnergyNeverRises("rolling_hinge.xml", 0.001, 1.0, 8e-13);  // hinge, motors fixed (measured 5.3e-13)
+  CheckEnergyNeverRises("saddle_joint.xml", 0.0, 1.0, 3.8e-12);   // saddle, four tendons (measured 2.5e-12)
 }
 
 }  // namespace
