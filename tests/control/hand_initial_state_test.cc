@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <Eigen/SVD>
@@ -16,6 +17,7 @@
 #include "plugin/mujoco/model_loader.h"
 #include "plugin/mujoco/plant.h"
 #include "tests/control/hand_scenario.h"
+#include "tests/tendon_path_util.h"
 
 namespace biomorph {
 namespace {
@@ -59,6 +61,69 @@ TEST(HandPreload, IsTheControllersFirstRequestAtTheInitialPose) {
     EXPECT_NEAR(file["tendons"].at(t.config.name).get<double>(), now, 1e-6 * (1.0 + now)) << t.config.name;
     EXPECT_NEAR(t.law.preload, now, 1e-8 * (1.0 + now)) << t.config.name;
   }
+}
+
+// What models/hand3_preload.json contains, checked without the controller that wrote it: its
+// forces, applied to the bodies at the initial pose (each contact's wrench on O and its opposite on
+// F at the contact point, in the contact frame the plugin reports, through MuJoCo's mj_applyFT;
+// each tension pulling its tendon's sites, tests/tendon_path_util.h), balance gravity on every
+// free body, and they keep every bound of the model with a margin. Measured: the largest
+// unbalanced generalized force 3.6e-14 of the largest weight term (round-off: the file has 17
+// digits; bound 1e-13, 3x, the round-off headroom of tests/plugin/energy_test.cc); the smallest
+// margins +1.1322 N (a fingertip's friction cone) and +1.0710 N (a dip extensor's t_min), the
+// plant's own at the start of the manipulation (tests/control/hand_manipulation_test.cc);
+// bounds 1.5x below them.
+TEST(HandPreload, TheFilesForcesBalanceGravityInsideEveryBound) {
+  ModelPtr model = LoadModel(HandModelPath());
+  const mjModel* m = model.get();
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
+  mj_forward(m, d);  // at rest at qpos0: qfrc_bias is gravity
+  const Plant plant(m);
+  const nlohmann::json file = ReadPreloadFile();
+  std::vector<mjtNum> applied(m->nv, 0.0);
+  double smallest_contact = std::numeric_limits<double>::infinity();
+  double smallest_tendon = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < plant.num_contacts(); ++j) {
+    const ContactView c = plant.contact(d, j);
+    const ContactConfig& config = c.constants->config;
+    // The preload key's order (plugin/README.md): rolling f_x,f_y,f_z,m_z; hinge
+    // f_x,f_y,f_z,m_blocked,m_z, the blocked rotation being about the tangent axis that is not
+    // the hinge's rolling axis.
+    const std::vector<double> f = file["contacts"].at(config.name).get<std::vector<double>>();
+    const bool hinge = config.spring.type == ContactType::kHinge;
+    ASSERT_EQ(f.size(), hinge ? 5u : 4u) << config.name;
+    Vec6 wrench = Vec6::Zero();
+    wrench.head<3>() = Vec3(f[0], f[1], f[2]);
+    if (hinge) wrench(config.spring.hinge_axis == 1 ? 3 : 4) = f[3];
+    wrench(5) = f.back();
+    const Vec3 force = c.rotation() * wrench.head<3>(), moment = c.rotation() * wrench.tail<3>();
+    mjtNum point[3] = {c.origin()(0), c.origin()(1), c.origin()(2)};
+    mjtNum on_o[3] = {force(0), force(1), force(2)}, moment_o[3] = {moment(0), moment(1), moment(2)};
+    mjtNum on_f[3] = {-force(0), -force(1), -force(2)}, moment_f[3] = {-moment(0), -moment(1), -moment(2)};
+    mj_applyFT(m, d, on_o, moment_o, point, config.side[1].body, applied.data());
+    mj_applyFT(m, d, on_f, moment_f, point, config.side[0].body, applied.data());
+    const double p_n = f[2], p_t = std::hypot(f[0], f[1]);
+    smallest_contact = std::min({smallest_contact, p_n - config.fmin, config.spring.friction * p_n - p_t,
+                                 config.fmax - std::sqrt(p_n * p_n + p_t * p_t)});
+  }
+  for (int h = 0; h < plant.num_tendons(); ++h) {
+    const TendonConfig& config = plant.tendon(d, h).constants->config;
+    const double t = file["tendons"].at(config.name).get<double>();
+    test::AddSitePathForce(m, d, config.tendon, t, applied.data());
+    smallest_tendon = std::min({smallest_tendon, t - config.tmin, config.tmax - t});
+  }
+  double largest_weight = 0.0, largest_unbalanced = 0.0;
+  for (int i = 0; i < m->nv; ++i) {
+    largest_weight = std::max(largest_weight, std::abs(d->qfrc_bias[i]));
+    largest_unbalanced = std::max(largest_unbalanced, std::abs(applied[i] - d->qfrc_bias[i]));
+  }
+  std::printf("preload file: largest unbalanced generalized force %.3g (of %.3g); smallest margins %+.4f N (contacts), "
+              "%+.4f N (tendons)\n",
+              largest_unbalanced, largest_weight, smallest_contact, smallest_tendon);
+  EXPECT_LT(largest_unbalanced, 1e-13 * largest_weight);
+  EXPECT_GT(smallest_contact, 1.1322 / 1.5);
+  EXPECT_GT(smallest_tendon, 1.0710 / 1.5);
 }
 
 // The plant alone (motors at q = 0, no controller) at the initial pose: with the preload every
