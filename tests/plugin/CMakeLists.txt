@@ -14,7 +14,7 @@ biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_
 biomorph_plugin_test(plugin_config_test SOURCES config_test.cc LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_registration_test SOURCES registration_test.cc collision_check_test.cc
                      LINK biomorph_plugin LABELS unit)
-biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc contact_options_test.cc
+biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc contact_options_test.cc rigid_motion_test.cc
                      visualize_test.cc
                      LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_threads_test SOURCES threads_test.cc LINK biomorph_plugin Threads::Threads LABELS unit)
