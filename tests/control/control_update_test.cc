@@ -11,6 +11,9 @@
 // rate, and its accelerations q'' = M^-1 (FB - bias) must keep the constraints at second order:
 // J_c q'' + J_c' q' = 0 (the derivative of J_c q' = 0).
 //
+// The object's acceleration: the computed-torque law (eq. 3.17) on the pose predicted to t + tau
+// (tau = 1/rate with delay=period, 0 with delay=none).
+//
 // The motor commands: eq. 2.31 solved for the displacement, q = L - L0 - (t* - t^ - d_t L') / k_t,
 // from MuJoCo's tendon lengths and rates and the commanded tensions t*, clipped to the actuator's
 // ctrlrange when it is limited.
@@ -153,6 +156,31 @@ TEST(ReferenceAcceleration, TheCommandedAccelerationsKeepTheRollingConstraintsAt
   std::printf("|J_c q''| = %.4g, |J_c q'' + J_c' q'| = %.3g\n", (u.Jc() * qacc).norm(),
               constraint_acceleration.norm());
   EXPECT_LT(constraint_acceleration.norm(), 1e-5 * rate.norm());
+}
+
+// At the initial pose before the reference moves (it starts at 0.5 s), the predicted pose error
+// is tau q_o' (p + tau v - p_r, and the rotation vector of R_r^T R exp(tau w) with R = R_r), so
+// the law gives q_o'' = -(kv + kp tau) q_o' exactly; q'' from FB = M q'' + bias.
+TEST(ReferenceAcceleration, TheObjectFollowsTheComputedTorqueLawOnThePredictedPose) {
+  for (const CommandDelay delay : {CommandDelay::kPeriod, CommandDelay::kNone}) {
+    MovingHand moving(delay);
+    const mjModel* m = moving.m;
+    const mjData* d = moving.d;
+    const ControlUpdate& u = moving.controller.update();
+    SCOPED_TRACE(delay == CommandDelay::kPeriod ? "delay=period" : "delay=none");
+    ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
+    const ControllerSettings& s = u.settings();
+    const double tau = delay == CommandDelay::kPeriod ? 1.0 / s.rate : 0.0;
+    EXPECT_DOUBLE_EQ(u.latency(), tau);
+    Eigen::MatrixXd M(m->nv, m->nv);
+    mj_fullM(m, d, M.data());
+    const Eigen::Map<const Eigen::VectorXd> bias(d->qfrc_bias, m->nv);
+    const Eigen::VectorXd qacc = M.ldlt().solve(u.generalized_force() - bias);
+    const Eigen::Map<const Eigen::VectorXd> qvel(d->qvel, m->nv);
+    const Eigen::VectorXd expected = -(s.kv + s.kp * tau) * qvel.segment(u.object_dof(), 6);
+    EXPECT_LT((qacc.segment(u.object_dof(), 6) - expected).norm(), 1e-9 * expected.norm())
+        << "q_o'' = " << qacc.segment(u.object_dof(), 6).transpose() << ", expected " << expected.transpose();
+  }
 }
 
 // q = L - L0 - (t* - t^ - d_t L') / k_t for tendon h at d's state, with the update's t* (eq. 2.31).
