@@ -17,7 +17,8 @@ test fails or times out; it survives when every selected test passes. A mutant t
 compile is reported as stillborn, one whose text is not in the tree (the code moved) as
 inapplicable; both are left out of the score.
 
-Not part of CI: a run takes about an hour on two cores (the first build included).
+Not part of CI: a run takes 40 to 60 minutes on two shared cores, about 20 of them the first
+build (README.md, Tests, gives the scores and times).
 Python 3 standard library only.
 """
 import argparse
