@@ -13,24 +13,21 @@
 namespace biomorph {
 namespace {
 
-// A finite number above zero ("nan", "inf" and overflowing numbers are refused).
-const CLI::Validator kFinitePositive(
-    [](std::string& text) -> std::string {
-      std::istringstream in(text);
-      double x = 0.0;
-      if (!(in >> x) || !in.eof() || !std::isfinite(x) || !(x > 0.0)) return "must be a finite number > 0, not " + text;
-      return "";
-    },
-    "FINITE > 0");
-
-const CLI::Validator kFinite(
-    [](std::string& text) -> std::string {
-      std::istringstream in(text);
-      double x = 0.0;
-      if (!(in >> x) || !in.eof() || !std::isfinite(x)) return "must be a finite number, not " + text;
-      return "";
-    },
-    "FINITE");
+// A finite number, above zero if `positive` ("nan", "inf" and overflowing numbers are refused).
+CLI::Validator FiniteNumber(bool positive) {
+  return CLI::Validator(
+      [positive](std::string& text) -> std::string {
+        std::istringstream in(text);
+        double x = 0.0;
+        if (!(in >> x) || !in.eof() || !std::isfinite(x) || (positive && !(x > 0.0))) {
+          return std::string("must be a finite number") + (positive ? " > 0" : "") + ", not " + text;
+        }
+        return "";
+      },
+      positive ? "FINITE > 0" : "FINITE");
+}
+const CLI::Validator kFinitePositive = FiniteNumber(true);
+const CLI::Validator kFinite = FiniteNumber(false);
 
 const CLI::Validator kPositiveInteger(
     [](std::string& text) -> std::string {
@@ -77,15 +74,6 @@ void AddAnalyze(CLI::App& app, AnalyzeOptions& o) {
   cmd->add_flag("--json", o.json, "machine-readable output");
   cmd->add_flag("--preload", o.preload,
                 "print only the commanded forces and tensions as the plugin's preload keys (JSON)");
-}
-
-// CLI11's error text on one line.
-std::string OneLine(std::string text) {
-  for (char& c : text) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  while (!text.empty() && text.back() == ' ') text.pop_back();
-  return text;
 }
 
 }  // namespace

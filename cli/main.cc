@@ -10,23 +10,15 @@
 #include "cli/cli_error.h"
 #include "cli/command_line.h"
 #include "cli/simulate_command.h"
+#include "plugin/mujoco/config.h"
 
 namespace {
 
-// MuJoCo's text on one line.
-std::string OneLine(const char* text) {
-  std::string s(text ? text : "");
-  for (char& c : s) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return s;
-}
-
 // MuJoCo's warnings and errors go to standard error, one line each, and no MUJOCO_LOG.TXT is
 // written (MuJoCo's own handlers print to standard output and append to that file).
-void Warning(const char* message) { std::fprintf(stderr, "biomorph: MuJoCo warning: %s\n", OneLine(message).c_str()); }
+void Warning(const char* message) { std::fprintf(stderr, "biomorph: MuJoCo warning: %s\n", biomorph::OneLine(message ? message : "").c_str()); }
 void Error(const char* message) {
-  std::fprintf(stderr, "biomorph: MuJoCo error: %s\n", OneLine(message).c_str());
+  std::fprintf(stderr, "biomorph: MuJoCo error: %s\n", biomorph::OneLine(message ? message : "").c_str());
   std::exit(biomorph::kExitRuntime);  // MuJoCo's error handlers must not return
 }
 

@@ -52,7 +52,6 @@ std::vector<std::string> CustomNames(const mjModel* m) {
 int FindElement(const mjModel* m, const std::string& model_path) {
   // Every custom element whose name starts with "biomorph" (in any case) is meant for biomorph: one
   // that is not the controller's own is an error, so a misspelt name does not run without a word.
-  int found = -1;
   for (const std::string& name : CustomNames(m)) {
     if (Lowercase(name.substr(0, 8)) != "biomorph") continue;
     if (name == kControllerElement) continue;
@@ -69,9 +68,9 @@ int FindElement(const mjModel* m, const std::string& model_path) {
                       " is not a biomorph element: " + hint);
   }
   for (int i = 0; i < m->ntext; ++i) {
-    if (std::string(m->names + m->name_textadr[i]) == kControllerElement) found = i;
+    if (std::string(m->names + m->name_textadr[i]) == kControllerElement) return i;
   }
-  return found;
+  return -1;
 }
 
 }  // namespace

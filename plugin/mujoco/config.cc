@@ -15,6 +15,24 @@
 
 namespace biomorph {
 
+std::string OneLine(const std::string& text) {
+  std::string out, previous, line;
+  for (size_t start = 0; start <= text.size();) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    line = text.substr(start, end - start);
+    const size_t first = line.find_first_not_of(" \t\r"), last = line.find_last_not_of(" \t\r");
+    line = first == std::string::npos ? "" : line.substr(first, last - first + 1);
+    if (!line.empty() && line != previous) {
+      if (!out.empty()) out += "; ";
+      out += line;
+      previous = line;
+    }
+    start = end + 1;
+  }
+  return out;
+}
+
 std::string FormatNumber(double x) {
   std::ostringstream s;
   s.precision(6);

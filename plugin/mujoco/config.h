@@ -25,6 +25,10 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A text of several lines (MuJoCo's, CLI11's) on one line: its lines joined by "; ", a line
+// repeating the one before dropped (the compiler appends a plugin's warning twice), surrounding
+// blanks trimmed.
+std::string OneLine(const std::string& text);
 // A number as messages show it: six significant digits ("1e+06", "0.0002", "inf").
 std::string FormatNumber(double x);
 // A text longer than `shown` characters (a line) as its start and its length: how messages show

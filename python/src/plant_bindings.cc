@@ -35,6 +35,19 @@ struct PyPlant {
     for (int k = 0; k < rows; ++k) fill(k, p + k * stride);
     return out;
   }
+  // One value per tendon / one flag per contact, from a member function of the views.
+  Array PerTendon(const py::handle& d, double (TendonView::*value)() const) const {
+    const mjData* m_data = data(d);
+    Array out(plant.num_tendons());
+    for (int h = 0; h < plant.num_tendons(); ++h) out.mutable_at(h) = (plant.tendon(m_data, h).*value)();
+    return out;
+  }
+  BoolArray PerContactFlag(const py::handle& d, bool (ContactView::*flag)() const) const {
+    const mjData* m_data = data(d);
+    BoolArray out(plant.num_contacts());
+    for (int k = 0; k < plant.num_contacts(); ++k) out.mutable_at(k) = (plant.contact(m_data, k).*flag)();
+    return out;
+  }
   std::vector<std::string> contact_names() const {
     std::vector<std::string> names;
     for (int k = 0; k < plant.num_contacts(); ++k) names.push_back(ContactName(k));
@@ -175,20 +188,10 @@ body (O), geom1's body (F) receives the opposite.
            },
            py::arg("data"), "(num_contacts, 3, 3): R_WC, the contact frame axes (columns) in the world frame")
       .def("separated",
-           [](const PyPlant& p, const py::handle& d) {
-             const mjData* data = p.data(d);
-             BoolArray out(p.plant.num_contacts());
-             for (int k = 0; k < p.plant.num_contacts(); ++k) out.mutable_at(k) = p.plant.contact(data, k).separated();
-             return out;
-           },
+           [](const PyPlant& p, const py::handle& d) { return p.PerContactFlag(d, &ContactView::separated); },
            py::arg("data"), "(num_contacts,) bool: the unilateral contacts that have opened")
       .def("slipping",
-           [](const PyPlant& p, const py::handle& d) {
-             const mjData* data = p.data(d);
-             BoolArray out(p.plant.num_contacts());
-             for (int k = 0; k < p.plant.num_contacts(); ++k) out.mutable_at(k) = p.plant.contact(data, k).slipping();
-             return out;
-           },
+           [](const PyPlant& p, const py::handle& d) { return p.PerContactFlag(d, &ContactView::slipping); },
            py::arg("data"), "(num_contacts,) bool: the contacts whose tangential force is at the friction limit")
       .def("contact_status",
            [](const PyPlant& p, const py::handle& d) {
@@ -199,28 +202,13 @@ body (O), geom1's body (F) receives the opposite.
            },
            py::arg("data"), "list of str: each contact's kinematic status ('ok', or why its rates are zero)")
       .def("tensions",
-           [](const PyPlant& p, const py::handle& d) {
-             const mjData* data = p.data(d);
-             Array out(p.plant.num_tendons());
-             for (int h = 0; h < p.plant.num_tendons(); ++h) out.mutable_at(h) = p.plant.tendon(data, h).tension();
-             return out;
-           },
+           [](const PyPlant& p, const py::handle& d) { return p.PerTendon(d, &TendonView::tension); },
            py::arg("data"), "(num_tendons,): tendon tensions (N, tension positive, zero when slack)")
       .def("tendon_lengths",
-           [](const PyPlant& p, const py::handle& d) {
-             const mjData* data = p.data(d);
-             Array out(p.plant.num_tendons());
-             for (int h = 0; h < p.plant.num_tendons(); ++h) out.mutable_at(h) = p.plant.tendon(data, h).length();
-             return out;
-           },
+           [](const PyPlant& p, const py::handle& d) { return p.PerTendon(d, &TendonView::length); },
            py::arg("data"), "(num_tendons,): tendon path lengths (m)")
       .def("tendon_stretches",
-           [](const PyPlant& p, const py::handle& d) {
-             const mjData* data = p.data(d);
-             Array out(p.plant.num_tendons());
-             for (int h = 0; h < p.plant.num_tendons(); ++h) out.mutable_at(h) = p.plant.tendon(data, h).stretch();
-             return out;
-           },
+           [](const PyPlant& p, const py::handle& d) { return p.PerTendon(d, &TendonView::stretch); },
            py::arg("data"), "(num_tendons,): stretch beyond the rest length, motor displacement included (m)")
       .def("potential_energy", [](const PyPlant& p, const py::handle& d) { return p.plant.PotentialEnergy(p.data(d)); },
            py::arg("data"), "the springs' and tendons' potential energy (J)")
