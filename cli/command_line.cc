@@ -54,7 +54,8 @@ void AddSimulate(CLI::App& app, SimulateOptions& o) {
   cmd->add_option("--height", o.height, "image height (default: the model's offheight; at most 8192)")
       ->check(CLI::Range(0, kMaxImageSize));
   cmd->add_option("--camera", o.camera, "a named camera of the model");
-  cmd->add_option("--lookat", o.lookat, "free camera: point looked at (x y z, m)")->expected(3)->check(kFinite);
+  // A std::array<double, 3> takes its three numbers by itself (expected(3) would ask for three arrays).
+  cmd->add_option("--lookat", o.lookat, "free camera: point looked at (x y z, m)")->check(kFinite);
   cmd->add_option("--distance", o.distance, "free camera: distance (m)")->check(kFinitePositive);
   cmd->add_option("--azimuth", o.azimuth, "free camera: azimuth (deg)")->check(kFinite);
   cmd->add_option("--elevation", o.elevation, "free camera: elevation (deg)")->check(kFinite);

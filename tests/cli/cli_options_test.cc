@@ -211,7 +211,7 @@ TEST_F(FreeCameraTest, ThePointLookedAtIsTheImageCentre) {
 // ("At least 9 required but received 3": CLI11 2.1 reads expected(3) on its std::array<double, 3>
 // option as three arrays; without the expected(3) it takes three numbers). Enable it with that
 // fix in cli/.
-TEST_F(FreeCameraTest, DISABLED_LookatMovesThePointLookedAt) {
+TEST_F(FreeCameraTest, LookatMovesThePointLookedAt) {
   const Image image = Look(1.0, 90, 0, Lookat(0.3, 0, 0));
   EXPECT_NEAR(Find(image, kGreen).col, 0.5 * kWidth - 0.5, 1.0);
   EXPECT_NEAR(Find(image, kGreen).row, 0.5 * kHeight - 0.5, 1.0);
