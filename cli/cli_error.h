@@ -8,9 +8,11 @@ namespace biomorph {
 
 enum ExitCode : int {
   kExitOk = 0,
+  kExitFailedCheck = 1,  // simulate: the run finished (or diverged) and failed a check (summary.json
+                         // says which); analyze: the request is infeasible or the hand singular
   kExitUsage = 2,    // bad input: options, model file, configuration, camera, output path
-  kExitRuntime = 3,  // the run failed: divergence, a controller that never succeeded, ffmpeg
-                     // failure, plotting failure
+  kExitRuntime = 3,  // the program failed: an output that cannot be written, ffmpeg or the plots
+                     // failing
   kExitInterrupted = 130,  // stopped by SIGINT, SIGTERM or SIGHUP (no output kept)
 };
 

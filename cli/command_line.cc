@@ -38,6 +38,14 @@ const CLI::Validator kPositiveInteger(
     },
     "INTEGER >= 1");
 
+void AddSet(CLI::App* cmd, std::vector<std::string>& set) {
+  cmd->add_option("--set", set,
+                  "override a key before the model compiles: ELEMENT.KEY=VALUE, ELEMENT a plugin instance or "
+                  "`controller` (repeatable; e.g. --set f1_tip.friction=0.8 --set controller.kp=400)")
+      ->allow_extra_args(false)
+      ->take_all();
+}
+
 void AddSimulate(CLI::App& app, SimulateOptions& o) {
   CLI::App* cmd = app.add_subcommand("simulate", "simulate a model, write its video, log and plots");
   cmd->add_option("model", o.model, "MJCF model with biomorph plugins")->required();
@@ -47,6 +55,8 @@ void AddSimulate(CLI::App& app, SimulateOptions& o) {
   cmd->add_option("--video", o.video, "video path (.mp4), a PNG pattern such as frames/f_%05d.png, or none");
   cmd->add_option("--log", o.log, "CSV log path, or none (default <out>/log.csv)");
   cmd->add_option("--snapshot", o.snapshot, "also write the last frame as a PNG");
+  cmd->add_option("--summary", o.summary, "the run's verdict and figures as JSON, or none (default summary.json beside the log)");
+  AddSet(cmd, o.set);
   cmd->add_option("--fps", o.fps, "video frames per simulated second (at most 1000 and one per timestep)")
       ->capture_default_str()->check(kFinitePositive);
   cmd->add_option("--width", o.width, "image width (default: the model's offwidth; at most 8192)")
@@ -73,6 +83,7 @@ void AddAnalyze(CLI::App& app, AnalyzeOptions& o) {
   CLI::App* cmd = app.add_subcommand("analyze", "force distribution at the initial configuration");
   cmd->add_option("model", o.model, "MJCF model with biomorph plugins and a biomorph:controller element")->required();
   cmd->add_flag("--json", o.json, "machine-readable output");
+  AddSet(cmd, o.set);
   cmd->add_flag("--preload", o.preload,
                 "print only the commanded forces and tensions as the plugin's preload keys (JSON)");
 }

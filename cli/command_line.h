@@ -6,6 +6,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace biomorph {
 
@@ -21,6 +22,8 @@ struct SimulateOptions {
   std::string video;            // default <out>/video.mp4; "none" disables; a %05d pattern writes PNGs
   std::string log;              // default <out>/log.csv; "none" disables
   std::string snapshot;         // a PNG of the last frame, optional
+  std::string summary;          // default summary.json beside the log (or in <out>); "none" disables
+  std::vector<std::string> set; // ELEMENT.KEY=VALUE overrides of plugin and controller keys
   double fps = 30.0;            // in (0, min(kMaxFps, 1 / timestep)]
   int width = 0, height = 0;    // 0: the model's offscreen size; at most kMaxImageSize
   std::string camera;           // a named camera of the model
@@ -35,6 +38,7 @@ struct SimulateOptions {
 
 struct AnalyzeOptions {
   std::string model;
+  std::vector<std::string> set; // ELEMENT.KEY=VALUE overrides
   bool json = false;
   bool preload = false;
 };

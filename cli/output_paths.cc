@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "cli/cli_error.h"
+#include "render/pending_file.h"
 
 namespace biomorph {
 namespace fs = std::filesystem;
@@ -68,6 +69,25 @@ void OutputFolders::Claim(const std::string& file) {
     throw CliError(kExitUsage, "cannot lock the output folder " + folder + ": " + std::strerror(err));
   }
   held_.push_back({folder, fd});
+}
+
+void WriteTextFile(const std::string& file, const std::string& text) {
+  try {
+    PendingFile pending(file);
+    const char* p = text.data();
+    size_t left = text.size();
+    while (left > 0) {
+      const ssize_t n = write(pending.fd(), p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw std::runtime_error("cannot write " + file + ": " + std::strerror(errno));
+      p += n;
+      left -= static_cast<size_t>(n);
+    }
+    pending.CloseFd();
+    pending.Commit();
+  } catch (const std::runtime_error& e) {
+    throw CliError(kExitRuntime, e.what());
+  }
 }
 
 }  // namespace biomorph

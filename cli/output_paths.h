@@ -19,6 +19,10 @@ void CheckOutput(const std::string& option, const std::string& output, const std
 // Creates the folder that will hold `file` (and its parents). Throws CliError when impossible.
 void EnsureFolder(const std::string& file);
 
+// Writes `text` to `file` whole (a PendingFile renamed onto it). Throws CliError(kExitRuntime)
+// naming the file when it cannot.
+void WriteTextFile(const std::string& file, const std::string& text);
+
 class OutputFolders {
  public:
   OutputFolders() = default;

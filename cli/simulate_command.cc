@@ -17,8 +17,10 @@
 #include "cli/model_session.h"
 #include "cli/output_paths.h"
 #include "cli/run_program.h"
+#include "cli/run_summary.h"
 #include "cli/simulation_log.h"
 #include "controller/mujoco/plant_monitor.h"
+#include "controller/mujoco/run_checks.h"
 #include "plugin/mujoco/config.h"
 #include "plugin/mujoco/plant.h"
 #include "render/frame_clock.h"
@@ -71,9 +73,13 @@ int RunSimulate(const SimulateOptions& o) {
   const fs::path out = o.out.empty() ? fs::path("out") / model_path.stem() : fs::path(o.out);
   const std::string video = o.video.empty() ? (out / "video.mp4").string() : o.video;
   const std::string log_path = o.log.empty() ? (out / "log.csv").string() : o.log;
+  const std::string summary_path =
+      !o.summary.empty()     ? o.summary
+      : log_path != "none" ? (fs::path(log_path).parent_path() / "summary.json").string()
+                             : (out / "summary.json").string();
 
   // The model first: nothing is created for a run that cannot start.
-  ModelSession session(o.model, !o.no_controller);
+  ModelSession session(o.model, !o.no_controller, o.set);
   const mjModel* m = session.model.get();
   mjData* d = session.data;
   const Plant& plant = *session.plant;
@@ -83,6 +89,8 @@ int RunSimulate(const SimulateOptions& o) {
     throw CliError(kExitUsage, "--duration " + FormatNumber(o.duration) + " s is shorter than one timestep (" +
                                    FormatNumber(dt) + " s of " + o.model + ")");
   }
+  const std::string preload_warning = session.PreloadMismatch();
+  if (!preload_warning.empty()) std::fprintf(stderr, "warning: %s: %s\n", o.model.c_str(), preload_warning.c_str());
 
   // The outputs: never an input, only regular files replaced, their folders made and held.
   std::vector<std::pair<std::string, std::string>> outputs;  // option, path
@@ -91,6 +99,7 @@ int RunSimulate(const SimulateOptions& o) {
     outputs.push_back({"--log", log_path});
     outputs.push_back({"--log (its sidecar)", SimulationLog::SidecarPath(log_path)});
   }
+  if (summary_path != "none") outputs.push_back({"--summary", summary_path});
   if (!o.snapshot.empty()) outputs.push_back({"--snapshot", o.snapshot});
   OutputFolders folders;
   for (const auto& [option, path] : outputs) {
@@ -170,10 +179,10 @@ int RunSimulate(const SimulateOptions& o) {
   };
 
   FrameClock clock(o.fps, d->time);
+  const double start_time = d->time;
   const double end_time = d->time + o.duration;
   const long steps = std::lround(o.duration / m->opt.timestep);
   ProgressBar progress(!o.quiet);
-  std::map<std::string, int> warnings;
   double render_seconds = 0.0;
   const auto wall_start = std::chrono::steady_clock::now();
   auto seconds_since = [](std::chrono::steady_clock::time_point t0) {
@@ -182,8 +191,8 @@ int RunSimulate(const SimulateOptions& o) {
   auto take_frames = [&]() {
     if (!sink) return;
     // Frames cover [t_k, t_k + 1/fps): the instant at the end of the run starts no frame, so a
-    // run of duration T writes T * fps frames.
-    const int due = clock.Take(std::min(d->time, end_time - 0.5 / o.fps));
+    // run of duration T writes T * fps frames (rounded), and at least the first one.
+    const int due = clock.Take(std::max(start_time, std::min(d->time, end_time - 0.5 / o.fps)));
     if (due <= 0) return;
     const auto t0 = std::chrono::steady_clock::now();
     const std::vector<uint8_t>& rgb = draw();
@@ -191,26 +200,38 @@ int RunSimulate(const SimulateOptions& o) {
     render_seconds += seconds_since(t0);
   };
 
+  RunChecks checks(m, d, controller != nullptr, controller ? controller->settings().verdict : VerdictSettings{});
+  WarningLog warnings;
   monitor.Observe(m, d);
+  checks.ObserveStep(d, monitor);
   if (log) log->WriteRow(m, d, monitor);
   take_frames();
   long step = 0;
   double time_before_step = d->time;
   int seen_attempts = 0, successful_updates = 0;
+  bool diverged = false;
   for (; step < steps; ++step) {
     if (const int signal = InterruptSignal()) {
       throw CliError(kExitInterrupted, "interrupted by signal " + std::to_string(signal) + " at t = " +
                                            std::to_string(d->time) + " s; no output was kept");
     }
     time_before_step = d->time;
-    session.Step();
+    const bool stepped = session.Step();
     monitor.Observe(m, d);
-    if (monitor.non_finite()) break;
+    if (!stepped || monitor.non_finite()) {
+      // MuJoCo resets the state after a non-finite one: the step that started at
+      // time_before_step is where it diverged, and nothing after it is recorded.
+      diverged = true;
+      checks.ObserveDivergence(time_before_step);
+      break;
+    }
+    checks.ObserveStep(d, monitor);
     if (controller && controller->report().attempts != seen_attempts) {
       const ControlReport& r = controller->report();
       seen_attempts = r.attempts;
       successful_updates += r.ok;
-      if (!r.message.empty()) ++warnings[r.message];
+      checks.ObserveUpdate(r);
+      warnings.Add(r);
     }
     if (log && (step + 1) % log_every == 0) log->WriteRow(m, d, monitor);
     take_frames();
@@ -219,49 +240,23 @@ int RunSimulate(const SimulateOptions& o) {
       progress.Show(static_cast<double>(step + 1) / steps, d->time, wall > 0 ? d->time / wall : 0.0);
     }
   }
-  progress.Show(1.0, d->time, 0.0);
+  progress.Show(diverged ? static_cast<double>(step) / steps : 1.0, diverged ? time_before_step : d->time, 0.0);
   progress.Done();
   const double wall = seconds_since(wall_start);
-  // The log's sidecar (log.json) for a run that ended at `duration`.
-  auto log_info = [&](double duration) {
-    return nlohmann::json{{"model", o.model},     {"timestep", m->opt.timestep}, {"steps", step},
-                          {"log_every", log_every}, {"duration", duration},      {"controller", controller != nullptr}};
-  };
-  if (monitor.non_finite()) {
-    // MuJoCo resets the state after a non-finite acceleration: the step that started at
-    // time_before_step is where it diverged. The log up to there is kept (it is what explains the
-    // divergence); the video is not.
-    std::string kept = "no video or log was kept";
-    if (log) {
-      nlohmann::json info = log_info(time_before_step);
-      info["diverged_at"] = time_before_step;
-      log->Close(info);
-      kept = "no video was kept; the log up to it is " + log_path;
-    }
-    throw CliError(kExitRuntime, "the simulation diverged (non-finite state) in the step from t = " +
-                                     std::to_string(time_before_step) + " s; " + kept);
-  }
-  if (controller && successful_updates == 0) {
-    // A controlled run whose controller never worked computed nothing worth a video; the log up
-    // to the end says why.
-    std::string kept = "no video or log was kept";
-    if (log) {
-      log->Close(log_info(d->time));
-      kept = "no video was kept; the log is " + log_path;
-    }
-    const ControlReport& r = controller->report();
-    throw CliError(kExitRuntime, r.attempts == 0
-                                     ? "the controller made no update in " + FormatNumber(d->time) + " s; " + kept
-                                     : "the controller never succeeded in " + std::to_string(r.attempts) +
-                                           " updates (last: " + r.message + "); " + kept);
-  }
-  if (!o.snapshot.empty()) WritePng(o.snapshot, draw(), renderer->width(), renderer->height());
-  if (sink) sink->Close();
-  if (log) log->Close(log_info(d->time));
+  const double end = diverged ? time_before_step : d->time;  // the last state recorded
 
-  // Summary.
-  std::printf("simulated %.3f s in %ld steps (dt = %g s), %.2fx real time (%.2fx without rendering)\n", d->time,
-              step, m->opt.timestep, d->time / wall, d->time / std::max(wall - render_seconds, 1e-9));
+  // Every output is kept, for a failed or diverged run too: they show what went wrong, up to it.
+  // (After a divergence d holds MuJoCo's reset state, so no snapshot is drawn from it.)
+  if (!o.snapshot.empty() && !diverged) WritePng(o.snapshot, draw(), renderer->width(), renderer->height());
+  if (sink) sink->Close();
+  nlohmann::json log_info{{"model", o.model},     {"timestep", m->opt.timestep}, {"steps", step},
+                          {"log_every", log_every}, {"duration", end},            {"controller", controller != nullptr}};
+  if (diverged) log_info["diverged_at"] = time_before_step;
+  if (log) log->Close(log_info);
+
+  // The figures.
+  std::printf("simulated %.3f s in %ld steps (dt = %g s), %.2fx real time (%.2fx without rendering)\n", end, step,
+              m->opt.timestep, end / wall, end / std::max(wall - render_seconds, 1e-9));
   std::printf("smallest contact margin: %+.4g N at %s (t = %.3f s)\n", monitor.worst_contact().value,
               monitor.worst_contact().where.c_str(), monitor.worst_contact().time);
   std::printf("smallest tendon margin:  %+.4g N at %s (t = %.3f s)\n", monitor.worst_tendon().value,
@@ -269,20 +264,31 @@ int RunSimulate(const SimulateOptions& o) {
   std::printf("steps with a separated contact: %d\n", monitor.separations());
   if (controller) {
     const ControlReport& r = controller->report();
-    std::printf("final tracking error: %.3f mm, %.3f deg; %d control updates (%d successful); dim E = %d\n",
-                r.position_error * 1e3, r.orientation_error * 180.0 / M_PI, r.updates, successful_updates,
+    const TrackingSummary& t = checks.tracking();
+    std::printf("tracking error: peak %.3f mm (t = %.3f s), %.3f deg (t = %.3f s); RMS %.3f mm, %.3f deg; final %.3f mm, "
+                "%.3f deg\n",
+                t.peak_position * 1e3, t.peak_position_time, t.peak_orientation * 180.0 / M_PI, t.peak_orientation_time,
+                t.rms_position * 1e3, t.rms_orientation * 180.0 / M_PI, t.final_position * 1e3,
+                t.final_orientation * 180.0 / M_PI);
+    std::printf("control updates: %d (%d successful); dim E = %d\n", r.attempts, successful_updates,
                 r.internal_dimension);
   }
-  for (const auto& [text, count] : warnings) std::printf("warning (%d updates): %s\n", count, text.c_str());
+  for (const WarningLog::Entry* w : warnings.Entries()) {
+    std::printf("warning (%d updates, first at t = %.4f s%s): %s\n", w->count, w->first_time,
+                w->worst_amount > 0.0 ? (", worst by " + FormatNumber(w->worst_amount) + " N").c_str() : "",
+                w->message.c_str());
+  }
+  if (!preload_warning.empty()) std::printf("warning (at the start): %s\n", preload_warning.c_str());
   if (sink) std::printf("video: %s (%lld frames at %g fps)\n", video.c_str(), static_cast<long long>(sink->frames()), o.fps);
   if (log) std::printf("log: %s (%ld rows, one every %d steps)\n", log_path.c_str(), log->rows(), log_every);
 
+  std::string plots;
   if (log && !o.no_plots) {
     const std::string script = PlotScript();
     if (script.empty()) {
       std::printf("plots: skipped (scripts/plot_log.py not found)\n");
     } else {
-      const std::string plots = (fs::path(log_path).parent_path() / "plots").string();
+      plots = (fs::path(log_path).parent_path() / "plots").string();
       std::string error;
       const int status = RunProgram({BIOMORPH_PYTHON_FOR_PLOTS, script, log_path, "--out", plots}, &error);
       if (status != 0) {
@@ -293,7 +299,49 @@ int RunSimulate(const SimulateOptions& o) {
       std::printf("plots: %s\n", plots.c_str());
     }
   }
-  return kExitOk;
+
+  // The verdict.
+  nlohmann::json summary = VerdictJson(checks);
+  summary["model"] = o.model;
+  summary["overrides"] = o.set;
+  summary["duration"] = end;
+  summary["requested_duration"] = o.duration;
+  summary["timestep"] = m->opt.timestep;
+  summary["steps"] = step;
+  summary["wall_seconds"] = wall;
+  summary["real_time_factor"] = end / wall;
+  summary["exit_code"] = checks.passed() ? static_cast<int>(kExitOk) : static_cast<int>(kExitFailedCheck);
+  summary["margins"] = {{"contact", {{"value", monitor.worst_contact().value},
+                                     {"where", monitor.worst_contact().where},
+                                     {"time", monitor.worst_contact().time}}},
+                        {"tendon", {{"value", monitor.worst_tendon().value},
+                                    {"where", monitor.worst_tendon().where},
+                                    {"time", monitor.worst_tendon().time}}},
+                        {"separated_steps", monitor.separations()}};
+  if (controller) {
+    summary["control"] = {{"updates", controller->report().attempts}, {"successful", successful_updates},
+                          {"dim_E", controller->report().internal_dimension}};
+  }
+  summary["warnings"] = WarningsJson(warnings);
+  if (!preload_warning.empty()) summary["preload_warning"] = preload_warning;
+  summary["outputs"] = {{"video", sink ? video : ""}, {"log", log ? log_path : ""}, {"plots", plots},
+                        {"snapshot", o.snapshot.empty() || diverged ? "" : o.snapshot}};
+  if (summary_path != "none") {
+    WriteTextFile(summary_path, summary.dump(2) + "\n");
+    std::printf("summary: %s\n", summary_path.c_str());
+  }
+  const std::vector<const CheckOutcome*> failures = checks.failures();
+  if (failures.empty()) {
+    std::printf("verdict: PASS (%s)\n", controller ? "every plant bound held, tracking within its tolerance"
+                                                    : "no controller: the state stayed finite");
+    return kExitOk;
+  }
+  std::printf("verdict: %s\n", diverged ? "DIVERGED" : "FAIL");
+  for (const CheckOutcome* f : failures) {
+    std::printf("  %s: %ld violation(s); first %s; worst %s\n", ToString(f->kind), f->count,
+                Describe(f->kind, f->first).c_str(), Describe(f->kind, f->worst).c_str());
+  }
+  return kExitFailedCheck;
 }
 
 }  // namespace biomorph

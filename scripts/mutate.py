@@ -45,7 +45,7 @@ CONTROL_SCENARIO = ["control_hand_manipulation_test"]
 DISTRIBUTION = ["distribution_test", "distribution_no_allocation_test"]
 OPTIMIZER = ["optimizer_test", "optimizer_no_alloc_test"]
 TRAJECTORY = ["trajectory_test"]
-CLI = ["cli_test", "cli_options_test"]
+CLI = ["cli_test", "cli_options_test", "cli_verdict_test"]
 
 CORE_TIERS = [PLUGIN_UNIT, PLUGIN_SCENARIO + CONTROL_UNIT, CONTROL_SCENARIO]
 PLUGIN_TIERS = [PLUGIN_UNIT, PLUGIN_SCENARIO + CONTROL_UNIT, CONTROL_SCENARIO]
@@ -219,7 +219,7 @@ MUTANTS = [
            "if (!o.no_text) {", "if (true) {",
            [CLI], "--no-text ignored"),
     mutant("L7", "cli", "cli/simulate_command.cc",
-           "ModelSession session(o.model, !o.no_controller);", "ModelSession session(o.model, true);",
+           "ModelSession session(o.model, !o.no_controller, o.set);", "ModelSession session(o.model, true, o.set);",
            [CLI], "--no-controller ignored"),
     mutant("L8", "cli", "cli/simulation_log.cc",
            "r.position_error * 1e3, r.orientation_error * 180.0 / M_PI, r.iterations, r.commanded_margin);",
@@ -232,6 +232,33 @@ MUTANTS = [
     mutant("L10", "cli", "cli/simulation_log.cc",
            "std::hypot(c.force()(0), c.force()(1)), c.force()(5),", "std::abs(c.force()(0)), c.force()(5),",
            [CLI], "log column pt: one tangential component instead of |p_t|"),
+    # Verdicts, overrides and the controller's attachment (controller/mujoco/run_checks.cc, cli/).
+    mutant("V1", "verdict", "controller/mujoco/run_checks.cc",
+           "if (bound) Record(CheckKind::kTendonBound,", "if (false) Record(CheckKind::kTendonBound,",
+           [CLI], "the verdict ignores tendon bounds"),
+    mutant("V2", "verdict", "controller/mujoco/run_checks.cc",
+           "if (dp > 0.0) Record(CheckKind::kTracking,", "if (dp > 1.0) Record(CheckKind::kTracking,",
+           [CLI], "the position tolerance is 1 m too loose"),
+    mutant("V3", "verdict", "cli/simulate_command.cc",
+           "  return kExitFailedCheck;\n}\n\n}  // namespace biomorph", "  return kExitOk;\n}\n\n}  // namespace biomorph",
+           [CLI], "a failed run exits 0"),
+    mutant("V4", "verdict", "cli/analyze_command.cc",
+           "const bool feasible = smallest.value >= 0.0;", "const bool feasible = r.ok;",
+           [CLI], "analyze calls every successful update feasible"),
+    mutant("V5", "verdict", "controller/mujoco/hand_controller.cc",
+           "  if (!reset_ || d->time < last_time_) Reset(d);\n  last_time_ = d->time;\n  if (d->time + 1e-9 < next_update_)",
+           "  last_time_ = d->time;\n  if (d->time + 1e-9 < next_update_)",
+           [CONTROL_UNIT], "the controller no longer attaches itself to the state it steps"),
+    mutant("V6", "verdict", "controller/mujoco/hand_controller.cc",
+           "    diverged_ = true;\n    return false;", "    return true;",
+           [CONTROL_UNIT, CLI], "a diverged step is reported as a good one"),
+    mutant("V7", "verdict", "plugin/mujoco/model_loader.cc",
+           "const size_t dot = text.rfind('.', eq);", "const size_t dot = text.find('.');",
+           [PLUGIN_UNIT], "--set splits ELEMENT.KEY at the first dot"),
+    mutant("V8", "verdict", "cli/model_session.cc",
+           "const double excess = difference - (0.01 + 0.01 * std::abs(requested));",
+           "const double excess = difference - 10.0;",
+           [CLI], "the stale-preload warning needs 10 N"),
 ]
 
 

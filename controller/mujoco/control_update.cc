@@ -212,6 +212,7 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   y_.setZero();
   report_ = ControlReport{};
   report_.message.reserve(kReportMessageCapacity);
+  report_.reference.X_WO = X_WO;  // until the first update: the start pose, at rest
 }
 
 bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
@@ -331,8 +332,21 @@ void ControlUpdate::CommandMotors(const ControlInputs& in, ControlCommand* comma
   }
 }
 
-void ControlUpdate::Fail(const char* message, ControlCommand* command) {
+const char* ToString(ControlIssue issue) {
+  switch (issue) {
+    case ControlIssue::kNone: return "none";
+    case ControlIssue::kInfeasible: return "infeasible";
+    case ControlIssue::kSingularChart: return "singular_chart";
+    case ControlIssue::kSingularHand: return "singular_hand";
+    case ControlIssue::kDistribution: return "distribution";
+    case ControlIssue::kNonFinite: return "non_finite";
+  }
+  return "?";
+}
+
+void ControlUpdate::Fail(ControlIssue issue, const char* message, ControlCommand* command) {
   report_.ok = false;
+  report_.issue = issue;
   report_.message.assign(message);
   command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
@@ -341,10 +355,11 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
   report_.time = in.time;
   ++report_.attempts;
   report_.ok = true;
+  report_.issue = ControlIssue::kNone;
   report_.message.clear();
   command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
   if (!ComputeJdotQdot(in)) {
-    Fail("a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged", command);
+    Fail(ControlIssue::kSingularChart, "a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged", command);
     return;
   }
   if (!ComputeReferenceAccelerations(in)) {
@@ -353,7 +368,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
                   "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "
                   "constrained contact component, so eq. 3.12 gives no reference; motors left unchanged",
                   lu_h_.pivot_ratio());
-    Fail(text, command);
+    Fail(ControlIssue::kSingularHand, text, command);
     return;
   }
   FB_.noalias() = in.M * qacc_;  // eq. 3.17
@@ -363,11 +378,15 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
   G_ = Jc_.transpose();
   const DistributionStatus& status = distribution_.Update(G_, in.T, K_, Kt_, Gamma_);
   if (!status.ok()) {
-    Fail("force distribution failed; motors left unchanged", command);
+    Fail(status.code == DistributionCode::kGbarRankDeficient ? ControlIssue::kSingularHand : ControlIssue::kDistribution,
+         status.code == DistributionCode::kGbarRankDeficient
+             ? "Gbar = [G T] is rank deficient: some motion is resisted by no contact and no tendon; motors left unchanged"
+             : "force distribution failed; motors left unchanged",
+         command);
     return;
   }
   if (!distribution_.ParticularSolution(FB_, fbar_p_).ok()) {  // eq. 2.36
-    Fail("particular solution failed; motors left unchanged", command);
+    Fail(ControlIssue::kDistribution, "particular solution failed; motors left unchanged", command);
     return;
   }
 
@@ -412,7 +431,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
   }
   distribution_.Compose(fbar_p_, y_, fbar_);  // eq. 2.48
   if (!fbar_.allFinite()) {
-    Fail("non-finite force request; motors left unchanged", command);
+    Fail(ControlIssue::kNonFinite, "non-finite force request; motors left unchanged", command);
     return;
   }
   if (report_.commanded_margin < 0.0 && report_.worst.kind != BarrierConstraintKind::kNone) {
@@ -426,6 +445,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
     std::snprintf(text, sizeof(text), "infeasible force request: best effort violates %s of %s by %g N",
                   ToString(report_.worst.kind), name.c_str(), -report_.commanded_margin);
     report_.message.assign(text);
+    report_.issue = ControlIssue::kInfeasible;
   }
   CommandMotors(in, command);
   ++report_.updates;

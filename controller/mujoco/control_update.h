@@ -48,6 +48,17 @@ namespace biomorph {
 // The capacity reserved for ControlReport::message, so that an update's message never allocates.
 inline constexpr size_t kReportMessageCapacity = 256;
 
+// Why an update warned or failed (ControlReport::issue); kNone for a clean update.
+enum class ControlIssue {
+  kNone,
+  kInfeasible,      // ok, but the best effort violates a bound (ControlReport::worst, commanded_margin)
+  kSingularChart,   // failed: a contact frame hit a singular chart point along the motion (J_c' q')
+  kSingularHand,    // failed: A_h singular, or Gbar = [G T] rank deficient (a motion nothing resists)
+  kDistribution,    // failed: the force distribution rejected its inputs (not positive definite...)
+  kNonFinite,       // failed: a non-finite force request
+};
+const char* ToString(ControlIssue issue);
+
 // What one control update produced (valid after the first update).
 struct ControlReport {
   double time = 0.0;
@@ -63,6 +74,7 @@ struct ControlReport {
   BarrierConstraintId worst;       // where
   int clamped_motors = 0;          // motor commands clipped to their ctrlrange
   bool ok = true;                  // false: the update failed (see message); motors left alone
+  ControlIssue issue = ControlIssue::kNone;
   std::string message;             // the last warning or failure, empty if none
 };
 
@@ -114,7 +126,7 @@ class ControlUpdate {
   bool ComputeReferenceAccelerations(const ControlInputs& in);  // false: A_h singular
   void FillBarrierProblem();
   void CommandMotors(const ControlInputs& in, ControlCommand* command);
-  void Fail(const char* message, ControlCommand* command);
+  void Fail(ControlIssue issue, const char* message, ControlCommand* command);
 
   const mjModel* m_;
   DataPtr scratch_;  // kinematics for mj_jac; its plugin instances hold the constants below

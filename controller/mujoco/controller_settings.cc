@@ -19,6 +19,23 @@ Vec3 Vector3(const ConfigElement& e, const std::string& key, const Vec3& fallbac
   return x;
 }
 
+// A comma-separated list of biomorph.contact instance names of m, or "all".
+std::vector<std::string> ContactList(const ConfigElement& e, const std::string& key, const mjModel* m) {
+  if (!e.Has(key)) return {};
+  const std::vector<std::string> names = SplitList(e.Raw(key), ',');
+  if (names.size() == 1 && names[0] == "all") return names;
+  for (const std::string& name : names) {
+    bool found = false;
+    for (int i = 0; i < m->nplugin && !found; ++i) {
+      const mjpPlugin* plugin = mjp_getPluginAtSlot(m->plugin[i]);
+      const char* instance = mj_id2name(m, mjOBJ_PLUGIN, i);
+      found = plugin && std::string(plugin->name) == "biomorph.contact" && instance && name == instance;
+    }
+    if (!found) e.Fail(key, e.Raw(key), "names \"" + Shortened(name) + "\", which is not a biomorph.contact instance (give names, comma-separated, or all)");
+  }
+  return names;
+}
+
 std::string Lowercase(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -85,7 +102,8 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   const ConfigElement e(model_path, kControllerElement,
                         std::string(m->text_data + m->text_adr[id], m->text_size[id] > 0 ? m->text_size[id] - 1 : 0));
   e.CheckKeys({"object", "rate", "kp", "kv", "start", "duration", "translation", "axis", "angle_deg", "kappa",
-               "beta", "jdot_step", "internal", "warm_start", "delay", "worker"});
+               "beta", "jdot_step", "internal", "warm_start", "delay", "worker", "max_position_error",
+               "max_orientation_error_deg", "allow_separation", "allow_slip"});
   ControllerSettings s;
   if (!e.Has("object")) e.Missing("object", "the manipulated body's name");
   s.object = e.Raw("object");
@@ -112,6 +130,12 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   s.warm_start = e.Bool("warm_start", s.warm_start);
   s.delay = e.Choice("delay", s.delay, {{"none", CommandDelay::kNone}, {"period", CommandDelay::kPeriod}});
   s.worker = e.Bool("worker", s.worker);
+  s.verdict.max_position_error = e.InRange("max_position_error", s.verdict.max_position_error, 0.0, false, 10.0, true, "m");
+  s.verdict.max_orientation_error =
+      e.InRange("max_orientation_error_deg", s.verdict.max_orientation_error * 180.0 / M_PI, 0.0, false, 180.0, true,
+                "deg") * M_PI / 180.0;
+  s.verdict.allow_separation = ContactList(e, "allow_separation", m);
+  s.verdict.allow_slip = ContactList(e, "allow_slip", m);
   return s;
 }
 

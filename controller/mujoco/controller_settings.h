@@ -2,7 +2,9 @@
 // (keys in plugin/README.md, "Controller"), with defaults for every key but `object`.
 #pragma once
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -26,6 +28,16 @@ enum class CommandDelay {
 // The name of the model's custom text element that configures the controller.
 inline constexpr const char* kControllerElement = "biomorph:controller";
 
+// What a run must keep to pass (the verdict of `biomorph simulate`, controller/mujoco/run_checks.h).
+// Every plant bound (each contact's f_min, f_max and friction cone, each tendon's t_min and t_max)
+// is always checked; these are the rest.
+struct VerdictSettings {
+  double max_position_error = 1e-3;                    // m, peak |p - p_r| over the run
+  double max_orientation_error = 2.0 * M_PI / 180.0;  // rad (key in degrees), peak angle of R_r^T R
+  std::vector<std::string> allow_separation;  // contacts that may open (unilateral ones), or {"all"}
+  std::vector<std::string> allow_slip;        // contacts that may slip (slip=true ones), or {"all"}
+};
+
 struct ControllerSettings {
   std::string object;           // the manipulated object's body name (a free body)
   double rate = 1000.0;         // control updates per simulated second (Hz)
@@ -40,6 +52,7 @@ struct ControllerSettings {
   CommandDelay delay = CommandDelay::kNone;
   bool worker = true;           // delay = period: run the update on a background thread (false: on
                                 // the calling thread; the same numbers, no overlap)
+  VerdictSettings verdict;
 };
 
 // True when m has a biomorph:controller element. Any other custom element whose name starts with

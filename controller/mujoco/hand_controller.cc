@@ -26,12 +26,32 @@ void HandController::Reset(const mjData* d) {
   next_update_ = d->time;
   published_ = ControlReport{};
   published_.message.reserve(kReportMessageCapacity);
+  published_.reference = update_->report().reference;  // the start pose until a command applies
+  reset_ = true;
+  diverged_ = false;
+  last_time_ = d->time;
 }
 
-void HandController::Step(const mjModel* m, mjData* d) {
+namespace {
+// MuJoCo's count of the non-finite states it reset d from (mj_checkPos, mj_checkVel, mj_checkAcc).
+int DivergenceResets(const mjData* d) {
+  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number + d->warning[mjWARN_BADQACC].number;
+}
+}  // namespace
+
+bool HandController::Step(const mjModel* m, mjData* d) {
+  if (diverged_) return false;
+  const int resets = DivergenceResets(d);
   mj_step1(m, d);
-  Update(m, d);
+  if (DivergenceResets(d) == resets) Update(m, d);
   mj_step2(m, d);
+  if (DivergenceResets(d) != resets) {
+    // MuJoCo found a non-finite state and reset d to the model's initial state: the run failed. The
+    // controller stops there instead of starting over from the reset state.
+    diverged_ = true;
+    return false;
+  }
+  return true;
 }
 
 void HandController::Apply(const ControlCommand& command, mjData* d) const {
@@ -42,6 +62,10 @@ void HandController::Apply(const ControlCommand& command, mjData* d) const {
 }
 
 bool HandController::Update(const mjModel* m, mjData* d) {
+  // Attached to d's state on first use, and again whenever d's time has gone back (mj_resetData,
+  // a keyframe, mj_setState): the reference always starts at the object pose of the state it runs on.
+  if (!reset_ || d->time < last_time_) Reset(d);
+  last_time_ = d->time;
   if (d->time + 1e-9 < next_update_) return false;
   if (pipeline_) {
     // The command of the state one period ago takes effect now; the next update works on this
@@ -60,6 +84,8 @@ bool HandController::Update(const mjModel* m, mjData* d) {
 }
 
 void HandController::UpdateNow(const mjModel* m, mjData* d) {
+  if (!reset_ || d->time < last_time_) Reset(d);
+  last_time_ = d->time;
   if (pipeline_) pipeline_->Drop();
   inputs_.Capture(m, d, update_->plant());
   update_->Compute(inputs_, &command_);

@@ -6,8 +6,9 @@
 //   biomorph::HandController controller(m, biomorph::ReadControllerSettings(m, "models/hand3.xml"));
 //   mjData* d = mj_makeData(m);
 //   mj_forward(m, d);
-//   controller.Reset(d);                    // the reference starts at d's object pose
-//   while (d->time < 3.5) controller.Step(m, d);   // mj_step1, Update, mj_step2
+//   while (d->time < 3.5 && controller.Step(m, d)) {}   // mj_step1, Update, mj_step2; false: diverged
+//
+// The first Step attaches the controller to d (Reset: the reference starts at d's object pose).
 //
 // Step is MuJoCo's two-phase step with the control law between the phases: mj_step1 computes
 // positions, velocities and the plugin's forces at the present state; Update runs an update when
@@ -45,11 +46,18 @@ class HandController {
   HandController& operator=(const HandController&) = delete;
 
   // Starts the reference at d's object pose, clears the warm start and any pending update, and
-  // schedules the first update at d->time.
+  // schedules the first update at d->time. Update, UpdateNow and Step call it by themselves on
+  // their first use and whenever d->time is earlier than at their last call (the data was reset),
+  // so a controller always runs from the state it is stepped on; call it explicitly after
+  // changing the state without moving time back.
   void Reset(const mjData* d);
 
-  // One physics step with the controller: mj_step1(m, d), Update(m, d), mj_step2(m, d).
-  void Step(const mjModel* m, mjData* d);
+  // One physics step with the controller: mj_step1(m, d), Update(m, d), mj_step2(m, d). Returns
+  // false when the state diverged: MuJoCo then warns (mjWARN_BADQACC...) and resets d to the
+  // model's initial state, and the controller stops — every later Step returns false and leaves d
+  // alone — until Reset is called. A failed run never silently starts over.
+  bool Step(const mjModel* m, mjData* d);
+  bool diverged() const { return diverged_; }
 
   // Runs one control update if one is due at d->time and writes the motor commands into d->ctrl
   // (with delay = period: the previous update's). d must hold mj_step1's (or mj_forward's) results
@@ -80,6 +88,9 @@ class HandController {
   std::unique_ptr<CommandPipeline> pipeline_;  // delay = period
   ControlReport published_;    // delay = period: what report() shows
   double next_update_ = 0.0;
+  bool reset_ = false;      // Reset has run
+  bool diverged_ = false;   // a Step found a non-finite state (MuJoCo reset d)
+  double last_time_ = 0.0;  // d->time at the last Update / UpdateNow / Reset
 };
 
 }  // namespace biomorph

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -26,6 +27,23 @@ using DataPtr = std::unique_ptr<mjData, DataDeleter>;
 // error on one line>" (which names the plugin instance, key and value for a bad biomorph
 // configuration).
 ModelPtr LoadModel(const std::string& path);
+
+// One `--set ELEMENT.KEY=VALUE`: a key of a plugin instance (ELEMENT its name: a biomorph.contact or
+// biomorph.tendon instance) or of a custom text element of key=value tokens (ELEMENT its name, e.g.
+// biomorph:controller), replaced or added before the model compiles.
+struct ConfigOverride {
+  std::string element, key, value;
+};
+// "ELEMENT.KEY=VALUE" (ELEMENT is what comes before the last '.' ahead of the '='). Throws
+// ConfigError naming the text when it has no '.', no '=', an empty part, or white space in VALUE.
+ConfigOverride ParseConfigOverride(const std::string& text);
+
+// LoadModel with the overrides applied, in order, to the file's text before MuJoCo parses it
+// (mjcf_override.h): the compiler validates them as it validates the file (a bad value or an
+// unknown key is its error naming the instance, key and value). An ELEMENT that names no biomorph
+// plugin instance and no custom text element of the file throws ConfigError naming the override
+// and listing what exists.
+ModelPtr LoadModel(const std::string& path, const std::vector<ConfigOverride>& overrides);
 
 // mj_makeData; throws std::runtime_error when MuJoCo cannot make it.
 DataPtr MakeData(const mjModel* m);

@@ -114,8 +114,10 @@ barrier optimizer for the internal forces; it writes the motor commands into dat
 
     controller = biomorph.HandController(model)
     mujoco.mj_forward(model, data)
-    controller.reset(data)          # the reference starts at data's object pose
-    controller.step(data, 1000)     # 1000 physics steps in closed loop
+    ok = controller.step(data, 1000)  # 1000 physics steps in closed loop; False: diverged
+
+The first step (or update) attaches the controller to data: the reference starts at data's object
+pose. It does so again whenever data's time has gone back (mujoco.mj_resetData, a keyframe).
 
 delay and worker override the element's values ('none' | 'period'; worker: run a delayed update on
 a background thread). Several controllers (one per MjData) may run at once, in threads: step
@@ -126,17 +128,23 @@ releases the GIL.
            "HandController(model, *, model_path='', delay=None, worker=None); model_path names the file in errors")
       .def("reset",
            [](PyController& c, const py::handle& d) { c.controller->Reset(c.data(d)); }, py::arg("data"),
-           "start the reference at data's object pose (call mujoco.mj_forward first) and schedule the first update")
+           "start the reference at data's object pose (call mujoco.mj_forward first) and schedule the first update "
+           "(step, update and update_now do it by themselves on first use and when data's time went back)")
       .def("step",
            [](PyController& c, const py::handle& d, long nstep) {
              if (nstep < 0) throw py::value_error("nstep must be >= 0, not " + std::to_string(nstep));
              mjData* data = c.data(d);
              const mjModel* model = c.m();
              py::gil_scoped_release release;
-             for (long i = 0; i < nstep; ++i) c.controller->Step(model, data);
+             for (long i = 0; i < nstep; ++i) {
+               if (!c.controller->Step(model, data)) return false;
+             }
+             return true;
            },
            py::arg("data"), py::arg("nstep") = 1,
-           "nstep physics steps in closed loop: mujoco.mj_step1, the control update when due, mujoco.mj_step2")
+           "nstep physics steps in closed loop: mujoco.mj_step1, the control update when due, mujoco.mj_step2. "
+           "Returns False (and stops) when the state diverged: MuJoCo then reset data, and the controller "
+           "steps no more until reset()")
       .def("update",
            [](PyController& c, const py::handle& d) { return c.controller->Update(c.m(), c.data(d)); },
            py::arg("data"),

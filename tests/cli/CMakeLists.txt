@@ -14,3 +14,10 @@ if(TARGET biomorph)
   target_compile_definitions(cli_options_test PRIVATE BIOMORPH_CLI="$<TARGET_FILE:biomorph>")
   add_dependencies(cli_options_test biomorph)
 endif()
+# The verdicts of simulate and analyze (each failure kind, exit codes, summary.json against the
+# run's own log), --set, and the short-run and --log-every edges.
+if(TARGET biomorph)
+  biomorph_add_test(cli_verdict_test SOURCES verdict_test.cc LINK nlohmann_json::nlohmann_json LABELS cli)
+  target_compile_definitions(cli_verdict_test PRIVATE BIOMORPH_CLI="$<TARGET_FILE:biomorph>")
+  add_dependencies(cli_verdict_test biomorph)
+endif()

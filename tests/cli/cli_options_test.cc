@@ -31,51 +31,18 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_test_util.h"
+
 namespace biomorph::cli_options {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;  // stdout and stderr
-};
+using cli_test::CliRun;
+using cli_test::Exists;
+using cli_test::ReadFile;
+using cli_test::Write;
 
-std::string Capture(const std::string& command, int* status = nullptr) {
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[65536];
-  while (size_t n = fread(buffer, 1, sizeof(buffer), pipe)) out.append(buffer, n);
-  const int code = pclose(pipe);
-  if (status) *status = WIFEXITED(code) ? WEXITSTATUS(code) : -1;
-  return out;
-}
-
-CliRun Simulate(const std::string& args) {
-  int code = 0;
-  const std::string out = Capture("'" + std::string(BIOMORPH_CLI) + "' simulate " + args + " 2>&1", &code);
-  return {code, out};
-}
-
-std::string TempDir() {
-  char pattern[] = "/tmp/biomorph_cli_options_XXXXXX";
-  return mkdtemp(pattern);
-}
-
-bool Exists(const std::string& path) {
-  struct stat s;
-  return stat(path.c_str(), &s) == 0;
-}
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string Write(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-  return path;
-}
+CliRun Simulate(const std::string& args) { return cli_test::RunCli("simulate " + args); }
+std::string TempDir() { return cli_test::MakeTempDir(); }
 
 // ---------------------------------------------------------------------------------------------
 // Images.
@@ -89,9 +56,9 @@ struct Image {
 // A PNG decoded by ffmpeg; empty if it cannot be read.
 Image ReadImage(const std::string& png) {
   Image image;
-  const std::string size = Capture("ffprobe -v error -select_streams v:0 -show_entries stream=width,height -of csv=p=0 '" + png + "'");
+  const std::string size = cli_test::Capture("ffprobe -v error -select_streams v:0 -show_entries stream=width,height -of csv=p=0 '" + png + "'");
   if (std::sscanf(size.c_str(), "%d,%d", &image.width, &image.height) != 2) return Image{};
-  const std::string bytes = Capture("ffmpeg -v error -i '" + png + "' -f rawvideo -pix_fmt rgb24 -");
+  const std::string bytes = cli_test::Capture("ffmpeg -v error -i '" + png + "' -f rawvideo -pix_fmt rgb24 -");
   if (bytes.size() != 3u * image.width * image.height) return Image{};
   image.rgb.assign(bytes.begin(), bytes.end());
   return image;
@@ -353,45 +320,9 @@ TEST(VideoSwitches, NoTextRemovesOnlyTheStatusLineInTheTopLeftCorner) {
 // ---------------------------------------------------------------------------------------------
 // Logs, summaries, plots.
 
-struct Log {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  std::map<std::string, int> column;
-  double at(size_t row, const std::string& name) const { return rows.at(row).at(column.at(name)); }
-};
-
-Log ReadLog(const std::string& csv) {
-  Log log;
-  std::ifstream in(csv);
-  std::string line, cell;
-  std::getline(in, line);
-  std::stringstream names(line);
-  while (std::getline(names, cell, ',')) {
-    log.column[cell] = static_cast<int>(log.header.size());
-    log.header.push_back(cell);
-  }
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream values(line);
-    while (std::getline(values, cell, ',')) row.push_back(std::stod(cell));
-    EXPECT_EQ(row.size(), log.header.size()) << line;
-    log.rows.push_back(row);
-  }
-  return log;
-}
-
-// The names of the model's instances of `plugin`, in model order, from the MJCF text.
-std::vector<std::string> InstanceNames(const std::string& xml, const std::string& plugin) {
-  std::vector<std::string> names;
-  const size_t begin = xml.find("<plugin plugin=\"" + plugin + "\">");
-  const size_t end = xml.find("</plugin>", begin);
-  const std::regex instance(R"re(<instance name="([^"]+)")re");
-  const std::string section = xml.substr(begin, end - begin);
-  for (std::sregex_iterator it(section.begin(), section.end(), instance), last; it != last; ++it) {
-    names.push_back((*it)[1]);
-  }
-  return names;
-}
+using cli_test::InstanceNames;
+using cli_test::Log;
+using cli_test::ReadLog;
 
 // The first number after `label` in the summary (NaN if absent).
 double SummaryNumber(const std::string& out, const std::string& label) {

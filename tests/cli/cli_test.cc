@@ -151,33 +151,6 @@ TEST(Simulate, ErrorsGiveOneLineAndANonZeroExitCode) {
   EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 1) << run.out;
 }
 
-// A run that diverges (the plugin's springs are explicit: a 100 x larger timestep is unstable)
-// exits with code 3 naming the step, keeps the log up to it (marked in the sidecar) and no video.
-TEST(Simulate, ADivergedRunKeepsItsLogAndSaysWhere) {
-  const std::string out = TempDir("diverged");
-  std::ifstream in(Model("sphere_plane.xml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string xml = text.str();
-  const size_t at = xml.find("timestep=\"");
-  ASSERT_NE(at, std::string::npos);
-  const size_t end = xml.find('"', at + 10);
-  xml.replace(at, end - at + 1, "timestep=\"0.05\"");
-  const std::string model = Model(".sphere_plane_diverging_" + std::to_string(getpid()) + ".xml");
-  std::ofstream(model) << xml;
-  const CliRun run = Execute("simulate '" + model + "' --duration 5 --quiet --no-plots --out '" + out + "'");
-  std::remove(model.c_str());
-  EXPECT_EQ(run.code, 3) << run.out;
-  EXPECT_NE(run.out.find("diverged"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find(out + "/log.csv"), std::string::npos) << run.out;
-  EXPECT_FALSE(Exists(out + "/video.mp4"));
-  ASSERT_TRUE(Exists(out + "/log.json"));
-  std::ifstream sidecar(out + "/log.json");
-  const nlohmann::json info = nlohmann::json::parse(sidecar);
-  ASSERT_TRUE(info.contains("diverged_at")) << info.dump();
-  EXPECT_LT(info["diverged_at"].get<double>(), 5.0);
-}
-
 // --preload gives every contact's constrained components and every tendon's tension, the same
 // numbers the full analysis prints.
 TEST(Analyze, PreloadPrintsTheCommandedForcesAsPreloadKeys) {

@@ -11,7 +11,7 @@ endfunction()
 
 biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_tendon_test.cc
                      LINK biomorph_core LABELS unit)
-biomorph_plugin_test(plugin_config_test SOURCES config_test.cc LINK biomorph_plugin LABELS unit asan)
+biomorph_plugin_test(plugin_config_test SOURCES config_test.cc config_override_test.cc LINK biomorph_plugin LABELS unit asan)
 biomorph_plugin_test(plugin_registration_test SOURCES registration_test.cc collision_check_test.cc
                      LINK biomorph_plugin LABELS unit asan)
 biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc contact_options_test.cc rigid_motion_test.cc

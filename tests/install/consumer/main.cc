@@ -31,10 +31,12 @@ int main(int argc, char** argv) {
     biomorph::HandController controller(m, biomorph::ReadControllerSettings(m, path), path);
     const biomorph::Plant& plant = controller.plant();
     mj_forward(m, d);
-    controller.Reset(d);
     double smallest_normal = INFINITY;
     while (d->time < std::atof(argv[2])) {
-      controller.Step(m, d);
+      if (!controller.Step(m, d)) {  // the first Step attaches the controller to d
+        std::fprintf(stderr, "diverged at t = %g s\n", d->time);
+        return 1;
+      }
       for (int k = 0; k < plant.num_contacts(); ++k) {
         smallest_normal = std::fmin(smallest_normal, plant.contact(d, k).normal_force());
       }
