@@ -6,6 +6,10 @@
 namespace biomorph {
 namespace {
 
+// Violations of a plant bound smaller than this are round-off (a slipping contact's force is put on
+// its cone, a tension on a bound to the last bit), not failures.
+constexpr double kRoundOff = 1e-9;  // N
+
 bool Listed(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end() ||
          (names.size() == 1 && names[0] == "all");
@@ -53,7 +57,7 @@ void RunChecks::ObserveStep(const mjData* d, const PlantMonitor& monitor) {
     const std::string& name = c.constants->config.name;
     // One violation per contact and step: its most violated bound.
     const char* bound = nullptr;
-    double amount = 0.0;
+    double amount = kRoundOff;
     if (-mg.normal > amount) amount = -mg.normal, bound = "normal (p_n - f_min)";
     if (-mg.friction > amount) amount = -mg.friction, bound = "friction (mu p_n - |p_t|)";
     if (-mg.module > amount) amount = -mg.module, bound = "module (f_max - |p|)";
@@ -70,7 +74,7 @@ void RunChecks::ObserveStep(const mjData* d, const PlantMonitor& monitor) {
   for (int h = 0; h < plant_.num_tendons(); ++h) {
     const TendonMargins& mg = monitor.tendons()[h];
     const char* bound = nullptr;
-    double amount = 0.0;
+    double amount = kRoundOff;
     if (-mg.lower > amount) amount = -mg.lower, bound = "lower (t - t_min)";
     if (-mg.upper > amount) amount = -mg.upper, bound = "upper (t_max - t)";
     if (bound) Record(CheckKind::kTendonBound, d->time, plant_.tendon(d, h).constants->config.name, bound, amount, "N");

@@ -15,6 +15,8 @@
 //   diverged        the state became non-finite (MuJoCo reset it)
 //
 // The plant bounds are the controller's (chapter 3): without a controller only `diverged` applies.
+// A plant bound counts as violated by more than 1e-9 N (round-off: a slipping contact's force sits on
+// its cone).
 #pragma once
 
 #include <array>
