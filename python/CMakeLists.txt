@@ -16,7 +16,7 @@ find_package(pybind11 CONFIG REQUIRED)
 set(BIOMORPH_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/biomorph CACHE INTERNAL "")
 
 pybind11_add_module(biomorph_python MODULE
-  src/module.cc src/mujoco_objects.cc src/plant_bindings.cc src/controller_bindings.cc)
+  src/module.cc src/mujoco_objects.cc src/plant_bindings.cc src/controller_bindings.cc src/surface_bindings.cc)
 set_target_properties(biomorph_python PROPERTIES OUTPUT_NAME _biomorph
                       LIBRARY_OUTPUT_DIRECTORY ${BIOMORPH_PYTHON_PACKAGE_DIR})
 target_include_directories(biomorph_python PRIVATE ${BIOMORPH_SOURCE_ROOT})

@@ -39,6 +39,8 @@ from biomorph._biomorph import (  # noqa: E402  (after the version check: this l
     HandController,
     Plant,
     PlantMonitor,
+    Surface,
+    SurfaceError,
     has_controller,
     plugins_registered,
 )
@@ -69,6 +71,8 @@ __all__ = [
     "MUJOCO_VERSION",
     "Plant",
     "PlantMonitor",
+    "Surface",
+    "SurfaceError",
     "has_controller",
     "load_model",
     "plugins_registered",

@@ -7,6 +7,7 @@ import mujoco
 
 from biomorph._biomorph import (ConfigError as ConfigError, ControlReport as ControlReport,
                                 HandController as HandController, Plant as Plant, PlantMonitor as PlantMonitor,
+                                Surface as Surface, SurfaceError as SurfaceError,
                                 has_controller as has_controller, plugins_registered as plugins_registered)
 
 __version__: str

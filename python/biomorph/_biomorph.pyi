@@ -1,6 +1,6 @@
 """Type stubs of biomorph._biomorph (python/src): the engine plugins' queries and the hand controller."""
 
-from typing import Optional, TypedDict
+from typing import Optional, Sequence, TypedDict
 
 import mujoco
 import numpy as np
@@ -9,6 +9,7 @@ import numpy.typing as npt
 MUJOCO_VERSION: str
 
 class ConfigError(ValueError): ...
+class SurfaceError(ValueError): ...
 
 class Margins(TypedDict):
     contact_normal: npt.NDArray[np.float64]    # (num_contacts,) p_n - f_min, N
@@ -16,6 +17,10 @@ class Margins(TypedDict):
     contact_module: npt.NDArray[np.float64]    # (num_contacts,) f_max - |p|, N
     tendon_lower: npt.NDArray[np.float64]      # (num_tendons,) t - t_min, N
     tendon_upper: npt.NDArray[np.float64]      # (num_tendons,) t_max - t, N
+
+class CommandedForces(TypedDict):
+    contacts: dict[str, list[float]]  # name -> preload-key components (N, N m)
+    tendons: dict[str, float]         # name -> tension (N)
 
 class WorstMargin(TypedDict):
     value: float  # N
@@ -97,6 +102,7 @@ class HandController:
     def step(self, data: mujoco.MjData, nstep: int = 1) -> None: ...
     def update(self, data: mujoco.MjData) -> bool: ...
     def update_now(self, data: mujoco.MjData) -> None: ...
+    def commanded_forces(self, data: mujoco.MjData) -> CommandedForces: ...  # fbar* of the last update
     @property
     def report(self) -> ControlReport: ...
     @property
@@ -105,3 +111,18 @@ class HandController:
     def latency(self) -> float: ...
     @property
     def object_body(self) -> int: ...
+
+class Surface:
+    def __init__(self, kind: str, params: Sequence[float]) -> None: ...
+    @property
+    def kind(self) -> str: ...
+    # alpha = (u, v); every result in the surface frame S.
+    def point(self, alpha: Sequence[float]) -> npt.NDArray[np.float64]: ...     # (3,) m
+    def normal(self, alpha: Sequence[float]) -> npt.NDArray[np.float64]: ...    # (3,) outward unit
+    def chart(self, alpha: Sequence[float]) -> dict[str, npt.NDArray[np.float64]]: ...  # c, c_u, ... c_vv
+    def gauss_frame(self, alpha: Sequence[float]) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    def metric(self, alpha: Sequence[float]) -> npt.NDArray[np.float64]: ...     # (2, 2) M, eq. 1.39
+    def curvature(self, alpha: Sequence[float]) -> npt.NDArray[np.float64]: ...  # (2, 2) K, eq. 1.41
+    def torsion(self, alpha: Sequence[float]) -> npt.NDArray[np.float64]: ...    # (2,) T, eq. 1.39
+    def project(self, p_S: Sequence[float], alpha_guess: Sequence[float]) -> npt.NDArray[np.float64]: ...
+    def domain(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool]: ...

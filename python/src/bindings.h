@@ -7,5 +7,6 @@ namespace biomorph::python {
 
 void BindPlant(pybind11::module_& m);
 void BindController(pybind11::module_& m);
+void BindSurfaces(pybind11::module_& m);
 
 }  // namespace biomorph::python

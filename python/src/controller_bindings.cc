@@ -144,6 +144,35 @@ releases the GIL.
       .def("update_now",
            [](PyController& c, const py::handle& d) { c.controller->UpdateNow(c.m(), c.data(d)); },
            py::arg("data"), "run an update now (after mujoco.mj_forward) and write data.ctrl")
+      .def(
+          "commanded_forces",
+          [](const PyController& c, const py::handle& d) {
+            // What `biomorph analyze --preload` prints: fbar* of the last update, per contact in the
+            // plugin's preload-key order and per tendon.
+            const mjData* data = c.data(d);
+            const ControlUpdate& update = c.controller->update();
+            const ContactJacobian& jac = update.contact_jacobian();
+            const Eigen::VectorXd& fbar = update.commanded();
+            const Plant& plant = c.controller->plant();
+            py::dict contacts, tendons;
+            if (fbar.size() != jac.rows() + plant.num_tendons()) {
+              throw py::value_error("commanded_forces: no control update has run (call update_now first)");
+            }
+            for (int j = 0; j < plant.num_contacts(); ++j) {
+              const double* first = fbar.data() + jac.row_offset(j);
+              contacts[py::str(plant.contact(data, j).name())] = std::vector<double>(first, first + jac.row_count(j));
+            }
+            for (int h = 0; h < plant.num_tendons(); ++h) {
+              tendons[py::str(plant.tendon(data, h).name())] = fbar(jac.rows() + h);
+            }
+            py::dict out;
+            out["contacts"] = contacts;
+            out["tendons"] = tendons;
+            return out;
+          },
+          py::arg("data"),
+          "{'contacts': {name: [components]}, 'tendons': {name: t}}: the last update's commanded forces fbar* "
+          "(N, N m; contact components in the preload key's order), as `biomorph analyze --preload` prints them")
       .def_property_readonly("report", [](const PyController& c) { return c.controller->report(); },
                              "the last update's ControlReport (a copy)")
       .def_property_readonly("settings", [](const PyController& c) { return SettingsDict(c.controller->settings()); },

@@ -25,4 +25,5 @@ PYBIND11_MODULE(_biomorph, m) {
         "plugin instances alive in this process (one per contact and tendon per MjData)");
   biomorph::python::BindPlant(m);
   biomorph::python::BindController(m);
+  biomorph::python::BindSurfaces(m);
 }

@@ -9,11 +9,12 @@ biomorph_add_test(control_hand_manipulation_test
   LABELS scenario)
 set_tests_properties(${control_hand_manipulation_test_TESTS} PROPERTIES TIMEOUT 600)
 
-# The planar-finger variant of the hand is generated at test time by scripts/make_hand.py.
-find_program(BIOMORPH_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(BIOMORPH_PYTHON3)
-  target_compile_definitions(control_unit_test PRIVATE BIOMORPH_PYTHON3="${BIOMORPH_PYTHON3}"
+# The planar-finger variant of the hand is generated at test time by scripts/make_hand.py (the
+# generator needs the project's environment and the built Python package).
+if(TARGET biomorph_python)
+  target_compile_definitions(control_unit_test PRIVATE BIOMORPH_PYTHON3="${BIOMORPH_PYTHON}"
                              BIOMORPH_MAKE_HAND="${BIOMORPH_SOURCE_ROOT}/scripts/make_hand.py")
+  add_dependencies(control_unit_test biomorph_python)
 endif()
 biomorph_add_test(control_no_allocation_test
   SOURCES controller_no_allocation_test.cc

@@ -1,6 +1,6 @@
-// The default hand at its initial pose. Its preload (models/hand3_preload.json, written into models/hand3.xml by
-// scripts/make_hand.py) is the controller's first request at the initial pose, and with it the
-// plant starts in static equilibrium: the manipulation checks then need no start-up transient.
+// The default hand at its initial pose. Its preload (written into models/hand3.xml, and at full precision into
+// models/hand3_preload.json, by python -m biomorph.make_hand) is the controller's first request at the initial
+// pose, and with it the plant starts in static equilibrium: the manipulation checks then need no start-up transient.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -28,8 +28,7 @@ nlohmann::json ReadPreloadFile() {
   return nlohmann::json::parse(in);
 }
 
-// Regenerate with:  build/cli/biomorph analyze models/hand3.xml --preload > models/hand3_preload.json
-//                   /usr/bin/python3 scripts/make_hand.py --out models/hand3.xml
+// Regenerate with:  .venv/bin/python -m biomorph.make_hand --out models/hand3.xml --preload-json models/hand3_preload.json
 TEST(HandPreload, IsTheControllersFirstRequestAtTheInitialPose) {
   HandAtStart hand(HandModelPath());
   const mjModel* m = hand.m;

@@ -19,16 +19,20 @@ biomorph_add_test(models_hand3_passive_test
   LINK biomorph_plugin
   LABELS scenario)
 
-# The committed hand3.xml is the output of scripts/make_hand.py (the source of truth), and the
-# parameter table of models/README.md is the script's --table.
-find_program(BIOMORPH_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(BIOMORPH_PYTHON3)
-  add_test(NAME models.hand3_xml_is_generated
-           COMMAND ${BIOMORPH_PYTHON3} ${BIOMORPH_SOURCE_ROOT}/scripts/make_hand.py
-                   --check ${BIOMORPH_MODEL_DIR}/hand3.xml)
-  add_test(NAME models.readme_table_is_generated
-           COMMAND ${BIOMORPH_PYTHON3} ${BIOMORPH_SOURCE_ROOT}/scripts/make_hand.py
-                   --check-readme ${BIOMORPH_MODEL_DIR}/README.md)
-  set_tests_properties(models.hand3_xml_is_generated models.readme_table_is_generated
-                       PROPERTIES LABELS unit)
+# The committed models are the generator's output (python -m biomorph.make_hand, the source of
+# truth: python/biomorph/make_hand.py) and the parameter table of models/README.md is its --table;
+# the gallery's models hold what their variants say, pass `biomorph analyze` and a short closed loop.
+if(TARGET biomorph_python AND TARGET biomorph)
+  set(generator ${BIOMORPH_PYTHON} -m biomorph.make_hand)
+  add_test(NAME models.hand3_xml_is_generated COMMAND ${generator} --check ${BIOMORPH_MODEL_DIR}/hand3.xml)
+  add_test(NAME models.readme_table_is_generated COMMAND ${generator} --check-readme ${BIOMORPH_MODEL_DIR}/README.md)
+  add_test(NAME models.gallery_is_generated COMMAND ${generator} --check-gallery ${BIOMORPH_MODEL_DIR}/gallery)
+  add_test(NAME models.gallery
+           COMMAND ${BIOMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_gallery.py
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set(generated models.hand3_xml_is_generated models.readme_table_is_generated models.gallery_is_generated)
+  set_tests_properties(${generated} models.gallery PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;BIOMORPH_MODEL_DIR=${BIOMORPH_MODEL_DIR};BIOMORPH_CLI=$<TARGET_FILE:biomorph>")
+  set_tests_properties(${generated} PROPERTIES LABELS unit)
+  set_tests_properties(models.gallery PROPERTIES LABELS scenario TIMEOUT 600)
 endif()

@@ -10,7 +10,7 @@ import biomorph
 from biomorph import _biomorph
 
 STUB = pathlib.Path(biomorph.__file__).with_name("_biomorph.pyi")
-CLASSES = ["Plant", "PlantMonitor", "HandController", "ControlReport"]
+CLASSES = ["Plant", "PlantMonitor", "HandController", "ControlReport", "Surface"]
 
 
 def stub_tree():
@@ -26,7 +26,7 @@ def test_every_module_level_name_has_a_stub():
     stubbed = {node.name for node in tree.body if isinstance(node, (ast.ClassDef, ast.FunctionDef))}
     stubbed |= {node.target.id for node in tree.body if isinstance(node, ast.AnnAssign)}
     assert public(dir(_biomorph)) - {"ConfigError"} <= stubbed | {"ConfigError"}
-    assert public(stubbed) - {"Margins", "WorstMargin"} <= public(dir(_biomorph))
+    assert public(stubbed) - {"Margins", "WorstMargin", "CommandedForces"} <= public(dir(_biomorph))
 
 
 @pytest.mark.parametrize("name", CLASSES)
