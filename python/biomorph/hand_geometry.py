@@ -271,7 +271,7 @@ class ObjectContact:
         self.X_O_S, self.alpha, self.psi = X_O_S, tuple(alpha), psi
 
 
-def object_contact(P, side, C_tip):
+def object_contact(P, C_tip):
     """The object's contact for a fingertip frame C_tip (object frame = world orientation): the
     point of the object whose outward normal is -n_tip. A sphere's chart is turned per finger so the
     contact starts on its equator at (0, 0), poles along the finger's lateral axis."""
@@ -324,7 +324,7 @@ class Hand:
     def finger(self, index, azimuth, delta_tip, base):
         f = Finger(self.P, index, azimuth)
         f.build(base, delta_tip)
-        alpha, m = object_contact(self.P, self.object, f.C_tip)
+        alpha, m = object_contact(self.P, f.C_tip)
         if alpha is None:
             X_O_S = sphere_chart_frame(m, f.e_t)
             alpha = (0.0, 0.0)
@@ -384,6 +384,12 @@ class Hand:
                 got = relative_flexion(f.bones[a], f.bones[b])
                 if abs(got - getattr(P, key)) > 1e-9:
                     raise GeometryError("%s: %s is %g, wanted %g" % (f.name, key, got, getattr(P, key)))
+            # The pad touches the object where its chart says, with opposite normals and the angle psi.
+            oc = f.object_contact
+            C_o = Pose(None, self.object_centre) * oc.X_O_S * gauss_pose(self.object.surface, oc.alpha)
+            if (np.linalg.norm(C_o.p - f.C_tip.p) > 1e-12 or
+                    np.linalg.norm(f.C_tip.R @ psi_rotation(oc.psi) - C_o.R) > 1e-9):
+                raise GeometryError("%s_tip: the pad and the object do not touch" % f.name)
             if f.C_tip.p[2] > self.object_centre[2] + 1e-9:
                 raise GeometryError("%s: the fingertip contact is above the object's centre (the fingers "
                                     "cradle it from below)" % f.name)

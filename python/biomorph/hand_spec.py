@@ -13,6 +13,7 @@ import pathlib
 import mujoco
 import numpy as np
 
+from biomorph import HandController
 from biomorph import hand_geometry as hg
 from biomorph.hand_geometry import CHAIN, MM, Z_PALM_SITE, Pose
 
@@ -249,12 +250,16 @@ def controller_text(P):
                num(math.degrees(P.turn)), num(P.kappa), "period" if P.command_delay else "none"))
 
 
-def build_spec(hand, name, preload=None):
-    """The hand's MjSpec. preload: {'contacts': {name: [..]}, 'tendons': {name: t}} or None (unloaded)."""
+def build_spec(hand, name, preload=None, comment=""):
+    """The hand's MjSpec. preload: {'contacts': {name: [..]}, 'tendons': {name: t}} or None (unloaded);
+    comment: the XML's leading comment (MuJoCo's writer puts it first inside <mujoco>)."""
     P = hand.P
     net = hg.network_analysis(hand)
     spec = mujoco.MjSpec()
     spec.modelname = name
+    if "--" in comment:
+        raise ValueError("an XML comment may not contain '--'")
+    spec.comment = comment
     spec.compiler.degree = False
     spec.option.timestep = P.dt
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_EULER
@@ -333,7 +338,6 @@ def add_instance(spec, plugin, name, config, preloads):
 def first_request(model):
     """fbar*: the controller's first request at the model's initial pose (motors at rest), as
     `biomorph analyze --preload` computes it."""
-    from biomorph import HandController
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     controller = HandController(model)
@@ -361,15 +365,19 @@ def xml_precision(digits):
         library._mjPRIVATE__set_xml_precision(before)
 
 
-def build_model_xml(hand, name, preload=True):
+def build_model_xml(hand, name, preload=True, comment=""):
     """(xml, info): MuJoCo's XML of the hand. With preload, every contact and tendon carries the
-    controller's first request at the initial pose (one pass settles it: fbar* at rest does not
-    depend on the preload). info: the network analysis and, with preload, the first request."""
-    spec, net = build_spec(hand, name)
+    controller's first request at the initial pose of the model as written (one pass settles it:
+    fbar* at rest does not depend on the preload). info: the network analysis and, with preload,
+    the first request and the controller's report."""
+    spec, net = build_spec(hand, name, None, comment)
+    with xml_precision(12):
+        xml = spec.to_xml()
     info = {"network": net}
     if preload:
-        request, report = first_request(spec.compile())
-        spec, net = build_spec(hand, name, request)
+        request, report = first_request(mujoco.MjModel.from_xml_string(xml))
+        spec, net = build_spec(hand, name, request, comment)
+        with xml_precision(12):
+            xml = spec.to_xml()
         info.update(preload=request, report=report)
-    with xml_precision(12):
-        return spec.to_xml(), info
+    return xml, info

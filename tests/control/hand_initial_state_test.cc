@@ -67,8 +67,9 @@ TEST(HandPreload, IsTheControllersFirstRequestAtTheInitialPose) {
 // F at the contact point, in the contact frame the plugin reports, through MuJoCo's mj_applyFT;
 // each tension pulling its tendon's sites, tests/tendon_path_util.h), balance gravity on every
 // free body, and they keep every bound of the model with a margin. Measured: the largest
-// unbalanced generalized force 3.6e-14 of the largest weight term (round-off: the file has 17
-// digits; bound 1e-13, 3x, the round-off headroom of tests/plugin/energy_test.cc); the smallest
+// unbalanced generalized force 7.0e-13 of the largest weight term (round-off of the distribution's
+// solve: the file has 17 digits; `biomorph analyze --preload` on the same model prints the same
+// numbers bit for bit; an older controller's file gave 3.6e-14; bound 2e-12, 3x); the smallest
 // margins +1.1322 N (a fingertip's friction cone) and +1.0710 N (a dip extensor's t_min), the
 // plant's own at the start of the manipulation (tests/control/hand_manipulation_test.cc);
 // bounds 1.5x below them.
@@ -120,7 +121,7 @@ TEST(HandPreload, TheFilesForcesBalanceGravityInsideEveryBound) {
   std::printf("preload file: largest unbalanced generalized force %.3g (of %.3g); smallest margins %+.4f N (contacts), "
               "%+.4f N (tendons)\n",
               largest_unbalanced, largest_weight, smallest_contact, smallest_tendon);
-  EXPECT_LT(largest_unbalanced, 1e-13 * largest_weight);
+  EXPECT_LT(largest_unbalanced, 2e-12 * largest_weight);
   EXPECT_GT(smallest_contact, 1.1322 / 1.5);
   EXPECT_GT(smallest_tendon, 1.0710 / 1.5);
 }

@@ -18,7 +18,7 @@ from biomorph import hand_params, hand_spec, make_hand
 
 def body(xml):
     """The XML without the generator's leading comment (which lists the parameters given)."""
-    return re.sub(r"^<!--.*?-->\n", "", xml, flags=re.S)
+    return re.sub(r"<!--.*?-->", "", xml, count=1, flags=re.S)
 
 
 def changed(param):
