@@ -39,14 +39,6 @@ def quat_of(R):
     return -q if q[0] < 0 else q
 
 
-def rotation(axis, angle):
-    """Rotation matrix of `angle` about unit `axis` (mju_axisAngle2Quat, mju_quat2Mat)."""
-    q, R = np.zeros(4), np.zeros(9)
-    mujoco.mju_axisAngle2Quat(q, np.asarray(axis, dtype=float), angle)
-    mujoco.mju_quat2Mat(R, q)
-    return R.reshape(3, 3)
-
-
 class Pose:
     """A rigid transform X_AB: rotation R (B's axes in A, 3x3) and translation p (B's origin in A)."""
 

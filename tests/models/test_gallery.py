@@ -15,7 +15,8 @@ import pytest
 import biomorph
 from biomorph.make_hand import GALLERY
 
-GALLERY_DIR = pathlib.Path(os.environ.get("BIOMORPH_MODEL_DIR", pathlib.Path(__file__).parents[2] / "models")) / "gallery"
+MODEL_DIR = pathlib.Path(os.environ.get("BIOMORPH_MODEL_DIR", pathlib.Path(__file__).parents[2] / "models"))
+GALLERY_DIR = MODEL_DIR / "gallery"
 # What each model must contain: fingers, the object's MuJoCo geom type, size (geom_size) and mass.
 G = mujoco.mjtGeom
 EXPECTED = {

@@ -122,6 +122,14 @@ def test_the_output_is_well_formed_xml(default_xml):
     assert len(root.findall("./extension/plugin/instance")) == 12 + 24
 
 
+def test_a_variant_with_negative_values_is_well_formed_xml_too():
+    # Its leading comment lists the values given: no "--" may reach it.
+    xml, _ = make_hand.generate({"turn": -5.0, "lift": -0.002, "tilt_metacarpal": -12.0,
+                                 "finger_azimuth": [-90.0, 30.0, 150.0]}, preload=False)
+    root = ET.fromstring(xml)
+    assert root.get("model") == "biomorph_hand3"
+
+
 def test_the_regenerated_preload_is_the_models_own_first_request():
     # Written with 9 significant digits; fbar* at rest does not depend on the preload, so the model
     # built with it asks for the same forces again.
@@ -149,3 +157,11 @@ def test_the_committed_hand_is_the_default_hand_within_round_off(hand_path):
     new = mujoco.MjModel.from_xml_string(make_hand.generate()[0])
     for field in ("qpos0", "body_mass", "body_inertia", "body_ipos", "site_pos", "geom_size", "tendon_length0"):
         np.testing.assert_allclose(getattr(new, field), getattr(old, field), atol=1e-12, err_msg=field)
+
+
+@pytest.mark.parametrize("relative", ["hand3.xml", "gallery/hand2.xml", "gallery/hand4.xml", "gallery/ellipsoid.xml",
+                                      "gallery/cylinder.xml"])
+def test_every_committed_generated_model_is_well_formed_xml(hand_path, relative):
+    root = ET.parse(hand_path.parent / relative).getroot()
+    assert root.tag == "mujoco"
+    assert root.find("./custom/text[@name='biomorph:controller']") is not None
