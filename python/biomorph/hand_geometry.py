@@ -246,7 +246,7 @@ class Finger:
         # the palmar direction toward the tip and lateral_tip toward the -y pole (poles lateral).
         self.X_D_pad = Pose(PAD_AXES, (0.0, 0.0, P.L_distal - P.R_tip))
         self.alpha_pad = (delta_tip, P.lateral_tip)
-        self.C_tip = self.bones["distal"] * self.X_D_pad * gauss_pose(self.pad.surface, self.alpha_pad)
+        self.X_WCtip = self.bones["distal"] * self.X_D_pad * gauss_pose(self.pad.surface, self.alpha_pad)
 
 
 def relative_flexion(X_W_A, X_W_B):
@@ -263,11 +263,11 @@ class ObjectContact:
         self.X_O_S, self.alpha, self.psi = X_O_S, tuple(alpha), psi
 
 
-def object_contact(P, C_tip):
-    """The object's contact for a fingertip frame C_tip (object frame = world orientation): the
+def object_contact(P, X_WCtip):
+    """The object's contact for a fingertip frame X_WCtip (object frame = world orientation): the
     point of the object whose outward normal is -n_tip. A sphere's chart is turned per finger so the
     contact starts on its equator at (0, 0), poles along the finger's lateral axis."""
-    m = -C_tip.R[:, 2]   # the object's outward normal at the contact
+    m = -X_WCtip.R[:, 2]   # the object's outward normal at the contact
     if P.object == "sphere":
         return None, m   # the chart frame needs the finger's lateral axis: sphere_contact()
     if P.object == "ellipsoid":
@@ -316,7 +316,7 @@ class Hand:
     def finger(self, index, azimuth, delta_tip, base):
         f = Finger(self.P, index, azimuth)
         f.build(base, delta_tip)
-        alpha, m = object_contact(self.P, f.C_tip)
+        alpha, m = object_contact(self.P, f.X_WCtip)
         if alpha is None:
             X_O_S = sphere_chart_frame(m, f.e_t)
             alpha = (0.0, 0.0)
@@ -324,9 +324,9 @@ class Hand:
             X_O_S = Pose()
         C_o = gauss_pose(self.object.surface, alpha)
         # Object frame = world orientation: its centre is the contact point minus the chart point.
-        f.object_centre = f.C_tip.p - X_O_S.R @ C_o.p
+        f.object_centre = f.X_WCtip.p - X_O_S.R @ C_o.p
         R_WCo = X_O_S.R @ C_o.R
-        f.object_contact = ObjectContact(X_O_S, alpha, psi_of(f.C_tip.R.T @ R_WCo))
+        f.object_contact = ObjectContact(X_O_S, alpha, psi_of(f.X_WCtip.R.T @ R_WCo))
         return f
 
     def cylinder_delta_tip(self):
@@ -335,7 +335,7 @@ class Hand:
         def n_z(delta):
             f = Finger(self.P, 0, self.P.finger_azimuth[0])
             f.build(np.zeros(3), delta)
-            return f.C_tip.R[2, 2]
+            return f.X_WCtip.R[2, 2]
         lo, hi = math.radians(-80), math.radians(80)
         sign = 1.0 if n_z(hi) > n_z(lo) else -1.0
         if not sign * n_z(lo) < 0.0 < sign * n_z(hi):
@@ -379,10 +379,10 @@ class Hand:
             # The pad touches the object where its chart says, with opposite normals and the angle psi.
             oc = f.object_contact
             C_o = Pose(None, self.object_centre) * oc.X_O_S * gauss_pose(self.object.surface, oc.alpha)
-            if (np.linalg.norm(C_o.p - f.C_tip.p) > 1e-12 or
-                    np.linalg.norm(f.C_tip.R @ psi_rotation(oc.psi) - C_o.R) > 1e-9):
+            if (np.linalg.norm(C_o.p - f.X_WCtip.p) > 1e-12 or
+                    np.linalg.norm(f.X_WCtip.R @ psi_rotation(oc.psi) - C_o.R) > 1e-9):
                 raise GeometryError("%s_tip: the pad and the object do not touch" % f.name)
-            if f.C_tip.p[2] > self.object_centre[2] + 1e-9:
+            if f.X_WCtip.p[2] > self.object_centre[2] + 1e-9:
                 raise GeometryError("%s: the fingertip contact is above the object's centre (the fingers "
                                     "cradle it from below)" % f.name)
             # No bone comes near the object except through the pad: 1 mm of clearance around each
@@ -501,7 +501,7 @@ def spring_network(hand):
             # rotation about x (the rolling axis is y).
             axes = [C.R[:, 2]] + ([C.R[:, 0]] if c.kind == "hinge" else [])
             contact_rows("joint", C, key(c.body1), key(c.body2), axes)
-        contact_rows("tip", f.C_tip, (f.name, "distal"), "object", [f.C_tip.R[:, 2]])
+        contact_rows("tip", f.X_WCtip, (f.name, "distal"), "object", [f.X_WCtip.R[:, 2]])
         # Tendons: dL = sum over segments of u . (dp_next - dp_prev).
         for t in tendons(P):
             pts = [(key(b), site_world(f, b, p)) for b, _, p in tendon_route(P, t)]

@@ -2,6 +2,7 @@
 table's unit; bad values are one-line errors with exit code 2; its output is well-formed XML; and
 the preload it regenerates is the regenerated model's own first request."""
 
+import json
 import math
 import re
 import subprocess
@@ -165,3 +166,10 @@ def test_every_committed_generated_model_is_well_formed_xml(hand_path, relative)
     root = ET.parse(hand_path.parent / relative).getroot()
     assert root.tag == "mujoco"
     assert root.find("./custom/text[@name='biomorph:controller']") is not None
+
+
+def test_the_commanded_forces_are_what_analyze_preload_prints(hand_path, cli):
+    printed = json.loads(subprocess.run([cli, "analyze", str(hand_path), "--preload"], check=True,
+                                        capture_output=True, text=True).stdout)
+    request, _ = hand_spec.first_request(biomorph.load_model(hand_path))
+    assert request["contacts"] == printed["contacts"] and request["tendons"] == printed["tendons"]
