@@ -263,30 +263,24 @@ class ObjectContact:
         self.X_O_S, self.alpha, self.psi = X_O_S, tuple(alpha), psi
 
 
-def object_contact(P, X_WCtip):
-    """The object's contact for a fingertip frame X_WCtip (object frame = world orientation): the
-    point of the object whose outward normal is -n_tip. A sphere's chart is turned per finger so the
-    contact starts on its equator at (0, 0), poles along the finger's lateral axis."""
+def object_contact(P, X_WCtip, e_t):
+    """(X_O_S, alpha_o): the object surface's frame in the object frame and the chart coordinates
+    of its point whose outward normal is the pad's opposite, for the pad contact frame X_WCtip (the
+    object frame has the world's orientation). A sphere's chart is turned per finger so the contact
+    starts on its equator at (0, 0), its poles along the finger's lateral axis e_t (made orthogonal
+    to the normal); the spheroid's and the cylinder's charts are their geoms' (axis vertical)."""
     m = -X_WCtip.R[:, 2]   # the object's outward normal at the contact
     if P.object == "sphere":
-        return None, m   # the chart frame needs the finger's lateral axis: sphere_contact()
+        z = e_t - (e_t @ m) * m
+        z /= np.linalg.norm(z)
+        return Pose(columns(m, np.cross(z, m), z)), (0.0, 0.0)
     if P.object == "ellipsoid":
+        # The spheroid's normal at (u, v) is along (c cos v cos u, c cos v sin u, a sin v).
         a, c = P.R_object, P.c_object
-        rho = math.hypot(m[0], m[1])
-        alpha = (math.atan2(m[1], m[0]), math.atan2(c * m[2], a * rho))
-    else:
-        if abs(m[2]) > 1e-9:
-            raise GeometryError("object=cylinder: the pad normal is not horizontal (n_z = %g)" % m[2])
-        alpha = (math.atan2(m[1], m[0]), 0.0)
-    return alpha, m
-
-
-def sphere_chart_frame(m, e_t):
-    """Object sphere chart frame for a contact with outward normal m: x along m, poles (z) along
-    the finger's lateral axis e_t made orthogonal to m."""
-    z = e_t - (e_t @ m) * m
-    z /= np.linalg.norm(z)
-    return Pose(columns(m, np.cross(z, m), z))
+        return Pose(), (math.atan2(m[1], m[0]), math.atan2(c * m[2], a * math.hypot(m[0], m[1])))
+    if abs(m[2]) > 1e-9:
+        raise GeometryError("object=cylinder: the pad normal is not horizontal (n_z = %g)" % m[2])
+    return Pose(), (math.atan2(m[1], m[0]), 0.0)
 
 
 class Hand:
@@ -316,12 +310,7 @@ class Hand:
     def finger(self, index, azimuth, delta_tip, base):
         f = Finger(self.P, index, azimuth)
         f.build(base, delta_tip)
-        alpha, m = object_contact(self.P, f.X_WCtip)
-        if alpha is None:
-            X_O_S = sphere_chart_frame(m, f.e_t)
-            alpha = (0.0, 0.0)
-        else:
-            X_O_S = Pose()
+        X_O_S, alpha = object_contact(self.P, f.X_WCtip, f.e_t)
         C_o = gauss_pose(self.object.surface, alpha)
         # Object frame = world orientation: its centre is the contact point minus the chart point.
         f.object_centre = f.X_WCtip.p - X_O_S.R @ C_o.p
@@ -330,8 +319,8 @@ class Hand:
         return f
 
     def cylinder_delta_tip(self):
-        """delta_tip that makes the pad normal horizontal at the straight-finger pose chain (a
-        cylinder's side has horizontal normals only)."""
+        """delta_tip that makes the pad normal horizontal at the table's flexions (a cylinder's side
+        has horizontal normals only); the contact check of check() confirms it."""
         def n_z(delta):
             f = Finger(self.P, 0, self.P.finger_azimuth[0])
             f.build(np.zeros(3), delta)
