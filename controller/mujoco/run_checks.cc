@@ -15,6 +15,19 @@ bool Listed(const std::vector<std::string>& names, const std::string& name) {
          (names.size() == 1 && names[0] == "all");
 }
 
+// What a failed update's issue says about the hand, as a verdict names the bound.
+const char* IssueBound(ControlIssue issue) {
+  switch (issue) {
+    case ControlIssue::kSingularHand: return "singular (A_h singular, or Gbar rank deficient)";
+    case ControlIssue::kSingularChart: return "a contact frame at a singular chart point (J_c' q')";
+    case ControlIssue::kDistribution: return "force distribution failed";
+    case ControlIssue::kNonFinite: return "non-finite force request";
+    case ControlIssue::kInfeasible:
+    case ControlIssue::kNone: break;
+  }
+  return "update failed";
+}
+
 }  // namespace
 
 const char* ToString(CheckKind kind) {
@@ -86,7 +99,7 @@ void RunChecks::ObserveUpdate(const ControlReport& r) {
   static const std::string kHand = "hand";
   if (!r.ok) {
     Record(r.issue == ControlIssue::kSingularHand ? CheckKind::kSingularHand : CheckKind::kController, r.time, kHand,
-           ToString(r.issue), 1.0, "");
+           IssueBound(r.issue), 1.0, "");
     return;
   }
   TrackingSummary& t = tracking_;

@@ -109,7 +109,7 @@ Image Snapshot(const std::string& model, const std::string& options, int width, 
   const std::string png = TempDir() + "/snapshot.png";
   const CliRun run = Simulate("'" + model + "' --duration " + std::to_string(duration) + " --width " +
                               std::to_string(width) + " --height " + std::to_string(height) +
-                              " --video none --log none --quiet --snapshot '" + png + "' " + options);
+                              " --video none --log none --summary none --quiet --snapshot '" + png + "' " + options);
   EXPECT_EQ(run.code, 0) << run.out;
   const Image image = ReadImage(png);
   EXPECT_EQ(image.width, width) << png;
@@ -477,16 +477,23 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
   }
   EXPECT_GT(checked, 250);
   EXPECT_GT(largest_error_mm, 1e-3) << "the reference should be moving";
-  // The final tracking error line is the last row's; the updates are one per millisecond.
+  // The final tracking error is the last row's, the peak the largest row's; the updates are one
+  // per millisecond.
   const size_t last = log.rows.size() - 1;
-  const std::string final_line = SummaryLine(run.out, "final tracking error:");
-  double final_mm = 0.0, final_deg = 0.0;
+  const std::string tracking_line = SummaryLine(run.out, "tracking error:");
+  const std::string updates_line = SummaryLine(run.out, "control updates:");
+  double peak_mm = 0.0, peak_deg = 0.0, final_mm = 0.0, final_deg = 0.0;
   int updates = 0, successful = 0, dim_E = 0;
-  ASSERT_EQ(std::sscanf(final_line.c_str(),
-                        "final tracking error: %lf mm, %lf deg; %d control updates (%d successful); dim E = %d",
-                        &final_mm, &final_deg, &updates, &successful, &dim_E),
-            5)
+  ASSERT_EQ(std::sscanf(tracking_line.c_str(), "tracking error: peak %lf mm (t = %*f s), %lf deg (t = %*f s); RMS %*f mm, "
+                        "%*f deg; final %lf mm, %lf deg",
+                        &peak_mm, &peak_deg, &final_mm, &final_deg),
+            4)
       << run.out;
+  ASSERT_EQ(std::sscanf(updates_line.c_str(), "control updates: %d (%d successful); dim E = %d", &updates, &successful,
+                        &dim_E),
+            3)
+      << run.out;
+  EXPECT_NEAR(peak_mm, largest_error_mm, 5e-4);
   EXPECT_EQ(successful, updates);
   EXPECT_NEAR(final_mm, log.at(last, "position_error_mm"), 5e-4);
   EXPECT_NEAR(final_deg, log.at(last, "orientation_error_deg"), 5e-4);

@@ -181,18 +181,23 @@ TEST(HostileModel, ADirectoryIsNamedAsOne) {
   fs::remove_all(dir);
 }
 
-TEST(HostileModel, AControllerThatNeverSucceedsFailsTheRun) {
+TEST(HostileModel, AControllerThatNeverSucceedsFailsTheRunAsASingularHand) {
   // The "object" is a finger bone: the hand Jacobian is singular at every update.
   const fs::path dir = ScratchFolder();
   const std::string model = Edited(Model("hand3.xml"), "object=object", "object=f1_proximal", dir, "bone.xml");
   const Result r = RunCli({"simulate", model, "--duration", "0.01", "--video", "none", "--no-plots", "--quiet", "--out",
                         (dir / "out").string()},
                        dir);
-  EXPECT_EQ(r.code, 3) << r.out;
-  EXPECT_NE(r.out.find("the controller never succeeded in 9 updates (last: the hand Jacobian A_h is singular"),
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("verdict: FAIL"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("singular_hand: 9 violation(s); first singular_hand: hand singular (A_h singular, or Gbar rank "
+                       "deficient) at t = 0.0000 s"),
             std::string::npos)
       << r.out;
+  EXPECT_NE(r.out.find("the hand Jacobian A_h is singular"), std::string::npos) << "the warning, whole: " << r.out;
+  EXPECT_NE(r.out.find("control updates: 9 (0 successful)"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(dir / "out" / "log.csv"));  // kept: it shows what happened
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.json"));
   fs::remove_all(dir);
 }
 
@@ -305,7 +310,7 @@ TEST(HostileOutputs, MujocoWarningsGoToStandardErrorAndNoLogFileIsWritten) {
   const Result r = Finish(Start({"simulate", (dir / "fast.xml").string(), "--duration", "5", "--video", "none",
                                   "--no-plots", "--quiet", "--out", (dir / "o").string()},
                                  dir, dir / "stderr.txt"));
-  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_EQ(r.code, 1) << r.out;  // the verdict: diverged
   std::ifstream err(dir / "stderr.txt");
   std::stringstream err_text;
   err_text << err.rdbuf();

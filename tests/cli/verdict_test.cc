@@ -143,6 +143,22 @@ TEST(SimulateVerdict, ASlippingContactFailsUnlessTheControllerElementAllowsIt) {
   EXPECT_NE(unknown.out.find("f9_tip"), std::string::npos) << unknown.out;
 }
 
+TEST(SimulateVerdict, AnOpenContactIsASeparationUnlessTheControllerElementAllowsIt) {
+  // f1_tip unilateral with a tensile normal preload: its spring pulls from the start, so it opens.
+  const std::string open = "--set f1_tip.unilateral=true --set f1_tip.preload=0,0,-5,0";
+  const HandRun h = SimulateHand(open, 0.02);
+  ASSERT_EQ(h.run.code, 1) << h.run.out;
+  const nlohmann::json* f = Failure(h.summary, "separation");
+  ASSERT_NE(f, nullptr) << h.summary.dump(2);
+  EXPECT_EQ((*f)["first"]["element"], "f1_tip");
+  EXPECT_EQ((*f)["first"]["time"].get<double>(), 0.0);
+  EXPECT_EQ((*f)["first"]["unit"], "m");
+  EXPECT_EQ(h.summary["failures"][0]["check"], "separation") << "the earliest failure comes first";
+  EXPECT_GT(h.summary["margins"]["separated_steps"].get<int>(), 0);
+  const HandRun allowed = SimulateHand(open + " --set controller.allow_separation=all", 0.02);
+  EXPECT_EQ(Failure(allowed.summary, "separation"), nullptr) << allowed.summary.dump(2);
+}
+
 // The plugin's springs are explicit: a 250x larger timestep diverges. The run says where, exits 1
 // with the verdict "diverged", and keeps its log, video and summary up to the divergence.
 TEST(SimulateVerdict, ADivergedRunKeepsEveryOutputUpToItAndSaysWhere) {

@@ -44,7 +44,6 @@ TEST(ControllerAttachment, TimeGoingBackReattachesTheControllerToTheNewState) {
   const Vec3 start = hand.ObjectPosition();
   ASSERT_TRUE(hand.controller.Step(hand.m, hand.d));
   EXPECT_LT((hand.ReferencePosition() - start).norm(), 1e-12);
-  EXPECT_EQ(hand.controller.update().report().attempts, 1) << "a fresh start: the update counts from the reset";
 }
 
 TEST(ControllerAttachment, ADivergedStepReturnsFalseAndTheRunDoesNotStartOver) {

@@ -224,7 +224,7 @@ TEST(HandControllerChecks, AnRK4ModelIsAnError) {
   // Step runs mj_step1 / mj_step2, which integrate RK4 as Euler.
   int replaced = 0;
   const std::string path = EditedHandModel("rk4", [&replaced](std::string xml) {
-    return ReplaceAll(xml, "integrator=\"Euler\"", "integrator=\"RK4\"", &replaced);
+    return ReplaceAll(xml, "<option timestep=", "<option integrator=\"RK4\" timestep=", &replaced);
   });
   const RemoveOnExit cleanup{path};
   ASSERT_EQ(replaced, 1);
