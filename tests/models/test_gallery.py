@@ -1,7 +1,7 @@
 """The gallery (models/gallery, python -m biomorph.make_hand --gallery): each model holds what its
 variant says (read from the compiled model, not from the generator), its force distribution at the
 initial pose keeps every bound (`biomorph analyze --json`), and a short closed loop with a small
-lift and turn keeps every contact and tendon bound and tracks its reference closely."""
+lift and turn passes `biomorph simulate`'s verdict with tight tracking tolerances."""
 
 import json
 import math
@@ -30,6 +30,13 @@ EXPECTED = {
 DURATION = 1.5
 MAX_POSITION_ERROR = 0.4e-3   # m
 MAX_ORIENTATION_ERROR = 1.0   # deg
+
+
+def _cli():
+    cli = os.environ.get("BIOMORPH_CLI")
+    if not cli:
+        pytest.fail("BIOMORPH_CLI is not set (run the tests through ctest)")
+    return cli
 
 
 def test_the_gallery_is_the_expected_set_of_models():
@@ -66,13 +73,11 @@ def test_each_model_holds_what_its_variant_says(name):
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_analyze_finds_every_bound_kept_at_the_initial_pose(name):
-    cli = os.environ.get("BIOMORPH_CLI")
-    if not cli:
-        pytest.fail("BIOMORPH_CLI is not set (run the tests through ctest)")
-    result = subprocess.run([cli, "analyze", str(GALLERY_DIR / (name + ".xml")), "--json"],
+    result = subprocess.run([_cli(), "analyze", str(GALLERY_DIR / (name + ".xml")), "--json"],
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     report = json.loads(result.stdout)
+    assert report["feasible"] and report["verdict"] == "feasible"
     assert report["optimizer"]["status"] == "converged"
     assert report["optimizer"]["smallest_margin"] > 0
     for c in report["contacts"]:
@@ -84,26 +89,24 @@ def test_analyze_finds_every_bound_kept_at_the_initial_pose(name):
 
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
-def test_a_short_closed_loop_keeps_every_bound_and_tracks_closely(name):
-    model = biomorph.load_model(GALLERY_DIR / (name + ".xml"))
-    data = mujoco.MjData(model)
-    mujoco.mj_forward(model, data)
-    controller = biomorph.HandController(model)
-    controller.reset(data)
-    monitor = biomorph.PlantMonitor(model, data)
-    monitor.observe(data)
-    worst_position = worst_orientation = 0.0
-    for _ in range(round(DURATION / model.opt.timestep / 5)):
-        controller.step(data, 5)
-        monitor.observe(data)
-        worst_position = max(worst_position, controller.report.position_error)
-        worst_orientation = max(worst_orientation, controller.report.orientation_error)
-    report = controller.report
-    assert report.ok and report.updates == report.attempts >= round(DURATION * 1000) - 1
-    assert not monitor.non_finite and monitor.separations == 0
-    assert monitor.worst_contact["value"] >= 0, monitor.worst_contact
-    assert monitor.worst_tendon["value"] >= 0, monitor.worst_tendon
-    assert worst_position < MAX_POSITION_ERROR
-    assert math.degrees(worst_orientation) < MAX_ORIENTATION_ERROR
-    # The lift and the turn were made: the object ends at the reference's end.
-    assert data.body("object").xpos[2] == pytest.approx(0.1 + 0.003, abs=MAX_POSITION_ERROR)
+def test_a_short_closed_loop_passes_its_verdict_with_tight_tracking(name, tmp_path):
+    """`biomorph simulate`'s verdict with the tracking tolerances set to the bounds above: every
+    plant bound held at every step, no separation, tracking within 0.4 mm / 1 deg."""
+    result = subprocess.run([_cli(), "simulate", str(GALLERY_DIR / (name + ".xml")), "--duration", str(DURATION),
+                             "--video", "none", "--no-plots", "--quiet", "--out", str(tmp_path),
+                             "--set", "controller.max_position_error=%g" % MAX_POSITION_ERROR,
+                             "--set", "controller.max_orientation_error_deg=%g" % MAX_ORIENTATION_ERROR],
+                            capture_output=True, text=True)
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert summary["verdict"] == "pass" and summary["failures"] == []
+    assert summary["control"]["successful"] == summary["control"]["updates"] >= round(DURATION * 1000) - 1
+    assert summary["margins"]["separated_steps"] == 0
+    assert summary["tracking"]["peak_position_error"] < MAX_POSITION_ERROR
+    # The lift and the turn were made: the object ends at the reference's end (the log's last row).
+    with open(tmp_path / "log.csv") as fh:
+        header = fh.readline().strip().split(",")
+        last = fh.readlines()[-1].strip().split(",")
+    row = dict(zip(header, map(float, last)))
+    assert row["pz"] == pytest.approx(0.1 + 0.003, abs=MAX_POSITION_ERROR)
+    assert row["ref_pz"] == pytest.approx(0.1 + 0.003, abs=1e-9)
