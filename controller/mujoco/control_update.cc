@@ -440,9 +440,10 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
                          report_.worst.kind == BarrierConstraintKind::kContactFriction;
     const std::string& name = contact ? contacts_[report_.worst.index]->config.name
                                       : tendons_[report_.worst.index]->config.name;
-    // Formatted into the capacity reserved at Reset: no allocation in the control update.
+    // Formatted into the capacity reserved at Reset: no allocation in the control update, and the
+    // name capped so that the message is always whole.
     char text[kReportMessageCapacity];
-    std::snprintf(text, sizeof(text), "infeasible force request: best effort violates %s of %s by %g N",
+    std::snprintf(text, sizeof(text), "infeasible force request: best effort violates %s of %.100s by %g N",
                   ToString(report_.worst.kind), name.c_str(), -report_.commanded_margin);
     report_.message.assign(text);
     report_.issue = ControlIssue::kInfeasible;
