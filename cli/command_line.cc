@@ -62,9 +62,13 @@ void AddSimulate(CLI::App& app, SimulateOptions& o) {
   cmd->add_option("--log-every", o.log_every, "physics steps between log rows, >= 1 (default: one control period)")
       ->check(kPositiveInteger);
   cmd->add_flag("--no-controller", o.no_controller, "run the plant alone (motors held at their initial commands)");
+  cmd->add_option("--force-scale", o.force_scale,
+                  "force arrow length per newton, m/N (default: the model's, shortened so that an arrow at the "
+                  "largest contact fmax spans at most 0.3 <statistic extent>)")
+      ->check(kFinitePositive);
   cmd->add_flag("--no-force-arrows", o.no_forces, "no contact force arrows in the video");
   cmd->add_flag("--no-tendon-colors", o.no_tendons, "no tension colours in the video");
-  cmd->add_flag("--no-text", o.no_text, "no status line in the video");
+  cmd->add_flag("--no-text", o.no_text, "no status line and no legend in the video");
   cmd->add_flag("--no-plots", o.no_plots, "do not run scripts/plot_log.py on the log");
   cmd->add_flag("--quiet", o.quiet, "no progress bar");
 }

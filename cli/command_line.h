@@ -28,6 +28,7 @@ struct SimulateOptions {
   std::optional<double> distance, azimuth, elevation;
   std::optional<int> log_every; // steps between log rows (>= 1); default: the steps of one control period (or 1 ms)
   bool no_controller = false;
+  std::optional<double> force_scale;  // m/N of the force arrows (> 0); default: FittedForceArrowScale (visualize.h)
   bool no_forces = false, no_tendons = false, no_text = false;
   bool no_plots = false;
   bool quiet = false;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +22,8 @@
 #include "controller/mujoco/plant_monitor.h"
 #include "plugin/mujoco/config.h"
 #include "plugin/mujoco/plant.h"
+#include "plugin/mujoco/visualize.h"
+#include "render/force_legend_overlay.h"
 #include "render/frame_clock.h"
 #include "render/frame_sink.h"
 #include "render/offscreen_renderer.h"
@@ -120,8 +123,27 @@ int RunSimulate(const SimulateOptions& o) {
     } catch (const std::invalid_argument& e) {
       throw CliError(kExitUsage, e.what());
     }
-    // The contact force arrows are the plugin's own (its visualize callback, in mjv_updateScene).
+    // The contact force arrows are the plugin's own (its visualize callback, in mjv_updateScene),
+    // at --force-scale or the model's scale fitted to its largest finite fmax.
     renderer->vis_options().flags[mjVIS_CONTACTFORCE] = o.no_forces ? 0 : 1;
+    double largest_fmax = 0;
+    for (int j = 0; j < plant.num_contacts(); ++j) {
+      const double fmax = plant.contact(d, j).constants->config.fmax;
+      if (std::isfinite(fmax)) largest_fmax = std::max(largest_fmax, fmax);
+    }
+    const double force_scale = o.force_scale ? *o.force_scale : FittedForceArrowScale(m, largest_fmax);
+    if (o.force_scale || force_scale > 0) {
+      try {
+        SetForceArrowScale(session.model.get(), force_scale);
+      } catch (const std::invalid_argument& e) {
+        throw CliError(kExitUsage, "--force-scale: " + std::string(e.what()) + " (" + o.model + ")");
+      }
+    }
+    if (!o.no_text && plant.num_contacts() + plant.num_tendons() > 0) {
+      const bool arrows = !o.no_forces && plant.num_contacts() > 0;
+      const bool colours = arrows || (!o.no_tendons && plant.num_tendons() > 0);
+      if (arrows || colours) renderer->AddOverlay(std::make_shared<ForceLegendOverlay>(arrows, colours));
+    }
     if (!o.no_tendons) {
       tendon_colors = std::make_shared<TendonTensionOverlay>();
       tendon_colors->tensions().resize(plant.num_tendons());

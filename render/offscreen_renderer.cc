@@ -68,6 +68,9 @@ const std::vector<uint8_t>& OffscreenRenderer::Render(const mjModel* m, mjData* 
     mjr_overlay(t.font, t.gridpos, viewport, t.left.c_str(), t.right.empty() ? nullptr : t.right.c_str(),
                 context_.mjr());
   }
+  for (const auto& overlay : overlays_) {
+    if (overlay->enabled()) overlay->Draw2D(m, scene_, viewport, context_.mjr());
+  }
   mjr_readPixels(bottom_up_.data(), nullptr, viewport, context_.mjr());
   if (const int err = mjr_getError()) {
     throw std::runtime_error("OffscreenRenderer::Render: OpenGL error 0x" + [err] {

@@ -38,7 +38,8 @@ class OffscreenRenderer {
   OffscreenRenderer& operator=(const OffscreenRenderer&) = delete;
 
   // Renders the state d of m (the model given to the constructor, or one of identical structure):
-  // mjv_updateScene, overlays' geoms, mjr_render, overlays' text, mjr_readPixels, vertical flip.
+  // mjv_updateScene, overlays' geoms, mjr_render, overlays' text, overlays' 2-D drawing,
+  // mjr_readPixels, vertical flip.
   // Returns width()*height()*3 bytes, top-down RGB; the reference stays valid until the next call.
   // Allocates nothing after the first call (beyond what overlays do).
   const std::vector<uint8_t>& Render(const mjModel* m, mjData* d);

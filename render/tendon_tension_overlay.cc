@@ -13,7 +13,7 @@ void TendonTensionOverlay::AddGeoms(const mjModel* m, const mjData*, mjvScene* s
       throw std::out_of_range("TendonTensionOverlay: tendon_id " + std::to_string(t.tendon_id) +
                               " is not a tendon of the model (ntendon = " + std::to_string(m->ntendon) + ")");
     }
-    RecolorTendon(scn, t.tendon_id, MarginColor(BoundMargin(t.tension, t.tmin, t.tmax, margin_scale_), alpha_));
+    RecolorTendon(scn, t.tendon_id, MarginColor(BoundMargin(t.tension, t.tmin, t.tmax), kMarginColorScale, alpha_));
   }
 }
 

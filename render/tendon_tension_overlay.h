@@ -1,6 +1,7 @@
 #pragma once
-// Tendons coloured by tension relative to their bounds (BoundMargin: green inside, red at a bound,
-// magenta violated). The caller fills tensions() before each Render.
+// Tendons coloured by their tension's margin to its bounds in newtons (BoundMargin, MarginColor:
+// red with no margin left, yellow at 1 N, green at 2 N or more, magenta violated), the same map as
+// the contact force arrows. The caller fills tensions() before each Render.
 
 #include <limits>
 #include <vector>
@@ -19,15 +20,13 @@ struct TendonTension {
 
 class TendonTensionOverlay : public Overlay {
  public:
-  explicit TendonTensionOverlay(double margin_scale = 1.0, float alpha = 1.0f)
-      : margin_scale_(margin_scale), alpha_(alpha) {}
+  explicit TendonTensionOverlay(float alpha = 1.0f) : alpha_(alpha) {}
 
   std::vector<TendonTension>& tensions() { return tensions_; }
 
   void AddGeoms(const mjModel* m, const mjData* d, mjvScene* scn) override;
 
  private:
-  double margin_scale_;  // N; normalises the margin when tmax is infinite
   float alpha_;
   std::vector<TendonTension> tensions_;
 };

@@ -1,24 +1,29 @@
 #pragma once
-// How close a value is to its bounds, and a colour for it: green well inside, yellow half-way,
-// red at a bound, magenta outside. Used for contact forces and tendon tensions.
+// How far a force or tension is from its bounds, in newtons, and one colour map for that margin,
+// shared by the contact force arrows (visualize.h) and the tendon colours (render/): red with no
+// margin left, yellow at half of kMarginColorScale, green at kMarginColorScale newtons or more,
+// magenta when a bound is violated.
 
 #include "plugin/mujoco/scene_geoms.h"
 
 namespace biomorph {
 
-// Signed, normalised distance of `value` to the nearest of the bounds lo <= hi (either may be infinite):
-//   both finite:  min(value - lo, hi - value) / ((hi - lo) / 2)   (1 at the middle, 0 at a bound);
-//   one finite:   the distance to it divided by `scale` (> 0), capped at 1;
-//   none finite:  1.
-// Negative outside [lo, hi]; -1 for NaN input. Throws std::invalid_argument if lo > hi or scale <= 0.
-double BoundMargin(double value, double lo, double hi, double scale);
+// N: the margin at which the colour is fully green (and half of it yellow).
+inline constexpr double kMarginColorScale = 2.0;
 
-// Margin of a contact force against the thesis' bounds: normal component f.n >= fmin and force
-// module |f| <= fmax (normal: unit contact normal pointing into the body the force acts on).
-// Normalised as in BoundMargin, with the interval [fmin, fmax] (or `scale` when fmax is infinite).
-double ContactForceMargin(const Point3& force, const Point3& normal, double fmin, double fmax, double scale);
+// Signed distance (N) of `value` to the nearest of the bounds lo <= hi (either may be infinite):
+// min(value - lo, hi - value) (eqs. 3.23-3.24 for a tendon); +infinity with no finite bound,
+// -infinity for a NaN value. Throws std::invalid_argument if a bound is NaN or lo > hi.
+double BoundMargin(double value, double lo, double hi);
 
-// Colour for a margin: m < 0 magenta, m in [0, 1] red (0) -> yellow (0.5) -> green (1), m > 1 green.
-Rgba MarginColor(double margin, float alpha = 1.0f);
+// Smallest margin (N) of a contact force to the thesis' bounds (eqs. 3.20-3.22): the normal
+// component f.n >= fmin, the module |f| <= fmax and the friction cone |f - (f.n) n| <= mu f.n
+// (`normal`: unit contact normal pointing into the body the force acts on; mu infinite: no cone).
+// -infinity for a NaN force. Throws std::invalid_argument if fmin > fmax, a bound is NaN or mu < 0.
+double ContactForceMargin(const Point3& force, const Point3& normal, double fmin, double fmax, double mu);
+
+// Colour for a margin in newtons: m < 0 (or NaN) magenta; m in [0, scale] red (0) -> yellow
+// (scale / 2) -> green (scale); m > scale green. Throws std::invalid_argument unless scale > 0.
+Rgba MarginColor(double margin, double scale = kMarginColorScale, float alpha = 1.0f);
 
 }  // namespace biomorph

@@ -1,5 +1,10 @@
 #include "plugin/mujoco/visualize.h"
 
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
 #include "plugin/mujoco/bound_color.h"
 #include "plugin/mujoco/scene_geoms.h"
 
@@ -33,13 +38,34 @@ int DrawContact(const mjModel* m, const mjvOption* opt, const ContactModel& mode
     const Vec3 n_W = outputs.R_WC.col(2);
     const Point3 force = {f_W(0), f_W(1), f_W(2)}, normal = {n_W(0), n_W(1), n_W(2)};
     const Point3 point = {p_W(0), p_W(1), p_W(2)};
-    const double margin = ContactForceMargin(force, normal, model.config.fmin, model.config.fmax, 1.0);
-    const double per_newton = m->stat.meanmass > 0 ? m->vis.map.force / m->stat.meanmass : 0.0;
-    if (AddForceArrow(scn, point, force, per_newton, m->vis.scale.forcewidth * meansize, MarginColor(margin))) {
+    const ContactConfig& c = model.config;
+    const double margin = ContactForceMargin(force, normal, c.fmin, c.fmax, c.spring.friction);
+    if (AddForceArrow(scn, point, force, ForceArrowScale(m), m->vis.scale.forcewidth * meansize,
+                      MarginColor(margin))) {
       ++added;
     }
   }
   return added;
+}
+
+double ForceArrowScale(const mjModel* m) {
+  return m->stat.meanmass > 0 ? m->vis.map.force / m->stat.meanmass : 0.0;
+}
+
+void SetForceArrowScale(mjModel* m, double metres_per_newton) {
+  if (!(metres_per_newton > 0) || !std::isfinite(metres_per_newton) || !(m->stat.meanmass > 0)) {
+    std::ostringstream os;
+    os << "force arrow scale " << metres_per_newton << " m/N (meanmass " << m->stat.meanmass
+       << " kg): need a finite scale > 0 and a model with a positive <statistic meanmass>";
+    throw std::invalid_argument(os.str());
+  }
+  m->vis.map.force = static_cast<float>(metres_per_newton * m->stat.meanmass);
+}
+
+double FittedForceArrowScale(const mjModel* m, double largest_force, double extent_share) {
+  const double scale = ForceArrowScale(m);
+  if (!(largest_force > 0) || !std::isfinite(largest_force)) return scale;
+  return std::min(scale, extent_share * m->stat.extent / largest_force);
 }
 
 }  // namespace biomorph

@@ -292,8 +292,8 @@ TEST(VideoSwitches, NoForceArrowsRemovesOnlyTheArrowAboveTheContact) {
 }
 
 // A bead hanging from the world by a biomorph tendon whose MuJoCo colour is blue. At the start
-// the tension is its 0.5 N preload, half way between t_min = 0 and t_max = 1: the tension colour
-// is green (bound_color.h: green well inside the bounds).
+// the tension is its 5 N preload, half way between t_min = 0 and t_max = 10: 5 N from either bound,
+// the tension colour is green (bound_color.h: green from 2 N of margin).
 std::string HangingBeadScene(const std::string& dir) {
   return Write(dir + "/bead.xml", R"(<mujoco model="bead">
   <option timestep="1e-4" integrator="Euler"/>
@@ -314,8 +314,8 @@ std::string HangingBeadScene(const std::string& dir) {
     <plugin plugin="biomorph.tendon">
       <instance name="string">
         <config key="stiffness" value="200"/>
-        <config key="preload" value="0.5"/>
-        <config key="tmax" value="1"/>
+        <config key="preload" value="5"/>
+        <config key="tmax" value="10"/>
       </instance>
     </plugin>
   </extension>

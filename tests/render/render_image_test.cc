@@ -333,7 +333,7 @@ TEST(Overlays, TendonColouredByTension) {
   EXPECT_GE(RecolorTendon(&r.scene(), cord, {1, 0, 0, 1}), 1);
   EXPECT_EQ(RecolorTendon(&r.scene(), cord + 1, {1, 0, 0, 1}), 0);
 
-  auto tensions = std::make_shared<TendonTensionOverlay>();
+  auto tensions = std::make_shared<TendonTensionOverlay>();  // margins in N: red at 0, magenta below
   r.AddOverlay(tensions);
   tensions->tensions().push_back({cord, 0.0, 0.0, 10.0});  // at tmin: red
   r.Render(s.m, s.d);
