@@ -139,11 +139,10 @@ int RunSimulate(const SimulateOptions& o) {
         throw CliError(kExitUsage, "--force-scale: " + std::string(e.what()) + " (" + o.model + ")");
       }
     }
-    if (!o.no_text && plant.num_contacts() + plant.num_tendons() > 0) {
-      const bool arrows = !o.no_forces && plant.num_contacts() > 0;
-      const bool colours = arrows || (!o.no_tendons && plant.num_tendons() > 0);
-      if (arrows || colours) renderer->AddOverlay(std::make_shared<ForceLegendOverlay>(arrows, colours));
-    }
+    // Their legend and the margin colours' (with the status line: --no-text), for what is drawn.
+    const bool arrows = !o.no_forces && plant.num_contacts() > 0;
+    const bool colours = arrows || (!o.no_tendons && plant.num_tendons() > 0);
+    if (!o.no_text && colours) renderer->AddOverlay(std::make_shared<ForceLegendOverlay>(arrows, colours));
     if (!o.no_tendons) {
       tendon_colors = std::make_shared<TendonTensionOverlay>();
       tendon_colors->tensions().resize(plant.num_tendons());
