@@ -333,12 +333,20 @@ TEST(Overlays, TendonColouredByTension) {
   EXPECT_GE(RecolorTendon(&r.scene(), cord, {1, 0, 0, 1}), 1);
   EXPECT_EQ(RecolorTendon(&r.scene(), cord + 1, {1, 0, 0, 1}), 0);
 
-  auto tensions = std::make_shared<TendonTensionOverlay>();  // margins in N: red at 0, magenta below
+  auto tensions = std::make_shared<TendonTensionOverlay>();  // margins in N (bound_color.h)
   r.AddOverlay(tensions);
   tensions->tensions().push_back({cord, 0.0, 0.0, 10.0});  // at tmin: red
   r.Render(s.m, s.d);
   const Pixel at_bound = PixelAt(s, r, mid);
   EXPECT_TRUE(test::RedDominant(at_bound)) << at_bound.r << " " << at_bound.g << " " << at_bound.b;
+  tensions->tensions()[0].tension = 1.0;  // 1 N above tmin: yellow, as a contact arrow with 1 N to spare
+  r.Render(s.m, s.d);
+  const Pixel one_newton = PixelAt(s, r, mid);
+  EXPECT_TRUE(one_newton.r > 60 && one_newton.g > 0.7 * one_newton.r && one_newton.b < 0.3 * one_newton.r)
+      << one_newton.r << " " << one_newton.g << " " << one_newton.b;
+  tensions->tensions()[0].tension = 5.0;  // 5 N from either bound: green
+  r.Render(s.m, s.d);
+  EXPECT_TRUE(test::GreenDominant(PixelAt(s, r, mid)));
   tensions->tensions()[0].tension = 12.0;  // above tmax: magenta
   r.Render(s.m, s.d);
   const Pixel violated = PixelAt(s, r, mid);
