@@ -289,3 +289,12 @@ def test_a_bad_log_is_a_one_line_error_naming_the_file(tmp_path, text, message):
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and str(log) in lines[0] and message in lines[0], result.stderr
     assert not (tmp_path / "plots").exists() or not any((tmp_path / "plots").iterdir())
+
+
+def test_without_a_sidecar_the_figures_are_drawn_without_bound_lines(tmp_path):
+    log, _ = synthetic_log(tmp_path)
+    (tmp_path / "log.json").unlink()
+    figures = plot_log.make_plots(str(log), str(tmp_path / "plots"))
+    assert len(figures) == 5
+    for figure in ("tensions.png", "contact_forces.png"):
+        assert all(set(p["bounds"]) <= {"bound:zero"} for p in figures[figure]["panels"])
