@@ -348,8 +348,10 @@ def plot_margins(t, c, contacts, tendons, fingers, info, folder, figures):
             ax.axhspan(lo, 0.0, color="tab:red", alpha=0.08)  # violated
             ax.set_title(f"{finger}: smallest margin of each of {len(mine)} {kind}")
             ax.grid(True, alpha=0.3)
-            if mine:
+            if series:
                 ax.legend(loc="best", fontsize=6, ncol=2)
+            elif mine:
+                ax.text(0.5, 0.5, "no finite bounds (no sidecar?)", transform=ax.transAxes, ha="center")
         axes[-1, col].set_xlabel("time (s)")
     axes[0, 0].set_ylabel("contact margin (N)")
     axes[1, 0].set_ylabel("tendon margin (N)")
