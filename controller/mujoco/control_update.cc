@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 #include "plugin/mujoco/config.h"
 #include "plugin/mujoco/contact_plugin.h"
@@ -140,7 +141,11 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
     throw ConfigError(ConfigMessage(path, kControllerElement, "rate", Fmt(settings_.rate), "must be positive"));
   }
   latency_ = settings_.delay == CommandDelay::kPeriod ? 1.0 / settings_.rate : 0.0;
-  trajectory_ = std::make_unique<ObjectTrajectory>(RigidTransform::Identity(), settings_.trajectory);
+  try {
+    trajectory_ = MakeObjectTrajectory(settings_, RigidTransform::Identity());  // validates the choice
+  } catch (const std::invalid_argument& error) {
+    throw ConfigError(ConfigLocation(path, kControllerElement, "") + ": " + error.what());
+  }
 
   // Motors (eq. 2.30): one row of Gamma per motorised tendon.
   motor_.assign(r_, -1);
@@ -208,7 +213,7 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   const double* q = qpos.data() + object_qpos_;
   X_WO.translation() = Vec3(q[0], q[1], q[2]);
   X_WO.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
-  trajectory_ = std::make_unique<ObjectTrajectory>(X_WO, settings_.trajectory);
+  trajectory_ = MakeObjectTrajectory(settings_, X_WO);
   y_.setZero();
   report_ = ControlReport{};
   report_.message.reserve(kReportMessageCapacity);

@@ -3,10 +3,12 @@
 //   forces fbar = fbar_p + E y (eq. 2.48) -> y* by the barrier optimizer (eqs. 3.25-3.36) ->
 //   tendon tensions -> motor displacements through the tendon elasticity (eq. 2.31).
 //
-// Reference (eqs. 3.10-3.16): the object follows ObjectTrajectory; the hand follows the rolling
-// constraints. With A = J_c = [A_h A_o] (hand and object columns), a motion that keeps every
-// constrained relative velocity at zero has A_h q_h' = -A_o q_o' (the hand Jacobian A_h must be
-// square: soft-finger fingertips on 4-DoF fingers), and differentiating once more
+// Reference (eqs. 3.10-3.16): the object follows the ObjectTrajectory the settings choose
+// (MakeObjectTrajectory: the minimum-jerk move, the waypoints, or the caller's own; started by
+// Reset at the object's pose); the hand follows the rolling constraints. With A = J_c = [A_h A_o]
+// (hand and object columns), a motion that keeps every constrained relative velocity at zero has
+// A_h q_h' = -A_o q_o' (the hand Jacobian A_h must be square: soft-finger fingertips on 4-DoF
+// fingers), and differentiating once more
 //   q_h'' = -A_h^-1 (A_o q_o'' + J_c' q').
 // The object's desired acceleration is the computed-torque law on its pose error,
 //   q_o'' = q_o^r'' - Kv (q_o' - q_o^r') - Kp (q_o (-) q_o^r),

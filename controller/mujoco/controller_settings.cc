@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
+#include "controller/mujoco/waypoint_settings.h"
 #include "plugin/mujoco/config.h"
 #include "plugin/mujoco/config_element.h"
 
@@ -84,8 +86,8 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   }
   const ConfigElement e(model_path, kControllerElement,
                         std::string(m->text_data + m->text_adr[id], m->text_size[id] > 0 ? m->text_size[id] - 1 : 0));
-  e.CheckKeys({"object", "rate", "kp", "kv", "start", "duration", "translation", "axis", "angle_deg", "kappa",
-               "beta", "jdot_step", "internal", "warm_start", "delay", "worker"});
+  e.CheckKeys({"object", "rate", "kp", "kv", "start", "duration", "translation", "axis", "angle_deg", "waypoints",
+               "pose_file", "kappa", "beta", "jdot_step", "internal", "warm_start", "delay", "worker"});
   ControllerSettings s;
   if (!e.Has("object")) e.Missing("object", "the manipulated body's name");
   s.object = e.Raw("object");
@@ -104,6 +106,7 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   s.trajectory.axis_B = Vector3(e, "axis", s.trajectory.axis_B, 1e6);
   if (s.trajectory.axis_B.norm() < 1e-12) e.Fail("axis", e.Raw("axis"), "must be a non-zero vector");
   s.trajectory.angle = e.InRange("angle_deg", 0.0, -360.0, true, 360.0, true, "deg") * M_PI / 180.0;
+  s.waypoints = ReadWaypoints(e, model_path);
   s.kappa = e.InRange("kappa", s.kappa, 0.0, false, 1e6, true, "N");
   s.beta = e.InRange("beta", s.beta, 0.0, true, 1e3, true, "1/m");
   s.jdot_step = e.InRange("jdot_step", s.jdot_step, 0.0, false, 1e-2, true, "s");
@@ -113,6 +116,17 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   s.delay = e.Choice("delay", s.delay, {{"none", CommandDelay::kNone}, {"period", CommandDelay::kPeriod}});
   s.worker = e.Bool("worker", s.worker);
   return s;
+}
+
+std::unique_ptr<ObjectTrajectory> MakeObjectTrajectory(const ControllerSettings& settings,
+                                                       const RigidTransform& X_WO0) {
+  if (settings.custom_trajectory) {
+    std::unique_ptr<ObjectTrajectory> custom = settings.custom_trajectory(X_WO0);
+    if (!custom) throw std::invalid_argument("the controller's custom_trajectory returned no trajectory");
+    return custom;
+  }
+  if (!settings.waypoints.empty()) return std::make_unique<WaypointTrajectory>(X_WO0, settings.waypoints);
+  return std::make_unique<MinimumJerkMove>(X_WO0, settings.trajectory);
 }
 
 }  // namespace biomorph

@@ -1,12 +1,16 @@
 // The controller's configuration, read from the model's `biomorph:controller` custom text element
-// (keys in plugin/README.md, "Controller"), with defaults for every key but `object`.
+// (every key, its unit and default: README.md, "The controller's settings"), with defaults for
+// every key but `object`.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
 #include "controller/trajectory/object_trajectory.h"
+#include "controller/trajectory/waypoint_trajectory.h"
 
 namespace biomorph {
 
@@ -31,7 +35,14 @@ struct ControllerSettings {
   double rate = 1000.0;         // control updates per simulated second (Hz)
   double kp = 900.0;            // object pose gain (1/s^2): natural frequency 30 rad/s
   double kv = 60.0;             // object velocity gain (1/s): critically damped with kp
+  // The object's reference, one of three (MakeObjectTrajectory): the minimum-jerk move (keys start,
+  // duration, translation, axis, angle_deg), the waypoints (keys waypoints or pose_file), or a C++
+  // caller's own trajectory.
   ObjectTrajectoryParameters trajectory;
+  std::vector<Waypoint> waypoints;            // not empty: the reference instead of the move
+  // Set: the reference instead of both (never read from the model); called when the controller is
+  // made (with the identity, to check it) and at every Reset (with the object's pose).
+  ObjectTrajectoryFactory custom_trajectory;
   InternalForceMode internal = InternalForceMode::kOptimize;
   double kappa = 0.5;           // barrier margin (N)
   double beta = 0.0;            // torsional coefficient of the friction constraint (1/m)
@@ -47,6 +58,12 @@ struct ControllerSettings {
 // ConfigError naming it, with a suggestion.
 bool HasControllerConfig(const mjModel* m, const std::string& model_path = "");
 // Reads and validates the element (ConfigError names the model file, element, field and value).
+// A relative pose_file is read from the model file's folder.
 ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& model_path);
+
+// The reference the settings choose (custom_trajectory, else the waypoints, else the move),
+// starting at the object's pose X_WO0. Throws std::invalid_argument if custom_trajectory makes none.
+std::unique_ptr<ObjectTrajectory> MakeObjectTrajectory(const ControllerSettings& settings,
+                                                       const RigidTransform& X_WO0);
 
 }  // namespace biomorph

@@ -9,6 +9,10 @@
 //   controller.Reset(d);                    // the reference starts at d's object pose
 //   while (d->time < 3.5) controller.Step(m, d);   // mj_step1, Update, mj_step2
 //
+// The object's reference is the one the settings choose (MakeObjectTrajectory in
+// controller_settings.h): the element's minimum-jerk move or waypoints, or a C++ caller's own
+// ObjectTrajectory given as settings.custom_trajectory; Reset starts it at the object's pose.
+//
 // Step is MuJoCo's two-phase step with the control law between the phases: mj_step1 computes
 // positions, velocities and the plugin's forces at the present state; Update runs an update when
 // one is due at d->time (settings.rate) and writes the motor commands into d->ctrl; mj_step2

@@ -7,8 +7,8 @@
 
 namespace biomorph {
 
-ObjectTrajectory::ObjectTrajectory(const RigidTransform& X_WO_initial,
-                                   const ObjectTrajectoryParameters& parameters)
+MinimumJerkMove::MinimumJerkMove(const RigidTransform& X_WO_initial,
+                                 const ObjectTrajectoryParameters& parameters)
     : X_WO0_(X_WO_initial), parameters_(parameters) {
   if (!(parameters_.duration > 0.0)) {
     throw std::invalid_argument("object trajectory: duration must be positive, got " +
@@ -25,7 +25,7 @@ ObjectTrajectory::ObjectTrajectory(const RigidTransform& X_WO_initial,
   }
 }
 
-ObjectTrajectory::Progress ObjectTrajectory::ProgressAt(double t) const {
+MinimumJerkMove::Progress MinimumJerkMove::ProgressAt(double t) const {
   const double T = parameters_.duration;
   const double tau = (t - parameters_.start) / T;
   if (tau <= 0.0) return {0.0, 0.0, 0.0};
@@ -35,7 +35,7 @@ ObjectTrajectory::Progress ObjectTrajectory::ProgressAt(double t) const {
           60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (T * T)};
 }
 
-ObjectReference ObjectTrajectory::Evaluate(double t) const {
+ObjectReference MinimumJerkMove::Evaluate(double t) const {
   const Progress s = ProgressAt(t);
   const ObjectTrajectoryParameters& p = parameters_;
   ObjectReference ref;

@@ -15,12 +15,33 @@
 namespace biomorph::python {
 namespace {
 
+// The rows t, x, y, z, rx, ry, rz of an (n, 7) array (s, m, deg: the waypoints key's units) as
+// validated waypoints; ValueError naming the row and the problem.
+std::vector<Waypoint> WaypointsOf(const py::object& rows) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(rows);
+  if (!a || a.ndim() != 2 || a.shape(1) != 7) {
+    throw py::value_error("waypoints must be an (n, 7) array of rows t, x, y, z, rx, ry, rz (s, m, deg)");
+  }
+  std::vector<Waypoint> out(a.shape(0));
+  for (py::ssize_t k = 0; k < a.shape(0); ++k) {
+    out[k].t = a.at(k, 0);
+    out[k].p_O0O_W = Vec3(a.at(k, 1), a.at(k, 2), a.at(k, 3));
+    out[k].r_O0O = Vec3(a.at(k, 4), a.at(k, 5), a.at(k, 6)) * (M_PI / 180.0);
+  }
+  if (const auto problem = FindWaypointProblem(out)) {
+    const std::string which = problem->index < 0 ? "" : "row " + std::to_string(problem->index) + " ";
+    throw py::value_error("waypoints: " + which + problem->problem);
+  }
+  return out;
+}
+
 // A controller bound to the Python model whose mjModel it reads (kept alive with it).
 struct PyController {
   py::object model;
   std::unique_ptr<HandController> controller;
 
-  PyController(py::object model_, const std::string& model_path, const py::object& delay, const py::object& worker)
+  PyController(py::object model_, const std::string& model_path, const py::object& delay, const py::object& worker,
+               const py::object& waypoints)
       : model(std::move(model_)) {
     const mjModel* m = ModelOf(model, "model");
     if (!HasControllerConfig(m, model_path)) {
@@ -39,6 +60,7 @@ struct PyController {
       }
     }
     if (!worker.is_none()) settings.worker = worker.cast<bool>();
+    if (!waypoints.is_none()) settings.waypoints = WaypointsOf(waypoints);
     controller = std::make_unique<HandController>(m, settings, model_path);
   }
   const mjModel* m() const { return ModelOf(model, "model"); }
@@ -61,7 +83,17 @@ py::dict SettingsDict(const ControllerSettings& s) {
   out["duration"] = s.trajectory.duration;
   out["translation"] = std::vector<double>(s.trajectory.translation_W.data(), s.trajectory.translation_W.data() + 3);
   out["axis"] = std::vector<double>(s.trajectory.axis_B.data(), s.trajectory.axis_B.data() + 3);
-  out["angle"] = s.trajectory.angle;
+  out["angle_deg"] = s.trajectory.angle * 180.0 / M_PI;
+  out["jdot_step"] = s.jdot_step;
+  py::array_t<double> rows({static_cast<py::ssize_t>(s.waypoints.size()), py::ssize_t{7}});
+  auto r = rows.mutable_unchecked<2>();
+  for (size_t k = 0; k < s.waypoints.size(); ++k) {
+    const Waypoint& w = s.waypoints[k];
+    const Vec3 r_deg = w.r_O0O * (180.0 / M_PI);
+    const double row[7] = {w.t, w.p_O0O_W.x(), w.p_O0O_W.y(), w.p_O0O_W.z(), r_deg.x(), r_deg.y(), r_deg.z()};
+    for (int i = 0; i < 7; ++i) r(k, i) = row[i];
+  }
+  out["waypoints"] = rows;
   return out;
 }
 
@@ -118,12 +150,17 @@ barrier optimizer for the internal forces; it writes the motor commands into dat
     controller.step(data, 1000)     # 1000 physics steps in closed loop
 
 delay and worker override the element's values ('none' | 'period'; worker: run a delayed update on
-a background thread). Several controllers (one per MjData) may run at once, in threads: step
+a background thread). waypoints, an (n, 7) array of rows t, x, y, z, rx, ry, rz (s; displacement
+from the start position, world axes, m; rotation vector from the start orientation, body axes,
+deg: the waypoints key's convention), replaces the element's reference: the trajectory runs in
+C++, so it costs nothing per step. Several controllers (one per MjData) may run at once, in threads: step
 releases the GIL.
 )doc")
-      .def(py::init<py::object, const std::string&, const py::object&, const py::object&>(), py::arg("model"),
-           py::kw_only(), py::arg("model_path") = "", py::arg("delay") = py::none(), py::arg("worker") = py::none(),
-           "HandController(model, *, model_path='', delay=None, worker=None); model_path names the file in errors")
+      .def(py::init<py::object, const std::string&, const py::object&, const py::object&, const py::object&>(),
+           py::arg("model"), py::kw_only(), py::arg("model_path") = "", py::arg("delay") = py::none(),
+           py::arg("worker") = py::none(), py::arg("waypoints") = py::none(),
+           "HandController(model, *, model_path='', delay=None, worker=None, waypoints=None); model_path names the "
+           "file in errors (and is the folder of a relative pose_file)")
       .def("reset",
            [](PyController& c, const py::handle& d) { c.controller->Reset(c.data(d)); }, py::arg("data"),
            "start the reference at data's object pose (call mujoco.mj_forward first) and schedule the first update")

@@ -8,6 +8,10 @@ biomorph_add_test(control_hand_manipulation_test
   LINK biomorph_controller
   LABELS scenario)
 set_tests_properties(${control_hand_manipulation_test_TESTS} PROPERTIES TIMEOUT 600)
+biomorph_add_test(control_waypoint_manipulation_test
+  SOURCES waypoint_manipulation_test.cc
+  LINK biomorph_controller
+  LABELS scenario)
 
 # The planar-finger variant of the hand is generated at test time by scripts/make_hand.py.
 find_program(BIOMORPH_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)

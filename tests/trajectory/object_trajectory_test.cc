@@ -1,4 +1,4 @@
-// The object reference trajectory (controller/trajectory/object_trajectory.h): analytic velocities
+// The minimum-jerk move (controller/trajectory/object_trajectory.h): analytic velocities
 // and accelerations against central finite differences of the pose, the minimum-jerk profile's
 // closed-form values, rest at both ends, and input validation.
 #include "controller/trajectory/object_trajectory.h"
@@ -32,8 +32,8 @@ ObjectTrajectoryParameters Parameters() {
   return p;
 }
 
-TEST(ObjectTrajectoryTest, DerivativesMatchFiniteDifferences) {
-  const ObjectTrajectory trajectory(InitialPose(), Parameters());
+TEST(MinimumJerkMoveTest, DerivativesMatchFiniteDifferences) {
+  const MinimumJerkMove trajectory(InitialPose(), Parameters());
   const double h = 1e-5;
   for (double t = 0.35; t < 1.95; t += 0.1) {
     const ObjectReference r = trajectory.Evaluate(t);
@@ -54,10 +54,10 @@ TEST(ObjectTrajectoryTest, DerivativesMatchFiniteDifferences) {
   }
 }
 
-TEST(ObjectTrajectoryTest, RestToRestAndEndPoses) {
+TEST(MinimumJerkMoveTest, RestToRestAndEndPoses) {
   const ObjectTrajectoryParameters p = Parameters();
   const RigidTransform X0 = InitialPose();
-  const ObjectTrajectory trajectory(X0, p);
+  const MinimumJerkMove trajectory(X0, p);
   for (double t : {-1.0, 0.0, p.start}) {
     const ObjectReference r = trajectory.Evaluate(t);
     EXPECT_LT((r.X_WO.matrix() - X0.matrix()).norm(), 1e-15);
@@ -88,9 +88,9 @@ TEST(ObjectTrajectoryTest, RestToRestAndEndPoses) {
   }
 }
 
-TEST(ObjectTrajectoryTest, MinimumJerkClosedForm) {
+TEST(MinimumJerkMoveTest, MinimumJerkClosedForm) {
   const ObjectTrajectoryParameters p = Parameters();
-  const ObjectTrajectory trajectory(InitialPose(), p);
+  const MinimumJerkMove trajectory(InitialPose(), p);
   const double T = p.duration;
   const auto mid = trajectory.ProgressAt(p.start + 0.5 * T);
   EXPECT_NEAR(mid.s, 0.5, 1e-15);
@@ -110,15 +110,15 @@ TEST(ObjectTrajectoryTest, MinimumJerkClosedForm) {
   }
 }
 
-TEST(ObjectTrajectoryTest, InvalidParametersThrow) {
+TEST(MinimumJerkMoveTest, InvalidParametersThrow) {
   ObjectTrajectoryParameters p = Parameters();
   p.duration = 0.0;
-  EXPECT_THROW(ObjectTrajectory(InitialPose(), p), std::invalid_argument);
+  EXPECT_THROW(MinimumJerkMove(InitialPose(), p), std::invalid_argument);
   p = Parameters();
   p.axis_B = Vec3::Zero();
-  EXPECT_THROW(ObjectTrajectory(InitialPose(), p), std::invalid_argument);
+  EXPECT_THROW(MinimumJerkMove(InitialPose(), p), std::invalid_argument);
   p.angle = 0.0;  // a pure translation may leave the axis out
-  EXPECT_NO_THROW(ObjectTrajectory(InitialPose(), p));
+  EXPECT_NO_THROW(MinimumJerkMove(InitialPose(), p));
 }
 
 }  // namespace
