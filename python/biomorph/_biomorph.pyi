@@ -1,6 +1,6 @@
 """Type stubs of biomorph._biomorph (python/src): the engine plugins' queries and the hand controller."""
 
-from typing import Optional, TypedDict
+from typing import Callable, Optional, TypedDict
 
 import mujoco
 import numpy as np
@@ -92,7 +92,9 @@ class ControlReport:
 
 class HandController:
     def __init__(self, model: mujoco.MjModel, *, model_path: str = "", delay: Optional[str] = None,
-                 worker: Optional[bool] = None, waypoints: Optional[npt.ArrayLike] = None) -> None: ...
+                 worker: Optional[bool] = None, waypoints: Optional[npt.ArrayLike] = None,
+                 trajectory: Optional[Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]],
+                                               Callable[[float], tuple]]] = None) -> None: ...
     def reset(self, data: mujoco.MjData) -> None: ...
     def step(self, data: mujoco.MjData, nstep: int = 1) -> None: ...
     def update(self, data: mujoco.MjData) -> bool: ...

@@ -2,7 +2,10 @@
 // (HandController, controller/mujoco/hand_controller.h), and its report.
 #include "python/src/bindings.h"
 
+#include <atomic>
+#include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include <pybind11/numpy.h>
@@ -35,13 +38,109 @@ std::vector<Waypoint> WaypointsOf(const py::object& rows) {
   return out;
 }
 
+// A Python object that may be let go on any thread, with or without the GIL (the controller
+// holds it in C++ objects that know nothing of Python).
+struct GilObject {
+  py::object object;
+  explicit GilObject(py::object o) : object(std::move(o)) {}
+  ~GilObject() {
+    py::gil_scoped_acquire gil;
+    object = py::object();
+  }
+};
+
+// The first error a Python trajectory raised (written under the GIL, then `failed` set); step,
+// update and update_now raise it as RuntimeError.
+struct PythonTrajectoryError {
+  std::atomic<bool> failed{false};
+  std::string message;
+};
+
+// A trajectory of the caller's own in Python: evaluate(t) returns (position (3,), quaternion (4,)
+// w x y z, v_W (3,), w_B (3,), a_W (3,), dw_B (3,)), the fields of ObjectReference. Each update
+// calls it (twice with delay='period') on the calling thread (worker = false), taking the GIL
+// that step released; after an error it holds the last good reference and calls no more.
+class PythonTrajectory final : public ObjectTrajectory {
+ public:
+  PythonTrajectory(py::object evaluate, std::shared_ptr<PythonTrajectoryError> error, const RigidTransform& X_WO0)
+      : evaluate_(std::make_unique<GilObject>(std::move(evaluate))), error_(std::move(error)) {
+    last_.X_WO = X_WO0;
+  }
+
+  ObjectReference Evaluate(double t) const override {
+    if (error_->failed) return last_;
+    py::gil_scoped_acquire gil;
+    try {
+      const py::tuple values = evaluate_->object(t);
+      if (values.size() != 6) throw py::value_error("must return 6 values, got " + std::to_string(values.size()));
+      const char* names[6] = {"position", "quaternion", "v_W", "w_B", "a_W", "dw_B"};
+      double x[6][4];
+      for (int i = 0; i < 6; ++i) {
+        const py::ssize_t n = i == 1 ? 4 : 3;
+        const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values[i]);
+        if (!a || a.size() != n) {
+          throw py::value_error(std::string("must return ") + names[i] + " of " + std::to_string(n) + " numbers");
+        }
+        for (py::ssize_t k = 0; k < n; ++k) {
+          x[i][k] = a.data()[k];
+          if (!std::isfinite(x[i][k])) throw py::value_error(std::string("returned a non-finite ") + names[i]);
+        }
+      }
+      const Eigen::Quaterniond q(x[1][0], x[1][1], x[1][2], x[1][3]);
+      if (!(std::abs(q.norm() - 1.0) <= 1e-6)) throw py::value_error("returned a quaternion that is not unit");
+      ObjectReference r;
+      r.X_WO.translation() = Vec3(x[0][0], x[0][1], x[0][2]);
+      r.X_WO.linear() = q.normalized().toRotationMatrix();
+      r.v_W = Vec3(x[2][0], x[2][1], x[2][2]);
+      r.w_B = Vec3(x[3][0], x[3][1], x[3][2]);
+      r.a_W = Vec3(x[4][0], x[4][1], x[4][2]);
+      r.dw_B = Vec3(x[5][0], x[5][1], x[5][2]);
+      last_ = r;
+      return r;
+    } catch (const std::exception& e) {
+      error_->message = "trajectory: evaluate(" + std::to_string(t) + ") " + e.what();
+      error_->failed = true;
+      return last_;
+    }
+  }
+
+ private:
+  std::unique_ptr<GilObject> evaluate_;
+  std::shared_ptr<PythonTrajectoryError> error_;
+  mutable ObjectReference last_;  // the update runs on one thread at a time
+};
+
+// settings.custom_trajectory for trajectory(position, quaternion) -> evaluate, called with the
+// object's pose at reset.
+ObjectTrajectoryFactory PythonTrajectoryFactory(const py::object& trajectory,
+                                                std::shared_ptr<PythonTrajectoryError> error) {
+  if (!PyCallable_Check(trajectory.ptr())) {
+    throw py::type_error("trajectory must be a callable trajectory(position, quaternion) -> evaluate");
+  }
+  auto factory = std::make_shared<GilObject>(trajectory);
+  return [factory, error](const RigidTransform& X_WO0) -> std::unique_ptr<ObjectTrajectory> {
+    py::gil_scoped_acquire gil;
+    const Eigen::Quaterniond q(X_WO0.linear());
+    const double wxyz[4] = {q.w(), q.x(), q.y(), q.z()};
+    const Vec3 p = X_WO0.translation();
+    py::object evaluate = factory->object(py::array_t<double>(3, p.data()), py::array_t<double>(4, wxyz));
+    if (!PyCallable_Check(evaluate.ptr())) {
+      throw py::type_error("trajectory(position, quaternion) must return a callable evaluate(t)");
+    }
+    error->failed = false;  // a new trajectory, a new start
+    error->message.clear();
+    return std::make_unique<PythonTrajectory>(std::move(evaluate), error, X_WO0);
+  };
+}
+
 // A controller bound to the Python model whose mjModel it reads (kept alive with it).
 struct PyController {
   py::object model;
   std::unique_ptr<HandController> controller;
+  std::shared_ptr<PythonTrajectoryError> trajectory_error;  // with a Python trajectory
 
   PyController(py::object model_, const std::string& model_path, const py::object& delay, const py::object& worker,
-               const py::object& waypoints)
+               const py::object& waypoints, const py::object& trajectory)
       : model(std::move(model_)) {
     const mjModel* m = ModelOf(model, "model");
     if (!HasControllerConfig(m, model_path)) {
@@ -61,7 +160,22 @@ struct PyController {
     }
     if (!worker.is_none()) settings.worker = worker.cast<bool>();
     if (!waypoints.is_none()) settings.waypoints = WaypointsOf(waypoints);
+    if (!trajectory.is_none()) {
+      if (!waypoints.is_none()) throw py::value_error("give waypoints or trajectory, not both");
+      // No Python on the worker thread: an update left running when control returns to Python
+      // would wait for the GIL, and die waiting if the interpreter exits.
+      if (!worker.is_none() && worker.cast<bool>()) {
+        throw py::value_error("a Python trajectory runs the update on the calling thread: worker must be False");
+      }
+      settings.worker = false;
+      trajectory_error = std::make_shared<PythonTrajectoryError>();
+      settings.custom_trajectory = PythonTrajectoryFactory(trajectory, trajectory_error);
+    }
     controller = std::make_unique<HandController>(m, settings, model_path);
+  }
+  // Raises the Python trajectory's error, if it raised one.
+  void CheckTrajectory() const {
+    if (trajectory_error && trajectory_error->failed) throw std::runtime_error(trajectory_error->message);
   }
   const mjModel* m() const { return ModelOf(model, "model"); }
   mjData* data(const py::handle& d) const { return DataOf(d, model, "data"); }
@@ -153,14 +267,25 @@ delay and worker override the element's values ('none' | 'period'; worker: run a
 a background thread). waypoints, an (n, 7) array of rows t, x, y, z, rx, ry, rz (s; displacement
 from the start position, world axes, m; rotation vector from the start orientation, body axes,
 deg: the waypoints key's convention), replaces the element's reference: the trajectory runs in
-C++, so it costs nothing per step. Several controllers (one per MjData) may run at once, in threads: step
+C++, so it costs nothing per step. trajectory, a trajectory of your own, replaces it too:
+
+    def circle(position, quaternion):   # the object's pose at reset (m, w x y z)
+        def evaluate(t):                 # t: simulated time (s)
+            return position_W, quaternion_wxyz, v_W, w_B, a_W, dw_B
+        return evaluate                  # (3,), (4,), (3,) x 4: v_W, a_W world, w_B, dw_B body axes
+
+evaluate runs in every control update (twice with delay='period') on the calling thread, holding
+the GIL: a Python call per update (~10 us each here, against ~300 us for the update), no other
+Python thread runs meanwhile, and a delayed update runs without the worker thread (worker=False,
+the same numbers); an exception in it stops step and is raised as RuntimeError. Several controllers (one per MjData) may run at once, in threads: step
 releases the GIL.
 )doc")
-      .def(py::init<py::object, const std::string&, const py::object&, const py::object&, const py::object&>(),
+      .def(py::init<py::object, const std::string&, const py::object&, const py::object&, const py::object&,
+                    const py::object&>(),
            py::arg("model"), py::kw_only(), py::arg("model_path") = "", py::arg("delay") = py::none(),
-           py::arg("worker") = py::none(), py::arg("waypoints") = py::none(),
-           "HandController(model, *, model_path='', delay=None, worker=None, waypoints=None); model_path names the "
-           "file in errors (and is the folder of a relative pose_file)")
+           py::arg("worker") = py::none(), py::arg("waypoints") = py::none(), py::arg("trajectory") = py::none(),
+           "HandController(model, *, model_path='', delay=None, worker=None, waypoints=None, trajectory=None); "
+           "model_path names the file in errors (and is the folder of a relative pose_file)")
       .def("reset",
            [](PyController& c, const py::handle& d) { c.controller->Reset(c.data(d)); }, py::arg("data"),
            "start the reference at data's object pose (call mujoco.mj_forward first) and schedule the first update")
@@ -169,17 +294,40 @@ releases the GIL.
              if (nstep < 0) throw py::value_error("nstep must be >= 0, not " + std::to_string(nstep));
              mjData* data = c.data(d);
              const mjModel* model = c.m();
-             py::gil_scoped_release release;
-             for (long i = 0; i < nstep; ++i) c.controller->Step(model, data);
+             {
+               py::gil_scoped_release release;
+               const PythonTrajectoryError* error = c.trajectory_error.get();
+               for (long i = 0; i < nstep && !(error && error->failed); ++i) c.controller->Step(model, data);
+             }
+             c.CheckTrajectory();
            },
            py::arg("data"), py::arg("nstep") = 1,
-           "nstep physics steps in closed loop: mujoco.mj_step1, the control update when due, mujoco.mj_step2")
+           "nstep physics steps in closed loop: mujoco.mj_step1, the control update when due, mujoco.mj_step2 "
+           "(a Python trajectory's error stops them and is raised)")
       .def("update",
-           [](PyController& c, const py::handle& d) { return c.controller->Update(c.m(), c.data(d)); },
+           [](PyController& c, const py::handle& d) {
+             mjData* data = c.data(d);
+             const mjModel* model = c.m();
+             bool updated = false;
+             {
+               py::gil_scoped_release release;
+               updated = c.controller->Update(model, data);
+             }
+             c.CheckTrajectory();
+             return updated;
+           },
            py::arg("data"),
            "between mujoco.mj_step1 and mj_step2: run the update if due and write data.ctrl; True if it ran")
       .def("update_now",
-           [](PyController& c, const py::handle& d) { c.controller->UpdateNow(c.m(), c.data(d)); },
+           [](PyController& c, const py::handle& d) {
+             mjData* data = c.data(d);
+             const mjModel* model = c.m();
+             {
+               py::gil_scoped_release release;
+               c.controller->UpdateNow(model, data);
+             }
+             c.CheckTrajectory();
+           },
            py::arg("data"), "run an update now (after mujoco.mj_forward) and write data.ctrl")
       .def_property_readonly("report", [](const PyController& c) { return c.controller->report(); },
                              "the last update's ControlReport (a copy)")

@@ -1,7 +1,9 @@
 """Waypoints from Python (HandController(model, waypoints=rows)): the same closed loop, bit for bit,
 as the same waypoints in the model's biomorph:controller element; the reference passes through
 them and the object follows; settings report them in the key's units; bad rows raise ValueError
-naming the row."""
+naming the row. A trajectory of one's own (HandController(model, trajectory=make)): the same move
+written in Python gives the same reference and run as its waypoints, and its errors stop the run
+and are raised."""
 
 import math
 
@@ -88,3 +90,79 @@ def test_bad_rows_raise_a_value_error_naming_the_row(hand_path, rows, message):
     with pytest.raises(ValueError) as error:
         biomorph.HandController(model, waypoints=rows)
     assert message in str(error.value)
+
+
+def minimum_jerk(rows):
+    """A trajectory of one's own in Python: the rest-to-rest move of the two waypoints `rows` (a
+    lift and a turn about the body z axis), written out in closed form."""
+    (t0, *_), (t1, x, y, z, _, _, angle_deg) = rows
+    d, angle, T = np.array([x, y, z]), math.radians(angle_deg), t1 - t0
+
+    def make(position, quaternion):
+        def evaluate(t):
+            u = min(max((t - t0) / T, 0.0), 1.0)
+            s = u**3 * (10 - 15 * u + 6 * u * u)
+            ds = 30 * u * u * (1 - u) ** 2 / T
+            dds = 60 * u * (1 - u) * (1 - 2 * u) / T**2
+            turn = np.array([math.cos(s * angle / 2), 0, 0, math.sin(s * angle / 2)])
+            q = np.zeros(4)
+            mujoco.mju_mulQuat(q, quaternion, turn)
+            z_B = np.array([0.0, 0.0, 1.0])
+            return position + s * d, q, ds * d, ds * angle * z_B, dds * d, dds * angle * z_B
+        return evaluate
+    return make
+
+
+@pytest.mark.parametrize("delay", ["none", "period"])
+def test_a_python_trajectory_is_followed_like_the_same_waypoints(hand_path, delay):
+    model = biomorph.load_model(hand_path)
+    runs = []
+    for kwargs in ({"waypoints": ROWS}, {"trajectory": minimum_jerk(ROWS)}):
+        data, controller = run(model, delay=delay, **kwargs)
+        references, errors = [], []
+        for _ in range(STEPS // 100):
+            controller.step(data, 100)
+            references.append(controller.report.reference_position.copy())
+            errors.append(controller.report.position_error)
+        runs.append((np.array(references), np.array(errors), data.qpos.copy()))
+    (ref_a, err_a, qpos_a), (ref_b, err_b, qpos_b) = runs
+    np.testing.assert_allclose(ref_b, ref_a, rtol=0, atol=1e-15)  # the same reference, computed twice
+    assert err_b.max() < 0.5e-3 and err_a.max() < 0.5e-3
+    np.testing.assert_allclose(qpos_b, qpos_a, rtol=0, atol=1e-9)  # hence the same run, to round-off
+
+
+def failing_evaluate(t):
+    if t > 0.1:
+        raise ZeroDivisionError("boom")
+    return np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
+
+
+@pytest.mark.parametrize("evaluate, message", [
+    (failing_evaluate, "boom"),
+    (lambda t: (np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)),
+     "must return quaternion of 4 numbers"),
+    (lambda t: (np.zeros(3), np.array([2.0, 0, 0, 0]), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)),
+     "quaternion that is not unit"),
+    (lambda t: (np.zeros(3),), "must return 6 values, got 1"),
+])
+def test_an_error_in_a_python_trajectory_stops_the_steps_and_is_raised(hand_path, evaluate, message):
+    model = biomorph.load_model(hand_path)
+    data, controller = run(model, trajectory=lambda position, quaternion: evaluate)
+    with pytest.raises(RuntimeError, match=message) as error:
+        controller.step(data, 1000)  # 0.2 s
+    assert "trajectory: evaluate(" in str(error.value)
+    assert data.time < 0.2  # stopped at the failing update
+
+
+def test_a_trajectory_must_be_a_callable_that_makes_a_callable(hand_path):
+    model = biomorph.load_model(hand_path)
+    with pytest.raises(TypeError, match="trajectory must be a callable"):
+        biomorph.HandController(model, trajectory=3)
+    with pytest.raises(TypeError, match="must return a callable evaluate"):
+        biomorph.HandController(model, trajectory=lambda position, quaternion: None)
+    with pytest.raises(ValueError, match="not both"):
+        biomorph.HandController(model, waypoints=ROWS, trajectory=minimum_jerk(ROWS))
+    # Python runs on the calling thread only: a delayed update goes without the worker.
+    with pytest.raises(ValueError, match="worker must be False"):
+        biomorph.HandController(model, trajectory=minimum_jerk(ROWS), worker=True)
+    assert biomorph.HandController(model, trajectory=minimum_jerk(ROWS)).settings["worker"] is False
