@@ -201,6 +201,8 @@ const ErrorCase kErrorCases[] = {
      "neither)"},
     {"AMissingPoseFile", "pose_file=missing.csv", nullptr,
      "FOLDER/model.xml: biomorph:controller: pose_file: \"missing.csv\" cannot be read (FOLDER/missing.csv)"},
+    {"APoseFileThatIsAFolder", "pose_file=.", nullptr,
+     "FOLDER/model.xml: biomorph:controller: pose_file: \".\" cannot be read (FOLDER/.)"},
     {"AnEmptyPoseFile", "pose_file=poses.csv", "# nothing\n",
      "FOLDER/model.xml: biomorph:controller: pose_file: \"poses.csv\" has no pose rows (FOLDER/poses.csv)"},
     {"ARowWithTooFewNumbers", "pose_file=poses.csv", "t,x,y,z,qw,qx,qy,qz\n0,0,0,0,1,0,0,0\n1,0,0,0.01,1,0,0\n",
