@@ -1,6 +1,7 @@
 // Manipulations from configuration on the default hand (models/hand3.xml): a waypoint list in the
 // controller element, and a C++ caller's own trajectory (a circle), run in closed loop with every
-// plant bound kept at every control step and the object tracked within a stated bound.
+// plant bound kept at every control step and the object tracked within a stated bound; the loop
+// with waypoints allocates nothing once running.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,7 @@
 
 #include "controller/trajectory/object_trajectory.h"
 #include "tests/control/hand_scenario.h"
+#include "tests/malloc_counter.h"
 
 namespace biomorph {
 namespace {
@@ -94,6 +96,29 @@ TEST(WaypointManipulation, TheDefaultHandFollowsWaypointsFromItsControllerElemen
   const ScenarioResult r = RunHandScenario(path, kWaypointRun, 0.0);
   Print("waypoints", r);
   ExpectEveryBoundKeptAndTracked(r, kWaypointRun, kWaypointPositionMm, kWaypointOrientationDeg);
+}
+
+// As controller_no_allocation_test.cc for the model's own move: every malloc of the process
+// counted over 100 control updates in mid-motion (the pipelined loop and its worker).
+TEST(WaypointManipulation, TheWaypointLoopDoesNotAllocate) {
+#ifdef BIOMORPH_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
+  const std::string path = EditedHandModel("waypoints_allocation", [](const std::string& xml) {
+    return ReplaceAll(xml, kMoveKeys, kWaypoints);
+  });
+  const RemoveOnExit cleanup{path};
+  HandAtStart hand(path);
+  ASSERT_FALSE(hand.controller.settings().waypoints.empty());
+  while (hand.d->time < 0.8) hand.controller.Step(hand.m, hand.d);  // lifting, past a waypoint next
+  const int before = hand.controller.report().updates;
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < 500; ++i) hand.controller.Step(hand.m, hand.d);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(hand.controller.report().updates - before, 100);
+#endif
 }
 
 TEST(WaypointManipulation, TheDefaultHandFollowsACallersOwnTrajectory) {
