@@ -131,23 +131,25 @@ def test_a_python_trajectory_is_followed_like_the_same_waypoints(hand_path, dela
     np.testing.assert_allclose(qpos_b, qpos_a, rtol=0, atol=1e-9)  # hence the same run, to round-off
 
 
-def failing_evaluate(t):
+def failing_evaluate(t, position, quaternion):
+    """Holds the start pose (so that the hand holds the object) until it fails at t = 0.1 s."""
     if t > 0.1:
         raise ZeroDivisionError("boom")
-    return np.zeros(3), np.array([1.0, 0, 0, 0]), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
+    return position, quaternion, np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)
 
 
 @pytest.mark.parametrize("evaluate, message", [
     (failing_evaluate, "boom"),
-    (lambda t: (np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)),
+    (lambda t, p, q: (p, np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)),
      "must return quaternion of 4 numbers"),
-    (lambda t: (np.zeros(3), np.array([2.0, 0, 0, 0]), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)),
+    (lambda t, p, q: (p, np.array([2.0, 0, 0, 0]), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3)),
      "quaternion that is not unit"),
-    (lambda t: (np.zeros(3),), "must return 6 values, got 1"),
+    (lambda t, p, q: (p,), "must return 6 values, got 1"),
 ])
 def test_an_error_in_a_python_trajectory_stops_the_steps_and_is_raised(hand_path, evaluate, message):
     model = biomorph.load_model(hand_path)
-    data, controller = run(model, trajectory=lambda position, quaternion: evaluate)
+    data, controller = run(model, trajectory=lambda position, quaternion: (
+        lambda t: evaluate(t, np.array(position), np.array(quaternion))))
     with pytest.raises(RuntimeError, match=message) as error:
         controller.step(data, 1000)  # 0.2 s
     assert "trajectory: evaluate(" in str(error.value)
