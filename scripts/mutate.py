@@ -44,7 +44,7 @@ CONTROL_UNIT = ["control_unit_test", "control_no_allocation_test", "dynamics_muj
 CONTROL_SCENARIO = ["control_hand_manipulation_test"]
 DISTRIBUTION = ["distribution_test", "distribution_no_allocation_test"]
 OPTIMIZER = ["optimizer_test", "optimizer_no_alloc_test"]
-TRAJECTORY = ["trajectory_test"]
+TRAJECTORY = ["trajectory_test", "trajectory_settings_test"]
 CLI = ["cli_test", "cli_options_test", "cli_verdict_test"]
 
 CORE_TIERS = [PLUGIN_UNIT, PLUGIN_SCENARIO + CONTROL_UNIT, CONTROL_SCENARIO]
@@ -232,6 +232,13 @@ MUTANTS = [
     mutant("L10", "cli", "cli/simulation_log.cc",
            "std::hypot(c.force()(0), c.force()(1)), c.force()(5),", "std::abs(c.force()(0)), c.force()(5),",
            [CLI], "log column pt: one tangential component instead of |p_t|"),
+    # Waypoint trajectories (controller/trajectory/waypoint_trajectory.cc).
+    mutant("W1", "trajectory", "controller/trajectory/waypoint_trajectory.cc",
+           "ref.dw_B = J_r * ddr + dJ_r * dr;", "ref.dw_B = J_r * ddr;",
+           [TRAJECTORY, CONTROL_UNIT], "the waypoint reference's angular acceleration loses J_r' r'"),
+    mutant("W2", "trajectory", "controller/trajectory/waypoint_trajectory.cc",
+           "const double H = 10.0 * u3 - 15.0 * u4 + 6.0 * u5,", "const double H = 10.0 * u3 - 15.0 * u4 + 5.0 * u5,",
+           [TRAJECTORY, CONTROL_UNIT], "the waypoint segments' quintic blend coefficient"),
     # Verdicts, overrides and the controller's attachment (controller/mujoco/run_checks.cc, cli/).
     mutant("V1", "verdict", "controller/mujoco/run_checks.cc",
            "if (bound) Record(CheckKind::kTendonBound,", "if (false) Record(CheckKind::kTendonBound,",
