@@ -119,17 +119,17 @@ TABLE = [
       check=positive),
     P("tendons", "motor_range", 0.05, "m", "ctrl range of every motor (+-): pays out or pulls in 50 mm",
       check=positive),
-    P("controller", "control_rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (5 physics steps)", check=positive),
-    P("controller", "command_delay", 1, "periods", "1: the command of the state at t applies at t + 1/rate, the "
+    P("controller", "rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (5 physics steps)", check=positive),
+    P("controller", "delay", 1, "periods", "1: the command of the state at t applies at t + 1/rate, the "
       "update running on a second core while the physics steps (delay=period); 0: at t (delay=none)",
       kind="int", check=delay),
     P("controller", "kp", 1600.0, "1/s^2", "object pose gain: natural frequency 40 rad/s (the tracking lag scales "
       "~1/kp)", check=positive),
     P("controller", "kv", 80.0, "1/s", "object velocity gain: critically damped with kp", check=positive),
-    P("controller", "traj_start", 0.5, "s", "hold the grasp for 0.5 s, then move", check=non_negative),
-    P("controller", "traj_duration", 2.5, "s", "minimum-jerk rest-to-rest motion", check=positive),
-    P("controller", "lift", 5 * MM, "m", "lift the object 5 mm (+z)"),
-    P("controller", "turn", 10.0, "deg", "and turn it 10 deg about the vertical axis"),
+    P("controller", "start", 0.5, "s", "hold the grasp for 0.5 s, then move", check=non_negative),
+    P("controller", "duration", 2.5, "s", "minimum-jerk rest-to-rest motion", check=positive),
+    P("controller", "translation_z", 5 * MM, "m", "lift the object 5 mm (+z)"),
+    P("controller", "angle_deg", 10.0, "deg", "and turn it 10 deg about the vertical axis"),
     P("controller", "kappa", 0.5, "N", "barrier margin kappa: bounds are kept with ~0.5 N to spare", check=positive),
 ]
 del P

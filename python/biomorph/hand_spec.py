@@ -246,8 +246,8 @@ def tip_config(hand, f, tip_damping):
 def controller_text(P):
     return ("object=object rate=%s kp=%s kv=%s start=%s duration=%s translation=0,0,%s axis=0,0,1 angle_deg=%s "
             "kappa=%s internal=optimize delay=%s"
-            % (num(P.control_rate), num(P.kp), num(P.kv), num(P.traj_start), num(P.traj_duration), num(P.lift),
-               num(math.degrees(P.turn)), num(P.kappa), "period" if P.command_delay else "none"))
+            % (num(P.rate), num(P.kp), num(P.kv), num(P.start), num(P.duration), num(P.translation_z),
+               num(math.degrees(P.angle_deg)), num(P.kappa), "period" if P.delay else "none"))
 
 
 def build_spec(hand, name, preload=None, comment=""):

@@ -29,7 +29,7 @@ from biomorph.hand_params import ParameterError
 # Two opposed fingers hold the object's rotation about the line through their pads by the pads'
 # torsion alone: at the default gains that mode grows within a second, at kp = 400 / s^2 (20 rad/s,
 # critically damped) it stays bounded (measured over 6 s).
-SHORT_RUN = {"traj_start": 0.2, "traj_duration": 1.0, "lift": 0.003, "turn": 5.0}
+SHORT_RUN = {"start": 0.2, "duration": 1.0, "translation_z": 0.003, "angle_deg": 5.0}
 GALLERY = {
     "hand2": dict(SHORT_RUN, fingers=2, kp=400.0, kv=40.0),
     "hand4": dict(SHORT_RUN, fingers=4),

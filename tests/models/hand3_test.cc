@@ -775,15 +775,15 @@ TEST_F(Hand3Test, TheReadmeTableDescribesTheCompiledModel) {
   // The controller's settings.
   const std::map<std::string, std::string> controller = ControllerText(model_);
   ASSERT_FALSE(controller.empty()) << "no biomorph:controller text";
-  expect("control_rate", {std::stod(controller.at("rate"))}, "controller rate");
+  expect("rate", {std::stod(controller.at("rate"))}, "controller rate");
   expect("kp", {std::stod(controller.at("kp"))}, "controller kp");
   expect("kv", {std::stod(controller.at("kv"))}, "controller kv");
-  expect("traj_start", {std::stod(controller.at("start"))}, "controller start");
-  expect("traj_duration", {std::stod(controller.at("duration"))}, "controller duration");
-  expect("lift", {Numbers(controller.at("translation"))[2]}, "controller translation");
-  expect("turn", {std::stod(controller.at("angle_deg"))}, "controller angle_deg");
+  expect("start", {std::stod(controller.at("start"))}, "controller start");
+  expect("duration", {std::stod(controller.at("duration"))}, "controller duration");
+  expect("translation_z", {Numbers(controller.at("translation"))[2]}, "controller translation");
+  expect("angle_deg", {std::stod(controller.at("angle_deg"))}, "controller angle_deg");
   expect("kappa", {std::stod(controller.at("kappa"))}, "controller kappa");
-  expect("command_delay", {controller.at("delay") == "period" ? 1.0 : 0.0}, "controller delay");
+  expect("delay", {controller.at("delay") == "period" ? 1.0 : 0.0}, "controller delay");
   // Rows compared: 4 of the body and option, 4 per finger, 6 per contact and 6, 3, 3, 2 more for
   // each finger's mcp, pip, dip and tip, 5 per tendon, 9 of the controller.
   EXPECT_EQ(compared, 4 + 3 * 4 + 12 * 6 + 3 * (6 + 3 + 3 + 2) + 24 * 5 + 9);

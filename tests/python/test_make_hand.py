@@ -26,7 +26,7 @@ def changed(param):
     """Another valid value of `param`, in the table's unit, as overrides."""
     special = {"fingers": {"fingers": 4}, "finger_azimuth": {"finger_azimuth": [100.0, 220.0, 340.0]},
                "object": {"object": "ellipsoid"}, "c_object": {"object": "ellipsoid", "c_object": 0.03},
-               "command_delay": {"command_delay": 0}}
+               "delay": {"delay": 0}}
     if param.name in special:
         return special[param.name]
     return {param.name: param.default * 1.05}
@@ -64,7 +64,7 @@ def controller_text(model):
 
 @pytest.mark.parametrize("turn", [30.0, -12.5])
 def test_the_turn_is_given_in_degrees_and_written_in_degrees(turn):
-    model, _ = compiled({"turn": turn})
+    model, _ = compiled({"angle_deg": turn})
     assert float(controller_text(model)["angle_deg"]) == pytest.approx(turn, abs=1e-9)
 
 
@@ -125,7 +125,7 @@ def test_the_output_is_well_formed_xml(default_xml):
 
 def test_a_variant_with_negative_values_is_well_formed_xml_too():
     # Its leading comment lists the values given: no "--" may reach it.
-    xml, _ = make_hand.generate({"turn": -5.0, "lift": -0.002, "tilt_metacarpal": -12.0,
+    xml, _ = make_hand.generate({"angle_deg": -5.0, "translation_z": -0.002, "tilt_metacarpal": -12.0,
                                  "finger_azimuth": [-90.0, 30.0, 150.0]}, preload=False)
     root = ET.fromstring(xml)
     assert root.get("model") == "biomorph_hand3"
