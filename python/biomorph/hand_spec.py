@@ -17,9 +17,10 @@ from biomorph import HandController
 from biomorph import hand_geometry as hg
 from biomorph.hand_geometry import CHAIN, MM, Z_PALM_SITE, Pose
 
-# Contact force arrows (drawn by the plugin, MuJoCo's scale map.force / stat.meanmass m/N): 0.01 m/N
-# at the default hand's mean body mass of 0.0173 kg, 4 mm wide.
-MAP_FORCE = 0.000173
+# Contact force arrows (drawn by the plugin, MuJoCo's scale map.force / stat.meanmass m/N): 1.875 mm/N
+# at the default hand's mean body mass of 0.0173 kg, so that the largest (mcp, ~38 N) end above the
+# floor in any MuJoCo viewer, as `biomorph simulate`'s fitted default draws them; 4 mm wide.
+MAP_FORCE = 3.24e-5
 
 
 def num(x):
