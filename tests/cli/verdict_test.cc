@@ -168,7 +168,7 @@ TEST(SimulateVerdict, ADivergedRunKeepsEveryOutputUpToItAndSaysWhere) {
   ASSERT_NE(at, std::string::npos);
   xml.replace(at, xml.find('"', at + 10) - at + 1, "timestep=\"0.05\"");
   const std::string model = Write(dir + "/diverging.xml", xml);
-  const CliRun run = RunCli("simulate '" + model + "' --duration 5 --fps 20 --width 64 --height 48 --quiet --no-plots "
+  const CliRun run = RunCli("simulate '" + model + "' --duration 5 --fps 20 --width 64 --height 48 --quiet "
                             "--out '" + dir + "/out'");
   EXPECT_EQ(run.code, 1) << run.out;
   EXPECT_NE(run.out.find("verdict: DIVERGED"), std::string::npos) << run.out;
@@ -182,6 +182,8 @@ TEST(SimulateVerdict, ADivergedRunKeepsEveryOutputUpToItAndSaysWhere) {
   EXPECT_DOUBLE_EQ(summary["duration"].get<double>(), info["diverged_at"].get<double>());
   EXPECT_TRUE(Exists(dir + "/out/video.mp4"));
   EXPECT_TRUE(Exists(dir + "/out/log.csv"));
+  EXPECT_TRUE(Exists(dir + "/out/plots/contact_forces.png")) << "the plots of the log up to the divergence";
+  EXPECT_EQ(summary["outputs"]["plots"], dir + "/out/plots");
 }
 
 TEST(SimulateVerdict, AStalePreloadIsAWarningNamingTheContact) {
