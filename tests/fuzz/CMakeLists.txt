@@ -2,6 +2,7 @@
 # whole build with coverage instrumentation; with BIOMORPH_SANITIZE=ON they run under ASan+UBSan):
 #   fuzz_config        the plugins' and the controller's configuration readers, through MuJoCo's loader
 #   fuzz_command_line  the program's argument handling (cli/command_line.cc)
+#   fuzz_mjcf_override --set on a model file's text (plugin/mujoco/mjcf_override.cc)
 # corpus/<target>/ holds the seeds (seed_*, from the repository's models and the README's command
 # lines) and a reproducer of every bad input found so far (regression_*). ctest runs each target
 # once over its corpus; .ci/run then fuzzes each for a bounded time:
@@ -28,5 +29,6 @@ biomorph_add_fuzzer(fuzz_config SOURCES config_fuzzer.cc LINK biomorph_controlle
 biomorph_add_fuzzer(fuzz_command_line SOURCES command_line_fuzzer.cc ${BIOMORPH_SOURCE_ROOT}/cli/command_line.cc
                     LINK biomorph_plugin CLI11::CLI11 CORPUS command_line)
 target_compile_definitions(fuzz_command_line PRIVATE BIOMORPH_VERSION="${PROJECT_VERSION}")
+biomorph_add_fuzzer(fuzz_mjcf_override SOURCES mjcf_override_fuzzer.cc LINK biomorph_plugin CORPUS mjcf_override)
 get_property(fuzzers GLOBAL PROPERTY BIOMORPH_TESTS_fuzz)
 add_custom_target(fuzzers DEPENDS ${fuzzers})
