@@ -4,6 +4,9 @@
 //   BM_BarrierWarmSolve: from the previous solution after a small change of p0 and t0 (a smooth
 //     periodic drift of p0 and t0, at most `drift` per entry and step, one control step per
 //     benchmark iteration).
+//   BM_BarrierMarginPhase: the same data with kappa = 20 N, far above its margins: the barrier
+//     minimiser crosses a bound and the max-min-margin phase finds forces within every bound
+//     (the uncommon path; warm start from the previous solution, unchanged data).
 // Run: bench_optimizer --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <cmath>
 #include <vector>
@@ -78,6 +81,25 @@ void BM_BarrierWarmSolve(benchmark::State& state) {
 }
 // drift in mN per control step: 10 mN, 50 mN, 200 mN.
 BENCHMARK(BM_BarrierWarmSolve)->Arg(10)->Arg(50)->Arg(200)->Unit(benchmark::kMicrosecond);
+
+void BM_BarrierMarginPhase(benchmark::State& state) {
+  testing::Instance inst = testing::MakeFeasibleInstance(kContacts, kTendons, kInternal, 2024, 20.0);
+  BarrierOptimizer optimizer(inst.problem);
+  optimizer.Solve(inst.problem, Eigen::VectorXd::Zero(kInternal));
+  int iterations = 0, phase_iterations = 0;
+  bool ok = true;
+  for (auto _ : state) {
+    const BarrierResult& r = optimizer.Solve(inst.problem, optimizer.result().y);
+    iterations = r.iterations;
+    phase_iterations = r.margin_phase_iterations;
+    ok = ok && r.status == BarrierStatus::kConverged && r.margin_phase;
+    benchmark::DoNotOptimize(r.y.data());
+  }
+  state.counters["newton_iterations"] = iterations;
+  state.counters["phase_iterations"] = phase_iterations;
+  if (!ok) state.SkipWithError("the phase did not run or did not find a feasible point");
+}
+BENCHMARK(BM_BarrierMarginPhase)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace biomorph

@@ -419,6 +419,8 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
   }
   report_.internal_dimension = e;
   FillBarrierProblem();
+  // The optimizer's certificate that no force set satisfies every bound (NaN: none).
+  double max_min_margin = std::numeric_limits<double>::quiet_NaN();
   if (settings_.internal == InternalForceMode::kOptimize) {
     if (!settings_.warm_start) y_.setZero();
     const BarrierResult& result = optimizer_.Solve(problem_, y_);
@@ -427,6 +429,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
     report_.optimizer_status = result.status;
     report_.commanded_margin = result.smallest_margin;
     report_.worst = result.worst;
+    max_min_margin = result.max_min_margin;
   } else {
     y_.setZero();
     const BarrierMargin margin = optimizer_.Margin(problem_, y_);
@@ -448,8 +451,15 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
     // Formatted into the capacity reserved at Reset: no allocation in the control update, and the
     // name capped so that the message is always whole.
     char text[kReportMessageCapacity];
-    std::snprintf(text, sizeof(text), "infeasible force request: best effort violates %s of %.100s by %g N",
-                  ToString(report_.worst.kind), name.c_str(), -report_.commanded_margin);
+    if (std::isfinite(max_min_margin)) {
+      std::snprintf(text, sizeof(text),
+                    "infeasible force request (no force set holds every bound: max-min margin %g N): best effort "
+                    "violates %s of %.60s by %g N",
+                    max_min_margin, ToString(report_.worst.kind), name.c_str(), -report_.commanded_margin);
+    } else {
+      std::snprintf(text, sizeof(text), "infeasible force request: best effort violates %s of %.100s by %g N",
+                    ToString(report_.worst.kind), name.c_str(), -report_.commanded_margin);
+    }
     report_.message.assign(text);
     report_.issue = ControlIssue::kInfeasible;
   }

@@ -18,8 +18,6 @@ constexpr double kPivotRatio = 1e-14;
 constexpr double kFirstShift = 1e-12;
 constexpr int kMaxShifts = 12;
 
-bool Active(double weight, double bound) { return weight > 0.0 && std::isfinite(bound); }
-
 }  // namespace
 
 const char* ToString(BarrierConstraintKind kind) {
@@ -68,6 +66,9 @@ void BarrierOptimizer::set_options(const BarrierOptions& options) {
   if (!(options.backtrack > 0.0 && options.backtrack < 1.0))
     reject("backtrack", options.backtrack, "in (0, 1)");
   if (options.max_backtracks < 0) reject("max_backtracks", options.max_backtracks, ">= 0");
+  if (!(options.margin_tolerance > 0.0 && options.margin_tolerance < 1.0))
+    reject("margin_tolerance", options.margin_tolerance, "in (0, 1)");
+  if (options.max_margin_iterations < 0) reject("max_margin_iterations", options.max_margin_iterations, ">= 0");
   options_ = options;
 }
 
@@ -99,6 +100,18 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   factors_.setZero(e, 7 * num_contacts + num_tendons);
   hess_.setZero(e, e);
   llt_.compute(Eigen::MatrixXd::Identity(e, e));  // sizes the factorization's storage
+  z_.setZero(e + 1);
+  phase_step_.setZero(e + 1);
+  phase_trial_.setZero(e + 1);
+  phase_grad_.setZero(e + 1);
+  phase_column_.setZero(e + 1);
+  phase_center_.setZero(e);
+  phase_cone_.setZero(e + 1, 4);
+  // Per contact at most 13 factor columns (the sigma_1 cone, sigma_2, two friction cones), one per
+  // tendon bound, the cap on t and the ball.
+  phase_factors_.setZero(e + 1, 13 * num_contacts + 2 * num_tendons + 2);
+  phase_hess_.setZero(e + 1, e + 1);
+  phase_llt_.compute(Eigen::MatrixXd::Identity(e + 1, e + 1));
   result_ = BarrierResult{};
   result_.y.setZero(e);
 }
@@ -306,24 +319,28 @@ BarrierMargin BarrierOptimizer::MarginFromValues(const BarrierProblem& problem) 
 }
 
 bool BarrierOptimizer::NewtonDirection() {
-  const int e = num_internal_;
-  if (e == 0) return true;
-  double max_diag = hess_.diagonal().maxCoeff();
+  if (num_internal_ == 0) return true;
+  return SolveNewtonSystem(hess_, grad_, llt_, step_);
+}
+
+bool BarrierOptimizer::SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad,
+                                         Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::VectorXd& step) {
+  double max_diag = hess.diagonal().maxCoeff();
   if (!(max_diag > 0.0)) max_diag = 1.0;  // no curvature at all: a pure gradient step
   double shift = 0.0;
   for (int attempt = 0; attempt <= kMaxShifts; ++attempt) {
     if (attempt > 0) {
       const double next = attempt == 1 ? kFirstShift * max_diag : shift * 100.0;
-      hess_.diagonal().array() += next - shift;
+      hess.diagonal().array() += next - shift;
       shift = next;
     }
-    llt_.compute(hess_);
-    if (llt_.info() != Eigen::Success) continue;
-    const double min_pivot = llt_.matrixLLT().diagonal().minCoeff();
+    llt.compute(hess);
+    if (llt.info() != Eigen::Success) continue;
+    const double min_pivot = llt.matrixLLT().diagonal().minCoeff();
     if (!(min_pivot * min_pivot >= kPivotRatio * max_diag)) continue;
-    step_ = -grad_;
-    llt_.solveInPlace(step_);
-    return step_.allFinite();
+    step = -grad;
+    llt.solveInPlace(step);
+    return step.allFinite();
   }
   return false;
 }
@@ -343,6 +360,9 @@ const BarrierResult& BarrierOptimizer::Solve(const BarrierProblem& problem,
   r.newton_decrement = 0.0;
   r.invalid_field = nullptr;
   r.invalid_index = -1;
+  r.margin_phase = false;
+  r.margin_phase_iterations = 0;
+  r.max_min_margin = std::numeric_limits<double>::quiet_NaN();
 
   // Non-finite data or start: report, never propagate.
   const char* field = nullptr;
@@ -425,11 +445,29 @@ const BarrierResult& BarrierOptimizer::Solve(const BarrierProblem& problem,
     status = BarrierStatus::kNumericalFailure;
     converged = false;
   }
-  const BarrierMargin margin = MarginFromValues(problem);
+  BarrierMargin margin = MarginFromValues(problem);
+  if (converged) status = margin.value >= 0.0 ? BarrierStatus::kConverged : BarrierStatus::kConvergedInfeasible;
+  if (margin.value < 0.0 && options_.margin_phase && num_internal_ > 0 && status != BarrierStatus::kNumericalFailure) {
+    // The force guarantee: is there a y satisfying every bound? (see the class comment)
+    r.margin_phase = true;
+    const BarrierStatus phase = MaximiseMargin(problem, margin.value);
+    ComputeValues(problem, z_.head(num_internal_));
+    const BarrierMargin phase_margin = MarginFromValues(problem);
+    if (phase == BarrierStatus::kConverged) r.max_min_margin = phase_margin.value;
+    if (phase_margin.value >= 0.0) {  // every bound held: these forces
+      y_ = z_.head(num_internal_);
+      r.cost = CostFromValues(problem, p_, m_, t_);
+      margin = phase_margin;
+      converged = true;
+      status = BarrierStatus::kConverged;
+    } else if (phase != BarrierStatus::kConverged) {  // no verdict: the barrier's y, the phase's status
+      converged = false;
+      status = phase;
+    }
+  }
   r.smallest_margin = margin.value;
   r.worst = margin.worst;
   r.converged = converged;
-  if (converged) status = margin.value >= 0.0 ? BarrierStatus::kConverged : BarrierStatus::kConvergedInfeasible;
   r.status = status;
   r.y = y_;
   return r;

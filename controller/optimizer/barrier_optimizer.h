@@ -1,6 +1,9 @@
 // Newton's method on the barrier cost of the internal-force problem (thesis eqs. 3.30-3.36).
 #pragma once
 
+#include <cmath>
+#include <limits>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
@@ -32,11 +35,13 @@ struct BarrierMargin {
 };
 
 enum class BarrierStatus {
-  kConverged,            // Newton decrement below tolerance and every constraint satisfied
-  kConvergedInfeasible,  // minimiser found, but it violates a constraint (smallest_margin < 0):
-                         // no y satisfies every constraint, or none by enough for the weights
-  kMaxIterations,        // iteration limit reached (e.g. unbounded problem); y is the last iterate
-  kLineSearchFailed,     // no decrease along the Newton direction; y is the last iterate
+  kConverged,            // every constraint satisfied: by the barrier minimiser, or (margin_phase)
+                         // by the max-min margin phase's y when the minimiser violated one
+  kConvergedInfeasible,  // no y satisfies every constraint (max_min_margin < 0, from the max-min
+                         // margin phase); y is the barrier minimiser (smallest_margin < 0)
+  kMaxIterations,        // iteration limit reached (e.g. unbounded problem; or the max-min margin
+                         // phase's limit); y is the last barrier iterate
+  kLineSearchFailed,     // no decrease along the Newton direction (barrier or phase); y as above
   kInvalidInput,         // non-finite problem data or start; y is the start (zero if non-finite)
   kNumericalFailure,     // the cost became non-finite (overflow); y is the last finite iterate
 };
@@ -53,6 +58,13 @@ struct BarrierResult {
   BarrierStatus status = BarrierStatus::kInvalidInput;
   const char* invalid_field = nullptr;  // for kInvalidInput: the offending field (static string)
   int invalid_index = -1;               // and its flat (column-major) index
+  // The max-min margin phase (see BarrierOptimizer): whether it ran (the barrier iterate violated a
+  // bound), its Newton steps, and when it converged the largest smallest margin over all y, capped
+  // at kappa (exact to margin_tolerance * kappa; NaN when it did not run or failed). y is the
+  // phase's y when that satisfies every bound.
+  bool margin_phase = false;
+  int margin_phase_iterations = 0;
+  double max_min_margin = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct BarrierOptions {
@@ -63,6 +75,12 @@ struct BarrierOptions {
   double armijo = 1e-4;      // sufficient-decrease constant of the backtracking line search
   double backtrack = 0.5;    // step reduction factor
   int max_backtracks = 60;
+  // The max-min margin phase: run when the barrier's result violates a bound (see BarrierOptimizer);
+  // it stops once its duality gap is <= margin_tolerance * kappa, or after max_margin_iterations
+  // Newton steps.
+  bool margin_phase = true;
+  double margin_tolerance = 1e-6;
+  int max_margin_iterations = 300;
 };
 
 // Minimises V(y) = sum_k w_k V(s_k(y)) (eq. 3.30) by Newton's method (eq. 3.36 with a line search).
@@ -71,6 +89,15 @@ struct BarrierOptions {
 // identity when it is singular to working precision. The step is the Newton step shortened by
 // Armijo backtracking. Workspace is allocated at construction / Resize (or by Solve when the
 // problem's sizes differ from the workspace's); solving never allocates otherwise.
+//
+// The force guarantee: the barrier minimiser can violate a bound although some y satisfies every
+// bound (when the largest smallest margin is below about kappa sqrt(W / (6 w_min)), see
+// barrier_problem.h). Then Solve runs the max-min margin phase (max_margin_phase.cc): it maximises
+// the smallest exact margin t over (y, t), capped at kappa, by a log-barrier interior-point method
+// from the barrier's result. If that margin is >= 0 its y is returned (status kConverged, every
+// bound held); otherwise no y satisfies every bound (kConvergedInfeasible, max_min_margin < 0 the
+// amount) and y stays the barrier minimiser, which violates only what must be violated. The phase
+// costs nothing when the barrier minimiser is feasible.
 class BarrierOptimizer {
  public:
   BarrierOptimizer() { Resize(0, 0, 0); }
@@ -112,6 +139,17 @@ class BarrierOptimizer {
   BarrierMargin MarginFromValues(const BarrierProblem& problem) const;
   // Newton direction step_ = -(H + reg I)^-1 grad_; false if no factorization succeeded.
   bool NewtonDirection();
+  // step = -(H + shift I)^-1 grad for the lower triangle `hess` (shifted in place when singular to
+  // working precision: 1e-12 max(diag H), x100 per retry); false if no factorization succeeded.
+  static bool SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad,
+                                Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::VectorXd& step);
+  static bool Active(double weight, double bound) { return weight > 0.0 && std::isfinite(bound); }
+  // The max-min margin phase (max_margin_phase.cc), from y_ whose smallest margin is start_margin
+  // (< 0): leaves its y in z_.head(e) and returns kConverged or why it stopped.
+  BarrierStatus MaximiseMargin(const BarrierProblem& problem, double start_margin);
+  double PhaseBarrier(const BarrierProblem& problem, const Eigen::VectorXd& p, const Eigen::VectorXd& m,
+                      const Eigen::VectorXd& t, const Eigen::Ref<const Eigen::VectorXd>& y, double margin,
+                      bool derivatives, int* columns, double* nu);
 
   BarrierOptions options_;
   int num_contacts_ = 0;
@@ -128,6 +166,14 @@ class BarrierOptimizer {
   Eigen::MatrixXd factors_;                     // B^T: Hessian = factors_ factors_^T (eq. 3.33)
   Eigen::MatrixXd hess_;                        // lower triangle
   Eigen::LLT<Eigen::MatrixXd> llt_;
+  // Max-min margin phase workspace, z = (y, t): e + 1 entries.
+  Eigen::VectorXd z_, phase_step_, phase_trial_, phase_grad_, phase_column_, phase_center_;
+  Eigen::Matrix<double, Eigen::Dynamic, 4> phase_cone_;  // du/dz, dv_1..3/dz of one cone term
+  Eigen::MatrixXd phase_factors_;                      // Hessian = factors factors^T (+ ball)
+  Eigen::MatrixXd phase_hess_;                         // lower triangle
+  Eigen::LLT<Eigen::MatrixXd> phase_llt_;
+  double phase_radius_ = 0.0;
+  double phase_ball_curvature_ = 0.0;
   BarrierResult result_;
 };
 

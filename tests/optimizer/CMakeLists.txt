@@ -1,6 +1,12 @@
 biomorph_add_test(optimizer_test
-  SOURCES barrier_function_test.cc barrier_derivatives_test.cc barrier_solve_test.cc
+  SOURCES barrier_function_test.cc barrier_derivatives_test.cc barrier_solve_test.cc max_margin_phase_test.cc
   LINK biomorph::controller_core
+  LABELS unit)
+
+# The force guarantee on the default hand's problem (models/hand3.xml through MuJoCo).
+biomorph_add_test(optimizer_hand_guarantee_test
+  SOURCES force_guarantee_test.cc
+  LINK biomorph_controller
   LABELS unit)
 
 # The optimizer sources compiled once more into a test with Eigen's run-time heap check and with
@@ -9,6 +15,7 @@ biomorph_add_test(optimizer_no_alloc_test
   SOURCES barrier_no_alloc_test.cc
           ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/barrier_optimizer.cc
           ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/barrier_problem.cc
+          ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/max_margin_phase.cc
   LINK Eigen3::Eigen
   LABELS unit
   NO_PCH)

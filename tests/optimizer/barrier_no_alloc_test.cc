@@ -46,6 +46,41 @@ TEST(BarrierNoAlloc, SolveAndEvaluateDoNotAllocate) {
   EXPECT_GT(cost, 0.0);
 }
 
+// The max-min margin phase (the barrier minimiser infeasible at a kappa far above the problem's
+// margins) allocates nothing either, on a feasible problem and on an infeasible one.
+TEST(BarrierNoAlloc, TheMaxMarginPhaseDoesNotAllocate) {
+  testing::Instance inst = testing::MakeFeasibleInstance(12, 24, 18, 3, 20.0);
+  BarrierProblem& P = inst.problem;
+  BarrierOptimizer optimizer(P);
+  const Eigen::VectorXd start = Eigen::VectorXd::Zero(18);
+  Eigen::VectorXd t0 = P.t0();
+  Eigen::MatrixXd Et = P.Et();
+  Et.row(0).setZero();
+  t0(0) = P.tendon_limits(0).t_min - 1.0;  // tendon 0 fixed below its bound: infeasible
+
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+  g_allocations = 0;
+  g_counting = true;
+#endif
+  Eigen::internal::set_is_malloc_allowed(false);
+  const BarrierResult& feasible = optimizer.Solve(P, start);
+  const bool feasible_phase = feasible.margin_phase;
+  const BarrierStatus feasible_status = feasible.status;
+  P.SetTendonTensions(t0, Et);  // the per-step refill
+  const BarrierResult& infeasible = optimizer.Solve(P, optimizer.result().y);
+  Eigen::internal::set_is_malloc_allowed(true);
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+#endif
+
+  EXPECT_TRUE(feasible_phase);
+  EXPECT_EQ(feasible_status, BarrierStatus::kConverged);
+  EXPECT_TRUE(infeasible.margin_phase);
+  EXPECT_EQ(infeasible.status, BarrierStatus::kConvergedInfeasible);
+  EXPECT_NEAR(infeasible.max_min_margin, -1.0, 1e-4);
+}
+
 // The counter sees an allocation, also one made through operator new (so a zero above means
 // something).
 TEST(BarrierNoAlloc, TheCounterSeesAllocations) {

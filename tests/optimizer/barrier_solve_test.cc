@@ -343,8 +343,10 @@ TEST(BarrierSolve, DegenerateProblems) {
 }
 
 // The iterates y_k of a solve (k = 0 the start, then one per Newton step), by stopping the same
-// solve after k steps (max_iterations = k; the solve is deterministic).
+// solve after k steps (max_iterations = k; the solve is deterministic; without the max-min margin
+// phase, which would replace an infeasible iterate).
 std::vector<Eigen::VectorXd> Iterates(const BarrierProblem& P, const Eigen::VectorXd& start, BarrierOptions options) {
+  options.margin_phase = false;
   std::vector<Eigen::VectorXd> iterates = {start};
   BarrierOptimizer full(P, options);
   const int steps = full.Solve(P, start).iterations;
@@ -379,10 +381,11 @@ TEST(BarrierLineSearch, EveryStepLowersTheCost) {
 // from far starts it often does not, and the solve stops there with kLineSearchFailed: at a
 // finite y that the accepted steps lowered, from which the full Newton step (computed here from the
 // optimizer's Hessian) indeed fails Armijo's condition by the reference cost. The same start
-// converges with backtracking.
+// converges with backtracking. (The barrier's own line search: without the max-min margin phase.)
 TEST(BarrierLineSearch, AFullNewtonStepWithoutSufficientDecreaseIsALineSearchFailure) {
   BarrierOptions no_backtracking;
   no_backtracking.max_backtracks = 0;
+  no_backtracking.margin_phase = false;
   int failures = 0;
   for (unsigned seed = 1; seed <= 20; ++seed) {
     Instance inst = MakeFeasibleInstance(3, 4, 8, 8000 + seed);
