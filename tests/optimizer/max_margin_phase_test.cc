@@ -127,6 +127,31 @@ TEST(MaxMarginPhase, AnOverloadedProblemReportsTheIndependentMaxMinMargin) {
   }
 }
 
+// A phase stopped by its iteration limit on an infeasible problem gives no verdict: the status says
+// why it stopped (not "infeasible"), no max-min margin, and y is the barrier minimiser.
+TEST(MaxMarginPhase, APhaseStoppedByItsIterationLimitClaimsNoInfeasibility) {
+  Instance inst = MakeFeasibleInstance(3, 4, 5, 3);
+  BarrierProblem& P = inst.problem;
+  Eigen::VectorXd t0 = P.t0();
+  Eigen::MatrixXd Et = P.Et();
+  Et.row(0).setZero();
+  t0(0) = P.tendon_limits(0).t_max + 0.5;  // tendon 0 fixed above its bound
+  P.SetTendonTensions(t0, Et);
+  BarrierOptions limited;
+  limited.max_margin_iterations = 2;
+  BarrierOptimizer barrier_only(P, WithoutPhase());
+  const Eigen::VectorXd y_barrier = barrier_only.Solve(P, Eigen::VectorXd::Zero(5)).y;
+  BarrierOptimizer optimizer(P, limited);
+  const BarrierResult& r = optimizer.Solve(P, Eigen::VectorXd::Zero(5));
+  EXPECT_TRUE(r.margin_phase);
+  EXPECT_EQ(r.margin_phase_iterations, 2);
+  EXPECT_EQ(r.status, BarrierStatus::kMaxIterations) << ToString(r.status);
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(std::isnan(r.max_min_margin));
+  EXPECT_EQ((r.y - y_barrier).norm(), 0.0);
+  EXPECT_NEAR(r.smallest_margin, -0.5, 1e-12);
+}
+
 // The phase is off when asked, and never runs when the barrier minimiser is feasible.
 TEST(MaxMarginPhase, RunsOnlyWhenTheBarrierMinimiserViolatesABound) {
   Instance inst = MakeFeasibleInstance(12, 24, 18, 2024);  // the benchmark's problem
