@@ -25,9 +25,11 @@ class ContactJacobian {
 
   int rows() const { return rows_; }  // s
   int cols() const { return nv_; }    // nv
-  // First row of contact j and its number of rows (4 or 5).
+  // First row of contact j and its number of rows (3 point, 4 rolling, 5 hinge).
   int row_offset(int j) const { return offset_[j]; }
   int row_count(int j) const { return count_[j]; }
+  // Contact j's spin-moment row (component 5, always its last), or -1 for a point contact (free spin).
+  int spin_row(int j) const { return component_[offset_[j] + count_[j] - 1] == 5 ? offset_[j] + count_[j] - 1 : -1; }
   // Component (0..5 of f_tx, f_ty, p_n, m_x, m_y, m_spin) of row i.
   int component(int i) const { return component_[i]; }
 

@@ -130,7 +130,18 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
     if (i < object_dof_ || i >= object_dof_ + 6) hand_dofs_.push_back(i);
   }
   if (s_ != static_cast<int>(hand_dofs_.size())) {
-    // Eq. 3.12 needs a square hand Jacobian (u = D for every finger).
+    // Eq. 3.12 needs a square hand Jacobian (u = D for every finger). A point contact (3 rows
+    // instead of a rolling contact's 4) is the likely cause when there is one: it is named.
+    for (const ContactModel* contact : contacts_) {
+      if (contact->config.spring.type != ContactType::kPoint) continue;
+      throw ConfigError(ConfigMessage(
+          path, contact->config.element, "type", "point",
+          "leaves a non-square hand Jacobian: a point contact constrains 3 components (no spin), and the "
+          "contacts together constrain " + std::to_string(s_) + " but the hand has " +
+              std::to_string(hand_dofs_.size()) +
+              " degrees of freedom (the reference by the rolling constraints, eqs. 3.12-3.16, needs them "
+              "equal): use type=rolling there"));
+    }
     throw ConfigError(ConfigMessage(
         path, kControllerElement, "object", settings_.object,
         "leaves a non-square hand Jacobian: the contacts constrain " + std::to_string(s_) +
@@ -305,9 +316,14 @@ void ControlUpdate::FillBarrierProblem() {
   const auto E = distribution_.ActiveInternalBasis();
   for (size_t j = 0; j < contacts_.size(); ++j) {
     const int o = jacobian_.row_offset(j);
-    const int spin = o + jacobian_.row_count(j) - 1;  // component 5 is always the last row
-    problem_.SetContact(static_cast<int>(j), fbar_p_.segment<3>(o), E.middleRows(o, 3), fbar_p_(spin),
-                        E.row(spin));
+    const int spin = jacobian_.spin_row(static_cast<int>(j));
+    if (spin >= 0) {
+      problem_.SetContact(static_cast<int>(j), fbar_p_.segment<3>(o), E.middleRows(o, 3), fbar_p_(spin),
+                          E.row(spin));
+    } else {  // a point contact transmits no spin moment: m = 0 in sigma_3 (eq. 3.22)
+      problem_.SetContact(static_cast<int>(j), fbar_p_.segment<3>(o), E.middleRows(o, 3), 0.0,
+                          Eigen::RowVectorXd::Zero(E.cols()));
+    }
   }
   for (int h = 0; h < r_; ++h) problem_.SetTendon(h, fbar_p_(s_ + h), E.row(s_ + h));
 }

@@ -149,6 +149,8 @@ ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
   } else {  // eq. 1.46 / 2.7
     speed_f = K_rel_inv * rolling;
     speed_o = R_psi * speed_f;
+    // A point contact spins freely: the relative spin enters psi' as in eq. 1.45.
+    if (options.motion == ContactMotion::kRollingSpin) w_z = w.z();
   }
   rates->alpha_f_dot = M_f_inv.cwiseProduct(speed_f);
   rates->alpha_o_dot = M_o_inv.cwiseProduct(speed_o);

@@ -25,7 +25,7 @@
 //   alpha_f' = M_f^-1 (K_f + K~_o)^-1 ([-w_y, w_x] - K~_o [v_x, v_y])
 //   alpha_o' = M_o^-1 R_psi (K_f + K~_o)^-1 ([-w_y, w_x] + K_f [v_x, v_y])
 //   psi'     = w_z + T_f M_f alpha_f' + T_o M_o alpha_o',     K~_o = R_psi K_o R_psi (2x2).
-// Rolling (eq. 1.46 / 2.7) is the same with v = 0, w_z = 0.
+// Rolling (eq. 1.46 / 2.7) is the same with v = 0, w_z = 0; a point contact (free spin) keeps w_z.
 #pragma once
 
 #include "plugin/geometry/types.h"
@@ -63,6 +63,8 @@ enum class ContactMotion {
   kSliding,   // general form, eq. 1.45: v_x, v_y, w_x, w_y, w_z enter (v_z = 0 is the contact
               // constraint and is ignored)
   kRolling,   // 2-DoF rolling, eq. 1.46 / 2.7: only w_x, w_y enter (v and w_z are ignored)
+  kRollingSpin,  // point contact: 2-DoF rolling with free spin: w_x, w_y move the points as in
+                 // kRolling and psi' also takes w_z (eq. 1.45 with v = 0); v is ignored
   kRolling1Dof,  // rolling hinge: K_f + K~_o singular along the hinge axis; only the curved
                  // direction evolves (pseudo-inverse with tolerance, see MontanaOptions), the
                  // other stays fixed. Only w_x, w_y enter.
@@ -93,7 +95,7 @@ struct MontanaOptions {
   ContactMotion motion = ContactMotion::kRolling;
   // Eigenvalues of the symmetric K_f + K~_o with magnitude below
   //   max(curvature_tolerance, 1e-10 * largest |eigenvalue|)   (1/m)
-  // count as zero: kRolling1Dof drops their directions (pseudo-inverse); kRolling and kSliding
+  // count as zero: kRolling1Dof drops their directions (pseudo-inverse); kRolling, kRollingSpin and kSliding
   // report kSingularRelativeCurvature. Eigenvalues below minus that threshold are reported as
   // kIndefiniteRelativeCurvature in every mode.
   double curvature_tolerance = 1e-9;

@@ -241,7 +241,8 @@ ContactConfig ReadContact(const mjModel* m, const ConfigElement& e, const std::s
   }
 
   VirtualSpringParameters& s = c.spring;
-  s.type = e.Choice("type", s.type, {{"rolling", ContactType::kRolling}, {"hinge", ContactType::kHinge}});
+  s.type = e.Choice("type", s.type,
+                    {{"rolling", ContactType::kRolling}, {"hinge", ContactType::kHinge}, {"point", ContactType::kPoint}});
   if (e.Has("hinge_axis") && s.type != ContactType::kHinge) {
     e.Fail("hinge_axis", e.Raw("hinge_axis"), "is only for type=hinge");
   }
@@ -254,23 +255,30 @@ ContactConfig ReadContact(const mjModel* m, const ConfigElement& e, const std::s
     s.mu_t = k[0];
     s.mu_r = k[1];
   }
+  // A point contact has no rotational spring: a rotational stiffness would be silently unused.
+  if (s.type == ContactType::kPoint && s.mu_r != 0.0) {
+    e.Fail("stiffness", e.Raw("stiffness"), "must have mu_r = 0 for type=point (its rotations are free)");
+  }
   if (e.Has("damping")) {
     const std::vector<double> d = e.Vector("damping", 2, "two numbers d_t,d_r");
     if (d[0] < 0.0 || d[1] < 0.0) e.Fail("damping", e.Raw("damping"), "must be non-negative");
     s.d_t = d[0];
     s.d_r = d[1];
+    if (s.type == ContactType::kPoint && s.d_r != 0.0) {
+      e.Fail("damping", e.Raw("damping"), "must have d_r = 0 for type=point (its rotations are free)");
+    }
   }
   if (e.Has("preload")) {
     const int count = ConstraintCount(s.type);
-    const std::vector<double> f = e.Vector(
-        "preload", count,
-        std::to_string(count) + " numbers (" +
-            (s.type == ContactType::kHinge ? "f_x,f_y,f_z,m_blocked,m_z" : "f_x,f_y,f_z,m_z") +
-            ")");
+    const char* components = s.type == ContactType::kHinge   ? "f_x,f_y,f_z,m_blocked,m_z"
+                             : s.type == ContactType::kPoint ? "f_x,f_y,f_z"
+                                                             : "f_x,f_y,f_z,m_z";
+    const std::vector<double> f =
+        e.Vector("preload", count, std::to_string(count) + " numbers (" + components + ")");
     s.preload.setZero();
     s.preload.head<3>() = Vec3(f[0], f[1], f[2]);
     if (s.type == ContactType::kHinge) s.preload(3 + (s.hinge_axis == 0 ? 1 : 0)) = f[3];
-    s.preload(5) = f[count - 1];
+    if (s.type != ContactType::kPoint) s.preload(5) = f[count - 1];
   }
   s.friction = e.NonNegative("friction", 1.0);
   c.fmin = e.NonNegative("fmin", 0.0);

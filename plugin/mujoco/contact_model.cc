@@ -60,8 +60,9 @@ ContactModel BuildContactModel(const mjModel* m, const mjData* d, int instance) 
                                         "): give both geoms contype=\"0\" conaffinity=\"0\", or "
                                         "exclude their bodies with <contact><exclude body1=... body2=.../>"));
   }
-  ci.montana.motion = c.spring.type == ContactType::kHinge ? ContactMotion::kRolling1Dof
-                                                           : ContactMotion::kRolling;
+  ci.montana.motion = c.spring.type == ContactType::kHinge   ? ContactMotion::kRolling1Dof
+                      : c.spring.type == ContactType::kPoint ? ContactMotion::kRollingSpin
+                                                             : ContactMotion::kRolling;
 
   // A sphere whose frame was not given is turned so that its initial contact point lies on its
   // chart's equator (a sphere resting on a plane would otherwise touch at a chart pole).
@@ -128,7 +129,7 @@ ContactModel BuildContactModel(const mjModel* m, const mjData* d, int instance) 
   const ContactKinematicsStatus status =
       MontanaRates(*ci.surface[0], *ci.surface[1], ci.eta0, Vec6::Zero(), ci.montana, &rates);
   if (status != ContactKinematicsStatus::kOk) {
-    const bool rolling = cc.spring.type == ContactType::kRolling;
+    const bool rolling = cc.spring.type != ContactType::kHinge;  // rolling or point: 2-DoF rolling
     std::string problem =
         std::string(status == ContactKinematicsStatus::kSingularRelativeCurvature
                         ? "has a singular relative curvature K1 + K~2"
@@ -137,7 +138,10 @@ ContactModel BuildContactModel(const mjModel* m, const mjData* d, int instance) 
     if (rolling && status == ContactKinematicsStatus::kSingularRelativeCurvature) {
       problem += "; a 1-DoF (hinge) contact needs type=hinge";
     }
-    throw ConfigError(ConfigMessage("", element, "type", rolling ? "rolling" : "hinge", problem));
+    const char* type = cc.spring.type == ContactType::kHinge   ? "hinge"
+                       : cc.spring.type == ContactType::kPoint ? "point"
+                                                               : "rolling";
+    throw ConfigError(ConfigMessage("", element, "type", type, problem));
   }
   return ci;
 }

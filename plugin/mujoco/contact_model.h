@@ -34,7 +34,7 @@ struct ContactModel {
   ChartDomain domain[2];
   BodyAccess access[2];
   ContactCoordinates eta0;  // initial contact coordinates (from the config or qpos0)
-  MontanaOptions montana;   // kRolling, or kRolling1Dof for a hinge
+  MontanaOptions montana;   // kRolling; kRolling1Dof for a hinge, kRollingSpin for a point contact
   double initial_gap = 0.0;
 };
 

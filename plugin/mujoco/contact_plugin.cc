@@ -191,14 +191,15 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     const RigidTransform X_W_Lf = FrameOf(X_W_Sf, gf), X_W_Lo = FrameOf(X_W_So, go);
     Vec6 twist = RelativeTwist(X_W_Lf, motion_f.VelocityAt(X_W_Lf.translation()), motion_f.w,
                                X_W_Lo, motion_o.VelocityAt(X_W_Lo.translation()), motion_o.w);
-    // Drift correction: the unconstrained rolling rotations of the deflection (the misalignment
-    // of the two normals) have no spring to hold them, so the integration error of eta would
-    // accumulate there and move the anchors off the true contact point. The misalignment left
-    // by the previous call is rolled away within this step: O rolling by phi relative to F is
-    // the twist -phi / dt of L_f relative to L_o (first order; exact rolling leaves phi = 0).
+    // Drift correction: the unconstrained rotations of the deflection (the misalignment of the
+    // two normals; for a point contact also the spin, psi against the frames' own angle) have no
+    // spring to hold them, so the integration error of eta would accumulate there and move the
+    // anchors off the true contact point. The misalignment left by the previous call is rolled
+    // (spun) away within this step: O turning by phi relative to F is the twist -phi / dt of L_f
+    // relative to L_o (first order; exact rolling leaves phi = 0). A spin w_z moves psi only
+    // where it is free (ContactMotion::kRollingSpin).
     const Vec6 free = Vec6::Ones() - ConstraintMask(c.spring);
-    twist(3) -= free(3) * s[cs::kMisalignment + 0] / dt;
-    twist(4) -= free(4) * s[cs::kMisalignment + 1] / dt;
+    for (int k = 0; k < 3; ++k) twist(3 + k) -= free(3 + k) * s[cs::kMisalignment + k] / dt;
     ContactCoordinateRates rates;
     if (MontanaRates(gf, go, eta.psi, twist, ci.montana, &rates) == ContactKinematicsStatus::kOk) {
       const ContactCoordinates before = eta;
@@ -265,8 +266,7 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
   WriteEta(eta, s);
   s[cs::kSeparated] = r.separated ? 1.0 : 0.0;
   const Vec6 free = Vec6::Ones() - ConstraintMask(c.spring);
-  s[cs::kMisalignment + 0] = free(3) * r.deflection(3);
-  s[cs::kMisalignment + 1] = free(4) * r.deflection(4);
+  for (int k = 0; k < 3; ++k) s[cs::kMisalignment + k] = free(3 + k) * r.deflection(3 + k);
   out->eta_dot << rates.alpha_f_dot, rates.alpha_o_dot, rates.psi_dot;
   out->p_WC = finite ? point : Vec3::Zero();
   out->R_WC = R_Cf;

@@ -14,8 +14,10 @@
 //                  (the next evaluation seats them at its pose: contact_plugin.h)
 //          [7]     separated: 1 while a unilateral contact is open (its anchors are re-seated
 //                  every step instead of rolled)
-//          [8..9]  the unconstrained rolling misalignment (the deflection's m_x, m_y rotations)
-//                  left by the last evaluation, which the next one rolls away
+//          [8..10] the misalignment of the unconstrained rotations (the deflection's rotation
+//                  components x, y, z that no spring holds: x, y rolling, z the spin of a point
+//                  contact; 0 where constrained) left by the last evaluation, which the next one
+//                  rolls away
 #pragma once
 
 #include "plugin/geometry/types.h"
@@ -28,7 +30,7 @@ inline constexpr int kStamp = 5;
 inline constexpr int kSeated = 6;
 inline constexpr int kSeparated = 7;
 inline constexpr int kMisalignment = 8;
-inline constexpr int kSize = 10;
+inline constexpr int kSize = 11;
 
 }  // namespace contact_state
 

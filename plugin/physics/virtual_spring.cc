@@ -8,11 +8,18 @@
 
 namespace biomorph {
 
-int ConstraintCount(ContactType type) { return type == ContactType::kHinge ? 5 : 4; }
+int ConstraintCount(ContactType type) {
+  switch (type) {
+    case ContactType::kPoint: return 3;
+    case ContactType::kHinge: return 5;
+    default: return 4;
+  }
+}
 
 Vec6 ConstraintMask(const VirtualSpringParameters& parameters) {
   Vec6 mask;
   mask << 1.0, 1.0, 1.0, 0.0, 0.0, 1.0;  // soft finger: translations + spin (eq. 2.16, B)
+  if (parameters.type == ContactType::kPoint) mask(5) = 0.0;  // hard finger: translations only
   if (parameters.type == ContactType::kHinge) {
     // 1-DoF contact: the tangent rotation that is not the rolling axis is blocked too.
     mask(3 + (parameters.hinge_axis == 0 ? 1 : 0)) = 1.0;

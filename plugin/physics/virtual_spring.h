@@ -9,7 +9,10 @@
 // (the finite version of eq. 2.15). B^T selects the constrained components (eq. 2.16):
 //   rolling (2-DoF rolling / soft finger, c = 4): the three translations and the spin (z);
 //   hinge   (1-DoF rolling, c = 5): also the tangent rotation about the axis that is not the
-//           rolling axis (hinge_axis y -> rotation about x is blocked, and vice versa).
+//           rolling axis (hinge_axis y -> rotation about x is blocked, and vice versa);
+//   point   (hard finger, c = 3): the three translations only; every relative rotation is free,
+//           so the moment is zero and psi follows the relative spin (contact_kinematics.h,
+//           ContactMotion::kRollingSpin) instead of being held by a spin spring.
 //
 // Sign convention (settled by tests/plugin/virtual_spring_test.cc): the reported wrench is the
 // wrench applied TO O BY F, components in C_f, at the application point (the midpoint of the two
@@ -41,6 +44,7 @@ namespace biomorph {
 enum class ContactType {
   kRolling,  // c = 4: translations + spin
   kHinge,    // c = 5: translations + spin + the blocked tangent rotation
+  kPoint,    // c = 3: translations only (hard finger, free spin)
 };
 
 struct VirtualSpringParameters {
@@ -60,7 +64,7 @@ struct VirtualSpringParameters {
 // deflection dx (so that -dV/ddx is the elastic force), as VirtualSpringResult::energy reports it.
 double VirtualSpringEnergy(const VirtualSpringParameters& parameters, const Vec6& deflection);
 
-// Number of constrained components c (4 or 5).
+// Number of constrained components c (3, 4 or 5).
 int ConstraintCount(ContactType type);
 // 1 for the constrained components of (f_x, f_y, f_z, m_x, m_y, m_z), 0 otherwise (B^T).
 Vec6 ConstraintMask(const VirtualSpringParameters& parameters);

@@ -3,7 +3,9 @@
 #include "controller/mujoco/controller_settings.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -218,6 +220,70 @@ TEST(HandControllerChecks, NonSquareHandJacobianIsAnError) {
               std::string::npos)
         << e.what();
   }
+}
+
+// Point contacts (type=point, c = 3) at the default hand's fingertips.
+std::vector<ConfigOverride> PointTips() {
+  std::vector<ConfigOverride> overrides;
+  for (const char* finger : {"f1", "f2", "f3"}) {
+    const std::string tip = std::string(finger) + "_tip";
+    overrides.push_back({tip, "type", "point"});
+    overrides.push_back({tip, "stiffness", "5000,0"});
+    overrides.push_back({tip, "damping", "7.76,0"});
+    overrides.push_back({tip, "preload", "0.310357402,-0.221381058,1.68155623"});
+  }
+  return overrides;
+}
+
+// Each four-DoF-per-bone finger has 18 hand dofs; rolling mcp (4) + hinge pip, dip (5 + 5) + a
+// point tip (3) constrain 17: A_h is not square, and the refusal names the point contact.
+TEST(HandControllerChecks, PointTipsOnTheDefaultFingersAreRefusedNamingTheContact) {
+  const std::string path = HandModelPath();
+  ModelPtr model = LoadModel(path, PointTips());
+  try {
+    HandController controller(model.get(), ReadControllerSettings(model.get(), path), path);
+    FAIL() << "accepted a non-square hand Jacobian";
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    std::printf("%s\n", message.c_str());
+    EXPECT_NE(message.find("biomorph.contact \"f1_tip\": type: \"point\" leaves a non-square hand Jacobian"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("constrain 51 but the hand has 54 degrees of freedom"), std::string::npos) << message;
+  }
+}
+
+// With the mcp a hinge (5) the finger's contacts constrain 5 + 5 + 5 + 3 = 18 again and the
+// controller takes the model (no spin row for the tips: a point contact has no spin moment). But
+// three parallel hinges and a point tip leave each finger free to turn about its tip, so A_h is
+// singular: the first update fails saying so and leaves the motors alone.
+TEST(HandControllerChecks, PointTipsOnPlanarFingersPassTheCountButFailTheUpdateAsSingular) {
+  std::vector<ConfigOverride> overrides = PointTips();
+  for (const char* finger : {"f1", "f2", "f3"}) {
+    const std::string mcp = std::string(finger) + "_mcp";
+    overrides.push_back({mcp, "type", "hinge"});
+    overrides.push_back({mcp, "preload", "-10.5870918,-0.510016995,37.0080251,0,-0.00491960314"});
+  }
+  const std::string path = HandModelPath();
+  ModelPtr model = LoadModel(path, overrides);
+  const mjModel* m = model.get();
+  HandController controller(m, ReadControllerSettings(m, path), path);
+  const ContactJacobian& layout = controller.update().contact_jacobian();
+  ASSERT_EQ(layout.rows(), 54);
+  const int tip = Plant(m).ContactIndex("f1_tip");
+  EXPECT_EQ(layout.row_count(tip), 3);
+  EXPECT_EQ(layout.spin_row(tip), -1);
+  EXPECT_EQ(layout.spin_row(Plant(m).ContactIndex("f1_mcp")), layout.row_offset(Plant(m).ContactIndex("f1_mcp")) + 4);
+  DataPtr data = MakeData(m);
+  mj_forward(m, data.get());
+  const std::vector<double> ctrl(data->ctrl, data->ctrl + m->nu);
+  controller.Reset(data.get());
+  controller.UpdateNow(m, data.get());
+  const ControlReport& report = controller.report();
+  EXPECT_FALSE(report.ok);
+  EXPECT_EQ(report.issue, ControlIssue::kSingularHand) << report.message;
+  EXPECT_NE(report.message.find("A_h is singular"), std::string::npos) << report.message;
+  EXPECT_EQ(std::vector<double>(data->ctrl, data->ctrl + m->nu), ctrl);
 }
 
 TEST(HandControllerChecks, AnRK4ModelIsAnError) {

@@ -185,6 +185,58 @@ TEST(PureSliding, SpinChangesOnlyPsi) {
   EXPECT_DOUBLE_EQ(rates.psi_dot, 0.8);
 }
 
+// A point contact (kRollingSpin) is the rolling form with the spin kept: its points move as
+// kRolling's and its psi' is kRolling's plus w_z, the same as eq. 1.45 (kSliding) with v = 0;
+// v itself is ignored. Pure spin about the normal (sphere on plane, sphere on sphere) moves psi
+// at exactly the spin rate and leaves the points where they are.
+TEST(PointContact, RollingSpinIsRollingPlusTheSpinRate) {
+  const Ellipsoid ellipsoid(0.05, 0.03);
+  const Sphere sphere(0.04);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  for (int i = 0; i < 100; ++i) {
+    ContactCoordinates eta;
+    eta.alpha_f = Vec2(kPi * uni(rng), 1.2 * uni(rng));
+    eta.alpha_o = Vec2(kPi * uni(rng), 1.2 * uni(rng));
+    eta.psi = kPi * uni(rng);
+    Vec6 V;
+    V << uni(rng), uni(rng), uni(rng), 2 * uni(rng), 2 * uni(rng), 5 * uni(rng);
+    Vec6 V_no_v = V;
+    V_no_v.head<3>().setZero();
+    ContactCoordinateRates spin, rolling, sliding;
+    MontanaOptions options;
+    options.motion = ContactMotion::kRollingSpin;
+    ASSERT_EQ(MontanaRates(ellipsoid, sphere, eta, V, options, &spin), ContactKinematicsStatus::kOk);
+    options.motion = ContactMotion::kRolling;
+    ASSERT_EQ(MontanaRates(ellipsoid, sphere, eta, V, options, &rolling), ContactKinematicsStatus::kOk);
+    options.motion = ContactMotion::kSliding;
+    ASSERT_EQ(MontanaRates(ellipsoid, sphere, eta, V_no_v, options, &sliding), ContactKinematicsStatus::kOk);
+    EXPECT_EQ(spin.alpha_f_dot, rolling.alpha_f_dot);
+    EXPECT_EQ(spin.alpha_o_dot, rolling.alpha_o_dot);
+    EXPECT_NEAR(spin.psi_dot, rolling.psi_dot + V(5), 1e-12);
+    EXPECT_LT((spin.alpha_f_dot - sliding.alpha_f_dot).norm(), 1e-12);
+    EXPECT_LT((spin.alpha_o_dot - sliding.alpha_o_dot).norm(), 1e-12);
+    EXPECT_NEAR(spin.psi_dot, sliding.psi_dot, 1e-12);
+  }
+  const Plane plane;
+  for (double w_n : {-7.0, 0.5, 30.0}) {
+    Vec6 V = Vec6::Zero();
+    V(5) = w_n;
+    ContactCoordinates eta;
+    eta.alpha_f = Vec2(0.3, 0.2);
+    eta.psi = 1.0;
+    MontanaOptions options;
+    options.motion = ContactMotion::kRollingSpin;
+    for (const Surface* o : {static_cast<const Surface*>(&plane), static_cast<const Surface*>(&sphere)}) {
+      ContactCoordinateRates rates;
+      ASSERT_EQ(MontanaRates(sphere, *o, eta, V, options, &rates), ContactKinematicsStatus::kOk);
+      EXPECT_EQ(rates.alpha_f_dot, Vec2::Zero());
+      EXPECT_EQ(rates.alpha_o_dot, Vec2::Zero());
+      EXPECT_EQ(rates.psi_dot, w_n);
+    }
+  }
+}
+
 // ---- (4) statuses --------------------------------------------------------------------------
 
 void ExpectStatus(const Surface& f, const Surface& o, const ContactCoordinates& eta,

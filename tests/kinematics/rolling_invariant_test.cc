@@ -23,7 +23,7 @@ namespace {
 
 constexpr double kPi = 3.141592653589793238462643383279502884;
 
-enum class Drive { kRolling, kRolling1Dof, kSliding };
+enum class Drive { kRolling, kRolling1Dof, kSliding, kRollingSpin };
 
 struct InvariantCase {
   std::string name;
@@ -34,6 +34,8 @@ struct InvariantCase {
   Drive drive = Drive::kRolling;
   bool o_moves = false;
   double min_psi_change = 0.0;  // asserts torsion was exercised
+  bool may_spin = true;         // also run with spin (a point contact); false where a turn of psi
+                                // would make the relative curvature indefinite
 };
 
 // gtest prints a parameter in test listings (and so in ctest's names): the case's name, not bytes.
@@ -82,6 +84,18 @@ ContactMotionCase MakeCase(const InvariantCase& c) {
         return V;
       };
       break;
+    case Drive::kRollingSpin:
+      mc.options.motion = ContactMotion::kRollingSpin;
+      // A point contact: rolling about both tangent axes and spinning about the normal, v = 0;
+      // psi must follow the spin for the frames to stay related by R_psi.
+      mc.relative_twist = [s](double t) {
+        Vec6 V = Vec6::Zero();
+        V(3) = s * (0.6 + 0.4 * std::sin(3.0 * t));
+        V(4) = s * (0.2 - 0.5 * std::cos(2.0 * t));
+        V(5) = s * (2.0 + 1.5 * std::cos(t));
+        return V;
+      };
+      break;
     case Drive::kSliding:
       mc.options.motion = ContactMotion::kSliding;
       // Everything but v_z: sliding, rolling and spinning together (eq. 1.45).
@@ -120,6 +134,7 @@ std::vector<InvariantCase> Cases() {
       {"PlaneSphere", plane(), sphere(0.05), Eta(0.02, -0.01, 0.4, 0.3, -1.2), 1.0, 0.05},
   };
   base[5].drive = Drive::kRolling1Dof;
+  base[4].may_spin = false;  // crossed saddles turned by ~1 rad leave the crossed, convex configuration
   base[2].min_psi_change = 0.01;
   base[3].min_psi_change = 0.01;
 
@@ -136,6 +151,12 @@ std::vector<InvariantCase> Cases() {
         sliding.name += "_Sliding";
         sliding.min_psi_change = 0.0;
         cases.push_back(sliding);
+        if (!c.may_spin) continue;
+        InvariantCase spinning = rolling;
+        spinning.drive = Drive::kRollingSpin;
+        spinning.name += "_Spinning";
+        spinning.min_psi_change = 1.0;  // the spin (about 2 rad over the run) moves psi
+        cases.push_back(spinning);
       }
     }
   }

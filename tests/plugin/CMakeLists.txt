@@ -20,6 +20,7 @@ biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.
 biomorph_plugin_test(plugin_threads_test SOURCES threads_test.cc LINK biomorph_plugin Threads::Threads LABELS unit asan)
 biomorph_plugin_test(plugin_allocation_test SOURCES allocation_test.cc
                      LINK biomorph_plugin LABELS unit)
+biomorph_plugin_test(plugin_point_contact_test SOURCES point_contact_test.cc LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_scenario_test SOURCES sphere_rolling_test.cc static_equilibrium_test.cc
                      rolling_hinge_test.cc tendon_test.cc energy_test.cc
                      LINK biomorph_plugin LABELS scenario)

@@ -1,6 +1,6 @@
 // No heap allocation per step: this executable counts every malloc / calloc / realloc of the
 // process (tests/malloc_counter.h) while it steps models with the plugins, under Euler and RK4,
-// with every contact option (hinge, rolling, unilateral and open, slip, passive_rolling, a body on
+// with every contact option (hinge, rolling, point, unilateral and open, slip, passive_rolling, a body on
 // a joint) and motor-driven tendons, and reads the outputs through the plant's views.
 #include <cmath>
 #include <string>
@@ -68,6 +68,11 @@ std::vector<AllocationCase> Cases() {
        BouncingBall("alloc_slipping.xml", "<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0\"/>")},
       {"PassiveRolling",
        test::WithKeyOnEveryContact("saddle_joint.xml", "passive_rolling", "true", "alloc_passive.xml", &edited)},
+      {"APointContact",
+       test::WriteModel("alloc_point.xml",
+                        test::Substitute(test::Substitute(test::ReadFile(test::ModelPath("sphere_plane.xml")),
+                                                          "value=\"1e4,0.1\"/>", "value=\"1e4,0\"/><config key=\"type\" value=\"point\"/>"),
+                                         "value=\"2,2e-4\"", "value=\"2,0\""))},
       {"PassiveRollingOnTheHinge",
        test::WithKeyOnEveryContact("rolling_hinge.xml", "passive_rolling", "true", "alloc_passive_hinge.xml", &edited)},
   };

@@ -236,6 +236,16 @@ TEST(PluginConfig, HingePreloadOrderAndAxis) {
   EXPECT_DOUBLE_EQ(cc.spring.preload(5), 5.0);
 }
 
+TEST(PluginConfig, PointContactPreloadAndKinematics) {
+  Scene s;
+  s.contact = "geom1=floor geom2=ball type=point stiffness=1e4,0 damping=2,0 preload=1,2,3";
+  Loaded l(Build(s), "point_keys.xml");
+  const ContactModel& c = l.contact();
+  EXPECT_EQ(c.config.spring.type, ContactType::kPoint);
+  EXPECT_EQ(c.config.spring.preload, (Vec6() << 1, 2, 3, 0, 0, 0).finished());
+  EXPECT_EQ(c.montana.motion, ContactMotion::kRollingSpin);  // psi follows the spin
+}
+
 TEST(PluginConfig, TheDefaultSurfaceOfASpheroidTurnsItsAxisOntoZ) {
   // An ellipsoid geom with sizes (c, a, a): revolution axis x.
   const std::string xml = R"(<mujoco>
@@ -313,7 +323,15 @@ const BadCase kBadCases[] = {
     {"BadHingeAxis", Contact("geom1=floor geom2=ball type=hinge hinge_axis=z stiffness=1e4,0.1"), kContact,
      "hinge_axis", "\"z\"", "must be x or y"},
     {"BadType", Contact("geom1=floor geom2=ball type=slider stiffness=1e4,0.1"), kContact, "type", "\"slider\"",
-     "must be rolling or hinge"},
+     "must be rolling, hinge or point"},
+    {"RotationalStiffnessOnAPointContact", Contact("geom1=floor geom2=ball type=point stiffness=1e4,0.1"), kContact,
+     "stiffness", "\"1e4,0.1\"", "must have mu_r = 0 for type=point"},
+    {"RotationalDampingOnAPointContact", Contact("geom1=floor geom2=ball type=point stiffness=1e4,0 damping=2,1e-4"),
+     kContact, "damping", "\"2,1e-4\"", "must have d_r = 0 for type=point"},
+    {"SpinPreloadOnAPointContact", Contact("geom1=floor geom2=ball type=point stiffness=1e4,0 preload=1,2,3,4"),
+     kContact, "preload", "\"1,2,3,4\"", "3 numbers (f_x,f_y,f_z)"},
+    {"HingeAxisOnAPointContact", Contact("geom1=floor geom2=ball type=point hinge_axis=x stiffness=1e4,0"), kContact,
+     "hinge_axis", "\"x\"", "only for type=hinge"},
     {"HingeAxisOnARollingContact", Contact("geom1=floor geom2=ball hinge_axis=x stiffness=1e4,0.1"), kContact,
      "hinge_axis", "\"x\"", "only for type=hinge"},
     {"BadBool", Contact("geom1=floor geom2=ball stiffness=1e4,0.1 unilateral=yes"), kContact, "unilateral", "\"yes\"",
@@ -477,6 +495,12 @@ TEST(PluginConfigGeometry, ASingularRelativeCurvatureNeedsAHinge) {
   EXPECT_NE(message.find("biomorph.contact \"roll\": type: \"rolling\""), std::string::npos) << message;
   EXPECT_NE(message.find("singular relative curvature"), std::string::npos) << message;
   EXPECT_NE(message.find("type=hinge"), std::string::npos) << message;
+  // A point contact rolls in two directions too: the same error, naming its type.
+  const std::string point = LoadError("singular_curvature_point.xml",
+                                      Substitute(Substitute(xml, "1e4,0.1", "1e4,0"), "@TYPE@",
+                                                 "<config key=\"type\" value=\"point\"/>"));
+  EXPECT_NE(point.find("biomorph.contact \"roll\": type: \"point\""), std::string::npos) << point;
+  EXPECT_NE(point.find("singular relative curvature"), std::string::npos) << point;
   EXPECT_EQ(LoadError("singular_curvature_hinge.xml",
                       Substitute(xml, "@TYPE@", "<config key=\"type\" value=\"hinge\"/>")),
             "");

@@ -56,6 +56,40 @@ TEST(VirtualSpring, MaskSelectsTheConstrainedComponents) {
   EXPECT_EQ(ConstraintMask(p)(4), 1.0);
 }
 
+// A point contact (hard finger, c = 3) holds the translations only: for any pose, psi and
+// relative velocity its moment is zero in all three components, and its force is the rolling
+// contact's translational force (the two laws share the translations), energy without the spin
+// term: 1/2 mu_t |dx_p|^2 - f^_p . dx_p.
+TEST(VirtualSpring, APointContactHasNoMomentAndTheRollingContactsForce) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  VirtualSpringParameters rolling = Stiff(ContactType::kRolling);
+  rolling.d_t = 3.0;
+  rolling.d_r = 0.01;
+  rolling.preload << 0.1, -0.2, 1.5, 0.0, 0.0, 0.03;
+  VirtualSpringParameters point = rolling;
+  point.type = ContactType::kPoint;
+  EXPECT_EQ(ConstraintCount(ContactType::kPoint), 3);
+  EXPECT_EQ(ConstraintMask(point), (Vec6() << 1, 1, 1, 0, 0, 0).finished());
+  for (int i = 0; i < 50; ++i) {
+    const RigidTransform X_W_Cf = RandomPose(rng);
+    const double psi = 3.0 * u(rng);
+    const Vec3 t = 1e-3 * Vec3(u(rng), u(rng), u(rng));
+    const Vec3 r = 0.5 * Vec3(u(rng), u(rng), u(rng));  // up to ~0.9 rad, spin included
+    const Vec6 dv = (Vec6() << u(rng), u(rng), u(rng), 10 * u(rng), 10 * u(rng), 10 * u(rng)).finished();
+    const RigidTransform X_W_Co = DisplacedCo(X_W_Cf, psi, t, r);
+    const VirtualSpringResult a = EvaluateVirtualSpring(point, X_W_Cf, X_W_Co, psi, dv);
+    const VirtualSpringResult b = EvaluateVirtualSpring(rolling, X_W_Cf, X_W_Co, psi, dv);
+    EXPECT_EQ(a.force.tail<3>(), Vec3::Zero());
+    EXPECT_EQ(a.moment_O_W, Vec3::Zero());
+    EXPECT_NE(b.force(5), 0.0) << "the rolling contact's spin spring acts here";
+    EXPECT_EQ(a.force.head<3>(), b.force.head<3>());
+    EXPECT_EQ(a.force_O_W, b.force_O_W);
+    const Vec3 dx = a.deflection.head<3>();
+    EXPECT_NEAR(a.energy, 0.5 * point.mu_t * dx.squaredNorm() - point.preload.head<3>().dot(dx), 1e-15);
+  }
+}
+
 TEST(VirtualSpring, IdealPoseHasNoDeflection) {
   std::mt19937 rng(1);
   for (int i = 0; i < 50; ++i) {
