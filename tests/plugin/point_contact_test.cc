@@ -2,7 +2,7 @@
 // with the contact's type overridden:
 //  - a ball spinning about the contact normal: psi follows the relative spin in closed form,
 //    psi(t) = psi0 + w_n t with w_n = (w_F - w_O) . n_f (F the floor, O the ball), over several
-//    turns (a rolling contact without spin stiffness used to break down after ~1.8 rad), while
+//    turns (a rolling contact without spin stiffness, whose psi stays put, wanders off after 1-2 rad), while
 //    the anchors stay put, the spring applies no moment and the spin rate stays constant;
 //  - a ball rolled by a torque (no spin): the same path as with the rolling contact (to round-off
 //    along a geodesic of the chart; elsewhere to 1e-5 of the distance, and without the small spin
@@ -51,7 +51,7 @@ TEST_P(PointContactSpin, PsiFollowsTheRelativeSpinInClosedForm) {
   const ContactCoordinates eta0 = c0.coordinates();
   const double t0 = d->time;
   const double w_n = -w;  // (w_F - w_O) . n_f, n_f = +z: the floor relative to the ball
-  const double turns = 3.0;  // relative spin to cover (more than 2 pi, far past the old 1.8 rad)
+  const double turns = 3.0;  // relative spin to cover: more than 2 pi
   const int steps = static_cast<int>(std::ceil(turns * 2.0 * M_PI / std::abs(w) / m->opt.timestep));
   double psi_error = 0.0, frame_error = 0.0, anchor_move = 0.0, centre_move = 0.0, spin_change = 0.0;
   for (int i = 0; i < steps; ++i) {
