@@ -49,7 +49,7 @@ int RunAnalyze(const AnalyzeOptions& o) {
     nlohmann::json pre;
     pre["about"] = "fbar* at the initial state of " + o.model +
                    " (biomorph analyze --preload): contact preload components in the key's order "
-                   "(rolling f_x,f_y,f_z,m_z; hinge f_x,f_y,f_z,m_blocked,m_z), tendon preload t^ in N";
+                   "(rolling f_x,f_y,f_z,m_z; hinge f_x,f_y,f_z,m_blocked,m_z; point f_x,f_y,f_z), tendon preload t^ in N";
     pre["contacts"] = nlohmann::json::object();
     for (int j = 0; j < plant.num_contacts(); ++j) {
       const int o_j = jac.row_offset(j);
@@ -84,7 +84,7 @@ int RunAnalyze(const AnalyzeOptions& o) {
   for (int j = 0; j < plant.num_contacts(); ++j) {
     const ContactConfig& c = plant.contact(d, j).constants->config;
     const Vec3 p = fbar.segment<3>(jac.row_offset(j));
-    const double spin = fbar(jac.row_offset(j) + jac.row_count(j) - 1);
+    const double spin = jac.spin_row(j) < 0 ? 0.0 : fbar(jac.spin_row(j));  // a point contact's spin is free
     const ContactMargins mg = EvaluateContactMargins(p, {c.fmin, c.fmax, c.spring.friction});
     smallest.Consider(mg.normal, "contact", c.name, "normal (p_n - f_min)", 0.0);
     smallest.Consider(mg.friction, "contact", c.name, "friction (mu p_n - |p_t|)", 0.0);

@@ -90,7 +90,7 @@ def markdown_table():
 
 def preload_json(request, model):
     about = ("fbar* at the initial state of %s (python -m biomorph.make_hand --preload-json): contact preload "
-             "components in the key's order (rolling f_x,f_y,f_z,m_z; hinge f_x,f_y,f_z,m_blocked,m_z), tendon "
+             "components in the key's order (rolling f_x,f_y,f_z,m_z; hinge f_x,f_y,f_z,m_blocked,m_z; point f_x,f_y,f_z), tendon "
              "preload t^ in N" % model)
     contacts = {name: request["contacts"][name] for name in sorted(request["contacts"])}
     tendons = {name: request["tendons"][name] for name in sorted(request["tendons"])}
