@@ -1,4 +1,4 @@
-# The command-line program `biomorph` (simulate, analyze).
+# The command-line program `biomorph` (simulate, analyze, sweep).
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 file(GLOB BIOMORPH_CLI_SOURCES CONFIGURE_DEPENDS *.cc)
@@ -9,6 +9,7 @@ target_include_directories(biomorph PRIVATE ${BIOMORPH_SOURCE_ROOT})
 target_compile_definitions(biomorph PRIVATE
   BIOMORPH_VERSION="${PROJECT_VERSION}"
   BIOMORPH_PYTHON_FOR_PLOTS="${BIOMORPH_PYTHON}"
+  BIOMORPH_BUILD_PYTHON_DIR="${CMAKE_BINARY_DIR}/python"
   BIOMORPH_SOURCE_SCRIPTS_DIR="${BIOMORPH_SOURCE_ROOT}/scripts"
   BIOMORPH_INSTALLED_SCRIPTS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/biomorph/scripts")
 install(TARGETS biomorph RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

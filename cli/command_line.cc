@@ -92,6 +92,14 @@ void AddAnalyze(CLI::App& app, AnalyzeOptions& o) {
                 "print only the commanded forces and tensions as the plugin's preload keys (JSON)");
 }
 
+// Every argument after `sweep` (its --help too) is passed on to python -m biomorph.sweep.
+CLI::App* AddSweep(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand("sweep", "run a design study: STUDY.toml --out DIR [--workers N] [--ray ADDRESS]");
+  cmd->prefix_command();
+  cmd->set_help_flag();
+  return cmd;
+}
+
 }  // namespace
 
 void CheckSimulateOptions(const SimulateOptions& o) {
@@ -114,6 +122,7 @@ ParsedCommandLine ParseCommandLine(int argc, const char* const* argv) {
   app.require_subcommand(1);
   AddSimulate(app, parsed.simulate);
   AddAnalyze(app, parsed.analyze);
+  CLI::App* sweep = AddSweep(app);
   try {
     app.parse(argc, argv);
     if (app.got_subcommand("simulate")) {
@@ -121,6 +130,9 @@ ParsedCommandLine ParseCommandLine(int argc, const char* const* argv) {
       CheckSimulateOptions(parsed.simulate);
     } else if (app.got_subcommand("analyze")) {
       parsed.command = Command::kAnalyze;
+    } else if (app.got_subcommand("sweep")) {
+      parsed.command = Command::kSweep;
+      parsed.sweep.args = sweep->remaining();
     }
   } catch (const CLI::ParseError& e) {
     // --help and --version end the parse too (CLI11's exit code 0, their text on `out`).

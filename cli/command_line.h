@@ -44,12 +44,18 @@ struct AnalyzeOptions {
   bool preload = false;
 };
 
-enum class Command { kNone, kSimulate, kAnalyze };
+// `biomorph sweep ...`: the arguments go on to python -m biomorph.sweep as they are (cli/sweep_command.h).
+struct SweepArguments {
+  std::vector<std::string> args;
+};
+
+enum class Command { kNone, kSimulate, kAnalyze, kSweep };
 
 struct ParsedCommandLine {
   Command command = Command::kNone;
   SimulateOptions simulate;
   AnalyzeOptions analyze;
+  SweepArguments sweep;
   // Set when the program must stop after the parse: 0 for --help / --version (their text in
   // `message`, for standard output), kExitUsage for a bad command line (`message` is the error).
   std::optional<int> exit_code;

@@ -10,6 +10,7 @@
 #include "cli/cli_error.h"
 #include "cli/command_line.h"
 #include "cli/simulate_command.h"
+#include "cli/sweep_command.h"
 #include "plugin/mujoco/config.h"
 
 namespace {
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   try {
     if (parsed.command == biomorph::Command::kSimulate) return biomorph::RunSimulate(parsed.simulate);
     if (parsed.command == biomorph::Command::kAnalyze) return biomorph::RunAnalyze(parsed.analyze);
+    if (parsed.command == biomorph::Command::kSweep) return biomorph::RunSweep({parsed.sweep.args});
   } catch (const biomorph::CliError& e) {
     std::fprintf(stderr, "biomorph: %s\n", e.what());
     return e.code();

@@ -77,3 +77,12 @@ __all__ = [
     "load_model",
     "plugins_registered",
 ]
+
+
+def __getattr__(name):
+    # biomorph.sweep, the design-study runner (a callable module: biomorph.sweep(study, out=...)),
+    # imported on first use so that `import biomorph` does not load pandas.
+    if name == "sweep":
+        import importlib
+        return importlib.import_module("biomorph.sweep")
+    raise AttributeError("module 'biomorph' has no attribute %r" % name)
