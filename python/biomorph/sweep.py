@@ -23,6 +23,7 @@ import json
 import multiprocessing
 import os
 import pathlib
+import re
 import shutil
 import signal
 import subprocess
@@ -35,14 +36,16 @@ from biomorph import study as study_mod
 from biomorph.study import StudyError
 
 PR_SET_PDEATHSIG = 1
+try:   # looked up once here: a child between fork and exec (preexec_fn) only calls it
+    _PRCTL = ctypes.CDLL(None, use_errno=True).prctl
+except (OSError, AttributeError):
+    _PRCTL = None
 
 
 def _die_with_parent(sig=signal.SIGTERM):
     """Linux: this process gets `sig` when its parent exits (a killed sweep stops its cases)."""
-    try:
-        ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(sig), 0, 0, 0)
-    except (OSError, AttributeError):
-        pass
+    if _PRCTL is not None:
+        _PRCTL(PR_SET_PDEATHSIG, int(sig), 0, 0, 0)
 
 
 def find_cli(explicit=None):
@@ -67,17 +70,24 @@ def _write_atomic(path, text):
 
 # ---- one case (runs in a worker process: a local one or a Ray worker) ----
 
+_TEXT_TAG = re.compile(r"<text\b[^>]*>", re.S)
+_ATTRIBUTE = re.compile(r"""\b(name|data)\s*=\s*("[^"]*"|'[^']*')""")
+
+
 def _model_without_move(source, folder):
     """A copy of `source` whose biomorph:controller text has no minimum-jerk move keys (waypoints
-    replace them), through MuJoCo's mjSpec; cached in `folder` under the text's hash."""
-    import mujoco
-    import biomorph  # noqa: F401  (registers the plugins the spec's instances name)
-    spec = mujoco.MjSpec.from_file(source)
-    for text in spec.texts:
-        if text.name == "biomorph:controller":
-            tokens = [t for t in text.data.split() if t.split("=", 1)[0] not in study_mod.MOVE_KEYS]
-            text.data = " ".join(tokens)
-    xml = spec.to_xml()
+    replace them): that attribute edited, every other byte kept; cached in `folder` by its hash."""
+    with open(source, encoding="utf-8") as fh:
+        xml = fh.read()
+    for tag in _TEXT_TAG.finditer(xml):
+        attributes = {m.group(1): m for m in _ATTRIBUTE.finditer(tag.group(0))}
+        if "name" in attributes and attributes["name"].group(2)[1:-1] == "biomorph:controller" and "data" in attributes:
+            data = attributes["data"]
+            quote = data.group(2)[0]
+            tokens = [t for t in data.group(2)[1:-1].split() if t.split("=", 1)[0] not in study_mod.MOVE_KEYS]
+            start, end = tag.start() + data.start(2), tag.start() + data.end(2)
+            xml = xml[:start] + quote + " ".join(tokens) + quote + xml[end:]
+            break
     path = os.path.join(folder, "waypoints-%s.xml" % hashlib.sha256(xml.encode()).hexdigest()[:16])
     if not os.path.exists(path):
         _write_atomic(path, xml)
@@ -95,6 +105,8 @@ def _generated_model(hand, folder, python):
     for p in pairs:
         argv += ["--set", p]
     done = subprocess.run(argv, capture_output=True, text=True, preexec_fn=_die_with_parent)
+    if done.returncode < 0:
+        return None, None     # stopped by a signal: no result
     if done.returncode != 0:
         return None, (done.stderr.strip().splitlines() or ["make_hand exit %d" % done.returncode])[-1]
     os.replace(tmp, path)
@@ -114,11 +126,13 @@ def run_case(task):
     model, error = task["model"], ""
     if task["hand"] is not None:
         model, error = _generated_model(task["hand"], task["models"], task["python"])
+        if error is None:
+            return record     # interrupted: the case runs again
     if model and any(o.startswith("controller.waypoints=") for o in task["overrides"]):
         try:
             model = _model_without_move(model, task["models"])
-        except ValueError as e:
-            model, error = None, " ".join(str(e).split())
+        except (OSError, ValueError) as e:
+            model, error = None, "cannot derive the model without its move for the waypoints: %s" % e
     if model is None:
         record.update(exit_code=2, verdict="error", error=error, wall_seconds=time.monotonic() - start)
         return record
@@ -256,8 +270,9 @@ def _run_local(tasks, workers, on_result):
     # spawn: each worker is the driver's child (a killed driver stops it) and starts clean
     pool = concurrent.futures.ProcessPoolExecutor(max_workers=workers, initializer=_worker_init,
                                                   mp_context=multiprocessing.get_context("spawn"))
+    futures = []
     try:
-        futures = [pool.submit(run_case, t) for t in tasks]
+        futures += [pool.submit(run_case, t) for t in tasks]
         for f in concurrent.futures.as_completed(futures):
             on_result(f.result())
     except BaseException:

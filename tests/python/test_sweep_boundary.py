@@ -86,3 +86,20 @@ def test_a_rerun_runs_no_case_again(swept):
     assert again.returncode == 1
     assert "6 finished before, 0 to run" in again.stderr
     assert before == {p: p.stat().st_mtime_ns for p in (tmp / "out" / "cases").glob("*/summary.json")}
+
+
+def test_a_bad_study_through_the_program_is_one_line_and_exit_code_2(cli, tmp_path):
+    (tmp_path / "bad.toml").write_text('model = "nowhere.xml"\n')
+    done = subprocess.run([cli, "sweep", str(tmp_path / "bad.toml"), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True)
+    assert done.returncode == 2
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and "bad.toml" in lines[0] and "nowhere.xml" in lines[0], done.stderr
+    assert not (tmp_path / "out" / "cases").exists() or not any((tmp_path / "out" / "cases").iterdir())
+
+
+def test_the_programs_sweep_passes_every_argument_on_its_help_too(cli):
+    done = subprocess.run([cli, "sweep", "--help"], capture_output=True, text=True, env=dict(
+        os.environ, PYTHONPATH=""))   # the program puts the build's package on the path itself
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("usage: biomorph sweep") and "--ray ADDRESS" in done.stdout
