@@ -12,11 +12,13 @@ case.json, the case's record, written by the driver when the case has finished; 
 case.json is never run again, so a rerun with the same DIR resumes a stopped sweep and a killed one
 loses at most the cases in flight. DIR/table.parquet and DIR/table.csv hold one row per case (failed,
 diverged and erroneous ones included), DIR/report/ the plots. Exit codes: 0 every case passed, 1 some
-case failed, diverged or could not run, 2 a bad study or option, 130 interrupted (rerun to resume).
+case failed, diverged or could not run, 2 a bad study or option, 3 a worker process died, 130
+interrupted (rerun to resume).
 """
 
 import argparse
 import concurrent.futures
+import concurrent.futures.process
 import ctypes
 import hashlib
 import json
@@ -36,6 +38,7 @@ from biomorph import study as study_mod
 from biomorph.study import StudyError
 
 PR_SET_PDEATHSIG = 1
+STOP_SIGNALS = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
 try:   # looked up once here: a child between fork and exec (preexec_fn) only calls it
     _PRCTL = ctypes.CDLL(None, use_errno=True).prctl
 except (OSError, AttributeError):
@@ -350,8 +353,14 @@ def sweep(study, out, workers=None, ray_address=None, biomorph=None, progress=Tr
         if record["exit_code"] is None:
             return
         record["params"] = params[record["case_id"]]
-        _write_atomic(os.path.join(out, "cases", record["case_id"], "case.json"), json.dumps(record, indent=1) + "\n")
-        records[record["case_id"]] = record
+        # A stop arriving now waits until the record is both on disk and in the table.
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+        try:
+            _write_atomic(os.path.join(out, "cases", record["case_id"], "case.json"),
+                          json.dumps(record, indent=1) + "\n")
+            records[record["case_id"]] = record
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         bar.finished(record)
 
     try:
@@ -398,6 +407,10 @@ def main(argv=None):
     except KeyboardInterrupt:
         sys.stderr.write("biomorph sweep: interrupted; rerun with the same --out to resume\n")
         return 130
+    except concurrent.futures.process.BrokenProcessPool as e:   # a worker died (out of memory?)
+        sys.stderr.write("biomorph sweep: a worker process died (%s); rerun with the same --out to resume\n"
+                         % " ".join(str(e).split()))
+        return 3
     passed = int((table["verdict"] == "pass").sum()) if len(table) else 0
     sys.stdout.write("sweep: %d cases, %d passed, %d failed, %d diverged, %d errors\ntable: %s\n"
                      % (len(table), passed, int((table["verdict"] == "fail").sum()),

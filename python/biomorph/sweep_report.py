@@ -62,10 +62,12 @@ def write(table, study, folder):
                            label=verdict, s=160, marker="s")
         for xi, yi, m in zip(table[x].astype(float), table[y].astype(float), margin):
             if np.isfinite(m):
-                ax.annotate("%+.2g" % m, (xi, yi), fontsize=7, ha="center", va="center")
+                ax.annotate("%+.2g N" % m, (xi, yi), xytext=(0, 11), textcoords="offset points", fontsize=8,
+                            ha="center", va="bottom")
         ax.set_xlabel(x)
         ax.set_ylabel(y)
-        ax.set_title("pass/fail map (smallest margin in N)")
+        ax.set_title("pass/fail map (each case's smallest plant margin)")
+        ax.margins(0.15)
         ax.legend(fontsize=8, loc="best")
         fig.tight_layout()
         written.append(_save(fig, folder, "pass_fail_map.png"))
