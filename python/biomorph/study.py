@@ -145,6 +145,14 @@ def _placeholders(template):
     return [f for _, f, _, _ in string.Formatter().parse(template) if f]
 
 
+def _one_type(where, key, values):
+    """The values of one parameter are all numbers, all booleans or all texts (one table column)."""
+    kinds = {"boolean" if isinstance(v, bool) else "text" if isinstance(v, str) else "number" for v in values}
+    if len(kinds) > 1:
+        _fail(where, key, values, "mixes %s: give one type per parameter" % " and ".join(sorted(kinds)))
+    return tuple(values)
+
+
 def _grid(where, spec):
     known = {"from", "to", "count", "scale"}
     if not isinstance(spec, dict) or set(spec) - known or not {"from", "to", "count"} <= set(spec):
@@ -173,7 +181,8 @@ def _random(where, spec):
     if "choice" in spec:
         if set(spec) != {"choice"} or not isinstance(spec["choice"], list) or not spec["choice"]:
             _fail(where, "random", spec, "with choice takes only a non-empty list")
-        return {"choice": [_scalar(where, "random.choice", v) for v in spec["choice"]]}
+        return {"choice": list(_one_type(where, "random.choice", [_scalar(where, "random.choice", v)
+                                                                    for v in spec["choice"]]))}
     if set(spec) - {"from", "to", "scale", "integer"} or not {"from", "to"} <= set(spec):
         _fail(where, "random", spec, "must be { from = A, to = B [, scale = \"log\"] [, integer = true] }")
     lo, hi = _number(where, "random.from", spec["from"]), _number(where, "random.to", spec["to"])
@@ -271,7 +280,8 @@ def parse(data, path="", base_dir="."):
             values = spec["values"]
             if not isinstance(values, list) or not values:
                 _fail(where, "values", values, "must be a non-empty list")
-            parameters.append(Parameter(pname, kind, tuple(_scalar(where, "values", v) for v in values)))
+            parameters.append(Parameter(pname, kind, _one_type(where, "values", [_scalar(where, "values", v)
+                                                                                 for v in values])))
         elif given[0] == "grid":
             parameters.append(Parameter(pname, kind, _grid(where, spec["grid"])))
         else:

@@ -91,6 +91,7 @@ BAD = [
     ("an empty range", 'model = "m.xml"\nsamples = 2\n[[vary]]\nname = "a.b"\nrandom = { from = 2.0, to = 1.0 }\n',
      "from < to"),
     ("a value with a space", 'model = "m.xml"\n[[vary]]\nname = "a.b"\nvalues = ["x y"]\n', '"x y"'),
+    ("values of two types", 'model = "m.xml"\n[[vary]]\nname = "a.b"\nvalues = [1, "x"]\n', "mixes number and text"),
     ("an unknown check", 'model = "m.xml"\n[checks]\nmax_speed = 1\n', "[checks] max_speed"),
     ("a placeholder without a value", 'model = "m.xml"\n[trajectory]\nwaypoints = "0,0,0,0,0,0,0;1,0,0,{z},0,0,0"\n',
      "z"),
