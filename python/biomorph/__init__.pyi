@@ -14,3 +14,6 @@ __version__: str
 MUJOCO_VERSION: str
 
 def load_model(path: Union[str, os.PathLike]) -> mujoco.MjModel: ...
+
+# The design-study runner, imported on first use; the module is callable: biomorph.sweep(study, out=...).
+from biomorph import sweep as sweep
