@@ -377,7 +377,7 @@ def sweep(study, out, workers=None, ray_address=None, biomorph=None, progress=Tr
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(prog="biomorph sweep", description=__doc__.split("\n")[0])
+    ap = argparse.ArgumentParser(prog="biomorph sweep", description=__doc__.split("\n\n")[0].replace("\n", " "))
     ap.add_argument("study", help="the study file (TOML; README.md, \"Design studies\")")
     ap.add_argument("--out", required=True, help="output folder: cases/, table.parquet, table.csv, report/")
     ap.add_argument("--workers", type=int, help="local processes (default: the CPU count)")
