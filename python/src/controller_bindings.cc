@@ -208,6 +208,10 @@ py::dict SettingsDict(const ControllerSettings& s) {
     for (int i = 0; i < 7; ++i) r(k, i) = row[i];
   }
   out["waypoints"] = rows;
+  out["max_position_error"] = s.verdict.max_position_error;
+  out["max_orientation_error_deg"] = s.verdict.max_orientation_error * 180.0 / M_PI;
+  out["allow_separation"] = s.verdict.allow_separation;
+  out["allow_slip"] = s.verdict.allow_slip;
   return out;
 }
 

@@ -77,6 +77,20 @@ def test_settings_report_the_waypoints_in_the_keys_units(hand_path):
     assert default["angle_deg"] == pytest.approx(10.0)  # the element's angle_deg, in degrees
 
 
+def test_settings_report_the_verdict_keys_with_their_defaults_and_the_elements_values(hand_path):
+    default = biomorph.HandController(biomorph.load_model(hand_path)).settings
+    assert default["max_position_error"] == 1e-3 and default["max_orientation_error_deg"] == pytest.approx(2.0)
+    assert default["allow_separation"] == [] and default["allow_slip"] == []
+    xml = hand_path.read_text()
+    assert xml.count(MOVE_KEYS) == 1
+    keyed = mujoco.MjModel.from_xml_string(xml.replace(
+        MOVE_KEYS, MOVE_KEYS + " max_position_error=0.0005 max_orientation_error_deg=0.5 allow_slip=f1_tip,f2_tip"))
+    settings = biomorph.HandController(keyed).settings
+    assert settings["max_position_error"] == 0.0005
+    assert settings["max_orientation_error_deg"] == pytest.approx(0.5, abs=1e-12)
+    assert settings["allow_slip"] == ["f1_tip", "f2_tip"] and settings["allow_separation"] == []
+
+
 @pytest.mark.parametrize("rows, message", [
     (np.zeros((2, 6)), "waypoints must be an (n, 7) array"),
     (np.zeros(7), "waypoints must be an (n, 7) array"),
