@@ -91,24 +91,44 @@ void ApplyWrench(const mjModel* m, mjData* d, const BodyAccess& a, const Vec3& F
   }
 }
 
-// The spring's energy with the anchors at eta and the bodies where they are.
-double EnergyAt(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
-                const ContactCoordinates& eta) {
+// The spring's deflection with the anchors at eta and the bodies where they are.
+Vec6 DeflectionAt(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+                  const ContactCoordinates& eta) {
   const RigidTransform X_W_Cf = FrameOf(X_W_Sf, ci.surface[0]->Geometry(eta.alpha_f));
   const RigidTransform X_W_Co = FrameOf(X_W_So, ci.surface[1]->Geometry(eta.alpha_o));
-  return VirtualSpringEnergy(ci.config.spring, ContactDeflection(X_W_Cf, X_W_Co, eta.psi));
+  return ContactDeflection(X_W_Cf, X_W_Co, eta.psi);
+}
+
+// The spring's energy there.
+double EnergyAt(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+                const ContactCoordinates& eta) {
+  return VirtualSpringEnergy(ci.config.spring, DeflectionAt(ci, X_W_Sf, X_W_So, eta));
 }
 
 // passive_rolling (plugin/README.md). Montana's equations assume touching surfaces: with the
-// contact pressed by h and sheared, advancing the anchors by their rates changes the spring's
-// energy at fixed body poses (by ~K h |w| |t| dt), energy that no force paid for. A rise is
-// removed by moving the coordinates eta = (alpha_f, alpha_o, psi) back along the gradient of that
-// energy (forward differences, at most two first-order steps, each no longer than the rolling
-// step itself): the advance then does no work, to second order. Nothing changes when the
-// surfaces touch or the spring is relaxed; a pressed, sheared contact creeps instead (~h / R per
-// unit rolled for a ball on a plane).
+// contact pressed by h and sheared by t, advancing the anchors by their rates changes the
+// spring's energy at fixed body poses at a rate P = dE/deta . eta' of about K h |w| |t|, energy no
+// force paid for. It is removed by moving the coordinates eta = (alpha_f, alpha_o, psi) back
+// along the gradient of the energy (forward differences, at most two first-order steps, each no
+// longer than the rolling step itself) until the advance from eta0 to eta1 has raised the energy
+// by no more than E1 - E0 - P dt.
+//
+// P dt is taken at eta1, where the anchors sit at the contact point of the bodies' present pose:
+// P dt = dE/deta(eta1) . (eta1 - eta0) = 3 E1 - 4 Em + E0 to third order (Em at the midpoint).
+// The rest of E1 - E0 is second order in the step and not a power: the pose step turned the old
+// anchor on O off the contact point (a ball of radius R rolling by phi lifts it by R phi^2 / 2,
+// relaxing the spring by K h R phi^2 / 2) and the advance brings it back; removing that round
+// trip too made a ball on a 10 degree incline creep by h phi / (2 t) of each step (~10 h / R).
+// The normal spring's share of P dt is capped at K h |t| theta (theta: the step's rolling angle,
+// the tangential part of the relative rotation over dt): near t = 0 the step's integration error
+// leaves a normal-spring power that does not vanish with t, and removing it along a gradient of
+// size K |t| would slide the anchors without bound (a ball coasting after a torque: 8 h / R).
+// Creep bound: the gradient along the anchors' relative slide is K |t|, so the capped share moves
+// them back by at most h theta per step: the creep is at most h per radian rolled (h / R of the
+// distance for a ball of radius R), plus the shear springs' share (the shear the advance itself
+// made: measured < 1e-5 of the distance; tests/plugin/passive_rolling_creep_test.cc).
 void RemoveRollingWork(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
-                       double energy_before, const ContactCoordinates& before, ContactCoordinates* eta) {
+                       const ContactCoordinates& before, double rolling_angle, ContactCoordinates* eta) {
   auto pack = [](const ContactCoordinates& e) {
     Vec5 x;
     x << e.alpha_f, e.alpha_o, e.psi;
@@ -125,9 +145,30 @@ void RemoveRollingWork(const ContactModel& ci, const RigidTransform& X_W_Sf, con
   Vec5 x = pack(*eta);
   const double rolling_step = (x - x0).norm();
   if (!(rolling_step > 0.0)) return;
-  double energy = EnergyAt(ci, X_W_Sf, X_W_So, unpack(x));
+  // P dt = 3 E1 - 4 Em + E0, split into the shear springs' share (the normal deflection taken as
+  // 0) and the normal spring's.
+  const Vec6 d0 = DeflectionAt(ci, X_W_Sf, X_W_So, before);
+  const Vec6 dm = DeflectionAt(ci, X_W_Sf, X_W_So, unpack(0.5 * (x0 + x)));
+  const Vec6 d1 = DeflectionAt(ci, X_W_Sf, X_W_So, unpack(x));
+  auto energy_of = [&ci](Vec6 dx, bool shear_only) {
+    if (shear_only) dx(2) = 0.0;
+    return VirtualSpringEnergy(ci.config.spring, dx);
+  };
+  auto power_dt = [&](bool shear_only) {
+    return 3.0 * energy_of(d1, shear_only) - 4.0 * energy_of(dm, shear_only) + energy_of(d0, shear_only);
+  };
+  const double energy_before = energy_of(d0, false);
+  double energy = energy_of(d1, false);
+  const double shear_power_dt = power_dt(true);
+  const double normal_power_dt = power_dt(false) - shear_power_dt;
+  const double normal_cap = ci.config.spring.mu_t * std::max(-d1(2), 0.0) * d1.head<2>().norm() * rolling_angle;
+  // Never more than the advance's whole rise: a falling energy is left alone.
+  const double removed =
+      std::min(shear_power_dt + std::min(normal_power_dt, normal_cap), energy - energy_before);
+  if (!(removed > 0.0)) return;
+  const double target = energy - removed;
   for (int iteration = 0; iteration < 2; ++iteration) {
-    const double rise = energy - energy_before;
+    const double rise = energy - target;
     if (!(rise > 0.0)) break;
     const double h = 1e-7;
     Vec5 gradient;
@@ -206,11 +247,7 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
       eta.alpha_f += dt * rates.alpha_f_dot;
       eta.alpha_o += dt * rates.alpha_o_dot;
       eta.psi += dt * rates.psi_dot;
-      if (c.passive_rolling) {
-        const double energy_before =
-            VirtualSpringEnergy(c.spring, ContactDeflection(X_W_Lf, X_W_Lo, before.psi));
-        RemoveRollingWork(ci, X_W_Sf, X_W_So, energy_before, before, &eta);
-      }
+      if (c.passive_rolling) RemoveRollingWork(ci, X_W_Sf, X_W_So, before, dt * twist.segment<2>(3).norm(), &eta);
     }
     const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
     const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);

@@ -24,6 +24,8 @@ biomorph_plugin_test(plugin_point_contact_test SOURCES point_contact_test.cc LIN
 biomorph_plugin_test(plugin_scenario_test SOURCES sphere_rolling_test.cc static_equilibrium_test.cc
                      rolling_hinge_test.cc tendon_test.cc energy_test.cc
                      LINK biomorph_plugin LABELS scenario)
+biomorph_plugin_test(plugin_passive_rolling_creep_test SOURCES passive_rolling_creep_test.cc LINK biomorph_plugin
+                     LABELS scenario)
 
 # Plain MuJoCo loads the plugin: a program that links only MuJoCo (not biomorph) loads the built
 # library with mj_loadPluginLibrary and simulates models/hand3.xml.
