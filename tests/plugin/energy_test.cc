@@ -17,8 +17,8 @@
 //
 // The bounds, as fractions of the energy scale (the largest total energy of the run), with what
 // was measured:
-//   round-off (planes; passive_rolling everywhere): 0 on the planes, 1.4e-14 (hinge) and 1.7e-14
-//     (saddle) with passive_rolling, i.e. ~70 units in the last place of the energy; bound 5e-14,
+//   round-off (planes; passive_rolling everywhere): 0 on the planes, 1.7e-14 (hinge) and 3.1e-14
+//     (saddle) with passive_rolling, i.e. ~140 units in the last place of the energy; bound 1e-13,
 //     3x the largest: round-off moves with the compiler's contraction of floating-point
 //     expressions, so it gets twice the 1.5x headroom of the physical bounds;
 //   the rolling power without passive_rolling: 5.3e-13 (hinge) and 2.5e-12 (saddle); bounds
@@ -49,7 +49,7 @@ std::string WithPassiveRolling(const std::string& file) {
   return path;
 }
 
-constexpr double kRoundOff = 5e-14;
+constexpr double kRoundOff = 1e-13;
 
 // relative_bound: largest allowed one-step rise as a fraction of the energy scale.
 void CheckEnergyNeverRises(const std::string& file, double motor, double seconds,

@@ -52,7 +52,7 @@ RollResult Roll(const mjModel* m, mjData* d, double revolutions) {
 
 // With passive_rolling the anchors' advance does no work, and a pressed ball driven by a torque
 // creeps instead: the energy-neutral rolling pivots inside the compressed band, so the slip lies
-// between 0 and the compression over the radius (delta / R ~ 1.5e-3 here; measured ~5e-4, all of
+// between 0 and the compression over the radius (delta / R ~ 1.5e-3 here; measured 6.2e-4, all of
 // it while the torque shears the contact).
 TEST(SphereRolling, PassiveRollingCreepsLessThanTheCompressionOverTheRadius) {
   const double R = 0.02;
