@@ -25,7 +25,8 @@ ConfigOverride ParseConfigOverride(const std::string& text) {
   if (dot == std::string::npos) return fail("has no '.' between the element and the key");
   ConfigOverride o{text.substr(0, dot), text.substr(dot + 1, eq - dot - 1), text.substr(eq + 1)};
   if (o.element.empty() || o.key.empty() || o.value.empty()) return fail("has an empty element, key or value");
-  if (o.value.find_first_of(" \t\n\r") != std::string::npos) return fail("has white space in its value");
+  // A custom text element's tokens are split at white space: neither a key nor a value may hold any.
+  if ((o.key + o.value).find_first_of(" \t\n\r\v\f") != std::string::npos) return fail("has white space in its key or value");
   return o;
 }
 

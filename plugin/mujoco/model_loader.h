@@ -35,7 +35,7 @@ struct ConfigOverride {
   std::string element, key, value;
 };
 // "ELEMENT.KEY=VALUE" (ELEMENT is what comes before the last '.' ahead of the '='). Throws
-// ConfigError naming the text when it has no '.', no '=', an empty part, or white space in VALUE.
+// ConfigError naming the text when it has no '.', no '=', an empty part, or white space in KEY or VALUE.
 ConfigOverride ParseConfigOverride(const std::string& text);
 
 // LoadModel with the overrides applied, in order, to the file's text before MuJoCo parses it

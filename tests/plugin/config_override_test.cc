@@ -97,7 +97,7 @@ TEST(ConfigOverride, EditsTheFilesTextAndNothingElse) {
 
 TEST(ConfigOverride, RefusesTextsThatAreNotElementKeyValue) {
   for (const char* text : {"friction=0.8", "f1_tip.friction", "f1_tip.=1", ".friction=1", "f1_tip.friction=",
-                           "f1_tip.friction=1 2"}) {
+                           "f1_tip.friction=1 2", "f1_tip.fric tion=1"}) {
     try {
       ParseConfigOverride(text);
       ADD_FAILURE() << text << " was accepted";
