@@ -9,14 +9,6 @@
 #include "controller/mujoco/controller_settings.h"
 
 namespace biomorph {
-namespace {
-
-int DivergenceResets(const mjData* d) {
-  return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number + d->warning[mjWARN_BADQACC].number;
-}
-
-}  // namespace
-
 std::vector<ConfigOverride> ParseOverrides(const std::vector<std::string>& texts) {
   std::vector<ConfigOverride> out;
   for (const std::string& text : texts) {
@@ -86,9 +78,8 @@ std::string ModelSession::PreloadMismatch() {
   if (ok) {
     for (int j = 0; j < plant->num_contacts(); ++j) {
       const ContactConfig& c = plant->contact(data, j).constants->config;
-      const Vec6 mask = ConstraintMask(c.spring);
-      for (int i = 0, row = jac.row_offset(j); i < 6; ++i) {
-        if (mask(i) != 0.0) consider(c.name, c.spring.preload(i), fbar(row++));
+      for (int row = jac.row_offset(j); row < jac.row_offset(j) + jac.row_count(j); ++row) {
+        consider(c.name, c.spring.preload(jac.component(row)), fbar(row));
       }
     }
     for (int h = 0; h < plant->num_tendons(); ++h) {

@@ -9,6 +9,7 @@
 #include "controller/mujoco/waypoint_settings.h"
 #include "plugin/mujoco/config.h"
 #include "plugin/mujoco/config_element.h"
+#include "plugin/mujoco/plant.h"
 
 namespace biomorph {
 namespace {
@@ -26,14 +27,9 @@ std::vector<std::string> ContactList(const ConfigElement& e, const std::string& 
   if (!e.Has(key)) return {};
   const std::vector<std::string> names = SplitList(e.Raw(key), ',');
   if (names.size() == 1 && names[0] == "all") return names;
+  const Plant plant(m);
   for (const std::string& name : names) {
-    bool found = false;
-    for (int i = 0; i < m->nplugin && !found; ++i) {
-      const mjpPlugin* plugin = mjp_getPluginAtSlot(m->plugin[i]);
-      const char* instance = mj_id2name(m, mjOBJ_PLUGIN, i);
-      found = plugin && std::string(plugin->name) == "biomorph.contact" && instance && name == instance;
-    }
-    if (!found) e.Fail(key, e.Raw(key), "names \"" + Shortened(name) + "\", which is not a biomorph.contact instance (give names, comma-separated, or all)");
+    if (plant.ContactIndex(name) < 0) e.Fail(key, e.Raw(key), "names \"" + Shortened(name) + "\", which is not a biomorph.contact instance (give names, comma-separated, or all)");
   }
   return names;
 }

@@ -32,12 +32,9 @@ void HandController::Reset(const mjData* d) {
   last_time_ = d->time;
 }
 
-namespace {
-// MuJoCo's count of the non-finite states it reset d from (mj_checkPos, mj_checkVel, mj_checkAcc).
 int DivergenceResets(const mjData* d) {
   return d->warning[mjWARN_BADQPOS].number + d->warning[mjWARN_BADQVEL].number + d->warning[mjWARN_BADQACC].number;
 }
-}  // namespace
 
 bool HandController::Step(const mjModel* m, mjData* d) {
   if (diverged_) return false;

@@ -40,6 +40,10 @@
 
 namespace biomorph {
 
+// MuJoCo's count of the non-finite states it has reset d from (mj_checkPos, mj_checkVel,
+// mj_checkAcc): a step that raises it diverged.
+int DivergenceResets(const mjData* d);
+
 class HandController {
  public:
   // Validates the settings against the model (ControlUpdate's checks; an RK4 model is refused).
