@@ -126,9 +126,11 @@ MUTANTS = [
            "ApplyWrench(m, d, ci.access[0], -r.force_O_W, r.moment_O_W, point);",
            PLUGIN_TIERS, "the reaction moment on F not reversed"),
     mutant("A3", "plugin adapter", "plugin/mujoco/contact_plugin.cc",
-           "RemoveRollingWork(ci, X_W_Sf, X_W_So, energy_before, before, &eta);",
-           "const Eigen::VectorXd heap = Eigen::VectorXd::Constant(5, energy_before);\n"
-           "        RemoveRollingWork(ci, X_W_Sf, X_W_So, heap(4), before, &eta);",
+           "if (c.passive_rolling) RemoveRollingWork(ci, X_W_Sf, X_W_So, before, dt * twist.segment<2>(3).norm(), &eta);",
+           "if (c.passive_rolling) {\n"
+           "        const Eigen::VectorXd heap = Eigen::VectorXd::Constant(5, dt);\n"
+           "        RemoveRollingWork(ci, X_W_Sf, X_W_So, before, heap(4) * twist.segment<2>(3).norm(), &eta);\n"
+           "      }",
            PLUGIN_TIERS, "an Eigen::VectorXd allocated on the passive_rolling path"),
     mutant("A4", "plugin adapter", "plugin/mujoco/config.cc",
            'if (c.fmax < c.fmin) e.Fail("fmax", e.Raw("fmax"), "must not be below fmin");', "",
