@@ -180,4 +180,50 @@ ContactKinematicsStatus MontanaRates(const Surface& surface_f, const Surface& su
   return MontanaRates(geometry_f, geometry_o, eta.psi, relative_twist, options, rates);
 }
 
+Vec6 TwistAtContact(const SurfaceGeometry& geometry_f, const Vec6& xi_Sf) {
+  // Ad(X_Sf_Lf)^-1 xi: w_L = R^T w_S, v_L = R^T (v_S + w_S x p), (R, p) = X_Sf_Lf.
+  const Mat3& R_Sf_Lf = geometry_f.gauss_frame;
+  const Vec3 w_S = xi_Sf.tail<3>();
+  Vec6 twist;
+  twist.head<3>() = R_Sf_Lf.transpose() * (xi_Sf.head<3>() + w_S.cross(geometry_f.point));
+  twist.tail<3>() = R_Sf_Lf.transpose() * w_S;
+  return twist;
+}
+
+ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
+                                          const ContactCoordinates& eta, const Vec6& xi_Sf,
+                                          const MontanaOptions& options, ContactCoordinates* advanced) {
+  *advanced = eta;
+  if (!xi_Sf.allFinite()) return ContactKinematicsStatus::kNonFiniteInput;
+  // One evaluation of eta' = F(eta, Ad(X_Sf_Lf(alpha_f))^-1 xi_Sf); the geometry is evaluated here
+  // (not by the convenience overload) because the twist depends on f's Gauss frame.
+  auto rate = [&](const ContactCoordinates& at, ContactCoordinateRates* r) {
+    *r = ContactCoordinateRates{};
+    if (!at.alpha_f.allFinite() || !at.alpha_o.allFinite() || !std::isfinite(at.psi)) {
+      return ContactKinematicsStatus::kNonFiniteInput;
+    }
+    SurfaceGeometry gf, go;
+    try {
+      gf = surface_f.Geometry(at.alpha_f);
+      go = surface_o.Geometry(at.alpha_o);
+    } catch (const SurfaceError&) {
+      return ContactKinematicsStatus::kSingularChart;
+    }
+    return MontanaRates(gf, go, at.psi, TwistAtContact(gf, xi_Sf), options, r);
+  };
+  ContactCoordinateRates k1, k2;
+  ContactKinematicsStatus status = rate(eta, &k1);
+  if (status != ContactKinematicsStatus::kOk) return status;
+  ContactCoordinates middle = eta;  // eta + k1 / 2
+  middle.alpha_f += 0.5 * k1.alpha_f_dot;
+  middle.alpha_o += 0.5 * k1.alpha_o_dot;
+  middle.psi += 0.5 * k1.psi_dot;
+  status = rate(middle, &k2);
+  if (status != ContactKinematicsStatus::kOk) return status;
+  advanced->alpha_f = eta.alpha_f + k2.alpha_f_dot;
+  advanced->alpha_o = eta.alpha_o + k2.alpha_o_dot;
+  advanced->psi = eta.psi + k2.psi_dot;
+  return ContactKinematicsStatus::kOk;
+}
+
 }  // namespace biomorph

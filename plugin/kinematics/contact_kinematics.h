@@ -120,4 +120,27 @@ ContactKinematicsStatus MontanaRates(const Surface& surface_f, const Surface& su
                                      const ContactCoordinates& eta, const Vec6& relative_twist,
                                      const MontanaOptions& options, ContactCoordinateRates* rates);
 
+// eta carried over one step of relative motion given as a screw (the contact plugin's pose-driven
+// integration, mujoco/contact_plugin.h). Over the step the pose of S_f relative to S_o moves as
+//   X_So_Sf(s) = X_So_Sf(0) Exp(s xi_Sf),   s in [0, 1],
+// xi_Sf = Log(X_So_Sf(0)^-1 X_So_Sf(1)): the constant body twist of S_f relative to S_o,
+// expressed in S_f, per step (so the step's duration drops out: Montana's rates are linear in the
+// twist). L_f and L_o are fixed to F and O, so the twist of L_f relative to L_o in L_f at
+// coordinates eta is Ad(X_Sf_Lf)^-1 xi_Sf, X_Sf_Lf the Gauss frame of f at alpha_f:
+//   w = R_Sf_Lf^T w_S,   v = R_Sf_Lf^T (v_S + w_S x p_Sf_Lf)                   (eq. 2.10),
+// and eta' = F(eta, Ad(X_Sf_Lf(alpha_f))^-1 xi_Sf) (eqs. 1.45, 1.46, 2.7) is integrated over
+// s in [0, 1] by the explicit midpoint rule:
+//   k1 = F(eta),  k2 = F(eta + k1 / 2),  eta(1) = eta + k2,
+// local error O(|xi|^3), so O(h^2) over a run of steps of length h. A rolling loop sampled at poses
+// that lie exactly on it is then followed to second order in the step, whatever integrator made
+// the poses. Returns kOk and fills *advanced (psi not wrapped, alpha not put in the chart's
+// domain), or the status of the first failed rate and leaves *advanced = eta. No allocation.
+ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
+                                          const ContactCoordinates& eta, const Vec6& xi_Sf,
+                                          const MontanaOptions& options, ContactCoordinates* advanced);
+
+// The relative twist that AdvanceAlongScrew feeds Montana's equations at coordinates alpha_f:
+// xi_Sf carried to the Gauss frame of f there (Ad(X_Sf_Lf)^-1 xi_Sf).
+Vec6 TwistAtContact(const SurfaceGeometry& geometry_f, const Vec6& xi_Sf);
+
 }  // namespace biomorph

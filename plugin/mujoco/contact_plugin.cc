@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plugin/geometry/se3.h"
 #include "plugin/mujoco/initial_contact.h"
 #include "plugin/mujoco/mujoco_eigen.h"
 #include "plugin/physics/virtual_spring.h"
@@ -192,12 +193,35 @@ void RemoveRollingWork(const ContactModel& ci, const RigidTransform& X_W_Sf, con
   *eta = unpack(x);
 }
 
-void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum* s, double dt,
+// The relative pose X_So_Sf kept in the state (position, then the unit quaternion w, x, y, z).
+RigidTransform ReadPose(const mjtNum* s) {
+  RigidTransform X = RigidTransform::Identity();
+  X.translation() = Vec3(s[cs::kPose + 0], s[cs::kPose + 1], s[cs::kPose + 2]);
+  X.linear() = Eigen::Quaterniond(s[cs::kPose + 3], s[cs::kPose + 4], s[cs::kPose + 5], s[cs::kPose + 6])
+                   .normalized()
+                   .toRotationMatrix();
+  return X;
+}
+
+void WritePose(const RigidTransform& X, mjtNum* s) {
+  const Eigen::Quaterniond q(X.linear());
+  for (int i = 0; i < 3; ++i) s[cs::kPose + i] = X.translation()(i);
+  s[cs::kPose + 3] = q.w();
+  s[cs::kPose + 4] = q.x();
+  s[cs::kPose + 5] = q.y();
+  s[cs::kPose + 6] = q.z();
+}
+
+// One evaluation on the working copy s of the state (contact_plugin.h): the coordinates carried to
+// the present pose, the spring evaluated there and its wrench applied. commit: the evaluation
+// after a completed step, whose state is kept (it alone rolls the misalignment away).
+void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum* s, bool commit,
                      ContactOutputs* out) {
   const ContactConfig& c = ci.config;
   ContactCoordinates eta = ReadEta(s);
   const RigidTransform X_W_Sf = SurfacePose(d, c.side[0]);
   const RigidTransform X_W_So = SurfacePose(d, c.side[1]);
+  const RigidTransform X_So_Sf = X_W_So.inverse() * X_W_Sf;
   const BodyMotion motion_f = MotionOf(m, d, c.side[0].body);
   const BodyMotion motion_o = MotionOf(m, d, c.side[1].body);
   ContactStatus status = ContactStatus::kOk;
@@ -213,7 +237,7 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
       status = ContactStatus::kNotSeated;
     }
     s[cs::kSeated] = 1.0;
-  } else if (dt > 0.0 && s[cs::kSeparated] != 0.0) {
+  } else if (s[cs::kSeparated] != 0.0) {
     // An open unilateral contact has no anchors to roll: they are re-seated at the surfaces'
     // nearest points each step (and psi at the present relative orientation), so that the
     // contact closes again without a tangential or spin jump.
@@ -225,35 +249,45 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
     const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);
     if (!inside_f || !inside_o) status = ContactStatus::kOutOfDomain;
-  } else if (dt > 0.0) {
-    // Semi-implicit advance (contact_plugin.h): rate at the previous coordinates, current velocities.
+  } else {
+    // Pose-driven advance (contact_plugin.h): the relative displacement since the pose the
+    // coordinates belong to, as a screw xi (the body twist of S_f relative to S_o, in S_f, per
+    // step), along which Montana's equations are integrated to second order.
+    Vec6 xi = LogSE3(ReadPose(s).inverse() * X_So_Sf);
     const SurfaceGeometry gf = ci.surface[0]->Geometry(eta.alpha_f);
-    const SurfaceGeometry go = ci.surface[1]->Geometry(eta.alpha_o);
-    const RigidTransform X_W_Lf = FrameOf(X_W_Sf, gf), X_W_Lo = FrameOf(X_W_So, go);
-    Vec6 twist = RelativeTwist(X_W_Lf, motion_f.VelocityAt(X_W_Lf.translation()), motion_f.w,
-                               X_W_Lo, motion_o.VelocityAt(X_W_Lo.translation()), motion_o.w);
-    // Drift correction: the unconstrained rotations of the deflection (the misalignment of the
-    // two normals; for a point contact also the spin, psi against the frames' own angle) have no
-    // spring to hold them, so the integration error of eta would accumulate there and move the
-    // anchors off the true contact point. The misalignment left by the previous call is rolled
-    // (spun) away within this step: O turning by phi relative to F is the twist -phi / dt of L_f
-    // relative to L_o (first order; exact rolling leaves phi = 0). A spin w_z moves psi only
-    // where it is free (ContactMotion::kRollingSpin).
-    const Vec6 free = Vec6::Ones() - ConstraintMask(c.spring);
-    for (int k = 0; k < 3; ++k) twist(3 + k) -= free(3 + k) * s[cs::kMisalignment + k] / dt;
-    ContactCoordinateRates rates;
-    if (MontanaRates(gf, go, eta.psi, twist, ci.montana, &rates) == ContactKinematicsStatus::kOk) {
+    if (commit) {
+      // Drift correction: the unconstrained rotations of the deflection (the misalignment of the
+      // two normals; for a point contact also the spin, psi against the frames' own angle) have
+      // no spring to hold them, so the integration error of eta would accumulate there and move
+      // the anchors off the true contact point. The misalignment phi (in C_f) left by the last
+      // committed evaluation is rolled (spun) away within this step: O turning by phi relative to
+      // F is the rotation -phi of L_f relative to L_o, i.e. the twist Ad(X_Sf_Lf) (0, -phi) in S_f
+      // (exact rolling leaves phi = 0). A spin moves psi only where it is free (kRollingSpin).
+      const Vec6 free = Vec6::Ones() - ConstraintMask(c.spring);
+      Vec3 phi_Lf;
+      for (int k = 0; k < 3; ++k) phi_Lf(k) = free(3 + k) * s[cs::kMisalignment + k];
+      const Vec3 phi_Sf = gf.gauss_frame * phi_Lf;
+      xi.head<3>() -= gf.point.cross(phi_Sf);
+      xi.tail<3>() -= phi_Sf;
+    }
+    ContactCoordinates advanced;
+    if (xi.squaredNorm() > 0.0 &&
+        AdvanceAlongScrew(*ci.surface[0], *ci.surface[1], eta, xi, ci.montana, &advanced) ==
+            ContactKinematicsStatus::kOk) {
       const ContactCoordinates before = eta;
-      eta.alpha_f += dt * rates.alpha_f_dot;
-      eta.alpha_o += dt * rates.alpha_o_dot;
-      eta.psi += dt * rates.psi_dot;
-      if (c.passive_rolling) RemoveRollingWork(ci, X_W_Sf, X_W_So, before, dt * twist.segment<2>(3).norm(), &eta);
+      eta = advanced;
+      if (c.passive_rolling) {
+        // The step's rolling angle: the tangential part of the relative rotation, in C_f.
+        const double rolling_angle = TwistAtContact(gf, xi).segment<2>(3).norm();
+        RemoveRollingWork(ci, X_W_Sf, X_W_So, before, rolling_angle, &eta);
+      }
     }
     const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
     const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);
     if (!inside_f || !inside_o) status = ContactStatus::kOutOfDomain;
     eta.psi = WrapAngle(eta.psi);
   }
+  WritePose(X_So_Sf, s);
 
   // The springs at the current coordinates (eqs. 2.13-2.22).
   const SurfaceGeometry gf = ci.surface[0]->Geometry(eta.alpha_f);
@@ -342,25 +376,30 @@ void ContactPlugin::Reset(mjtNum* state) {
   outputs_ = ContactOutputs();
 }
 
-void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* s) {
-  double dt = 0.0;
-  if (s[cs::kSeated] == 0.0) {
-    s[cs::kStamp] = d->time;
-  } else {
-    const double elapsed = d->time - s[cs::kStamp];
-    dt = elapsed > 0.0 ? elapsed : 0.0;  // a rewound clock (or NaN): re-stamp only
-    s[cs::kStamp] = d->time;
-  }
+void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* state) {
+  // The evaluation works on a copy of the state; the evaluation after a completed step (or the
+  // seating one) keeps it (contact_plugin.h).
+  const bool commit = state[cs::kSeated] == 0.0 || state[cs::kStepCompleted] != 0.0;
+  mjtNum s[cs::kSize];
+  for (int i = 0; i < cs::kSize; ++i) s[i] = state[i];
   try {
-    EvaluateContact(model_, m, d, s, dt, &outputs_);
+    EvaluateContact(model_, m, d, s, commit, &outputs_);
   } catch (...) {
     // A chart singularity (Surface::Geometry throws SurfaceError there): keep eta, apply nothing,
-    // say so. Nothing may cross MuJoCo's C frames.
+    // say so. Nothing may cross MuJoCo's C frames. The coordinates stay with the present pose.
+    for (int i = 0; i < cs::kSize; ++i) s[i] = state[i];
     outputs_ = ContactOutputs();
     outputs_.status = ContactStatus::kSingularChart;
     s[cs::kSeated] = 1.0;
+    WritePose(SurfacePose(d, model_.config.side[1]).inverse() * SurfacePose(d, model_.config.side[0]), s);
   }
+  if (!commit) return;
+  s[cs::kStamp] = d->time;
+  s[cs::kStepCompleted] = 0.0;
+  for (int i = 0; i < cs::kSize; ++i) state[i] = s[i];
 }
+
+void ContactPlugin::StepCompleted(mjtNum* state) { state[cs::kStepCompleted] = 1.0; }
 
 RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const ContactCoordinates& eta) {
   const RigidTransform X_W_Cf = FrameOf(SurfacePose(d, model.config.side[0]), model.surface[0]->Geometry(eta.alpha_f));

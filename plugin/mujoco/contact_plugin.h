@@ -47,6 +47,9 @@ class ContactPlugin {
   void Reset(mjtNum* state);
   // The per-step evaluation (see above). state: this instance's d->plugin_state entries.
   void Compute(const mjModel* m, mjData* d, mjtNum* state);
+  // The advance callback (MuJoCo's mj_advance, after qpos, qvel and time were updated): marks the
+  // step completed, so that the next evaluation commits its coordinates.
+  static void StepCompleted(mjtNum* state);
 
  private:
   ContactModel model_;

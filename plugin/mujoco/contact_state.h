@@ -9,7 +9,7 @@
 //    describe the state of the last mj_forward, or the start of the last mj_step).
 //
 //   state  [0..4]  eta = (alpha_f (u, v), alpha_o (u, v), psi)                       (eq. 1.42)
-//          [5]     simulated time of the last integration of eta
+//          [5]     simulated time of the last committed evaluation (the pose of [11..17])
 //          [6]     seated: 1 once the anchors sit at the contact point of a pose; 0 after a reset
 //                  (the next evaluation seats them at its pose: contact_plugin.h)
 //          [7]     separated: 1 while a unilateral contact is open (its anchors are re-seated
@@ -18,6 +18,13 @@
 //                  components x, y, z that no spring holds: x, y rolling, z the spin of a point
 //                  contact; 0 where constrained) left by the last evaluation, which the next one
 //                  rolls away
+//          [11..17] the relative pose X_So_Sf (surface frame S_f in S_o) that eta belongs to:
+//                  the position p_SoSf_So (m), then the unit quaternion (w, x, y, z) of R_So_Sf.
+//                  The next committed evaluation advances eta along the displacement from this
+//                  pose to its own (contact_plugin.h)
+//          [18]    step completed: set by the plugin's advance callback (MuJoCo's mj_advance, the
+//                  end of every integrator's step); the next evaluation commits its state and
+//                  clears it
 #pragma once
 
 #include "plugin/geometry/types.h"
@@ -30,7 +37,9 @@ inline constexpr int kStamp = 5;
 inline constexpr int kSeated = 6;
 inline constexpr int kSeparated = 7;
 inline constexpr int kMisalignment = 8;
-inline constexpr int kSize = 11;
+inline constexpr int kPose = 11;
+inline constexpr int kStepCompleted = 18;
+inline constexpr int kSize = 19;
 
 }  // namespace contact_state
 

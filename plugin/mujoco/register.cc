@@ -100,6 +100,9 @@ mjpPlugin ContactPluginStruct() {
   p.compute = +[](const mjModel* m, mjData* d, int instance, int) {
     Instance<ContactPlugin>(d, instance)->Compute(m, d, d->plugin_state + m->plugin_stateadr[instance]);
   };
+  p.advance = +[](const mjModel* m, mjData* d, int instance) {
+    ContactPlugin::StepCompleted(d->plugin_state + m->plugin_stateadr[instance]);
+  };
   p.visualize = +[](const mjModel* m, mjData* d, const mjvOption* opt, mjvScene* scn, int instance) {
     const ContactPlugin* plugin = Instance<ContactPlugin>(d, instance);
     try {

@@ -78,7 +78,8 @@ ContactKinematicsStatus Derivative(const ContactMotionCase& mc, double t,
   return status;
 }
 
-ContactMotionResult Simulate(const ContactMotionCase& mc, Integrator integrator, int steps) {
+ContactMotionResult Simulate(const ContactMotionCase& mc, Integrator integrator, int steps,
+                             std::vector<ContactMotionState>* states) {
   ContactMotionResult result;
   result.ok = true;
   ContactMotionState s = InitialState(mc);
@@ -97,6 +98,7 @@ ContactMotionResult Simulate(const ContactMotionCase& mc, Integrator integrator,
     result.max_parts.frame = std::max(result.max_parts.frame, v.frame);
   };
   track(s);
+  if (states) states->assign(1, s);
 
   for (int i = 0; i < steps; ++i) {
     const double t0 = i * h;
@@ -149,6 +151,7 @@ ContactMotionResult Simulate(const ContactMotionCase& mc, Integrator integrator,
     }
     s.X_W_So = PoseO(mc, t0 + h);
     track(s);
+    if (states) states->push_back(s);
   }
   result.final_state = s;
   return result;

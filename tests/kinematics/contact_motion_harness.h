@@ -14,6 +14,7 @@
 
 #include <functional>
 #include <memory>
+#include <vector>
 
 #include "plugin/geometry/se3.h"
 #include "plugin/kinematics/contact_kinematics.h"
@@ -69,7 +70,8 @@ ContactKinematicsStatus Derivative(const ContactMotionCase& motion_case, double 
                                    const ContactMotionState& state, Vec6* twist_F,
                                    ContactCoordinateRates* rates);
 
+// states: when given, receives the state at t = 0 and after every step (steps + 1 entries).
 ContactMotionResult Simulate(const ContactMotionCase& motion_case, Integrator integrator,
-                             int steps);
+                             int steps, std::vector<ContactMotionState>* states = nullptr);
 
 }  // namespace biomorph::test

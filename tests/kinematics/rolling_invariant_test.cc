@@ -3,6 +3,7 @@
 // together with the contact coordinates, and check that c_f(alpha_f) and c_o(alpha_o) stay
 // coincident in the world, the normals opposite and the tangent frames related by R_psi, with
 // an error that converges at the integrator's order (RK4 ~ 4, Euler ~ 1).
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <memory>
@@ -236,11 +237,133 @@ TEST_P(RollingInvariantTest, ContactConditionsHoldToIntegrationOrder) {
   }
 }
 
+// The contact plugin's pose-driven scheme (AdvanceAlongScrew): the exact motion (the harness's RK4
+// at 1024 steps, whose own contact violation is ~1e-11) sampled every 1024 / n steps; eta carried
+// from sample to sample along the screw between the sampled relative poses X_So_Sf, then checked
+// against each sampled pose by the contact conditions (an independent measure: the reference's
+// own eta is not used). The midpoint rule over a screw chord is second order: the measured order
+// between n and 2n is above 1.8 for every pair and drive, except the hinge, exact at every step.
+TEST_P(RollingInvariantTest, AdvanceAlongScrewIsSecondOrderAlongSampledPoses) {
+  const InvariantCase& c = GetParam();
+  const ContactMotionCase mc = MakeCase(c);
+  constexpr int kReferenceSteps = 1024;
+  std::vector<ContactMotionState> reference;
+  const ContactMotionResult exact = Simulate(mc, Integrator::kRk4, kReferenceSteps, &reference);
+  ASSERT_TRUE(exact.ok) << c.name;
+  ASSERT_EQ(reference.size(), static_cast<size_t>(kReferenceSteps + 1));
+  const std::vector<int> steps = {16, 32, 64, 128};
+  std::vector<double> errors;
+  for (int n : steps) {
+    const int stride = kReferenceSteps / n;
+    ContactMotionState s = reference[0];
+    double worst = 0.0;
+    for (int i = 1; i <= n; ++i) {
+      const ContactMotionState& before = reference[(i - 1) * stride];
+      const ContactMotionState& after = reference[i * stride];
+      const RigidTransform X_So_Sf0 = before.X_W_So.inverse() * before.X_W_Sf;
+      const RigidTransform X_So_Sf1 = after.X_W_So.inverse() * after.X_W_Sf;
+      const Vec6 xi = LogSE3(X_So_Sf0.inverse() * X_So_Sf1);
+      ContactCoordinates advanced;
+      ASSERT_EQ(AdvanceAlongScrew(*mc.surface_f, *mc.surface_o, s.eta, xi, mc.options, &advanced),
+                ContactKinematicsStatus::kOk)
+          << c.name << " n=" << n << " step " << i;
+      s.X_W_Sf = after.X_W_Sf;
+      s.X_W_So = after.X_W_So;
+      s.eta = advanced;
+      worst = std::max(worst, Violation(mc, s).Total());
+    }
+    errors.push_back(worst);
+  }
+  std::ostringstream table;
+  table << std::scientific << std::setprecision(3);
+  for (size_t i = 0; i < errors.size(); ++i) table << "  n=" << steps[i] << " err=" << errors[i];
+  if (c.drive == Drive::kRolling1Dof) {
+    // A hinge's advance is exact at any step: its rolling form takes the relative rotation alone,
+    // about the fixed hinge axis, and the chord screw has the exact rotation angle (measured
+    // 3.8e-14, round-off).
+    for (double e : errors) EXPECT_LT(e, 1e-12) << c.name << table.str();
+  } else {
+    EXPECT_GT(errors.front(), 1e-9) << c.name << table.str();  // far above the reference's error
+    for (size_t i = 0; i + 1 < errors.size(); ++i) {
+      EXPECT_GT(std::log2(errors[i] / errors[i + 1]), 1.8) << c.name << " n=" << steps[i] << table.str();
+    }
+    // Measured at n = 128: 1.8e-7 (saddles) to 1.9e-4 (the spinning ellipsoid on a plane).
+    EXPECT_LT(errors.back(), 3e-4) << c.name << table.str();
+  }
+  RecordProperty("screw_errors", table.str());
+}
+
 INSTANTIATE_TEST_SUITE_P(Pairs, RollingInvariantTest,
                          ::testing::ValuesIn(Cases()),
                          [](const ::testing::TestParamInfo<InvariantCase>& info) {
                            return info.param.name;
                          });
+
+// Closed form: a ball of radius R rolling on a plane along its chart's equator by the angle theta
+// in one step. The relative motion is one screw (the ball's centre moves by R theta while it
+// turns by theta about the axis across the path), Montana's rates are constant along it, and the
+// midpoint rule lands exactly: alpha_f moves by R theta along the plane, the ball's longitude by
+// theta, psi not at all; for every angle up to a quarter turn.
+TEST(AdvanceAlongScrew, ABallRolledAlongItsEquatorInOneStepLandsExactly) {
+  const double R = 0.02;
+  const Sphere ball(R);
+  const Plane floor;
+  MontanaOptions options;
+  options.motion = ContactMotion::kRolling;
+  for (double theta : {1e-3, 0.1, 0.7, 0.5 * kPi}) {
+    // f = the plane (S_f = world floor frame, normal +z), o = the ball, whose surface frame sits at
+    // its centre (0, 0, R) with the chart's equator through the lowest point: S_o turned so that
+    // the chart point alpha_o = (0, 0) is at -z (x_So = -z_W, z_So = x_W, y_So = y_W x ... ).
+    RigidTransform X_W_So = RigidTransform::Identity();
+    Mat3 R_W_So;
+    R_W_So.col(0) = Vec3(0, 0, -1);  // c(0, 0) = R x_So: the lowest point
+    R_W_So.col(1) = Vec3(1, 0, 0);   // u grows toward +x_W at the lowest point
+    R_W_So.col(2) = Vec3(0, -1, 0);
+    X_W_So.linear() = R_W_So;
+    X_W_So.translation() = Vec3(0, 0, R);
+    ContactCoordinates eta;  // the plane's point (0, 0) under the ball's (0, 0)
+    eta.alpha_f = Vec2::Zero();
+    eta.alpha_o = Vec2::Zero();
+    // psi from the frames: x_f = x_W; x_o at the lowest point is d c / du = R y_So = +x_W.
+    const RigidTransform X_W_Cf = GaussFrame(floor, eta.alpha_f);
+    const RigidTransform X_W_Co = X_W_So * GaussFrame(ball, eta.alpha_o);
+    eta.psi = PsiFromRotation(X_W_Cf.linear().transpose() * X_W_Co.linear());
+    ASSERT_LT((X_W_Cf.linear().transpose() * X_W_Co.linear() - PsiRotation(eta.psi)).norm(), 1e-15);
+    // The ball rolls toward +x by theta: it turns by theta about +y_W, its centre moves R theta.
+    // Relative to the ball, the floor (S_f = W) moves by the inverse.
+    RigidTransform X_W_So1 = RigidTransform::Identity();
+    X_W_So1.linear() = ExpSO3(Vec3(0, theta, 0)) * R_W_So;
+    X_W_So1.translation() = Vec3(R * theta, 0, R);
+    const RigidTransform X_So_Sf0 = X_W_So.inverse();
+    const RigidTransform X_So_Sf1 = X_W_So1.inverse();
+    const Vec6 xi = LogSE3(X_So_Sf0.inverse() * X_So_Sf1);
+    ContactCoordinates advanced;
+    ASSERT_EQ(AdvanceAlongScrew(floor, ball, eta, xi, options, &advanced), ContactKinematicsStatus::kOk);
+    EXPECT_NEAR(advanced.alpha_f.x(), R * theta, 1e-15) << theta;
+    EXPECT_NEAR(advanced.alpha_f.y(), 0.0, 1e-15) << theta;
+    EXPECT_NEAR(advanced.alpha_o.x(), theta, 1e-14) << theta;
+    EXPECT_NEAR(advanced.alpha_o.y(), 0.0, 1e-15) << theta;
+    EXPECT_NEAR(advanced.psi, eta.psi, 1e-14) << theta;
+    // And the advanced points are the new pose's contact point: the ball's lowest point.
+    const Vec3 p_W = X_W_So1 * ball.Point(advanced.alpha_o);
+    EXPECT_LT((p_W - Vec3(R * theta, 0, 0)).norm(), 1e-15) << theta;
+  }
+}
+
+// The twist at the contact is the screw carried to the Gauss frame of f: the velocity of F's
+// material point at c_f(alpha_f) and F's angular velocity, both in C_f (a direct computation).
+TEST(AdvanceAlongScrew, TheTwistAtTheContactIsTheScrewCarriedToTheGaussFrame) {
+  const Ellipsoid f(0.05, 0.03);
+  const Vec2 alpha_f(0.4, -0.3);
+  const SurfaceGeometry g = f.Geometry(alpha_f);
+  const Vec6 xi = (Vec6() << 0.3, -0.1, 0.2, 0.7, -1.1, 0.4).finished();
+  const Vec6 twist = TwistAtContact(g, xi);
+  const Vec3 v_point_Sf = xi.head<3>() + xi.tail<3>().cross(g.point);  // rigid-body velocity field
+  EXPECT_LT((twist.head<3>() - g.gauss_frame.transpose() * v_point_Sf).norm(), 1e-15);
+  EXPECT_LT((twist.tail<3>() - g.gauss_frame.transpose() * xi.tail<3>()).norm(), 1e-15);
+  // The same as the adjoint of the Gauss frame's inverse.
+  EXPECT_LT((twist - AdjointInverse(GaussFrame(g)) * xi).norm(), 1e-14);
+}
 
 }  // namespace
 }  // namespace biomorph::test

@@ -48,3 +48,8 @@ target_compile_definitions(plugin_version_refusal_test PRIVATE
   BIOMORPH_OTHER_VERSION_LIBRARY="$<TARGET_FILE:biomorph_plugin_expecting_other_mujoco>"
   BIOMORPH_PLUGIN_LIBRARY="$<TARGET_FILE:biomorph_plugin>")
 add_dependencies(plugin_version_refusal_test biomorph_plugin_expecting_other_mujoco biomorph_plugin)
+
+# Second-order rolling under every integrator: MuJoCo in the loop, the body driven along the exact
+# rolling loop of tests/kinematics' harness.
+biomorph_plugin_test(plugin_rolling_order_test SOURCES rolling_order_test.cc
+                     LINK biomorph_plugin biomorph_kinematics_test_harness LABELS scenario)

@@ -1,8 +1,9 @@
 // The contacts' state in d->plugin_state, as MuJoCo handles it: mj_copyData, mj_getState /
 // mj_setState(mjSTATE_FULLPHYSICS), mj_resetData and mj_resetDataKeyframe give bitwise the same
 // continuations; the anchors are seated at the pose of a reset (a keyframe's springs are relaxed);
-// the coordinates are integrated once per unit of simulated time (a repeated mj_forward, RK4's
-// stages); Euler and RK4 agree as the step shrinks; ReseatContacts for a pose set by hand.
+// the coordinates are committed once per completed step, along the pose change (a repeated
+// mj_forward, RK4's stages evaluate without committing); Euler and RK4 agree as the step shrinks;
+// ReseatContacts for a pose set by hand.
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -207,10 +208,13 @@ TEST(PluginState, ForwardAtTheSameTimeIsIdempotent) {
   EXPECT_GT(std::abs(d->plugin_state[cs::kEta] - copy->plugin_state[cs::kEta]), 1e-6);
 }
 
-TEST(PluginState, CoordinatesIntegrateOncePerUnitOfTime) {
-  // Sphere rolling at constant speed (pose moved by hand with mj_integratePos): advancing the
-  // clock by dt in several forwards at intermediate times, each repeated, moves the anchor by the
-  // same amount as one forward over dt.
+TEST(PluginState, CoordinatesAreCommittedOncePerStepAlongThePoseChange) {
+  // Sphere rolling at constant speed, its pose moved by hand (mj_integratePos) and evaluated with
+  // mj_forward: no step was completed, so the state keeps the coordinates of the last committed
+  // pose while each evaluation carries them to its own pose (the anchors follow); moving there in
+  // one piece or in four, each forwarded twice, gives the same evaluation. The next completed step
+  // commits them, along the whole displacement since the committed pose (one screw here, rolled
+  // exactly: R w t along the plane).
   ModelPtr model = LoadModel(ModelPath("sphere_plane.xml"));
   const mjModel* m = model.get();
   const Plant plant(m);
@@ -218,36 +222,48 @@ TEST(PluginState, CoordinatesIntegrateOncePerUnitOfTime) {
   for (mjData* d : {a.get(), b.get()}) {
     d->qvel[0] = 0.02 * 10.0;  // rolling without slip: v = R w
     d->qvel[4] = 10.0;
-    mj_forward(m, d);
+    mj_forward(m, d);  // seats (and commits) at the initial pose
   }
-  auto advance = [m](mjData* d, double dt) {
+  const double x0 = a->qpos[0];
+  const Vec5 committed = plant.contact(a.get(), 0).eta();
+  auto move = [m](mjData* d, double dt) {
     mj_integratePos(m, d->qpos, d->qvel, dt);
     d->time += dt;
     mj_forward(m, d);
   };
-  advance(a.get(), 0.01);
+  move(a.get(), 0.01);
   for (int k = 1; k <= 4; ++k) {
-    advance(b.get(), 0.0025);
-    mj_forward(m, b.get());  // same time again: no integration
+    move(b.get(), 0.0025);
+    mj_forward(m, b.get());
   }
-  const double ua = plant.contact(a.get(), 0).eta()(0), ub = plant.contact(b.get(), 0).eta()(0);
-  EXPECT_NEAR(ua, 0.02 * 10.0 * 0.01, 1e-12);  // R w dt along the plane
-  EXPECT_NEAR(ua, ub, 1e-14);
-  EXPECT_LT(plant.contact(a.get(), 0).deflection().norm(), 1e-6);  // the anchors followed
-  // Rewinding the clock re-stamps without integrating.
-  const double before = plant.contact(a.get(), 0).eta()(0);
+  for (mjData* d : {a.get(), b.get()}) {
+    const ContactView c = plant.contact(d, 0);
+    EXPECT_TRUE(c.eta() == committed);               // nothing committed without a step
+    EXPECT_NEAR(c.origin().x(), d->qpos[0], 1e-9);   // the evaluated anchors under the ball
+    EXPECT_LT(c.deflection().norm(), 1e-9);
+  }
+  EXPECT_LT((plant.contact(a.get(), 0).origin() - plant.contact(b.get(), 0).origin()).norm(), 1e-15);
+  // A step completes: its own forward evaluates (without committing) at the moved pose, its end
+  // marks the step, and the next evaluation commits at the new pose.
+  mj_step(m, a.get());
+  EXPECT_TRUE(plant.contact(a.get(), 0).eta() == committed);
+  mj_forward(m, a.get());
+  const double travelled = a->qpos[0] - x0;
+  EXPECT_NEAR(plant.contact(a.get(), 0).eta()(0) - committed(0), travelled, 1e-7);
+  EXPECT_EQ(plant.contact(a.get(), 0).state[cs::kStamp], a->time);
+  // Rewinding the clock changes nothing: the coordinates follow the pose, not the time.
+  const Vec5 before = plant.contact(a.get(), 0).eta();
+  const Vec3 origin = plant.contact(a.get(), 0).origin();
   a->time = 0.001;
   mj_forward(m, a.get());
-  EXPECT_EQ(plant.contact(a.get(), 0).eta()(0), before);
-  EXPECT_EQ(plant.contact(a.get(), 0).state[cs::kStamp], 0.001);
-  advance(a.get(), 0.001);
-  EXPECT_NEAR(plant.contact(a.get(), 0).eta()(0) - before, 0.02 * 10.0 * 0.001, 1e-12);
+  EXPECT_TRUE(plant.contact(a.get(), 0).eta() == before);
+  EXPECT_LT((plant.contact(a.get(), 0).origin() - origin).norm(), 1e-15);
 }
 
 // Under RK4 (four evaluations per step, at t, t + h/2 twice and t + h) a ball rolling freely at
-// v = R w for 0.1 s carries the plane's anchor exactly as far as its centre travels: once per
-// unit of time, not once per stage.
-TEST(PluginState, UnderRk4TheCoordinatesIntegrateOncePerUnitOfTime) {
+// v = R w for 0.1 s carries the plane's anchor exactly as far as its centre travels: committed
+// once per step, not once per stage.
+TEST(PluginState, UnderRk4TheCoordinatesAreCommittedOncePerStep) {
   ModelPtr model = LoadModel(ModelPath("sphere_plane.xml"));
   mjModel* m = model.get();
   m->opt.integrator = mjINT_RK4;
