@@ -32,6 +32,8 @@ void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plan
     const ContactView c = plant.contact(d, k);
     contacts[k].X_W_C = c.X_W_C();
     contacts[k].eta = c.eta();
+    contacts[k].chart[0] = c.chart(0);
+    contacts[k].chart[1] = c.chart(1);
     contacts[k].eta_dot = c.eta_dot();
   }
 }

@@ -17,6 +17,7 @@ namespace biomorph {
 struct ContactInput {
   RigidTransform X_W_C = RigidTransform::Identity();  // the contact frame (origin: application point), world
   Vec5 eta = Vec5::Zero();      // contact coordinates (alpha_f, alpha_o, psi)
+  int chart[2] = {0, 0};        // the atlas charts alpha_f and alpha_o are in (ContactView::chart)
   Vec5 eta_dot = Vec5::Zero();  // Montana's rates at the same state
 };
 

@@ -253,7 +253,7 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
       c.alpha_f = eta.head<2>();
       c.alpha_o = eta.segment<2>(2);
       c.psi = eta(4);
-      advanced_[j].X_W_C = ContactFrameAt(*contacts_[j], s, c);
+      advanced_[j].X_W_C = ContactFrameAt(*contacts_[j], s, c, in.contacts[j].chart);
     }
   } catch (const std::exception&) {
     return false;  // a singular chart point on the way

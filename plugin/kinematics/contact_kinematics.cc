@@ -180,6 +180,16 @@ ContactKinematicsStatus MontanaRates(const Surface& surface_f, const Surface& su
   return MontanaRates(geometry_f, geometry_o, eta.psi, relative_twist, options, rates);
 }
 
+ChartChange ChangeChart(const Surface& from, const Vec2& alpha_from, const Surface& to) {
+  const SurfaceGeometry g = from.Geometry(alpha_from);
+  ChartChange change;
+  change.alpha = to.Domain().Wrap(to.Project(g.point, Vec2::Zero()));
+  const Mat3 R_to = to.Geometry(change.alpha).gauss_frame;
+  change.theta = std::atan2(R_to.col(0).dot(g.gauss_frame.col(1)), R_to.col(0).dot(g.gauss_frame.col(0)));
+  change.regularity = to.Regularity(change.alpha);
+  return change;
+}
+
 Vec6 TwistAtContact(const SurfaceGeometry& geometry_f, const Vec6& xi_Sf) {
   // Ad(X_Sf_Lf)^-1 xi: w_L = R^T w_S, v_L = R^T (v_S + w_S x p), (R, p) = X_Sf_Lf.
   const Mat3& R_Sf_Lf = geometry_f.gauss_frame;

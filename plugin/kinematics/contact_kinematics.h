@@ -139,6 +139,22 @@ ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surfac
                                           const ContactCoordinates& eta, const Vec6& xi_Sf,
                                           const MontanaOptions& options, ContactCoordinates* advanced);
 
+// A contact point moved from one chart of a surface's atlas to another (surfaces/surface.h: the
+// same surface, frame and normal). alpha: the point's coordinates in `to` (Project of the point,
+// wrapped into to's domain); theta: the angle by which the Gauss frame's x axis turns about the
+// normal from `from`'s to `to`'s, x_to = cos(theta) x_from + sin(theta) y_from. With
+// R_psi = Rz(-psi) diag(1, -1, -1) and R_C' = R_C Rz(theta) on either side,
+//   R_Cf'^T R_Co' = Rz(-theta_f) R_psi Rz(theta_o) = R_psi',   psi' = psi + theta_f + theta_o,
+// so the contact keeps its frames' relation, deflection and wrench (in the world) when psi is
+// advanced by theta. regularity: to's Regularity there. Throws SurfaceError where a chart is
+// singular at the point.
+struct ChartChange {
+  Vec2 alpha = Vec2::Zero();
+  double theta = 0.0;
+  double regularity = 0.0;
+};
+ChartChange ChangeChart(const Surface& from, const Vec2& alpha_from, const Surface& to);
+
 // The relative twist that AdvanceAlongScrew feeds Montana's equations at coordinates alpha_f:
 // xi_Sf carried to the Gauss frame of f there (Ad(X_Sf_Lf)^-1 xi_Sf).
 Vec6 TwistAtContact(const SurfaceGeometry& geometry_f, const Vec6& xi_Sf);

@@ -46,6 +46,9 @@ ContactModel BuildContactModel(const mjModel* m, const mjData* d, int instance) 
   for (int s = 0; s < 2; ++s) {
     ci.surface[s] = MakeSurface(c.side[s].kind, c.side[s].params);
     ci.domain[s] = ci.surface[s]->Domain();
+    ci.charts[s].push_back(ci.surface[s]);
+    for (std::shared_ptr<const Surface>& chart : ci.surface[s]->AlternativeCharts()) ci.charts[s].push_back(chart);
+    for (const std::shared_ptr<const Surface>& chart : ci.charts[s]) ci.chart_domains[s].push_back(chart->Domain());
     ci.access[s] = MakeAccess(m, c.side[s].body);
   }
   if (!ci.access[0].has_dofs && !ci.access[1].has_dofs) {

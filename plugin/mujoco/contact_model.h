@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -32,6 +33,11 @@ struct ContactModel {
   ContactConfig config;
   std::shared_ptr<const Surface> surface[2];  // [0] f on geom1's body F, [1] o on geom2's body O
   ChartDomain domain[2];
+  // Each surface's atlas (surfaces/surface.h): chart 0 is surface[s] itself (eta0's chart), then
+  // its AlternativeCharts(), all in the same surface frame S. The state says which chart each
+  // side's coordinates are in (contact_state::kChart).
+  std::vector<std::shared_ptr<const Surface>> charts[2];
+  std::vector<ChartDomain> chart_domains[2];
   BodyAccess access[2];
   ContactCoordinates eta0;  // initial contact coordinates (from the config or qpos0)
   MontanaOptions montana;   // kRolling; kRolling1Dof for a hinge, kRollingSpin for a point contact

@@ -92,18 +92,73 @@ void ApplyWrench(const mjModel* m, mjData* d, const BodyAccess& a, const Vec3& F
   }
 }
 
+// A contact's constants with its two surfaces in the charts its coordinates are in.
+struct Charted {
+  const ContactModel& model;
+  const Surface& f;
+  const Surface& o;
+  const ChartDomain& domain_f;
+  const ChartDomain& domain_o;
+};
+
+// The state's chart index of one side (0 for anything but a valid index).
+int ChartOf(const ContactModel& ci, const mjtNum* s, int side) {
+  const double k = s[cs::kChart + side];
+  const int n = static_cast<int>(ci.charts[side].size());
+  return (k >= 0.0 && k < n) ? static_cast<int>(k) : 0;
+}
+
+Charted ChartsOf(const ContactModel& ci, const int chart[2]) {
+  return Charted{ci, *ci.charts[0][chart[0]], *ci.charts[1][chart[1]], ci.chart_domains[0][chart[0]],
+                 ci.chart_domains[1][chart[1]]};
+}
+
 // The spring's deflection with the anchors at eta and the bodies where they are.
-Vec6 DeflectionAt(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+Vec6 DeflectionAt(const Charted& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
                   const ContactCoordinates& eta) {
-  const RigidTransform X_W_Cf = FrameOf(X_W_Sf, ci.surface[0]->Geometry(eta.alpha_f));
-  const RigidTransform X_W_Co = FrameOf(X_W_So, ci.surface[1]->Geometry(eta.alpha_o));
+  const RigidTransform X_W_Cf = FrameOf(X_W_Sf, ci.f.Geometry(eta.alpha_f));
+  const RigidTransform X_W_Co = FrameOf(X_W_So, ci.o.Geometry(eta.alpha_o));
   return ContactDeflection(X_W_Cf, X_W_Co, eta.psi);
 }
 
 // The spring's energy there.
-double EnergyAt(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+double EnergyAt(const Charted& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
                 const ContactCoordinates& eta) {
-  return VirtualSpringEnergy(ci.config.spring, DeflectionAt(ci, X_W_Sf, X_W_So, eta));
+  return VirtualSpringEnergy(ci.model.config.spring, DeflectionAt(ci, X_W_Sf, X_W_So, eta));
+}
+
+// Atlas (surfaces/surface.h): a contact point whose chart's regularity has fallen below
+// kSwitchRegularity = cos 50 degrees (a sphere's point beyond 50 degrees of latitude) moves to the
+// most regular chart of its surface's atlas at that point (the sphere's other chart: within 40
+// degrees of its equator there, so the point travels at least 10 degrees before it could switch
+// again; every point is within 45 degrees of one of the two equators). The point and its normal stay; psi is
+// advanced by the turn theta of the Gauss frame's x axis (ChangeChart, kinematics), so the frames'
+// relation, the deflection and the wrench are unchanged in the world (their components in C_f turn
+// with C_f when f switches). Returns true on a switch.
+constexpr double kSwitchRegularity = 0.6427876096865394;  // cos(50 deg)
+
+bool SwitchChart(const ContactModel& ci, int side, int* chart, Vec2* alpha, double* psi) {
+  const std::vector<std::shared_ptr<const Surface>>& charts = ci.charts[side];
+  if (charts.size() < 2) return false;
+  const Surface& current = *charts[*chart];
+  double best_regularity = current.Regularity(*alpha);
+  if (!(best_regularity < kSwitchRegularity)) return false;
+  int best = *chart;
+  ChartChange best_change;
+  for (int k = 0; k < static_cast<int>(charts.size()); ++k) {
+    if (k == *chart) continue;
+    const ChartChange change = ChangeChart(current, *alpha, *charts[k]);
+    if (change.regularity > best_regularity) {
+      best = k;
+      best_regularity = change.regularity;
+      best_change = change;
+    }
+  }
+  if (best == *chart) return false;
+  *psi = WrapAngle(*psi + best_change.theta);
+  *alpha = best_change.alpha;
+  *chart = best;
+  return true;
 }
 
 // passive_rolling (plugin/README.md). Montana's equations assume touching surfaces: with the
@@ -128,7 +183,7 @@ double EnergyAt(const ContactModel& ci, const RigidTransform& X_W_Sf, const Rigi
 // them back by at most h theta per step: the creep is at most h per radian rolled (h / R of the
 // distance for a ball of radius R), plus the shear springs' share (the shear the advance itself
 // made: measured < 1e-5 of the distance; tests/plugin/passive_rolling_creep_test.cc).
-void RemoveRollingWork(const ContactModel& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
+void RemoveRollingWork(const Charted& ci, const RigidTransform& X_W_Sf, const RigidTransform& X_W_So,
                        const ContactCoordinates& before, double rolling_angle, ContactCoordinates* eta) {
   auto pack = [](const ContactCoordinates& e) {
     Vec5 x;
@@ -153,7 +208,7 @@ void RemoveRollingWork(const ContactModel& ci, const RigidTransform& X_W_Sf, con
   const Vec6 d1 = DeflectionAt(ci, X_W_Sf, X_W_So, unpack(x));
   auto energy_of = [&ci](Vec6 dx, bool shear_only) {
     if (shear_only) dx(2) = 0.0;
-    return VirtualSpringEnergy(ci.config.spring, dx);
+    return VirtualSpringEnergy(ci.model.config.spring, dx);
   };
   auto power_dt = [&](bool shear_only) {
     return 3.0 * energy_of(d1, shear_only) - 4.0 * energy_of(dm, shear_only) + energy_of(d0, shear_only);
@@ -162,7 +217,7 @@ void RemoveRollingWork(const ContactModel& ci, const RigidTransform& X_W_Sf, con
   double energy = energy_of(d1, false);
   const double shear_power_dt = power_dt(true);
   const double normal_power_dt = power_dt(false) - shear_power_dt;
-  const double normal_cap = ci.config.spring.mu_t * std::max(-d1(2), 0.0) * d1.head<2>().norm() * rolling_angle;
+  const double normal_cap = ci.model.config.spring.mu_t * std::max(-d1(2), 0.0) * d1.head<2>().norm() * rolling_angle;
   // Never more than the advance's whole rise: a falling energy is left alone.
   const double removed =
       std::min(shear_power_dt + std::min(normal_power_dt, normal_cap), energy - energy_before);
@@ -219,6 +274,7 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
                      ContactOutputs* out) {
   const ContactConfig& c = ci.config;
   ContactCoordinates eta = ReadEta(s);
+  int chart[2] = {ChartOf(ci, s, 0), ChartOf(ci, s, 1)};
   const RigidTransform X_W_Sf = SurfacePose(d, c.side[0]);
   const RigidTransform X_W_So = SurfacePose(d, c.side[1]);
   const RigidTransform X_So_Sf = X_W_So.inverse() * X_W_Sf;
@@ -227,11 +283,30 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
   ContactStatus status = ContactStatus::kOk;
 
   if (s[cs::kSeated] == 0.0) {
-    // Seat the anchors at this pose's contact point (contact_plugin.h); nothing to integrate.
+    // Seat the anchors at this pose's contact point (contact_plugin.h); nothing to integrate. The
+    // search runs in chart 0 (the configured coordinates' chart); a point near a singular point of
+    // it then moves to its atlas's best chart, and the searched sides are refined there.
     const ContactSearchResult found = SearchContact(ci, d);
+    chart[0] = chart[1] = 0;
     if (found.gap <= c.tolerance && found.normal_dot <= -std::cos(1e-2) && ci.domain[0].Contains(found.eta.alpha_f) &&
         ci.domain[1].Contains(found.eta.alpha_o)) {
       eta = found.eta;
+      const bool switched_f = SwitchChart(ci, 0, &chart[0], &eta.alpha_f, &eta.psi);
+      const bool switched_o = SwitchChart(ci, 1, &chart[1], &eta.alpha_o, &eta.psi);
+      if ((switched_f && !c.has_alpha[0]) || (switched_o && !c.has_alpha[1])) {
+        ContactSearchInput refine;
+        refine.use_guess = true;
+        refine.guess[0] = eta.alpha_f;
+        refine.guess[1] = eta.alpha_o;
+        for (int k = 0; k < 2; ++k) {
+          refine.has_alpha[k] = c.has_alpha[k];
+          refine.alpha[k] = k == 0 ? eta.alpha_f : eta.alpha_o;
+        }
+        refine.has_psi = c.has_psi;
+        refine.psi = eta.psi;
+        const Charted charted = ChartsOf(ci, chart);
+        eta = FindContactCoordinates(charted.f, X_W_Sf, charted.o, X_W_So, refine).eta;
+      }
     } else {
       eta = ci.eta0;
       status = ContactStatus::kNotSeated;
@@ -241,20 +316,22 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     // An open unilateral contact has no anchors to roll: they are re-seated at the surfaces'
     // nearest points each step (and psi at the present relative orientation), so that the
     // contact closes again without a tangential or spin jump.
+    const Charted charted = ChartsOf(ci, chart);
     ContactSearchInput input;
     input.use_guess = true;
     input.guess[0] = eta.alpha_f;
     input.guess[1] = eta.alpha_o;
-    eta = FindContactCoordinates(*ci.surface[0], X_W_Sf, *ci.surface[1], X_W_So, input).eta;
-    const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
-    const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);
+    eta = FindContactCoordinates(charted.f, X_W_Sf, charted.o, X_W_So, input).eta;
+    const bool inside_f = KeepInDomain(charted.domain_f, &eta.alpha_f);
+    const bool inside_o = KeepInDomain(charted.domain_o, &eta.alpha_o);
     if (!inside_f || !inside_o) status = ContactStatus::kOutOfDomain;
   } else {
     // Pose-driven advance (contact_plugin.h): the relative displacement since the pose the
     // coordinates belong to, as a screw xi (the body twist of S_f relative to S_o, in S_f, per
     // step), along which Montana's equations are integrated to second order.
+    const Charted charted = ChartsOf(ci, chart);
     Vec6 xi = LogSE3(ReadPose(s).inverse() * X_So_Sf);
-    const SurfaceGeometry gf = ci.surface[0]->Geometry(eta.alpha_f);
+    const SurfaceGeometry gf = charted.f.Geometry(eta.alpha_f);
     if (commit) {
       // Drift correction: the unconstrained rotations of the deflection (the misalignment of the
       // two normals; for a point contact also the spin, psi against the frames' own angle) have
@@ -272,26 +349,29 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     }
     ContactCoordinates advanced;
     if (xi.squaredNorm() > 0.0 &&
-        AdvanceAlongScrew(*ci.surface[0], *ci.surface[1], eta, xi, ci.montana, &advanced) ==
-            ContactKinematicsStatus::kOk) {
+        AdvanceAlongScrew(charted.f, charted.o, eta, xi, ci.montana, &advanced) == ContactKinematicsStatus::kOk) {
       const ContactCoordinates before = eta;
       eta = advanced;
       if (c.passive_rolling) {
         // The step's rolling angle: the tangential part of the relative rotation, in C_f.
         const double rolling_angle = TwistAtContact(gf, xi).segment<2>(3).norm();
-        RemoveRollingWork(ci, X_W_Sf, X_W_So, before, rolling_angle, &eta);
+        RemoveRollingWork(charted, X_W_Sf, X_W_So, before, rolling_angle, &eta);
       }
     }
-    const bool inside_f = KeepInDomain(ci.domain[0], &eta.alpha_f);
-    const bool inside_o = KeepInDomain(ci.domain[1], &eta.alpha_o);
+    const bool inside_f = KeepInDomain(charted.domain_f, &eta.alpha_f);
+    const bool inside_o = KeepInDomain(charted.domain_o, &eta.alpha_o);
     if (!inside_f || !inside_o) status = ContactStatus::kOutOfDomain;
     eta.psi = WrapAngle(eta.psi);
+    // A point that came near a singular point of its chart moves to a better one.
+    SwitchChart(ci, 0, &chart[0], &eta.alpha_f, &eta.psi);
+    SwitchChart(ci, 1, &chart[1], &eta.alpha_o, &eta.psi);
   }
   WritePose(X_So_Sf, s);
+  const Charted charted = ChartsOf(ci, chart);
 
   // The springs at the current coordinates (eqs. 2.13-2.22).
-  const SurfaceGeometry gf = ci.surface[0]->Geometry(eta.alpha_f);
-  const SurfaceGeometry go = ci.surface[1]->Geometry(eta.alpha_o);
+  const SurfaceGeometry gf = charted.f.Geometry(eta.alpha_f);
+  const SurfaceGeometry go = charted.o.Geometry(eta.alpha_o);
   const RigidTransform X_W_Cf = FrameOf(X_W_Sf, gf), X_W_Co = FrameOf(X_W_So, go);
   const Mat3 R_Cf = X_W_Cf.linear();
   const Vec3 point = 0.5 * (X_W_Cf.translation() + X_W_Co.translation());
@@ -323,7 +403,7 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
                       go.gauss_frame.col(1).dot(delta_So) / go.metric(1, 1));
     if (dalpha.allFinite()) {
       eta.alpha_o += dalpha;
-      if (!KeepInDomain(ci.domain[1], &eta.alpha_o)) status = ContactStatus::kOutOfDomain;
+      if (!KeepInDomain(charted.domain_o, &eta.alpha_o)) status = ContactStatus::kOutOfDomain;
     }
   }
 
@@ -335,6 +415,8 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
   }
 
   WriteEta(eta, s);
+  s[cs::kChart + 0] = chart[0];
+  s[cs::kChart + 1] = chart[1];
   s[cs::kSeparated] = r.separated ? 1.0 : 0.0;
   const Vec6 free = Vec6::Ones() - ConstraintMask(c.spring);
   for (int k = 0; k < 3; ++k) s[cs::kMisalignment + k] = free(3 + k) * r.deflection(3 + k);
@@ -401,9 +483,12 @@ void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* state) {
 
 void ContactPlugin::StepCompleted(mjtNum* state) { state[cs::kStepCompleted] = 1.0; }
 
-RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const ContactCoordinates& eta) {
-  const RigidTransform X_W_Cf = FrameOf(SurfacePose(d, model.config.side[0]), model.surface[0]->Geometry(eta.alpha_f));
-  const RigidTransform X_W_Co = FrameOf(SurfacePose(d, model.config.side[1]), model.surface[1]->Geometry(eta.alpha_o));
+RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const ContactCoordinates& eta,
+                              const int chart[2]) {
+  const int k_f = chart[0] >= 0 && chart[0] < static_cast<int>(model.charts[0].size()) ? chart[0] : 0;
+  const int k_o = chart[1] >= 0 && chart[1] < static_cast<int>(model.charts[1].size()) ? chart[1] : 0;
+  const RigidTransform X_W_Cf = FrameOf(SurfacePose(d, model.config.side[0]), model.charts[0][k_f]->Geometry(eta.alpha_f));
+  const RigidTransform X_W_Co = FrameOf(SurfacePose(d, model.config.side[1]), model.charts[1][k_o]->Geometry(eta.alpha_o));
   RigidTransform X_W_C = X_W_Cf;
   X_W_C.translation() = 0.5 * (X_W_Cf.translation() + X_W_Co.translation());
   return X_W_C;

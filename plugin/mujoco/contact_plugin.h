@@ -56,8 +56,11 @@ class ContactPlugin {
   ContactOutputs outputs_;
 };
 
-// The contact frame C (origin: midpoint of the anchors; axes: C_f) of `model` at coordinates eta
-// on d's present geom poses (after mj_kinematics). Throws SurfaceError at a singular chart point.
-RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const ContactCoordinates& eta);
+// The contact frame C (origin: midpoint of the anchors; axes: C_f) of `model` at coordinates eta,
+// in the charts chart[0] (f) and chart[1] (o) of the surfaces' atlases (the state's kChart; an
+// index out of range reads as chart 0), on d's present geom poses (after mj_kinematics). Throws
+// SurfaceError at a singular chart point.
+RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const ContactCoordinates& eta,
+                              const int chart[2]);
 
 }  // namespace biomorph

@@ -25,6 +25,9 @@
 //          [18]    step completed: set by the plugin's advance callback (MuJoCo's mj_advance, the
 //                  end of every integrator's step); the next evaluation commits its state and
 //                  clears it
+//          [19..20] the chart of the atlas (surfaces/surface.h; ContactModel::charts) that alpha_f
+//                  and alpha_o are in: 0 (the surface's own chart, eta0's) or an alternative chart
+//                  the point moved to near a singular point of its chart
 #pragma once
 
 #include "plugin/geometry/types.h"
@@ -39,7 +42,8 @@ inline constexpr int kSeparated = 7;
 inline constexpr int kMisalignment = 8;
 inline constexpr int kPose = 11;
 inline constexpr int kStepCompleted = 18;
-inline constexpr int kSize = 19;
+inline constexpr int kChart = 19;
+inline constexpr int kSize = 21;
 
 }  // namespace contact_state
 

@@ -31,7 +31,10 @@ struct ContactView {
   const mjtNum* state;             // contact_state layout (contact_state.h)
   const ContactOutputs* outputs;
 
+  // The anchors' coordinates, alpha_f in chart(0) and alpha_o in chart(1) of their surfaces'
+  // atlases (ContactModel::charts; 0 is the surface's own chart).
   Eigen::Map<const Vec5> eta() const { return Eigen::Map<const Vec5>(state + contact_state::kEta); }
+  int chart(int side) const { return static_cast<int>(state[contact_state::kChart + side]); }
   const Vec5& eta_dot() const { return outputs->eta_dot; }  // Montana's rates at the current state
   const Vec3& origin() const { return outputs->p_WC; }      // world contact frame origin (m)
   const Mat3& rotation() const { return outputs->R_WC; }    // world contact frame axes (columns)

@@ -48,4 +48,16 @@ Vec2 Sphere::Project(const Vec3& p_S, const Vec2& alpha_guess) const {
   return alpha;
 }
 
+std::vector<std::shared_ptr<const Surface>> Sphere::AlternativeCharts() const {
+  // S_1's axes in S: x_1 = y_S, y_1 = z_S, z_1 = x_S (the poles of chart 1 at +-x_S, on chart 0's
+  // equator; chart 0's poles +-z_S on chart 1's equator).
+  RigidTransform X_S_S1 = RigidTransform::Identity();
+  X_S_S1.linear() << 0.0, 0.0, 1.0,  //
+      1.0, 0.0, 0.0,                  //
+      0.0, 1.0, 0.0;
+  return {std::make_shared<PlacedChart>(std::make_shared<Sphere>(radius_), X_S_S1)};
+}
+
+double Sphere::Regularity(const Vec2& alpha) const { return std::clamp(std::cos(alpha.y()), 0.0, 1.0); }
+
 }  // namespace biomorph

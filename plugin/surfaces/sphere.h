@@ -3,6 +3,9 @@
 // The poles v = +-pi/2 are chart singularities (c_u = 0): the domain stops kPoleMargin short of
 // them, Geometry throws SurfaceError at a pole, and near one the u rate of a contact point moving
 // at finite speed grows like 1/cos v (M = diag(R cos v, R)). K = I/R; T = (tan v / R, 0).
+// Atlas: one alternative chart, the same sphere's chart turned so that its poles lie on S's x
+// axis (its frame S_1 = (y_S, z_S, x_S)); every point is within 45 degrees of the equator of one of
+// the two. Regularity = cos v.
 #pragma once
 
 #include <string>
@@ -24,6 +27,8 @@ class Sphere final : public Surface {
   // Closed form: longitude and latitude of p_S (clamped to the domain); on the axis the guess's
   // longitude is kept, at the centre the (wrapped, clamped) guess is returned.
   Vec2 Project(const Vec3& p_S, const Vec2& alpha_guess) const override;
+  std::vector<std::shared_ptr<const Surface>> AlternativeCharts() const override;
+  double Regularity(const Vec2& alpha) const override;
   double radius() const { return radius_; }
 
  private:

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace biomorph {
 
@@ -183,6 +184,26 @@ Vec2 Surface::Project(const Vec3& p_S, const Vec2& alpha_guess) const {
     if (moved < 1e-14 * (1.0 + alpha.cwiseAbs().maxCoeff())) break;
   }
   return alpha;
+}
+
+PlacedChart::PlacedChart(std::shared_ptr<const Surface> inner, const RigidTransform& X_S_Si)
+    : inner_(std::move(inner)), X_S_Si_(X_S_Si) {}
+
+ChartDerivatives PlacedChart::Chart(const Vec2& alpha) const {
+  const ChartDerivatives d = inner_->Chart(alpha);
+  const Mat3& R = X_S_Si_.linear();
+  ChartDerivatives out;
+  out.c = X_S_Si_ * d.c;
+  out.c_u = R * d.c_u;
+  out.c_v = R * d.c_v;
+  out.c_uu = R * d.c_uu;
+  out.c_uv = R * d.c_uv;
+  out.c_vv = R * d.c_vv;
+  return out;
+}
+
+Vec2 PlacedChart::Project(const Vec3& p_S, const Vec2& alpha_guess) const {
+  return inner_->Project(X_S_Si_.inverse() * p_S, alpha_guess);
 }
 
 }  // namespace biomorph

@@ -12,11 +12,19 @@
 //              = y^T [x_u / |c_u|, x_v / |c_v|]: how x turns toward y along the chart lines
 //    (c_v, not the unit y, in eq. 1.39: the units show it, tests/surfaces check it);
 //  - Geometry and Normal throw SurfaceError where the chart is singular (c_u x c_v = 0).
+//
+// Atlas. A surface whose chart has singular points (the sphere's and the ellipsoid's poles)
+// declares further charts of the same surface, in the same frame S, that are regular there
+// (AlternativeCharts); Regularity(alpha) says how far alpha is from its chart's singular set.
+// The contact plugin keeps the chart each contact point is in and moves a point to the most
+// regular chart when it comes near a singular point (mujoco/contact_plugin.h). A surface whose
+// chart is regular everywhere (plane, cylinder, saddle) declares none.
 #pragma once
 
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "plugin/geometry/types.h"
 
@@ -68,6 +76,35 @@ class Surface {
   // Chart coordinates of the surface point nearest to p_S (a point in the surface frame),
   // starting the search at alpha_guess. Surfaces with a closed form override it.
   virtual Vec2 Project(const Vec3& p_S, const Vec2& alpha_guess) const;
+
+  // The atlas: further charts of this surface (the same point set, the same outward normal,
+  // coordinates in the same frame S) that together with this one cover every point with a chart
+  // of Regularity >= 1/2 there. Empty (the default) for a chart regular everywhere. Built once
+  // (allocates); the charts are Surfaces themselves, with no alternatives of their own.
+  virtual std::vector<std::shared_ptr<const Surface>> AlternativeCharts() const { return {}; }
+  // How far alpha is from the chart's singular set, in [0, 1]: 1 (the default) for a chart
+  // without singular points; for a latitude chart cos(latitude), 0 at a pole.
+  virtual double Regularity(const Vec2& /*alpha*/) const { return 1.0; }
+};
+
+// A chart of `inner` placed in the frame S by X_S_Si (inner's own frame S_i in S): c(alpha) =
+// X_S_Si c_i(alpha), its derivatives rotated, Project through X_S_Si^-1. A rigid placement keeps
+// the chart orthogonal and its normal outward, so Geometry (generic) gives the same M, K, T as the
+// inner chart, with the Gauss frame and point carried into S. The alternative charts of the
+// sphere and the ellipsoid are their own charts turned (AlternativeCharts).
+class PlacedChart final : public Surface {
+ public:
+  PlacedChart(std::shared_ptr<const Surface> inner, const RigidTransform& X_S_Si);
+  std::string Kind() const override { return inner_->Kind(); }
+  ChartDerivatives Chart(const Vec2& alpha) const override;
+  ChartDomain Domain() const override { return inner_->Domain(); }
+  Vec2 Project(const Vec3& p_S, const Vec2& alpha_guess) const override;
+  double Regularity(const Vec2& alpha) const override { return inner_->Regularity(alpha); }
+  const RigidTransform& X_S_Si() const { return X_S_Si_; }
+
+ private:
+  std::shared_ptr<const Surface> inner_;
+  RigidTransform X_S_Si_;
 };
 
 }  // namespace biomorph

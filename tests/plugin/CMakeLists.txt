@@ -53,3 +53,6 @@ add_dependencies(plugin_version_refusal_test biomorph_plugin_expecting_other_muj
 # rolling loop of tests/kinematics' harness.
 biomorph_plugin_test(plugin_rolling_order_test SOURCES rolling_order_test.cc
                      LINK biomorph_plugin biomorph_kinematics_test_harness LABELS scenario)
+# The atlas: a ball rolled over a pole and along long random paths switches charts without a
+# clamped step.
+biomorph_plugin_test(plugin_atlas_test SOURCES atlas_test.cc LINK biomorph_plugin LABELS scenario)

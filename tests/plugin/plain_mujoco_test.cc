@@ -56,7 +56,7 @@ TEST_F(PlainMuJoCo, ThePreloadedGraspHoldsTheBallWithTheMotorsAtRest) {
   mjModel* m = mj_loadXML(kHand.c_str(), nullptr, error, sizeof(error));
   ASSERT_NE(m, nullptr) << error;
   EXPECT_EQ(m->nplugin, 12 + 24);  // one instance per contact and per tendon
-  EXPECT_EQ(m->npluginstate, 12 * 19);  // contact_state::kSize numbers per contact
+  EXPECT_EQ(m->npluginstate, 12 * 21);  // contact_state::kSize numbers per contact
   for (int a = 0; a < m->nu; ++a) EXPECT_EQ(m->actuator_gainprm[a * mjNGAIN], 0.0) << "motors make no force";
   // The ball (80 g) rests in three fingertips pressed by the tendons' preloads, which the
   // generator computed for the static equilibrium of the initial pose under gravity: it stays

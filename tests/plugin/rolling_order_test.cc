@@ -7,8 +7,10 @@
 // relative angular velocity turns once around the contact normal in 1 s,
 //   w(t) = omega (cos 2 pi t, sin 2 pi t, 0) in C_f.
 // After the loop the plugin's anchors are compared with the reference's: the contact-point drift
-// (m, the larger of |c_f(alpha_f) - c_f(alpha_f_ref)| and the same on o) and the twist (psi error,
-// rad), at dt = 1/64, 1/128, 1/256 s; the measured order between consecutive steps is above 1.8.
+// (m, the larger of the two anchors' distances from the reference points) and the twist (psi
+// against the reference frames' angle, rad; both in whichever atlas chart the plugin is in:
+// rolling_test_util.h), at dt = 1/64, 1/128, 1/256 s; the measured order between consecutive steps
+// is above 1.8.
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -24,6 +26,7 @@
 #include "plugin/surfaces/surfaces.h"
 #include "tests/kinematics/contact_motion_harness.h"
 #include "tests/plugin/plugin_test_util.h"
+#include "tests/plugin/rolling_test_util.h"
 
 namespace biomorph {
 namespace {
@@ -46,63 +49,6 @@ struct LoopCase {
   // 7.8e-6, crossed saddles 4.9e-12 / 2.9e-9; orders 2.00 (saddles' drift 2.2-2.5, near round-off).
   double max_drift = 0.0, max_twist = 0.0;
 };
-
-std::string Numbers(const std::vector<double>& values) {
-  std::ostringstream s;
-  s.precision(17);
-  for (size_t i = 0; i < values.size(); ++i) s << (i ? "," : "") << values[i];
-  return s.str();
-}
-
-std::string Spaced(const std::vector<double>& values) {
-  std::string text = Numbers(values);
-  std::replace(text.begin(), text.end(), ',', ' ');
-  return text;
-}
-
-std::vector<double> PoseNumbers(const RigidTransform& X, bool quaternion_only) {
-  const Eigen::Quaterniond q(X.linear());
-  if (quaternion_only) return {q.w(), q.x(), q.y(), q.z()};
-  return {X.translation().x(), X.translation().y(), X.translation().z()};
-}
-
-std::string Params(const SurfaceSpec& s) {
-  std::ostringstream out;
-  out.precision(17);
-  for (size_t i = 0; i < s.params.size(); ++i) {
-    out << (i ? "," : "");
-    if (std::isinf(s.params[i])) {
-      out << "inf";
-    } else {
-      out << s.params[i];
-    }
-  }
-  return out.str();
-}
-
-std::string LoopModel(const LoopCase& c, const RigidTransform& X_W_So, const RigidTransform& X_W_Sf0) {
-  std::ostringstream xml;
-  xml << "<mujoco model=\"rolling_loop\"><option gravity=\"0 0 0\" timestep=\"0.01\"/>"
-      << "<extension><plugin plugin=\"biomorph.contact\"><instance name=\"loop\">"
-      << "<config key=\"geom1\" value=\"f\"/><config key=\"geom2\" value=\"o\"/>"
-      << "<config key=\"surface1\" value=\"" << c.f.kind << "\"/><config key=\"params1\" value=\"" << Params(c.f)
-      << "\"/><config key=\"surface2\" value=\"" << c.o.kind << "\"/><config key=\"params2\" value=\""
-      << Params(c.o) << "\"/>"
-      << "<config key=\"quat1\" value=\"1,0,0,0\"/><config key=\"quat2\" value=\"1,0,0,0\"/>"
-      << "<config key=\"alpha1\" value=\"" << Numbers({c.eta0.alpha_f.x(), c.eta0.alpha_f.y()}) << "\"/>"
-      << "<config key=\"alpha2\" value=\"" << Numbers({c.eta0.alpha_o.x(), c.eta0.alpha_o.y()}) << "\"/>"
-      << "<config key=\"psi\" value=\"" << Numbers({c.eta0.psi}) << "\"/>"
-      << "<config key=\"stiffness\" value=\"10,0.01\"/>"
-      << "</instance></plugin></extension><worldbody>"
-      << "<geom name=\"o\" type=\"sphere\" size=\"0.01\" contype=\"0\" conaffinity=\"0\" pos=\""
-      << Spaced(PoseNumbers(X_W_So, false)) << "\" quat=\"" << Spaced(PoseNumbers(X_W_So, true)) << "\"/>"
-      << "<body name=\"F\" pos=\"" << Spaced(PoseNumbers(X_W_Sf0, false)) << "\" quat=\""
-      << Spaced(PoseNumbers(X_W_Sf0, true)) << "\"><freejoint/>"
-      << "<inertial pos=\"0 0 0\" mass=\"1e6\" diaginertia=\"1e3 1e3 1e3\"/>"
-      << "<geom name=\"f\" type=\"sphere\" size=\"0.01\" contype=\"0\" conaffinity=\"0\"/>"
-      << "</body></worldbody></mujoco>";
-  return xml.str();
-}
 
 ContactCoordinates Eta(double uf, double vf, double uo, double vo, double psi) {
   ContactCoordinates eta;
@@ -159,8 +105,9 @@ TEST_P(RollingOrderTest, ClosedLoopErrorsAreSecondOrderUnderEveryIntegrator) {
   ASSERT_TRUE(test::Simulate(mc, test::Integrator::kRk4, kReferenceSteps, &reference).ok) << c.name;
   const ContactCoordinates& eta_ref = reference.back().eta;
 
-  const std::string path = test::WriteModel("rolling_loop_" + c.name + ".xml",
-                                            LoopModel(c, mc.X_W_So0, reference.front().X_W_Sf));
+  const std::string path = test::WriteModel(
+      "rolling_loop_" + c.name + ".xml",
+      test::DrivenContactXml(c.f.kind, c.f.params, c.o.kind, c.o.params, mc.X_W_So0, reference.front().X_W_Sf, &c.eta0));
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   const Plant plant(m);
@@ -182,16 +129,7 @@ TEST_P(RollingOrderTest, ClosedLoopErrorsAreSecondOrderUnderEveryIntegrator) {
       const int stride = kReferenceSteps / n;
       bool clean = true;
       for (int i = 0; i < n; ++i) {
-        // The qvel that carries the free joint from its present pose to the next sample.
-        const RigidTransform& next = reference[(i + 1) * stride].X_W_Sf;
-        const Vec3 p(d->qpos[0], d->qpos[1], d->qpos[2]);
-        const Mat3 R = Eigen::Quaterniond(d->qpos[3], d->qpos[4], d->qpos[5], d->qpos[6]).normalized().toRotationMatrix();
-        const Vec3 v = (next.translation() - p) / m->opt.timestep;
-        const Vec3 w = LogSO3(R.transpose() * next.linear()) / m->opt.timestep;  // body frame
-        for (int k = 0; k < 3; ++k) {
-          d->qvel[k] = v(k);
-          d->qvel[3 + k] = w(k);
-        }
+        test::DriveTo(m, d, reference[(i + 1) * stride].X_W_Sf);
         mj_step(m, d);
         if (plant.contact(d, 0).status() != ContactStatus::kOk) clean = false;
       }
@@ -200,10 +138,11 @@ TEST_P(RollingOrderTest, ClosedLoopErrorsAreSecondOrderUnderEveryIntegrator) {
       // The body followed the samples (the springs' pull is negligible).
       const Vec3 p_end(d->qpos[0], d->qpos[1], d->qpos[2]);
       EXPECT_LT((p_end - reference.back().X_W_Sf.translation()).norm(), 1e-9) << c.name << " " << integrator.name;
-      const ContactCoordinates eta = plant.contact(d, 0).coordinates();
-      drift.push_back(std::max((surface_f->Point(eta.alpha_f) - surface_f->Point(eta_ref.alpha_f)).norm(),
-                               (surface_o->Point(eta.alpha_o) - surface_o->Point(eta_ref.alpha_o)).norm()));
-      twist.push_back(std::abs(std::remainder(eta.psi - eta_ref.psi, 2.0 * kPi)));
+      const test::AnchorError e =
+          test::AnchorErrorOf(plant.contact(d, 0), reference.back().X_W_Sf.linear(), reference.back().X_W_So.linear(),
+                              surface_f->Point(eta_ref.alpha_f), surface_o->Point(eta_ref.alpha_o));
+      drift.push_back(e.drift);
+      twist.push_back(e.twist);
     }
     table << "\n  " << integrator.name << ":";
     for (size_t i = 0; i < steps.size(); ++i) {
@@ -217,8 +156,8 @@ TEST_P(RollingOrderTest, ClosedLoopErrorsAreSecondOrderUnderEveryIntegrator) {
       EXPECT_GT(std::log2(drift[i] / drift[i + 1]), 1.8) << c.name << " " << integrator.name << " drift";
       EXPECT_GT(std::log2(twist[i] / twist[i + 1]), 1.8) << c.name << " " << integrator.name << " twist";
     }
-    if (c.max_drift > 0.0) EXPECT_LT(drift.back(), c.max_drift) << c.name << " " << integrator.name;
-    if (c.max_twist > 0.0) EXPECT_LT(twist.back(), c.max_twist) << c.name << " " << integrator.name;
+    EXPECT_LT(drift.back(), c.max_drift) << c.name << " " << integrator.name;
+    EXPECT_LT(twist.back(), c.max_twist) << c.name << " " << integrator.name;
   }
   std::printf("%s:%s\n", c.name.c_str(), table.str().c_str());
   RecordProperty("errors", table.str());

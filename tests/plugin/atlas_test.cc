@@ -1,0 +1,321 @@
+// The atlas (surfaces/surface.h, mujoco/contact_plugin.h): a sphere's contact point that comes
+// within 30 degrees of its chart's pole moves to the sphere's other chart, with no user choice of
+// frame. MuJoCo in the loop, the ball (F, free, heavy; rolling_test_util.h) driven through exact
+// rolling motions in closed form:
+//  - over a pole and along the equator: the same closed loop on the floor (the centre on a circle
+//    of radius R, one turn in 1 s, no spin) from two initial orientations of the ball, one whose
+//    contact trace on the ball runs through chart 0's pole, one that stays within 45 degrees of its
+//    equator: no step is clamped or singular, the first switches charts, and both are equally
+//    accurate, at second order;
+//  - long random paths on a plane and on a fixed sphere: piecewise-constant rolling velocities,
+//    random directions, for 20 s: many switches on both surfaces, no clamped step, the error bounded;
+//  - one contact state written in either chart gives the same wrench and contact point.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "plugin/geometry/se3.h"
+#include "plugin/mujoco/contact_state.h"
+#include "plugin/surfaces/surfaces.h"
+#include "tests/plugin/plugin_test_util.h"
+#include "tests/plugin/rolling_test_util.h"
+
+namespace biomorph {
+namespace {
+
+constexpr double kPi = 3.141592653589793238462643383279502884;
+namespace cs = contact_state;
+
+Mat3 Rz(double a) { return ExpSO3(Vec3(0, 0, a)); }
+
+// The ball (radius R, its frame at its centre) rolling on the floor z = 0 with its centre on the
+// circle of radius rho about the origin, Omega rad/s, without spin: w(t) = z x v_c(t) / R =
+// Rz(Omega t) w0 with w0 = (-V / R, 0, 0), V = rho Omega; the orientation solves R' = w^ R:
+// R(t) = Rz(Omega t) Exp(t (w0 - Omega z)) R0 (in the frame turning with the centre the angular
+// velocity is the constant w0 - Omega z).
+RigidTransform LoopPose(double R, double rho, double omega, const Mat3& R0, double t) {
+  const Vec3 w0(-rho * omega / R, 0.0, 0.0);
+  RigidTransform X = RigidTransform::Identity();
+  X.linear() = Rz(omega * t) * ExpSO3(t * (w0 - Vec3(0, 0, omega))) * R0;
+  X.translation() = Vec3(rho * std::cos(omega * t), rho * std::sin(omega * t), R);
+  return X;
+}
+
+struct LoopRun {
+  test::AnchorError error;
+  int switches = 0;    // changes of the ball's chart
+  bool clean = true;   // every evaluation's status kOk
+};
+
+// One loop (1 s) at n steps from orientation R0; the contact starts on the ball at R0^T (-z) R.
+LoopRun RunLoop(const Mat3& R0, int n) {
+  const double R = 0.02, rho = 0.02, omega = 2.0 * kPi;
+  const std::vector<double> inf = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  const std::string path = test::WriteModel(
+      "atlas_loop.xml", test::DrivenContactXml("sphere", {R}, "plane", inf, RigidTransform::Identity(),
+                                               LoopPose(R, rho, omega, R0, 0.0), nullptr));
+  ModelPtr model = LoadModel(path);
+  mjModel* m = model.get();
+  m->opt.timestep = 1.0 / n;
+  const Plant plant(m);
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
+  LoopRun run;
+  mj_forward(m, d);
+  int chart = plant.contact(d, 0).chart(0);
+  for (int i = 0; i < n; ++i) {
+    test::DriveTo(m, d, LoopPose(R, rho, omega, R0, (i + 1) * m->opt.timestep));
+    mj_step(m, d);
+    const ContactView c = plant.contact(d, 0);
+    if (c.status() != ContactStatus::kOk) run.clean = false;
+    if (c.chart(0) != chart) ++run.switches;
+    chart = c.chart(0);
+  }
+  mj_forward(m, d);
+  const ContactView c = plant.contact(d, 0);
+  if (c.status() != ContactStatus::kOk) run.clean = false;
+  if (c.chart(0) != chart) ++run.switches;
+  const RigidTransform X = LoopPose(R, rho, omega, R0, 1.0);
+  const Vec3 bottom_W(X.translation().x(), X.translation().y(), 0.0);
+  run.error = test::AnchorErrorOf(c, X.linear(), Mat3::Identity(), X.inverse() * bottom_W, bottom_W);
+  return run;
+}
+
+TEST(Atlas, ABallRolledOverAPoleIsAsAccurateAsOnTheEquator) {
+  // R0^T maps the world axes to the ball's: the contact starts at x_S on chart 0's equator, and the
+  // trace (a 45 degree circle about R0^T (w0 - Omega z)) passes through the pole z_S ...
+  Mat3 over_pole;
+  over_pole << 0, 0, -1, 0, -1, 0, -1, 0, 0;
+  // ... or through y_S, never beyond 45 degrees of latitude.
+  Mat3 equator;
+  equator << 0, 0, -1, -1, 0, 0, 0, 1, 0;
+  const std::vector<int> steps = {128, 256, 512};
+  std::vector<LoopRun> pole, flat;
+  for (int n : steps) {
+    pole.push_back(RunLoop(over_pole.transpose(), n));
+    flat.push_back(RunLoop(equator.transpose(), n));
+    std::printf("n=%d  over the pole: drift %.3e m twist %.3e rad (%d switches)  equator: drift %.3e m twist %.3e rad "
+                "(%d switches)\n",
+                n, pole.back().error.drift, pole.back().error.twist, pole.back().switches, flat.back().error.drift,
+                flat.back().error.twist, flat.back().switches);
+  }
+  for (size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_TRUE(pole[i].clean) << "n=" << steps[i];
+    EXPECT_TRUE(flat[i].clean) << "n=" << steps[i];
+    EXPECT_GE(pole[i].switches, 2) << "n=" << steps[i];  // into chart 1 near the pole, and back
+    EXPECT_EQ(flat[i].switches, 0) << "n=" << steps[i];
+    // The accuracy of the equator's: measured 1.69-1.78x the equator loop's error, which stays in
+    // one chart all along; with a switching threshold high enough that the equator loop switches
+    // too (regularity 0.95) both errors agree within 10%, so that factor is the two charts' own
+    // error pattern along the path, not the crossing. Bound: 2.5x.
+    EXPECT_LT(pole[i].error.drift, 2.5 * flat[i].error.drift) << "n=" << steps[i];
+    EXPECT_LT(pole[i].error.twist, 2.5 * flat[i].error.twist) << "n=" << steps[i];
+  }
+  for (size_t i = 0; i + 1 < steps.size(); ++i) {
+    EXPECT_GT(std::log2(pole[i].error.drift / pole[i + 1].error.drift), 1.8) << "n=" << steps[i];
+    EXPECT_GT(std::log2(pole[i].error.twist / pole[i + 1].error.twist), 1.8) << "n=" << steps[i];
+  }
+}
+
+// A ball of radius R_f rolling without spin on a fixed surface o (the floor z = 0, or a sphere of
+// radius R_o at the origin), with a rolling velocity w constant over each segment of 1/64 s and
+// tangent to o at the segment's start: its centre c then moves exactly by the rotation
+// Exp(h w R_f / (R_o + R_f)) about the origin (on the floor: by h R_f w x z), its orientation by
+// Exp(h w). Segments: |w| uniform in [2, 12] rad/s, its direction turned from the last one's by
+// a random kick (0.3 per axis, then put back into the tangent plane): long curved rolls that cross
+// the charts' caps again and again.
+struct RandomPath {
+  std::vector<RigidTransform> X_W_F;  // at the segment ends (segments + 1)
+};
+
+RandomPath MakeRandomPath(double R_f, double R_o, int segments, unsigned seed) {
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> speed(2.0, 12.0);
+  std::normal_distribution<double> kick(0.0, 0.3);
+  const double h = 1.0 / 64.0;
+  const bool floor = !std::isfinite(R_o);
+  RandomPath path;
+  RigidTransform X = RigidTransform::Identity();
+  X.translation() = floor ? Vec3(0, 0, R_f) : Vec3(0, 0, R_o + R_f);
+  path.X_W_F.push_back(X);
+  Vec3 direction(1, 0, 0);
+  for (int i = 0; i < segments; ++i) {
+    const Vec3 n = floor ? Vec3(0, 0, 1) : Vec3(X.translation().normalized());
+    direction += Vec3(kick(random), kick(random), kick(random));
+    direction -= direction.dot(n) * n;
+    direction.normalize();
+    const Vec3 w = speed(random) * direction;
+    if (floor) {
+      X.translation() += h * R_f * w.cross(n);
+    } else {
+      X.translation() = ExpSO3(h * R_f / (R_o + R_f) * w) * X.translation();
+    }
+    X.linear() = ExpSO3(h * w) * X.linear();
+    path.X_W_F.push_back(X);
+  }
+  return path;
+}
+
+struct RandomRun {
+  test::AnchorError error;
+  int switches_f = 0, switches_o = 0;
+  bool clean = true;
+};
+
+RandomRun RunRandomPath(const RandomPath& path, double R_f, double R_o, int substeps) {
+  const bool floor = !std::isfinite(R_o);
+  const std::vector<double> inf = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  const std::string file = test::WriteModel(
+      "atlas_random.xml", test::DrivenContactXml("sphere", {R_f}, floor ? "plane" : "sphere",
+                                                 floor ? inf : std::vector<double>{R_o}, RigidTransform::Identity(),
+                                                 path.X_W_F.front(), nullptr));
+  ModelPtr model = LoadModel(file);
+  mjModel* m = model.get();
+  m->opt.timestep = 1.0 / (64.0 * substeps);
+  const Plant plant(m);
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
+  mj_forward(m, d);
+  RandomRun run;
+  int chart[2] = {plant.contact(d, 0).chart(0), plant.contact(d, 0).chart(1)};
+  for (size_t i = 1; i < path.X_W_F.size(); ++i) {
+    // Within a segment the motion is one screw: the substeps sample it exactly.
+    const RigidTransform& X0 = path.X_W_F[i - 1];
+    const Vec6 xi = LogSE3(X0.inverse() * path.X_W_F[i]);
+    for (int k = 1; k <= substeps; ++k) {
+      test::DriveTo(m, d, X0 * ExpSE3((static_cast<double>(k) / substeps) * xi));
+      mj_step(m, d);
+      const ContactView c = plant.contact(d, 0);
+      if (c.status() != ContactStatus::kOk) run.clean = false;
+      run.switches_f += c.chart(0) != chart[0];
+      run.switches_o += c.chart(1) != chart[1];
+      chart[0] = c.chart(0);
+      chart[1] = c.chart(1);
+    }
+  }
+  mj_forward(m, d);
+  const ContactView c = plant.contact(d, 0);
+  if (c.status() != ContactStatus::kOk) run.clean = false;
+  const RigidTransform& X = path.X_W_F.back();
+  const Vec3 n = floor ? Vec3(0, 0, 1) : Vec3(X.translation().normalized());
+  const Vec3 contact_W = X.translation() - R_f * n;
+  run.error = test::AnchorErrorOf(c, X.linear(), Mat3::Identity(), X.inverse() * contact_W, contact_W);
+  return run;
+}
+
+struct RandomCase {
+  const char* name;
+  double R_o;
+  double max_drift, max_twist;  // at 4 substeps: measured, 1.5x headroom
+};
+
+TEST(Atlas, LongRandomPathsSwitchChartsWithoutAClampedStep) {
+  const double R_f = 0.02;
+  const int segments = 20 * 64;  // 20 s
+  // Measured at 4 substeps (dt = 1/256 s): floor 1.07e-4 m / 4.7e-4 rad with 42 switches; on the
+  // sphere 3.4e-6 m / 3.2e-4 rad with 26 switches of the ball and 8 of the fixed sphere.
+  const std::vector<RandomCase> cases = {{"floor", std::numeric_limits<double>::infinity(), 1.6e-4, 7.1e-4},
+                                         {"sphere", 0.05, 5.0e-6, 4.8e-4}};
+  for (const RandomCase& rc : cases) {
+    const RandomPath path = MakeRandomPath(R_f, rc.R_o, segments, 7);
+    std::vector<RandomRun> runs;
+    for (int substeps : {1, 2, 4}) {
+      runs.push_back(RunRandomPath(path, R_f, rc.R_o, substeps));
+      const RandomRun& r = runs.back();
+      std::printf("%s, %d substeps: drift %.3e m twist %.3e rad, switches f %d o %d\n", rc.name, substeps,
+                  r.error.drift, r.error.twist, r.switches_f, r.switches_o);
+      EXPECT_TRUE(r.clean) << rc.name << " " << substeps;
+      EXPECT_GT(r.switches_f, 20) << rc.name << " " << substeps;
+      if (std::isfinite(rc.R_o)) {
+        EXPECT_GT(r.switches_o, 5) << rc.name << " " << substeps;
+      }
+    }
+    EXPECT_LT(runs.back().error.drift, rc.max_drift) << rc.name;
+    EXPECT_LT(runs.back().error.twist, rc.max_twist) << rc.name;
+    // Second order in the step (the path is the same at every step: exact screws per segment).
+    EXPECT_GT(std::log2(runs[1].error.drift / runs[2].error.drift), 1.8) << rc.name;
+    EXPECT_GT(std::log2(runs[1].error.twist / runs[2].error.twist), 1.8) << rc.name;
+  }
+}
+
+// One physical contact state written in chart 0 and in chart 1 of the ball (the coordinates
+// converted here from the frames: alpha_1 = Project of the chart-0 point, psi_1 from
+// R_Cf1^T R_Cf0 R_psi0) evaluates to the same contact point, world wrench, world deflection,
+// energy and generalized forces, to round-off; only C's tangent axes turn about the same normal.
+TEST(Atlas, AContactStateInEitherChartGivesTheSameWrench) {
+  const double R = 0.02, rho = 0.02, omega = 2.0 * kPi;
+  Mat3 over_pole;
+  over_pole << 0, 0, -1, 0, -1, 0, -1, 0, 0;
+  const Mat3 R0 = over_pole.transpose();
+  const std::vector<double> inf = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  // Stiffer springs than the driven scenes, so that the wrench is not tiny.
+  std::string xml = test::DrivenContactXml("sphere", {R}, "plane", inf, RigidTransform::Identity(),
+                                           LoopPose(R, rho, omega, R0, 0.0), nullptr);
+  xml = test::Substitute(xml, "value=\"10,0.01\"", "value=\"1e4,0.1\"");
+  ModelPtr model = LoadModel(test::WriteModel("atlas_state.xml", xml));
+  mjModel* m = model.get();
+  m->opt.timestep = 1.0 / 256;
+  const Plant plant(m);
+  DataPtr data = MakeData(m);
+  mjData* d = data.get();
+  mj_forward(m, d);
+  const Surface& chart0 = *plant.contact(d, 0).constants->charts[0][0];
+  const Surface& chart1 = *plant.contact(d, 0).constants->charts[0][1];
+  // Roll (with a deliberately coarse step, so that the springs are deflected) until the ball's
+  // contact point is in chart 0 and between 20 and 40 degrees of latitude in both charts.
+  bool found = false;
+  for (int i = 0; i < 256 && !found; ++i) {
+    test::DriveTo(m, d, LoopPose(R, rho, omega, R0, (i + 1) * m->opt.timestep));
+    mj_step(m, d);
+    mj_forward(m, d);
+    const ContactView c = plant.contact(d, 0);
+    if (c.chart(0) != 0) continue;
+    const Vec3 p = chart0.Point(c.coordinates().alpha_f);
+    const double r0 = chart0.Regularity(c.coordinates().alpha_f);
+    const double r1 = chart1.Regularity(chart1.Project(p, Vec2::Zero()));
+    found = std::min(r0, r1) > std::cos(40.0 * kPi / 180.0) && std::max(r0, r1) < std::cos(20.0 * kPi / 180.0);
+  }
+  ASSERT_TRUE(found);
+  DataPtr other(mj_copyData(nullptr, m, d));
+  mjtNum* s = other->plugin_state + m->plugin_stateadr[plant.contact_instance(0)];
+  const ContactCoordinates eta = plant.contact(d, 0).coordinates();
+  const Vec2 alpha1 = chart1.Project(chart0.Point(eta.alpha_f), Vec2::Zero());
+  const double psi1 = PsiFromRotation(chart1.Geometry(alpha1).gauss_frame.transpose() *
+                                      chart0.Geometry(eta.alpha_f).gauss_frame * PsiRotation(eta.psi));
+  s[cs::kEta + 0] = alpha1.x();
+  s[cs::kEta + 1] = alpha1.y();
+  s[cs::kEta + 4] = psi1;
+  s[cs::kChart + 0] = 1;
+  mj_forward(m, d);
+  mj_forward(m, other.get());
+  const ContactView a = plant.contact(d, 0), b = plant.contact(other.get(), 0);
+  ASSERT_EQ(a.chart(0), 0);
+  ASSERT_EQ(b.chart(0), 1);
+  ASSERT_EQ(a.status(), ContactStatus::kOk);
+  ASSERT_EQ(b.status(), ContactStatus::kOk);
+  const double force = a.force().head<3>().norm(), moment = a.force().tail<3>().norm();
+  ASSERT_GT(force, 1e-3);  // a loaded spring
+  std::printf("force %.3e N, moment %.3e N m, C's axes turned by %.3f rad\n", force, moment,
+              std::acos(std::clamp(a.rotation().col(0).dot(b.rotation().col(0)), -1.0, 1.0)));
+  EXPECT_LT((a.rotation().col(2) - b.rotation().col(2)).norm(), 1e-14);  // the same normal
+  EXPECT_GT((a.rotation().col(0) - b.rotation().col(0)).norm(), 0.1);   // other tangent axes
+  EXPECT_LT((a.origin() - b.origin()).norm(), 1e-15);
+  // Round-off: the anchors' points agree to ~1e-17 m (positions of 0.02 m), so the force to
+  // mu_t times that (1e-13 N: bound 1e-11 N; the force is 2.6e-3 N).
+  const double point_round_off = 1e-15, force_round_off = 1e4 * point_round_off;
+  EXPECT_LT((a.rotation() * a.force().head<3>() - b.rotation() * b.force().head<3>()).norm(), force_round_off);
+  EXPECT_LT((a.rotation() * a.force().tail<3>() - b.rotation() * b.force().tail<3>()).norm(), force_round_off * R);
+  EXPECT_LT((a.rotation() * a.deflection().head<3>() - b.rotation() * b.deflection().head<3>()).norm(), point_round_off);
+  EXPECT_LT((a.rotation() * a.deflection().tail<3>() - b.rotation() * b.deflection().tail<3>()).norm(), 1e-13);
+  EXPECT_NEAR(a.energy(), b.energy(), force * point_round_off);
+  for (int i = 0; i < m->nv; ++i) EXPECT_NEAR(d->qfrc_passive[i], other->qfrc_passive[i], force_round_off) << i;
+}
+
+}  // namespace
+}  // namespace biomorph
