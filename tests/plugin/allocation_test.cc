@@ -1,7 +1,7 @@
 // No heap allocation per step: this executable counts every malloc / calloc / realloc of the
 // process (tests/malloc_counter.h) while it steps models with the plugins, under Euler and RK4,
 // with every contact option (hinge, rolling, point, unilateral and open, slip, passive_rolling, a body on
-// a joint) and motor-driven tendons, and reads the outputs through the plant's views.
+// a joint, a chart switch of the atlas) and motor-driven tendons, and reads the outputs through the plant's views.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -17,8 +17,9 @@ namespace {
 #ifndef BIOMORPH_NO_MALLOC_HOOK
 
 // Allocations while stepping `path` 500 times after a first step (toss: an upward velocity given
-// to the last free body after it, to open a unilateral contact).
-long CountAllocationsWhileStepping(const std::string& path, int integrator, double toss = 0.0) {
+// to the last free body after it, to open a unilateral contact; roll: sphere_plane.xml's ball set
+// rolling at that rate about the world x axis, across its chart's poles: the atlas switches).
+long CountAllocationsWhileStepping(const std::string& path, int integrator, double toss = 0.0, double roll = 0.0) {
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   m->opt.integrator = integrator;
@@ -26,6 +27,8 @@ long CountAllocationsWhileStepping(const std::string& path, int integrator, doub
   DataPtr d = MakeData(m);
   mj_step(m, d.get());  // the first evaluation seats the anchors
   d->qvel[m->nv - 4] += toss;
+  d->qvel[1] -= 0.02 * roll;
+  d->qvel[3] += roll;
   double sink = 0.0;
   g_allocations = 0;
   g_counting = true;
@@ -45,6 +48,7 @@ struct AllocationCase {
   const char* sentence;
   std::string path;
   double toss = 0.0;
+  double roll = 0.0;
 };
 
 std::string BouncingBall(const std::string& file, const std::string& configs) {
@@ -73,6 +77,7 @@ std::vector<AllocationCase> Cases() {
                         test::Substitute(test::Substitute(test::ReadFile(test::ModelPath("sphere_plane.xml")),
                                                           "value=\"1e4,0.1\"/>", "value=\"1e4,0\"/><config key=\"type\" value=\"point\"/>"),
                                          "value=\"2,2e-4\"", "value=\"2,0\""))},
+      {"ABallRollingOverItsChartsPoles", test::ModelPath("sphere_plane.xml"), 0.0, 40.0},
       {"PassiveRollingOnTheHinge",
        test::WithKeyOnEveryContact("rolling_hinge.xml", "passive_rolling", "true", "alloc_passive_hinge.xml", &edited)},
   };
@@ -81,13 +86,13 @@ std::vector<AllocationCase> Cases() {
 
 TEST(PluginAllocation, NoAllocationWhileSteppingWithEuler) {
   for (const AllocationCase& c : Cases()) {
-    EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_EULER, c.toss), 0) << c.sentence;
+    EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_EULER, c.toss, c.roll), 0) << c.sentence;
   }
 }
 
 TEST(PluginAllocation, NoAllocationWhileSteppingWithRk4) {
   for (const AllocationCase& c : Cases()) {
-    EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_RK4, c.toss), 0) << c.sentence;
+    EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_RK4, c.toss, c.roll), 0) << c.sentence;
   }
 }
 
@@ -111,6 +116,21 @@ TEST(PluginAllocation, TheOptionCasesReachTheirOptions) {
   }
   EXPECT_TRUE(slipped);
   EXPECT_TRUE(separated);
+  // The rolling ball's contact point changes charts.
+  ModelPtr ball = LoadModel(test::ModelPath("sphere_plane.xml"));
+  const Plant ball_plant(ball.get());
+  DataPtr e = MakeData(ball.get());
+  mj_step(ball.get(), e.get());
+  e->qvel[1] -= 0.02 * 40.0;
+  e->qvel[3] += 40.0;
+  int switches = 0;
+  for (int i = 0, chart = ball_plant.contact(e.get(), 0).chart(1); i < 500; ++i) {
+    mj_step(ball.get(), e.get());
+    switches += ball_plant.contact(e.get(), 0).chart(1) != chart;
+    chart = ball_plant.contact(e.get(), 0).chart(1);
+    EXPECT_EQ(ball_plant.contact(e.get(), 0).status(), ContactStatus::kOk);
+  }
+  EXPECT_GE(switches, 1);
 }
 
 // The counter itself sees allocations (so a zero above means something), also MuJoCo's and the
