@@ -3,26 +3,45 @@
 // mj_fwdVelocity, after mj_comVel and mj_tendon), integrates the contact coordinates, evaluates the
 // spring and adds its wrenches to d->qfrc_passive. No heap allocation, no exception, in Compute.
 //
-// Integration of eta (thesis eq. 2.7) against MuJoCo's clock: the state stamps the simulated time
-// of the last integration. An evaluation with d->time > stamp advances eta by
-// (d->time - stamp) * eta', re-stamps and then evaluates; one at the stamped time (RK4 stages at
-// the same time, a plain mj_forward) only evaluates; one with d->time < stamp (the clock was
-// rewound) re-stamps without integrating. So eta is integrated once per unit of simulated time
-// whatever the integrator (Euler: one evaluation per step; RK4: four, at the stage times).
-// eta' for the advance is Montana's rate at the previous coordinates (their frames carried by the
-// bodies to the current pose) and the CURRENT body velocities: the semi-implicit Euler update that
-// matches MuJoCo's own (qpos += h * qvel_new). With Euler the anchors then move by exactly the
-// motion MuJoCo integrates, and stay on the true contact point. A rate from the previous
-// evaluation (previous velocities) would leave both anchors R h w behind the contact point of a
-// rolling body: the normal force then acts with that lever arm, a torque that feeds the roll
-// (tests/plugin/sphere_rolling_test.cc checks the anchors sit exactly at the lowest point).
-// The eta' in the outputs is the rate at the current coordinates and state.
+// Integration of eta (thesis eq. 2.7), driven by the pose change. The state keeps, with eta, the
+// relative pose X_So_Sf of the two surface frames that eta belongs to (contact_state.h). An
+// evaluation takes the displacement from that pose to the present one, X_prev^-1 X_now, as one
+// screw xi = Log(X_prev^-1 X_now) (the constant body twist of S_f relative to S_o over the step)
+// and carries eta along it by Montana's equations, integrated to second order by the explicit
+// midpoint rule (AdvanceAlongScrew, kinematics/contact_kinematics.h: the twist at each stage is
+// xi carried to the stage's Gauss frame of f). So the anchors follow the motion MuJoCo actually
+// integrated, whatever the integrator and whatever else changed qpos, and a rolling loop is
+// followed to O(h^2) (tests/plugin/rolling_order_test.cc: order 2.00 under Euler, implicitfast,
+// implicit and RK4). The step's duration does not enter; neither does the clock.
+//   Commit. MuJoCo ends every integrator's step with mj_advance, which calls the plugin's advance
+// callback (register.cc) after qpos, qvel and time are updated: it marks the step completed in the
+// state. The next evaluation (the next mj_step's forward, or an mj_forward, mj_step1) commits: it
+// carries eta to its pose, rolls away the misalignment the last commit left (below) and keeps the
+// new eta, pose and charts in the state. Every other evaluation (RK4's three stages, a repeated
+// mj_forward, mj_forward after a qpos set by hand, mj_inverse) evaluates at eta carried from the
+// committed pose to its own, without the misalignment correction, and keeps nothing: the same pose
+// gives the same result, and RK4's stages see anchors that followed their poses. A restored state
+// (mj_setState, mj_copyData) carries the pose and the mark with it.
+//   Drift correction: the deflection's unconstrained rotations (the normals' misalignment; a point
+// contact's spin) have no spring to hold them, so the integration error would accumulate there and
+// move the anchors off the true contact point; a commit rolls (spins) the misalignment left by the
+// last commit away within its step, as the extra relative rotation -phi of L_f relative to L_o.
+//   Atlas: after the advance, a contact point beyond 50 degrees of latitude of its chart (the
+// sphere's; surfaces/surface.h, Regularity < cos 50 deg) moves to the most regular chart of its
+// surface's atlas: the same point (its coordinates in the other chart) and psi turned by the
+// angle between the two charts' Gauss x axes (ChangeChart), so the spring's deflection and wrench
+// are unchanged in the world; C_f's tangent axes (the output frame) turn about the same normal
+// when surface 1 switches. No user choice of frame keeps a sphere's contact off its poles.
+//   With passive_rolling the advance's work on the spring is removed after it (RemoveRollingWork).
+// An open unilateral contact re-seats its anchors at the nearest points instead of rolling them.
+// The eta' in the outputs is Montana's rate at the evaluated coordinates and state.
 //
 // Seating. After a reset (mj_resetData, mj_resetDataKeyframe, a fresh mjData) the state holds the
 // initial coordinates eta0 and is unseated; the first evaluation then seats the anchors at the
 // contact point of its pose (the same search as at the initial pose, keeping any configured alpha1,
-// alpha2, psi), so a keyframe or a qpos set by hand starts with relaxed springs. At qpos0 that gives
-// eta0 again. When the pose has no closed contact within the tolerance, eta0 is kept and the status
+// alpha2, psi), so a keyframe or a qpos set by hand starts with relaxed springs; a point found near
+// a singular point of chart 0 moves to its atlas's best chart (and is refined there). At qpos0 that
+// gives eta0 again. The seating evaluation commits, like one after a completed step. When the pose has no closed contact within the tolerance, eta0 is kept and the status
 // says so (kNotSeated). ReseatContacts (plant.h) unseats every contact of an mjData.
 #pragma once
 

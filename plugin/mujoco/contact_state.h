@@ -1,6 +1,7 @@
 // What a biomorph.contact instance keeps per mjData, in two places:
-//  - its state, in d->plugin_state at m->plugin_stateadr[instance] (kStateSize numbers): what the
-//    next evaluation depends on besides MuJoCo's own state. MuJoCo saves and restores it with
+//  - its state, in d->plugin_state at m->plugin_stateadr[instance] (kSize numbers): what the
+//    next evaluation depends on besides MuJoCo's own state. Only the evaluation that commits (the
+//    first after a completed step, or a seating one: contact_plugin.h) writes it. MuJoCo saves and restores it with
 //    mjSTATE_PLUGIN (part of mjSTATE_FULLPHYSICS: mj_getState / mj_setState, rollouts, finite
 //    differences), copies it in mj_copyData and resets it in mj_resetData (to the initial
 //    coordinates, unseated);

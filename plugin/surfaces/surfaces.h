@@ -2,7 +2,8 @@
 //   Plane(half_u, half_v)   c = (u, v, 0); n = +z; domain |u| <= half_u, |v| <= half_v
 //                           (infinite halves allowed).                         plane.h
 //   Sphere(R)               c = R (cos v cos u, cos v sin u, sin v): u longitude (periodic),
-//                           v latitude in (-pi/2, pi/2); poles are chart singularities. sphere.h
+//                           v latitude in (-pi/2, pi/2); poles are chart singularities,
+//                           covered by the atlas's second chart (poles on x).  sphere.h
 //   Cylinder(R, half_len)   c = (R cos u, R sin u, v), axis z; u periodic, |v| <= half_len.
 //                                                                              cylinder.h
 //   Ellipsoid(a, c)         spheroid (the orthogonal latitude chart needs an axis of revolution):

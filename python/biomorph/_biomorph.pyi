@@ -46,6 +46,7 @@ class Plant:
     def contact_forces(self, data: mujoco.MjData) -> npt.NDArray[np.float64]: ...       # (nc, 6), contact frame
     def contact_deflections(self, data: mujoco.MjData) -> npt.NDArray[np.float64]: ...  # (nc, 6), contact frame
     def contact_coordinates(self, data: mujoco.MjData) -> npt.NDArray[np.float64]: ...  # (nc, 5) eta
+    def contact_charts(self, data: mujoco.MjData) -> npt.NDArray[np.int32]: ...  # (nc, 2) atlas chart of alpha1, alpha2
     def contact_origins(self, data: mujoco.MjData) -> npt.NDArray[np.float64]: ...      # (nc, 3), world, m
     def contact_rotations(self, data: mujoco.MjData) -> npt.NDArray[np.float64]: ...    # (nc, 3, 3) R_WC
     def separated(self, data: mujoco.MjData) -> npt.NDArray[np.bool_]: ...
@@ -128,3 +129,6 @@ class Surface:
     def torsion(self, alpha: Sequence[float]) -> npt.NDArray[np.float64]: ...    # (2,) T, eq. 1.39
     def project(self, p_S: Sequence[float], alpha_guess: Sequence[float]) -> npt.NDArray[np.float64]: ...
     def domain(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool]: ...
+    def regularity(self, alpha: Sequence[float]) -> float: ...  # [0, 1], 0 at a singular point
+    @property
+    def alternative_charts(self) -> list[Surface]: ...  # the atlas beyond this chart

@@ -166,7 +166,21 @@ body (O), geom1's body (F) receives the opposite.
            },
            py::arg("data"),
            "(num_contacts, 5): the anchors' contact coordinates eta = (alpha_f (2), alpha_o (2), psi (rad)) in "
-           "each surface's chart (units of the chart: m or rad)")
+           "the charts contact_charts names (units of the chart: m or rad)")
+      .def("contact_charts",
+           [](const PyPlant& p, const py::handle& d) {
+             const mjData* data = p.data(d);
+             const int n = p.plant.num_contacts();
+             py::array_t<int> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(2)});
+             auto rows = out.mutable_unchecked<2>();
+             for (int k = 0; k < n; ++k) {
+               for (int side = 0; side < 2; ++side) rows(k, side) = p.plant.contact(data, k).chart(side);
+             }
+             return out;
+           },
+           py::arg("data"),
+           "(num_contacts, 2) int: the chart of each surface's atlas (0: the surface's own, Surface.alternative_charts "
+           "numbered from 1) that contact_coordinates' alpha1 and alpha2 are in")
       .def("contact_origins",
            [](const PyPlant& p, const py::handle& d) {
              const mjData* data = p.data(d);

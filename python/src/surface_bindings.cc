@@ -79,6 +79,21 @@ is in the surface frame S.
             return py::make_tuple(Vec2(d.lower), Vec2(d.upper), d.u_periodic);
           },
           "(lower (2,), upper (2,), u_periodic): the chart's regular rectangle")
+      .def(
+          "regularity", [](const Surface& s, const Vec2& alpha) { return s.Regularity(alpha); }, py::arg("alpha"),
+          "how far alpha is from the chart's singular points, in [0, 1]: cos(latitude) on a sphere, 1 for a chart "
+          "regular everywhere")
+      .def_property_readonly(
+          "alternative_charts",
+          [](const Surface& s) {
+            std::vector<std::shared_ptr<Surface>> charts;
+            for (const std::shared_ptr<const Surface>& chart : s.AlternativeCharts()) {
+              charts.push_back(std::const_pointer_cast<Surface>(chart));
+            }
+            return charts;
+          },
+          "the atlas: further charts of the same surface in the same frame S, regular where this one is not (the "
+          "plugin moves a contact point there near a singular point); [] for plane, cylinder, saddle, ellipsoid")
       .def("__repr__", [](const Surface& s) { return "Surface('" + s.Kind() + "')"; });
 }
 

@@ -87,3 +87,32 @@ def test_a_copy_of_the_data_continues_like_the_original(hand_path):
     assert np.array_equal(data.qpos, twin.qpos)
     assert np.array_equal(plant.contact_coordinates(data), plant.contact_coordinates(twin))
     assert np.array_equal(plant.contact_forces(data), plant.contact_forces(twin))
+
+
+def test_contact_charts_name_the_chart_of_the_coordinates(hand_path):
+    """A ball rolled across its chart's poles (sphere_plane.xml, rolling about the world x axis)
+    changes charts; the coordinates stay the ball's lowest point in the chart contact_charts names."""
+    model = biomorph.load_model(hand_path.parent / "sphere_plane.xml")
+    data = mujoco.MjData(model)
+    plant = biomorph.Plant(model)
+    mujoco.mj_step(model, data)
+    data.qvel[1] -= 0.02 * 40.0
+    data.qvel[3] += 40.0
+    (ball,) = biomorph.Surface("sphere", [0.02]).alternative_charts
+    seen = set()
+    for _ in range(500):
+        mujoco.mj_step(model, data)
+        seen.add(int(plant.contact_charts(data)[0, 1]))
+    mujoco.mj_forward(model, data)
+    assert plant.contact_charts(data)[0, 0] == 0  # the floor has one chart
+    assert seen == {0, 1}
+    chart = plant.contact_charts(data)[0, 1]
+    surface = biomorph.Surface("sphere", [0.02]) if chart == 0 else ball
+    alpha_o = plant.contact_coordinates(data)[0, 2:4]
+    # The anchor on the ball (surface frame = the geom's turned by quat2) is at the floor.
+    geom = model.geom("ball").id
+    q2 = np.array([0.5, -0.5, -0.5, -0.5])
+    R_GS = np.empty(9)
+    mujoco.mju_quat2Mat(R_GS, q2)
+    p_W = data.geom_xpos[geom] + data.geom_xmat[geom].reshape(3, 3) @ R_GS.reshape(3, 3) @ surface.point(alpha_o)
+    assert abs(p_W[2]) < 1e-4  # within the spring's deflection of the floor

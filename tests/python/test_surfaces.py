@@ -139,3 +139,19 @@ def test_a_bad_surface_is_a_clear_error(kind, params, words):
     with pytest.raises(SurfaceError, match=words):
         Surface(kind, params)
     assert issubclass(SurfaceError, ValueError)
+
+
+def test_the_sphere_has_a_second_chart_with_its_poles_on_the_first_ones_equator():
+    """The atlas the plugin switches to near a pole: the same sphere, poles on S's x axis."""
+    sphere = Surface("sphere", [R])
+    (other,) = sphere.alternative_charts
+    assert other.kind == "sphere"
+    assert np.allclose(other.point((0.0, math.pi / 2)), (R, 0.0, 0.0), atol=1e-17)
+    # Chart 0's pole is on chart 1's equator: regular there.
+    alpha = other.project((0.0, 0.0, R), (0.0, 0.0))
+    assert np.allclose(other.point(alpha), (0.0, 0.0, R), atol=1e-17)
+    assert other.regularity(alpha) == pytest.approx(1.0, abs=1e-15)
+    assert sphere.regularity((0.3, 1.0)) == pytest.approx(math.cos(1.0), abs=1e-15)
+    for kind, params, _ in SURFACES.values():
+        if kind != "sphere":
+            assert Surface(kind, params).alternative_charts == []
