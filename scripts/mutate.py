@@ -39,7 +39,8 @@ SURFACES = ["surfaces_test"]
 KINEMATICS = ["kinematics_montana_test", "kinematics_rolling_invariant_test", "kinematics_relative_twist_test"]
 PLUGIN_UNIT = ["plugin_physics_test", "plugin_state_test", "plugin_config_test", "plugin_registration_test",
                "plugin_allocation_test", "models_hand3_test", "models_hand3_plugin_test"]
-PLUGIN_SCENARIO = ["plugin_scenario_test", "models_hand3_passive_test", "plugin_plain_mujoco_test"]
+PLUGIN_SCENARIO = ["plugin_scenario_test", "models_hand3_passive_test", "plugin_plain_mujoco_test",
+                   "plugin_rolling_order_test", "plugin_atlas_test"]
 CONTROL_UNIT = ["control_unit_test", "control_no_allocation_test", "dynamics_mujoco_test"]
 CONTROL_SCENARIO = ["control_hand_manipulation_test"]
 DISTRIBUTION = ["distribution_test", "distribution_no_allocation_test"]
@@ -85,6 +86,9 @@ MUTANTS = [
     mutant("K4", "kinematics", "plugin/kinematics/contact_kinematics.cc",
            "+ geometry_o.torsion.dot(speed_o);", "- geometry_o.torsion.dot(speed_o);",
            [KINEMATICS] + CORE_TIERS, "psi rate: sign of o's torsion term"),
+    mutant("K5", "kinematics", "plugin/kinematics/contact_kinematics.cc",
+           "advanced->alpha_f = eta.alpha_f + k2.alpha_f_dot;", "advanced->alpha_f = eta.alpha_f + k1.alpha_f_dot;",
+           [KINEMATICS] + CORE_TIERS, "the screw advance of alpha_f first order (k1 for the midpoint's k2)"),
     # Virtual springs (plugin/physics).
     mutant("P1", "springs", "plugin/physics/virtual_spring.cc",
            "Vec6 force = elastic - mask.cwiseProduct(damping.cwiseProduct(relative_velocity_Cf));",
@@ -126,11 +130,11 @@ MUTANTS = [
            "ApplyWrench(m, d, ci.access[0], -r.force_O_W, r.moment_O_W, point);",
            PLUGIN_TIERS, "the reaction moment on F not reversed"),
     mutant("A3", "plugin adapter", "plugin/mujoco/contact_plugin.cc",
-           "if (c.passive_rolling) RemoveRollingWork(ci, X_W_Sf, X_W_So, before, dt * twist.segment<2>(3).norm(), &eta);",
-           "if (c.passive_rolling) {\n"
-           "        const Eigen::VectorXd heap = Eigen::VectorXd::Constant(5, dt);\n"
-           "        RemoveRollingWork(ci, X_W_Sf, X_W_So, before, heap(4) * twist.segment<2>(3).norm(), &eta);\n"
-           "      }",
+           "RemoveRollingWork(charted, X_W_Sf, X_W_So, before, rolling_angle, &eta);",
+           "{\n"
+           "          const Eigen::VectorXd heap = Eigen::VectorXd::Constant(5, rolling_angle);\n"
+           "          RemoveRollingWork(charted, X_W_Sf, X_W_So, before, heap(4), &eta);\n"
+           "        }",
            PLUGIN_TIERS, "an Eigen::VectorXd allocated on the passive_rolling path"),
     mutant("A4", "plugin adapter", "plugin/mujoco/config.cc",
            'if (c.fmax < c.fmin) e.Fail("fmax", e.Raw("fmax"), "must not be below fmin");', "",
@@ -139,6 +143,9 @@ MUTANTS = [
            "relative_velocity.tail<3>() = R_Cf.transpose() * (motion_o.w - motion_f.w);",
            "relative_velocity.tail<3>() = R_Cf.transpose() * (motion_o.w + motion_f.w);",
            PLUGIN_TIERS, "spring damping on the sum of the angular velocities"),
+    mutant("A6", "plugin adapter", "plugin/mujoco/contact_plugin.cc",
+           "*psi = WrapAngle(*psi + best_change.theta);", "*psi = WrapAngle(*psi - best_change.theta);",
+           [SURFACES] + PLUGIN_TIERS, "a chart switch turns psi the wrong way"),
     # Force distribution (controller/distribution).
     mutant("D1", "distribution", "controller/distribution/force_distribution.cc",
            "fbar_p = fbar_hat + work_m2_;", "fbar_p = fbar_hat - work_m2_;",

@@ -267,6 +267,9 @@ void WritePose(const RigidTransform& X, mjtNum* s) {
   s[cs::kPose + 6] = q.z();
 }
 
+// Relative displacements below this (m for the translation, rad for the rotation) are round-off.
+constexpr double kStill = 1e-12;
+
 // One evaluation on the working copy s of the state (contact_plugin.h): the coordinates carried to
 // the present pose, the spring evaluated there and its wrench applied. commit: the evaluation
 // after a completed step, whose state is kept (it alone rolls the misalignment away).
@@ -281,6 +284,7 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
   const BodyMotion motion_f = MotionOf(m, d, c.side[0].body);
   const BodyMotion motion_o = MotionOf(m, d, c.side[1].body);
   ContactStatus status = ContactStatus::kOk;
+  bool moved = true;  // the pose to keep is the present one
 
   if (s[cs::kSeated] == 0.0) {
     // Seat the anchors at this pose's contact point (contact_plugin.h); nothing to integrate. The
@@ -331,6 +335,11 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     // step), along which Montana's equations are integrated to second order.
     const Charted charted = ChartsOf(ci, chart);
     Vec6 xi = LogSE3(ReadPose(s).inverse() * X_So_Sf);
+    // A pose within round-off of the committed one (a repeated mj_forward: MuJoCo renormalises
+    // the free joints' quaternions, and the stored quaternion has its own round-off) is that pose:
+    // no advance, and the committed pose stays, so that slower motions add up until they count.
+    moved = xi.head<3>().norm() > kStill || xi.tail<3>().norm() > kStill;
+    if (!moved) xi.setZero();
     const SurfaceGeometry gf = charted.f.Geometry(eta.alpha_f);
     if (commit) {
       // Drift correction: the unconstrained rotations of the deflection (the misalignment of the
@@ -366,7 +375,7 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     SwitchChart(ci, 0, &chart[0], &eta.alpha_f, &eta.psi);
     SwitchChart(ci, 1, &chart[1], &eta.alpha_o, &eta.psi);
   }
-  WritePose(X_So_Sf, s);
+  if (moved) WritePose(X_So_Sf, s);
   const Charted charted = ChartsOf(ci, chart);
 
   // The springs at the current coordinates (eqs. 2.13-2.22).
