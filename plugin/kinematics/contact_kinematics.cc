@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
-
 namespace biomorph {
 
 const char* ToString(ContactKinematicsStatus status) {
@@ -112,9 +110,11 @@ ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
   Mat2 K_rel = K_f + K_o_tilde;
   K_rel(0, 1) = K_rel(1, 0) = 0.5 * (K_rel(0, 1) + K_rel(1, 0));
 
-  // The symmetric 2x2 eigen-decomposition decides definiteness and gives the (pseudo-)inverse.
-  const Eigen::SelfAdjointEigenSolver<Mat2> eigen(K_rel);
-  const Vec2 lambda = eigen.eigenvalues();  // ascending
+  // The symmetric 2x2 eigen-decomposition (closed form) decides definiteness and gives the
+  // (pseudo-)inverse: lambda = m -+ r, m = (k00 + k11) / 2, r = hypot((k00 - k11) / 2, k01).
+  const double k00 = K_rel(0, 0), k01 = K_rel(0, 1), k11 = K_rel(1, 1);
+  const double mean = 0.5 * (k00 + k11), radius = std::hypot(0.5 * (k00 - k11), k01);
+  const Vec2 lambda(mean - radius, mean + radius);  // ascending
   const double threshold =
       std::max(options.curvature_tolerance, 1e-10 * lambda.cwiseAbs().maxCoeff());
   if (lambda(0) < -threshold) return ContactKinematicsStatus::kIndefiniteRelativeCurvature;
@@ -124,16 +124,20 @@ ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
     if (!(lambda(1) > threshold)) return ContactKinematicsStatus::kSingularRelativeCurvature;
     const double hinge_threshold =
         std::max(threshold, options.hinge_relative_tolerance * lambda(1));
-    for (int i = 0; i < 2; ++i) {
-      if (lambda(i) > hinge_threshold || i == 1) {
-        const Vec2 e = eigen.eigenvectors().col(i);
-        K_rel_inv += (e * e.transpose()) / lambda(i);
-      }
-    }
+    // The unit eigenvector of lambda(1): (K - lambda(0) I) has it as its column space; take the
+    // longer column (both vanish only for K = lambda I, where any direction is one).
+    const Vec2 c0(k00 - lambda(0), k01), c1(k01, k11 - lambda(0));
+    Vec2 e1 = c0.squaredNorm() >= c1.squaredNorm() ? c0 : c1;
+    const double length = e1.norm();
+    e1 = length > 0.0 ? Vec2(e1 / length) : Vec2(1.0, 0.0);
+    const Vec2 e0(-e1.y(), e1.x());
+    K_rel_inv = (e1 * e1.transpose()) / lambda(1);
+    if (lambda(0) > hinge_threshold) K_rel_inv += (e0 * e0.transpose()) / lambda(0);
   } else {
     if (!(lambda(0) > threshold)) return ContactKinematicsStatus::kSingularRelativeCurvature;
-    const Eigen::Matrix2d& V = eigen.eigenvectors();
-    K_rel_inv = V * lambda.cwiseInverse().asDiagonal() * V.transpose();
+    // K^-1 = adj(K) / det(K), det = lambda(0) lambda(1) (positive here).
+    K_rel_inv << k11, -k01, -k01, k00;
+    K_rel_inv /= lambda(0) * lambda(1);
   }
 
   const Vec3 v = relative_twist.head<3>();
@@ -201,39 +205,53 @@ Vec6 TwistAtContact(const SurfaceGeometry& geometry_f, const Vec6& xi_Sf) {
 }
 
 ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
+                                          const SurfaceGeometry& geometry_f, const SurfaceGeometry& geometry_o,
                                           const ContactCoordinates& eta, const Vec6& xi_Sf,
                                           const MontanaOptions& options, ContactCoordinates* advanced) {
   *advanced = eta;
-  if (!xi_Sf.allFinite()) return ContactKinematicsStatus::kNonFiniteInput;
-  // One evaluation of eta' = F(eta, Ad(X_Sf_Lf(alpha_f))^-1 xi_Sf); the geometry is evaluated here
-  // (not by the convenience overload) because the twist depends on f's Gauss frame.
-  auto rate = [&](const ContactCoordinates& at, ContactCoordinateRates* r) {
-    *r = ContactCoordinateRates{};
-    if (!at.alpha_f.allFinite() || !at.alpha_o.allFinite() || !std::isfinite(at.psi)) {
-      return ContactKinematicsStatus::kNonFiniteInput;
-    }
-    SurfaceGeometry gf, go;
-    try {
-      gf = surface_f.Geometry(at.alpha_f);
-      go = surface_o.Geometry(at.alpha_o);
-    } catch (const SurfaceError&) {
-      return ContactKinematicsStatus::kSingularChart;
-    }
-    return MontanaRates(gf, go, at.psi, TwistAtContact(gf, xi_Sf), options, r);
-  };
+  if (!xi_Sf.allFinite() || !eta.alpha_f.allFinite() || !eta.alpha_o.allFinite() || !std::isfinite(eta.psi)) {
+    return ContactKinematicsStatus::kNonFiniteInput;
+  }
+  // k1 = F(eta) at the given geometry; k2 = F(eta + k1 / 2), its geometry evaluated here (the
+  // twist depends on f's Gauss frame, so not through the convenience overload).
   ContactCoordinateRates k1, k2;
-  ContactKinematicsStatus status = rate(eta, &k1);
+  ContactKinematicsStatus status =
+      MontanaRates(geometry_f, geometry_o, eta.psi, TwistAtContact(geometry_f, xi_Sf), options, &k1);
   if (status != ContactKinematicsStatus::kOk) return status;
-  ContactCoordinates middle = eta;  // eta + k1 / 2
+  ContactCoordinates middle = eta;
   middle.alpha_f += 0.5 * k1.alpha_f_dot;
   middle.alpha_o += 0.5 * k1.alpha_o_dot;
   middle.psi += 0.5 * k1.psi_dot;
-  status = rate(middle, &k2);
+  SurfaceGeometry gf, go;
+  try {
+    gf = surface_f.Geometry(middle.alpha_f);
+    go = surface_o.Geometry(middle.alpha_o);
+  } catch (const SurfaceError&) {
+    return ContactKinematicsStatus::kSingularChart;
+  }
+  status = MontanaRates(gf, go, middle.psi, TwistAtContact(gf, xi_Sf), options, &k2);
   if (status != ContactKinematicsStatus::kOk) return status;
   advanced->alpha_f = eta.alpha_f + k2.alpha_f_dot;
   advanced->alpha_o = eta.alpha_o + k2.alpha_o_dot;
   advanced->psi = eta.psi + k2.psi_dot;
   return ContactKinematicsStatus::kOk;
+}
+
+ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
+                                          const ContactCoordinates& eta, const Vec6& xi_Sf,
+                                          const MontanaOptions& options, ContactCoordinates* advanced) {
+  *advanced = eta;
+  if (!eta.alpha_f.allFinite() || !eta.alpha_o.allFinite() || !std::isfinite(eta.psi)) {
+    return ContactKinematicsStatus::kNonFiniteInput;
+  }
+  SurfaceGeometry gf, go;
+  try {
+    gf = surface_f.Geometry(eta.alpha_f);
+    go = surface_o.Geometry(eta.alpha_o);
+  } catch (const SurfaceError&) {
+    return ContactKinematicsStatus::kSingularChart;
+  }
+  return AdvanceAlongScrew(surface_f, surface_o, gf, go, eta, xi_Sf, options, advanced);
 }
 
 }  // namespace biomorph

@@ -138,6 +138,12 @@ ContactKinematicsStatus MontanaRates(const Surface& surface_f, const Surface& su
 ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
                                           const ContactCoordinates& eta, const Vec6& xi_Sf,
                                           const MontanaOptions& options, ContactCoordinates* advanced);
+// The same with the two surfaces' geometry at eta given (geometry_f = surface_f.Geometry(eta.alpha_f),
+// geometry_o likewise), which the caller has already evaluated.
+ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
+                                          const SurfaceGeometry& geometry_f, const SurfaceGeometry& geometry_o,
+                                          const ContactCoordinates& eta, const Vec6& xi_Sf,
+                                          const MontanaOptions& options, ContactCoordinates* advanced);
 
 // A contact point moved from one chart of a surface's atlas to another (surfaces/surface.h: the
 // same surface, frame and normal). alpha: the point's coordinates in `to` (Project of the point,

@@ -267,7 +267,7 @@ void WritePose(const RigidTransform& X, mjtNum* s) {
   s[cs::kPose + 6] = q.z();
 }
 
-// Relative displacements below this (m for the translation, rad for the rotation) are round-off.
+// Relative rotations below this (rad) are round-off.
 constexpr double kStill = 1e-12;
 
 // One evaluation on the working copy s of the state (contact_plugin.h): the coordinates carried to
@@ -334,13 +334,18 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     // coordinates belong to, as a screw xi (the body twist of S_f relative to S_o, in S_f, per
     // step), along which Montana's equations are integrated to second order.
     const Charted charted = ChartsOf(ci, chart);
-    Vec6 xi = LogSE3(ReadPose(s).inverse() * X_So_Sf);
+    // The plugin's contacts roll (kRolling, kRolling1Dof, kRollingSpin): Montana's rolling forms
+    // take the relative rotation alone, so only the rotation part of the screw is computed (the
+    // rotation part of Log in SE(3) is Log in SO(3)); its translation would enter kSliding only.
+    Vec6 xi = Vec6::Zero();
+    xi.tail<3>() = LogSO3(ReadPose(s).linear().transpose() * X_So_Sf.linear());
     // A pose within round-off of the committed one (a repeated mj_forward: MuJoCo renormalises
     // the free joints' quaternions, and the stored quaternion has its own round-off) is that pose:
     // no advance, and the committed pose stays, so that slower motions add up until they count.
-    moved = xi.head<3>().norm() > kStill || xi.tail<3>().norm() > kStill;
+    moved = xi.tail<3>().norm() > kStill;
     if (!moved) xi.setZero();
     const SurfaceGeometry gf = charted.f.Geometry(eta.alpha_f);
+    const SurfaceGeometry go = charted.o.Geometry(eta.alpha_o);
     if (commit) {
       // Drift correction: the unconstrained rotations of the deflection (the misalignment of the
       // two normals; for a point contact also the spin, psi against the frames' own angle) have
@@ -358,7 +363,8 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     }
     ContactCoordinates advanced;
     if (xi.squaredNorm() > 0.0 &&
-        AdvanceAlongScrew(charted.f, charted.o, eta, xi, ci.montana, &advanced) == ContactKinematicsStatus::kOk) {
+        AdvanceAlongScrew(charted.f, charted.o, gf, go, eta, xi, ci.montana, &advanced) ==
+            ContactKinematicsStatus::kOk) {
       const ContactCoordinates before = eta;
       eta = advanced;
       if (c.passive_rolling) {

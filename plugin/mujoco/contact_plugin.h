@@ -12,9 +12,11 @@
 // xi carried to the stage's Gauss frame of f). So the anchors follow the motion MuJoCo actually
 // integrated, whatever the integrator and whatever else changed qpos, and a rolling loop is
 // followed to O(h^2) (tests/plugin/rolling_order_test.cc: order 2.00 under Euler, implicitfast,
-// implicit and RK4). The step's duration does not enter; neither does the clock. A displacement
-// below 1e-12 (m, rad) is round-off: it advances nothing and leaves the committed pose, so that a
-// repeated evaluation at one pose gives bitwise the same result.
+// implicit and RK4). The step's duration does not enter; neither does the clock. The contacts'
+// rolling forms of Montana's equations take the relative rotation alone, so only the screw's
+// rotation part is computed. A relative rotation below 1e-12 rad is round-off: it advances
+// nothing and leaves the committed pose, so that a repeated evaluation at one pose gives bitwise
+// the same result.
 //   Commit. MuJoCo ends every integrator's step with mj_advance, which calls the plugin's advance
 // callback (register.cc) after qpos, qvel and time are updated: it marks the step completed in the
 // state. The next evaluation (the next mj_step's forward, or an mj_forward, mj_step1) commits: it
