@@ -50,9 +50,9 @@ inline constexpr const char* kContactKeys[] = {
     "geom1",     "geom2",   "surface1", "surface2", "params1", "params2",   "pos1",
     "quat1",     "pos2",    "quat2",    "type",     "hinge_axis", "stiffness", "damping",
     "preload",   "friction", "fmin",    "fmax",     "alpha1",  "alpha2",    "psi",
-    "unilateral", "slip",   "passive_rolling", "tolerance"};
+    "unilateral", "slip",   "passive_rolling", "tolerance", "integration"};
 inline constexpr const char* kTendonKeys[] = {"stiffness", "rest_length", "preload", "damping",
-                                              "motor",     "tmin",        "tmax"};
+                                              "motor",     "tmin",        "tmax",    "integration"};
 
 // One side of a contact: the geom, its surface and the surface frame S in the geom frame G.
 struct SurfaceConfig {

@@ -334,12 +334,15 @@ const char* ToString(ContactStatus status) {
 }
 
 ContactPlugin::ContactPlugin(const mjModel* m, const mjData* d, int instance)
-    : model_(BuildContactModel(m, d, instance)) {}
+    : model_(BuildContactModel(m, d, instance)) {
+  if (ReadIntegration(m, instance) == Integration::kImplicit) implicit_element_ = MakeContactElement(m, model_);
+}
 
 void ContactPlugin::Reset(mjtNum* state) {
   for (int i = 0; i < contact_state::kSize; ++i) state[i] = 0.0;
   WriteEta(model_.eta0, state);
   outputs_ = ContactOutputs();
+  if (integrator_) integrator_->Reset();
 }
 
 void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* s) {
@@ -360,6 +363,8 @@ void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* s) {
     outputs_.status = ContactStatus::kSingularChart;
     s[cs::kSeated] = 1.0;
   }
+  LinearizeContact(m, d, model_, outputs_, s[cs::kSeparated] != 0.0, &implicit_element_);
+  if (integrator_) integrator_->Latch(m, d);
 }
 
 RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const ContactCoordinates& eta) {

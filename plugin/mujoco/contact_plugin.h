@@ -28,8 +28,11 @@
 
 #include <mujoco/mujoco.h>
 
+#include <memory>
+
 #include "plugin/mujoco/contact_model.h"
 #include "plugin/mujoco/contact_state.h"
+#include "plugin/mujoco/implicit_integration.h"
 
 namespace biomorph {
 
@@ -45,12 +48,25 @@ class ContactPlugin {
 
   // The state after a reset: eta0, unseated, closed, no misalignment; outputs cleared.
   void Reset(mjtNum* state);
-  // The per-step evaluation (see above). state: this instance's d->plugin_state entries.
+  // The per-step evaluation (see above). state: this instance's d->plugin_state entries. Ends
+  // with the spring's linearization (implicit_integration.h) and, in the model's last biomorph
+  // instance, the implicit system's latch.
   void Compute(const mjModel* m, mjData* d, mjtNum* state);
+
+  // The springs' implicit step (implicit_integration.h): the linearization and, for the owner
+  // (the model's last biomorph instance), the system; Advance runs in MuJoCo's mj_advance.
+  const ImplicitElement& implicit_element() const { return implicit_element_; }
+  void set_integrator(std::unique_ptr<ImplicitIntegrator> integrator) { integrator_ = std::move(integrator); }
+  ImplicitIntegrator* integrator() const { return integrator_.get(); }
+  void Advance(const mjModel* m, mjData* d) {
+    if (integrator_) integrator_->Advance(m, d);
+  }
 
  private:
   ContactModel model_;
   ContactOutputs outputs_;
+  ImplicitElement implicit_element_;
+  std::unique_ptr<ImplicitIntegrator> integrator_;
 };
 
 // The contact frame C (origin: midpoint of the anchors; axes: C_f) of `model` at coordinates eta

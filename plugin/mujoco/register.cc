@@ -5,6 +5,7 @@
 #include <atomic>
 #include <exception>
 #include <iterator>
+#include <memory>
 #include <string>
 
 #include <mujoco/mujoco.h>
@@ -72,10 +73,28 @@ void Destroy(mjData* d, int instance) {
   --g_live_instances;
 }
 
-// copy: mj_copyData has copied the state and kept dest's own plugin data; the outputs follow.
+// copy: mj_copyData has copied the state and kept dest's own plugin data; the outputs follow, and
+// the owner's implicit system (implicit_integration.h).
 template <typename T>
 void CopyOutputs(mjData* dest, const mjModel*, const mjData* src, int instance) {
   Instance<T>(dest, instance)->mutable_outputs() = Instance<T>(src, instance)->outputs();
+  ImplicitIntegrator* to = Instance<T>(dest, instance)->integrator();
+  const ImplicitIntegrator* from = Instance<T>(src, instance)->integrator();
+  if (to && from) to->CopyStateFrom(*from);
+}
+
+// The owner of the model's implicit system gets it (implicit_integration.h).
+template <typename T>
+T* WithIntegrator(const mjModel* m, const mjData* d, int instance, T* made) {
+  std::unique_ptr<T> plugin(made);
+  plugin->set_integrator(MakeImplicitIntegrator(m, d, instance, &plugin->implicit_element()));
+  return plugin.release();
+}
+
+// advance: the springs' implicit step, in mj_advance.
+template <typename T>
+void Advance(const mjModel* m, mjData* d, int instance) {
+  Instance<T>(d, instance)->Advance(m, d);
 }
 
 mjpPlugin ContactPluginStruct() {
@@ -89,7 +108,7 @@ mjpPlugin ContactPluginStruct() {
   p.init = +[](const mjModel* m, mjData* d, int instance) {
     return Init(d, instance, kContactPluginName, [&] {
       InitialPose(m, d);
-      return new ContactPlugin(m, d, instance);
+      return WithIntegrator(m, d, instance, new ContactPlugin(m, d, instance));
     });
   };
   p.destroy = &Destroy<ContactPlugin>;
@@ -97,6 +116,7 @@ mjpPlugin ContactPluginStruct() {
     if (data) static_cast<ContactPlugin*>(data)->Reset(state);
   };
   p.copy = &CopyOutputs<ContactPlugin>;
+  p.advance = &Advance<ContactPlugin>;
   p.compute = +[](const mjModel* m, mjData* d, int instance, int) {
     Instance<ContactPlugin>(d, instance)->Compute(m, d, d->plugin_state + m->plugin_stateadr[instance]);
   };
@@ -120,13 +140,15 @@ mjpPlugin TendonPluginStruct() {
   p.capabilityflags = mjPLUGIN_PASSIVE;
   p.nstate = +[](const mjModel*, int) { return 0; };
   p.init = +[](const mjModel* m, mjData* d, int instance) {
-    return Init(d, instance, kTendonPluginName, [&] { return new TendonPlugin(m, instance); });
+    return Init(d, instance, kTendonPluginName,
+                [&] { return WithIntegrator(m, d, instance, new TendonPlugin(m, instance)); });
   };
   p.destroy = &Destroy<TendonPlugin>;
   p.reset = +[](const mjModel*, mjtNum*, void* data, int) {
     if (data) static_cast<TendonPlugin*>(data)->Reset();
   };
   p.copy = &CopyOutputs<TendonPlugin>;
+  p.advance = &Advance<TendonPlugin>;
   p.compute = +[](const mjModel* m, mjData* d, int instance, int) {
     Instance<TendonPlugin>(d, instance)->Compute(m, d);
   };

@@ -7,7 +7,9 @@
 
 namespace biomorph {
 
-TendonPlugin::TendonPlugin(const mjModel* m, int instance) : model_(BuildTendonModel(m, instance)) {}
+TendonPlugin::TendonPlugin(const mjModel* m, int instance) : model_(BuildTendonModel(m, instance)) {
+  if (ReadIntegration(m, instance) == Integration::kImplicit) implicit_element_ = MakeTendonElement(m, model_);
+}
 
 double MotorDisplacement(const mjModel* m, const mjData* d, const TendonConfig& config) {
   const int motor = config.motor;
@@ -34,6 +36,8 @@ void TendonPlugin::Compute(const mjModel* m, mjData* d) {
   outputs_.energy = r.energy;
   // Generalized force of the tension: -ten_J^T t (eq. 2.26 with T = -ten_J^T).
   if (r.tension > 0.0 && std::isfinite(r.tension)) AddTendonRow(m, d, id, -r.tension, d->qfrc_passive);
+  LinearizeTendon(m, d, model_, outputs_, &implicit_element_);
+  if (integrator_) integrator_->Latch(m, d);
 }
 
 }  // namespace biomorph

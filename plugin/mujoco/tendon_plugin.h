@@ -7,8 +7,11 @@
 
 #include <mujoco/mujoco.h>
 
+#include <memory>
+
 #include "plugin/mujoco/contact_model.h"
 #include "plugin/mujoco/contact_state.h"
+#include "plugin/mujoco/implicit_integration.h"
 
 namespace biomorph {
 
@@ -21,12 +24,26 @@ class TendonPlugin {
   const TendonOutputs& outputs() const { return outputs_; }
   TendonOutputs& mutable_outputs() { return outputs_; }
 
-  void Reset() { outputs_ = TendonOutputs(); }
+  void Reset() {
+    outputs_ = TendonOutputs();
+    if (integrator_) integrator_->Reset();
+  }
+  // Ends with the tendon's linearization and, in the model's last biomorph instance, the implicit
+  // system's latch (implicit_integration.h).
   void Compute(const mjModel* m, mjData* d);
+
+  const ImplicitElement& implicit_element() const { return implicit_element_; }
+  void set_integrator(std::unique_ptr<ImplicitIntegrator> integrator) { integrator_ = std::move(integrator); }
+  ImplicitIntegrator* integrator() const { return integrator_.get(); }
+  void Advance(const mjModel* m, mjData* d) {
+    if (integrator_) integrator_->Advance(m, d);
+  }
 
  private:
   TendonModel model_;
   TendonOutputs outputs_;
+  ImplicitElement implicit_element_;
+  std::unique_ptr<ImplicitIntegrator> integrator_;
 };
 
 // The motor displacement q (m) the tendon's motor commands in d: its control, clamped to the

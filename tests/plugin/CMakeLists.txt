@@ -9,8 +9,9 @@ function(biomorph_plugin_test name)
     BIOMORPH_PLUGIN_TEST_MODEL_DIR="${CMAKE_CURRENT_SOURCE_DIR}/models")
 endfunction()
 
-biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_tendon_test.cc
+biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_tendon_test.cc implicit_step_test.cc
                      LINK biomorph_core LABELS unit)
+biomorph_plugin_test(plugin_implicit_stability_test SOURCES implicit_stability_test.cc LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_config_test SOURCES config_test.cc config_override_test.cc LINK biomorph_plugin LABELS unit asan)
 biomorph_plugin_test(plugin_registration_test SOURCES registration_test.cc collision_check_test.cc
                      LINK biomorph_plugin LABELS unit asan)

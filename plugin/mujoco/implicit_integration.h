@@ -1,0 +1,96 @@
+// The MuJoCo side of the springs' linearly implicit step (plugin/physics/implicit_step.h, eq. I.1).
+//
+// Every biomorph instance of a model whose `integration` is `implicit` (the default) keeps an
+// ImplicitElement: the kinematic trees it acts on and, rewritten by each of its evaluations, its
+// linearization there (contact: the 6 rows of the relative velocity of O to F at the application
+// point, in C_f, with S K S and S D S; tendon: its row of ten_J with k_t and d_t while taut).
+// The model's LAST biomorph instance (plugin ids follow <extension> order, and MuJoCo calls the
+// passive plugins in id order) owns the ImplicitIntegrator in its plugin data; it reads the other
+// instances' elements through d->plugin_data, so there is one system per mjData.
+//  - At the owner's evaluation (the end of mj_passive, every instance evaluated) it latches the
+//    step's start: v_n = qvel, M's blocks from MuJoCo's sparse d->M (the kinematic trees the
+//    elements touch; M is block diagonal over trees), A = M + h D_q + h^2 K_q, factored. Every
+//    evaluation latches (one per step, plus any mj_forward at the same state, which latches the
+//    same). Under RK4 nothing is latched and the springs stay explicit: (I.1) needs the explicit
+//    step's velocity change to be h M^-1 f_n, and RK4's is a combination of stage evaluations
+//    along the step.
+//  - In mj_advance (MuJoCo calls the plugins' `advance` after it has updated qvel, qpos and time,
+//    at the end of every integrator) under Euler, implicit and implicitfast the owner solves (I.1)
+//    with v_exp = qvel, sets qvel = v and qpos += h (v - v_exp) (mj_integratePos). Dofs of trees
+//    no element touches are left as MuJoCo stepped them.
+// d->qacc stays MuJoCo's (explicit) acceleration of the step's start, d->qfrc_passive the
+// springs' physical forces there. MuJoCo's own velocity derivatives (its dof damping under Euler,
+// qDeriv under implicit/implicitfast) are not in A: the correction uses M where MuJoCo solved with
+// M + h B or M - h qDeriv, exact when those vanish (the hands: free bones, no MuJoCo damping).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "plugin/mujoco/contact_model.h"
+#include "plugin/mujoco/contact_state.h"
+#include "plugin/physics/implicit_step.h"
+
+namespace biomorph {
+
+enum class Integration { kImplicit, kExplicit };
+
+// The model's integration: the `integration` key of its biomorph instances (`implicit` or
+// `explicit`); instances that do not give it follow those that do, `implicit` when none does.
+// Throws ConfigError naming `instance`, the key and its value when the value is neither, or when it
+// differs from an earlier instance's (one setting governs the model).
+Integration ReadIntegration(const mjModel* m, int instance);
+
+// The implicit data of one instance.
+struct ImplicitElement {
+  std::vector<int> trees;   // the distinct kinematic trees it acts on; J's columns are their dofs, in order
+  std::vector<int> column;  // J's first column of each tree
+  int columns = 0;
+  int rows = 0;             // 0: no element (explicit integration, or nothing movable)
+  ImplicitElementLinearization lin;
+  std::vector<mjtNum> jac;            // 6 x nv scratch (mj_jac), for bodies that are not free roots
+  std::vector<int> nonzero_column;    // tendon: J's column of each entry of its ten_J row
+};
+
+ImplicitElement MakeContactElement(const mjModel* m, const ContactModel& model);
+ImplicitElement MakeTendonElement(const mjModel* m, const TendonModel& model);
+// The linearizations at d's present state (after the instance's evaluation). Allocation-free.
+void LinearizeContact(const mjModel* m, const mjData* d, const ContactModel& model, const ContactOutputs& out,
+                      bool separated, ImplicitElement* element);
+void LinearizeTendon(const mjModel* m, const mjData* d, const TendonModel& model, const TendonOutputs& out,
+                     ImplicitElement* element);
+
+class ImplicitIntegrator {
+ public:
+  // elements: every biomorph instance's element, in plugin id order (those with rows == 0 skipped).
+  ImplicitIntegrator(const mjModel* m, std::vector<const ImplicitElement*> elements);
+
+  void Latch(const mjModel* m, const mjData* d);
+  void Advance(const mjModel* m, mjData* d);
+  void Reset() { latched_ = false; }
+  // The state of another mjData's integrator of the same model (mj_copyData).
+  void CopyStateFrom(const ImplicitIntegrator& other);
+
+  const ImplicitSystem& system() const { return system_; }
+  // False when the last latched A was not positive definite: that step kept MuJoCo's velocity.
+  bool factored() const { return factored_; }
+
+ private:
+  std::vector<const ImplicitElement*> elements_;
+  std::vector<int> block_tree_;  // system block -> kinematic tree
+  ImplicitSystem system_;
+  std::vector<mjtNum> v_n_, dv_, qvel_delta_;
+  bool latched_ = false;
+  bool factored_ = false;
+  double latch_time_ = 0.0;
+};
+
+// The integrator for instance `owner` when it is the model's last biomorph instance and the
+// model's integration is implicit (else null). owner_element: the owner's own element (its plugin
+// data is not in d yet while it is being made); the others are read from d->plugin_data.
+std::unique_ptr<ImplicitIntegrator> MakeImplicitIntegrator(const mjModel* m, const mjData* d, int owner,
+                                                           const ImplicitElement* owner_element);
+
+}  // namespace biomorph

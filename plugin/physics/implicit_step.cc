@@ -1,0 +1,336 @@
+#include "plugin/physics/implicit_step.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace biomorph {
+
+ImplicitSystem::ImplicitSystem(std::vector<int> block_sizes, std::vector<ImplicitElementPattern> elements)
+    : block_size_(std::move(block_sizes)), elements_(std::move(elements)) {
+  const int n = static_cast<int>(block_size_.size());
+  block_offset_.resize(n);
+  mass_offset_.resize(n);
+  int mass_size = 0;
+  for (int b = 0; b < n; ++b) {
+    if (block_size_[b] <= 0) throw std::invalid_argument("implicit system: block " + std::to_string(b) + " has no dofs");
+    block_offset_[b] = dofs_;
+    mass_offset_[b] = mass_size;
+    dofs_ += block_size_[b];
+    mass_size += block_size_[b] * block_size_[b];
+  }
+
+  // The block graph: an edge between two blocks that share an element.
+  std::vector<std::set<int>> adjacent(n);
+  for (size_t e = 0; e < elements_.size(); ++e) {
+    const ImplicitElementPattern& p = elements_[e];
+    if (p.rows < 1 || p.rows > 6) {
+      throw std::invalid_argument("implicit system: element " + std::to_string(e) + " has " + std::to_string(p.rows) +
+                                  " rows (1 to 6)");
+    }
+    for (size_t i = 0; i < p.blocks.size(); ++i) {
+      if (p.blocks[i] < 0 || p.blocks[i] >= n) {
+        throw std::invalid_argument("implicit system: element " + std::to_string(e) + " names block " +
+                                    std::to_string(p.blocks[i]) + " of " + std::to_string(n));
+      }
+      for (size_t j = 0; j < i; ++j) {
+        if (p.blocks[i] == p.blocks[j]) throw std::invalid_argument("implicit system: element " + std::to_string(e) + " repeats a block");
+        adjacent[p.blocks[i]].insert(p.blocks[j]);
+        adjacent[p.blocks[j]].insert(p.blocks[i]);
+      }
+    }
+  }
+
+  // Minimum fill (minimum deficiency): eliminate the block whose elimination adds the fewest new
+  // edges (ties: the fewest remaining neighbours, then the lower index); its neighbours become a
+  // clique (the fill) and its column of L. Init only: O(blocks^2 degree^2).
+  std::vector<std::vector<int>> column(n);
+  std::vector<char> eliminated(n, 0);
+  order_.reserve(n);
+  auto fill_of = [&](int b) {
+    int missing = 0;
+    for (auto i = adjacent[b].begin(); i != adjacent[b].end(); ++i) {
+      for (auto j = std::next(i); j != adjacent[b].end(); ++j) missing += adjacent[*i].count(*j) ? 0 : 1;
+    }
+    return missing;
+  };
+  for (int step = 0; step < n; ++step) {
+    int best = -1, best_fill = 0;
+    for (int b = 0; b < n; ++b) {
+      if (eliminated[b]) continue;
+      const int fill = fill_of(b);
+      if (best < 0 || fill < best_fill || (fill == best_fill && adjacent[b].size() < adjacent[best].size())) {
+        best = b;
+        best_fill = fill;
+      }
+    }
+    order_.push_back(best);
+    eliminated[best] = 1;
+    column[best].assign(adjacent[best].begin(), adjacent[best].end());
+    for (int i : column[best]) {
+      adjacent[i].erase(best);
+      for (int j : column[best]) {
+        if (i != j && adjacent[i].insert(j).second) ++fill_blocks_;
+      }
+    }
+  }
+  fill_blocks_ /= 2;  // each new edge was counted from both ends
+  position_.resize(n);
+  for (int k = 0; k < n; ++k) position_[order_[k]] = k;
+
+  // Slots: the diagonal blocks (slot b), then L's off-diagonal blocks (row block later than column).
+  slot_offset_.resize(n);
+  size_t size = 0;
+  for (int b = 0; b < n; ++b) {
+    slot_offset_[b] = static_cast<int>(size);
+    size += block_size_[b] * block_size_[b];
+  }
+  std::map<std::pair<int, int>, int> slot_of;  // (row block, column block) -> slot
+  auto slot = [&](int i, int j) { return i == j ? i : slot_of.at({i, j}); };
+  column_begin_.push_back(0);
+  for (int k = 0; k < n; ++k) {
+    const int K = order_[k];
+    std::vector<int>& rows = column[K];
+    std::sort(rows.begin(), rows.end(), [&](int a, int b) { return position_[a] < position_[b]; });
+    for (int j : rows) {
+      const int s = static_cast<int>(slot_offset_.size());
+      slot_offset_.push_back(static_cast<int>(size));
+      size += block_size_[j] * block_size_[K];
+      slot_of[{j, K}] = s;
+      column_slot_.push_back(s);
+      column_row_.push_back(j);
+    }
+    column_begin_.push_back(static_cast<int>(column_slot_.size()));
+  }
+  off_slot_count_ = slot_offset_.size() - n;
+  update_begin_.push_back(0);
+  for (int k = 0; k < n; ++k) {
+    const int K = order_[k];
+    const std::vector<int>& rows = column[K];
+    for (size_t a = 0; a < rows.size(); ++a) {
+      for (size_t b = 0; b <= a; ++b) {  // position(rows[a]) >= position(rows[b])
+        const int i = rows[a], j = rows[b];
+        updates_.push_back(Update{slot(i, j), slot(i, K), slot(j, K), block_size_[i], block_size_[j], block_size_[K]});
+      }
+    }
+    update_begin_.push_back(static_cast<int>(updates_.size()));
+  }
+  element_begin_.push_back(0);
+  size_t scratch = static_cast<size_t>(dofs_);
+  for (const ImplicitElementPattern& p : elements_) {
+    element_group_begin_.push_back(static_cast<int>(element_column_.size()));
+    int columns = 0;
+    for (size_t a = 0; a < p.blocks.size(); ++a) {
+      element_column_.push_back(columns);
+      columns += block_size_[p.blocks[a]];
+      for (size_t b = 0; b <= a; ++b) {
+        const int i = p.blocks[a], j = p.blocks[b];
+        if (i == j) {
+          targets_.push_back(Target{i, static_cast<int>(a), static_cast<int>(b), false});
+        } else if (position_[i] > position_[j]) {
+          targets_.push_back(Target{slot(i, j), static_cast<int>(a), static_cast<int>(b), false});
+        } else {
+          targets_.push_back(Target{slot(j, i), static_cast<int>(a), static_cast<int>(b), true});
+        }
+      }
+    }
+    element_begin_.push_back(static_cast<int>(targets_.size()));
+    element_columns_.push_back(columns);
+    scratch = std::max(scratch, static_cast<size_t>(p.rows * columns));
+  }
+  values_.assign(size, 0.0);
+  mass_.assign(mass_size, 0.0);
+  constant_.assign(dofs_, 0.0);
+  scratch_.assign(scratch, 0.0);
+  weighted_.assign(scratch, 0.0);
+}
+
+ImplicitElementLinearization ImplicitSystem::MakeLinearization(int e) const {
+  ImplicitElementLinearization lin;
+  int columns = 0;
+  for (int b : elements_[e].blocks) columns += block_size_[b];
+  lin.J.assign(static_cast<size_t>(elements_[e].rows * columns), 0.0);
+  return lin;
+}
+
+void ImplicitSystem::Begin() {
+  std::fill(values_.begin(), values_.end(), 0.0);
+  std::fill(constant_.begin(), constant_.end(), 0.0);
+}
+
+void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, double h, const double* v_n) {
+  if (!lin.active) return;
+  const ImplicitElementPattern& p = elements_[e];
+  const int rows = p.rows;
+  // The element's column groups: block p.blocks[a] at columns element_column_[base + a].
+  const int base = element_group_begin_[e], columns = element_columns_[e];
+  // W J with W = diag(h D + h^2 K), and the stiffness's K J v_n per row.
+  double kjv[6];
+  for (int r = 0; r < rows; ++r) {
+    const double w = h * lin.damping[r] + h * h * lin.stiffness[r];
+    double jv = 0.0;
+    for (size_t a = 0; a < p.blocks.size(); ++a) {
+      const int block = p.blocks[a], c0 = element_column_[base + a];
+      const double* v = v_n + block_offset_[block];
+      for (int c = 0; c < block_size_[block]; ++c) jv += lin.J[r * columns + c0 + c] * v[c];
+    }
+    kjv[r] = lin.stiffness[r] * jv;
+    for (int c = 0; c < columns; ++c) weighted_[r * columns + c] = w * lin.J[r * columns + c];
+  }
+  // h^2 J^T K J v_n (the right-hand side's constant part, I.1).
+  for (size_t a = 0; a < p.blocks.size(); ++a) {
+    const int block = p.blocks[a], c0 = element_column_[base + a];
+    double* g = constant_.data() + block_offset_[block];
+    for (int c = 0; c < block_size_[block]; ++c) {
+      double sum = 0.0;
+      for (int r = 0; r < rows; ++r) sum += lin.J[r * columns + c0 + c] * kjv[r];
+      g[c] += h * h * sum;
+    }
+  }
+  // J_a^T W J_b into the slots.
+  for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
+    const Target& target = targets_[t];
+    const int block_a = p.blocks[target.a], block_b = p.blocks[target.b];
+    const int sa = block_size_[block_a], sb = block_size_[block_b];
+    const int ca = element_column_[base + target.a], cb = element_column_[base + target.b];
+    double* out = values_.data() + slot_offset_[target.slot];
+    for (int x = 0; x < sa; ++x) {
+      for (int y = 0; y < sb; ++y) {
+        double sum = 0.0;
+        for (int r = 0; r < rows; ++r) sum += lin.J[r * columns + ca + x] * weighted_[r * columns + cb + y];
+        if (target.transpose) {
+          out[y * sa + x] += sum;
+        } else {
+          out[x * sb + y] += sum;
+        }
+      }
+    }
+    // A diagonal block gets the transpose of an off-diagonal pair too (a != b on the same block
+    // cannot happen: an element's blocks are distinct), so only a == b lands here.
+  }
+}
+
+bool ImplicitSystem::Factor() {
+  const int n = blocks();
+  for (int b = 0; b < n; ++b) {
+    double* a = values_.data() + slot_offset_[b];
+    const double* m = mass_.data() + mass_offset_[b];
+    for (int i = 0; i < block_size_[b] * block_size_[b]; ++i) a[i] += m[i];
+  }
+  for (int k = 0; k < n; ++k) {
+    const int K = order_[k];
+    const int s = block_size_[K];
+    double* L = values_.data() + slot_offset_[K];
+    // Dense Cholesky of the diagonal block (lower triangle, row-major).
+    for (int c = 0; c < s; ++c) {
+      double d = L[c * s + c];
+      for (int t = 0; t < c; ++t) d -= L[c * s + t] * L[c * s + t];
+      if (!(d > 0.0) || !std::isfinite(d)) return false;
+      const double root = std::sqrt(d);
+      L[c * s + c] = root;
+      for (int r = c + 1; r < s; ++r) {
+        double v = L[r * s + c];
+        for (int t = 0; t < c; ++t) v -= L[r * s + t] * L[c * s + t];
+        L[r * s + c] = v / root;
+      }
+    }
+    // L_jk = A_jk L_kk^-T.
+    for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
+      const int rows = block_size_[column_row_[q]];
+      double* B = values_.data() + slot_offset_[column_slot_[q]];
+      for (int x = 0; x < rows; ++x) {
+        double* row = B + x * s;
+        for (int c = 0; c < s; ++c) {
+          double v = row[c];
+          for (int t = 0; t < c; ++t) v -= row[t] * L[c * s + t];
+          row[c] = v / L[c * s + c];
+        }
+      }
+    }
+    // Schur complement: A_ij -= L_ik L_jk^T.
+    for (int u = update_begin_[k]; u < update_begin_[k + 1]; ++u) {
+      const Update& up = updates_[u];
+      double* T = values_.data() + slot_offset_[up.target];
+      const double* left = values_.data() + slot_offset_[up.left];
+      const double* right = values_.data() + slot_offset_[up.right];
+      for (int x = 0; x < up.rows; ++x) {
+        for (int y = 0; y < up.cols; ++y) {
+          double sum = 0.0;
+          for (int t = 0; t < up.inner; ++t) sum += left[x * up.inner + t] * right[y * up.inner + t];
+          T[x * up.cols + y] -= sum;
+        }
+      }
+    }
+  }
+  return true;
+}
+
+void ImplicitSystem::MultiplyMass(const double* x, double* y) const {
+  for (int b = 0; b < blocks(); ++b) {
+    const int s = block_size_[b], o = block_offset_[b];
+    const double* m = mass_.data() + mass_offset_[b];
+    for (int i = 0; i < s; ++i) {
+      double sum = 0.0;
+      for (int j = 0; j < s; ++j) sum += m[i * s + j] * x[o + j];
+      y[o + i] = sum;
+    }
+  }
+}
+
+void ImplicitSystem::Solve(const double* dv_exp, double* dv) {
+  double* x = scratch_.data();
+  // Right-hand side of (I.1): M dv_exp - h^2 K_q v_n.
+  MultiplyMass(dv_exp, x);
+  for (int i = 0; i < dofs_; ++i) x[i] -= constant_[i];
+  const int n = blocks();
+  // L y = x.
+  for (int k = 0; k < n; ++k) {
+    const int K = order_[k], s = block_size_[K];
+    const double* L = values_.data() + slot_offset_[K];
+    double* xk = x + block_offset_[K];
+    for (int c = 0; c < s; ++c) {
+      double v = xk[c];
+      for (int t = 0; t < c; ++t) v -= L[c * s + t] * xk[t];
+      xk[c] = v / L[c * s + c];
+    }
+    for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
+      const int j = column_row_[q], rows = block_size_[j];
+      const double* B = values_.data() + slot_offset_[column_slot_[q]];
+      double* xj = x + block_offset_[j];
+      for (int r = 0; r < rows; ++r) {
+        double sum = 0.0;
+        for (int c = 0; c < s; ++c) sum += B[r * s + c] * xk[c];
+        xj[r] -= sum;
+      }
+    }
+  }
+  // L^T x = y.
+  for (int k = n - 1; k >= 0; --k) {
+    const int K = order_[k], s = block_size_[K];
+    const double* L = values_.data() + slot_offset_[K];
+    double* xk = x + block_offset_[K];
+    for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
+      const int j = column_row_[q], rows = block_size_[j];
+      const double* B = values_.data() + slot_offset_[column_slot_[q]];
+      const double* xj = x + block_offset_[j];
+      for (int c = 0; c < s; ++c) {
+        double sum = 0.0;
+        for (int r = 0; r < rows; ++r) sum += B[r * s + c] * xj[r];
+        xk[c] -= sum;
+      }
+    }
+    for (int c = s - 1; c >= 0; --c) {
+      double v = xk[c];
+      for (int t = c + 1; t < s; ++t) v -= L[t * s + c] * xk[t];
+      xk[c] = v / L[c * s + c];
+    }
+  }
+  std::copy(x, x + dofs_, dv);
+}
+
+}  // namespace biomorph

@@ -1,0 +1,112 @@
+// The linearly implicit (backward Euler) step of the plugins' springs and dampers, as a velocity
+// correction of the step an integrator has already taken with the springs' forces explicit.
+//
+// Springs and dampers ("elements": the contacts' virtual springs, the tendons) act on the dofs of a
+// few blocks (MuJoCo's kinematic trees: one free bone is one block of 6 dofs). Element e, linearized
+// at the step's start, maps the velocity v to the rate of its r_e constrained deflections, J_e v,
+// and resists them with the diagonal stiffness K_e and damping D_e (N/m or N m/rad, N s/m or
+// N m s/rad, per row). With M the mass matrix at the step's start (block diagonal over the blocks),
+// v_n the velocity there and v_exp the velocity the explicit step produced (every force included,
+// the springs' too, at the step's start: M (v_exp - v_n) = h f_n), backward Euler linearized at the
+// step's start, M (v - v_n) = h (f_n - K_q h v - D_q (v - v_n)), is
+//
+//   (M + h D_q + h^2 K_q) (v - v_n) = M (v_exp - v_n) - h^2 K_q v_n,                    (I.1)
+//   K_q = sum_e J_e^T K_e J_e,   D_q = sum_e J_e^T D_e J_e.
+//
+// (h f_n's spring part is -h J^T K dx_n: q_{n+1} - q_n = h v enters as the h^2 K_q v terms.) An
+// equilibrium (v_n = 0, f_n = 0) stays one exactly. For one undamped linear mode of frequency
+// omega, (I.1) with the semi-implicit explicit step is exactly backward Euler: the energy falls by
+// 1 / (1 + (omega h)^2) per step.
+//
+// A = M + h D_q + h^2 K_q is block sparse: blocks couple only through elements. It is factored as
+// L L^T by blocks (right-looking block Cholesky) in an elimination order chosen at construction by
+// minimum fill (ties: minimum degree) on the block graph, with the fill that order makes computed then: every block of L,
+// every update of the factorization, every element's target blocks are found once, the per-step
+// work touches preallocated storage only (no allocation, no search). For a hand the blocks are the
+// bones and the object; a finger's bones couple only among themselves (joints, tendons) and its tip
+// with the object, so the bones go first and the object last, and L has the pattern of A (the
+// "arrow": no fill across fingers); the cost is linear in the number of fingers and of hands.
+#pragma once
+
+#include <vector>
+
+namespace biomorph {
+
+// Which blocks an element touches, in the order of its Jacobian's column groups.
+struct ImplicitElementPattern {
+  int rows = 0;             // r_e <= 6
+  std::vector<int> blocks;  // distinct block indices; the Jacobian's columns are their dofs, in this order
+};
+
+// An element's linearization at the step's start.
+struct ImplicitElementLinearization {
+  bool active = false;        // false: the element adds nothing this step (a slack tendon, an open contact)
+  double stiffness[6] = {};   // K_e per row (>= 0)
+  double damping[6] = {};     // D_e per row (>= 0)
+  std::vector<double> J;      // r_e x (sum of the blocks' sizes), row-major
+};
+
+class ImplicitSystem {
+ public:
+  ImplicitSystem() = default;
+  // block_sizes: the dofs of each block; the system's vector is the blocks' dofs concatenated in
+  // block order. Throws std::invalid_argument on an element of more than 6 rows or a bad block index.
+  ImplicitSystem(std::vector<int> block_sizes, std::vector<ImplicitElementPattern> elements);
+
+  int blocks() const { return static_cast<int>(block_size_.size()); }
+  int dofs() const { return dofs_; }
+  int block_size(int b) const { return block_size_[b]; }
+  int block_offset(int b) const { return block_offset_[b]; }
+  const std::vector<int>& elimination_order() const { return order_; }
+  // The number of off-diagonal blocks of L (the pattern of A plus the fill).
+  int factor_blocks() const { return static_cast<int>(off_slot_count_); }
+  int fill_blocks() const { return fill_blocks_; }
+  // A linearization sized for element e (its J allocated, zeros).
+  ImplicitElementLinearization MakeLinearization(int e) const;
+
+  // --- per step (allocation-free) ---
+  // Starts a new A: M's blocks are set from mass(b) (row-major block_size(b)^2, written by the
+  // caller through MassBlock after Begin), elements are added with AddElement.
+  void Begin();
+  double* MassBlock(int b) { return mass_.data() + mass_offset_[b]; }
+  // Adds element e's h D_e + h^2 K_e to A and h^2 J^T K J v_n to the right-hand side's constant
+  // part (v_n: the system vector at the step's start).
+  void AddElement(int e, const ImplicitElementLinearization& lin, double h, const double* v_n);
+  // Factors A = M + h D_q + h^2 K_q. False when A is not positive definite (or not finite): Solve
+  // must then not be used.
+  bool Factor();
+  // Given dv_exp = v_exp - v_n (system vector), writes dv = v - v_n of (I.1) into dv (may alias).
+  void Solve(const double* dv_exp, double* dv);
+  // The number of dofs M (its mass blocks) times x, for the caller's checks: y = M x.
+  void MultiplyMass(const double* x, double* y) const;
+
+ private:
+  struct Update {  // A_ij -= L_ik L_jk^T at the elimination of k (i, j in the column of k)
+    int target, left, right, rows, cols, inner;
+  };
+  std::vector<int> block_size_, block_offset_, mass_offset_;
+  int dofs_ = 0;
+  std::vector<ImplicitElementPattern> elements_;
+  std::vector<int> order_;     // elimination order (block indices)
+  std::vector<int> position_;  // block -> position in the order
+  // L's storage: the diagonal block of each block (slot = block index), then the off-diagonal
+  // blocks; slot_offset_ into values_.
+  std::vector<int> slot_offset_;
+  size_t off_slot_count_ = 0;
+  int fill_blocks_ = 0;
+  // Column k (by position): its off-diagonal slots and their row blocks, in column_begin_ ranges.
+  std::vector<int> column_begin_, column_slot_, column_row_;
+  std::vector<int> update_begin_;
+  std::vector<Update> updates_;
+  // Element e's targets: for each pair (a, b) of its blocks, the slot and whether it holds
+  // (a, b) or its transpose; element_begin_ ranges.
+  struct Target {
+    int slot, a, b;  // a, b: the element's block positions (0-based within its list)
+    bool transpose;  // the slot holds block (b, a)
+  };
+  std::vector<int> element_begin_, element_column_, element_group_begin_, element_columns_;
+  std::vector<Target> targets_;
+  std::vector<double> values_, mass_, constant_, scratch_, weighted_;
+};
+
+}  // namespace biomorph

@@ -1,0 +1,225 @@
+// The springs' stability per mode (plugin/README.md, "Integration"), tested at the edge.
+//
+// Each scene isolates one mode of one element; gravity off unless the mode needs a load (the
+// tendon hangs a mass), every body on the joints that carry the mode only, so the mode is a
+// single damped oscillator x'' + c x' + omega^2 x = 0 with omega^2 = k J M^-1 J^T and
+// c = d J M^-1 J^T (J the element's row on the joints):
+//   normal      a 30 g ball (R = 20 mm) on the floor, sliding along z:  omega^2 = mu_t / m
+//   tangential  the ball sliding along x and turning about y:  omega^2 = mu_t (1/m + R^2/I),
+//               I = 2/5 m R^2 (the contact point's tangential velocity is x' - R theta')
+//   spin        the ball turning about z:  omega^2 = mu_r / I
+//   tendon      a 100 g bob on a slide, hanging from a tendon preloaded by its weight:
+//               omega^2 = k_t / m
+// With integration=explicit MuJoCo's semi-implicit Euler takes the spring force and damping at
+// the step's start: x_{n+1} - (2 - c h - (omega h)^2) x_n + (1 - c h) x_{n-1} = 0, whose roots lie
+// in the unit circle iff c h < 2 and (omega h)^2 + 2 c h < 4 (Jury), so the edge is
+// h* = (sqrt(c^2 + 4 omega^2) - c) / omega^2. Explicit: stable at 0.95 h*, unstable at 1.05 h*.
+// Implicit: backward Euler of the linearized spring, stable at any h: at 10 h* and 100 h* the
+// deflection never exceeds its initial value and decays to the equilibrium.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/plugin/plugin_test_util.h"
+
+namespace biomorph {
+namespace {
+
+constexpr double kMass = 0.03, kRadius = 0.02, kBob = 0.1;
+
+std::string Num(double x) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", x);
+  return text;
+}
+
+enum class Mode { kNormal, kTangential, kSpin, kTendon };
+
+struct ModeCase {
+  const char* name;
+  Mode mode;
+  double stiffness;  // mu_t (normal, tangential), mu_r (spin), k_t (tendon)
+  double zeta;       // damping ratio of the mode
+};
+
+double Omega2PerStiffness(Mode mode) {
+  const double inertia = 0.4 * kMass * kRadius * kRadius;
+  switch (mode) {
+    case Mode::kNormal: return 1.0 / kMass;
+    case Mode::kTangential: return 1.0 / kMass + kRadius * kRadius / inertia;
+    case Mode::kSpin: return 1.0 / inertia;
+    case Mode::kTendon: return 1.0 / kBob;
+  }
+  return 0.0;
+}
+
+// The damping coefficient that gives the mode the damping ratio zeta: c = d w = 2 zeta omega.
+double DampingFor(const ModeCase& c) {
+  const double w = Omega2PerStiffness(c.mode);
+  const double omega = std::sqrt(c.stiffness * w);
+  return 2.0 * c.zeta * omega / w;
+}
+
+double ExplicitEdge(const ModeCase& c) {
+  const double omega2 = c.stiffness * Omega2PerStiffness(c.mode);
+  const double damping = 2.0 * c.zeta * std::sqrt(omega2);
+  return (std::sqrt(damping * damping + 4.0 * omega2) - damping) / omega2;
+}
+
+std::string SceneXml(const ModeCase& c, double h, const std::string& integration) {
+  const std::string d = Num(DampingFor(c));
+  const std::string k = Num(c.stiffness);
+  const std::string option = "<option timestep=\"" + Num(h) + "\" integrator=\"Euler\"" +
+                             (c.mode == Mode::kTendon ? "" : " gravity=\"0 0 0\"") + "/>";
+  if (c.mode == Mode::kTendon) {
+    return "<mujoco model=\"tendon_mode\">" + option +
+           "<worldbody><site name=\"anchor\" pos=\"0 0 0.2\"/>"
+           "<body name=\"bob\" pos=\"0 0 0.1\"><joint name=\"z\" type=\"slide\" axis=\"0 0 1\"/>"
+           "<geom type=\"sphere\" size=\"0.01\" mass=\"0.1\" contype=\"0\" conaffinity=\"0\"/>"
+           "<site name=\"hook\" pos=\"0 0 0\"/></body></worldbody>"
+           "<tendon><spatial name=\"cord\"><site site=\"anchor\"/><site site=\"hook\"/></spatial></tendon>"
+           "<extension><plugin plugin=\"biomorph.tendon\"><instance name=\"cord\">"
+           "<config key=\"stiffness\" value=\"" + k + "\"/><config key=\"damping\" value=\"" + d + "\"/>"
+           "<config key=\"preload\" value=\"" + Num(kBob * 9.81) + "\"/>"
+           "<config key=\"integration\" value=\"" + integration + "\"/>"
+           "</instance></plugin></extension></mujoco>";
+  }
+  std::string joints;
+  std::string stiffness = k + ",0", damping = d + ",0";
+  switch (c.mode) {
+    case Mode::kNormal: joints = "<joint name=\"z\" type=\"slide\" axis=\"0 0 1\"/>"; break;
+    case Mode::kTangential:
+      joints = "<joint name=\"x\" type=\"slide\" axis=\"1 0 0\"/><joint name=\"ry\" type=\"hinge\" axis=\"0 1 0\"/>";
+      break;
+    case Mode::kSpin:
+      joints = "<joint name=\"rz\" type=\"hinge\" axis=\"0 0 1\"/>";
+      stiffness = "1e4," + k;
+      damping = "0," + d;
+      break;
+    default: break;
+  }
+  return "<mujoco model=\"contact_mode\">" + option +
+         "<worldbody><geom name=\"floor\" type=\"plane\" size=\"1 1 0.01\" contype=\"0\" conaffinity=\"0\"/>"
+         "<body name=\"ball\" pos=\"0 0 0.02\">" + joints +
+         "<geom name=\"ball\" type=\"sphere\" size=\"0.02\" mass=\"0.03\" contype=\"0\" conaffinity=\"0\"/>"
+         "</body></worldbody>"
+         "<extension><plugin plugin=\"biomorph.contact\"><instance name=\"ball_floor\">"
+         "<config key=\"geom1\" value=\"floor\"/><config key=\"geom2\" value=\"ball\"/>"
+         "<config key=\"quat2\" value=\"0.5,-0.5,-0.5,-0.5\"/>"
+         "<config key=\"stiffness\" value=\"" + stiffness + "\"/><config key=\"damping\" value=\"" + damping + "\"/>"
+         "<config key=\"integration\" value=\"" + integration + "\"/>"
+         "</instance></plugin></extension></mujoco>";
+}
+
+// The mode's coordinate in the element's own terms: the contact's deflection component (normal z,
+// tangential x, spin), the bob's displacement from the equilibrium (qpos0).
+double ModeCoordinate(Mode mode, const mjData* d, const Plant& plant) {
+  switch (mode) {
+    case Mode::kNormal: return plant.contact(d, 0).deflection()(2);
+    case Mode::kTangential: return plant.contact(d, 0).deflection()(0);
+    case Mode::kSpin: return plant.contact(d, 0).deflection()(5);
+    case Mode::kTendon: return d->qpos[0];
+  }
+  return 0.0;
+}
+
+struct ModeRun {
+  double initial = 0.0, peak = 0.0, final = 0.0;
+  bool finite = true;
+};
+
+// Seats the contact at the relaxed pose, displaces the mode, steps `steps` times.
+ModeRun Simulate(const ModeCase& c, double h, const std::string& integration, int steps) {
+  const std::string path = test::WriteModel(std::string("implicit_mode_") + integration + ".xml", SceneXml(c, h, integration));
+  ModelPtr model = LoadModel(path);
+  DataPtr data = MakeData(model.get());
+  mjModel* m = model.get();
+  mjData* d = data.get();
+  const Plant plant(m);
+  mj_forward(m, d);  // seats the anchors at the relaxed pose
+  // A small displacement: 10 um, 1 mrad (the scenes stay linear).
+  d->qpos[0] = c.mode == Mode::kSpin ? 1e-3 : 1e-5;
+  mj_forward(m, d);
+  ModeRun run;
+  run.initial = std::abs(ModeCoordinate(c.mode, d, plant));
+  for (int i = 0; i < steps && run.finite; ++i) {
+    mj_step(m, d);
+    mj_forward(m, d);
+    const double x = std::abs(ModeCoordinate(c.mode, d, plant));
+    run.finite = std::isfinite(x) && x < 1.0;
+    run.peak = std::max(run.peak, x);
+    run.final = x;
+  }
+  return run;
+}
+
+class SpringModeEdge : public ::testing::TestWithParam<ModeCase> {};
+
+TEST_P(SpringModeEdge, ExplicitIsStableJustBelowTheEdgeAndUnstableJustAbove) {
+  const ModeCase c = GetParam();
+  const double edge = ExplicitEdge(c);
+  // 600 steps: at 0.95 h* the mode's roots have modulus sqrt(1 - c h) ~ 0.96 (zeta = 0.01..0.02),
+  // so it decays below 1e-3 of its start; at 1.05 h* a root lies beyond -1.1 and it grows past
+  // 1e3 times its start (or leaves the scene).
+  const ModeRun below = Simulate(c, 0.95 * edge, "explicit", 600);
+  EXPECT_TRUE(below.finite) << c.name;
+  EXPECT_LT(below.final, 1e-3 * below.initial) << c.name << " at 0.95 h* = " << 0.95 * edge;
+  const ModeRun above = Simulate(c, 1.05 * edge, "explicit", 600);
+  EXPECT_TRUE(!above.finite || above.peak > 1e3 * above.initial) << c.name << " at 1.05 h* = " << 1.05 * edge;
+}
+
+TEST_P(SpringModeEdge, ImplicitIsStableAndSettlesAtTenAndAHundredTimesTheEdge) {
+  const ModeCase c = GetParam();
+  for (double factor : {10.0, 100.0}) {
+    const ModeRun run = Simulate(c, factor * ExplicitEdge(c), "implicit", 60);
+    ASSERT_TRUE(run.finite) << c.name << " at " << factor << " h*";
+    // Backward Euler's energy never rises and the start is at rest: the deflection stays within
+    // its start (1e-9 relative for round-off and the anchors' second-order geometry).
+    EXPECT_LE(run.peak, run.initial * (1.0 + 1e-9)) << c.name << " at " << factor << " h*";
+    // omega h >= 20: each step keeps at most 1/20 of the energy-norm, so 60 steps settle.
+    EXPECT_LT(run.final, 1e-6 * run.initial) << c.name << " at " << factor << " h*";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Modes, SpringModeEdge,
+    ::testing::Values(ModeCase{"normal", Mode::kNormal, 1e6, 0.02}, ModeCase{"tangential", Mode::kTangential, 1e6, 0.02},
+                      ModeCase{"spin", Mode::kSpin, 0.1, 0.02}, ModeCase{"tendon", Mode::kTendon, 1e4, 0.02}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(ImplicitEnergy, AnUndampedModeLosesExactlyTheBackwardEulerFactorPerStep) {
+  // Backward Euler on x'' = -omega^2 x maps (omega x, v) by a rotation scaled by
+  // 1 / sqrt(1 + (omega h)^2): the energy 1/2 m v^2 + 1/2 k x^2 falls by 1 / (1 + (omega h)^2)
+  // per step, for any phase.
+  for (double omega_h : {0.1, 1.0, 2.0, 20.0}) {
+    const ModeCase c{"normal", Mode::kNormal, 1e6, 0.0};
+    const double omega = std::sqrt(c.stiffness / kMass);
+    const std::string path = test::WriteModel("implicit_energy.xml", SceneXml(c, omega_h / omega, "implicit"));
+    ModelPtr model = LoadModel(path);
+    DataPtr data = MakeData(model.get());
+    mjModel* m = model.get();
+    mjData* d = data.get();
+    mj_forward(m, d);
+    d->qpos[0] = 1e-3;  // the floor is flat and the anchor at the ball's bottom: linear at any size
+    auto energy = [&] { return 0.5 * kMass * d->qvel[0] * d->qvel[0] + 0.5 * c.stiffness * d->qpos[0] * d->qpos[0]; };
+    const double expected = 1.0 / (1.0 + omega_h * omega_h);
+    double worst = 0.0;
+    const double start = energy();
+    // While the energy is above 1e-8 of its start (the slide above 1e-7 m: its round-off, 4e-18 m
+    // at z = 0.02 m, stays below 1e-10 of it).
+    for (int i = 0; i < 200 && energy() > 1e-8 * start; ++i) {
+      const double before = energy();
+      mj_step(m, d);
+      worst = std::max(worst, std::abs(energy() / before / expected - 1.0));
+    }
+    // The contact's deflection is the slide exactly, so the step is linear: round-off.
+    EXPECT_LT(worst, 1e-9) << "omega h = " << omega_h;  // measured 2.8e-10 (omega h = 20)
+    std::printf("omega h = %g: worst relative deviation of the energy ratio %.3g\n", omega_h, worst);
+  }
+}
+
+}  // namespace
+}  // namespace biomorph
