@@ -532,8 +532,8 @@ def network_analysis(hand):
                  "tip_r": P.tip_mu_r, "tendon": P.k_tendon}
     omega = math.sqrt(largest_generalized_eigenvalue(kinds, J, M, stiffness))
     # Joints: stiffness-proportional damping, zeta_joint at the network's stiffest mode (a rocking
-    # mode of the smallest bones): d = (2 zeta / omega_max) mu. More would leave the explicit
-    # damping budget at dt = 2e-4 s.
+    # mode of the smallest bones): d = (2 zeta / omega_max) mu (sized for the explicit damping
+    # budget at dt = 2e-4 s, (omega dt)^2 + 2 eig(M^-1 C) dt < 4; the implicit step has none).
     beta = 2.0 * P.zeta_joint / omega
     joint = (round_sig(beta * P.joint_mu_t), round_sig(beta * P.joint_mu_r))
     # Fingertips: zeta_tip for the distal bone on its pad: 2 zeta sqrt(mu_t m), 2 zeta sqrt(mu_r I).

@@ -50,7 +50,7 @@ def delay(x):
 
 P = Param
 TABLE = [
-    P("simulation", "dt", 2e-4, "s", "the plugin's springs are explicit: omega_max dt ~ 0.7, damping budget (below)",
+    P("simulation", "dt", 1e-3, "s", "the plugin's springs are implicit (backward Euler): stable at any dt for their linear part",
       check=positive),
     P("simulation", "gravity", 9.81, "m/s^2", "along -z", check=non_negative),
     P("hand", "fingers", 3, "-", "number of fingers, 2 to 5", kind="int", check=between(2, 5)),
@@ -108,7 +108,7 @@ TABLE = [
     P("contacts", "joint_fmax", 40.0, "N", "about the sum of the crossing tendons' tensions at t_max", check=positive),
     P("tendons", "k_tendon", 3.0e3, "N/m", "elastic tendon: 20 mm stretch at t_max = 60 N", check=positive),
     P("tendons", "d_tendon", 8.0, "N s/m", "plugin key damping: zeta ~0.12 for a finger swinging about the mcp "
-      "(explicit damping budget at dt)", check=non_negative),
+      "(sized for the explicit damping budget at dt = 2e-4 s)", check=non_negative),
     P("tendons", "t_min", 1.0, "N", "never slack (thesis 2.5.2)", check=non_negative),
     P("tendons", "t_max", 20.0, "N", "motor/cable limit; the barrier centres tensions between the bounds, so it sets "
       "the co-contraction level", check=positive),
