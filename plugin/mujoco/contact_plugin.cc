@@ -335,7 +335,7 @@ const char* ToString(ContactStatus status) {
 
 ContactPlugin::ContactPlugin(const mjModel* m, const mjData* d, int instance)
     : model_(BuildContactModel(m, d, instance)) {
-  if (ReadIntegration(m, instance) == Integration::kImplicit) implicit_element_ = MakeContactElement(m, model_);
+  if (ReadIntegration(m, instance) != Integration::kExplicit) implicit_element_ = MakeContactElement(m, model_);
 }
 
 void ContactPlugin::Reset(mjtNum* state) {

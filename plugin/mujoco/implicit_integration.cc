@@ -101,15 +101,16 @@ Integration ReadIntegration(const mjModel* m, int instance) {
     return std::string(v ? v : "");
   };
   const std::string own = value_of(instance);
-  if (!own.empty() && own != "implicit" && own != "explicit") {
+  auto known = [](const std::string& v) { return v == "implicit" || v == "backward_euler" || v == "explicit"; };
+  if (!own.empty() && !known(own)) {
     throw ConfigError(ConfigMessage("", ElementName(m, instance, contact_slot), "integration", own,
-                                    "must be implicit or explicit"));
+                                    "must be implicit, backward_euler or explicit"));
   }
   std::string governing = own;
   for (int j = 0; j < m->nplugin; ++j) {
     if (j == instance || !IsBiomorph(m, j, contact_slot, tendon_slot)) continue;
     const std::string other = value_of(j);
-    if (other.empty() || (other != "implicit" && other != "explicit")) continue;
+    if (other.empty() || !known(other)) continue;
     if (!own.empty() && other != own && j < instance) {
       throw ConfigError(ConfigMessage("", ElementName(m, instance, contact_slot), "integration", own,
                                       "conflicts with " + ElementName(m, j, contact_slot) + "'s \"" + other +
@@ -117,7 +118,8 @@ Integration ReadIntegration(const mjModel* m, int instance) {
     }
     if (governing.empty()) governing = other;
   }
-  return governing == "explicit" ? Integration::kExplicit : Integration::kImplicit;
+  if (governing == "explicit") return Integration::kExplicit;
+  return governing == "backward_euler" ? Integration::kBackwardEuler : Integration::kImplicit;
 }
 
 ImplicitElement MakeContactElement(const mjModel* m, const ContactModel& model) {
@@ -183,7 +185,9 @@ void LinearizeTendon(const mjModel* m, const mjData* d, const TendonModel& model
   for (size_t k = 0; k < element->nonzero_column.size(); ++k) lin.J[element->nonzero_column[k]] += d->ten_J[adr + k];
 }
 
-ImplicitIntegrator::ImplicitIntegrator(const mjModel* m, std::vector<const ImplicitElement*> elements) {
+ImplicitIntegrator::ImplicitIntegrator(const mjModel* m, std::vector<const ImplicitElement*> elements,
+                                       Integration form)
+    : backward_euler_(form == Integration::kBackwardEuler) {
   std::vector<int> tree_block(m->ntree, -1);
   std::vector<int> sizes;
   std::vector<ImplicitElementPattern> patterns;
@@ -235,7 +239,7 @@ void ImplicitIntegrator::Latch(const mjModel* m, const mjData* d) {
   }
   system_.Begin();
   for (size_t e = 0; e < elements_.size(); ++e) {
-    system_.AddElement(static_cast<int>(e), elements_[e]->lin, h, v_n_.data());
+    system_.AddElement(static_cast<int>(e), elements_[e]->lin, h, backward_euler_ ? v_n_.data() : nullptr);
   }
   factored_ = system_.Factor();
   latched_ = true;
@@ -282,7 +286,8 @@ std::unique_ptr<ImplicitIntegrator> MakeImplicitIntegrator(const mjModel* m, con
   for (int j = owner + 1; j < m->nplugin; ++j) {
     if (IsBiomorph(m, j, contact_slot, tendon_slot)) return nullptr;  // not the last
   }
-  if (ReadIntegration(m, owner) != Integration::kImplicit) return nullptr;
+  const Integration form = ReadIntegration(m, owner);
+  if (form == Integration::kExplicit) return nullptr;
   std::vector<const ImplicitElement*> elements;
   for (int j = 0; j < owner; ++j) {
     if (!d->plugin_data[j]) continue;
@@ -293,7 +298,18 @@ std::unique_ptr<ImplicitIntegrator> MakeImplicitIntegrator(const mjModel* m, con
     }
   }
   elements.push_back(owner_element);
-  return std::make_unique<ImplicitIntegrator>(m, elements);
+  return std::make_unique<ImplicitIntegrator>(m, elements, form);
+}
+
+const ImplicitIntegrator* FindImplicitIntegrator(const mjModel* m, const mjData* d) {
+  int contact_slot, tendon_slot;
+  PluginSlots(&contact_slot, &tendon_slot);
+  for (int j = static_cast<int>(m->nplugin) - 1; j >= 0; --j) {
+    if (!IsBiomorph(m, j, contact_slot, tendon_slot) || !d->plugin_data[j]) continue;
+    if (m->plugin[j] == contact_slot) return reinterpret_cast<const ContactPlugin*>(d->plugin_data[j])->integrator();
+    return reinterpret_cast<const TendonPlugin*>(d->plugin_data[j])->integrator();
+  }
+  return nullptr;
 }
 
 }  // namespace biomorph

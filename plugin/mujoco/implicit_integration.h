@@ -1,4 +1,5 @@
-// The MuJoCo side of the springs' linearly implicit step (plugin/physics/implicit_step.h, eq. I.1).
+// The MuJoCo side of the springs' linearly implicit step (plugin/physics/implicit_step.h, eqs. I.1
+// and I.2).
 //
 // Every biomorph instance of a model whose `integration` is `implicit` (the default) keeps an
 // ImplicitElement: the kinematic trees it acts on and, rewritten by each of its evaluations, its
@@ -35,12 +36,13 @@
 
 namespace biomorph {
 
-enum class Integration { kImplicit, kExplicit };
+// implicit: the velocity form (I.2); backward_euler: (I.1); explicit: MuJoCo's integrator alone.
+enum class Integration { kImplicit, kBackwardEuler, kExplicit };
 
-// The model's integration: the `integration` key of its biomorph instances (`implicit` or
-// `explicit`); instances that do not give it follow those that do, `implicit` when none does.
-// Throws ConfigError naming `instance`, the key and its value when the value is neither, or when it
-// differs from an earlier instance's (one setting governs the model).
+// The model's integration: the `integration` key of its biomorph instances (`implicit`,
+// `backward_euler` or `explicit`); instances that do not give it follow those that do, `implicit`
+// when none does. Throws ConfigError naming `instance`, the key and its value when the value is
+// none of these, or when it differs from an earlier instance's (one setting governs the model).
 Integration ReadIntegration(const mjModel* m, int instance);
 
 // The implicit data of one instance.
@@ -65,7 +67,7 @@ void LinearizeTendon(const mjModel* m, const mjData* d, const TendonModel& model
 class ImplicitIntegrator {
  public:
   // elements: every biomorph instance's element, in plugin id order (those with rows == 0 skipped).
-  ImplicitIntegrator(const mjModel* m, std::vector<const ImplicitElement*> elements);
+  ImplicitIntegrator(const mjModel* m, std::vector<const ImplicitElement*> elements, Integration form);
 
   void Latch(const mjModel* m, const mjData* d);
   void Advance(const mjModel* m, mjData* d);
@@ -82,15 +84,20 @@ class ImplicitIntegrator {
   std::vector<int> block_tree_;  // system block -> kinematic tree
   ImplicitSystem system_;
   std::vector<mjtNum> v_n_, dv_, qvel_delta_;
+  bool backward_euler_ = false;  // (I.1), else (I.2)
   bool latched_ = false;
   bool factored_ = false;
   double latch_time_ = 0.0;
 };
 
 // The integrator for instance `owner` when it is the model's last biomorph instance and the
-// model's integration is implicit (else null). owner_element: the owner's own element (its plugin
+// model's integration is implicit or backward_euler (else null). owner_element: the owner's own element (its plugin
 // data is not in d yet while it is being made); the others are read from d->plugin_data.
 std::unique_ptr<ImplicitIntegrator> MakeImplicitIntegrator(const mjModel* m, const mjData* d, int owner,
                                                            const ImplicitElement* owner_element);
+
+// The model's implicit system in d (its last biomorph instance's), null when the integration is
+// explicit or the model has no biomorph instance.
+const ImplicitIntegrator* FindImplicitIntegrator(const mjModel* m, const mjData* d);
 
 }  // namespace biomorph

@@ -8,7 +8,7 @@
 namespace biomorph {
 
 TendonPlugin::TendonPlugin(const mjModel* m, int instance) : model_(BuildTendonModel(m, instance)) {
-  if (ReadIntegration(m, instance) == Integration::kImplicit) implicit_element_ = MakeTendonElement(m, model_);
+  if (ReadIntegration(m, instance) != Integration::kExplicit) implicit_element_ = MakeTendonElement(m, model_);
 }
 
 double MotorDisplacement(const mjModel* m, const mjData* d, const TendonConfig& config) {

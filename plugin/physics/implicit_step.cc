@@ -174,7 +174,7 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
   for (int r = 0; r < rows; ++r) {
     const double w = h * lin.damping[r] + h * h * lin.stiffness[r];
     double jv = 0.0;
-    for (size_t a = 0; a < p.blocks.size(); ++a) {
+    for (size_t a = 0; v_n && a < p.blocks.size(); ++a) {
       const int block = p.blocks[a], c0 = element_column_[base + a];
       const double* v = v_n + block_offset_[block];
       for (int c = 0; c < block_size_[block]; ++c) jv += lin.J[r * columns + c0 + c] * v[c];
@@ -183,7 +183,7 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
     for (int c = 0; c < columns; ++c) weighted_[r * columns + c] = w * lin.J[r * columns + c];
   }
   // h^2 J^T K J v_n (the right-hand side's constant part, I.1).
-  for (size_t a = 0; a < p.blocks.size(); ++a) {
+  for (size_t a = 0; v_n && a < p.blocks.size(); ++a) {
     const int block = p.blocks[a], c0 = element_column_[base + a];
     double* g = constant_.data() + block_offset_[block];
     for (int c = 0; c < block_size_[block]; ++c) {
@@ -284,7 +284,7 @@ void ImplicitSystem::MultiplyMass(const double* x, double* y) const {
 
 void ImplicitSystem::Solve(const double* dv_exp, double* dv) {
   double* x = scratch_.data();
-  // Right-hand side of (I.1): M dv_exp - h^2 K_q v_n.
+  // Right-hand side of (I.1) / (I.2): M dv_exp - h^2 K_q v_n (zero constant for I.2).
   MultiplyMass(dv_exp, x);
   for (int i = 0; i < dofs_; ++i) x[i] -= constant_[i];
   const int n = blocks();

@@ -1,22 +1,31 @@
-// The linearly implicit (backward Euler) step of the plugins' springs and dampers, as a velocity
-// correction of the step an integrator has already taken with the springs' forces explicit.
+// The linearly implicit step of the plugins' springs and dampers, as a velocity correction of the
+// step an integrator has already taken with the springs' forces explicit.
 //
 // Springs and dampers ("elements": the contacts' virtual springs, the tendons) act on the dofs of a
 // few blocks (MuJoCo's kinematic trees: one free bone is one block of 6 dofs). Element e, linearized
 // at the step's start, maps the velocity v to the rate of its r_e constrained deflections, J_e v,
 // and resists them with the diagonal stiffness K_e and damping D_e (N/m or N m/rad, N s/m or
 // N m s/rad, per row). With M the mass matrix at the step's start (block diagonal over the blocks),
-// v_n the velocity there and v_exp the velocity the explicit step produced (every force included,
-// the springs' too, at the step's start: M (v_exp - v_n) = h f_n), backward Euler linearized at the
-// step's start, M (v - v_n) = h (f_n - K_q h v - D_q (v - v_n)), is
+// v_n the velocity there, v_exp the velocity the explicit step produced (every force included, the
+// springs' too, at the step's start: M (v_exp - v_n) = h f_n), K_q = sum_e J_e^T K_e J_e and
+// D_q = sum_e J_e^T D_e J_e, two forms:
 //
-//   (M + h D_q + h^2 K_q) (v - v_n) = M (v_exp - v_n) - h^2 K_q v_n,                    (I.1)
-//   K_q = sum_e J_e^T K_e J_e,   D_q = sum_e J_e^T D_e J_e.
+//   velocity form    (M + h D_q + h^2 K_q) (v - v_n) = M (v_exp - v_n)                    (I.2)
+//   backward Euler   (M + h D_q + h^2 K_q) (v - v_n) = M (v_exp - v_n) - h^2 K_q v_n      (I.1)
 //
-// (h f_n's spring part is -h J^T K dx_n: q_{n+1} - q_n = h v enters as the h^2 K_q v terms.) An
-// equilibrium (v_n = 0, f_n = 0) stays one exactly. For one undamped linear mode of frequency
-// omega, (I.1) with the semi-implicit explicit step is exactly backward Euler: the energy falls by
-// 1 / (1 + (omega h)^2) per step.
+// (I.1) is backward Euler linearized at the step's start, M (v - v_n) = h (f_n - K_q h v -
+// D_q (v - v_n)) (the position step q_{n+1} - q_n = h v in the spring force); (I.2) lets the
+// stiffness act on the velocity change only. Both keep an equilibrium (v_n = 0, f_n = 0) exactly
+// and are stable at any h for the linear part. For one mode x'' + c x' + omega^2 x = 0 after the
+// semi-implicit explicit step (a = (omega h)^2):
+//  - (I.1): backward Euler: the undamped energy falls by exactly 1 / (1 + a) per step (L-stable:
+//    modes with omega h >> 1 vanish within a step); a motor-driven equilibrium moving at speed u is
+//    followed h u behind (the spring force is taken at the step's end with the motor at its start);
+//  - (I.2): semi-implicit Euler with omega'^2 = omega^2 / (1 + c h + a), c' = c / (1 + c h + a):
+//    (omega' h)^2 + 2 c' h < 2, stable at any h; undamped it conserves
+//    v^2 + omega'^2 x^2 - h omega'^2 x v (no numerical dissipation; stiff modes are slowed to
+//    omega' < 1 / h and damped only by their own damping), and it follows a moving equilibrium
+//    without that lag.
 //
 // A = M + h D_q + h^2 K_q is block sparse: blocks couple only through elements. It is factored as
 // L L^T by blocks (right-looking block Cholesky) in an elimination order chosen at construction by
@@ -69,13 +78,14 @@ class ImplicitSystem {
   // caller through MassBlock after Begin), elements are added with AddElement.
   void Begin();
   double* MassBlock(int b) { return mass_.data() + mass_offset_[b]; }
-  // Adds element e's h D_e + h^2 K_e to A and h^2 J^T K J v_n to the right-hand side's constant
-  // part (v_n: the system vector at the step's start).
+  // Adds element e's h D_e + h^2 K_e to A and, for backward Euler (v_n: the system vector at the
+  // step's start; null for the velocity form), h^2 J^T K J v_n to the right-hand side's constant.
   void AddElement(int e, const ImplicitElementLinearization& lin, double h, const double* v_n);
   // Factors A = M + h D_q + h^2 K_q. False when A is not positive definite (or not finite): Solve
   // must then not be used.
   bool Factor();
-  // Given dv_exp = v_exp - v_n (system vector), writes dv = v - v_n of (I.1) into dv (may alias).
+  // Given dv_exp = v_exp - v_n (system vector), writes dv = v - v_n of (I.1) / (I.2) into dv (may
+  // alias).
   void Solve(const double* dv_exp, double* dv);
   // The number of dofs M (its mass blocks) times x, for the caller's checks: y = M x.
   void MultiplyMass(const double* x, double* y) const;

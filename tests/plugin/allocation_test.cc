@@ -1,5 +1,7 @@
 // No heap allocation per step: this executable counts every malloc / calloc / realloc of the
-// process (tests/malloc_counter.h) while it steps models with the plugins, under Euler and RK4,
+// process (tests/malloc_counter.h) while it steps models with the plugins, under Euler, implicitfast
+// (both with the springs' implicit step, the default) and RK4 (explicit springs), and the hand with
+// integration=explicit,
 // with every contact option (hinge, rolling, point, unilateral and open, slip, passive_rolling, a body on
 // a joint) and motor-driven tendons, and reads the outputs through the plant's views.
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/malloc_counter.h"
+#include "plugin/mujoco/implicit_integration.h"
 #include "tests/plugin/plugin_test_util.h"
 
 namespace biomorph {
@@ -51,6 +54,14 @@ std::string BouncingBall(const std::string& file, const std::string& configs) {
   return test::WriteModel(file, test::Substitute(test::ReadFile(test::TestModelPath("bouncing_ball.xml")), "@SLIP@", configs));
 }
 
+std::string HandWithIntegration(const std::string& integration) {
+  int edited = 0;
+  const std::string xml = test::WithConfigOnEveryInstance(test::ReadFile(test::ModelPath("hand3.xml")), "biomorph.contact",
+                                                          "integration", integration, &edited);
+  EXPECT_GT(edited, 0);
+  return test::WriteModel("alloc_hand_" + integration + ".xml", xml);
+}
+
 std::vector<AllocationCase> Cases() {
   int edited = 0;
   std::vector<AllocationCase> cases = {
@@ -73,6 +84,7 @@ std::vector<AllocationCase> Cases() {
                         test::Substitute(test::Substitute(test::ReadFile(test::ModelPath("sphere_plane.xml")),
                                                           "value=\"1e4,0.1\"/>", "value=\"1e4,0\"/><config key=\"type\" value=\"point\"/>"),
                                          "value=\"2,2e-4\"", "value=\"2,0\""))},
+      {"TheHandWithExplicitSprings", HandWithIntegration("explicit")},
       {"PassiveRollingOnTheHinge",
        test::WithKeyOnEveryContact("rolling_hinge.xml", "passive_rolling", "true", "alloc_passive_hinge.xml", &edited)},
   };
@@ -82,6 +94,28 @@ std::vector<AllocationCase> Cases() {
 TEST(PluginAllocation, NoAllocationWhileSteppingWithEuler) {
   for (const AllocationCase& c : Cases()) {
     EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_EULER, c.toss), 0) << c.sentence;
+  }
+}
+
+TEST(PluginAllocation, NoAllocationWhileSteppingWithImplicitfast) {
+  for (const AllocationCase& c : Cases()) {
+    EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_IMPLICITFAST, c.toss), 0) << c.sentence;
+  }
+}
+
+// The Euler cases step the implicit system (the default), the explicit hand does not.
+TEST(PluginAllocation, TheCasesReachTheImplicitStep) {
+  for (const AllocationCase& c : Cases()) {
+    ModelPtr model = LoadModel(c.path);
+    DataPtr d = MakeData(model.get());
+    mj_step(model.get(), d.get());
+    const ImplicitIntegrator* integrator = FindImplicitIntegrator(model.get(), d.get());
+    if (std::string(c.sentence) == "TheHandWithExplicitSprings") {
+      EXPECT_EQ(integrator, nullptr);
+    } else {
+      ASSERT_NE(integrator, nullptr) << c.sentence;
+      EXPECT_GT(integrator->system().dofs(), 0) << c.sentence;
+    }
   }
 }
 

@@ -14,8 +14,11 @@
 // the step's start: x_{n+1} - (2 - c h - (omega h)^2) x_n + (1 - c h) x_{n-1} = 0, whose roots lie
 // in the unit circle iff c h < 2 and (omega h)^2 + 2 c h < 4 (Jury), so the edge is
 // h* = (sqrt(c^2 + 4 omega^2) - c) / omega^2. Explicit: stable at 0.95 h*, unstable at 1.05 h*.
-// Implicit: backward Euler of the linearized spring, stable at any h: at 10 h* and 100 h* the
-// deflection never exceeds its initial value and decays to the equilibrium.
+// integration=implicit (the velocity form, I.2 of plugin/physics/implicit_step.h) is that scheme
+// with omega'^2 = omega^2 / (1 + c h + a), c' = c / (1 + c h + a), a = (omega h)^2: stable at any h;
+// from rest at x0 its deflection stays within x0 / sqrt(1 - (omega' h)^2 / 4) (the level set of its
+// invariant, damping only shrinks it) and decays at c' per unit time. integration=backward_euler
+// (I.1): never beyond x0 (its energy never rises), gone within a few steps at omega h >= 20.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +26,7 @@
 
 #include <gtest/gtest.h>
 
+#include "plugin/mujoco/implicit_integration.h"
 #include "tests/plugin/plugin_test_util.h"
 
 namespace biomorph {
@@ -173,8 +177,26 @@ TEST_P(SpringModeEdge, ExplicitIsStableJustBelowTheEdgeAndUnstableJustAbove) {
 
 TEST_P(SpringModeEdge, ImplicitIsStableAndSettlesAtTenAndAHundredTimesTheEdge) {
   const ModeCase c = GetParam();
+  const double omega2 = c.stiffness * Omega2PerStiffness(c.mode), damping = 2.0 * c.zeta * std::sqrt(omega2);
   for (double factor : {10.0, 100.0}) {
-    const ModeRun run = Simulate(c, factor * ExplicitEdge(c), "implicit", 60);
+    const double h = factor * ExplicitEdge(c), a = omega2 * h * h;
+    const double omega2_h2 = a / (1.0 + damping * h + a), damping_h = damping * h / (1.0 + damping * h + a);
+    // The map's determinant is 1 - c' h: its amplitude falls at least by e^(-c' h / 2) per step;
+    // enough steps for 1 / 1.5e3, times the level set's 1 / sqrt(1 - 1/4) at most: below 1e-3.
+    const int steps = static_cast<int>(2.0 * std::log(1.5e3) / damping_h) + 1;
+    const ModeRun run = Simulate(c, h, "implicit", steps);
+    ASSERT_TRUE(run.finite) << c.name << " at " << factor << " h*";
+    // 1e-9 relative for round-off and the anchors' second-order geometry.
+    EXPECT_LE(run.peak, run.initial / std::sqrt(1.0 - omega2_h2 / 4.0) * (1.0 + 1e-9))
+        << c.name << " at " << factor << " h*";
+    EXPECT_LT(run.final, 1e-3 * run.initial) << c.name << " at " << factor << " h* after " << steps << " steps";
+  }
+}
+
+TEST_P(SpringModeEdge, BackwardEulerIsStableAndSettlesAtTenAndAHundredTimesTheEdge) {
+  const ModeCase c = GetParam();
+  for (double factor : {10.0, 100.0}) {
+    const ModeRun run = Simulate(c, factor * ExplicitEdge(c), "backward_euler", 60);
     ASSERT_TRUE(run.finite) << c.name << " at " << factor << " h*";
     // Backward Euler's energy never rises and the start is at rest: the deflection stays within
     // its start (1e-9 relative for round-off and the anchors' second-order geometry).
@@ -190,14 +212,14 @@ INSTANTIATE_TEST_SUITE_P(
                       ModeCase{"spin", Mode::kSpin, 0.1, 0.02}, ModeCase{"tendon", Mode::kTendon, 1e4, 0.02}),
     [](const auto& info) { return std::string(info.param.name); });
 
-TEST(ImplicitEnergy, AnUndampedModeLosesExactlyTheBackwardEulerFactorPerStep) {
+TEST(ImplicitEnergy, BackwardEulerTakesExactlyItsFactorOfAnUndampedModesEnergyPerStep) {
   // Backward Euler on x'' = -omega^2 x maps (omega x, v) by a rotation scaled by
   // 1 / sqrt(1 + (omega h)^2): the energy 1/2 m v^2 + 1/2 k x^2 falls by 1 / (1 + (omega h)^2)
   // per step, for any phase.
   for (double omega_h : {0.1, 1.0, 2.0, 20.0}) {
     const ModeCase c{"normal", Mode::kNormal, 1e6, 0.0};
     const double omega = std::sqrt(c.stiffness / kMass);
-    const std::string path = test::WriteModel("implicit_energy.xml", SceneXml(c, omega_h / omega, "implicit"));
+    const std::string path = test::WriteModel("implicit_energy.xml", SceneXml(c, omega_h / omega, "backward_euler"));
     ModelPtr model = LoadModel(path);
     DataPtr data = MakeData(model.get());
     mjModel* m = model.get();
@@ -218,6 +240,100 @@ TEST(ImplicitEnergy, AnUndampedModeLosesExactlyTheBackwardEulerFactorPerStep) {
     // The contact's deflection is the slide exactly, so the step is linear: round-off.
     EXPECT_LT(worst, 1e-9) << "omega h = " << omega_h;  // measured 2.8e-10 (omega h = 20)
     std::printf("omega h = %g: worst relative deviation of the energy ratio %.3g\n", omega_h, worst);
+  }
+}
+
+TEST(ImplicitEnergy, TheVelocityFormKeepsItsInvariantOfAnUndampedMode) {
+  // (I.2) on x'' = -omega^2 x is semi-implicit Euler with k' = k / (1 + (omega h)^2), which
+  // conserves m v^2 + k' x^2 - h k' x v exactly: no numerical dissipation, at any omega h.
+  for (double omega_h : {0.1, 1.0, 2.0, 20.0}) {
+    const ModeCase c{"normal", Mode::kNormal, 1e6, 0.0};
+    const double omega = std::sqrt(c.stiffness / kMass), h = omega_h / omega;
+    const double k = c.stiffness / (1.0 + omega_h * omega_h);
+    const std::string path = test::WriteModel("implicit_invariant.xml", SceneXml(c, h, "implicit"));
+    ModelPtr model = LoadModel(path);
+    DataPtr data = MakeData(model.get());
+    mjModel* m = model.get();
+    mjData* d = data.get();
+    mj_forward(m, d);
+    d->qpos[0] = 1e-3;  // linear at any size (flat floor)
+    auto invariant = [&] {
+      const double x = d->qpos[0], v = d->qvel[0];
+      return kMass * v * v + k * x * x - h * k * x * v;
+    };
+    const double start = invariant();
+    double worst = 0.0;
+    for (int i = 0; i < 200; ++i) {
+      mj_step(m, d);
+      worst = std::max(worst, std::abs(invariant() / start - 1.0));
+    }
+    EXPECT_LT(worst, 1e-9) << "omega h = " << omega_h;
+    std::printf("omega h = %g: worst relative drift of the invariant %.3g\n", omega_h, worst);
+  }
+}
+
+// One setting governs the model: a value the instances disagree on, or an unknown one, is a load
+// error naming the instance, the key and the value; one instance's value governs the others.
+TEST(IntegrationSetting, ConflictsAndUnknownValuesAreLoadErrors) {
+  const std::string hand = test::ReadFile(test::ModelPath("hand3.xml"));
+  auto with = [&](const std::string& instance, const std::string& value, std::string xml) {
+    const std::string open = "<instance name=\"" + instance + "\">";
+    const size_t at = xml.find(open);
+    EXPECT_NE(at, std::string::npos) << instance;
+    return xml.insert(at + open.size(), "<config key=\"integration\" value=\"" + value + "\"/>");
+  };
+  const struct {
+    const char* sentence;
+    std::string xml;
+    std::string message;  // empty: loads
+  } cases[] = {
+      {"two instances that disagree", with("f2_tip", "explicit", with("f1_mcp", "backward_euler", hand)),
+       "biomorph.contact \"f2_tip\": integration: \"explicit\" conflicts with biomorph.contact \"f1_mcp\"'s "
+       "\"backward_euler\""},
+      {"a contact and a tendon that disagree",
+       with("f1_mcp_palmar", "implicit", with("f1_tip", "explicit", hand)),
+       "biomorph.tendon \"f1_mcp_palmar\": integration: \"implicit\" conflicts with biomorph.contact \"f1_tip\"'s"},
+      {"an unknown value", with("f1_pip", "semi", hand),
+       "biomorph.contact \"f1_pip\": integration: \"semi\" must be implicit, backward_euler or explicit"},
+      {"two instances that agree", with("f2_tip", "explicit", with("f1_mcp", "explicit", hand)), ""},
+  };
+  for (const auto& c : cases) {
+    const std::string path = test::WriteModel("integration_setting.xml", c.xml);
+    if (c.message.empty()) {
+      EXPECT_NO_THROW(LoadModel(path)) << c.sentence;
+      continue;
+    }
+    try {
+      LoadModel(path);
+      ADD_FAILURE() << c.sentence << ": loaded";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.message), std::string::npos) << c.sentence << ": " << e.what();
+    }
+  }
+}
+
+TEST(IntegrationSetting, OneInstanceGovernsTheModel) {
+  const std::string hand = test::ReadFile(test::ModelPath("hand3.xml"));
+  const struct {
+    const char* value;
+    bool has_system;
+  } cases[] = {{"", true}, {"implicit", true}, {"backward_euler", true}, {"explicit", false}};
+  for (const auto& c : cases) {
+    std::string xml = hand;
+    if (*c.value) {
+      const std::string open = "<instance name=\"f3_dip\">";
+      xml.insert(xml.find(open) + open.size(), std::string("<config key=\"integration\" value=\"") + c.value + "\"/>");
+    }
+    ModelPtr model = LoadModel(test::WriteModel("integration_governs.xml", xml));
+    DataPtr d = MakeData(model.get());
+    const ImplicitIntegrator* integrator = FindImplicitIntegrator(model.get(), d.get());
+    EXPECT_EQ(integrator != nullptr, c.has_system) << "integration=" << c.value;
+    if (integrator) {
+      // Every movable body of the hand (9 bones and the ball) is one block of 6.
+      EXPECT_EQ(integrator->system().blocks(), 10) << c.value;
+      EXPECT_EQ(integrator->system().dofs(), 60) << c.value;
+      EXPECT_EQ(integrator->system().fill_blocks(), 0) << c.value;
+    }
   }
 }
 
