@@ -50,7 +50,7 @@ def delay(x):
 
 P = Param
 TABLE = [
-    P("simulation", "dt", 1e-3, "s", "the plugin's springs are implicit (backward Euler): stable at any dt for their linear part",
+    P("simulation", "dt", 1e-3, "s", "the plugin's springs are implicit (plugin/README.md, Integration): stable at any dt for their linear part",
       check=positive),
     P("simulation", "gravity", 9.81, "m/s^2", "along -z", check=non_negative),
     P("hand", "fingers", 3, "-", "number of fingers, 2 to 5", kind="int", check=between(2, 5)),
