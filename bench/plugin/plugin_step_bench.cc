@@ -6,9 +6,13 @@
 // plugins, the motors moving; each state set with mj_setState before the timed mj_step):
 //  - MuJoCoAlone: the same model without its <extension> (its owned geom pairs are excluded in
 //    the model itself, so MuJoCo does the same collision and constraint work as with the plugins);
-//  - WithPlugin: the model with its biomorph.contact and biomorph.tendon instances.
+//  - WithPlugin: the model with its biomorph.contact and biomorph.tendon instances (their default
+//    integration=implicit: the springs' implicit step, plugin/README.md "Integration");
+//  - WithPluginExplicit: the same with integration=explicit (one instance's key governs the
+//    model), the springs' evaluation without the implicit system (one step from each recorded
+//    state: the hand at dt = 1 ms is not stable explicit, but one step times the same work).
 // The summary prints the medians and the plugins' added time as a fraction of MuJoCo's step
-// (the project's budget: at most 1.0).
+// (the project's budget: at most 1.0), explicit and implicit.
 //
 //   build-plugin/bench/plugin/bench_plugin --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   BIOMORPH_BENCH_GENERATED=1 build-plugin/bench/plugin/bench_plugin   # the generated model
@@ -128,11 +132,12 @@ std::string WithoutExtension(std::string xml) {
 struct Setup {
   ModelPtr model;  // with the plugins
   ModelPtr plain;  // the same without its <extension>
+  ModelPtr explicit_model;  // the same with integration=explicit
   std::string name;
   // Recorded along a trajectory with the plugins: the full integration state, and the same
   // without the plugins' state (for the plain model).
   std::vector<std::vector<mjtNum>> states, plain_states;
-  DataPtr work, plain_work;
+  DataPtr work, plain_work, explicit_work;
   int free_bodies = 0, contacts = 0, tendons = 0;
 };
 
@@ -176,6 +181,16 @@ Setup& GetSetup() {
     s.name = "generated hand-like model";
   }
   if (!s.model) std::abort();
+  {
+    const std::string open = "<plugin plugin=\"biomorph.contact\">";
+    std::string explicit_xml = xml;
+    const size_t at = explicit_xml.find(">", explicit_xml.find("<instance", explicit_xml.find(open)));
+    explicit_xml.insert(at + 1, "<config key=\"integration\" value=\"explicit\"/>");
+    const std::string explicit_path = "/tmp/biomorph_bench_explicit.xml";
+    std::ofstream(explicit_path) << explicit_xml;
+    s.explicit_model = TryLoad(explicit_path);
+    if (!s.explicit_model) std::abort();
+  }
   const std::string plain_path = "/tmp/biomorph_bench_plain.xml";
   std::ofstream(plain_path) << WithoutExtension(xml);
   s.plain = TryLoad(plain_path);
@@ -206,6 +221,7 @@ Setup& GetSetup() {
   }
   s.work = MakeData(m);
   s.plain_work = MakeData(p);
+  s.explicit_work = MakeData(s.explicit_model.get());
   return s;
 }
 
@@ -238,8 +254,18 @@ void BM_WithPlugin(benchmark::State& state) {
   state.SetLabel(s.name);
 }
 
+void BM_WithPluginExplicit(benchmark::State& state) {
+  Setup& s = GetSetup();
+  size_t i = 0;
+  for (auto _ : state) {
+    state.SetIterationTime(StepTime(s.explicit_model.get(), s.explicit_work.get(), s.states, kWithPlugin, i++));
+  }
+  state.SetLabel(s.name + " integration=explicit");
+}
+
 BENCHMARK(BM_MuJoCoAlone)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_WithPlugin)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+BENCHMARK(BM_WithPluginExplicit)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 
 // Records the per-benchmark medians (or the single run) for the summary.
 class SummaryReporter : public benchmark::ConsoleReporter {
@@ -276,14 +302,18 @@ int main(int argc, char** argv) {
   biomorph::SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   const double alone = reporter.Get("BM_MuJoCoAlone"), with = reporter.Get("BM_WithPlugin");
+  const double explicit_with = reporter.Get("BM_WithPluginExplicit");
   const biomorph::Setup& s = biomorph::GetSetup();
-  std::printf("\nmodel: %s (%d free bodies, %d contacts, %d tendons, nv = %d)\n", s.name.c_str(),
-              s.free_bodies, s.contacts, s.tendons, static_cast<int>(s.model->nv));
-  std::printf("mj_step %s: MuJoCo alone %.2f us | with plugin %.2f us | plugin adds %.2f us = "
-              "%.2f x MuJoCo's step (budget 1.00)\n",
-              reporter.HasMedians() ? "medians" : "(single run; use --benchmark_repetitions=5 "
-                                                  "for medians)",
-              alone, with, with - alone, (with - alone) / alone);
+  std::printf("\nmodel: %s (%d free bodies, %d contacts, %d tendons, nv = %d, dt = %g s)\n", s.name.c_str(),
+              s.free_bodies, s.contacts, s.tendons, static_cast<int>(s.model->nv), s.model->opt.timestep);
+  std::printf("mj_step %s: MuJoCo alone %.2f us\n",
+              reporter.HasMedians() ? "medians" : "(single run; use --benchmark_repetitions=5 for medians)", alone);
+  std::printf("  with plugin, implicit (default): %.2f us | plugin adds %.2f us = %.2f x MuJoCo's step (budget 1.00)\n",
+              with, with - alone, (with - alone) / alone);
+  std::printf("  with plugin, explicit:           %.2f us | plugin adds %.2f us = %.2f x MuJoCo's step\n",
+              explicit_with, explicit_with - alone, (explicit_with - alone) / alone);
+  std::printf("  the implicit system alone: %.2f us = %.2f x MuJoCo's step\n", with - explicit_with,
+              (with - explicit_with) / alone);
   benchmark::Shutdown();
   return 0;
 }

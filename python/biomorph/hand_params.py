@@ -119,7 +119,7 @@ TABLE = [
       check=positive),
     P("tendons", "motor_range", 0.05, "m", "ctrl range of every motor (+-): pays out or pulls in 50 mm",
       check=positive),
-    P("controller", "rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (5 physics steps)", check=positive),
+    P("controller", "rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (one physics step at dt = 1 ms)", check=positive),
     P("controller", "delay", 1, "periods", "1: the command of the state at t applies at t + 1/rate, the "
       "update running on a second core while the physics steps (delay=period); 0: at t (delay=none)",
       kind="int", check=delay),

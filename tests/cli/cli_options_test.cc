@@ -378,7 +378,7 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
 
   // Rows: the initial state and one after every step (dt from the model).
   const double dt = sidecar["timestep"].get<double>();
-  EXPECT_DOUBLE_EQ(dt, 2e-4);
+  EXPECT_DOUBLE_EQ(dt, 1e-3);  // the default hand's (python/biomorph/hand_params.py)
   const long steps = std::lround(0.06 / dt);
   ASSERT_EQ(static_cast<long>(log.rows.size()), steps + 1);
   EXPECT_EQ(sidecar["rows"].get<long>(), steps + 1);
@@ -439,7 +439,7 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
   ASSERT_TRUE(std::regex_search(tendon_line, named, std::regex(R"(at tendon (\S+) (lower|upper) )"))) << tendon_line;
   EXPECT_NEAR(smallest_tendon_of[named[1].str() + " " + named[2].str()], smallest_tendon, 2e-5) << tendon_line;
   EXPECT_NE(run.out.find("steps with a separated contact: 0\n"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("simulated 0.060 s in " + std::to_string(steps) + " steps (dt = 0.0002 s)"), std::string::npos)
+  EXPECT_NE(run.out.find("simulated 0.060 s in " + std::to_string(steps) + " steps (dt = 0.001 s)"), std::string::npos)
       << run.out;
   EXPECT_NE(run.out.find("log: " + dir + "/out/log.csv (" + std::to_string(steps + 1) + " rows, one every 1 steps)"),
             std::string::npos)
@@ -457,7 +457,8 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
     const double mm = log.at(k, "position_error_mm"), deg = log.at(k, "orientation_error_deg");
     largest_error_mm = std::max(largest_error_mm, mm);
     bool found = false;
-    for (size_t j = k; j + 16 > k && !found; --j) {
+    const size_t window = 3 * static_cast<size_t>(std::lround(1e-3 / dt)) + 1;  // three 1 ms periods of rows
+    for (size_t j = k; j + window > k && !found; --j) {
       const double dx = log.at(j, "px") - log.at(k, "ref_px"), dy = log.at(j, "py") - log.at(k, "ref_py"),
                    dz = log.at(j, "pz") - log.at(k, "ref_pz");
       // q_r^-1 q: its vector part's length and its scalar part.
@@ -475,7 +476,7 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
     EXPECT_TRUE(found) << "row " << k << " (t = " << log.at(k, "time") << "): " << mm << " mm, " << deg << " deg";
     ++checked;
   }
-  EXPECT_GT(checked, 250);
+  EXPECT_GE(checked, std::lround((0.06 - 2e-3) / dt));  // every row after the first report
   EXPECT_GT(largest_error_mm, 1e-3) << "the reference should be moving";
   // The final tracking error is the last row's, the peak the largest row's; the updates are one
   // per millisecond.
@@ -502,14 +503,14 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
   EXPECT_EQ(dim_E, 18);  // s + r - nv = 54 + 24 - 60
 }
 
-// The default log interval is one control period (1 ms = 5 steps of the hand), and simulate runs
+// The default log interval is one control period (1 ms = 1 step of the hand), and simulate runs
 // scripts/plot_log.py on the log: four images, none blank (a blank one is one colour, a drawn one
 // has its curves' colours over a white page).
 TEST(ControlledRun, PlotsEveryFigureOfTheLog) {
   const std::string dir = TempDir();
   const CliRun run = Simulate("'" + MovingHand(dir) + "' --duration 0.05 --video none --quiet --out '" + dir + "/out'");
   ASSERT_EQ(run.code, 0) << run.out;
-  EXPECT_NE(run.out.find("log: " + dir + "/out/log.csv (51 rows, one every 5 steps)"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("log: " + dir + "/out/log.csv (51 rows, one every 1 steps)"), std::string::npos) << run.out;
   EXPECT_EQ(ReadLog(dir + "/out/log.csv").rows.size(), 51u);
   EXPECT_NE(run.out.find("plots: " + dir + "/out/plots"), std::string::npos) << run.out;
   for (const char* figure : {"tracking_error.png", "object_trajectory.png", "tensions.png", "contact_forces.png"}) {

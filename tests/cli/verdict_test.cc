@@ -167,6 +167,10 @@ TEST(SimulateVerdict, ADivergedRunKeepsEveryOutputUpToItAndSaysWhere) {
   const size_t at = xml.find("timestep=\"");
   ASSERT_NE(at, std::string::npos);
   xml.replace(at, xml.find('"', at + 10) - at + 1, "timestep=\"0.05\"");
+  // Explicit springs: the implicit ones hold the ball at 0.05 s (plugin/README.md, "Integration").
+  const std::string stiffness = "<config key=\"stiffness\" value=\"1e4,0.1\"/>";
+  ASSERT_NE(xml.find(stiffness), std::string::npos);
+  xml.insert(xml.find(stiffness) + stiffness.size(), "<config key=\"integration\" value=\"explicit\"/>");
   const std::string model = Write(dir + "/diverging.xml", xml);
   const CliRun run = RunCli("simulate '" + model + "' --duration 5 --fps 20 --width 64 --height 48 --quiet "
                             "--out '" + dir + "/out'");

@@ -1,5 +1,6 @@
 // The pipelined loop (controller setting delay=period): the command of the state at t applies at
 // t + 1/rate; the background worker changes where the update runs, not what it computes.
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -92,14 +93,15 @@ TEST(CommandDelay, EachCommandAppliesOnePeriodAfterItsState) {
 TEST(CommandDelay, ResetDropsThePendingUpdate) {
   PipelinedHand hand([](ControllerSettings& s) { s.delay = CommandDelay::kPeriod; });
   const mjModel* m = hand.m;
-  for (int i = 0; i < 7; ++i) hand.Step();  // updates at steps 0 and 5: one applied, one pending
+  const int period = static_cast<int>(std::lround(1e-3 / m->opt.timestep));  // steps per 1 kHz update
+  for (int i = 0; i < period + 1; ++i) hand.Step();  // updates at steps 0 and period: one applied, one pending
   EXPECT_EQ(hand.controller->report().updates, 1);
   mj_resetData(m, hand.d);
   mj_forward(m, hand.d);
   hand.controller->Reset(hand.d);
   EXPECT_EQ(hand.controller->report().updates, 0);
   const std::vector<mjtNum> initial(hand.d->ctrl, hand.d->ctrl + m->nu);
-  for (int i = 0; i < 3; ++i) hand.Step();  // the update at t = 0 after the reset: pending
+  for (int i = 0; i < period; ++i) hand.Step();  // the update at t = 0 after the reset: pending
   for (int a = 0; a < m->nu; ++a) EXPECT_EQ(hand.d->ctrl[a], initial[a]) << "actuator " << a;
 }
 

@@ -47,10 +47,14 @@ TEST(ControllerAttachment, TimeGoingBackReattachesTheControllerToTheNewState) {
 }
 
 TEST(ControllerAttachment, ADivergedStepReturnsFalseAndTheRunDoesNotStartOver) {
-  // 50x the default timestep: the explicit springs diverge within a few steps.
+  // dt = 0.01 s with explicit springs (integration=explicit on one instance governs the model):
+  // they diverge within a few steps.
   const std::string path = EditedHandModel("diverging", [](std::string xml) {
     int replaced = 0;
-    xml = ReplaceAll(xml, "timestep=\"0.0002\"", "timestep=\"0.01\"", &replaced);
+    xml = ReplaceAll(xml, "timestep=\"0.001\"", "timestep=\"0.01\"", &replaced);
+    EXPECT_EQ(replaced, 1);
+    xml = ReplaceAll(xml, "<instance name=\"f1_tip\">",
+                     "<instance name=\"f1_tip\"><config key=\"integration\" value=\"explicit\"/>", &replaced);
     EXPECT_EQ(replaced, 1);
     return ReplaceAll(xml, "rate=1000", "rate=100");
   });

@@ -55,7 +55,7 @@ constexpr double kCircleRun = 2.1;                                              
 // The plant margins must stay >= 0 at every control step (measured: the smallest contact margin
 // 1.13 N and tendon margin 1.07 N for the waypoints, as for the model's own move; 0.99 N and 0.99 N
 // for the circle). The tracking bounds are kHeadroom over the measured peak errors (the model's
-// dt = 2e-4 s and delay=period), as in hand_manipulation_test.cc (the circle's reference holds
+// dt = 1e-3 s, implicit springs, and delay=period), as in hand_manipulation_test.cc (the circle's reference holds
 // the orientation: its orientation error is all the loop's).
 constexpr double kHeadroom = 1.5;
 constexpr double kWaypointPositionMm = 0.0840, kWaypointOrientationDeg = 0.5208;  // measured
@@ -114,7 +114,8 @@ TEST(WaypointManipulation, TheWaypointLoopDoesNotAllocate) {
   const int before = hand.controller.report().updates;
   g_allocations = 0;
   g_counting = true;
-  for (int i = 0; i < 500; ++i) hand.controller.Step(hand.m, hand.d);
+  const long steps = 100 * std::lround(1e-3 / hand.m->opt.timestep);  // 100 updates of 1 ms
+  for (long i = 0; i < steps; ++i) hand.controller.Step(hand.m, hand.d);
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_EQ(hand.controller.report().updates - before, 100);

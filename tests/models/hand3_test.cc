@@ -36,9 +36,9 @@ std::string ModelPath() { return std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
 const std::vector<std::string> kContactKeys = {
     "geom1", "geom2", "surface1", "surface2", "params1", "params2", "pos1", "quat1", "pos2",
     "quat2", "type", "hinge_axis", "stiffness", "damping", "preload", "friction", "fmin", "fmax",
-    "alpha1", "alpha2", "psi", "tolerance", "unilateral", "slip", "passive_rolling"};
+    "alpha1", "alpha2", "psi", "tolerance", "unilateral", "slip", "passive_rolling", "integration"};
 const std::vector<std::string> kTendonKeys = {"stiffness", "rest_length", "preload", "damping",
-                                              "motor", "tmin", "tmax"};
+                                              "motor", "tmin", "tmax", "integration"};
 
 using KeyValues = std::map<std::string, std::string>;
 
@@ -247,7 +247,8 @@ std::vector<Config> Hand3Test::tendon_configs_;
 TEST_F(Hand3Test, CompilesWithTheOptionsThePluginNeeds) {
   EXPECT_EQ(model_->opt.integrator, mjINT_EULER);
   EXPECT_GT(model_->opt.timestep, 0.0);
-  EXPECT_LE(model_->opt.timestep, 2e-4);  // explicit springs: SpringsAreStableForTheExplicitTimestep checks the margin
+  // Implicit springs (SpringsAreImplicit): the generator's 1 ms, beyond the explicit edge.
+  EXPECT_DOUBLE_EQ(model_->opt.timestep, 1e-3);
   EXPECT_LT(model_->opt.gravity[2], 0.0);
   EXPECT_EQ(model_->opt.gravity[0], 0.0);
   EXPECT_EQ(model_->opt.gravity[1], 0.0);
@@ -618,24 +619,23 @@ TEST_F(Hand3Test, EveryDofHasAnAgonistAndAnAntagonist) {
 // The stiffness and damping respect the explicit integration of the plugin's springs: for every
 // contact and every free body it touches, sqrt(mu_t / m) dt and sqrt(mu_r / I_min) dt stay below
 // 0.3 (the brief's "well below 1"), and the damping's explicit rate d dt / m below 0.5.
-TEST_F(Hand3Test, SpringsAreStableForTheExplicitTimestep) {
-  const double dt = model_->opt.timestep;
+// The springs are integrated implicitly (plugin/README.md, "Integration"): no instance gives
+// `integration`, so the default, implicit, governs the model. Explicit, the hand would be beyond
+// its edge: omega dt of the stiffest free body on a contact's translational spring exceeds 2 (the
+// undamped edge of semi-implicit Euler) at the model's 1 ms.
+TEST_F(Hand3Test, SpringsAreImplicit) {
+  for (int i = 0; i < model_->nplugin; ++i) {
+    const char* value = mj_getPluginConfig(model_, i, "integration");
+    EXPECT_TRUE(!value || !*value) << mj_id2name(model_, mjOBJ_PLUGIN, i) << ": integration=" << value;
+  }
+  double stiffest = 0.0;
   for (const Contact& c : Contacts()) {
     const std::vector<double> k = Numbers(c.kv.at("stiffness"));
-    const std::vector<double> d = Numbers(c.kv.at("damping"));
-    ASSERT_EQ(k.size(), 2u);
-    ASSERT_EQ(d.size(), 2u);
     for (const Side& s : c.side) {
-      if (!IsFreeBody(s.body)) continue;
-      const double m = model_->body_mass[s.body];
-      const mjtNum* I = model_->body_inertia + 3 * s.body;
-      const double I_min = std::min({I[0], I[1], I[2]});
-      EXPECT_LT(std::sqrt(k[0] / m) * dt, 0.3) << c.name;
-      EXPECT_LT(std::sqrt(k[1] / I_min) * dt, 0.3) << c.name;
-      EXPECT_LT(d[0] * dt / m, 0.5) << c.name;
-      EXPECT_LT(d[1] * dt / I_min, 0.5) << c.name;
+      if (IsFreeBody(s.body)) stiffest = std::max(stiffest, std::sqrt(k[0] / model_->body_mass[s.body]));
     }
   }
+  EXPECT_GT(stiffest * model_->opt.timestep, 2.0);
 }
 
 // models/README.md's parameter table is the generator's (models.readme_table_is_generated); here

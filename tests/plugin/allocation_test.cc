@@ -4,6 +4,7 @@
 // integration=explicit,
 // with every contact option (hinge, rolling, point, unilateral and open, slip, passive_rolling, a body on
 // a joint) and motor-driven tendons, and reads the outputs through the plant's views.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -25,6 +26,9 @@ long CountAllocationsWhileStepping(const std::string& path, int integrator, doub
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   m->opt.integrator = integrator;
+  // RK4 keeps the springs explicit (plugin/README.md, "Integration"): the hand at its implicit
+  // 1 ms would diverge, so RK4 steps it at the explicit springs' 2e-4 s.
+  if (integrator == mjINT_RK4) m->opt.timestep = std::min(m->opt.timestep, 2e-4);
   const Plant plant(m);
   DataPtr d = MakeData(m);
   mj_step(m, d.get());  // the first evaluation seats the anchors
@@ -59,7 +63,9 @@ std::string HandWithIntegration(const std::string& integration) {
   const std::string xml = test::WithConfigOnEveryInstance(test::ReadFile(test::ModelPath("hand3.xml")), "biomorph.contact",
                                                           "integration", integration, &edited);
   EXPECT_GT(edited, 0);
-  return test::WriteModel("alloc_hand_" + integration + ".xml", xml);
+  // Explicit springs hold the hand at 2e-4 s, not at its implicit 1 ms.
+  return test::WriteModel("alloc_hand_" + integration + ".xml",
+                          integration == "explicit" ? test::Substitute(xml, "timestep=\"0.001\"", "timestep=\"0.0002\"") : xml);
 }
 
 std::vector<AllocationCase> Cases() {

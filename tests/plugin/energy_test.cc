@@ -1,9 +1,12 @@
 // With damping on and the motors fixed, the total mechanical energy (kinetic, gravity, spring
 // and tendon potential) never rises beyond round-off.
 //
-// The scenes' damping satisfies d / k >= timestep for every spring, which keeps MuJoCo's
-// semi-implicit Euler dissipative (a lightly damped stiff mode would show Euler's O(h) energy
-// oscillation instead).
+// The scenes run with the plugin's default integration=implicit (plugin/README.md, "Integration"):
+// per mode semi-implicit Euler with omega'^2 = omega^2 / (1 + c h + (omega h)^2) and
+// c' = c / (1 + c h + (omega h)^2), so the ratio of damping to stiffness, c' / omega'^2 = c / omega^2,
+// is the explicit one; the scenes' damping satisfies d / k >= timestep for every spring, which keeps
+// that step dissipative (a lightly damped stiff mode would show Euler's O(h) energy oscillation
+// instead).
 //
 // With the contacts' passive_rolling option (plugin/README.md) round-off holds for every scene.
 // Without it (the default, Montana's exact rolling) it holds for contacts on a plane (sphere,

@@ -60,10 +60,11 @@ TEST(PluginRegistration, TheDeclaredAttributesAreTheConfigurationKeys) {
   // The keys of plugin/README.md's schema tables.
   for (const char* key : {"geom1", "geom2", "surface1", "surface2", "params1", "params2", "pos1", "quat1", "pos2",
                           "quat2", "type", "hinge_axis", "stiffness", "damping", "preload", "friction", "fmin", "fmax",
-                          "alpha1", "alpha2", "psi", "tolerance", "unilateral", "slip", "passive_rolling"}) {
+                          "alpha1", "alpha2", "psi", "tolerance", "unilateral", "slip", "passive_rolling",
+                          "integration"}) {
     EXPECT_TRUE(Attributes(contact).count(key)) << key;
   }
-  for (const char* key : {"stiffness", "rest_length", "preload", "damping", "motor", "tmin", "tmax"}) {
+  for (const char* key : {"stiffness", "rest_length", "preload", "damping", "motor", "tmin", "tmax", "integration"}) {
     EXPECT_TRUE(Attributes(tendon).count(key)) << key;
   }
   // Passive forces only; the callbacks MuJoCo requires are there, and the contact draws.
@@ -73,6 +74,7 @@ TEST(PluginRegistration, TheDeclaredAttributesAreTheConfigurationKeys) {
     EXPECT_NE(p->init, nullptr) << p->name;
     EXPECT_NE(p->destroy, nullptr) << p->name;
     EXPECT_NE(p->reset, nullptr) << p->name;
+    EXPECT_NE(p->advance, nullptr) << p->name;  // the springs' implicit step (plugin/README.md, "Integration")
     EXPECT_NE(p->copy, nullptr) << p->name;
     EXPECT_NE(p->compute, nullptr) << p->name;
   }
