@@ -33,8 +33,11 @@ struct Measured {
   double position_mm, orientation_deg;  // peak tracking error
   double contact_margin, tendon_margin;  // smallest plant margins (N)
 };
-constexpr Measured kPipelined{0.1144, 0.3955, 1.1322, 1.0710};     // delay=period, the default
-constexpr Measured kInstantaneous{0.0898, 0.3111, 1.1322, 1.0710};  // delay=none
+// Measured at the model's dt = 1e-3 s with the implicit springs (plugin/README.md,
+// "Integration"); with the explicit springs at dt = 2e-4 s the tracking was 0.1144 mm, 0.3955 deg
+// (pipelined) and 0.0898 mm, 0.3111 deg (instantaneous), the margins the same.
+constexpr Measured kPipelined{0.1559, 0.5113, 1.1322, 1.0710};     // delay=period, the default
+constexpr Measured kInstantaneous{0.1383, 0.4514, 1.1322, 1.0710};  // delay=none
 // With unilateral and slipping contacts the run measures the same (no contact opens or leaves its
 // cone).
 constexpr Measured kUnilateralSlip = kPipelined;

@@ -620,22 +620,13 @@ TEST_F(Hand3Test, EveryDofHasAnAgonistAndAnAntagonist) {
 // contact and every free body it touches, sqrt(mu_t / m) dt and sqrt(mu_r / I_min) dt stay below
 // 0.3 (the brief's "well below 1"), and the damping's explicit rate d dt / m below 0.5.
 // The springs are integrated implicitly (plugin/README.md, "Integration"): no instance gives
-// `integration`, so the default, implicit, governs the model. Explicit, the hand would be beyond
-// its edge: omega dt of the stiffest free body on a contact's translational spring exceeds 2 (the
-// undamped edge of semi-implicit Euler) at the model's 1 ms.
+// `integration`, so the default, implicit, governs the model (explicit, the hand's spring network
+// would be beyond its edge at 1 ms: (omega dt)^2 + 2 eig(M^-1 C) dt = 23.5 > 4, the XML's header).
 TEST_F(Hand3Test, SpringsAreImplicit) {
   for (int i = 0; i < model_->nplugin; ++i) {
     const char* value = mj_getPluginConfig(model_, i, "integration");
     EXPECT_TRUE(!value || !*value) << mj_id2name(model_, mjOBJ_PLUGIN, i) << ": integration=" << value;
   }
-  double stiffest = 0.0;
-  for (const Contact& c : Contacts()) {
-    const std::vector<double> k = Numbers(c.kv.at("stiffness"));
-    for (const Side& s : c.side) {
-      if (IsFreeBody(s.body)) stiffest = std::max(stiffest, std::sqrt(k[0] / model_->body_mass[s.body]));
-    }
-  }
-  EXPECT_GT(stiffest * model_->opt.timestep, 2.0);
 }
 
 // models/README.md's parameter table is the generator's (models.readme_table_is_generated); here

@@ -56,11 +56,7 @@ TEST(ContactOptions, UnilateralContactSeparatesAndLandsAgain) {
 
 TEST(ContactOptions, SlipKeepsTheTangentialForceOnTheCone) {
   const double mu = 0.2, weight = 0.03 * 9.81;
-  // integration=explicit: under the implicit step the sliding ball's normal force ends 0.14 N off
-  // its weight (0.29 N), an open question (plugin/README.md, "Integration").
-  ModelPtr model = LoadModel(BallModel(
-      "<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0.2\"/>"
-      "<config key=\"integration\" value=\"explicit\"/>"));
+  ModelPtr model = LoadModel(BallModel("<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0.2\"/>"));
   const mjModel* m = model.get();
   const Plant p(m);
   const int ball = mj_name2id(m, mjOBJ_BODY, "ball");

@@ -75,12 +75,7 @@ TEST(SphereRolling, PassiveRollingCreepsLessThanTheCompressionOverTheRadius) {
 
 TEST(SphereRolling, DistanceEqualsRadiusTimesAngleWithoutCreep) {
   const double R = 0.02;
-  // The closed form of the anchors' offset below balances MuJoCo's explicit step (the spring's
-  // damping at the step's start): integration=explicit.
-  int edited = 0;
-  ModelPtr model = LoadModel(
-      test::WithKeyOnEveryContact("sphere_plane.xml", "integration", "explicit", "sphere_plane_explicit.xml", &edited));
-  ASSERT_EQ(edited, 1);
+  ModelPtr model = LoadModel(test::ModelPath("sphere_plane.xml"));
   DataPtr d = MakeData(model.get());
   const RollResult plugin = Roll(model.get(), d.get(), 10.5);
   ASSERT_GE(plugin.angle, 10.0 * 2.0 * M_PI);
