@@ -55,11 +55,12 @@ constexpr double kCircleRun = 2.1;                                              
 // The plant margins must stay >= 0 at every control step (measured: the smallest contact margin
 // 1.13 N and tendon margin 1.07 N for the waypoints, as for the model's own move; 0.99 N and 0.99 N
 // for the circle). The tracking bounds are kHeadroom over the measured peak errors (the model's
-// dt = 1e-3 s, implicit springs, and delay=period), as in hand_manipulation_test.cc (the circle's reference holds
-// the orientation: its orientation error is all the loop's).
+// dt = 1e-3 s with the implicit springs, and delay=period; at the explicit springs' 2e-4 s they
+// were 0.0840 mm, 0.5208 deg and 0.3844 mm, 1.3898 deg), as in hand_manipulation_test.cc (the
+// circle's reference holds the orientation: its orientation error is all the loop's).
 constexpr double kHeadroom = 1.5;
-constexpr double kWaypointPositionMm = 0.0840, kWaypointOrientationDeg = 0.5208;  // measured
-constexpr double kCirclePositionMm = 0.3844, kCircleOrientationDeg = 1.3898;      // measured
+constexpr double kWaypointPositionMm = 0.1206, kWaypointOrientationDeg = 0.5471;  // measured
+constexpr double kCirclePositionMm = 0.4168, kCircleOrientationDeg = 1.4550;      // measured
 
 void Print(const char* name, const ScenarioResult& r) {
   std::printf(
