@@ -147,7 +147,6 @@ ImplicitSystem::ImplicitSystem(std::vector<int> block_sizes, std::vector<Implici
   mass_.assign(mass_size, 0.0);
   constant_.assign(dofs_, 0.0);
   scratch_.assign(scratch, 0.0);
-  weighted_.assign(scratch, 0.0);
 }
 
 ImplicitElementLinearization ImplicitSystem::MakeLinearization(int e) const {
@@ -169,10 +168,13 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
   const int rows = p.rows;
   // The element's column groups: block p.blocks[a] at columns element_column_[base + a].
   const int base = element_group_begin_[e], columns = element_columns_[e];
-  // W J with W = diag(h D + h^2 K), and the stiffness's K J v_n per row.
-  double kjv[6];
+  // W = diag(h D + h^2 K) per row (rows with W = 0, the free components, add nothing), and the
+  // stiffness's K J v_n per row.
+  double w[6], kjv[6];
+  int active[6], count = 0;
   for (int r = 0; r < rows; ++r) {
-    const double w = h * lin.damping[r] + h * h * lin.stiffness[r];
+    w[r] = h * lin.damping[r] + h * h * lin.stiffness[r];
+    if (w[r] != 0.0) active[count++] = r;
     double jv = 0.0;
     for (size_t a = 0; v_n && a < p.blocks.size(); ++a) {
       const int block = p.blocks[a], c0 = element_column_[base + a];
@@ -180,7 +182,6 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
       for (int c = 0; c < block_size_[block]; ++c) jv += lin.J[r * columns + c0 + c] * v[c];
     }
     kjv[r] = lin.stiffness[r] * jv;
-    for (int c = 0; c < columns; ++c) weighted_[r * columns + c] = w * lin.J[r * columns + c];
   }
   // h^2 J^T K J v_n (the right-hand side's constant part, I.1).
   for (size_t a = 0; v_n && a < p.blocks.size(); ++a) {
@@ -192,26 +193,31 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
       g[c] += h * h * sum;
     }
   }
-  // J_a^T W J_b into the slots.
+  // J_a^T W J_b into the slots, one rank-1 update per active row.
   for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
     const Target& target = targets_[t];
     const int block_a = p.blocks[target.a], block_b = p.blocks[target.b];
     const int sa = block_size_[block_a], sb = block_size_[block_b];
     const int ca = element_column_[base + target.a], cb = element_column_[base + target.b];
     double* out = values_.data() + slot_offset_[target.slot];
-    for (int x = 0; x < sa; ++x) {
-      for (int y = 0; y < sb; ++y) {
-        double sum = 0.0;
-        for (int r = 0; r < rows; ++r) sum += lin.J[r * columns + ca + x] * weighted_[r * columns + cb + y];
-        if (target.transpose) {
-          out[y * sa + x] += sum;
-        } else {
-          out[x * sb + y] += sum;
+    for (int i = 0; i < count; ++i) {
+      const int r = active[i];
+      const double* Ja = lin.J.data() + r * columns + ca;
+      const double* Jb = lin.J.data() + r * columns + cb;
+      if (target.transpose) {  // the slot holds (b, a): sb x sa
+        for (int y = 0; y < sb; ++y) {
+          const double wy = w[r] * Jb[y];
+          double* row = out + y * sa;
+          for (int x = 0; x < sa; ++x) row[x] += wy * Ja[x];
+        }
+      } else {
+        for (int x = 0; x < sa; ++x) {
+          const double wx = w[r] * Ja[x];
+          double* row = out + x * sb;
+          for (int y = 0; y < sb; ++y) row[y] += wx * Jb[y];
         }
       }
     }
-    // A diagonal block gets the transpose of an off-diagonal pair too (a != b on the same block
-    // cannot happen: an element's blocks are distinct), so only a == b lands here.
   }
 }
 

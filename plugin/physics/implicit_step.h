@@ -116,7 +116,7 @@ class ImplicitSystem {
   };
   std::vector<int> element_begin_, element_column_, element_group_begin_, element_columns_;
   std::vector<Target> targets_;
-  std::vector<double> values_, mass_, constant_, scratch_, weighted_;
+  std::vector<double> values_, mass_, constant_, scratch_;
 };
 
 }  // namespace biomorph
