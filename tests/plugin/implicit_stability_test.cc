@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -335,6 +336,42 @@ TEST(IntegrationSetting, OneInstanceGovernsTheModel) {
       EXPECT_EQ(integrator->system().fill_blocks(), 0) << c.value;
     }
   }
+}
+
+// The system lives in the owner's plugin data per mjData: a copy made between mj_step1 (the latch)
+// and mj_step2 (the correction) finishes the step bitwise like the original, and the correction
+// did act (the explicit hand's step differs).
+TEST(ImplicitCopy, ACopyBetweenStep1AndStep2FinishesTheStepLikeTheOriginal) {
+  ModelPtr model = LoadModel(test::ModelPath("hand3.xml"));
+  const mjModel* m = model.get();
+  DataPtr d = MakeData(m), copy = MakeData(m);
+  for (int i = 0; i < 20; ++i) {
+    for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 1e-3 * std::sin(0.3 * i + a);
+    mj_step(m, d.get());
+  }
+  mj_step1(m, d.get());
+  mj_copyData(copy.get(), m, d.get());
+  mj_step2(m, d.get());
+  mj_step2(m, copy.get());
+  for (int i = 0; i < m->nq; ++i) EXPECT_EQ(copy->qpos[i], d->qpos[i]) << "qpos " << i;
+  for (int i = 0; i < m->nv; ++i) EXPECT_EQ(copy->qvel[i], d->qvel[i]) << "qvel " << i;
+  // The same step with integration=explicit from the same state: the correction moved the
+  // velocities.
+  std::string xml = test::ReadFile(test::ModelPath("hand3.xml"));
+  const std::string open = "<instance name=\"f1_tip\">";
+  xml.insert(xml.find(open) + open.size(), "<config key=\"integration\" value=\"explicit\"/>");
+  ModelPtr explicit_model = LoadModel(test::WriteModel("hand_explicit_copy.xml", xml));
+  const mjModel* me = explicit_model.get();
+  DataPtr e = MakeData(me), again = MakeData(m);
+  std::vector<mjtNum> state(mj_stateSize(m, mjSTATE_INTEGRATION));
+  mj_getState(m, d.get(), state.data(), mjSTATE_INTEGRATION);
+  mj_setState(me, e.get(), state.data(), mjSTATE_INTEGRATION);
+  mj_setState(m, again.get(), state.data(), mjSTATE_INTEGRATION);
+  mj_step(me, e.get());
+  mj_step(m, again.get());
+  double changed = 0.0;
+  for (int i = 0; i < m->nv; ++i) changed = std::max(changed, std::abs(e->qvel[i] - again->qvel[i]));
+  EXPECT_GT(changed, 1e-9) << "largest velocity change by the correction (m/s, rad/s)";
 }
 
 }  // namespace
