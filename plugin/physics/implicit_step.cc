@@ -10,6 +10,21 @@
 #include <utility>
 
 namespace biomorph {
+namespace {
+
+// T -= L R^T for row-major L (R x I), R (C x I), T (R x C) of compile-time sizes.
+template <int Rows, int Cols, int Inner>
+void SubtractProductTransposed(const double* L, const double* R, double* T) {
+  for (int x = 0; x < Rows; ++x) {
+    for (int y = 0; y < Cols; ++y) {
+      double sum = 0.0;
+      for (int t = 0; t < Inner; ++t) sum += L[x * Inner + t] * R[y * Inner + t];
+      T[x * Cols + y] -= sum;
+    }
+  }
+}
+
+}  // namespace
 
 ImplicitSystem::ImplicitSystem(std::vector<int> block_sizes, std::vector<ImplicitElementPattern> elements)
     : block_size_(std::move(block_sizes)), elements_(std::move(elements)) {
@@ -204,6 +219,16 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
       const int r = active[i];
       const double* Ja = lin.J.data() + r * columns + ca;
       const double* Jb = lin.J.data() + r * columns + cb;
+      if (sa == 6 && sb == 6) {  // free bodies: fixed sizes, unrolled
+        const double* first = target.transpose ? Jb : Ja;
+        const double* second = target.transpose ? Ja : Jb;
+        for (int x = 0; x < 6; ++x) {
+          const double wx = w[r] * first[x];
+          double* row = out + x * 6;
+          for (int y = 0; y < 6; ++y) row[y] += wx * second[y];
+        }
+        continue;
+      }
       if (target.transpose) {  // the slot holds (b, a): sb x sa
         for (int y = 0; y < sb; ++y) {
           const double wy = w[r] * Jb[y];
@@ -264,6 +289,10 @@ bool ImplicitSystem::Factor() {
       double* T = values_.data() + slot_offset_[up.target];
       const double* left = values_.data() + slot_offset_[up.left];
       const double* right = values_.data() + slot_offset_[up.right];
+      if (up.rows == 6 && up.cols == 6 && up.inner == 6) {
+        SubtractProductTransposed<6, 6, 6>(left, right, T);  // free bodies: fixed sizes, unrolled
+        continue;
+      }
       for (int x = 0; x < up.rows; ++x) {
         for (int y = 0; y < up.cols; ++y) {
           double sum = 0.0;
