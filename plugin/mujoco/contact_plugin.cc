@@ -465,12 +465,15 @@ const char* ToString(ContactStatus status) {
 }
 
 ContactPlugin::ContactPlugin(const mjModel* m, const mjData* d, int instance)
-    : model_(BuildContactModel(m, d, instance)) {}
+    : model_(BuildContactModel(m, d, instance)) {
+  if (ReadIntegration(m, instance) != Integration::kExplicit) implicit_element_ = MakeContactElement(m, model_);
+}
 
 void ContactPlugin::Reset(mjtNum* state) {
   for (int i = 0; i < contact_state::kSize; ++i) state[i] = 0.0;
   WriteEta(model_.eta0, state);
   outputs_ = ContactOutputs();
+  if (integrator_) integrator_->Reset();
 }
 
 void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* state) {
@@ -490,6 +493,8 @@ void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* state) {
     s[cs::kSeated] = 1.0;
     WritePose(SurfacePose(d, model_.config.side[1]).inverse() * SurfacePose(d, model_.config.side[0]), s);
   }
+  LinearizeContact(m, d, model_, outputs_, s[cs::kSeparated] != 0.0, &implicit_element_);
+  if (integrator_) integrator_->Latch(m, d);
   if (!commit) return;
   s[cs::kStamp] = d->time;
   s[cs::kStepCompleted] = 0.0;

@@ -1,7 +1,10 @@
 // No heap allocation per step: this executable counts every malloc / calloc / realloc of the
-// process (tests/malloc_counter.h) while it steps models with the plugins, under Euler and RK4,
+// process (tests/malloc_counter.h) while it steps models with the plugins, under Euler, implicitfast
+// (both with the springs' implicit step, the default) and RK4 (explicit springs), and the hand with
+// integration=explicit,
 // with every contact option (hinge, rolling, point, unilateral and open, slip, passive_rolling, a body on
 // a joint, a chart switch of the atlas) and motor-driven tendons, and reads the outputs through the plant's views.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -9,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/malloc_counter.h"
+#include "plugin/mujoco/implicit_integration.h"
 #include "tests/plugin/plugin_test_util.h"
 
 namespace biomorph {
@@ -23,6 +27,9 @@ long CountAllocationsWhileStepping(const std::string& path, int integrator, doub
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   m->opt.integrator = integrator;
+  // RK4 keeps the springs explicit (plugin/README.md, "Integration"): the hand at its implicit
+  // 1 ms would diverge, so RK4 steps it at the explicit springs' 2e-4 s.
+  if (integrator == mjINT_RK4) m->opt.timestep = std::min(m->opt.timestep, 2e-4);
   const Plant plant(m);
   DataPtr d = MakeData(m);
   mj_step(m, d.get());  // the first evaluation seats the anchors
@@ -55,6 +62,16 @@ std::string BouncingBall(const std::string& file, const std::string& configs) {
   return test::WriteModel(file, test::Substitute(test::ReadFile(test::TestModelPath("bouncing_ball.xml")), "@SLIP@", configs));
 }
 
+std::string HandWithIntegration(const std::string& integration) {
+  int edited = 0;
+  const std::string xml = test::WithConfigOnEveryInstance(test::ReadFile(test::ModelPath("hand3.xml")), "biomorph.contact",
+                                                          "integration", integration, &edited);
+  EXPECT_GT(edited, 0);
+  // Explicit springs hold the hand at 2e-4 s, not at its implicit 1 ms.
+  return test::WriteModel("alloc_hand_" + integration + ".xml",
+                          integration == "explicit" ? test::Substitute(xml, "timestep=\"0.001\"", "timestep=\"0.0002\"") : xml);
+}
+
 std::vector<AllocationCase> Cases() {
   int edited = 0;
   std::vector<AllocationCase> cases = {
@@ -78,6 +95,7 @@ std::vector<AllocationCase> Cases() {
                                                           "value=\"1e4,0.1\"/>", "value=\"1e4,0\"/><config key=\"type\" value=\"point\"/>"),
                                          "value=\"2,2e-4\"", "value=\"2,0\""))},
       {"ABallRollingOverItsChartsPoles", test::ModelPath("sphere_plane.xml"), 0.0, 40.0},
+      {"TheHandWithExplicitSprings", HandWithIntegration("explicit")},
       {"PassiveRollingOnTheHinge",
        test::WithKeyOnEveryContact("rolling_hinge.xml", "passive_rolling", "true", "alloc_passive_hinge.xml", &edited)},
   };
@@ -87,6 +105,28 @@ std::vector<AllocationCase> Cases() {
 TEST(PluginAllocation, NoAllocationWhileSteppingWithEuler) {
   for (const AllocationCase& c : Cases()) {
     EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_EULER, c.toss, c.roll), 0) << c.sentence;
+  }
+}
+
+TEST(PluginAllocation, NoAllocationWhileSteppingWithImplicitfast) {
+  for (const AllocationCase& c : Cases()) {
+    EXPECT_EQ(CountAllocationsWhileStepping(c.path, mjINT_IMPLICITFAST, c.toss), 0) << c.sentence;
+  }
+}
+
+// The Euler cases step the implicit system (the default), the explicit hand does not.
+TEST(PluginAllocation, TheCasesReachTheImplicitStep) {
+  for (const AllocationCase& c : Cases()) {
+    ModelPtr model = LoadModel(c.path);
+    DataPtr d = MakeData(model.get());
+    mj_step(model.get(), d.get());
+    const ImplicitIntegrator* integrator = FindImplicitIntegrator(model.get(), d.get());
+    if (std::string(c.sentence) == "TheHandWithExplicitSprings") {
+      EXPECT_EQ(integrator, nullptr);
+    } else {
+      ASSERT_NE(integrator, nullptr) << c.sentence;
+      EXPECT_GT(integrator->system().dofs(), 0) << c.sentence;
+    }
   }
 }
 
