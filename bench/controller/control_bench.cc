@@ -44,7 +44,9 @@ void BM_ControlUpdate(benchmark::State& state) {
 BENCHMARK(BM_ControlUpdate)->Unit(benchmark::kMicrosecond);
 
 // One ForceDistribution::Update on the hand's matrices at a loaded grasp: arg 0 the default method
-// (the normal equations there), arg 1 the column-pivoted QR path.
+// (the normal equations there, the object's coordinates as the hub of the block-arrow Cholesky, as
+// the controller sets it), arg 1 the column-pivoted QR path, arg 2 the normal equations without the
+// hub (one dense block).
 void BM_ForceDistribution(benchmark::State& state) {
   Hand hand;
   const mjModel* m = hand.model.get();
@@ -59,15 +61,16 @@ void BM_ForceDistribution(benchmark::State& state) {
   for (Eigen::Index h = 0, row = 0; h < r; ++h) {
     if (hand.controller.update().motor_of(static_cast<int>(h)) >= 0) Gamma(row++, h) = 1.0;
   }
-  biomorph::ForceDistributionOptions options;
-  options.method = state.range(0) == 0 ? biomorph::ForceDistributionMethod::kAuto : biomorph::ForceDistributionMethod::kQR;
+  biomorph::ForceDistributionOptions options = source.options();
+  options.method = state.range(0) == 1 ? biomorph::ForceDistributionMethod::kQR : biomorph::ForceDistributionMethod::kAuto;
+  if (state.range(0) == 2) options.hub_coordinates.clear();
   biomorph::ForceDistribution fd(nv, s, r, q, options);
   for (auto _ : state) {
     benchmark::DoNotOptimize(fd.Update(G, T, K, Kt, Gamma).ok());
   }
   state.counters["normal_equations"] = fd.used_normal_equations();
 }
-BENCHMARK(BM_ForceDistribution)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForceDistribution)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 void BM_ClosedLoop(benchmark::State& state) {
   Hand hand;

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 #include <string>
 
 namespace biomorph {
@@ -23,9 +25,20 @@ DistributionStatus SizeMismatch(const char* input, Eigen::Index rows, Eigen::Ind
   return status;
 }
 
+// True when every entry of A is finite: x * 0 is 0 for a finite x and NaN for an infinite or NaN
+// one, so one vectorised sum per column decides.
+bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& A) {
+  double sum = 0.0;
+  for (Eigen::Index j = 0; j < A.cols(); ++j) sum += (A.col(j).array() * 0.0).sum();
+  return sum == 0.0;
+}
+
+// The smallest pivot of the fast path's factorisations, relative (see force_distribution.h).
+constexpr double kNormalPivotRatio = 1e-5;
+
 // The first non-finite entry (column-major order) of A, or an ok status.
 DistributionStatus FindNonFinite(const char* input, const Eigen::Ref<const Eigen::MatrixXd>& A) {
-  if (A.allFinite()) return Ok();
+  if (AllFinite(A)) return Ok();
   for (Eigen::Index j = 0; j < A.cols(); ++j) {
     for (Eigen::Index i = 0; i < A.rows(); ++i) {
       if (!std::isfinite(A(i, j))) {
@@ -71,6 +84,14 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
         "ForceDistribution: option symmetry_tolerance must be finite and >= 0, got " +
         std::to_string(options.symmetry_tolerance));
   }
+  is_hub_.assign(nv, 0);
+  for (const Index k : options.hub_coordinates) {
+    if (k < 0 || k >= nv || is_hub_[k]) {
+      throw std::invalid_argument("ForceDistribution: option hub_coordinates lists " + std::to_string(k) +
+                                  (k < 0 || k >= nv ? " (outside 0.." + std::to_string(nv - 1) + ")" : " twice"));
+    }
+    is_hub_[k] = 1;
+  }
   const Index m = s + r;
   status_.code = DistributionCode::kNotReady;
   Gbar_.setZero(nv, m);
@@ -81,7 +102,10 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   GR_.setZero(m, nv);
   Mx_.setZero(m, nv + q);
   N_.setZero(nv + q, q);
+  Gamma_.setZero(q, r);
   LtGam_.setZero(r, q);
+  XtX_.setZero(q, q);
+  motor_scale_.setZero(q);
   QtGam_.setZero(m, q);
   const Index h = std::max<Index>(m - nv, 0);
   W_.setZero(h, q);
@@ -93,6 +117,7 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   work_m2_.setZero(m);
   work_m3_.setZero(m);
   work_nv2_.setZero(nv);
+  work_nv3_.setZero(nv);
   unit_nv_.setZero(nv);
   NQ_.setZero(nv, q);
   QZ_.setZero(m, h);
@@ -102,16 +127,32 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   llt_Kt_.compute(Eigen::MatrixXd::Identity(r, r));
   b_basis_.Resize(m, nv);
   w_basis_.Resize(h, q);
-  S_.setZero(nv, nv);
-  llt_S_.compute(Eigen::MatrixXd::Identity(nv, nv));  // sizes it (and its status, see above)
   Bt_.setZero(nv, m);
+  Sp_.setZero(nv, nv);
+  arrow_ = BlockArrowCholesky(nv);
+  parent_.setZero(nv);
+  block_of_root_.setZero(nv);
+  block_start_.setZero(nv);
+  position_.setZero(nv);
+  block_ends_.assign(nv, 0);
   row_nz_.setZero(nv, m);
   row_nnz_.setZero(m);
-  Y_.setZero(nv, q);
-  Zt_.setZero(q, nv);
-  Pt_.setZero(q, m);
-  P_.setZero(m, q);
-  p_basis_.Resize(m, q);
+  Yp_.setZero(nv, q);
+  Zp_.setZero(nv, q);
+  gram_.setZero(q, q);
+  gram_factor_.setZero(q, h);
+  gram_diagonal_.setZero(q);
+  chosen_.setZero(q);
+  P_.setZero(m, h);
+  Zt_.setZero(h, nv);
+  Pt_.setZero(h, m);
+  Btp_.setZero(nv, m);
+  segment_begin_.setZero(m);
+  segment_end_.setZero(m);
+  hub_segment_begin_.setZero(m);
+  hub_segment_end_.setZero(m);
+  block_of_position_.setZero(nv);
+  column_block_.setZero(q);
 }
 
 DistributionStatus ForceDistribution::Fail(const DistributionStatus& status) {
@@ -175,13 +216,19 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   DistributionStatus st;
   if (!(st = CheckInput("G", G, nv_, s_)).ok()) return Fail(st);
   if (!(st = CheckInput("T", T, nv_, r_)).ok()) return Fail(st);
-  if (!(st = CheckInput("K", K, s_, s_)).ok()) return Fail(st);
-  if (!(st = CheckInput("Kt", Kt, r_, r_)).ok()) return Fail(st);
-  if (!(st = CheckInput("Gamma", Gamma, q_, r_)).ok()) return Fail(st);
-  // The stiffnesses are usually the same every step: they are checked and factored only when they
-  // differ from the last accepted ones (Kbar_ holds those).
-  const bool same_stiffness = stiffness_factored_ && K == Kbar_.topLeftCorner(s_, s_) &&
+  // The stiffnesses and the motor map are usually the same every step: equal to the last accepted
+  // ones (Kbar_, Gamma_, checked then) they are finite, and they are checked and factored only when
+  // they differ.
+  const bool same_stiffness = stiffness_factored_ && K.rows() == s_ && K.cols() == s_ && Kt.rows() == r_ &&
+                              Kt.cols() == r_ && K == Kbar_.topLeftCorner(s_, s_) &&
                               Kt == Kbar_.bottomRightCorner(r_, r_);
+  const bool same_motors = same_stiffness && motors_factored_ && Gamma.rows() == q_ && Gamma.cols() == r_ &&
+                           Gamma == Gamma_;
+  if (!same_stiffness) {
+    if (!(st = CheckInput("K", K, s_, s_)).ok()) return Fail(st);
+    if (!(st = CheckInput("Kt", Kt, r_, r_)).ok()) return Fail(st);
+  }
+  if (!same_motors && !(st = CheckInput("Gamma", Gamma, q_, r_)).ok()) return Fail(st);
   if (!same_stiffness) {
     stiffness_factored_ = false;
     if (!(st = CheckStiffness("K", K, llt_K_)).ok()) return Fail(st);
@@ -195,36 +242,49 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     stiffness_factored_ = true;
   }
 
-  // Gbar = [G T] (eq. 2.32).
-  Gbar_.leftCols(s_) = G;
-  Gbar_.rightCols(r_) = T;
-  // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
-  Mx_.leftCols(nv_) = -Gbar_.transpose();
-  Mx_.rightCols(q_).topRows(s_).setZero();
-  Mx_.rightCols(q_).bottomRows(r_) = -Gamma.transpose();
-  // Lt^T Gamma^T (r x q): X = L^T Gamma_T^T = [0; Lt^T Gamma^T], the motor columns both paths use.
-  LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();
-  gr_valid_ = false;
+  gr_valid_ = mx_valid_ = n_valid_ = false;
+  // Lt^T Gamma^T (r x q): X = L^T Gamma_T^T = [0; Lt^T Gamma^T], the motor columns both paths use,
+  // and X^T X; like the stiffnesses, formed again only when Gamma (or Kt) changed.
+  if (!same_motors) {
+    Gamma_ = Gamma;
+    LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();
+    XtX_.noalias() = LtGam_.transpose() * LtGam_;
+    for (Index j = 0; j < q_; ++j) motor_scale_(j) = XtX_(j, j) > 0.0 ? 1.0 / std::sqrt(XtX_(j, j)) : 0.0;
+    motors_factored_ = true;
+  }
 
   // B = L^T Gbar^T with unit columns (column i: the stiffness-weighted row i of Gbar, so the units
-  // of the generalized coordinates drop out); its column-pivoted QR B D = Q R P^T gives the rank.
-  // Diagonal stiffnesses (the usual case: one spring per component) give a diagonal L, and the
-  // product is a row scaling instead of an m x m x nv matrix product.
+  // of the generalized coordinates drop out), held as its transpose Bt = D Gbar L (the rows of B
+  // contiguous); its column-pivoted QR B = Q R P^T gives the rank. Diagonal stiffnesses (the usual
+  // case: one spring per component) give a diagonal L, and the product is a column scaling
+  // instead of an m x m x nv matrix product.
+  // Gbar = [G T] (eq. 2.32) and Bt, with the squared row norms of Bt accumulated on the way.
+  work_nv_.setZero();
   if (stiffness_diagonal_) {
-    B_.noalias() = Lbar_.diagonal().asDiagonal() * Gbar_.transpose();
+    for (Index i = 0; i < m; ++i) {
+      auto g = Gbar_.col(i);
+      g = i < s_ ? G.col(i) : T.col(i - s_);
+      auto b = Bt_.col(i);
+      b = Lbar_(i, i) * g;
+      work_nv_ += b.cwiseAbs2();
+    }
   } else {
-    B_.noalias() = Lbar_.transpose() * Gbar_.transpose();
+    Gbar_.leftCols(s_) = G;
+    Gbar_.rightCols(r_) = T;
+    Bt_.noalias() = Gbar_ * Lbar_.triangularView<Eigen::Lower>();
+    for (Index i = 0; i < m; ++i) work_nv_ += Bt_.col(i).cwiseAbs2();
   }
-  for (Index i = 0; i < nv_; ++i) {
-    const double norm = B_.col(i).norm();
-    column_scale_(i) = norm > 0.0 ? 1.0 / norm : 0.0;
-    B_.col(i) *= column_scale_(i);
+  for (Index k = 0; k < nv_; ++k) {
+    const double norm = std::sqrt(work_nv_(k));
+    column_scale_(k) = norm > 0.0 ? 1.0 / norm : 0.0;
   }
+  for (Index i = 0; i < m; ++i) Bt_.col(i).array() *= column_scale_.array();
   normal_path_ = false;
   if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations()) {
     status_ = Ok();
     return status_;
   }
+  B_ = Bt_.transpose();
   b_basis_.Compute(B_, tol, /*form_q=*/false, /*reference=*/1.0);
   gbar_rank_ = b_basis_.rank();
   const auto& qr = b_basis_.qr();
@@ -286,6 +346,7 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     status.input = "Gbar";
     return Fail(status);
   }
+  n_valid_ = true;
 
   // Internal forces are f = L Q2 z (z in R^h). Kbar Mx N = -(I - Gbar_K^R Gbar) Kbar Gamma_T^T
   // = -L Q2 W with W = Q2^T L^T Gamma_T^T = Q2^T [0; Lt^T Gamma^T] (Lt: Kt = Lt Lt^T), so
@@ -326,73 +387,238 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   return status_;
 }
 
+void ForceDistribution::OrderCoordinates() {
+  // Union-find: the non-hub coordinates one row of B touches are in one block.
+  const Index m = s_ + r_;
+  for (Index k = 0; k < nv_; ++k) parent_(k) = static_cast<int>(k);
+  auto find = [this](int k) {
+    while (parent_(k) != k) k = parent_(k) = parent_(parent_(k));
+    return k;
+  };
+  for (Index i = 0; i < m; ++i) {
+    const int* nz = row_nz_.col(i).data();
+    int first = -1;
+    for (int a = 0; a < row_nnz_(i); ++a) {
+      if (is_hub_[nz[a]]) continue;
+      if (first < 0) {
+        first = find(nz[a]);
+      } else {
+        const int root = find(nz[a]);
+        if (root != first) parent_(root) = first;
+      }
+    }
+  }
+  // Blocks in the order of their smallest coordinate, coordinates ascending within a block, the
+  // hub last: count the blocks' sizes, then place.
+  block_of_root_.setConstant(-1);
+  block_start_.setZero();
+  Index blocks = 0, hub = 0;
+  for (Index k = 0; k < nv_; ++k) {
+    if (is_hub_[k]) {
+      ++hub;
+      continue;
+    }
+    const int root = find(static_cast<int>(k));
+    if (block_of_root_(root) < 0) block_of_root_(root) = static_cast<int>(blocks++);
+    ++block_start_(block_of_root_(root));
+  }
+  Index end = 0;
+  for (Index b = 0; b < blocks; ++b) {
+    const int size = block_start_(b);
+    block_start_(b) = static_cast<int>(end);
+    end += size;
+    block_ends_[b] = end;
+  }
+  block_count_ = blocks;
+  Index next_hub = nv_ - hub;
+  for (Index k = 0; k < nv_; ++k) {
+    if (is_hub_[k]) {
+      block_of_position_(next_hub) = -1;
+      position_(k) = static_cast<int>(next_hub++);
+    } else {
+      const int b = block_of_root_(find(static_cast<int>(k)));
+      block_of_position_(block_start_(b)) = b;
+      position_(k) = block_start_(b)++;
+    }
+  }
+}
+
 bool ForceDistribution::TryNormalEquations() {
   const Index m = s_ + r_;
   const Index h = m - nv_;
   if (h < 0) return false;  // Gbar cannot have full row rank: the QR path names the motion
-  // The rows of B stored contiguously (Bt_ = B^T) and the nonzero columns of every row (a contact
-  // joins two bodies, a tendon the few it crosses): row i's are row_nz_(0..row_nnz_(i)-1, i).
-  Bt_ = B_.transpose();
+  if (h > q_) return false;  // e <= q < h: a preload subspace is left, which the QR path forms
+  // The nonzero columns of every row of B (a contact joins two bodies, a tendon the few it
+  // crosses): row i's are row_nz_(0..row_nnz_(i)-1, i).
   for (Index i = 0; i < m; ++i) {
     int nnz = 0;
     const double* b = Bt_.col(i).data();
     int* nz = row_nz_.col(i).data();
-    for (Index j = 0; j < nv_; ++j) {
-      if (b[j] != 0.0) nz[nnz++] = static_cast<int>(j);
+    for (Index j = 0; j < nv_; ++j) {  // branch-free: the pattern is data, not control flow
+      nz[nnz] = static_cast<int>(j);
+      nnz += b[j] != 0.0;
     }
     row_nnz_(i) = nnz;
   }
-  // S = B^T B = sum over rows of b_i b_i^T, upper triangle written down its columns.
-  S_.setZero();
+  OrderCoordinates();
+  // B's rows in the permuted coordinates, each as its block segment and its hub segment (the
+  // entries between a segment's nonzeros are zeroed, the rest of the column is never read).
   for (Index i = 0; i < m; ++i) {
-    const int nnz = row_nnz_(i);
     const int* nz = row_nz_.col(i).data();
+    int lo = static_cast<int>(nv_), hi = 0, hub_lo = static_cast<int>(nv_), hub_hi = 0;
+    for (int a = 0; a < row_nnz_(i); ++a) {
+      const int p = position_(nz[a]);
+      if (block_of_position_(p) < 0) {
+        hub_lo = std::min(hub_lo, p);
+        hub_hi = std::max(hub_hi, p + 1);
+      } else {
+        lo = std::min(lo, p);
+        hi = std::max(hi, p + 1);
+      }
+    }
+    if (hi <= lo) lo = hi = 0;
+    if (hub_hi <= hub_lo) hub_lo = hub_hi = 0;
+    segment_begin_(i) = lo;
+    segment_end_(i) = hi;
+    hub_segment_begin_(i) = hub_lo;
+    hub_segment_end_(i) = hub_hi;
+    double* column = Btp_.col(i).data();
+    for (int p = lo; p < hi; ++p) column[p] = 0.0;
+    for (int p = hub_lo; p < hub_hi; ++p) column[p] = 0.0;
     const double* b = Bt_.col(i).data();
-    for (int a = 0; a < nnz; ++a) {
-      const double ba = b[nz[a]];
-      double* column = S_.col(nz[a]).data();
-      for (int k = 0; k <= a; ++k) column[nz[k]] += ba * b[nz[k]];
+    for (int a = 0; a < row_nnz_(i); ++a) column[position_(nz[a])] = b[nz[a]];
+  }
+  // S = B^T B = sum over rows of b_i b_i^T in the permuted order: the lower triangle of each row's
+  // segments' outer products (block x block, hub x block, hub x hub), the arrow's parts only.
+  const Index h0 = nv_ - static_cast<Index>(options_.hub_coordinates.size());
+  Sp_.setZero();  // one pass over the whole matrix beats zeroing the arrow's many short columns
+  for (Index i = 0; i < m; ++i) {
+    const double* b = Btp_.col(i).data();
+    const int lo = segment_begin_(i), hi = segment_end_(i);
+    const int hub_lo = hub_segment_begin_(i), hub_hi = hub_segment_end_(i);
+    for (int c = lo; c < hi; ++c) {
+      const double v = b[c];
+      if (v == 0.0) continue;
+      double* column = Sp_.col(c).data();
+      for (int r = c; r < hi; ++r) column[r] += v * b[r];
+      for (int r = hub_lo; r < hub_hi; ++r) column[r] += v * b[r];
+    }
+    for (int c = hub_lo; c < hub_hi; ++c) {
+      const double v = b[c];
+      if (v == 0.0) continue;
+      double* column = Sp_.col(c).data();
+      for (int r = c; r < hub_hi; ++r) column[r] += v * b[r];
     }
   }
-  llt_S_.compute(S_);
-  if (llt_S_.info() != Eigen::Success) return false;
-  const auto pivots = llt_S_.matrixLLT().diagonal();
-  if (!(pivots.minCoeff() > 1e-5 * pivots.maxCoeff())) return false;  // cond(B) above ~1e5
+  arrow_.SetStructure(block_ends_.data(), block_count_);
+  if (!arrow_.Compute(Sp_)) return false;
+  if (!(arrow_.min_pivot() > kNormalPivotRatio * arrow_.max_pivot())) return false;  // cond(B) above ~1e5
 
-  // Z = S^-1 B^T X with X = [0; Lt^T Gamma^T] = L^T Gamma_T^T; N = [-D Z; I_q] (eqs. 2.38-2.39).
-  Y_.noalias() = B_.bottomRows(r_).transpose() * LtGam_;
-  llt_S_.solveInPlace(Y_);
-  for (Index i = 0; i < nv_; ++i) N_.row(i).head(q_) = -column_scale_(i) * Y_.row(i);
-  N_.bottomRows(q_).setIdentity();
-  if (!N_.allFinite()) return false;
+  // Y = B^T X (X = [0; Lt^T Gamma^T] = L^T Gamma_T^T: only the tendon rows of B, and a motor's
+  // column only where its tendons are), permuted; then Yp = L_S^-1 Y. column_block_ notes the one
+  // block each column touches (the forward solve keeps it there and in the hub).
+  Yp_.setZero();
+  column_block_.setConstant(-1);
+  for (Index t = 0; t < r_; ++t) {
+    const Index i = s_ + t;
+    const double* b = Btp_.col(i).data();
+    const int lo = segment_begin_(i), hi = segment_end_(i);
+    const int hub_lo = hub_segment_begin_(i), hub_hi = hub_segment_end_(i);
+    for (Index j = 0; j < q_; ++j) {
+      const double x = LtGam_(t, j);
+      if (x == 0.0) continue;
+      double* y = Yp_.col(j).data();
+      for (int p = lo; p < hi; ++p) y[p] += x * b[p];
+      for (int p = hub_lo; p < hub_hi; ++p) y[p] += x * b[p];
+      if (hi > lo) {
+        const int block = block_of_position_(lo);
+        column_block_(j) = column_block_(j) == -1 || column_block_(j) == block ? block : -2;
+      }
+    }
+  }
+  arrow_.ForwardInPlace(Yp_);
 
-  Index e = 0;
   if (h > 0) {
-    // Q2 W = X - B Z (eq. 2.40 before the stiffness: Kbar Mx N = -L (X - B Z)), each motor's
-    // column relative to its own square-root stiffness as on the QR path. Formed transposed
-    // (Pt_ = P^T, Zt_ = Z^T) so that every row of B is a few contiguous axpys.
-    Zt_ = Y_.transpose();
-    Pt_.leftCols(s_).setZero();
-    Pt_.rightCols(r_) = LtGam_.transpose();
+    // P = X - B Z = Q2 W (Z = S^-1 Y; eq. 2.40 before the stiffness: Kbar Mx N = -L P), each column
+    // relative to its motor's own square-root stiffness |X_j| as on the QR path. Its Gram matrix
+    // P^T P = X^T X - Y^T S^-1 Y = X^T X - Yp^T Yp (two columns in different blocks meet in the
+    // hub only), and the diagonally pivoted Cholesky of that chooses P's columns in the order of
+    // P's column-pivoted QR (the largest remaining norm; ties to the first, columns swapped as the
+    // QR swaps them).
+    for (Index j = 0; j < q_; ++j) {
+      const double* yj = Yp_.col(j).data();
+      for (Index i = j; i < q_; ++i) {
+        const double* yi = Yp_.col(i).data();
+        using Segment = Eigen::Map<const Eigen::VectorXd>;
+        auto dot_over = [&](Index begin, Index end) {
+          return end > begin ? Segment(yi + begin, end - begin).dot(Segment(yj + begin, end - begin)) : 0.0;
+        };
+        double dot = dot_over(h0, nv_);
+        const int bi = column_block_(i), bj = column_block_(j);
+        if (bi == -2 || bj == -2) {
+          dot += dot_over(0, h0);
+        } else if (bi >= 0 && bi == bj) {
+          dot += dot_over(bi == 0 ? 0 : block_ends_[bi - 1], block_ends_[bi]);
+        }
+        gram_(i, j) = gram_(j, i) = (XtX_(i, j) - dot) * motor_scale_(i) * motor_scale_(j);
+      }
+      chosen_(j) = static_cast<int>(j);
+    }
+    gram_diagonal_ = gram_.diagonal();
+    for (Index k = 0; k < h; ++k) {
+      Index biggest = k;
+      double largest = -std::numeric_limits<double>::infinity();
+      for (Index j = k; j < q_; ++j) {
+        const double d = gram_diagonal_(chosen_(j));
+        if (d > largest) {
+          largest = d;
+          biggest = j;
+        }
+      }
+      std::swap(chosen_(k), chosen_(biggest));
+      const int c = chosen_(k);
+      // |R_kk| against the unit scale of the normalised columns (the QR path's reference).
+      if (!(largest > kNormalPivotRatio * kNormalPivotRatio)) return false;  // a preload force, or nearly
+      const double pivot = std::sqrt(largest);
+      gram_factor_(c, k) = pivot;
+      for (Index j = k + 1; j < q_; ++j) {
+        const int o = chosen_(j);
+        double v = gram_(o, c);
+        for (Index l = 0; l < k; ++l) v -= gram_factor_(o, l) * gram_factor_(c, l);
+        v /= pivot;
+        gram_factor_(o, k) = v;
+        gram_diagonal_(o) -= v * v;
+      }
+    }
+    // Z of the h chosen columns (S^-1 Y = L_S^-T Yp), held transposed (Zt = Z^T: Zt <- Zt L_S^-1),
+    // then P of those: P^T(:, i) = X^T(:, i) - Zt b_i over row i's two segments (axpys across the
+    // chosen columns).
+    auto Zt = Zt_.topRows(h);
+    for (Index k = 0; k < h; ++k) Zt.row(k) = Yp_.col(chosen_(k)).transpose();
+    arrow_.RightSolveInPlace(Zt);
     for (Index i = 0; i < m; ++i) {
-      const int* nz = row_nz_.col(i).data();
-      const double* b = Bt_.col(i).data();
-      for (int a = 0; a < row_nnz_(i); ++a) Pt_.col(i).noalias() -= b[nz[a]] * Zt_.col(nz[a]);
+      const double* b = Btp_.col(i).data();
+      double* pt = Pt_.col(i).data();
+      if (i >= s_) {
+        for (Index k = 0; k < h; ++k) pt[k] = LtGam_(i - s_, chosen_(k));
+      } else {
+        for (Index k = 0; k < h; ++k) pt[k] = 0.0;
+      }
+      auto subtract = [&](int p) {
+        const double v = b[p];
+        if (v == 0.0) return;
+        const double* z = Zt_.col(p).data();
+        for (Index k = 0; k < h; ++k) pt[k] -= v * z[k];
+      };
+      for (int p = segment_begin_(i); p < segment_end_(i); ++p) subtract(p);
+      for (int p = hub_segment_begin_(i); p < hub_segment_end_(i); ++p) subtract(p);
     }
     P_ = Pt_.transpose();
-    for (Index j = 0; j < q_; ++j) {
-      const double norm = LtGam_.col(j).norm();
-      P_.col(j) *= norm > 0.0 ? 1.0 / norm : 0.0;
-    }
-    p_basis_.Compute(P_, options_.rank_tolerance, /*form_q=*/false, /*reference=*/1.0);
-    e = p_basis_.rank();
-    if (e != h) return false;  // a preload subspace (p > 0): the QR path forms Ep
-    const auto& perm = p_basis_.qr().colsPermutation().indices();
-    for (Index k = 0; k < e; ++k) MultiplyByL(P_.col(perm(k)), F_.col(k));
-    Orthonormalise(F_.leftCols(e), E_.leftCols(e));
+    MultiplyByL(P_, F_);
+    Orthonormalise(F_.leftCols(h), E_.leftCols(h));
   }
   gbar_rank_ = nv_;
-  e_ = e;
+  e_ = h;
   p_ = 0;
   normal_path_ = true;
   return true;
@@ -400,18 +626,20 @@ bool ForceDistribution::TryNormalEquations() {
 
 void ForceDistribution::Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& A,
                                        Eigen::Ref<Eigen::MatrixXd> Q) {
-  // Classical Gram-Schmidt with one reorthogonalisation (columns of A independent: L Q2 U has the
-  // condition number of L at most).
+  // Classical Gram-Schmidt, reorthogonalised when the projection cancelled more than half of the
+  // column's length (|q| < |a| / sqrt(2): the criterion of Daniel, Gragg, Kaufman and Stewart, under
+  // which "twice is enough"); columns of A independent (L Q2 U has the condition number of L at most).
   for (Index j = 0; j < A.cols(); ++j) {
     auto q = Q.col(j);
     q = A.col(j);
-    for (int pass = 0; pass < 2; ++pass) {
-      if (j > 0) {
-        work_m_.head(j).noalias() = Q.leftCols(j).transpose() * q;
-        q.noalias() -= Q.leftCols(j) * work_m_.head(j);
-      }
+    double norm = q.norm();
+    for (int pass = 0; pass < 2 && j > 0; ++pass) {
+      const double before = norm;
+      work_m_.head(j).noalias() = Q.leftCols(j).transpose() * q;
+      q.noalias() -= Q.leftCols(j) * work_m_.head(j);
+      norm = q.norm();
+      if (norm * norm >= 0.5 * before * before) break;
     }
-    const double norm = q.norm();
     if (norm > 0.0) q /= norm;
   }
 }
@@ -419,10 +647,17 @@ void ForceDistribution::Orthonormalise(const Eigen::Ref<const Eigen::MatrixXd>& 
 void ForceDistribution::ApplyWeightedRightInverse(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> out) const {
   const Index m = s_ + r_;
   if (normal_path_) {
-    // Gbar_K^R FB = L B S^-1 D FB.
-    work_nv2_ = column_scale_.cwiseProduct(FB);
-    llt_S_.solveInPlace(work_nv2_);
-    work_m3_.noalias() = B_ * work_nv2_;
+    // Gbar_K^R FB = L B S^-1 D FB (S^-1 in the block-arrow order).
+    for (Index k = 0; k < nv_; ++k) work_nv3_(position_(k)) = column_scale_(k) * FB(k);
+    arrow_.SolveInPlace(work_nv3_);
+    const double* x = work_nv3_.data();
+    for (Index i = 0; i < m; ++i) {  // B x over row i's two segments
+      const double* b = Btp_.col(i).data();
+      double v = 0.0;
+      for (int p = segment_begin_(i); p < segment_end_(i); ++p) v += b[p] * x[p];
+      for (int p = hub_segment_begin_(i); p < hub_segment_end_(i); ++p) v += b[p] * x[p];
+      work_m3_(i) = v;
+    }
     MultiplyByL(work_m3_, out);
     return;
   }
@@ -459,6 +694,29 @@ const Eigen::MatrixXd& ForceDistribution::WeightedRightInverse() const {
     gr_valid_ = true;
   }
   return GR_;
+}
+
+const Eigen::MatrixXd& ForceDistribution::MotionMatrix() const {
+  if (!mx_valid_ && ready()) {
+    // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
+    Mx_.leftCols(nv_) = -Gbar_.transpose();
+    Mx_.rightCols(q_).topRows(s_).setZero();
+    Mx_.rightCols(q_).bottomRows(r_) = -Gamma_.transpose();
+    mx_valid_ = true;
+  }
+  return Mx_;
+}
+
+const Eigen::MatrixXd& ForceDistribution::NullSpace() const {
+  if (!n_valid_ && ready() && normal_path_) {
+    // N = [-D Z; I_q], Z = S^-1 B^T X = L_S^-T Yp for every motor (eqs. 2.38-2.39).
+    Zp_ = Yp_;
+    arrow_.BackwardInPlace(Zp_);
+    for (Index k = 0; k < nv_; ++k) N_.row(k).head(q_) = -column_scale_(k) * Zp_.row(position_(k));
+    N_.bottomRows(q_).setIdentity();
+    n_valid_ = true;
+  }
+  return N_;
 }
 
 DistributionStatus ForceDistribution::CheckParticularInputs(const VectorRef& FB,

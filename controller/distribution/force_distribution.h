@@ -55,13 +55,22 @@
 //  - Fast path (options.method = kAuto, the default): the normal equations S = B^T B (the
 //    weighted Gbar Kbar Gbar^T in the scaled coordinates), accumulated row by row over the
 //    nonzeros of B (a contact or tendon row touches the few bodies it joins, so S costs ~nnz^2
-//    per row, not m nv^2) and factored by Cholesky. Then Gbar_K^R FB = L B S^-1 D FB; with
-//    X = [0; Lt^T Gamma^T] and Z = S^-1 B^T X, N's top block is -D Z and Q2 W = X - B Z (the
-//    same matrix the QR path reaches, so e is the rank of the same columns); E = orth(L of its e
-//    pivot columns). Taken when the Cholesky pivots are within 1e-5 of each other (cond(B) below
-//    ~1e5, so the squared condition number of S costs at most ~1e-6 relative) and when p = 0 (no
-//    preload forces); otherwise (rank deficiency, ill conditioning, a preload subspace) the QR
-//    path below runs, and it alone names an unresisted coordinate. kQR always takes the QR path.
+//    per row, not m nv^2) and factored by a block-arrow Cholesky (controller/linalg/
+//    block_arrow_cholesky.h): the coordinates that no row joins (the connected components of the
+//    coordinate graph once options.hub_coordinates are removed: a hand's fingers, with the object
+//    as the hub) are independent diagonal blocks, eliminated into the hub without fill. Then
+//    Gbar_K^R FB = L B S^-1 D FB; with X = [0; Lt^T Gamma^T] and Z = S^-1 B^T X, N's top block is
+//    -D Z and P = X - B Z = Q2 W (the same matrix the QR path reaches). The internal forces come
+//    from P's columns (each relative to its motor's own square-root stiffness) in the order of a
+//    column-pivoted QR of P, found without factoring P: P^T P = X^T X - (L_S^-1 B^T X)^T
+//    (L_S^-1 B^T X) (S = L_S L_S^T) is q x q, and its diagonally pivoted Cholesky chooses the
+//    columns a pivoted QR chooses (the largest remaining norm first). E = orth(L P_sel), P_sel the
+//    first h pivot columns (Gram-Schmidt in pivot order). Taken when the Cholesky pivots of S are
+//    within 1e-5 of each other (cond(B) below ~1e5, so the squared condition number of S costs at
+//    most ~1e-6 relative) and when every one of the h pivots of P keeps a norm above 1e-5 (so
+//    p = 0, no preload forces, decided well above the Gram matrix's round-off); otherwise (rank
+//    deficiency, ill conditioning, a preload subspace or a nearly dependent motor) the QR path
+//    below runs, and it alone names an unresisted coordinate. kQR always takes the QR path.
 //  - Rank decisions: column-pivoted QR with a relative tolerance (options.rank_tolerance) against
 //    the scale 1 of normalised columns: rank(Gbar) = rank(B) (columns: the stiffness-weighted rows
 //    of Gbar, normalised, so the units of the generalized coordinates do not matter; a motion is
@@ -77,11 +86,14 @@
 // writes zeros.
 #pragma once
 
-#include <Eigen/Cholesky>
+#include <vector>
+
 #include <Eigen/Core>
+#include <Eigen/Cholesky>
 
 #include "controller/distribution/distribution_status.h"
 #include "controller/distribution/orthonormal_basis.h"
+#include "controller/linalg/block_arrow_cholesky.h"
 
 namespace biomorph {
 
@@ -94,6 +106,10 @@ struct ForceDistributionOptions {
   ForceDistributionMethod method = ForceDistributionMethod::kAuto;
   double rank_tolerance = 1e-9;       // on column-normalised matrices (see above)
   double symmetry_tolerance = 1e-10;  // |K_ij - K_ji| <= tol * max |K| (likewise Kt)
+  // Coordinates that may couple every block of the normal equations (a grasped object's six): the
+  // fast path eliminates the blocks the other coordinates form into them (block-arrow Cholesky).
+  // Empty: the connected components of the coordinates alone (one block when everything couples).
+  std::vector<Eigen::Index> hub_coordinates;
 };
 
 class ForceDistribution {
@@ -103,7 +119,8 @@ class ForceDistribution {
   using VectorRef = Eigen::Ref<const Eigen::VectorXd>;
 
   // nv generalized coordinates, s contact-force components, r tendons, q motors. Throws
-  // std::invalid_argument for nv < 1, s < 0, r < 0, q < 0, s + r < 1, or invalid options.
+  // std::invalid_argument for nv < 1, s < 0, r < 0, q < 0, s + r < 1, or invalid options (a hub
+  // coordinate outside 0..nv-1 or given twice).
   ForceDistribution(Index nv, Index s, Index r, Index q,
                     const ForceDistributionOptions& options = {});
 
@@ -123,6 +140,7 @@ class ForceDistribution {
   const DistributionStatus& status() const { return status_; }
   bool ready() const { return status_.ok(); }
 
+  const ForceDistributionOptions& options() const { return options_; }
   Index nv() const { return nv_; }
   Index s() const { return s_; }
   Index r() const { return r_; }
@@ -135,8 +153,10 @@ class ForceDistribution {
   // Gbar_K^R, m x nv: formed on the first call after an Update (nv solves; ParticularSolution
   // never needs the matrix).
   const Eigen::MatrixXd& WeightedRightInverse() const;
-  const Eigen::MatrixXd& MotionMatrix() const { return Mx_; }          // Mx, m x (nv + q)
-  const Eigen::MatrixXd& NullSpace() const { return N_; }              // N, (nv + q) x q
+  // Mx (m x (nv + q)) and N ((nv + q) x q): formed on the first call after an Update (the
+  // controller needs neither).
+  const Eigen::MatrixXd& MotionMatrix() const;
+  const Eigen::MatrixXd& NullSpace() const;
   Index gbar_rank() const { return gbar_rank_; }
   Index active_dimension() const { return e_; }   // e
   Index preload_dimension() const { return p_; }  // p
@@ -158,6 +178,8 @@ class ForceDistribution {
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
   // The fast path (see above); false (nothing committed) when it does not apply.
   bool TryNormalEquations();
+  // The block-arrow order of the coordinates from the nonzeros of B's rows (position_, block_ends_).
+  void OrderCoordinates();
   // out = Lbar x (a row scaling when the stiffnesses are diagonal).
   void MultiplyByL(const Eigen::Ref<const Eigen::MatrixXd>& x, Eigen::Ref<Eigen::MatrixXd> out) const;
   // Q = orthonormal basis of range(A) (same shape; A of full column rank), no allocation.
@@ -177,9 +199,13 @@ class ForceDistribution {
   mutable bool gr_valid_ = false;
   Eigen::MatrixXd NQ_;            // nv x q, R^-1 Q1^T L^T Gamma_T^T
   Eigen::MatrixXd QZ_;            // m x h, Q [0; U]
-  Eigen::MatrixXd Mx_;            // m x (nv + q)
-  Eigen::MatrixXd N_;             // (nv + q) x q
+  mutable Eigen::MatrixXd Mx_;    // m x (nv + q), formed on demand (mx_valid_)
+  mutable Eigen::MatrixXd N_;     // (nv + q) x q, formed on demand on the fast path (n_valid_)
+  mutable bool mx_valid_ = false, n_valid_ = false;
+  Eigen::MatrixXd Gamma_;         // q x r, the last accepted motor map
   Eigen::MatrixXd LtGam_;         // r x q, Lt^T Gamma^T
+  Eigen::MatrixXd XtX_;           // q x q, (Lt^T Gamma^T)^T Lt^T Gamma^T = X^T X
+  Eigen::VectorXd motor_scale_;   // q, 1 / |X_j| (0 for a motor that moves no tendon)
   Eigen::MatrixXd QtGam_;         // m x q, Q^T [0; Lt^T Gamma^T]
   Eigen::MatrixXd W_;             // h x q, Q2^T Lbar^T Gamma_T^T, columns scaled per motor
   Eigen::MatrixXd F_;             // m x h, Lbar Q2 [U1 U2]
@@ -188,26 +214,43 @@ class ForceDistribution {
   Eigen::VectorXd work_nv_;       // nv
   Eigen::VectorXd work_m_;        // m
   Eigen::VectorXd work_m2_;       // m
-  mutable Eigen::VectorXd work_m3_, work_nv2_, unit_nv_;  // m, nv, nv (ApplyWeightedRightInverse)
+  mutable Eigen::VectorXd work_m3_, work_nv2_, work_nv3_, unit_nv_;  // m, nv, nv, nv (ApplyWeightedRightInverse)
   mutable double householder_scratch_ = 0.0;
   Eigen::LLT<Eigen::MatrixXd> llt_K_, llt_Kt_;
   OrthonormalBasis b_basis_;  // on B_ (m x nv): rank(Gbar), Householder reflectors of Q
   OrthonormalBasis w_basis_;  // on W_ (h x q): range(W) and its complement
-  // Normal-equations path.
+  // Normal-equations path. "Permuted": rows in the block-arrow order (position_).
   Eigen::MatrixXd Bt_;            // nv x m, B^T (the rows of B, contiguous)
-  Eigen::MatrixXd S_;             // nv x nv, B^T B (upper triangle)
-  Eigen::LLT<Eigen::MatrixXd, Eigen::Upper> llt_S_;
+  Eigen::MatrixXd Sp_;            // nv x nv, B^T B permuted (lower triangle of the arrow)
+  BlockArrowCholesky arrow_;      // of Sp_
+  std::vector<char> is_hub_;      // nv: options.hub_coordinates
+  Eigen::VectorXi parent_;        // nv: union-find forest of the coordinates (OrderCoordinates)
+  Eigen::VectorXi block_of_root_, block_start_;  // nv each
+  Eigen::VectorXi position_;      // nv: coordinate k's row in the permuted order
+  std::vector<Eigen::Index> block_ends_;  // nv capacity, block_count_ used
+  Eigen::Index block_count_ = 0;
   Eigen::MatrixXi row_nz_;        // nv x m: column i lists row i's nonzero columns (row_nnz_(i))
   Eigen::VectorXi row_nnz_;       // m
-  Eigen::MatrixXd Y_;             // nv x q, B^T X, then Z = S^-1 B^T X
-  Eigen::MatrixXd Zt_;            // q x nv, Z^T
-  Eigen::MatrixXd Pt_;            // q x m, (X - B Z)^T
-  Eigen::MatrixXd P_;             // m x q, X - B Z = Q2 W (columns scaled per motor)
-  OrthonormalBasis p_basis_;      // on P_ (m x q): e = rank(P) and its pivot columns
+  Eigen::MatrixXd Yp_;            // nv x q, permuted: B^T X, then L_S^-1 B^T X
+  mutable Eigen::MatrixXd Zp_;    // nv x q, permuted: S^-1 B^T X (the chosen columns first; N on demand)
+  Eigen::MatrixXd gram_;          // q x q, P^T P (columns of P relative to their motors)
+  Eigen::MatrixXd gram_factor_;   // q x h, pivoted Cholesky columns of gram_ (rows: P's columns)
+  Eigen::VectorXd gram_diagonal_; // q, the remaining diagonal
+  Eigen::VectorXi chosen_;        // q, P's columns in pivot order (the first h chosen)
+  Eigen::MatrixXd Zt_;            // h x nv, permuted: Z^T of the chosen columns
+  Eigen::MatrixXd Pt_;            // h x m, (X - B Z)^T of the chosen columns
+  Eigen::MatrixXd P_;             // m x h, X - B Z of the chosen columns
+  Eigen::MatrixXd Btp_;           // nv x m, B^T permuted (valid on each row's two segments)
+  // Row i of B, permuted, is zero outside its block segment [segment_begin_, segment_end_) and its
+  // hub segment [hub_segment_begin_, hub_segment_end_) (a row touches one block at most).
+  Eigen::VectorXi segment_begin_, segment_end_, hub_segment_begin_, hub_segment_end_;  // m each
+  Eigen::VectorXi block_of_position_;  // nv: the block of each permuted row, -1 for the hub
+  Eigen::VectorXi column_block_;  // q: the one block a motor's column of Yp touches, -1 none, -2 several
   bool normal_path_ = false;
   Index gbar_rank_ = 0, e_ = 0, p_ = 0;
   bool stiffness_factored_ = false;  // Kbar_, Lbar_ hold a checked, factored K and Kt
   bool stiffness_diagonal_ = false;  // ... and both are diagonal
+  bool motors_factored_ = false;     // Gamma_, LtGam_, XtX_ hold the last accepted Gamma (and Kt)
 };
 
 }  // namespace biomorph

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <cmath>
 #include <string>
+#include <utility>
 
 namespace biomorph {
 
@@ -39,9 +41,7 @@ BlockDiagonalLU::BlockDiagonalLU(Index n, const std::vector<Block>& blocks) : n_
     f.rows = blocks[k].rows;
     f.cols = blocks[k].cols;
     f.A.setIdentity(size, size);
-    f.lu = Eigen::PartialPivLU<Eigen::MatrixXd>(size);
-    f.lu.compute(f.A);  // sizes every member
-    f.b.setZero(size);
+    f.transposition.assign(size, 0);
     f.x.setZero(size);
   }
 }
@@ -69,10 +69,36 @@ void BlockDiagonalLU::Compute(const Eigen::Ref<const Eigen::MatrixXd>& A) {
     for (Index b = 0; b < size; ++b) {
       for (Index a = 0; a < size; ++a) f.A(a, b) = A(f.rows[a], f.cols[b]);
     }
-    f.lu.compute(f.A);
-    const auto pivots = f.lu.matrixLU().diagonal().cwiseAbs();
-    smallest = first ? pivots.minCoeff() : std::min(smallest, pivots.minCoeff());
-    largest = first ? pivots.maxCoeff() : std::max(largest, pivots.maxCoeff());
+    // P A = L U, column by column: pivot, scale the column below it, update the trailing columns.
+    double block_smallest = 0.0, block_largest = 0.0;
+    for (Index k = 0; k < size; ++k) {
+      Index p = k;
+      double biggest = std::abs(f.A(k, k));
+      for (Index i = k + 1; i < size; ++i) {
+        const double v = std::abs(f.A(i, k));
+        if (v > biggest) {
+          biggest = v;
+          p = i;
+        }
+      }
+      f.transposition[k] = p;
+      if (p != k) f.A.row(k).swap(f.A.row(p));
+      block_smallest = k == 0 ? biggest : std::min(block_smallest, biggest);
+      block_largest = std::max(block_largest, biggest);
+      if (biggest == 0.0) continue;  // singular: pivot_ratio() reports it
+      double* lk = &f.A(k, k);
+      const double inverse = 1.0 / lk[0];
+      const Index below = size - k - 1;
+      for (Index i = 1; i <= below; ++i) lk[i] *= inverse;
+      for (Index j = k + 1; j < size; ++j) {
+        double* column = &f.A(k, j);
+        const double a = column[0];
+        if (a == 0.0) continue;
+        for (Index i = 1; i <= below; ++i) column[i] -= a * lk[i];
+      }
+    }
+    smallest = first ? block_smallest : std::min(smallest, block_smallest);
+    largest = first ? block_largest : std::max(largest, block_largest);
     first = false;
   }
   pivot_ratio_ = largest > 0.0 ? smallest / largest : 0.0;
@@ -81,8 +107,21 @@ void BlockDiagonalLU::Compute(const Eigen::Ref<const Eigen::MatrixXd>& A) {
 void BlockDiagonalLU::Solve(const Eigen::Ref<const Eigen::VectorXd>& b, Eigen::Ref<Eigen::VectorXd> x) {
   for (Factor& f : blocks_) {
     const Index size = f.A.rows();
-    for (Index a = 0; a < size; ++a) f.b(a) = b(f.rows[a]);
-    f.x = f.lu.solve(f.b);
+    double* y = f.x.data();
+    for (Index a = 0; a < size; ++a) y[a] = b(f.rows[a]);
+    for (Index k = 0; k < size; ++k) std::swap(y[k], y[f.transposition[k]]);
+    for (Index k = 0; k < size; ++k) {  // L (unit lower) forward
+      const double v = y[k];
+      if (v == 0.0) continue;
+      const double* lk = &f.A(k, k);
+      for (Index i = 1; i < size - k; ++i) y[k + i] -= v * lk[i];
+    }
+    for (Index k = size - 1; k >= 0; --k) {  // U backward, column-oriented
+      const double* uk = &f.A(0, k);
+      const double v = y[k] /= uk[k];
+      if (v == 0.0) continue;
+      for (Index i = 0; i < k; ++i) y[i] -= v * uk[i];
+    }
     for (Index a = 0; a < size; ++a) x(f.cols[a]) = f.x(a);
   }
 }

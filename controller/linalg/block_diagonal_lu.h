@@ -7,14 +7,15 @@
 // the work). With a single block holding everything it is a plain dense LU.
 //
 // The blocks are given once (from the model's structure); Compute reads only their entries, so an
-// entry outside every block is taken as zero. Constructed once (allocates); Compute and Solve
-// never allocate.
+// entry outside every block is taken as zero. Each block is factored by a plain right-looking LU
+// with partial pivoting (the largest |entry| of the column, the first of equals: Eigen's
+// PartialPivLU's choice), written out for the small blocks it serves. Constructed once
+// (allocates); Compute and Solve never allocate.
 #pragma once
 
 #include <vector>
 
 #include <Eigen/Core>
-#include <Eigen/LU>
 
 namespace biomorph {
 
@@ -47,9 +48,9 @@ class BlockDiagonalLU {
  private:
   struct Factor {
     std::vector<Index> rows, cols;
-    Eigen::MatrixXd A;
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-    Eigen::VectorXd b, x;
+    Eigen::MatrixXd A;              // the block, then its factors L (unit, below) and U in place
+    std::vector<Index> transposition;  // row k was swapped with row transposition[k] >= k
+    Eigen::VectorXd x;
   };
   Index n_ = 0;
   std::vector<Factor> blocks_;

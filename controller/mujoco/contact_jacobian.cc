@@ -1,5 +1,6 @@
 #include "controller/mujoco/contact_jacobian.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "plugin/physics/virtual_spring.h"
@@ -20,7 +21,20 @@ ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactMode
     }
     count_.push_back(count);
     rows_ += count;
+    // The dofs that move either side: every dof of the bodies from each side up to the world (the
+    // only columns mj_jac can fill).
+    std::vector<int> dofs;
+    for (int side = 0; side < 2; ++side) {
+      for (int b = contact->config.side[side].body; b > 0; b = m->body_parentid[b]) {
+        for (int k = 0; k < m->body_dofnum[b]; ++k) dofs.push_back(m->body_dofadr[b] + k);
+      }
+    }
+    std::sort(dofs.begin(), dofs.end());
+    dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
+    dof_begin_.push_back(static_cast<int>(dofs_.size()));
+    dofs_.insert(dofs_.end(), dofs.begin(), dofs.end());
   }
+  dof_begin_.push_back(static_cast<int>(dofs_.size()));
   jacp_f_.resize(3, nv_);
   jacr_f_.resize(3, nv_);
   jacp_o_.resize(3, nv_);
@@ -29,6 +43,7 @@ ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactMode
 
 void ContactJacobian::Compute(const mjModel* m, const mjData* d, const std::vector<ContactInput>& frames,
                               Eigen::Ref<Eigen::MatrixXd> Jc) {
+  Jc.setZero();
   for (size_t j = 0; j < contacts_.size(); ++j) {
     const ContactModel& contact = *contacts_[j];
     const Vec3& p = frames[j].X_W_C.translation();
@@ -36,14 +51,17 @@ void ContactJacobian::Compute(const mjModel* m, const mjData* d, const std::vect
     const auto R_W_C = frames[j].X_W_C.linear();  // columns: C_f's axes
     mj_jac(m, d, jacp_f_.data(), jacr_f_.data(), point, contact.config.side[0].body);
     mj_jac(m, d, jacp_o_.data(), jacr_o_.data(), point, contact.config.side[1].body);
-    jacp_o_ -= jacp_f_;  // relative: O's point velocity minus F's
-    jacr_o_ -= jacr_f_;
-    for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
-      const int k = component_[i];
-      if (k < 3) {
-        Jc.row(i).noalias() = R_W_C.col(k).transpose() * jacp_o_;
-      } else {
-        Jc.row(i).noalias() = R_W_C.col(k - 3).transpose() * jacr_o_;
+    // Row i: the contact-frame axis of component k against O's point (or angular) velocity
+    // minus F's, over the dofs that move either side (the other columns stay zero).
+    for (int a = dof_begin_[j]; a < dof_begin_[j + 1]; ++a) {
+      const int dof = dofs_[a];
+      const Vec3 v(jacp_o_(0, dof) - jacp_f_(0, dof), jacp_o_(1, dof) - jacp_f_(1, dof),
+                   jacp_o_(2, dof) - jacp_f_(2, dof));
+      const Vec3 w(jacr_o_(0, dof) - jacr_f_(0, dof), jacr_o_(1, dof) - jacr_f_(1, dof),
+                   jacr_o_(2, dof) - jacr_f_(2, dof));
+      for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
+        const int k = component_[i];
+        Jc(i, dof) = k < 3 ? R_W_C.col(k).dot(v) : R_W_C.col(k - 3).dot(w);
       }
     }
   }

@@ -42,6 +42,7 @@ class ContactJacobian {
   std::vector<const ContactModel*> contacts_;
   int nv_ = 0, rows_ = 0;
   std::vector<int> offset_, count_, component_;
+  std::vector<int> dofs_, dof_begin_;  // contact j's dofs: dofs_[dof_begin_[j] .. dof_begin_[j + 1])
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jacp_f_, jacr_f_, jacp_o_,
       jacr_o_;  // 3 x nv each, MuJoCo's row-major layout
 };

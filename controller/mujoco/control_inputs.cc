@@ -13,6 +13,8 @@ void ControlInputs::Resize(const mjModel* m, const Plant& plant) {
   tendon_velocity.resize(plant.num_tendons());
   T.resize(m->nv, plant.num_tendons());
   contacts.resize(plant.num_contacts());
+  cdof.resize(6 * m->nv);
+  subtree_com.resize(3 * m->nbody);
 }
 
 void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plant) {
@@ -21,6 +23,8 @@ void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plan
   qvel = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
   mj_fullM(m, d, M.data());  // symmetric: MuJoCo's row-major layout reads the same
   bias = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, m->nv);
+  cdof = Eigen::Map<const Eigen::VectorXd>(d->cdof, 6 * m->nv);
+  subtree_com = Eigen::Map<const Eigen::VectorXd>(d->subtree_com, 3 * m->nbody);
   T.setZero();
   for (int h = 0; h < plant.num_tendons(); ++h) {
     const int id = plant.tendon(d, h).constants->config.tendon;

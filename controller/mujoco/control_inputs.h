@@ -30,6 +30,10 @@ struct ControlInputs {
   Eigen::VectorXd tendon_velocity;  // r (m/s)
   Eigen::MatrixXd T;        // nv x r: the tendons' generalized-force map -ten_J^T (thesis 2.26)
   std::vector<ContactInput> contacts;  // the plant's contacts in plant order
+  // MuJoCo's com-based dof axes (cdof, 6 nv) and subtree centres of mass (subtree_com, 3 nbody) at
+  // this state: all that mj_jac reads, so the update's Jacobians at this state need no kinematics
+  // pass of their own.
+  Eigen::VectorXd cdof, subtree_com;
 
   // Sizes every member for m and plant (allocates; Capture then does not).
   void Resize(const mjModel* m, const Plant& plant);

@@ -70,6 +70,18 @@ std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const s
   return blocks;
 }
 
+// The force distribution's options: the object's six coordinates as the hub of the normal
+// equations (the fingers couple to each other only through it; force_distribution.h). An object
+// that is not a free body gets no hub here: the constructor then refuses it.
+ForceDistributionOptions DistributionOptions(const mjModel* m, const ControllerSettings& settings) {
+  ForceDistributionOptions options;
+  const int body = mj_name2id(m, mjOBJ_BODY, settings.object.c_str());
+  if (body < 0 || m->body_jntnum[body] != 1 || m->jnt_type[m->body_jntadr[body]] != mjJNT_FREE) return options;
+  const int dof = m->jnt_dofadr[m->body_jntadr[body]];
+  for (int k = 0; k < 6; ++k) options.hub_coordinates.push_back(dof + k);
+  return options;
+}
+
 std::vector<const ContactModel*> ContactModels(const Plant& plant, const mjData* d) {
   std::vector<const ContactModel*> out;
   for (int j = 0; j < plant.num_contacts(); ++j) out.push_back(plant.contact(d, j).constants);
@@ -112,7 +124,7 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
         int q = 0;
         for (const TendonModel* t : tendons_) q += t->config.motor >= 0;
         return q;
-      }()) {
+      }(), DistributionOptions(m, settings)) {
   const std::string& path = model_path;
   s_ = jacobian_.rows();
   object_body_ = mj_name2id(m, mjOBJ_BODY, settings_.object.c_str());
@@ -234,13 +246,14 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
 bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   // J_c at the inputs' state, then at the state advanced along the present motion by h (the bodies
   // by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of J_c'
-  // matter), differenced. mj_jac needs the body poses and MuJoCo's com-based dof axes: kinematics
-  // and com positions on the scratch data.
+  // matter), differenced. mj_jac reads MuJoCo's com-based dof axes and subtree centres of mass:
+  // the inputs carry them for their state; the advanced state's come from a kinematics pass on the
+  // scratch data.
   const mjModel* m = m_;
   mjData* s = scratch_.get();
   mju_copy(s->qpos, in.qpos.data(), m->nq);
-  mj_kinematics(m, s);
-  mj_comPos(m, s);
+  mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
+  mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
   jacobian_.Compute(m, s, in.contacts, Jc_);
   const double h = settings_.jdot_step;
   mj_integratePos(m, s->qpos, in.qvel.data(), h);

@@ -1,0 +1,214 @@
+// See block_arrow_cholesky.h.
+#include "controller/linalg/block_arrow_cholesky.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace biomorph {
+namespace {
+
+// In-place dense Cholesky of the diagonal block L(o..e-1, o..e-1) (lower triangle holds the matrix
+// on entry, the factor on return; left-looking, column by column, each update an axpy down a
+// contiguous column). False at a non-positive pivot.
+bool FactorDiagonalBlock(Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index e, double* min_pivot,
+                         double* max_pivot) {
+  for (Eigen::Index j = o; j < e; ++j) {
+    double* column = &L(j, j);
+    const Eigen::Index length = e - j;
+    for (Eigen::Index k = o; k < j; ++k) {
+      const double a = L(j, k);
+      if (a == 0.0) continue;
+      const double* source = &L(j, k);
+      for (Eigen::Index i = 0; i < length; ++i) column[i] -= a * source[i];
+    }
+    const double d = column[0];
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    const double pivot = std::sqrt(d);
+    column[0] = pivot;
+    const double inverse = 1.0 / pivot;
+    for (Eigen::Index i = 1; i < length; ++i) column[i] *= inverse;
+    *min_pivot = std::min(*min_pivot, pivot);
+    *max_pivot = std::max(*max_pivot, pivot);
+  }
+  return true;
+}
+
+// x <- L_b^-1 x and x <- L_b^-T x for the diagonal block at o of size n (x: n entries).
+void LowerSolve(const Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index n, double* __restrict x) {
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (x[j] == 0.0) continue;
+    const double* __restrict column = &L(o + j, o + j);
+    const double v = x[j] /= column[0];
+    for (Eigen::Index i = j + 1; i < n; ++i) x[i] -= v * column[i - j];
+  }
+}
+void LowerTransposeSolve(const Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index n, double* __restrict x) {
+  for (Eigen::Index j = n - 1; j >= 0; --j) {
+    const double* column = &L(o + j, o + j);
+    double v = x[j];
+    for (Eigen::Index i = j + 1; i < n; ++i) v -= column[i - j] * x[i];
+    x[j] = v / column[0];
+  }
+}
+
+}  // namespace
+
+BlockArrowCholesky::BlockArrowCholesky(Index n) : n_(n) {
+  if (n < 0) throw std::invalid_argument("BlockArrowCholesky: negative size " + std::to_string(n));
+  ends_.assign(static_cast<size_t>(std::max<Index>(n, 1)), 0);
+  L_.setZero(n, n);
+  const Index one_block = n;
+  SetStructure(&one_block, n > 0 ? 1 : 0);
+}
+
+void BlockArrowCholesky::SetStructure(const Index* block_ends, Index count) {
+  if (count < 0 || count > n_) {
+    throw std::invalid_argument("BlockArrowCholesky: " + std::to_string(count) + " blocks for size " +
+                                std::to_string(n_));
+  }
+  Index previous = 0;
+  for (Index b = 0; b < count; ++b) {
+    if (block_ends[b] <= previous || block_ends[b] > n_) {
+      throw std::invalid_argument("BlockArrowCholesky: block " + std::to_string(b) + " ends at " +
+                                  std::to_string(block_ends[b]) + " (after " + std::to_string(previous) +
+                                  ", at most " + std::to_string(n_) + ")");
+    }
+    if (b >= block_count_ || ends_[b] != block_ends[b]) structure_changed_ = true;
+    ends_[b] = previous = block_ends[b];
+  }
+  if (count != block_count_) structure_changed_ = true;
+  block_count_ = count;
+  hub_begin_ = previous;
+}
+
+bool BlockArrowCholesky::Compute(const Eigen::Ref<const Eigen::MatrixXd>& S) {
+  if (S.rows() != n_ || S.cols() != n_) {
+    throw std::invalid_argument("BlockArrowCholesky::Compute: matrix is " + std::to_string(S.rows()) + " x " +
+                                std::to_string(S.cols()) + ", sized for " + std::to_string(n_));
+  }
+  if (structure_changed_) {
+    L_.setZero();  // entries outside the new arrow are never written
+    structure_changed_ = false;
+  }
+  min_pivot_ = std::numeric_limits<double>::infinity();
+  max_pivot_ = 0.0;
+  const Index h0 = hub_begin_, nh = n_ - hub_begin_;
+  // The hub's own block: S_h, then minus M_b M_b^T for every block.
+  for (Index c = h0; c < n_; ++c) L_.col(c).segment(c, n_ - c) = S.col(c).segment(c, n_ - c);
+  Index o = 0;
+  for (Index b = 0; b < block_count_; o = ends_[b], ++b) {
+    const Index e = ends_[b], nb = e - o;
+    // L_b = chol(S_b).
+    for (Index c = o; c < e; ++c) L_.col(c).segment(c, e - c) = S.col(c).segment(c, e - c);
+    if (!FactorDiagonalBlock(L_, o, e, &min_pivot_, &max_pivot_)) return false;
+    if (nh == 0) continue;
+    // M_b = C_b L_b^-T, column by column (M_b L_b^T = C_b: M(:, j) = (C(:, j) - sum_{k<j} M(:, k)
+    // L_b(j, k)) / L_b(j, j)), then S_h -= M_b M_b^T.
+    for (Index j = o; j < e; ++j) {
+      double* m = &L_(h0, j);
+      const double* c = S.col(j).data() + h0;
+      for (Index i = 0; i < nh; ++i) m[i] = c[i];
+      for (Index k = o; k < j; ++k) {
+        const double a = L_(j, k);
+        if (a == 0.0) continue;
+        const double* mk = &L_(h0, k);
+        for (Index i = 0; i < nh; ++i) m[i] -= a * mk[i];
+      }
+      const double inverse = 1.0 / L_(j, j);
+      for (Index i = 0; i < nh; ++i) m[i] *= inverse;
+    }
+    for (Index c = 0; c < nh; ++c) {
+      double* hub = &L_(h0 + c, h0 + c);
+      for (Index k = o; k < e; ++k) {
+        const double* mk = &L_(h0, k);
+        const double a = mk[c];
+        if (a == 0.0) continue;
+        for (Index i = c; i < nh; ++i) hub[i - c] -= a * mk[i];
+      }
+    }
+    (void)nb;
+  }
+  return FactorDiagonalBlock(L_, h0, n_, &min_pivot_, &max_pivot_);
+}
+
+void BlockArrowCholesky::ForwardInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
+  const Index h0 = hub_begin_, nh = n_ - hub_begin_;
+  for (Index c = 0; c < X.cols(); ++c) {
+    double* x = X.col(c).data();
+    Index o = 0;
+    for (Index b = 0; b < block_count_; o = ends_[b], ++b) {
+      const Index nb = ends_[b] - o;
+      double* xb = x + o;
+      Index first = 0;
+      while (first < nb && xb[first] == 0.0) ++first;
+      if (first == nb) continue;  // L_b^-1 0 = 0 and M_b 0 = 0
+      LowerSolve(L_, o + first, nb - first, xb + first);  // the leading zeros stay zero
+      double* xh = x + h0;
+      for (Index j = first; j < nb; ++j) {
+        const double v = xb[j];
+        if (v == 0.0) continue;
+        const double* mj = &L_(h0, o + j);
+        for (Index i = 0; i < nh; ++i) xh[i] -= v * mj[i];
+      }
+    }
+    if (nh > 0) LowerSolve(L_, h0, nh, x + h0);
+  }
+}
+
+void BlockArrowCholesky::BackwardInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
+  const Index h0 = hub_begin_, nh = n_ - hub_begin_;
+  for (Index c = 0; c < X.cols(); ++c) {
+    double* x = X.col(c).data();
+    if (nh > 0) LowerTransposeSolve(L_, h0, nh, x + h0);
+    const double* xh = x + h0;
+    Index o = 0;
+    for (Index b = 0; b < block_count_; o = ends_[b], ++b) {
+      const Index nb = ends_[b] - o;
+      double* xb = x + o;
+      for (Index j = 0; j < nb; ++j) {
+        const double* mj = &L_(h0, o + j);
+        double v = xb[j];
+        for (Index i = 0; i < nh; ++i) v -= mj[i] * xh[i];
+        xb[j] = v;
+      }
+      LowerTransposeSolve(L_, o, nb, xb);
+    }
+  }
+}
+
+void BlockArrowCholesky::RightSolveInPlace(Eigen::Ref<Eigen::MatrixXd> Y) const {
+  // Z L = Y column by column from the last: Z(:, j) = (Y(:, j) - sum_{i > j} Z(:, i) L(i, j)) / L(j, j),
+  // the i > j of a block column being the block's own rows and the hub.
+  const Index rows = Y.rows(), h0 = hub_begin_;
+  auto column_step = [&](Index j, Index end) {  // rows i of L below j: j+1..end-1 and the hub
+    double* z = Y.col(j).data();
+    const double* l = L_.col(j).data();
+    auto subtract = [&](Index i) {
+      const double a = l[i];
+      if (a == 0.0) return;
+      const double* zi = Y.col(i).data();
+      for (Index k = 0; k < rows; ++k) z[k] -= a * zi[k];
+    };
+    for (Index i = j + 1; i < end; ++i) subtract(i);
+    if (end <= h0) {
+      for (Index i = h0; i < n_; ++i) subtract(i);
+    }
+    const double inverse = 1.0 / l[j];
+    for (Index k = 0; k < rows; ++k) z[k] *= inverse;
+  };
+  for (Index j = n_ - 1; j >= h0; --j) column_step(j, n_);
+  Index o = 0;
+  for (Index b = 0; b < block_count_; o = ends_[b], ++b) {
+    for (Index j = ends_[b] - 1; j >= o; --j) column_step(j, ends_[b]);
+  }
+}
+
+void BlockArrowCholesky::SolveInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
+  ForwardInPlace(X);
+  BackwardInPlace(X);
+}
+
+}  // namespace biomorph
