@@ -245,3 +245,61 @@ TEST(MotorCommand, IsClippedToTheActuatorsCtrlrange) {
 
 }  // namespace
 }  // namespace biomorph
+
+namespace biomorph {
+namespace {
+
+// The controller's force distribution eliminates the fingers into the object (block-arrow
+// Cholesky, the object's six coordinates as the hub). On the hand's own matrices at a loaded grasp
+// it must give what the same normal equations give eliminated as one dense block, and what the
+// column-pivoted QR path gives: the same particular solution, the same internal-force basis E
+// (the dense elimination chooses the same motor columns, so the bases agree column by column, not
+// just as subspaces) and the same null space N.
+TEST(ForceDistributionOnTheHand, TheBlockArrowEliminationMatchesTheDenseOneAndTheQRPath) {
+  HandAtStart hand(HandModelPath());
+  for (int i = 0; i < 200; ++i) mj_step(hand.m, hand.d);  // a loaded grasp (plant alone)
+  mj_forward(hand.m, hand.d);
+  hand.controller.UpdateNow(hand.m, hand.d);
+  ASSERT_TRUE(hand.controller.report().ok) << hand.controller.report().message;
+  const ControlUpdate& u = hand.controller.update();
+  const ForceDistribution& arrow = u.distribution();
+  ASSERT_EQ(arrow.options().hub_coordinates.size(), 6u);
+  ASSERT_TRUE(arrow.used_normal_equations());
+  const Eigen::Index nv = arrow.nv(), s = arrow.s(), r = arrow.r(), q = arrow.q();
+  const Eigen::MatrixXd G = arrow.Gbar().leftCols(s), T = arrow.Gbar().rightCols(r);
+  const Eigen::MatrixXd K = arrow.Kbar().topLeftCorner(s, s), Kt = arrow.Kbar().bottomRightCorner(r, r);
+  Eigen::MatrixXd Gamma = Eigen::MatrixXd::Zero(q, r);
+  for (Eigen::Index h = 0, row = 0; h < r; ++h) {
+    if (u.motor_of(static_cast<int>(h)) >= 0) Gamma(row++, h) = 1.0;
+  }
+  ForceDistribution dense(nv, s, r, q);  // no hub: the fingers and the object form one block
+  ForceDistributionOptions qr_options;
+  qr_options.method = ForceDistributionMethod::kQR;
+  ForceDistribution qr(nv, s, r, q, qr_options);
+  ASSERT_TRUE(dense.Update(G, T, K, Kt, Gamma).ok());
+  ASSERT_TRUE(qr.Update(G, T, K, Kt, Gamma).ok());
+  ASSERT_TRUE(dense.used_normal_equations());
+
+  ForceDistribution again(nv, s, r, q, arrow.options());  // the controller's, on the same inputs
+  ASSERT_TRUE(again.Update(G, T, K, Kt, Gamma).ok());
+  const Eigen::VectorXd& FB = u.generalized_force();
+  Eigen::VectorXd fa(s + r), fd(s + r), fq(s + r);
+  ASSERT_TRUE(again.ParticularSolution(FB, fa).ok());
+  ASSERT_TRUE(dense.ParticularSolution(FB, fd).ok());
+  ASSERT_TRUE(qr.ParticularSolution(FB, fq).ok());
+  EXPECT_LT((fa - fd).norm(), 1e-10 * fd.norm());
+  EXPECT_LT((fa - fq).norm(), 1e-9 * fq.norm());
+  EXPECT_LT((fa - u.particular()).norm(), 1e-12 * fa.norm()) << "the controller's own update";
+
+  ASSERT_EQ(again.active_dimension(), dense.active_dimension());
+  ASSERT_EQ(again.active_dimension(), qr.active_dimension());
+  EXPECT_EQ(again.active_dimension(), s + r - nv) << "every internal force controllable";
+  const Eigen::MatrixXd Ea = again.ActiveInternalBasis(), Ed = dense.ActiveInternalBasis(), Eq = qr.ActiveInternalBasis();
+  EXPECT_LT((Ea - Ed).norm(), 1e-9) << "the same pivot columns in the same order";
+  EXPECT_LT((Ea * Ea.transpose() - Eq * Eq.transpose()).norm(), 1e-8) << "the QR path's internal-force subspace";
+  EXPECT_LT((again.NullSpace() - qr.NullSpace()).norm(), 1e-9 * qr.NullSpace().norm());
+  EXPECT_LT((again.NullSpace() - dense.NullSpace()).norm(), 1e-10 * dense.NullSpace().norm());
+}
+
+}  // namespace
+}  // namespace biomorph

@@ -362,6 +362,95 @@ TEST(ForceDistributionTest, NormalEquationsAndQRAgree) {
   EXPECT_GE(fast, 1) << "networks that took the normal equations";
 }
 
+// Random hands: fingers of `bones` free bodies in a chain from a fixed palm to an object (the first
+// six coordinates), each joint a 5-component contact, each fingertip a 4-component one, and
+// `tendons` tendons per finger over the first 1..bones bones; entries random on the coordinates a
+// row touches. The fingers couple only through the object.
+struct RandomHand {
+  Eigen::MatrixXd G, T, K, Kt, Gamma;
+  int nv = 0;
+};
+RandomHand MakeRandomHand(std::mt19937& rng, int fingers, int bones, int tendons) {
+  std::normal_distribution<double> normal;
+  RandomHand hand;
+  hand.nv = 6 + 6 * fingers * bones;
+  std::vector<std::vector<int>> touched;  // per row: the bodies it touches (0: the object)
+  std::vector<int> components;
+  for (int f = 0; f < fingers; ++f) {
+    const int first = 1 + f * bones;
+    for (int b = 0; b < bones; ++b) {  // the joint proximal to bone b
+      for (int k = 0; k < 5; ++k) touched.push_back(b == 0 ? std::vector<int>{first} : std::vector<int>{first + b - 1, first + b});
+    }
+    for (int k = 0; k < 4; ++k) touched.push_back({first + bones - 1, 0});
+  }
+  const int s = static_cast<int>(touched.size());
+  for (int f = 0; f < fingers; ++f) {
+    for (int t = 0; t < tendons; ++t) {
+      std::vector<int> bodies;
+      for (int b = 0; b <= t % bones; ++b) bodies.push_back(1 + f * bones + b);
+      touched.push_back(bodies);
+    }
+  }
+  const int m = static_cast<int>(touched.size()), r = m - s;
+  Eigen::MatrixXd Gbar = Eigen::MatrixXd::Zero(hand.nv, m);
+  for (int i = 0; i < m; ++i) {
+    for (int body : touched[i]) {
+      for (int k = 0; k < 6; ++k) Gbar(6 * body + k, i) = normal(rng);
+    }
+  }
+  hand.G = Gbar.leftCols(s);
+  hand.T = Gbar.rightCols(r);
+  hand.K = Eigen::MatrixXd::Zero(s, s);
+  for (int i = 0; i < s; ++i) hand.K(i, i) = 1e3 * (1.0 + std::abs(normal(rng)));
+  hand.Kt = Eigen::MatrixXd::Zero(r, r);
+  for (int i = 0; i < r; ++i) hand.Kt(i, i) = 1e4 * (1.0 + std::abs(normal(rng)));
+  hand.Gamma = Eigen::MatrixXd::Identity(r, r);
+  return hand;
+}
+
+// The object as the hub of the normal equations (the controller's choice) against the same
+// normal equations eliminated as one dense block: identical results to round-off, E column by
+// column (the same motor columns are chosen in the same order), and E spanning the SVD's
+// internal-force subspace.
+TEST(ForceDistributionTest, BlockArrowEliminationMatchesTheDenseOne) {
+  std::mt19937 rng(31);
+  struct Case {
+    int fingers, bones, tendons;
+  };
+  for (const Case c : {Case{2, 2, 4}, Case{3, 2, 4}, Case{3, 3, 4}, Case{5, 3, 4}}) {
+    SCOPED_TRACE(std::to_string(c.fingers) + " fingers of " + std::to_string(c.bones) + " bones");
+    const RandomHand hand = MakeRandomHand(rng, c.fingers, c.bones, c.tendons);
+    const int nv = hand.nv, s = static_cast<int>(hand.G.cols()), r = static_cast<int>(hand.T.cols()), q = r;
+    ForceDistributionOptions hub_options;
+    for (int k = 0; k < 6; ++k) hub_options.hub_coordinates.push_back(k);
+    ForceDistribution arrow(nv, s, r, q, hub_options), dense(nv, s, r, q);
+    ASSERT_TRUE(arrow.Update(hand.G, hand.T, hand.K, hand.Kt, hand.Gamma).ok());
+    ASSERT_TRUE(dense.Update(hand.G, hand.T, hand.K, hand.Kt, hand.Gamma).ok());
+    ASSERT_TRUE(arrow.used_normal_equations());
+    ASSERT_TRUE(dense.used_normal_equations());
+    ASSERT_EQ(arrow.active_dimension(), s + r - nv);
+    ASSERT_EQ(dense.active_dimension(), s + r - nv);
+    const VectorXd FB = RandomWrench(rng, nv);
+    VectorXd fa(s + r), fd(s + r);
+    ASSERT_TRUE(arrow.ParticularSolution(FB, fa).ok());
+    ASSERT_TRUE(dense.ParticularSolution(FB, fd).ok());
+    EXPECT_LT((fa - fd).norm(), 1e-10 * fd.norm());
+    EXPECT_LT((arrow.Gbar() * fa - FB).norm(), 1e-10 * (FB.norm() + arrow.Gbar().norm() * fa.norm()));
+    const MatrixXd Ea = arrow.ActiveInternalBasis(), Ed = dense.ActiveInternalBasis();
+    EXPECT_LT((Ea - Ed).norm(), 1e-9);
+    EXPECT_LT((Projector(Ea) - Projector(SvdNull(arrow.Gbar()))).norm(), 1e-8);
+    EXPECT_LT((arrow.NullSpace() - dense.NullSpace()).norm(), 1e-9 * dense.NullSpace().norm());
+    EXPECT_LT((arrow.WeightedRightInverse() - dense.WeightedRightInverse()).norm(),
+              1e-9 * dense.WeightedRightInverse().norm());
+  }
+  EXPECT_THROW(ForceDistribution(12, 10, 4, 4, [] {
+                 ForceDistributionOptions o;
+                 o.hub_coordinates = {3, 3};
+                 return o;
+               }()),
+               std::invalid_argument);
+}
+
 TEST(ForceDistributionTest, RankDeficientGbarIsReportedNotNaN) {
   // The finger without its tendons: both flexion rotations are unresisted (rank 10 < 12).
   SpringNetwork net = HandLikeNetwork(4);

@@ -31,6 +31,7 @@ TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
   // Sizes of a three-finger hand: 10 bodies, 12 contacts, 20 tendons, 12 motors; and a small one.
   const int sizes[][4] = {{60, 52, 20, 12}, {12, 10, 4, 4}};
   for (const ForceDistributionMethod method : {ForceDistributionMethod::kAuto, ForceDistributionMethod::kQR}) {
+    for (const bool hub : {false, true}) {  // the block-arrow elimination with an object's six coordinates
     for (const auto& size : sizes) {
       const int nv = size[0], s = size[1], r = size[2], q = size[3];
       const Eigen::MatrixXd G = Gaussian(rng, nv, s), T = Gaussian(rng, nv, r);
@@ -44,6 +45,7 @@ TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
 
       ForceDistributionOptions options;
       options.method = method;
+      if (hub) options.hub_coordinates = {0, 1, 2, 3, 4, 5};
       ForceDistribution fd(nv, s, r, q, options);
       g_allocations = 0;
       g_counting = true;
@@ -59,6 +61,7 @@ TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
       // Both paths are covered: these sizes leave no preload subspace (q >= s + r - nv).
       EXPECT_EQ(fd.used_normal_equations(), method == ForceDistributionMethod::kAuto) << "nv = " << nv;
       EXPECT_LT((G * fbar_p.head(s) + T * fbar_p.tail(r) - FB).norm(), 1e-8 * FB.norm() * nv);
+    }
     }
   }
 #endif
