@@ -1,11 +1,18 @@
-// The controller's cost on the default hand (models/hand3.xml): one whole control update (contact
+// The controller's cost on a hand (default models/hand3.xml): one whole control update (contact
 // Jacobians, J_c' q', mass matrix, computed torque, force distribution, warm-started barrier
-// solve, motor commands), one force distribution by either method, and the closed-loop real-time factor (simulated seconds per wall
-// second) with physics (dt from the model) and control (rate from the model) together.
+// solve, motor commands), one force distribution by each method, one physics step of the plant
+// alone, and the closed-loop real-time factor (simulated seconds per wall second) with physics and
+// control (rate from the model) together: arg 0 the model's own loop (pipelined when its delay is
+// a period), arg 1 the instantaneous loop (delay = none: update and physics add up on one thread).
 //   build/bench/controller/bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//       [--model=PATH] [--timestep=DT]     (DT overrides the model's option timestep, seconds)
+//       [--native=NATIVE.xml] [--native-timestep=DT]   (BM_NativeVsBiomorph: the jointed analog by
+//                                           bench/native/make_native_hand.py, side by side)
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <string>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -15,17 +22,36 @@
 
 namespace {
 
-const std::string kHand = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
+std::string g_model = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
+double g_timestep = 0.0;  // 0: the model's
+std::string g_native;     // the jointed MuJoCo-native analog (bench/native/make_native_hand.py), or none
+double g_native_timestep = 0.0;
+
+biomorph::ModelPtr LoadBenchModel() {
+  biomorph::ModelPtr model = biomorph::LoadModel(g_model);
+  if (g_timestep > 0.0) model->opt.timestep = g_timestep;
+  return model;
+}
+
+biomorph::ControllerSettings Settings(const mjModel* m, bool instantaneous) {
+  biomorph::ControllerSettings settings = biomorph::ReadControllerSettings(m, g_model);
+  if (instantaneous) settings.delay = biomorph::CommandDelay::kNone;
+  return settings;
+}
 
 struct Hand {
-  biomorph::ModelPtr model = biomorph::LoadModel(kHand);
-  biomorph::DataPtr data = biomorph::MakeData(model.get());
-  mjData* d = data.get();
-  biomorph::HandController controller{model.get(), biomorph::ReadControllerSettings(model.get(), kHand), kHand};
-  Hand() {
+  explicit Hand(bool instantaneous = false)
+      : model(LoadBenchModel()),
+        data(biomorph::MakeData(model.get())),
+        d(data.get()),
+        controller(model.get(), Settings(model.get(), instantaneous), g_model) {
     mj_forward(model.get(), d);
     controller.Reset(d);
   }
+  biomorph::ModelPtr model;
+  biomorph::DataPtr data;
+  mjData* d;
+  biomorph::HandController controller;
   void Step() { controller.Step(model.get(), d); }
 };
 
@@ -72,8 +98,25 @@ void BM_ForceDistribution(benchmark::State& state) {
 }
 BENCHMARK(BM_ForceDistribution)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
+// One mj_step of the plant alone (the plugin's springs and tendons, no controller), at a loaded
+// grasp: the physics' per-step cost.
+// (No controller is made: a model of several hands, bench/compose_hands.py, has none.)
+void BM_PhysicsStep(benchmark::State& state) {
+  biomorph::ModelPtr model = LoadBenchModel();
+  biomorph::DataPtr data = biomorph::MakeData(model.get());
+  const mjModel* m = model.get();
+  mjData* d = data.get();
+  for (int i = 0; i < 200; ++i) mj_step(m, d);
+  for (auto _ : state) {
+    mj_step(m, d);
+    benchmark::DoNotOptimize(d->qacc[0]);
+  }
+  state.counters["timestep_us"] = 1e6 * m->opt.timestep;
+}
+BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
+
 void BM_ClosedLoop(benchmark::State& state) {
-  Hand hand;
+  Hand hand(/*instantaneous=*/state.range(0) == 1);
   const mjModel* m = hand.model.get();
   const int steps = static_cast<int>(0.1 / m->opt.timestep);  // 0.1 s of simulated time
   double simulated = 0.0, wall = 0.0;
@@ -89,9 +132,96 @@ void BM_ClosedLoop(benchmark::State& state) {
     state.ResumeTiming();
   }
   state.counters["real_time_factor"] = simulated / wall;
+  state.counters["timestep_us"] = 1e6 * m->opt.timestep;
 }
-BENCHMARK(BM_ClosedLoop)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The biomorph closed loop and the jointed MuJoCo-native analog of the same hand, side by side over
+// the same simulated span (0.1 s, alternating, repeated by the benchmark), each real-time factor and
+// their ratio. The native loop: hinge joints for the bone contacts, MuJoCo contacts at the
+// fingertips, the same spatial tendons each driven by a MuJoCo position actuator (kp = the tendon
+// stiffness, pull only); its control update, at the biomorph controller's rate, commands every
+// tendon to the length at which it pulls with the biomorph model's preload (a position-controlled
+// grasp holding the object). Arg 0: the biomorph model's own loop; arg 1: instantaneous.
+void BM_NativeVsBiomorph(benchmark::State& state) {
+  if (g_native.empty()) {
+    state.SkipWithError("no --native=PATH (write one with bench/native/make_native_hand.py)");
+    return;
+  }
+  Hand hand(/*instantaneous=*/state.range(0) == 1);
+  const mjModel* m = hand.model.get();
+  biomorph::ModelPtr native = biomorph::LoadModel(g_native);
+  if (g_native_timestep > 0.0) native->opt.timestep = g_native_timestep;
+  biomorph::DataPtr native_data = biomorph::MakeData(native.get());
+  mjData* nd = native_data.get();
+  const int preload_id = mj_name2id(native.get(), mjOBJ_NUMERIC, "native:preload");
+  if (preload_id < 0 || native->nu != native->ntendon) {
+    state.SkipWithError("the native model lacks its native:preload numeric or a motor per tendon");
+    return;
+  }
+  const double* preload = native->numeric_data + native->numeric_adr[preload_id];
+  mj_forward(native.get(), nd);
+  std::vector<double> hold(native->nu);
+  for (int a = 0; a < native->nu; ++a) {
+    hold[a] = nd->ten_length[native->actuator_trnid[2 * a]] - preload[a] / native->actuator_gainprm[mjNGAIN * a];
+  }
+  const double span = 0.1, period = 1.0 / hand.controller.update().settings().rate;
+  const int steps = static_cast<int>(span / m->opt.timestep + 0.5);
+  const int native_steps = static_cast<int>(span / native->opt.timestep + 0.5);
+  double wall_biomorph = 0.0, wall_native = 0.0, simulated = 0.0;
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < steps; ++i) hand.Step();
+    wall_biomorph += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    t0 = std::chrono::steady_clock::now();
+    double next_update = nd->time;
+    for (int i = 0; i < native_steps; ++i) {
+      if (nd->time + 1e-9 >= next_update) {  // the native loop's control update
+        for (int a = 0; a < native->nu; ++a) nd->ctrl[a] = hold[a];
+        next_update += period;
+      }
+      mj_step(native.get(), nd);
+    }
+    wall_native += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += span;
+    state.PauseTiming();
+    mj_resetData(m, hand.d);
+    mj_forward(m, hand.d);
+    hand.controller.Reset(hand.d);
+    mj_resetData(native.get(), nd);
+    state.ResumeTiming();
+  }
+  state.counters["biomorph_real_time_factor"] = simulated / wall_biomorph;
+  state.counters["native_real_time_factor"] = simulated / wall_native;
+  state.counters["native_over_biomorph"] = wall_biomorph / wall_native;
+  state.counters["native_timestep_us"] = 1e6 * native->opt.timestep;
+}
+BENCHMARK(BM_NativeVsBiomorph)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // This program's own flags first (Google Benchmark refuses the ones it does not know).
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--model=", 8) == 0) {
+      g_model = argv[i] + 8;
+    } else if (std::strncmp(argv[i], "--timestep=", 11) == 0) {
+      g_timestep = std::stod(argv[i] + 11);
+    } else if (std::strncmp(argv[i], "--native=", 9) == 0) {
+      g_native = argv[i] + 9;
+    } else if (std::strncmp(argv[i], "--native-timestep=", 18) == 0) {
+      g_native_timestep = std::stod(argv[i] + 18);
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::AddCustomContext("model", g_model);
+  benchmark::AddCustomContext("timestep", g_timestep > 0.0 ? std::to_string(g_timestep) : "the model's");
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
