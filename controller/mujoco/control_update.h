@@ -22,6 +22,10 @@
 // lengths L + tau J_t q'_r (q'_r the reference velocities at t + tau, the hand's from the rolling
 // constraints).
 //
+// The force distribution gets the object's six coordinates as the hub of its normal equations
+// (ForceDistributionOptions::hub_coordinates): the fingers couple only through the object, and a
+// block-arrow Cholesky eliminates them into it.
+//
 // The update keeps state between calls: the reference trajectory (started by Reset) and the
 // optimizer's warm start. It owns a scratch mjData for MuJoCo's kinematics and Jacobians; nothing
 // else of MuJoCo's is touched, so it may run on any one thread at a time.

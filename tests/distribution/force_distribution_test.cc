@@ -451,6 +451,55 @@ TEST(ForceDistributionTest, BlockArrowEliminationMatchesTheDenseOne) {
                std::invalid_argument);
 }
 
+// The fast path's E column by column from an independent recipe: the internal-force projector
+// from a Householder QR of B = L Gbar^T (Pi = I - Q1 Q1^T), the motor responses P = Pi X (X =
+// [0; Lt^T Gamma^T], each column relative to |X_j|), their order from Eigen's column-pivoted QR of
+// P, and Gram-Schmidt of L P in that order as a thin QR with a positive diagonal. (The library
+// orders P's columns by a pivoted Cholesky of P^T P and eliminates blocks into the hub.)
+TEST(ForceDistributionTest, FastPathBasisIsGramSchmidtOfTheMotorResponsesInPivotedQROrder) {
+  std::mt19937 rng(41);
+  struct Case {
+    int fingers, bones, tendons;
+  };
+  int checked = 0;
+  for (const Case c : {Case{2, 2, 4}, Case{3, 3, 4}, Case{4, 3, 4}}) {
+    SCOPED_TRACE(std::to_string(c.fingers) + " fingers of " + std::to_string(c.bones) + " bones");
+    const RandomHand hand = MakeRandomHand(rng, c.fingers, c.bones, c.tendons);
+    const int nv = hand.nv, s = static_cast<int>(hand.G.cols()), r = static_cast<int>(hand.T.cols()), q = r;
+    const int m = s + r, h = m - nv;
+    ForceDistributionOptions hub_options;
+    for (int k = 0; k < 6; ++k) hub_options.hub_coordinates.push_back(k);
+    ForceDistribution fd(nv, s, r, q, hub_options);
+    ASSERT_TRUE(fd.Update(hand.G, hand.T, hand.K, hand.Kt, hand.Gamma).ok());
+    ASSERT_TRUE(fd.used_normal_equations());
+    ASSERT_EQ(fd.active_dimension(), h);
+
+    VectorXd L(m);
+    L << hand.K.diagonal().cwiseSqrt(), hand.Kt.diagonal().cwiseSqrt();
+    MatrixXd Gbar(nv, m);
+    Gbar << hand.G, hand.T;
+    const MatrixXd B = L.asDiagonal() * Gbar.transpose();
+    const Eigen::HouseholderQR<MatrixXd> qr_b(B);
+    const MatrixXd Q1 = qr_b.householderQ() * MatrixXd::Identity(m, nv);
+    const MatrixXd Pi = MatrixXd::Identity(m, m) - Q1 * Q1.transpose();
+    MatrixXd X = MatrixXd::Zero(m, q);
+    X.bottomRows(r) = hand.Kt.diagonal().cwiseSqrt().asDiagonal() * hand.Gamma.transpose();
+    MatrixXd P = Pi * X;
+    for (int j = 0; j < q; ++j) P.col(j) /= X.col(j).norm();
+    const Eigen::ColPivHouseholderQR<MatrixXd> qr_p(P);
+    MatrixXd F(m, h);
+    for (int k = 0; k < h; ++k) F.col(k) = L.asDiagonal() * P.col(qr_p.colsPermutation().indices()(k));
+    const Eigen::HouseholderQR<MatrixXd> qr_f(F);
+    MatrixXd E_expected = qr_f.householderQ() * MatrixXd::Identity(m, h);
+    for (int k = 0; k < h; ++k) {
+      if (qr_f.matrixQR()(k, k) < 0.0) E_expected.col(k) *= -1.0;
+    }
+    EXPECT_LT((MatrixXd(fd.ActiveInternalBasis()) - E_expected).norm(), 1e-8);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
+}
+
 TEST(ForceDistributionTest, RankDeficientGbarIsReportedNotNaN) {
   // The finger without its tendons: both flexion rotations are unresisted (rank 10 < 12).
   SpringNetwork net = HandLikeNetwork(4);
