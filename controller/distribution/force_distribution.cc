@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <utility>
@@ -59,6 +60,17 @@ bool IsDiagonal(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   for (Eigen::Index j = 0; j < A.cols(); ++j) {
     for (Eigen::Index i = 0; i < A.rows(); ++i) {
       if (i != j && A(i, j) != 0.0) return false;
+    }
+  }
+  return true;
+}
+
+// A and B (same size) hold the same bits: equal values, and the cheap test of "unchanged" (a -0.0
+// against a 0.0 reads as changed, which only costs a refactorisation).
+bool SameBits(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const Eigen::MatrixXd>& B) {
+  for (Eigen::Index j = 0; j < A.cols(); ++j) {
+    if (std::memcmp(A.col(j).data(), B.col(j).data(), sizeof(double) * static_cast<size_t>(A.rows())) != 0) {
+      return false;
     }
   }
   return true;
@@ -216,14 +228,14 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   DistributionStatus st;
   if (!(st = CheckInput("G", G, nv_, s_)).ok()) return Fail(st);
   if (!(st = CheckInput("T", T, nv_, r_)).ok()) return Fail(st);
-  // The stiffnesses and the motor map are usually the same every step: equal to the last accepted
-  // ones (Kbar_, Gamma_, checked then) they are finite, and they are checked and factored only when
-  // they differ.
+  // The stiffnesses and the motor map are usually the same every step: bit for bit the last
+  // accepted ones (Kbar_, Gamma_, checked then) they are finite, and they are checked and factored
+  // only when they differ.
   const bool same_stiffness = stiffness_factored_ && K.rows() == s_ && K.cols() == s_ && Kt.rows() == r_ &&
-                              Kt.cols() == r_ && K == Kbar_.topLeftCorner(s_, s_) &&
-                              Kt == Kbar_.bottomRightCorner(r_, r_);
+                              Kt.cols() == r_ && SameBits(K, Kbar_.topLeftCorner(s_, s_)) &&
+                              SameBits(Kt, Kbar_.bottomRightCorner(r_, r_));
   const bool same_motors = same_stiffness && motors_factored_ && Gamma.rows() == q_ && Gamma.cols() == r_ &&
-                           Gamma == Gamma_;
+                           SameBits(Gamma, Gamma_);
   if (!same_stiffness) {
     if (!(st = CheckInput("K", K, s_, s_)).ok()) return Fail(st);
     if (!(st = CheckInput("Kt", Kt, r_, r_)).ok()) return Fail(st);
@@ -449,42 +461,64 @@ bool ForceDistribution::TryNormalEquations() {
   if (h < 0) return false;  // Gbar cannot have full row rank: the QR path names the motion
   if (h > q_) return false;  // e <= q < h: a preload subspace is left, which the QR path forms
   // The nonzero columns of every row of B (a contact joins two bodies, a tendon the few it
-  // crosses): row i's are row_nz_(0..row_nnz_(i)-1, i).
-  for (Index i = 0; i < m; ++i) {
-    int nnz = 0;
+  // crosses): row i's are row_nz_(0..row_nnz_(i)-1, i). The pattern is the same from one update to
+  // the next while the contacts and tendons are: a row whose count of nonzeros is the last
+  // pattern's and which is nonzero at each of the last pattern's columns has that pattern (the
+  // count excludes any other nonzero), and then the ordering and the segments are kept.
+  bool same_pattern = pattern_valid_;
+  for (Index i = 0; i < m && same_pattern; ++i) {
     const double* b = Bt_.col(i).data();
-    int* nz = row_nz_.col(i).data();
-    for (Index j = 0; j < nv_; ++j) {  // branch-free: the pattern is data, not control flow
-      nz[nnz] = static_cast<int>(j);
-      nnz += b[j] != 0.0;
-    }
-    row_nnz_(i) = nnz;
+    int nnz = 0;
+    for (Index j = 0; j < nv_; ++j) nnz += b[j] != 0.0;
+    const int* nz = row_nz_.col(i).data();
+    same_pattern = nnz == row_nnz_(i);
+    for (int a = 0; a < nnz && same_pattern; ++a) same_pattern = b[nz[a]] != 0.0;
   }
-  OrderCoordinates();
-  // B's rows in the permuted coordinates, each as its block segment and its hub segment (the
-  // entries between a segment's nonzeros are zeroed, the rest of the column is never read).
+  if (!same_pattern) {
+    pattern_valid_ = false;
+    for (Index i = 0; i < m; ++i) {
+      int nnz = 0;
+      const double* b = Bt_.col(i).data();
+      int* nz = row_nz_.col(i).data();
+      for (Index j = 0; j < nv_; ++j) {  // branch-free: the pattern is data, not control flow
+        nz[nnz] = static_cast<int>(j);
+        nnz += b[j] != 0.0;
+      }
+      row_nnz_(i) = nnz;
+    }
+    OrderCoordinates();
+    // Each row's block segment and hub segment in the permuted coordinates; the entries of Btp_
+    // between a segment's nonzeros are zeroed here (the values below write only the nonzeros, the
+    // rest of the column is never read).
+    for (Index i = 0; i < m; ++i) {
+      const int* nz = row_nz_.col(i).data();
+      int lo = static_cast<int>(nv_), hi = 0, hub_lo = static_cast<int>(nv_), hub_hi = 0;
+      for (int a = 0; a < row_nnz_(i); ++a) {
+        const int p = position_(nz[a]);
+        if (block_of_position_(p) < 0) {
+          hub_lo = std::min(hub_lo, p);
+          hub_hi = std::max(hub_hi, p + 1);
+        } else {
+          lo = std::min(lo, p);
+          hi = std::max(hi, p + 1);
+        }
+      }
+      if (hi <= lo) lo = hi = 0;
+      if (hub_hi <= hub_lo) hub_lo = hub_hi = 0;
+      segment_begin_(i) = lo;
+      segment_end_(i) = hi;
+      hub_segment_begin_(i) = hub_lo;
+      hub_segment_end_(i) = hub_hi;
+      double* column = Btp_.col(i).data();
+      for (int p = lo; p < hi; ++p) column[p] = 0.0;
+      for (int p = hub_lo; p < hub_hi; ++p) column[p] = 0.0;
+    }
+    pattern_valid_ = true;
+  }
+  // B's rows in the permuted coordinates, each as its block segment and its hub segment.
   for (Index i = 0; i < m; ++i) {
     const int* nz = row_nz_.col(i).data();
-    int lo = static_cast<int>(nv_), hi = 0, hub_lo = static_cast<int>(nv_), hub_hi = 0;
-    for (int a = 0; a < row_nnz_(i); ++a) {
-      const int p = position_(nz[a]);
-      if (block_of_position_(p) < 0) {
-        hub_lo = std::min(hub_lo, p);
-        hub_hi = std::max(hub_hi, p + 1);
-      } else {
-        lo = std::min(lo, p);
-        hi = std::max(hi, p + 1);
-      }
-    }
-    if (hi <= lo) lo = hi = 0;
-    if (hub_hi <= hub_lo) hub_lo = hub_hi = 0;
-    segment_begin_(i) = lo;
-    segment_end_(i) = hi;
-    hub_segment_begin_(i) = hub_lo;
-    hub_segment_end_(i) = hub_hi;
     double* column = Btp_.col(i).data();
-    for (int p = lo; p < hi; ++p) column[p] = 0.0;
-    for (int p = hub_lo; p < hub_hi; ++p) column[p] = 0.0;
     const double* b = Bt_.col(i).data();
     for (int a = 0; a < row_nnz_(i); ++a) column[position_(nz[a])] = b[nz[a]];
   }

@@ -231,6 +231,7 @@ class ForceDistribution {
   Eigen::Index block_count_ = 0;
   Eigen::MatrixXi row_nz_;        // nv x m: column i lists row i's nonzero columns (row_nnz_(i))
   Eigen::VectorXi row_nnz_;       // m
+  bool pattern_valid_ = false;    // row_nz_, the ordering and the segments are B's last pattern's
   Eigen::MatrixXd Yp_;            // nv x q, permuted: B^T X, then L_S^-1 B^T X
   mutable Eigen::MatrixXd Zp_;    // nv x q, permuted: S^-1 B^T X (the chosen columns first; N on demand)
   Eigen::MatrixXd gram_;          // q x q, P^T P (columns of P relative to their motors)

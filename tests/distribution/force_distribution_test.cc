@@ -451,6 +451,57 @@ TEST(ForceDistributionTest, BlockArrowEliminationMatchesTheDenseOne) {
                std::invalid_argument);
 }
 
+// One ForceDistribution updated first on one hand and then on a hand whose B has another sparsity
+// pattern (it keeps the ordering and segments of the last pattern while that holds) against a
+// fresh one on the second hand: the same results to round-off. The pattern changes are a nonzero
+// that vanishes (one fewer per row), a new nonzero within the row's block (one more), both in one
+// row (the same count, another set), and a tendon that crosses into another finger (two blocks
+// merge, so the ordering changes).
+TEST(ForceDistributionTest, AnUpdateAfterThePatternChangedMatchesAFreshOne) {
+  struct Case {
+    const char* name;
+    void (*change)(RandomHand&);
+  };
+  // Hand of 3 fingers of 3 bones: coordinates 6 + 18 f + 6 b .. (finger f, bone b); contact row 0
+  // is finger 0's first joint (bone 0 only), tendon column 0 crosses finger 0's bone 0.
+  const Case cases[] = {
+      {"the values only (the same pattern)", [](RandomHand&) {}},
+      {"a nonzero vanishes", [](RandomHand& hand) { hand.G(6, 0) = 0.0; }},
+      {"a nonzero appears in the row's block", [](RandomHand& hand) { hand.G(12, 0) = 0.7; }},
+      {"one nonzero moves within the block", [](RandomHand& hand) {
+         hand.G(6, 0) = 0.0;
+         hand.G(12, 0) = 0.7;
+       }},
+      {"a tendon crosses into another finger", [](RandomHand& hand) { hand.T(6 + 18 + 3, 0) = 0.5; }},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::mt19937 rng(53);
+    const RandomHand first = MakeRandomHand(rng, 3, 3, 4);
+    RandomHand second = MakeRandomHand(rng, 3, 3, 4);
+    c.change(second);
+    const int nv = first.nv, s = static_cast<int>(first.G.cols()), r = static_cast<int>(first.T.cols()), q = r;
+    ForceDistributionOptions hub_options;
+    for (int k = 0; k < 6; ++k) hub_options.hub_coordinates.push_back(k);
+    ForceDistribution reused(nv, s, r, q, hub_options), fresh(nv, s, r, q, hub_options);
+    ASSERT_TRUE(reused.Update(first.G, first.T, first.K, first.Kt, first.Gamma).ok());
+    ASSERT_TRUE(reused.used_normal_equations());
+    ASSERT_TRUE(reused.Update(second.G, second.T, second.K, second.Kt, second.Gamma).ok());
+    ASSERT_TRUE(fresh.Update(second.G, second.T, second.K, second.Kt, second.Gamma).ok());
+    ASSERT_TRUE(reused.used_normal_equations());
+    ASSERT_TRUE(fresh.used_normal_equations());
+    const VectorXd FB = RandomWrench(rng, nv);
+    VectorXd fr(s + r), ff(s + r);
+    ASSERT_TRUE(reused.ParticularSolution(FB, fr).ok());
+    ASSERT_TRUE(fresh.ParticularSolution(FB, ff).ok());
+    EXPECT_LT((fr - ff).norm(), 1e-12 * ff.norm());
+    EXPECT_LT((reused.Gbar() * fr - FB).norm(), 1e-10 * (FB.norm() + reused.Gbar().norm() * fr.norm()));
+    EXPECT_LT((MatrixXd(reused.ActiveInternalBasis()) - MatrixXd(fresh.ActiveInternalBasis())).norm(), 1e-12);
+    EXPECT_LT((reused.Gbar() * MatrixXd(reused.ActiveInternalBasis())).norm(), 1e-9 * reused.Gbar().norm());
+    EXPECT_LT((reused.NullSpace() - fresh.NullSpace()).norm(), 1e-12 * fresh.NullSpace().norm());
+  }
+}
+
 // The fast path's E column by column from an independent recipe: the internal-force projector
 // from a Householder QR of B = L Gbar^T (Pi = I - Q1 Q1^T), the motor responses P = Pi X (X =
 // [0; Lt^T Gamma^T], each column relative to |X_j|), their order from Eigen's column-pivoted QR of
