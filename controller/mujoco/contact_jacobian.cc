@@ -20,6 +20,7 @@ ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactMode
       }
     }
     count_.push_back(count);
+    for (int side = 0; side < 2; ++side) root_.push_back(m->body_rootid[contact->config.side[side].body]);
     rows_ += count;
     // The dofs that move either side: every dof of the bodies from each side up to the world (the
     // only columns mj_jac can fill).
@@ -63,6 +64,29 @@ void ContactJacobian::Compute(const mjModel* m, const mjData* d, const std::vect
         const int k = component_[i];
         Jc(i, dof) = k < 3 ? R_W_C.col(k).dot(v) : R_W_C.col(k - 3).dot(w);
       }
+    }
+  }
+}
+
+void ContactJacobian::Velocity(const mjData* d, const std::vector<ContactInput>& frames,
+                               Eigen::Ref<Eigen::VectorXd> v_c) const {
+  for (size_t j = 0; j < contacts_.size(); ++j) {
+    const ContactModel& contact = *contacts_[j];
+    const Vec3& p_WoCo_W = frames[j].X_W_C.translation();
+    const auto R_W_C = frames[j].X_W_C.linear();
+    Vec3 v_W[2], w_W[2];  // each side's velocity of its point at p, angular velocity (world)
+    for (int side = 0; side < 2; ++side) {
+      const int body = contact.config.side[side].body;
+      const mjtNum* cvel = d->cvel + 6 * body;  // [w; v at the root's subtree com], world axes
+      const mjtNum* c = d->subtree_com + 3 * root_[2 * j + side];
+      w_W[side] = Vec3(cvel[0], cvel[1], cvel[2]);
+      v_W[side] = Vec3(cvel[3], cvel[4], cvel[5]) + w_W[side].cross(p_WoCo_W - Vec3(c[0], c[1], c[2]));
+    }
+    const Vec3 dv_C = R_W_C.transpose() * (v_W[1] - v_W[0]);
+    const Vec3 dw_C = R_W_C.transpose() * (w_W[1] - w_W[0]);
+    for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
+      const int k = component_[i];
+      v_c(i) = k < 3 ? dv_C(k) : dw_C(k - 3);
     }
   }
 }

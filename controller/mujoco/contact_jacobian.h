@@ -37,10 +37,16 @@ class ContactJacobian {
   // mj_kinematics and mj_comPos must have run for d's qpos (MuJoCo's mj_jac reads them).
   void Compute(const mjModel* m, const mjData* d, const std::vector<ContactInput>& frames,
                Eigen::Ref<Eigen::MatrixXd> Jc);
+  // v_c = J_c q' (s entries) without forming J_c: the velocities of each contact's two bodies at
+  // its application point from MuJoCo's com-based body velocities cvel (mj_comVel must have run
+  // for d's qpos and qvel), v_p = v_c + w x (p - c) with c the subtree centre of mass of the
+  // body's root (MuJoCo's reference point of cvel), differenced O minus F and expressed in C_f.
+  void Velocity(const mjData* d, const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::VectorXd> v_c) const;
 
  private:
   std::vector<const ContactModel*> contacts_;
   int nv_ = 0, rows_ = 0;
+  std::vector<int> root_;  // per contact and side (2 j + side): the root body of the side's body
   std::vector<int> offset_, count_, component_;
   std::vector<int> dofs_, dof_begin_;  // contact j's dofs: dofs_[dof_begin_[j] .. dof_begin_[j + 1])
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jacp_f_, jacr_f_, jacp_o_,

@@ -209,7 +209,7 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
 
   // Workspace.
   Jc_.resize(s_, nv_);
-  Jc2_.resize(s_, nv_);
+  v_c_.resize(s_);
   A_h_.resize(s_, s_);
   A_o_.resize(s_, 6);
   G_.resize(nv_, s_);
@@ -244,21 +244,27 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
 }
 
 bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
-  // J_c at the inputs' state, then at the state advanced along the present motion by h (the bodies
-  // by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of J_c'
-  // matter), differenced. mj_jac reads MuJoCo's com-based dof axes and subtree centres of mass:
-  // the inputs carry them for their state; the advanced state's come from a kinematics pass on the
+  // J_c q' at the inputs' state, then at the state advanced along the present motion by h (the
+  // bodies by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of
+  // J_c' matter), differenced. J_c itself (for G) comes from mj_jac, which reads MuJoCo's com-based
+  // dof axes and subtree centres of mass; J_c q' at both states from the com-based body velocities
+  // (mj_comVel on the same dof axes), without forming the advanced state's J_c. The inputs carry
+  // the axes and centres for their state; the advanced state's come from a kinematics pass on the
   // scratch data.
   const mjModel* m = m_;
   mjData* s = scratch_.get();
   mju_copy(s->qpos, in.qpos.data(), m->nq);
+  mju_copy(s->qvel, in.qvel.data(), m->nv);
   mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
   mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
   jacobian_.Compute(m, s, in.contacts, Jc_);
+  mj_comVel(m, s);
+  jacobian_.Velocity(s, in.contacts, v_c_);
   const double h = settings_.jdot_step;
   mj_integratePos(m, s->qpos, in.qvel.data(), h);
   mj_kinematics(m, s);
   mj_comPos(m, s);
+  mj_comVel(m, s);
   try {
     for (size_t j = 0; j < contacts_.size(); ++j) {
       const Vec5 eta = in.contacts[j].eta + h * in.contacts[j].eta_dot;
@@ -271,9 +277,8 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   } catch (const std::exception&) {
     return false;  // a singular chart point on the way
   }
-  jacobian_.Compute(m, s, advanced_, Jc2_);
-  Jdot_qdot_.noalias() = Jc2_ * in.qvel;
-  Jdot_qdot_.noalias() -= Jc_ * in.qvel;
+  jacobian_.Velocity(s, advanced_, Jdot_qdot_);
+  Jdot_qdot_ -= v_c_;
   Jdot_qdot_ /= h;
   return true;
 }

@@ -153,8 +153,8 @@ class ControlUpdate {
   BarrierOptimizer optimizer_;
   std::vector<ContactInput> advanced_;  // the contact frames advanced along the motion (J_c' q')
 
-  Eigen::MatrixXd Jc_, Jc2_, A_h_, A_o_, G_, K_, Kt_, Gamma_;
-  Eigen::VectorXd Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_, qvel_ref_h_, FB_, fbar_p_, fbar_, y_;
+  Eigen::MatrixXd Jc_, A_h_, A_o_, G_, K_, Kt_, Gamma_;
+  Eigen::VectorXd v_c_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_, qvel_ref_h_, FB_, fbar_p_, fbar_, y_;
   BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
   ControlReport report_;
 };

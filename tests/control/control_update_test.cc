@@ -17,6 +17,8 @@
 // The motor commands: eq. 2.31 solved for the displacement, q = L - L0 - (t* - t^ - d_t L') / k_t,
 // from MuJoCo's tendon lengths and rates and the commanded tensions t*, clipped to the actuator's
 // ctrlrange when it is limited.
+#include <random>
+
 #include "tests/control/hand_scenario.h"
 
 namespace biomorph {
@@ -134,6 +136,32 @@ TEST(ReferenceAcceleration, JcDotQdotIsTheRateOfTheConstrainedVelocityAlongTheMo
   // difference (jdot_step = 1e-6 s) agrees to O(jdot_step |w|) ~ 1e-6 of them.
   EXPECT_GT(rate.norm(), 1e-3);
   EXPECT_LT((Jdot_qdot - rate).norm(), 1e-5 * rate.norm());
+}
+
+// ContactJacobian::Velocity (the contacts' relative velocities from MuJoCo's com-based body
+// velocities, used for J_c' q') against J_c q' from the mj_jac-based J_c, at the initial pose with
+// a velocity of every coordinate (no rolling constraint holds, so every component is nonzero).
+TEST(ReferenceAcceleration, TheContactVelocityFromBodyVelocitiesIsJcTimesQdot) {
+  MovingHand moving;
+  const mjModel* m = moving.m;
+  mjData* d = moving.d;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (int i = 0; i < m->nv; ++i) d->qvel[i] = uniform(rng);
+  mj_forward(m, d);
+  const ControlUpdate& u = moving.controller.update();
+  ControlInputs inputs;
+  inputs.Resize(m, u.plant());
+  inputs.Capture(m, d, u.plant());
+  ContactJacobian layout = u.contact_jacobian();
+  Eigen::MatrixXd Jc(layout.rows(), m->nv);
+  layout.Compute(m, d, inputs.contacts, Jc);
+  Eigen::VectorXd v_c(layout.rows());
+  layout.Velocity(d, inputs.contacts, v_c);
+  const Eigen::Map<const Eigen::VectorXd> qvel(d->qvel, m->nv);
+  const Eigen::VectorXd expected = Jc * qvel;
+  EXPECT_GT(expected.norm(), 1e-2 * qvel.norm()) << "the contacts move";
+  EXPECT_LT((v_c - expected).norm(), 1e-12 * Jc.norm() * qvel.norm());
 }
 
 TEST(ReferenceAcceleration, TheCommandedAccelerationsKeepTheRollingConstraintsAtSecondOrder) {
