@@ -13,8 +13,8 @@
 // The object's desired acceleration is the computed-torque law on its pose error,
 //   q_o'' = q_o^r'' - Kv (q_o' - q_o^r') - Kp (q_o (-) q_o^r),
 // the hand's follows from the constraint, and FB = M q'' + bias (MuJoCo's mass matrix and
-// qfrc_bias). J_c' q' is a finite difference of J_c along the motion: the bodies advanced by
-// h q' and the contact coordinates by h eta', their frames from the plugin (ContactFrameAt).
+// qfrc_bias). J_c' q' is a difference of J_c q' (ContactJacobian::Velocity, from cvel) along the motion:
+// bodies advanced by h q', contact coordinates by h eta', their frames from ContactFrameAt.
 //
 // Latency (settings.delay = period): the command computed from the inputs at t takes effect at
 // t + tau, tau = 1/rate. The update then predicts the object's pose error to t + tau
