@@ -22,6 +22,16 @@ inline constexpr double kPi = 3.141592653589793238462643383279502884;
 // (maps B-coordinates to A-coordinates).
 using RigidTransform = Eigen::Isometry3d;
 
+// True when every coefficient of every argument is finite: x * 0 is 0 for finite x and NaN for an
+// infinity or a NaN, so the sum of those products is 0 exactly when all are finite (one pass, no
+// early exits: cheaper than a chain of allFinite() for the few small matrices of a geometry).
+template <typename... Matrices>
+bool AllCoefficientsFinite(const Eigen::MatrixBase<Matrices>&... matrices) {
+  double zero = 0.0;
+  ((zero += (matrices.derived().array() * 0.0).sum()), ...);
+  return zero == 0.0;
+}
+
 // Twist coordinates xi = (v, w) in the thesis's order (eq. 1.9): linear part first.
 // A wrench is likewise (force, moment).
 

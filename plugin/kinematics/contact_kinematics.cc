@@ -70,8 +70,7 @@ Vec6 RelativeTwist(const RigidTransform& X_W_Lf, const Vec3& v_F_W, const Vec3& 
 namespace {
 
 bool Finite(const SurfaceGeometry& g) {
-  return g.point.allFinite() && g.gauss_frame.allFinite() && g.metric.allFinite() &&
-         g.curvature.allFinite() && g.torsion.allFinite();
+  return AllCoefficientsFinite(g.point, g.gauss_frame, g.metric, g.curvature, g.torsion);
 }
 
 // Inverse of a diagonal metric; false where it is (numerically) singular.

@@ -12,15 +12,131 @@
 namespace biomorph {
 namespace {
 
-// T -= L R^T for row-major L (R x I), R (C x I), T (R x C) of compile-time sizes.
-template <int Rows, int Cols, int Inner>
+// out += A^T diag(w) B for 6 x 6 column groups A, B of row-major 6-row matrices of row stride
+// `stride`, into row-major 6 x 6 out. A contact's rows 3..5 (angular) have zeros in a free body's
+// columns 0..2 (translational, eq. of AddBodyJacobian): when both groups have them, the products
+// with those zeros are skipped (R: the rows that reach each column block), which changes no sum.
+void AddTransposedProduct6(const double* A, const double* B, const double* w, int stride, double* out) {
+  bool angular_rows_zero = true;
+  for (int r = 3; r < 6; ++r) {
+    for (int c = 0; c < 3; ++c) angular_rows_zero = angular_rows_zero && A[r * stride + c] == 0.0 && B[r * stride + c] == 0.0;
+  }
+  double WB[6][6];
+  for (int r = 0; r < 6; ++r) {
+    for (int y = 0; y < 6; ++y) WB[r][y] = w[r] * B[r * stride + y];
+  }
+  for (int x = 0; x < 6; ++x) {
+    double sum[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (int r = 0; r < 3; ++r) {
+      const double a = A[r * stride + x];
+      for (int y = 0; y < 6; ++y) sum[y] += a * WB[r][y];
+    }
+    if (!angular_rows_zero) {
+      for (int r = 3; r < 6; ++r) {
+        const double a = A[r * stride + x];
+        for (int y = 0; y < 6; ++y) sum[y] += a * WB[r][y];
+      }
+    } else if (x >= 3) {
+      for (int r = 3; r < 6; ++r) {
+        const double a = A[r * stride + x];
+        for (int y = 3; y < 6; ++y) sum[y] += a * WB[r][y];
+      }
+    }
+    for (int y = 0; y < 6; ++y) out[x * 6 + y] += sum[y];
+  }
+}
+
+// T -= L R^T for row-major L (R x I), R (C x I), T (R x C) of compile-time sizes; Lower: T's
+// lower triangle only (a diagonal block, L = R).
+template <int Rows, int Cols, int Inner, bool Lower>
 void SubtractProductTransposed(const double* L, const double* R, double* T) {
   for (int x = 0; x < Rows; ++x) {
-    for (int y = 0; y < Cols; ++y) {
+    for (int y = 0; y < (Lower ? x + 1 : Cols); ++y) {
       double sum = 0.0;
       for (int t = 0; t < Inner; ++t) sum += L[x * Inner + t] * R[y * Inner + t];
       T[x * Cols + y] -= sum;
     }
+  }
+}
+
+// Dense Cholesky of a diagonal block in place (its lower triangle, row-major s x s; S = s at
+// compile time, or 0 for a runtime size), with the reciprocals of L's diagonal in inverse. False
+// when the block is not positive definite (or not finite).
+template <int S>
+bool FactorDiagonal(int runtime_size, double* L, double* inverse) {
+  const int s = S > 0 ? S : runtime_size;
+  for (int c = 0; c < s; ++c) {
+    double d = L[c * s + c];
+    for (int t = 0; t < c; ++t) d -= L[c * s + t] * L[c * s + t];
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    const double root = std::sqrt(d);
+    L[c * s + c] = root;
+    inverse[c] = 1.0 / root;
+    for (int r = c + 1; r < s; ++r) {
+      double v = L[r * s + c];
+      for (int t = 0; t < c; ++t) v -= L[r * s + t] * L[c * s + t];
+      L[r * s + c] = v * inverse[c];
+    }
+  }
+  return true;
+}
+
+// B = B L^-T in place for row-major B (rows x s) and the factored diagonal block L (s x s, its
+// reciprocal diagonal in inverse); compile-time sizes Rows, S (0: runtime).
+template <int Rows, int S>
+void SolveRowsTransposed(int runtime_rows, int runtime_size, const double* L, const double* inverse, double* B) {
+  const int rows = Rows > 0 ? Rows : runtime_rows, s = S > 0 ? S : runtime_size;
+  for (int x = 0; x < rows; ++x) {
+    double* row = B + x * s;
+    for (int c = 0; c < s; ++c) {
+      double v = row[c];
+      for (int t = 0; t < c; ++t) v -= row[t] * L[c * s + t];
+      row[c] = v * inverse[c];
+    }
+  }
+}
+
+// x = L^-1 x for the factored diagonal block L (s x s, reciprocal diagonal in inverse).
+template <int S>
+void ForwardSubstitute(int runtime_size, const double* L, const double* inverse, double* x) {
+  const int s = S > 0 ? S : runtime_size;
+  for (int c = 0; c < s; ++c) {
+    double v = x[c];
+    for (int t = 0; t < c; ++t) v -= L[c * s + t] * x[t];
+    x[c] = v * inverse[c];
+  }
+}
+
+// x = L^-T x.
+template <int S>
+void BackSubstitute(int runtime_size, const double* L, const double* inverse, double* x) {
+  const int s = S > 0 ? S : runtime_size;
+  for (int c = s - 1; c >= 0; --c) {
+    double v = x[c];
+    for (int t = c + 1; t < s; ++t) v -= L[t * s + c] * x[t];
+    x[c] = v * inverse[c];
+  }
+}
+
+// y -= B x for row-major B (rows x cols).
+template <int Rows, int Cols>
+void SubtractProduct(int runtime_rows, int runtime_cols, const double* B, const double* x, double* y) {
+  const int rows = Rows > 0 ? Rows : runtime_rows, cols = Cols > 0 ? Cols : runtime_cols;
+  for (int r = 0; r < rows; ++r) {
+    double sum = 0.0;
+    for (int c = 0; c < cols; ++c) sum += B[r * cols + c] * x[c];
+    y[r] -= sum;
+  }
+}
+
+// y -= B^T x for row-major B (rows x cols).
+template <int Rows, int Cols>
+void SubtractTransposedProduct(int runtime_rows, int runtime_cols, const double* B, const double* x, double* y) {
+  const int rows = Rows > 0 ? Rows : runtime_rows, cols = Cols > 0 ? Cols : runtime_cols;
+  for (int c = 0; c < cols; ++c) {
+    double sum = 0.0;
+    for (int r = 0; r < rows; ++r) sum += B[r * cols + c] * x[r];
+    y[c] -= sum;
   }
 }
 
@@ -161,6 +277,7 @@ ImplicitSystem::ImplicitSystem(std::vector<int> block_sizes, std::vector<Implici
   values_.assign(size, 0.0);
   mass_.assign(mass_size, 0.0);
   constant_.assign(dofs_, 0.0);
+  inverse_diagonal_.assign(dofs_, 0.0);
   scratch_.assign(scratch, 0.0);
 }
 
@@ -208,39 +325,64 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
       g[c] += h * h * sum;
     }
   }
-  // J_a^T W J_b into the slots, one rank-1 update per active row.
-  for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
-    const Target& target = targets_[t];
-    const int block_a = p.blocks[target.a], block_b = p.blocks[target.b];
-    const int sa = block_size_[block_a], sb = block_size_[block_b];
-    const int ca = element_column_[base + target.a], cb = element_column_[base + target.b];
-    double* out = values_.data() + slot_offset_[target.slot];
-    for (int i = 0; i < count; ++i) {
-      const int r = active[i];
-      const double* Ja = lin.J.data() + r * columns + ca;
-      const double* Jb = lin.J.data() + r * columns + cb;
-      if (sa == 6 && sb == 6) {  // free bodies: fixed sizes, unrolled
-        const double* first = target.transpose ? Jb : Ja;
-        const double* second = target.transpose ? Ja : Jb;
-        for (int x = 0; x < 6; ++x) {
-          const double wx = w[r] * first[x];
-          double* row = out + x * 6;
-          for (int y = 0; y < 6; ++y) row[y] += wx * second[y];
-        }
+  // J_a^T W J_b into the slots.
+  if (rows == 6) {  // a contact: 6 x 6 products at fixed sizes (W J_b's inactive rows are zeros)
+    for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
+      const Target& target = targets_[t];
+      const int sa = block_size_[p.blocks[target.a]], sb = block_size_[p.blocks[target.b]];
+      if (sa != 6 || sb != 6) {
+        AddRankOneTarget(lin, target, base, columns, w, active, count, sa, sb);
         continue;
       }
-      if (target.transpose) {  // the slot holds (b, a): sb x sa
-        for (int y = 0; y < sb; ++y) {
-          const double wy = w[r] * Jb[y];
-          double* row = out + y * sa;
-          for (int x = 0; x < sa; ++x) row[x] += wy * Ja[x];
-        }
+      const double* Ja = lin.J.data() + element_column_[base + target.a];
+      const double* Jb = lin.J.data() + element_column_[base + target.b];
+      double* out = values_.data() + slot_offset_[target.slot];
+      if (target.transpose) {  // the slot holds (b, a)
+        AddTransposedProduct6(Jb, Ja, w, columns, out);
       } else {
-        for (int x = 0; x < sa; ++x) {
-          const double wx = w[r] * Ja[x];
-          double* row = out + x * sb;
-          for (int y = 0; y < sb; ++y) row[y] += wx * Jb[y];
-        }
+        AddTransposedProduct6(Ja, Jb, w, columns, out);
+      }
+    }
+    return;
+  }
+  for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
+    const Target& target = targets_[t];
+    AddRankOneTarget(lin, target, base, columns, w, active, count, block_size_[p.blocks[target.a]],
+                     block_size_[p.blocks[target.b]]);
+  }
+}
+
+// J_a^T W J_b into the target's slot, one rank-1 update per active row.
+void ImplicitSystem::AddRankOneTarget(const ImplicitElementLinearization& lin, const Target& target, int base,
+                                      int columns, const double* w, const int* active, int count, int sa,
+                                      int sb) {
+  const int ca = element_column_[base + target.a], cb = element_column_[base + target.b];
+  double* out = values_.data() + slot_offset_[target.slot];
+  for (int i = 0; i < count; ++i) {
+    const int r = active[i];
+    const double* Ja = lin.J.data() + r * columns + ca;
+    const double* Jb = lin.J.data() + r * columns + cb;
+    if (sa == 6 && sb == 6) {  // free bodies: fixed sizes, unrolled
+      const double* first = target.transpose ? Jb : Ja;
+      const double* second = target.transpose ? Ja : Jb;
+      for (int x = 0; x < 6; ++x) {
+        const double wx = w[r] * first[x];
+        double* row = out + x * 6;
+        for (int y = 0; y < 6; ++y) row[y] += wx * second[y];
+      }
+      continue;
+    }
+    if (target.transpose) {  // the slot holds (b, a): sb x sa
+      for (int y = 0; y < sb; ++y) {
+        const double wy = w[r] * Jb[y];
+        double* row = out + y * sa;
+        for (int x = 0; x < sa; ++x) row[x] += wy * Ja[x];
+      }
+    } else {
+      for (int x = 0; x < sa; ++x) {
+        const double wx = w[r] * Ja[x];
+        double* row = out + x * sb;
+        for (int y = 0; y < sb; ++y) row[y] += wx * Jb[y];
       }
     }
   }
@@ -257,44 +399,35 @@ bool ImplicitSystem::Factor() {
     const int K = order_[k];
     const int s = block_size_[K];
     double* L = values_.data() + slot_offset_[K];
-    // Dense Cholesky of the diagonal block (lower triangle, row-major).
-    for (int c = 0; c < s; ++c) {
-      double d = L[c * s + c];
-      for (int t = 0; t < c; ++t) d -= L[c * s + t] * L[c * s + t];
-      if (!(d > 0.0) || !std::isfinite(d)) return false;
-      const double root = std::sqrt(d);
-      L[c * s + c] = root;
-      for (int r = c + 1; r < s; ++r) {
-        double v = L[r * s + c];
-        for (int t = 0; t < c; ++t) v -= L[r * s + t] * L[c * s + t];
-        L[r * s + c] = v / root;
-      }
-    }
+    double* inverse = inverse_diagonal_.data() + block_offset_[K];
+    if (!(s == 6 ? FactorDiagonal<6>(s, L, inverse) : FactorDiagonal<0>(s, L, inverse))) return false;
     // L_jk = A_jk L_kk^-T.
     for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
       const int rows = block_size_[column_row_[q]];
       double* B = values_.data() + slot_offset_[column_slot_[q]];
-      for (int x = 0; x < rows; ++x) {
-        double* row = B + x * s;
-        for (int c = 0; c < s; ++c) {
-          double v = row[c];
-          for (int t = 0; t < c; ++t) v -= row[t] * L[c * s + t];
-          row[c] = v / L[c * s + c];
-        }
+      if (rows == 6 && s == 6) {
+        SolveRowsTransposed<6, 6>(rows, s, L, inverse, B);  // free bodies: fixed sizes, unrolled
+      } else {
+        SolveRowsTransposed<0, 0>(rows, s, L, inverse, B);
       }
     }
-    // Schur complement: A_ij -= L_ik L_jk^T.
+    // Schur complement: A_ij -= L_ik L_jk^T (a diagonal target: its lower triangle, all that is read).
     for (int u = update_begin_[k]; u < update_begin_[k + 1]; ++u) {
       const Update& up = updates_[u];
       double* T = values_.data() + slot_offset_[up.target];
       const double* left = values_.data() + slot_offset_[up.left];
       const double* right = values_.data() + slot_offset_[up.right];
-      if (up.rows == 6 && up.cols == 6 && up.inner == 6) {
-        SubtractProductTransposed<6, 6, 6>(left, right, T);  // free bodies: fixed sizes, unrolled
+      const bool diagonal = up.left == up.right;
+      if (up.rows == 6 && up.cols == 6 && up.inner == 6) {  // free bodies: fixed sizes, unrolled
+        if (diagonal) {
+          SubtractProductTransposed<6, 6, 6, true>(left, right, T);
+        } else {
+          SubtractProductTransposed<6, 6, 6, false>(left, right, T);
+        }
         continue;
       }
       for (int x = 0; x < up.rows; ++x) {
-        for (int y = 0; y < up.cols; ++y) {
+        for (int y = 0; y < (diagonal ? x + 1 : up.cols); ++y) {
           double sum = 0.0;
           for (int t = 0; t < up.inner; ++t) sum += left[x * up.inner + t] * right[y * up.inner + t];
           T[x * up.cols + y] -= sum;
@@ -327,20 +460,20 @@ void ImplicitSystem::Solve(const double* dv_exp, double* dv) {
   for (int k = 0; k < n; ++k) {
     const int K = order_[k], s = block_size_[K];
     const double* L = values_.data() + slot_offset_[K];
+    const double* inverse = inverse_diagonal_.data() + block_offset_[K];
     double* xk = x + block_offset_[K];
-    for (int c = 0; c < s; ++c) {
-      double v = xk[c];
-      for (int t = 0; t < c; ++t) v -= L[c * s + t] * xk[t];
-      xk[c] = v / L[c * s + c];
+    if (s == 6) {
+      ForwardSubstitute<6>(s, L, inverse, xk);
+    } else {
+      ForwardSubstitute<0>(s, L, inverse, xk);
     }
     for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
       const int j = column_row_[q], rows = block_size_[j];
       const double* B = values_.data() + slot_offset_[column_slot_[q]];
-      double* xj = x + block_offset_[j];
-      for (int r = 0; r < rows; ++r) {
-        double sum = 0.0;
-        for (int c = 0; c < s; ++c) sum += B[r * s + c] * xk[c];
-        xj[r] -= sum;
+      if (rows == 6 && s == 6) {
+        SubtractProduct<6, 6>(rows, s, B, xk, x + block_offset_[j]);
+      } else {
+        SubtractProduct<0, 0>(rows, s, B, xk, x + block_offset_[j]);
       }
     }
   }
@@ -348,21 +481,21 @@ void ImplicitSystem::Solve(const double* dv_exp, double* dv) {
   for (int k = n - 1; k >= 0; --k) {
     const int K = order_[k], s = block_size_[K];
     const double* L = values_.data() + slot_offset_[K];
+    const double* inverse = inverse_diagonal_.data() + block_offset_[K];
     double* xk = x + block_offset_[K];
     for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
       const int j = column_row_[q], rows = block_size_[j];
       const double* B = values_.data() + slot_offset_[column_slot_[q]];
-      const double* xj = x + block_offset_[j];
-      for (int c = 0; c < s; ++c) {
-        double sum = 0.0;
-        for (int r = 0; r < rows; ++r) sum += B[r * s + c] * xj[r];
-        xk[c] -= sum;
+      if (rows == 6 && s == 6) {
+        SubtractTransposedProduct<6, 6>(rows, s, B, x + block_offset_[j], xk);
+      } else {
+        SubtractTransposedProduct<0, 0>(rows, s, B, x + block_offset_[j], xk);
       }
     }
-    for (int c = s - 1; c >= 0; --c) {
-      double v = xk[c];
-      for (int t = c + 1; t < s; ++t) v -= L[t * s + c] * xk[t];
-      xk[c] = v / L[c * s + c];
+    if (s == 6) {
+      BackSubstitute<6>(s, L, inverse, xk);
+    } else {
+      BackSubstitute<0>(s, L, inverse, xk);
     }
   }
   std::copy(x, x + dofs_, dv);

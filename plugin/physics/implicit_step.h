@@ -115,8 +115,11 @@ class ImplicitSystem {
     bool transpose;  // the slot holds block (b, a)
   };
   std::vector<int> element_begin_, element_column_, element_group_begin_, element_columns_;
+  void AddRankOneTarget(const ImplicitElementLinearization& lin, const Target& target, int base, int columns,
+                        const double* w, const int* active, int count, int sa, int sb);
   std::vector<Target> targets_;
   std::vector<double> values_, mass_, constant_, scratch_;
+  std::vector<double> inverse_diagonal_;  // 1 / L's diagonal, per dof (Factor)
 };
 
 }  // namespace biomorph

@@ -12,8 +12,7 @@ namespace biomorph {
 namespace {
 
 bool AllFinite(const ChartDerivatives& d) {
-  return d.c.allFinite() && d.c_u.allFinite() && d.c_v.allFinite() && d.c_uu.allFinite() &&
-         d.c_uv.allFinite() && d.c_vv.allFinite();
+  return AllCoefficientsFinite(d.c, d.c_u, d.c_v, d.c_uu, d.c_uv, d.c_vv);
 }
 
 [[noreturn]] void ThrowSingular(const Surface& surface, const Vec2& alpha, const char* what) {
