@@ -60,6 +60,15 @@ struct ContactMotionResult {
   double contact_path_o = 0.0;         // integral of |M_o alpha_o'| dt (m)
 };
 
+// Contact coordinates eta = (alpha_f = (uf, vf), alpha_o = (uo, vo), psi), for the tests' tables.
+inline ContactCoordinates Eta(double uf, double vf, double uo, double vo, double psi) {
+  ContactCoordinates eta;
+  eta.alpha_f = Vec2(uf, vf);
+  eta.alpha_o = Vec2(uo, vo);
+  eta.psi = psi;
+  return eta;
+}
+
 // The state at t = 0 with F placed in ideal contact: X_W_Cf = X_W_Co (R_psi, 0).
 ContactMotionState InitialState(const ContactMotionCase& motion_case);
 

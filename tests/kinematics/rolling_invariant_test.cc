@@ -42,14 +42,6 @@ struct InvariantCase {
 // gtest prints a parameter in test listings (and so in ctest's names): the case's name, not bytes.
 void PrintTo(const InvariantCase& c, std::ostream* os) { *os << c.name; }
 
-ContactCoordinates Eta(double uf, double vf, double uo, double vo, double psi) {
-  ContactCoordinates eta;
-  eta.alpha_f = Vec2(uf, vf);
-  eta.alpha_o = Vec2(uo, vo);
-  eta.psi = psi;
-  return eta;
-}
-
 ContactMotionCase MakeCase(const InvariantCase& c) {
   ContactMotionCase mc;
   mc.surface_f = c.f.get();

@@ -31,6 +31,8 @@
 namespace biomorph {
 namespace {
 
+using test::Eta;
+
 constexpr double kPi = 3.141592653589793238462643383279502884;
 
 struct SurfaceSpec {
@@ -49,14 +51,6 @@ struct LoopCase {
   // 7.8e-6, crossed saddles 4.9e-12 / 2.9e-9; orders 2.00 (saddles' drift 2.2-2.5, near round-off).
   double max_drift = 0.0, max_twist = 0.0;
 };
-
-ContactCoordinates Eta(double uf, double vf, double uo, double vo, double psi) {
-  ContactCoordinates eta;
-  eta.alpha_f = Vec2(uf, vf);
-  eta.alpha_o = Vec2(uo, vo);
-  eta.psi = psi;
-  return eta;
-}
 
 std::vector<LoopCase> Loops() {
   const double inf = std::numeric_limits<double>::infinity();
