@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,9 @@ struct ModeCase {
   double stiffness;  // mu_t (normal, tangential), mu_r (spin), k_t (tendon)
   double zeta;       // damping ratio of the mode
 };
+
+// gtest prints a parameter in test listings (and so in ctest's names): the mode's name, not bytes.
+void PrintTo(const ModeCase& c, std::ostream* os) { *os << c.name; }
 
 double Omega2PerStiffness(Mode mode) {
   const double inertia = 0.4 * kMass * kRadius * kRadius;

@@ -89,6 +89,9 @@ struct SolveCase {
   int hands, fingers, bones;
 };
 
+// gtest prints a parameter in test listings (and so in ctest's names): the case's name, not bytes.
+void PrintTo(const SolveCase& c, std::ostream* os) { *os << c.name; }
+
 class ImplicitSystemSolve : public ::testing::TestWithParam<SolveCase> {};
 
 TEST_P(ImplicitSystemSolve, AgreesWithADenseCholeskyOfTheSameMatrix) {

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <string>
 #include <vector>
+#include <ostream>
 
 #include <gtest/gtest.h>
 
@@ -36,6 +37,9 @@ struct SpinCase {
   const char* sentence;
   double w;  // the ball's spin about the world z axis, the floor's normal (rad/s)
 };
+
+// gtest prints a parameter in test listings (and so in ctest's names): the case's name, not bytes.
+void PrintTo(const SpinCase& c, std::ostream* os) { *os << c.sentence; }
 
 class PointContactSpin : public ::testing::TestWithParam<SpinCase> {};
 

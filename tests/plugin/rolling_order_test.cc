@@ -16,6 +16,7 @@
 #include <iomanip>
 #include <limits>
 #include <memory>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -51,6 +52,9 @@ struct LoopCase {
   // 7.8e-6, crossed saddles 4.9e-12 / 2.9e-9; orders 2.00 (saddles' drift 2.2-2.5, near round-off).
   double max_drift = 0.0, max_twist = 0.0;
 };
+
+// gtest prints a parameter in test listings (and so in ctest's names): the case's name, not bytes.
+void PrintTo(const LoopCase& c, std::ostream* os) { *os << c.name; }
 
 std::vector<LoopCase> Loops() {
   const double inf = std::numeric_limits<double>::infinity();
