@@ -166,20 +166,34 @@ ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
   return ContactKinematicsStatus::kOk;
 }
 
+namespace {
+
+// Both surfaces' geometry at eta, for the convenience overloads: kNonFiniteInput for a non-finite
+// eta, kSingularChart where a chart is singular (Surface::Geometry throws there).
+ContactKinematicsStatus GeometriesAt(const Surface& surface_f, const Surface& surface_o,
+                                     const ContactCoordinates& eta, SurfaceGeometry* geometry_f,
+                                     SurfaceGeometry* geometry_o) {
+  if (!eta.alpha_f.allFinite() || !eta.alpha_o.allFinite() || !std::isfinite(eta.psi)) {
+    return ContactKinematicsStatus::kNonFiniteInput;
+  }
+  try {
+    *geometry_f = surface_f.Geometry(eta.alpha_f);
+    *geometry_o = surface_o.Geometry(eta.alpha_o);
+  } catch (const SurfaceError&) {
+    return ContactKinematicsStatus::kSingularChart;
+  }
+  return ContactKinematicsStatus::kOk;
+}
+
+}  // namespace
+
 ContactKinematicsStatus MontanaRates(const Surface& surface_f, const Surface& surface_o,
                                      const ContactCoordinates& eta, const Vec6& relative_twist,
                                      const MontanaOptions& options, ContactCoordinateRates* rates) {
   *rates = ContactCoordinateRates{};
-  if (!eta.alpha_f.allFinite() || !eta.alpha_o.allFinite() || !std::isfinite(eta.psi)) {
-    return ContactKinematicsStatus::kNonFiniteInput;
-  }
   SurfaceGeometry geometry_f, geometry_o;
-  try {
-    geometry_f = surface_f.Geometry(eta.alpha_f);
-    geometry_o = surface_o.Geometry(eta.alpha_o);
-  } catch (const SurfaceError&) {
-    return ContactKinematicsStatus::kSingularChart;
-  }
+  const ContactKinematicsStatus status = GeometriesAt(surface_f, surface_o, eta, &geometry_f, &geometry_o);
+  if (status != ContactKinematicsStatus::kOk) return status;
   return MontanaRates(geometry_f, geometry_o, eta.psi, relative_twist, options, rates);
 }
 
@@ -240,16 +254,9 @@ ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surfac
                                           const ContactCoordinates& eta, const Vec6& xi_Sf,
                                           const MontanaOptions& options, ContactCoordinates* advanced) {
   *advanced = eta;
-  if (!eta.alpha_f.allFinite() || !eta.alpha_o.allFinite() || !std::isfinite(eta.psi)) {
-    return ContactKinematicsStatus::kNonFiniteInput;
-  }
   SurfaceGeometry gf, go;
-  try {
-    gf = surface_f.Geometry(eta.alpha_f);
-    go = surface_o.Geometry(eta.alpha_o);
-  } catch (const SurfaceError&) {
-    return ContactKinematicsStatus::kSingularChart;
-  }
+  const ContactKinematicsStatus status = GeometriesAt(surface_f, surface_o, eta, &gf, &go);
+  if (status != ContactKinematicsStatus::kOk) return status;
   return AdvanceAlongScrew(surface_f, surface_o, gf, go, eta, xi_Sf, options, advanced);
 }
 
