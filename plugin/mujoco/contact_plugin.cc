@@ -274,7 +274,7 @@ constexpr double kStill = 1e-12;
 // the present pose, the spring evaluated there and its wrench applied. commit: the evaluation
 // after a completed step, whose state is kept (it alone rolls the misalignment away).
 void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum* s, bool commit,
-                     ContactOutputs* out) {
+                     GeometryMemo memo[2], ContactOutputs* out) {
   const ContactConfig& c = ci.config;
   ContactCoordinates eta = ReadEta(s);
   int chart[2] = {ChartOf(ci, s, 0), ChartOf(ci, s, 1)};
@@ -344,8 +344,8 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     // no advance, and the committed pose stays, so that slower motions add up until they count.
     moved = xi.tail<3>().norm() > kStill;
     if (!moved) xi.setZero();
-    const SurfaceGeometry gf = charted.f.Geometry(eta.alpha_f);
-    const SurfaceGeometry go = charted.o.Geometry(eta.alpha_o);
+    const SurfaceGeometry gf = memo[0].Get(charted.f, eta.alpha_f);
+    const SurfaceGeometry go = memo[1].Get(charted.o, eta.alpha_o);
     if (commit) {
       // Drift correction: the unconstrained rotations of the deflection (the misalignment of the
       // two normals; for a point contact also the spin, psi against the frames' own angle) have
@@ -385,8 +385,8 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
   const Charted charted = ChartsOf(ci, chart);
 
   // The springs at the current coordinates (eqs. 2.13-2.22).
-  const SurfaceGeometry gf = charted.f.Geometry(eta.alpha_f);
-  const SurfaceGeometry go = charted.o.Geometry(eta.alpha_o);
+  const SurfaceGeometry gf = memo[0].Get(charted.f, eta.alpha_f);
+  const SurfaceGeometry go = memo[1].Get(charted.o, eta.alpha_o);
   const RigidTransform X_W_Cf = FrameOf(X_W_Sf, gf), X_W_Co = FrameOf(X_W_So, go);
   const Mat3 R_Cf = X_W_Cf.linear();
   const Vec3 point = 0.5 * (X_W_Cf.translation() + X_W_Co.translation());
@@ -483,7 +483,7 @@ void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* state) {
   mjtNum s[cs::kSize];
   for (int i = 0; i < cs::kSize; ++i) s[i] = state[i];
   try {
-    EvaluateContact(model_, m, d, s, commit, &outputs_);
+    EvaluateContact(model_, m, d, s, commit, memo_, &outputs_);
   } catch (...) {
     // A chart singularity (Surface::Geometry throws SurfaceError there): keep eta, apply nothing,
     // say so. Nothing may cross MuJoCo's C frames. The coordinates stay with the present pose.

@@ -56,6 +56,7 @@
 #include "plugin/mujoco/contact_model.h"
 #include "plugin/mujoco/contact_state.h"
 #include "plugin/mujoco/implicit_integration.h"
+#include "plugin/surfaces/geometry_memo.h"
 
 namespace biomorph {
 
@@ -93,6 +94,7 @@ class ContactPlugin {
   ContactOutputs outputs_;
   ImplicitElement implicit_element_;
   std::unique_ptr<ImplicitIntegrator> integrator_;
+  GeometryMemo memo_[2];  // per side (f, o): the geometries of the last evaluations' points
 };
 
 // The contact frame C (origin: midpoint of the anchors; axes: C_f) of `model` at coordinates eta,
