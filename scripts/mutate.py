@@ -40,7 +40,7 @@ KINEMATICS = ["kinematics_montana_test", "kinematics_rolling_invariant_test", "k
 PLUGIN_UNIT = ["plugin_physics_test", "plugin_state_test", "plugin_config_test", "plugin_registration_test",
                "plugin_allocation_test", "models_hand3_test", "models_hand3_plugin_test"]
 PLUGIN_SCENARIO = ["plugin_scenario_test", "models_hand3_passive_test", "plugin_plain_mujoco_test",
-                   "plugin_rolling_order_test", "plugin_atlas_test"]
+                   "plugin_rolling_order_test", "plugin_atlas_test", "plugin_turntable_test"]
 CONTROL_UNIT = ["control_unit_test", "control_no_allocation_test", "dynamics_mujoco_test"]
 CONTROL_SCENARIO = ["control_hand_manipulation_test"]
 DISTRIBUTION = ["distribution_test", "distribution_no_allocation_test"]
