@@ -36,7 +36,9 @@ def vec(v, sep=","):
 
 
 def preload_text(values):
-    return ",".join(repr(float("%.9g" % v)) for v in values)
+    """A preload as configuration text: 9 significant digits; components below 1e-9 (N, N m) are the
+    distribution's round-off and written as 0, so that the generated files do not follow its last bits."""
+    return ",".join(repr(float("%.9g" % v)) if abs(v) >= 1e-9 else "0.0" for v in values)
 
 
 def saddle_mesh(params, n_u=40, n_v=12):
