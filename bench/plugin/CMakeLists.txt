@@ -4,3 +4,8 @@
 add_executable(bench_plugin plugin_step_bench.cc)
 target_link_libraries(bench_plugin PRIVATE biomorph::plugin benchmark::benchmark)
 target_compile_definitions(bench_plugin PRIVATE BIOMORPH_MODEL_DIR="${BIOMORPH_MODEL_DIR}")
+
+# bench_implicit_system: the springs' implicit system alone (MuJoCo-free) on the default hand's
+# block pattern: assembly, factorization, solve.
+add_executable(bench_implicit_system implicit_system_bench.cc)
+target_link_libraries(bench_implicit_system PRIVATE biomorph_core benchmark::benchmark)

@@ -85,6 +85,18 @@ bool FactorDiagonal(int runtime_size, double* L, double* inverse) {
 // reciprocal diagonal in inverse); compile-time sizes Rows, S (0: runtime).
 template <int Rows, int S>
 void SolveRowsTransposed(int runtime_rows, int runtime_size, const double* L, const double* inverse, double* B) {
+  if constexpr (Rows > 0 && S > 0) {
+    // Compile-time sizes: column by column across the rows, so that the rows' independent
+    // substitutions interleave (the same operations in the same order per row).
+    for (int c = 0; c < S; ++c) {
+      for (int x = 0; x < Rows; ++x) {
+        double v = B[x * S + c];
+        for (int t = 0; t < c; ++t) v -= B[x * S + t] * L[c * S + t];
+        B[x * S + c] = v * inverse[c];
+      }
+    }
+    return;
+  }
   const int rows = Rows > 0 ? Rows : runtime_rows, s = S > 0 ? S : runtime_size;
   for (int x = 0; x < rows; ++x) {
     double* row = B + x * s;
