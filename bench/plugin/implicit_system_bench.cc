@@ -2,7 +2,8 @@
 // pattern of the default hand: three fingers of three free bones and a free object (10 blocks of
 // 6 dofs); per finger four rolling contacts (palm-p1 on p1 alone, p1-p2, p2-p3, p3-object; 6 rows
 // each, the two rolling rows free) and eight tendons (one row; to bone b they span p1..pb).
-// Random Jacobians and SPD mass blocks from a fixed seed; h = 1 ms.
+// Random Jacobians (a contact's angular rows zero on the translational dofs, as for free joints) and
+// SPD mass blocks from a fixed seed; h = 1 ms.
 //   BM_ImplicitAssemble           Begin, the mass blocks, AddElement for every element
 //   BM_ImplicitAssembleFactor     the same and Factor
 //   BM_ImplicitAssembleFactorSolve  the same and Solve
@@ -51,6 +52,16 @@ struct HandSystem {
       ImplicitElementLinearization l = system.MakeLinearization(static_cast<int>(e));
       l.active = true;
       for (double& x : l.J) x = u(random);
+      // A contact's angular rows do not reach a free body's translational dofs (each block's first
+      // three columns), as MuJoCo's free joints give them.
+      if (contact[e]) {
+        const int columns = static_cast<int>(l.J.size()) / 6;
+        for (int r = 3; r < 6; ++r) {
+          for (int c = 0; c < columns; ++c) {
+            if (c % 6 < 3) l.J[r * columns + c] = 0.0;
+          }
+        }
+      }
       for (int r = 0; r < elements[e].rows; ++r) {
         const bool free_rolling = contact[e] && (r == 3 || r == 4);
         l.stiffness[r] = free_rolling ? 0.0 : (contact[e] ? 5e3 : 2e3);
