@@ -31,11 +31,7 @@ namespace {
 
 constexpr double kMass = 0.01, kHalfSpan = 0.05, kTension = 10.0, kStiffness = 1e4, kDamping = 0.5;
 
-std::string Num(double x) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.17g", x);
-  return text;
-}
+using test::Num;
 
 double LateralEdge() { return 2.0 / std::sqrt(2.0 * kTension / (kMass * kHalfSpan)); }
 

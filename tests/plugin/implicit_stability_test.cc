@@ -36,11 +36,7 @@ namespace {
 
 constexpr double kMass = 0.03, kRadius = 0.02, kBob = 0.1;
 
-std::string Num(double x) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.17g", x);
-  return text;
-}
+using test::Num;
 
 enum class Mode { kNormal, kTangential, kSpin, kTendon };
 

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <unistd.h>
 
 #include "plugin/mujoco/model_loader.h"
 #include "plugin/mujoco/mujoco_eigen.h"
@@ -35,9 +36,18 @@ inline std::string ReadFile(const std::string& path) {
   return text.str();
 }
 
-// Writes xml to a file in the test's temporary directory; returns its path.
+// A number as MJCF attribute text, round-trip exact (17 significant digits).
+inline std::string Num(double x) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.17g", x);
+  return text;
+}
+
+// Writes xml to a file in the test's temporary directory; returns its path. The name carries the
+// process id: ctest runs the cases of one executable as parallel processes sharing that directory,
+// and a parameterized case must not load another's scene.
 inline std::string WriteModel(const std::string& file, const std::string& xml) {
-  const std::string path = ::testing::TempDir() + "/" + file;
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + file;
   std::ofstream out(path);
   out << xml;
   return path;

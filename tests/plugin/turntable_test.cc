@@ -30,11 +30,7 @@ namespace {
 
 constexpr double kOmega = 2.0, kRadius = 0.02, kStart = 0.05;
 
-std::string Num(double x) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.17g", x);
-  return text;
-}
+using test::Num;
 
 std::string SceneXml(double h) {
   return "<mujoco model=\"turntable\"><option timestep=\"" + Num(h) +
