@@ -1,8 +1,10 @@
 #include "plugin/surfaces/ellipsoid.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "plugin/surfaces/parameter_check.h"
+#include "plugin/surfaces/spheroid_conformal.h"
 
 namespace biomorph {
 
@@ -32,6 +34,30 @@ ChartDomain Ellipsoid::Domain() const {
   domain.upper = Vec2(kPi, 0.5 * kPi - kPoleMargin);
   domain.u_periodic = true;
   return domain;
+}
+
+Vec2 Ellipsoid::Project(const Vec3& p_S, const Vec2& alpha_guess) const {
+  const ChartDomain domain = Domain();
+  Vec2 alpha(std::isfinite(alpha_guess.x()) ? alpha_guess.x() : 0.0,
+             std::isfinite(alpha_guess.y()) ? alpha_guess.y() : 0.0);
+  if (p_S.allFinite()) {
+    const double rho = std::hypot(p_S.x(), p_S.y());
+    if (rho > 0.0) alpha.x() = std::atan2(p_S.y(), p_S.x());
+    alpha.y() = SpheroidNearestLatitude(a_, c_, rho, p_S.z());
+  }
+  alpha = domain.Wrap(alpha);
+  alpha.y() = std::clamp(alpha.y(), domain.lower.y(), domain.upper.y());
+  return alpha;
+}
+
+std::vector<std::shared_ptr<const Surface>> Ellipsoid::AlternativeCharts() const {
+  return {std::make_shared<SpheroidConformalChart>(a_, c_)};
+}
+
+double Ellipsoid::Regularity(const Vec2& alpha) const {
+  double sin_chi = 0.0, cos_chi = 0.0;
+  SpheroidConformalMap(a_, c_).SphereLatitudeOf(std::clamp(alpha.y(), -0.5 * kPi, 0.5 * kPi), &sin_chi, &cos_chi);
+  return std::clamp(cos_chi, 0.0, 1.0);
 }
 
 }  // namespace biomorph

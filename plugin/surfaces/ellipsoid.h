@@ -9,7 +9,9 @@
 // (domain |v| <= pi/2 - kPoleMargin). Project uses the generic Newton search.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "plugin/surfaces/surface.h"
 
@@ -23,6 +25,14 @@ class Ellipsoid final : public Surface {
   std::string Kind() const override { return "ellipsoid"; }
   ChartDerivatives Chart(const Vec2& alpha) const override;
   ChartDomain Domain() const override;
+  // Longitude and latitude of the nearest point of the spheroid (clamped to the domain); on the
+  // axis the guess's longitude is kept.
+  Vec2 Project(const Vec3& p_S, const Vec2& alpha_guess) const override;
+  std::vector<std::shared_ptr<const Surface>> AlternativeCharts() const override;
+  // cos chi, chi the conformal latitude of the point at parametric latitude v = alpha.y().
+  double Regularity(const Vec2& alpha) const override;
+  double equatorial_radius() const { return a_; }
+  double polar_semi_axis() const { return c_; }
 
  private:
   double a_, c_;

@@ -8,7 +8,8 @@
 //                                                                              cylinder.h
 //   Ellipsoid(a, c)         spheroid (the orthogonal latitude chart needs an axis of revolution):
 //                           c = (a cos v cos u, a cos v sin u, c sin v); equatorial radius a,
-//                           polar semi-axis c along z; non-zero torsion.        ellipsoid.h
+//                           polar semi-axis c along z; non-zero torsion; poles covered by the
+//                           atlas's conformal chart (poles on x).  ellipsoid.h, spheroid_conformal.h
 //   Saddle(r_c, a, l)       chapter 4's surface of revolution about z with profile radius
 //                           r(v) = r_c + a v^2, c = (r(v) cos u, r(v) sin u, v), |v| <= l/2;
 //                           convex around the axis, concave along it for a > 0. saddle.h
@@ -23,6 +24,7 @@
 #include "plugin/surfaces/plane.h"
 #include "plugin/surfaces/saddle.h"
 #include "plugin/surfaces/sphere.h"
+#include "plugin/surfaces/spheroid_conformal.h"
 #include "plugin/surfaces/surface.h"
 
 namespace biomorph {

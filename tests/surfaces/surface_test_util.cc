@@ -33,6 +33,8 @@ std::vector<Case> AllCases() {
       {"cylinder", std::make_shared<Cylinder>(0.4, 1.0)},
       {"ellipsoid_prolate", std::make_shared<Ellipsoid>(0.5, 0.8)},
       {"ellipsoid_oblate", std::make_shared<Ellipsoid>(0.9, 0.3)},
+      {"ellipsoid_prolate_conformal", std::make_shared<SpheroidConformalChart>(0.5, 0.8)},
+      {"ellipsoid_oblate_conformal", std::make_shared<SpheroidConformalChart>(0.9, 0.3)},
       {"saddle", std::make_shared<Saddle>(0.3, 2.0, 0.6)},
       {"saddle_barrel", std::make_shared<Saddle>(0.5, -0.6, 1.2)},
       {"helical_cylinder", std::make_shared<HelicalCylinder>(0.4)},

@@ -32,8 +32,8 @@ struct Case {
   std::shared_ptr<Surface> surface;
 };
 
-// Every kind, with some of them twice (prolate and oblate spheroid, saddle and barrel), and the
-// HelicalCylinder.
+// Every kind, with some of them twice (prolate and oblate spheroid, saddle and barrel), the
+// spheroids' conformal charts (their atlas, spheroid_conformal.h) and the HelicalCylinder.
 std::vector<Case> AllCases();
 
 // An n_u x n_v grid covering `fraction` of the domain (periodic u: the whole period).
