@@ -128,10 +128,11 @@ double EnergyAt(const Charted& ci, const RigidTransform& X_W_Sf, const RigidTran
 }
 
 // Atlas (surfaces/surface.h): a contact point whose chart's regularity has fallen below
-// kSwitchRegularity = cos 50 degrees (a sphere's point beyond 50 degrees of latitude) moves to the
-// most regular chart of its surface's atlas at that point (the sphere's other chart: within 40
-// degrees of its equator there, so the point travels at least 10 degrees before it could switch
-// again; every point is within 45 degrees of one of the two equators). The point and its normal stay; psi is
+// kSwitchRegularity = cos 50 degrees (a sphere's point beyond 50 degrees of latitude; a spheroid's
+// beyond 50 degrees of conformal latitude) moves to the most regular chart of its surface's atlas
+// at that point (the other chart: within 40 degrees of its equator there, so the point travels at
+// least 10 degrees before it could switch again; every point is within 45 degrees of one of the
+// two equators, for the spheroid on the unit sphere of its conformal atlas). The point and its normal stay; psi is
 // advanced by the turn theta of the Gauss frame's x axis (ChangeChart, kinematics), so the frames'
 // relation, the deflection and the wrench are unchanged in the world (their components in C_f turn
 // with C_f when f switches). Returns true on a switch.

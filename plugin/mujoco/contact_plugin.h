@@ -31,11 +31,13 @@
 // move the anchors off the true contact point; a commit rolls (spins) the misalignment left by the
 // last commit away within its step, as the extra relative rotation -phi of L_f relative to L_o.
 //   Atlas: after the advance, a contact point beyond 50 degrees of latitude of its chart (the
-// sphere's; surfaces/surface.h, Regularity < cos 50 deg) moves to the most regular chart of its
-// surface's atlas: the same point (its coordinates in the other chart) and psi turned by the
-// angle between the two charts' Gauss x axes (ChangeChart), so the spring's deflection and wrench
+// sphere's; of conformal latitude the spheroid's; surfaces/surface.h, Regularity < cos 50 deg)
+// moves to the most regular chart of its surface's atlas: the same point (its coordinates in the
+// other chart) and psi turned by the angle between the two charts' Gauss x axes (ChangeChart), so
+// the spring's deflection and wrench
 // are unchanged in the world; C_f's tangent axes (the output frame) turn about the same normal
-// when surface 1 switches. No user choice of frame keeps a sphere's contact off its poles.
+// when surface 1 switches. No user choice of frame keeps a sphere's or a spheroid's contact off its
+// poles.
 //   With passive_rolling the advance's work on the spring is removed after it (RemoveRollingWork).
 // An open unilateral contact re-seats its anchors at the nearest points instead of rolling them.
 // The eta' in the outputs is Montana's rate at the evaluated coordinates and state.

@@ -6,7 +6,19 @@
 //   K = diag(c / (a w), a c / w^3),  w = sqrt(a^2 sin^2 v + c^2 cos^2 v),
 // (around the axis, along the meridian), and the torsion T = (tan v / w, 0) is non-zero off the
 // equator. The poles are chart singularities as for the sphere
-// (domain |v| <= pi/2 - kPoleMargin). Project uses the generic Newton search.
+// (domain |v| <= pi/2 - kPoleMargin). Project: the nearest point by a 1-D search in the meridian
+// plane (SpheroidNearestLatitude, spheroid_conformal.h), global and robust at the poles.
+// Atlas: one alternative chart, SpheroidConformalChart (spheroid_conformal.h): the unit sphere's
+// latitude chart turned so that its poles lie on S's x axis (as the sphere's second chart), mapped
+// onto the spheroid by the conformal map F that keeps longitude and matches isometric latitudes.
+// A turned copy of this latitude chart would be a chart of another surface (unless a = c); F keeps
+// the second chart orthogonal and for a = c it is the sphere's. Both charts' Regularity is
+// cos(latitude) on the same unit sphere in the two turned frames: here cos chi, chi the conformal
+// latitude of the point (cos v for a = c), so every point is within 45 degrees of one of the two
+// equators, as on the sphere, and the plugin's switching thresholds carry over. (For a prolate
+// spheroid chi runs ahead of the geodetic latitude, steeply for a long one: chi = 50 degrees at a
+// geodetic 22 degrees for c/a = 5/3, at 2.3 degrees for c/a = 5, so its contact points move to the
+// conformal chart well before the latitude chart degrades; for an oblate one chi lags.)
 #pragma once
 
 #include <memory>

@@ -73,7 +73,7 @@ class Profiles {
     return j;
   }
 
-  // D, s and 1 - s at sigma in [0, 1] (m = 1 - sigma).
+  // D, s and 1 - s at sigma in [0, 1] (m = 1 - sigma, b = B(sigma)).
   double D(double sigma, double m, double b) const { return m * std::cosh(b) + sigma * std::exp(-b); }
   double S(double sigma) const {
     const double tau = std::tanh(B(sigma).v);
@@ -83,10 +83,23 @@ class Profiles {
     const double b = B(sigma).v;
     return m * std::exp(b) / D(sigma, m, b);
   }
-  double Slope(double sigma, double m) const {
+  // s or 1 - s (complement) with the slope ds/dsigma, from one evaluation of B.
+  void SAndSlope(double sigma, double m, bool complement, double* value, double* slope) const {
     const double b = B(sigma).v;
-    const double d = D(sigma, m, b);
-    return c_ * c_ / ((a_ * a_ * m * (1.0 + sigma) + c_ * c_ * sigma * sigma) * d * d);
+    const double e = std::exp(b);
+    const double d = m * std::cosh(b) + sigma / e;
+    if (complement) {
+      *value = m * e / d;
+    } else {
+      const double tau = std::tanh(b);
+      *value = (sigma - tau) / (1.0 - sigma * tau);
+    }
+    *slope = c_ * c_ / ((a_ * a_ * m * (1.0 + sigma) + c_ * c_ * sigma * sigma) * d * d);
+  }
+  double Slope(double sigma, double m) const {
+    double value = 0.0, slope = 0.0;
+    SAndSlope(sigma, m, true, &value, &slope);
+    return slope;
   }
 
  private:
@@ -151,8 +164,8 @@ void SpheroidConformalMap::Invert(double s, double n, double* sigma, double* m) 
     // s(sigma) = s, from sigma = s (exact for the sphere).
     *sigma = IncreasingRoot(
         [&](double x, double* value, double* slope) {
-          *value = profiles.S(x) - s;
-          *slope = profiles.Slope(x, 1.0 - x);
+          profiles.SAndSlope(x, 1.0 - x, false, value, slope);
+          *value -= s;
         },
         s, 0.0, 1.0);
     *m = 1.0 - *sigma;
@@ -160,8 +173,8 @@ void SpheroidConformalMap::Invert(double s, double n, double* sigma, double* m) 
     // 1 - s(1 - m) = n, from a blend of (1 - s) ~ exp(2 B(1)) m at the pole and m = n at the equator.
     *m = IncreasingRoot(
         [&](double x, double* value, double* slope) {
-          *value = profiles.OneMinusS(1.0 - x, x) - n;
-          *slope = profiles.Slope(1.0 - x, x);
+          profiles.SAndSlope(1.0 - x, x, true, value, slope);
+          *value -= n;
         },
         n / (n + (1.0 - n) * pole_slope_), 0.0, 1.0);
     *sigma = 1.0 - *m;

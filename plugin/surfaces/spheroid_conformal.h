@@ -2,8 +2,8 @@
 // unit sphere onto the spheroid (a, a, c) about z that keeps the longitude and matches isometric
 // latitudes, composed with the unit sphere's latitude chart turned as Sphere::AlternativeCharts
 // turns it (poles at +-x_S). A conformal map keeps right angles, so the chart is orthogonal (what
-// Surface and Montana's equations need, surface.h); its poles lie on the spheroid's equator, and
-// the spheroid's poles +-z_S on its equator.
+// Surface and Montana's equations need, surface.h, thesis 1.3.1); its poles lie on the spheroid's
+// equator, and the spheroid's poles +-z_S on its equator.
 //
 // The isometric latitude of the spheroid's geodetic latitude phi, with sigma = sin phi,
 //   psi(phi) = atanh(sigma) - B(sigma),  B(sigma) = sum_k e^{2k} sigma^{2k-1} / (2k-1),
@@ -11,17 +11,20 @@
 // B = -e' atan(e' sigma) for a prolate one (e'^2 = c^2/a^2 - 1) and B = 0 for the sphere, equals
 // the unit sphere's atanh(s) at the sphere latitude chi, s = sin chi. In forms without 0/0 at the
 // poles sigma = s = +-1 (tau = tanh B, w = sqrt(a^2 (1 - sigma^2) + c^2 sigma^2)):
-//   s(sigma) = (sigma - tau) / (1 - sigma tau),  ds/dsigma = c^2 / (w^2 (cosh B - sigma sinh B)^2) > 0,
-//   F(q) = (a G q_x, a G q_y, c H),  H = sin v = c sigma / w,
-//   G = cos v / cos chi = a (cosh B - sigma sinh B) / w      (v the parametric latitude),
-// G even and H odd in s, both smooth on [-1, 1]; sigma(s) by a safeguarded Newton iteration on the
-// complements 1 - s = (1 - sigma)(1 + tau) / (1 - sigma tau), with 1 - |q_z| = |q_xy|^2 / (1 + |q_z|)
-// (ds/dsigma = exp(2 B(1)) at the pole: large for an oblate spheroid, small for a long prolate one,
-// whose pole region the sphere's chart compresses; the complements keep its digits). The chart derivatives follow by the chain rule,
+//   s(sigma) = (sigma - tau) / (1 - sigma tau),  ds/dsigma = c^2 / (w^2 D^2) > 0,
+//   D = cosh B - sigma sinh B = (1 - sigma) cosh B + sigma exp(-B)          (sigma >= 0),
+//   F(q) = (a G q_x, a G q_y, c H),  H = sin v = c sigma / w,  G = cos v / cos chi = a D / w
+// (v the parametric latitude), G even and H odd in s, both smooth on [-1, 1]. sigma(s) by a
+// safeguarded Newton iteration: near the equator on s itself, near the poles on the complements
+// 1 - s = (1 - sigma) exp(B) / D with 1 - |q_z| = |q_xy|^2 / (1 + |q_z|). At the pole
+// ds/dsigma = exp(2 B(1)): 5.8 for c/a = 3/5, 0.084 for c/a = 5/3, but 1.5e-6 for a long prolate
+// spheroid (c/a = 5), whose whole pole cap is the image of a small cap of the sphere: there s
+// itself has lost the digits that sigma needs. The chart derivatives follow by the chain rule,
 // c_a = DF q_a, c_ab = DF q_ab + D^2F[q_a, q_b], with G, H and their first two s-derivatives from a
 // second-order forward jet in sigma (spheroid_conformal.cc). tests/surfaces/ellipsoid_atlas_test.cc
-// checks the construction numerically (on the spheroid, orthogonal, the same normal and curvature
-// as the latitude chart, finite differences, the sphere's chart for a = c).
+// checks the construction numerically (on the spheroid, orthogonal and conformal, the same normal
+// and curvature as the latitude chart, finite differences, the isometric latitudes against B's
+// series, the sphere's chart for a = c).
 #pragma once
 
 #include <string>

@@ -16,9 +16,14 @@
 // Atlas. A surface whose chart has singular points (the sphere's and the ellipsoid's poles)
 // declares further charts of the same surface, in the same frame S, that are regular there
 // (AlternativeCharts); Regularity(alpha) says how far alpha is from its chart's singular set.
-// The contact plugin keeps the chart each contact point is in and moves a point to the most
-// regular chart when it comes near a singular point (mujoco/contact_plugin.h). A surface whose
-// chart is regular everywhere (plane, cylinder, saddle) declares none.
+// The sphere's second chart is its own chart turned (PlacedChart); the ellipsoid's is the
+// conformal image of the unit sphere's turned chart (spheroid_conformal.h: a turned copy of the
+// spheroid's latitude chart would be another surface), orthogonal as every chart here must be.
+// In both atlases Regularity is cos(latitude) on one unit sphere in two turned frames, so every
+// point is within 45 degrees of one chart's equator. The contact plugin keeps the chart each
+// contact point is in and moves a point to the most regular chart when it comes near a singular
+// point (mujoco/contact_plugin.h). A surface whose chart is regular everywhere (plane, cylinder,
+// saddle) declares none.
 #pragma once
 
 #include <memory>
@@ -83,15 +88,16 @@ class Surface {
   // (allocates); the charts are Surfaces themselves, with no alternatives of their own.
   virtual std::vector<std::shared_ptr<const Surface>> AlternativeCharts() const { return {}; }
   // How far alpha is from the chart's singular set, in [0, 1]: 1 (the default) for a chart
-  // without singular points; for a latitude chart cos(latitude), 0 at a pole.
+  // without singular points; for a latitude chart cos(latitude), 0 at a pole (the ellipsoid's:
+  // cos of the conformal latitude, the latitude of its point on the unit sphere of its atlas).
   virtual double Regularity(const Vec2& /*alpha*/) const { return 1.0; }
 };
 
 // A chart of `inner` placed in the frame S by X_S_Si (inner's own frame S_i in S): c(alpha) =
 // X_S_Si c_i(alpha), its derivatives rotated, Project through X_S_Si^-1. A rigid placement keeps
 // the chart orthogonal and its normal outward, so Geometry (generic) gives the same M, K, T as the
-// inner chart, with the Gauss frame and point carried into S. The alternative charts of the
-// sphere and the ellipsoid are their own charts turned (AlternativeCharts).
+// inner chart, with the Gauss frame and point carried into S. The sphere's alternative chart is its
+// own chart turned (Sphere::AlternativeCharts).
 class PlacedChart final : public Surface {
  public:
   PlacedChart(std::shared_ptr<const Surface> inner, const RigidTransform& X_S_Si);

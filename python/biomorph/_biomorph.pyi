@@ -129,6 +129,6 @@ class Surface:
     def torsion(self, alpha: Sequence[float]) -> npt.NDArray[np.float64]: ...    # (2,) T, eq. 1.39
     def project(self, p_S: Sequence[float], alpha_guess: Sequence[float]) -> npt.NDArray[np.float64]: ...
     def domain(self) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.float64], bool]: ...
-    def regularity(self, alpha: Sequence[float]) -> float: ...  # [0, 1], 0 at a singular point
+    def regularity(self, alpha: Sequence[float]) -> float: ...  # [0, 1], 0 at a singular point: cos(latitude)
     @property
-    def alternative_charts(self) -> list[Surface]: ...  # the atlas beyond this chart
+    def alternative_charts(self) -> list[Surface]: ...  # the atlas beyond this chart (sphere, ellipsoid)

@@ -81,8 +81,8 @@ is in the surface frame S.
           "(lower (2,), upper (2,), u_periodic): the chart's regular rectangle")
       .def(
           "regularity", [](const Surface& s, const Vec2& alpha) { return s.Regularity(alpha); }, py::arg("alpha"),
-          "how far alpha is from the chart's singular points, in [0, 1]: cos(latitude) on a sphere, 1 for a chart "
-          "regular everywhere")
+          "how far alpha is from the chart's singular points, in [0, 1]: cos(latitude) on a sphere, cos(conformal "
+          "latitude) on an ellipsoid (the latitude on the unit sphere of its atlas), 1 for a chart regular everywhere")
       .def_property_readonly(
           "alternative_charts",
           [](const Surface& s) {
@@ -93,7 +93,8 @@ is in the surface frame S.
             return charts;
           },
           "the atlas: further charts of the same surface in the same frame S, regular where this one is not (the "
-          "plugin moves a contact point there near a singular point); [] for plane, cylinder, saddle, ellipsoid")
+          "plugin moves a contact point there near a singular point): the sphere's own chart turned, the ellipsoid's "
+          "conformal chart (poles on S's x axis); [] for plane, cylinder, saddle")
       .def("__repr__", [](const Surface& s) { return "Surface('" + s.Kind() + "')"; });
 }
 

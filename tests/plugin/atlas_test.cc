@@ -1,7 +1,7 @@
-// The atlas (surfaces/surface.h, mujoco/contact_plugin.h): a sphere's contact point that comes
-// within 30 degrees of its chart's pole moves to the sphere's other chart, with no user choice of
-// frame. MuJoCo in the loop, the ball (F, free, heavy; rolling_test_util.h) driven through exact
-// rolling motions in closed form:
+// The atlas (surfaces/surface.h, mujoco/contact_plugin.h): a sphere's (a spheroid's) contact point
+// that comes within 40 degrees of its chart's pole moves to the surface's other chart, with no user
+// choice of frame. MuJoCo in the loop, the ball (F, free, heavy; rolling_test_util.h) driven
+// through exact rolling motions in closed form:
 //  - over a pole and along the equator: the same closed loop on the floor (the centre on a circle
 //    of radius R, one turn in 1 s, no spin) from two initial orientations of the ball, one whose
 //    contact trace on the ball runs through chart 0's pole, one that stays within 45 degrees of its
@@ -9,6 +9,13 @@
 //    accurate, at second order;
 //  - long random paths on a plane and on a fixed sphere: piecewise-constant rolling velocities,
 //    random directions, for 20 s: many switches on both surfaces, no clamped step, the error bounded;
+//  - one contact state written in either chart gives the same wrench and contact point.
+// The ellipsoid (a spheroid, its second chart the conformal one of surfaces/spheroid_conformal.h),
+// oblate and prolate, driven through exact rolling motions on the floor:
+//  - along a meridian over its pole: no clamped step, two switches, and the accuracy (order 2) of
+//    the same roll run on the conformal chart's equator from the start;
+//  - long random rolls (piecewise-constant horizontal angular velocity, 20 s; the floor point by
+//    quadrature): many switches, no clamped step, the error bounded, order 2;
 //  - one contact state written in either chart gives the same wrench and contact point.
 #include <algorithm>
 #include <cmath>
@@ -256,9 +263,11 @@ void CheckAContactStateInEitherChartGivesTheSameWrench(const std::string& f_kind
                                                        double length, double min_force, const Pose& pose) {
   const std::vector<double> inf = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   // Stiffer springs than the driven scenes, so that the wrench is not tiny.
-  std::string xml = test::DrivenContactXml(f_kind, f_params, "plane", inf, RigidTransform::Identity(), pose(0.0), nullptr);
+  std::string xml =
+      test::DrivenContactXml(f_kind, f_params, "plane", inf, RigidTransform::Identity(), pose(0.0), nullptr);
   xml = test::Substitute(xml, "value=\"10,0.01\"", "value=\"1e4,0.1\"");
-  ModelPtr model = LoadModel(test::WriteModel("atlas_state.xml", xml));
+  // (one file per case: ctest runs the cases in parallel processes)
+  ModelPtr model = LoadModel(test::WriteModel("atlas_state_" + f_kind + "_" + std::to_string(length) + ".xml", xml));
   mjModel* m = model.get();
   m->opt.timestep = 1.0 / 256;
   const Plant plant(m);
@@ -424,9 +433,9 @@ void MoveSide1ToChart(const mjModel* m, mjData* d, const Plant& plant, int to) {
 LoopRun RunMeridian(const SpheroidShape& shape, double lambda0, int n, int start_chart) {
   const MeridianRoll roll(shape.a, shape.c, lambda0, 0.0, kPi);
   const std::vector<double> inf = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-  const std::string path =
-      test::WriteModel("atlas_meridian.xml", test::DrivenContactXml("ellipsoid", {shape.a, shape.c}, "plane", inf,
-                                                                    RigidTransform::Identity(), roll.Pose(0.0), nullptr));
+  const std::string xml = test::DrivenContactXml("ellipsoid", {shape.a, shape.c}, "plane", inf,
+                                                 RigidTransform::Identity(), roll.Pose(0.0), nullptr);
+  const std::string path = test::WriteModel(std::string("atlas_meridian_") + shape.name + ".xml", xml);
   ModelPtr model = LoadModel(path);
   mjModel* m = model.get();
   m->opt.timestep = 1.0 / n;
@@ -585,7 +594,7 @@ struct SpheroidRun {
 SpheroidRun RunSpheroidPath(const SpheroidShape& shape, const SpheroidPath& path, int substeps) {
   const std::vector<double> inf = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
   const std::string file =
-      test::WriteModel("atlas_spheroid_random.xml",
+      test::WriteModel(std::string("atlas_spheroid_random_") + shape.name + ".xml",
                        test::DrivenContactXml("ellipsoid", {shape.a, shape.c}, "plane", inf, RigidTransform::Identity(),
                                               path.X_W_F.front(), nullptr));
   ModelPtr model = LoadModel(file);
@@ -643,11 +652,10 @@ TEST_P(EllipsoidAtlas, AContactStateInEitherChartGivesTheSameWrench) {
                                                     [&roll](double t) { return roll.Pose(t); });
 }
 
-INSTANTIATE_TEST_SUITE_P(Spheroids, EllipsoidAtlas, ::testing::ValuesIn(kShapes),
-                         [](const ::testing::TestParamInfo<SpheroidShape>& info) { return std::string(info.param.name); });
-INSTANTIATE_TEST_SUITE_P(Spheroids, EllipsoidRandomRolls,
-                         ::testing::Values(kShapes[0], kShapes[1], kRound),
-                         [](const ::testing::TestParamInfo<SpheroidShape>& info) { return std::string(info.param.name); });
+std::string ShapeName(const ::testing::TestParamInfo<SpheroidShape>& info) { return info.param.name; }
+
+INSTANTIATE_TEST_SUITE_P(Spheroids, EllipsoidAtlas, ::testing::ValuesIn(kShapes), ShapeName);
+INSTANTIATE_TEST_SUITE_P(Spheroids, EllipsoidRandomRolls, ::testing::Values(kShapes[0], kShapes[1], kRound), ShapeName);
 
 }  // namespace
 }  // namespace biomorph

@@ -153,5 +153,33 @@ def test_the_sphere_has_a_second_chart_with_its_poles_on_the_first_ones_equator(
     assert other.regularity(alpha) == pytest.approx(1.0, abs=1e-15)
     assert sphere.regularity((0.3, 1.0)) == pytest.approx(math.cos(1.0), abs=1e-15)
     for kind, params, _ in SURFACES.values():
-        if kind != "sphere":
+        if kind not in ("sphere", "ellipsoid"):
             assert Surface(kind, params).alternative_charts == []
+
+
+def test_the_ellipsoid_has_a_conformal_second_chart_regular_at_its_poles():
+    """The spheroid's atlas: the unit sphere's turned chart mapped conformally onto the spheroid
+    (plugin/surfaces/spheroid_conformal.h): orthogonal, on the spheroid, regular at its poles."""
+    spheroid = Surface("ellipsoid", [A, C])
+    (other,) = spheroid.alternative_charts
+    assert other.kind == "ellipsoid"
+    assert np.allclose(other.point((0.0, math.pi / 2)), (A, 0.0, 0.0), atol=1e-17)
+    for pole in ((0.0, 0.0, C), (0.0, 0.0, -C)):
+        alpha = other.project(pole, (0.0, 0.0))
+        assert np.allclose(other.point(alpha), pole, atol=1e-17)
+        assert other.regularity(alpha) == pytest.approx(1.0, abs=1e-15)
+        np.testing.assert_allclose(other.normal(alpha), np.sign(pole[2]) * np.array([0.0, 0.0, 1.0]), atol=1e-12)
+    for alpha in ALPHAS:
+        p = other.point(alpha)
+        assert p[0] ** 2 / A ** 2 + p[1] ** 2 / A ** 2 + p[2] ** 2 / C ** 2 == pytest.approx(1.0, abs=1e-14)
+        d = other.chart(alpha)
+        assert abs(np.dot(d["c_u"], d["c_v"])) <= 1e-14 * np.linalg.norm(d["c_u"]) * np.linalg.norm(d["c_v"])
+        # The same point in the latitude chart has the same normal and principal curvatures.
+        beta = spheroid.project(p, (0.0, 0.0))
+        np.testing.assert_allclose(spheroid.point(beta), p, atol=1e-16)
+        np.testing.assert_allclose(spheroid.normal(beta), other.normal(alpha), atol=1e-13)
+        np.testing.assert_allclose(np.linalg.eigvalsh(spheroid.curvature(beta)),
+                                   np.linalg.eigvalsh(other.curvature(alpha)), rtol=1e-11)
+    # Regularity: cos of the conformal latitude, 1 on the equator, 0 at the pole.
+    assert spheroid.regularity((0.3, 0.0)) == pytest.approx(1.0, abs=1e-15)
+    assert spheroid.regularity((0.3, math.pi / 2)) == pytest.approx(0.0, abs=1e-15)

@@ -45,7 +45,9 @@ constexpr double kRoundOff = 3e-15;
 class SpheroidAtlas : public ::testing::TestWithParam<SpheroidCase> {
  protected:
   void TearDown() override {
-    if (worst_round_off_ > 0.0) std::printf("%s: point round-off <= %.2e (max(a, c) + |c_v|)\n", GetParam().name, worst_round_off_);
+    if (worst_round_off_ > 0.0) {
+      std::printf("%s: point round-off <= %.2e (max(a, c) + |c_v|)\n", GetParam().name, worst_round_off_);
+    }
   }
   double a() const { return GetParam().a; }
   double c() const { return GetParam().c; }
@@ -229,7 +231,9 @@ TEST_P(SpheroidAtlas, EveryPointHasAChartWithin45DegreesOfItsEquator) {
                                   -Vec3::UnitZ()};
   std::mt19937 random(3);
   std::normal_distribution<double> normal;
-  for (int i = 0; i < 2000; ++i) directions.push_back(Vec3(normal(random), normal(random), normal(random)).normalized());
+  for (int i = 0; i < 2000; ++i) {
+    directions.push_back(Vec3(normal(random), normal(random), normal(random)).normalized());
+  }
   double lowest_best = 1.0;
   for (const Vec3& n : directions) {
     const Vec3 p = PointInDirection(n);
@@ -240,7 +244,8 @@ TEST_P(SpheroidAtlas, EveryPointHasAChartWithin45DegreesOfItsEquator) {
       regularity[k] = charts[k]->Regularity(alpha);
       best = std::max(best, regularity[k]);
       if (regularity[k] > 1e-3) {
-        EXPECT_LT(RoundOffUnits(*charts[k], alpha, charts[k]->Point(alpha) - p), kRoundOff) << k << ": " << n.transpose();
+        EXPECT_LT(RoundOffUnits(*charts[k], alpha, charts[k]->Point(alpha) - p), kRoundOff)
+            << k << ": " << n.transpose();
         // (at the chart's own point: its coordinates' round-off moves the point, 1.6e-16 m at the long
         // prolate spheroid's pole, where the normal turns by 500 rad/m)
         EXPECT_LT((charts[k]->Normal(alpha) - ExactNormal(charts[k]->Point(alpha))).norm(), 1e-14 / regularity[k])
@@ -302,8 +307,9 @@ TEST_P(SpheroidAtlas, ProjectFindsTheFootPointInBothCharts) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Spheroids, SpheroidAtlas, ::testing::ValuesIn(kSpheroids),
-                         [](const ::testing::TestParamInfo<SpheroidCase>& info) { return std::string(info.param.name); });
+std::string SpheroidName(const ::testing::TestParamInfo<SpheroidCase>& info) { return info.param.name; }
+
+INSTANTIATE_TEST_SUITE_P(Spheroids, SpheroidAtlas, ::testing::ValuesIn(kSpheroids), SpheroidName);
 
 // For a = c the map F is the identity times R and the conformal chart is the sphere's second chart.
 TEST(SpheroidAtlas, ARoundSpheroidsConformalChartIsTheSpheresSecondChart) {
