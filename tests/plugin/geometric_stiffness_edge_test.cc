@@ -14,8 +14,8 @@
 // unstable at 1.05 h*_l: y_{n+1} / y_n tends to the scheme's root lambda = -(2.41 + sqrt(1.81)) / 2
 // = -1.877 of y_{n+1} - (2 - (omega_l h)^2) y_n + y_{n-1} = 0. Beyond the linear range the growth
 // stops: the tendons' rows turn toward y (J_y = y / l) and the implicit system's h^2 k J_y^2 slows
-// the lateral mode below its edge, a limit cycle near y = l sqrt(0.1 m / (2 k h^2)) ~ 1 mm, not a
-// divergence. Under `explicit` the bob diverges at 0.95 h*_l through its axial mode.
+// the lateral mode below its edge (at y ~ l sqrt(0.1 m / (2 k h^2)) ~ 1 mm): a limit cycle (measured
+// peaks 1.7 mm implicit, 2.3 mm backward Euler), not a divergence. Under `explicit` the bob diverges at 0.95 h*_l through its axial mode.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
