@@ -37,6 +37,10 @@ bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& A) {
 // The smallest pivot of the fast path's factorisations, relative (see force_distribution.h).
 constexpr double kNormalPivotRatio = 1e-5;
 
+// The smallest pivot of the motor responses' Gram factor (columns of unit scale) for which the fast
+// path forms E by Cholesky QR: its loss of orthogonality, about eps / pivot^2, stays below ~1e-13.
+constexpr double kCholeskyQRPivot = 0.05;
+
 // The first non-finite entry (column-major order) of A, or an ok status.
 DistributionStatus FindNonFinite(const char* input, const Eigen::Ref<const Eigen::MatrixXd>& A) {
   if (AllFinite(A)) return Ok();
@@ -128,6 +132,7 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   work_m_.setZero(m);
   work_m2_.setZero(m);
   work_m3_.setZero(m);
+  work_coordinates_.setZero(m);
   work_nv2_.setZero(nv);
   work_nv3_.setZero(nv);
   unit_nv_.setZero(nv);
@@ -156,6 +161,7 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   gram_diagonal_.setZero(q);
   chosen_.setZero(q);
   P_.setZero(m, h);
+  gram_r_.setZero(h, h);
   Zt_.setZero(h, nv);
   Pt_.setZero(h, m);
   Btp_.setZero(nv, m);
@@ -387,9 +393,11 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
       QZ_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1), qr.hCoeffs().coeff(k),
                                                       work_m_.data());
     }
+    // Q2 [U1 U2] has orthonormal columns, so E = L Q2 U1 and Ep = L Q2 U2 are orthonormal in the
+    // Kbar^-1 metric and Kbar^-1-orthogonal to each other.
     MultiplyByL(QZ_, F_);
-    Orthonormalise(F_.leftCols(e_), E_.leftCols(e_));
-    Orthonormalise(F_.rightCols(p_), Ep_.leftCols(p_));
+    E_.leftCols(e_) = F_.leftCols(e_);
+    Ep_.leftCols(p_) = F_.rightCols(p_);
   } else {
     e_ = 0;
     p_ = 0;
@@ -647,9 +655,31 @@ bool ForceDistribution::TryNormalEquations() {
       for (int p = segment_begin_(i); p < segment_end_(i); ++p) subtract(p);
       for (int p = hub_segment_begin_(i); p < hub_segment_end_(i); ++p) subtract(p);
     }
-    P_ = Pt_.transpose();
-    MultiplyByL(P_, F_);
-    Orthonormalise(F_.leftCols(h), E_.leftCols(h));
+    // E = L Q with Q an orthonormal basis of range(P_sel) in pivot order (the thin QR P~ = Q R of
+    // the chosen columns relative to their motors, positive diagonal), so E^T Kbar^-1 E = I. R is
+    // the pivoted Cholesky factor above (R^T R = P~^T P~, R(l, k) = gram_factor_(chosen_(k), l)),
+    // and Q = P~ R^-1 (Cholesky QR) when every pivot is well above the Gram matrix's round-off
+    // (the loss of orthogonality is about eps / pivot^2); otherwise Gram-Schmidt forms Q.
+    auto P = P_.leftCols(h);
+    P = Pt_.topRows(h).transpose();
+    double smallest_pivot = std::numeric_limits<double>::infinity();
+    auto R = gram_r_.topLeftCorner(h, h);
+    for (Index k = 0; k < h; ++k) {
+      P.col(k) *= motor_scale_(chosen_(k));
+      for (Index l = 0; l <= k; ++l) R(l, k) = gram_factor_(chosen_(k), l);
+      smallest_pivot = std::min(smallest_pivot, R(k, k));
+    }
+    if (smallest_pivot > kCholeskyQRPivot) {
+      for (Index k = 0; k < h; ++k) {  // Q_k = (P_k - sum_{l<k} Q_l R(l, k)) / R(k, k): axpys of length m
+        auto column = P.col(k);
+        for (Index l = 0; l < k; ++l) column -= R(l, k) * P.col(l);
+        column *= 1.0 / R(k, k);
+      }
+      MultiplyByL(P, E_.leftCols(h));
+    } else {
+      Orthonormalise(P, F_.leftCols(h));
+      MultiplyByL(F_.leftCols(h), E_.leftCols(h));
+    }
   }
   gbar_rank_ = nv_;
   e_ = h;
@@ -789,6 +819,23 @@ DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
   ApplyWeightedRightInverse(work_nv_, work_m2_);
   fbar_p = fbar_hat + work_m2_;
   return Ok();
+}
+
+void ForceDistribution::InternalCoordinates(const VectorRef& f, Eigen::Ref<Eigen::VectorXd> y) const {
+  if (!ready() || f.size() != m() || y.size() != e_) {
+    y.setZero();
+    return;
+  }
+  // Kbar^-1 f = L^-T L^-1 f, then y = E^T Kbar^-1 f.
+  Eigen::VectorXd& w = work_coordinates_;
+  if (stiffness_diagonal_) {
+    w = f.cwiseQuotient(Kbar_.diagonal());
+  } else {
+    w = f;
+    Lbar_.triangularView<Eigen::Lower>().solveInPlace(w);
+    Lbar_.triangularView<Eigen::Lower>().transpose().solveInPlace(w);
+  }
+  y.noalias() = E_.leftCols(e_).transpose() * w;
 }
 
 DistributionStatus ForceDistribution::Compose(const VectorRef& fbar_p, const VectorRef& y,

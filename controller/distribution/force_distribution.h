@@ -30,8 +30,10 @@
 //        fbar_p = fbar^ + Gbar_K^R (FB - Gbar fbar^),
 //    which is the thesis's fbar^ + ... when fbar^ is internal (Gbar fbar^ = 0) and always gives
 //    Gbar fbar_p = FB.
-//  - Active internal forces (eqs. 2.37-2.40): N = null(Gbar Kbar Mx) ((nv + q) x q) and E = an
-//    orthonormal basis of range(Kbar Mx N) (s + r x e), so Gbar E = 0. Since the leading nv x nv
+//  - Active internal forces (eqs. 2.37-2.40): N = null(Gbar Kbar Mx) ((nv + q) x q) and E = a
+//    basis of range(Kbar Mx N) (s + r x e), so Gbar E = 0, orthonormal in the metric of the
+//    springs' complementary energy: E^T Kbar^-1 E = I (E = L Q with Q^T Q = I; the coefficients
+//    of an internal force f are y = E^T Kbar^-1 f, InternalCoordinates). Since the leading nv x nv
 //    block of Gbar Kbar Mx is -Gbar Kbar Gbar^T (invertible when Gbar has full row rank and Kbar
 //    is positive definite), the null space has the explicit basis
 //        N = [-(Gbar Kbar Gbar^T)^-1 Gbar Kbar Gamma_T^T; I_q]   (columns: unit motor moves),
@@ -41,13 +43,15 @@
 //    controllable.
 //  - Preload internal forces (eq. 2.47): Kbar' y, y in null(Gbar Kbar') ∩ null(Gamma_T Kbar'),
 //    here Kbar' = Kbar (the forces are already in constrained components), so the subspace is
-//    null([Gbar; Gamma_T]): internal forces that load no motor. Orthonormal basis Ep (s + r x p).
+//    null([Gbar; Gamma_T]): internal forces that load no motor. Basis Ep (s + r x p),
+//    Ep^T Kbar^-1 Ep = I.
 //    E and Ep are Kbar^-1-orthogonal and together span null(Gbar): e + p = s + r - nv.
 //  - Numerics: S = Gbar Kbar Gbar^T is never formed. With Kbar = L L^T (Cholesky of K and Kt),
 //    D the diagonal that gives B = L^T Gbar^T D unit columns, and the column-pivoted QR
 //    B = Q R P^T (Q = [Q1 Q2], Q1 m x nv): Gbar_K^R = L Q1 R^-T P^T D; the internal forces are
 //    null(Gbar) = range(L Q2); Kbar Mx N = -L Q2 W with W = Q2^T L^T Gamma_T^T, so
-//    E = orth(L Q2 range(W)) and Ep = orth(L Q2 null(W^T)) (Gamma_T L Q2 z = W^T z): one small QR
+//    E = L Q2 U1 and Ep = L Q2 U2, [U1 U2] the orthonormal Q of W's QR (range(W), null(W^T);
+//    Gamma_T L Q2 z = W^T z): one small QR
 //    of W splits the internal forces, e + p = s + r - nv by construction. Gbar E = 0 holds to
 //    round-off times cond(B), not cond(B)^2. Q is never formed: the particular solution is one
 //    triangular solve and nv reflectors on a vector, N and W come from Q^T applied to the m x q
@@ -64,8 +68,10 @@
 //    from P's columns (each relative to its motor's own square-root stiffness) in the order of a
 //    column-pivoted QR of P, found without factoring P: P^T P = X^T X - (L_S^-1 B^T X)^T
 //    (L_S^-1 B^T X) (S = L_S L_S^T) is q x q, and its diagonally pivoted Cholesky chooses the
-//    columns a pivoted QR chooses (the largest remaining norm first). E = orth(L P_sel), P_sel the
-//    first h pivot columns (Gram-Schmidt in pivot order). Taken when the Cholesky pivots of S are
+//    columns a pivoted QR chooses (the largest remaining norm first). With P_sel the first h pivot
+//    columns, E = L Q from their thin QR P_sel = Q R in pivot order, whose R is that pivoted
+//    Cholesky's factor: Q = P_sel R^-1 (Cholesky QR, when every pivot is above 0.05; Gram-Schmidt
+//    below that, where Cholesky QR would lose orthogonality as eps / pivot^2). Taken when the Cholesky pivots of S are
 //    within 1e-5 of each other (cond(B) below ~1e5, so the squared condition number of S costs at
 //    most ~1e-6 relative) and when every one of the h pivots of P keeps a norm above 1e-5 (so
 //    p = 0, no preload forces, decided well above the Gram matrix's round-off); otherwise (rank
@@ -133,6 +139,10 @@ class ForceDistribution {
   DistributionStatus ParticularSolution(const VectorRef& FB, const VectorRef& fbar_hat,
                                         Eigen::Ref<Eigen::VectorXd> fbar_p);
   // fbar = fbar_p + E y (eq. 2.48); y has active_dimension() entries.
+  // y = E^T Kbar^-1 f: the coefficients of the Kbar^-1-orthogonal projection of f (m) onto range(E)
+  // (for f = E y', y = y'). Carries an internal force over to the basis of a later Update. No
+  // allocation; zeros when not ready.
+  void InternalCoordinates(const VectorRef& f, Eigen::Ref<Eigen::VectorXd> y) const;
   DistributionStatus Compose(const VectorRef& fbar_p, const VectorRef& y,
                              Eigen::Ref<Eigen::VectorXd> fbar) const;
 
@@ -162,9 +172,9 @@ class ForceDistribution {
   Index preload_dimension() const { return p_; }  // p
   // True when the last successful Update took the normal-equations fast path.
   bool used_normal_equations() const { return normal_path_; }
-  // E (m x e), orthonormal, Gbar E = 0 (eq. 2.40).
+  // E (m x e), Gbar E = 0 (eq. 2.40), E^T Kbar^-1 E = I.
   ColumnBlock ActiveInternalBasis() const { return E_.leftCols(e_); }
-  // Ep (m x p), orthonormal, Gbar Ep = 0 and Gamma_T Ep = 0 (eq. 2.47).
+  // Ep (m x p), Gbar Ep = 0 and Gamma_T Ep = 0 (eq. 2.47), Ep^T Kbar^-1 Ep = I.
   ColumnBlock PreloadBasis() const { return Ep_.leftCols(p_); }
 
  private:
@@ -215,6 +225,7 @@ class ForceDistribution {
   Eigen::VectorXd work_m_;        // m
   Eigen::VectorXd work_m2_;       // m
   mutable Eigen::VectorXd work_m3_, work_nv2_, work_nv3_, unit_nv_;  // m, nv, nv, nv (ApplyWeightedRightInverse)
+  mutable Eigen::VectorXd work_coordinates_;  // m (InternalCoordinates)
   mutable double householder_scratch_ = 0.0;
   Eigen::LLT<Eigen::MatrixXd> llt_K_, llt_Kt_;
   OrthonormalBasis b_basis_;  // on B_ (m x nv): rank(Gbar), Householder reflectors of Q
@@ -240,7 +251,8 @@ class ForceDistribution {
   Eigen::VectorXi chosen_;        // q, P's columns in pivot order (the first h chosen)
   Eigen::MatrixXd Zt_;            // h x nv, permuted: Z^T of the chosen columns
   Eigen::MatrixXd Pt_;            // h x m, (X - B Z)^T of the chosen columns
-  Eigen::MatrixXd P_;             // m x h, X - B Z of the chosen columns
+  Eigen::MatrixXd P_;             // m x h, X - B Z of the chosen columns (relative to their motors), then Q
+  Eigen::MatrixXd gram_r_;        // h x h, R of the chosen columns: R^T R = their Gram matrix
   Eigen::MatrixXd Btp_;           // nv x m, B^T permuted (valid on each row's two segments)
   // Row i of B, permuted, is zero outside its block segment [segment_begin_, segment_end_) and its
   // hub segment [hub_segment_begin_, hub_segment_end_) (a row touches one block at most).

@@ -223,6 +223,7 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   FB_.resize(nv_);
   fbar_p_.resize(s_ + r_);
   fbar_.resize(s_ + r_);
+  internal_.setZero(s_ + r_);
   advanced_.resize(contacts_.size());
   const std::vector<BlockDiagonalLU::Block> blocks = HandJacobianBlocks(m, contacts_, jacobian_, hand_dofs_);
   lu_h_ = blocks.empty() ? BlockDiagonalLU::Dense(s_) : BlockDiagonalLU(s_, blocks);
@@ -238,6 +239,7 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   X_WO.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
   trajectory_ = MakeObjectTrajectory(settings_, X_WO);
   y_.setZero();
+  internal_.setZero();
   report_ = ControlReport{};
   report_.message.reserve(kReportMessageCapacity);
   report_.reference.X_WO = X_WO;  // until the first update: the start pose, at rest
@@ -456,7 +458,14 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
   // The optimizer's certificate that no force set satisfies every bound (NaN: none).
   double max_min_margin = std::numeric_limits<double>::quiet_NaN();
   if (settings_.internal == InternalForceMode::kOptimize) {
-    if (!settings_.warm_start) y_.setZero();
+    // The warm start: the last update's internal forces E y in this update's basis (its
+    // Kbar^-1-orthogonal projection onto range(E)), so that a basis that turned between the
+    // updates still starts the optimizer where it stopped.
+    if (settings_.warm_start) {
+      distribution_.InternalCoordinates(internal_, y_);
+    } else {
+      y_.setZero();
+    }
     const BarrierResult& result = optimizer_.Solve(problem_, y_);
     y_ = result.y;
     report_.iterations = result.iterations;
@@ -472,6 +481,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
     report_.worst = margin.worst;
   }
   distribution_.Compose(fbar_p_, y_, fbar_);  // eq. 2.48
+  internal_ = fbar_ - fbar_p_;
   if (!fbar_.allFinite()) {
     Fail(ControlIssue::kNonFinite, "non-finite force request; motors left unchanged", command);
     return;

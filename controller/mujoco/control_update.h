@@ -27,8 +27,9 @@
 // block-arrow Cholesky eliminates them into it.
 //
 // The update keeps state between calls: the reference trajectory (started by Reset) and the
-// optimizer's warm start. It owns a scratch mjData for MuJoCo's kinematics and Jacobians; nothing
-// else of MuJoCo's is touched, so it may run on any one thread at a time.
+// optimizer's warm start (the last internal forces E y, projected onto each update's E). It owns
+// a scratch mjData for MuJoCo's kinematics and Jacobians; nothing else of MuJoCo's is touched, so
+// it may run on any one thread at a time.
 #pragma once
 
 #include <memory>
@@ -155,6 +156,7 @@ class ControlUpdate {
 
   Eigen::MatrixXd Jc_, A_h_, A_o_, G_, K_, Kt_, Gamma_;
   Eigen::VectorXd v_c_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_, qvel_ref_h_, FB_, fbar_p_, fbar_, y_;
+  Eigen::VectorXd internal_;  // E y of the last update (s + r): the next update's warm start
   BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
   ControlReport report_;
 };

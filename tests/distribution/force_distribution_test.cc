@@ -48,6 +48,16 @@ MatrixXd SvdNull(const MatrixXd& A, double tol = 1e-9) {
   return svd.matrixV().rightCols(A.cols() - SvdRank(A, tol));
 }
 MatrixXd Projector(const MatrixXd& orthonormal) { return orthonormal * orthonormal.transpose(); }
+// The Euclidean orthogonal projector onto range(A) (A of full column rank; E and Ep are
+// orthonormal in the Kbar^-1 metric, not the Euclidean one).
+MatrixXd RangeProjector(const MatrixXd& A) {
+  const Eigen::HouseholderQR<MatrixXd> qr(A);
+  return Projector(qr.householderQ() * MatrixXd::Identity(A.rows(), A.cols()));
+}
+// B^T Kbar^-1 A (the metric the internal-force bases are orthonormal in).
+MatrixXd KbarInner(const MatrixXd& Kbar, const MatrixXd& B, const MatrixXd& A) {
+  return B.transpose() * Kbar.llt().solve(A);
+}
 
 // Row-scaled copy (unit rows) for rank tests independent of coordinate units.
 MatrixXd UnitRows(MatrixXd A) {
@@ -125,7 +135,7 @@ void CheckAgainstNetwork(const SpringNetwork& net, std::mt19937& rng, const std:
   const auto Ep = fd.PreloadBasis();
   const int e = static_cast<int>(E.cols()), p = static_cast<int>(Ep.cols());
   EXPECT_LT((Gbar * E).norm(), 1e-10 * Gbar.norm());
-  EXPECT_LT((E.transpose() * E - MatrixXd::Identity(e, e)).norm(), 1e-12);
+  EXPECT_LT((KbarInner(fd.Kbar(), E, E) - MatrixXd::Identity(e, e)).norm(), 1e-12);
   EXPECT_EQ(SvdRank(E), e);
   MatrixXd stacked(nv + q, m);
   stacked << UnitRows(Gbar), GammaT(net.Gamma, net.s());
@@ -153,7 +163,7 @@ void CheckAgainstNetwork(const SpringNetwork& net, std::mt19937& rng, const std:
     const double scale = (fd.Kbar() * GammaT(net.Gamma, net.s()).transpose() * dq).norm();
     responses.col(i) = f / scale;
     EXPECT_LT((Gbar * f).norm(), 1e-8 * Gbar.norm() * scale);
-    EXPECT_LT((f - E * (E.transpose() * f)).norm(), 1e-7 * scale);
+    EXPECT_LT((f - E * KbarInner(fd.Kbar(), E, f)).norm(), 1e-7 * scale);
     VectorXd motion(nv + q);
     motion << dtheta, dq;
     EXPECT_LT((fd.Kbar() * fd.MotionMatrix() * motion - f).norm(), 1e-7 * scale)
@@ -164,7 +174,7 @@ void CheckAgainstNetwork(const SpringNetwork& net, std::mt19937& rng, const std:
   if (e > 0 && rank_responses == e) {
     Eigen::JacobiSVD<MatrixXd> svd(responses, Eigen::ComputeFullU);
     const MatrixXd range = svd.matrixU().leftCols(e);
-    EXPECT_LT((Projector(range) - Projector(E)).norm(), 1e-6);
+    EXPECT_LT((Projector(range) - RangeProjector(E)).norm(), 1e-6);
   }
   // Conversely every E y is reached: E y = Kbar Mx N z for some z (least squares, zero residual),
   // and N is the null space of Gbar Kbar Mx (bodies stay in equilibrium).
@@ -182,7 +192,7 @@ void CheckAgainstNetwork(const SpringNetwork& net, std::mt19937& rng, const std:
   if (p > 0) {
     EXPECT_LT((Gbar * Ep).norm(), 1e-10 * Gbar.norm());
     EXPECT_LT((GammaT(net.Gamma, net.s()) * Ep).norm(), 1e-12);
-    EXPECT_LT((Ep.transpose() * Ep - MatrixXd::Identity(p, p)).norm(), 1e-12);
+    EXPECT_LT((KbarInner(fd.Kbar(), Ep, Ep) - MatrixXd::Identity(p, p)).norm(), 1e-12);
     if (e > 0) {
       const MatrixXd cross = E.transpose() * fd.Kbar().llt().solve(MatrixXd(Ep));
       EXPECT_LT(cross.norm(), 1e-9 * fd.Kbar().inverse().norm());
@@ -290,7 +300,7 @@ TEST(ForceDistributionTest, RandomMatricesInvariants) {
     const auto Ep = fd.PreloadBasis();
     const int e = static_cast<int>(E.cols());
     EXPECT_LT((Gbar * E).norm(), 1e-10 * Gbar.norm());
-    EXPECT_LT((E.transpose() * E - MatrixXd::Identity(e, e)).norm(), 1e-12);
+    EXPECT_LT((KbarInner(Kbar, E, E) - MatrixXd::Identity(e, e)).norm(), 1e-12);
     EXPECT_EQ(e + Ep.cols(), m - nv);
     EXPECT_EQ(e, std::min(q, m - nv));  // generic
     // Full rank and well conditioned: the fast path exactly when no preload subspace is left.
@@ -303,7 +313,7 @@ TEST(ForceDistributionTest, RandomMatricesInvariants) {
     if (e > 0) {
       const MatrixXd E_svd = SvdRange(KMx * N_svd);
       EXPECT_EQ(E_svd.cols(), e);
-      EXPECT_LT((Projector(E_svd) - Projector(E)).norm(), 1e-8);
+      EXPECT_LT((Projector(E_svd) - RangeProjector(E)).norm(), 1e-8);
     }
     // Mx as settled: [[-G^T, 0], [-T^T, -Gamma^T]].
     MatrixXd Mx = MatrixXd::Zero(m, nv + q);
@@ -355,7 +365,7 @@ TEST(ForceDistributionTest, NormalEquationsAndQRAgree) {
               1e-9 * qr.WeightedRightInverse().norm());
     EXPECT_LT((automatic.NullSpace() - qr.NullSpace()).norm(), 1e-9 * qr.NullSpace().norm());
     if (qr.active_dimension() > 0) {
-      EXPECT_LT((Projector(MatrixXd(automatic.ActiveInternalBasis())) - Projector(MatrixXd(qr.ActiveInternalBasis()))).norm(),
+      EXPECT_LT((RangeProjector(automatic.ActiveInternalBasis()) - RangeProjector(qr.ActiveInternalBasis())).norm(),
                 1e-8);
     }
   }
@@ -438,7 +448,7 @@ TEST(ForceDistributionTest, BlockArrowEliminationMatchesTheDenseOne) {
     EXPECT_LT((arrow.Gbar() * fa - FB).norm(), 1e-10 * (FB.norm() + arrow.Gbar().norm() * fa.norm()));
     const MatrixXd Ea = arrow.ActiveInternalBasis(), Ed = dense.ActiveInternalBasis();
     EXPECT_LT((Ea - Ed).norm(), 1e-9);
-    EXPECT_LT((Projector(Ea) - Projector(SvdNull(arrow.Gbar()))).norm(), 1e-8);
+    EXPECT_LT((RangeProjector(Ea) - Projector(SvdNull(arrow.Gbar()))).norm(), 1e-8);
     EXPECT_LT((arrow.NullSpace() - dense.NullSpace()).norm(), 1e-9 * dense.NullSpace().norm());
     EXPECT_LT((arrow.WeightedRightInverse() - dense.WeightedRightInverse()).norm(),
               1e-9 * dense.WeightedRightInverse().norm());
@@ -505,9 +515,11 @@ TEST(ForceDistributionTest, AnUpdateAfterThePatternChangedMatchesAFreshOne) {
 // The fast path's E column by column from an independent recipe: the internal-force projector
 // from a Householder QR of B = L Gbar^T (Pi = I - Q1 Q1^T), the motor responses P = Pi X (X =
 // [0; Lt^T Gamma^T], each column relative to |X_j|), their order from Eigen's column-pivoted QR of
-// P, and Gram-Schmidt of L P in that order as a thin QR with a positive diagonal. (The library
-// orders P's columns by a pivoted Cholesky of P^T P and eliminates blocks into the hub.)
-TEST(ForceDistributionTest, FastPathBasisIsGramSchmidtOfTheMotorResponsesInPivotedQROrder) {
+// P, and E = L Q with Q the thin QR of P in that order (positive diagonal): Gram-Schmidt of L P in
+// the Kbar^-1 metric. (The library orders P's columns by a pivoted Cholesky of P^T P, takes R from
+// it and eliminates blocks into the hub.) Then the properties any basis must have: Gbar E = 0,
+// E^T Kbar^-1 E = I, and the span of L P's columns (the motor responses, eq. 2.40).
+TEST(ForceDistributionTest, FastPathBasisIsKbarGramSchmidtOfTheMotorResponsesInPivotedQROrder) {
   std::mt19937 rng(41);
   struct Case {
     int fingers, bones, tendons;
@@ -539,13 +551,17 @@ TEST(ForceDistributionTest, FastPathBasisIsGramSchmidtOfTheMotorResponsesInPivot
     for (int j = 0; j < q; ++j) P.col(j) /= X.col(j).norm();
     const Eigen::ColPivHouseholderQR<MatrixXd> qr_p(P);
     MatrixXd F(m, h);
-    for (int k = 0; k < h; ++k) F.col(k) = L.asDiagonal() * P.col(qr_p.colsPermutation().indices()(k));
+    for (int k = 0; k < h; ++k) F.col(k) = P.col(qr_p.colsPermutation().indices()(k));
     const Eigen::HouseholderQR<MatrixXd> qr_f(F);
-    MatrixXd E_expected = qr_f.householderQ() * MatrixXd::Identity(m, h);
+    MatrixXd Q = qr_f.householderQ() * MatrixXd::Identity(m, h);
     for (int k = 0; k < h; ++k) {
-      if (qr_f.matrixQR()(k, k) < 0.0) E_expected.col(k) *= -1.0;
+      if (qr_f.matrixQR()(k, k) < 0.0) Q.col(k) *= -1.0;
     }
-    EXPECT_LT((MatrixXd(fd.ActiveInternalBasis()) - E_expected).norm(), 1e-8);
+    const MatrixXd E = fd.ActiveInternalBasis();
+    EXPECT_LT((E - L.asDiagonal() * Q).norm(), 1e-8 * L.maxCoeff());
+    EXPECT_LT((Gbar * E).norm(), 1e-10 * Gbar.norm() * L.maxCoeff());
+    EXPECT_LT((KbarInner(fd.Kbar(), E, E) - MatrixXd::Identity(h, h)).norm(), 1e-12);
+    EXPECT_LT((RangeProjector(E) - RangeProjector(L.asDiagonal() * F)).norm(), 1e-9);
     ++checked;
   }
   EXPECT_EQ(checked, 3);
