@@ -154,6 +154,7 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   block_ends_.assign(nv, 0);
   row_nz_.setZero(nv, m);
   row_nnz_.setZero(m);
+  zero_mask_.setZero(nv, m);
   Yp_.setZero(nv, q);
   Zp_.setZero(nv, q);
   gram_.setZero(q, q);
@@ -470,17 +471,15 @@ bool ForceDistribution::TryNormalEquations() {
   if (h > q_) return false;  // e <= q < h: a preload subspace is left, which the QR path forms
   // The nonzero columns of every row of B (a contact joins two bodies, a tendon the few it
   // crosses): row i's are row_nz_(0..row_nnz_(i)-1, i). The pattern is the same from one update to
-  // the next while the contacts and tendons are: a row whose count of nonzeros is the last
-  // pattern's and which is nonzero at each of the last pattern's columns has that pattern (the
-  // count excludes any other nonzero), and then the ordering and the segments are kept.
-  bool same_pattern = pattern_valid_;
+  // the next while the contacts and tendons are: B has the last pattern when it is nonzero at each
+  // of the pattern's entries and zero at every other (zero_mask_ is 1 there, 0 on the pattern: B is
+  // finite, so the masked sum of |B| is 0 exactly when those entries are), and then the ordering
+  // and the segments are kept.
+  bool same_pattern = pattern_valid_ && (Bt_.array() * zero_mask_.array()).abs().sum() == 0.0;
   for (Index i = 0; i < m && same_pattern; ++i) {
     const double* b = Bt_.col(i).data();
-    int nnz = 0;
-    for (Index j = 0; j < nv_; ++j) nnz += b[j] != 0.0;
     const int* nz = row_nz_.col(i).data();
-    same_pattern = nnz == row_nnz_(i);
-    for (int a = 0; a < nnz && same_pattern; ++a) same_pattern = b[nz[a]] != 0.0;
+    for (int a = 0; a < row_nnz_(i); ++a) same_pattern &= b[nz[a]] != 0.0;
   }
   if (!same_pattern) {
     pattern_valid_ = false;
@@ -493,6 +492,8 @@ bool ForceDistribution::TryNormalEquations() {
         nnz += b[j] != 0.0;
       }
       row_nnz_(i) = nnz;
+      zero_mask_.col(i).setOnes();
+      for (int k = 0; k < nnz; ++k) zero_mask_(nz[k], i) = 0.0;
     }
     OrderCoordinates();
     // Each row's block segment and hub segment in the permuted coordinates; the entries of Btp_
@@ -533,7 +534,16 @@ bool ForceDistribution::TryNormalEquations() {
   // S = B^T B = sum over rows of b_i b_i^T in the permuted order: the lower triangle of each row's
   // segments' outer products (block x block, hub x block, hub x hub), the arrow's parts only.
   const Index h0 = nv_ - static_cast<Index>(options_.hub_coordinates.size());
-  Sp_.setZero();  // one pass over the whole matrix beats zeroing the arrow's many short columns
+  {  // zero the arrow's lower triangle (the blocks, their hub rows, the hub), the only entries written or read
+    Index o = 0;
+    for (Index b = 0; b < block_count_; o = block_ends_[b], ++b) {
+      for (Index c = o; c < block_ends_[b]; ++c) {
+        Sp_.col(c).segment(c, block_ends_[b] - c).setZero();
+        Sp_.col(c).tail(nv_ - h0).setZero();
+      }
+    }
+    for (Index c = h0; c < nv_; ++c) Sp_.col(c).tail(nv_ - c).setZero();
+  }
   for (Index i = 0; i < m; ++i) {
     const double* b = Btp_.col(i).data();
     const int lo = segment_begin_(i), hi = segment_end_(i);
@@ -646,14 +656,15 @@ bool ForceDistribution::TryNormalEquations() {
       } else {
         for (Index k = 0; k < h; ++k) pt[k] = 0.0;
       }
-      auto subtract = [&](int p) {
-        const double v = b[p];
-        if (v == 0.0) return;
-        const double* z = Zt_.col(p).data();
-        for (Index k = 0; k < h; ++k) pt[k] -= v * z[k];
+      // Minus Zt b_i over each segment: one matrix-vector product per segment (the zeros inside a
+      // segment cost less than the per-entry axpys would).
+      Eigen::Map<Eigen::VectorXd> column(pt, h);
+      auto subtract = [&](int begin, int end) {
+        if (end <= begin) return;
+        column.noalias() -= Zt.middleCols(begin, end - begin) * Eigen::Map<const Eigen::VectorXd>(b + begin, end - begin);
       };
-      for (int p = segment_begin_(i); p < segment_end_(i); ++p) subtract(p);
-      for (int p = hub_segment_begin_(i); p < hub_segment_end_(i); ++p) subtract(p);
+      subtract(segment_begin_(i), segment_end_(i));
+      subtract(hub_segment_begin_(i), hub_segment_end_(i));
     }
     // E = L Q with Q an orthonormal basis of range(P_sel) in pivot order (the thin QR P~ = Q R of
     // the chosen columns relative to their motors, positive diagonal), so E^T Kbar^-1 E = I. R is

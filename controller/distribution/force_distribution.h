@@ -242,6 +242,7 @@ class ForceDistribution {
   Eigen::Index block_count_ = 0;
   Eigen::MatrixXi row_nz_;        // nv x m: column i lists row i's nonzero columns (row_nnz_(i))
   Eigen::VectorXi row_nnz_;       // m
+  Eigen::MatrixXd zero_mask_;     // nv x m: 1 where B^T's pattern is zero, 0 on its nonzeros
   bool pattern_valid_ = false;    // row_nz_, the ordering and the segments are B's last pattern's
   Eigen::MatrixXd Yp_;            // nv x q, permuted: B^T X, then L_S^-1 B^T X
   mutable Eigen::MatrixXd Zp_;    // nv x q, permuted: S^-1 B^T X (the chosen columns first; N on demand)

@@ -182,22 +182,18 @@ void BlockArrowCholesky::BackwardInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
 void BlockArrowCholesky::RightSolveInPlace(Eigen::Ref<Eigen::MatrixXd> Y) const {
   // Z L = Y column by column from the last: Z(:, j) = (Y(:, j) - sum_{i > j} Z(:, i) L(i, j)) / L(j, j),
   // the i > j of a block column being the block's own rows and the hub.
-  const Index rows = Y.rows(), h0 = hub_begin_;
+  const Index h0 = hub_begin_;
   auto column_step = [&](Index j, Index end) {  // rows i of L below j: j+1..end-1 and the hub
-    double* z = Y.col(j).data();
+    auto z = Y.col(j);
     const double* l = L_.col(j).data();
-    auto subtract = [&](Index i) {
-      const double a = l[i];
-      if (a == 0.0) return;
-      const double* zi = Y.col(i).data();
-      for (Index k = 0; k < rows; ++k) z[k] -= a * zi[k];
+    // Z(:, j) -= Z(:, i..) L(i.., j) over a contiguous run of rows i: one matrix-vector product.
+    auto subtract = [&](Index begin, Index stop) {
+      if (stop <= begin) return;
+      z.noalias() -= Y.middleCols(begin, stop - begin) * Eigen::Map<const Eigen::VectorXd>(l + begin, stop - begin);
     };
-    for (Index i = j + 1; i < end; ++i) subtract(i);
-    if (end <= h0) {
-      for (Index i = h0; i < n_; ++i) subtract(i);
-    }
-    const double inverse = 1.0 / l[j];
-    for (Index k = 0; k < rows; ++k) z[k] *= inverse;
+    subtract(j + 1, end);
+    if (end <= h0) subtract(h0, n_);
+    z *= 1.0 / l[j];
   };
   for (Index j = n_ - 1; j >= h0; --j) column_step(j, n_);
   Index o = 0;
