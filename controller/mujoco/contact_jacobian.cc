@@ -23,43 +23,53 @@ ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactMode
     for (int side = 0; side < 2; ++side) root_.push_back(m->body_rootid[contact->config.side[side].body]);
     rows_ += count;
     // The dofs that move either side: every dof of the bodies from each side up to the world (the
-    // only columns mj_jac can fill).
+    // columns mj_jac fills), each with the sides it moves.
     std::vector<int> dofs;
+    std::vector<int> moved(m->nv, 0);
     for (int side = 0; side < 2; ++side) {
       for (int b = contact->config.side[side].body; b > 0; b = m->body_parentid[b]) {
-        for (int k = 0; k < m->body_dofnum[b]; ++k) dofs.push_back(m->body_dofadr[b] + k);
+        for (int k = 0; k < m->body_dofnum[b]; ++k) {
+          dofs.push_back(m->body_dofadr[b] + k);
+          moved[m->body_dofadr[b] + k] |= 1 << side;
+        }
       }
     }
     std::sort(dofs.begin(), dofs.end());
     dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
     dof_begin_.push_back(static_cast<int>(dofs_.size()));
     dofs_.insert(dofs_.end(), dofs.begin(), dofs.end());
+    for (const int dof : dofs) moves_.push_back(static_cast<signed char>(moved[dof]));
   }
   dof_begin_.push_back(static_cast<int>(dofs_.size()));
-  jacp_f_.resize(3, nv_);
-  jacr_f_.resize(3, nv_);
-  jacp_o_.resize(3, nv_);
-  jacr_o_.resize(3, nv_);
 }
 
-void ContactJacobian::Compute(const mjModel* m, const mjData* d, const std::vector<ContactInput>& frames,
+void ContactJacobian::Compute(const mjModel* /*m*/, const mjData* d, const std::vector<ContactInput>& frames,
                               Eigen::Ref<Eigen::MatrixXd> Jc) {
   Jc.setZero();
   for (size_t j = 0; j < contacts_.size(); ++j) {
-    const ContactModel& contact = *contacts_[j];
     const Vec3& p = frames[j].X_W_C.translation();
-    const mjtNum point[3] = {p(0), p(1), p(2)};
     const auto R_W_C = frames[j].X_W_C.linear();  // columns: C_f's axes
-    mj_jac(m, d, jacp_f_.data(), jacr_f_.data(), point, contact.config.side[0].body);
-    mj_jac(m, d, jacp_o_.data(), jacr_o_.data(), point, contact.config.side[1].body);
+    // What mj_jac forms per side, for the dofs of the side's chain only: the com-based dof axis
+    // cdof = [w; v] gives the point velocity v + w x (p - c) (c: the subtree centre of mass of the
+    // side's root) and the angular velocity w.
+    Vec3 offset[2];
+    for (int side = 0; side < 2; ++side) {
+      const mjtNum* c = d->subtree_com + 3 * root_[2 * j + side];
+      offset[side] = p - Vec3(c[0], c[1], c[2]);
+    }
     // Row i: the contact-frame axis of component k against O's point (or angular) velocity
     // minus F's, over the dofs that move either side (the other columns stay zero).
     for (int a = dof_begin_[j]; a < dof_begin_[j + 1]; ++a) {
       const int dof = dofs_[a];
-      const Vec3 v(jacp_o_(0, dof) - jacp_f_(0, dof), jacp_o_(1, dof) - jacp_f_(1, dof),
-                   jacp_o_(2, dof) - jacp_f_(2, dof));
-      const Vec3 w(jacr_o_(0, dof) - jacr_f_(0, dof), jacr_o_(1, dof) - jacr_f_(1, dof),
-                   jacr_o_(2, dof) - jacr_f_(2, dof));
+      const mjtNum* cdof = d->cdof + 6 * dof;
+      const Vec3 w_dof(cdof[0], cdof[1], cdof[2]), v_dof(cdof[3], cdof[4], cdof[5]);
+      Vec3 v = Vec3::Zero(), w = Vec3::Zero();
+      for (int side = 0; side < 2; ++side) {
+        if (!(moves_[a] & (1 << side))) continue;
+        const double sign = side == 1 ? 1.0 : -1.0;
+        v += sign * (v_dof + w_dof.cross(offset[side]));
+        w += sign * w_dof;
+      }
       for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
         const int k = component_[i];
         Jc(i, dof) = k < 3 ? R_W_C.col(k).dot(v) : R_W_C.col(k - 3).dot(w);

@@ -34,7 +34,9 @@ class ContactJacobian {
   int component(int i) const { return component_[i]; }
 
   // J_c with contact j's frame X_W_C[j].X_W_C (origin: the application point), on d's kinematics:
-  // mj_kinematics and mj_comPos must have run for d's qpos (MuJoCo's mj_jac reads them).
+  // what mj_jac forms for the two sides, from the com-based dof axes cdof and the subtree centres
+  // of mass subtree_com (mj_kinematics and mj_comPos must have run for d's qpos), over each
+  // contact's own dofs only.
   void Compute(const mjModel* m, const mjData* d, const std::vector<ContactInput>& frames,
                Eigen::Ref<Eigen::MatrixXd> Jc);
   // v_c = J_c q' (s entries) without forming J_c: the velocities of each contact's two bodies at
@@ -49,8 +51,7 @@ class ContactJacobian {
   std::vector<int> root_;  // per contact and side (2 j + side): the root body of the side's body
   std::vector<int> offset_, count_, component_;
   std::vector<int> dofs_, dof_begin_;  // contact j's dofs: dofs_[dof_begin_[j] .. dof_begin_[j + 1])
-  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jacp_f_, jacr_f_, jacp_o_,
-      jacr_o_;  // 3 x nv each, MuJoCo's row-major layout
+  std::vector<signed char> moves_;     // per entry of dofs_: bit s set when the dof moves side s
 };
 
 }  // namespace biomorph
