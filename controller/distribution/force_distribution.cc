@@ -34,6 +34,11 @@ bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   return sum == 0.0;
 }
 
+// y[0..n) += a x[0..n) (x and y do not overlap: the loop vectorises without alias checks).
+inline void Axpy(double a, const double* __restrict x, double* __restrict y, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; ++i) y[i] += a * x[i];
+}
+
 // The smallest pivot of the fast path's factorisations, relative (see force_distribution.h).
 constexpr double kNormalPivotRatio = 1e-5;
 
@@ -552,14 +557,13 @@ bool ForceDistribution::TryNormalEquations() {
       const double v = b[c];
       if (v == 0.0) continue;
       double* column = Sp_.col(c).data();
-      for (int r = c; r < hi; ++r) column[r] += v * b[r];
-      for (int r = hub_lo; r < hub_hi; ++r) column[r] += v * b[r];
+      Axpy(v, b + c, column + c, hi - c);
+      Axpy(v, b + hub_lo, column + hub_lo, hub_hi - hub_lo);
     }
     for (int c = hub_lo; c < hub_hi; ++c) {
       const double v = b[c];
       if (v == 0.0) continue;
-      double* column = Sp_.col(c).data();
-      for (int r = c; r < hub_hi; ++r) column[r] += v * b[r];
+      Axpy(v, b + c, Sp_.col(c).data() + c, hub_hi - c);
     }
   }
   arrow_.SetStructure(block_ends_.data(), block_count_);

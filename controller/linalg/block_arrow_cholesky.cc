@@ -10,6 +10,11 @@
 namespace biomorph {
 namespace {
 
+// y[0..n) -= a x[0..n) (x and y do not overlap: the loop vectorises without alias checks).
+inline void SubtractScaled(double a, const double* __restrict x, double* __restrict y, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; ++i) y[i] -= a * x[i];
+}
+
 // In-place dense Cholesky of the diagonal block L(o..e-1, o..e-1) (lower triangle holds the matrix
 // on entry, the factor on return; left-looking, column by column, each update an axpy down a
 // contiguous column). False at a non-positive pivot.
@@ -21,8 +26,7 @@ bool FactorDiagonalBlock(Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index e, dou
     for (Eigen::Index k = o; k < j; ++k) {
       const double a = L(j, k);
       if (a == 0.0) continue;
-      const double* source = &L(j, k);
-      for (Eigen::Index i = 0; i < length; ++i) column[i] -= a * source[i];
+      SubtractScaled(a, &L(j, k), column, length);
     }
     const double d = column[0];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
@@ -114,8 +118,7 @@ bool BlockArrowCholesky::Compute(const Eigen::Ref<const Eigen::MatrixXd>& S) {
       for (Index k = o; k < j; ++k) {
         const double a = L_(j, k);
         if (a == 0.0) continue;
-        const double* mk = &L_(h0, k);
-        for (Index i = 0; i < nh; ++i) m[i] -= a * mk[i];
+        SubtractScaled(a, &L_(h0, k), m, nh);
       }
       const double inverse = 1.0 / L_(j, j);
       for (Index i = 0; i < nh; ++i) m[i] *= inverse;
@@ -126,7 +129,7 @@ bool BlockArrowCholesky::Compute(const Eigen::Ref<const Eigen::MatrixXd>& S) {
         const double* mk = &L_(h0, k);
         const double a = mk[c];
         if (a == 0.0) continue;
-        for (Index i = c; i < nh; ++i) hub[i - c] -= a * mk[i];
+        SubtractScaled(a, mk + c, hub, nh - c);
       }
     }
     (void)nb;
@@ -150,8 +153,7 @@ void BlockArrowCholesky::ForwardInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
       for (Index j = first; j < nb; ++j) {
         const double v = xb[j];
         if (v == 0.0) continue;
-        const double* mj = &L_(h0, o + j);
-        for (Index i = 0; i < nh; ++i) xh[i] -= v * mj[i];
+        SubtractScaled(v, &L_(h0, o + j), xh, nh);
       }
     }
     if (nh > 0) LowerSolve(L_, h0, nh, x + h0);
