@@ -9,6 +9,8 @@
 #include <utility>
 #include <string>
 
+#include "controller/linalg/axpy.h"
+
 namespace biomorph {
 namespace {
 
@@ -32,11 +34,6 @@ bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& A) {
   double sum = 0.0;
   for (Eigen::Index j = 0; j < A.cols(); ++j) sum += (A.col(j).array() * 0.0).sum();
   return sum == 0.0;
-}
-
-// y[0..n) += a x[0..n) (x and y do not overlap: the loop vectorises without alias checks).
-inline void Axpy(double a, const double* __restrict x, double* __restrict y, Eigen::Index n) {
-  for (Eigen::Index i = 0; i < n; ++i) y[i] += a * x[i];
 }
 
 // The smallest pivot of the fast path's factorisations, relative (see force_distribution.h).
@@ -163,7 +160,7 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   Yp_.setZero(nv, q);
   Zp_.setZero(nv, q);
   gram_.setZero(q, q);
-  gram_factor_.setZero(q, h);
+  gram_factor_.setZero(h, q);
   gram_diagonal_.setZero(q);
   chosen_.setZero(q);
   P_.setZero(m, h);
@@ -557,13 +554,13 @@ bool ForceDistribution::TryNormalEquations() {
       const double v = b[c];
       if (v == 0.0) continue;
       double* column = Sp_.col(c).data();
-      Axpy(v, b + c, column + c, hi - c);
-      Axpy(v, b + hub_lo, column + hub_lo, hub_hi - hub_lo);
+      AddScaled(v, b + c, column + c, hi - c);
+      AddScaled(v, b + hub_lo, column + hub_lo, hub_hi - hub_lo);
     }
     for (int c = hub_lo; c < hub_hi; ++c) {
       const double v = b[c];
       if (v == 0.0) continue;
-      Axpy(v, b + c, Sp_.col(c).data() + c, hub_hi - c);
+      AddScaled(v, b + c, Sp_.col(c).data() + c, hub_hi - c);
     }
   }
   arrow_.SetStructure(block_ends_.data(), block_count_);
@@ -636,19 +633,18 @@ bool ForceDistribution::TryNormalEquations() {
       // |R_kk| against the unit scale of the normalised columns (the QR path's reference).
       if (!(largest > kNormalPivotRatio * kNormalPivotRatio)) return false;  // a preload force, or nearly
       const double pivot = std::sqrt(largest);
-      gram_factor_(c, k) = pivot;
+      gram_factor_(k, c) = pivot;
       for (Index j = k + 1; j < q_; ++j) {
         const int o = chosen_(j);
         double v = gram_(o, c);
-        for (Index l = 0; l < k; ++l) v -= gram_factor_(o, l) * gram_factor_(c, l);
+        if (k > 0) v -= gram_factor_.col(o).head(k).dot(gram_factor_.col(c).head(k));
         v /= pivot;
-        gram_factor_(o, k) = v;
+        gram_factor_(k, o) = v;
         gram_diagonal_(o) -= v * v;
       }
     }
     // Z of the h chosen columns (S^-1 Y = L_S^-T Yp), held transposed (Zt = Z^T: Zt <- Zt L_S^-1),
-    // then P of those: P^T(:, i) = X^T(:, i) - Zt b_i over row i's two segments (axpys across the
-    // chosen columns).
+    // then P of those: P^T(:, i) = X^T(:, i) - Zt b_i over row i's two segments.
     auto Zt = Zt_.topRows(h);
     for (Index k = 0; k < h; ++k) Zt.row(k) = Yp_.col(chosen_(k)).transpose();
     arrow_.RightSolveInPlace(Zt);
@@ -660,8 +656,8 @@ bool ForceDistribution::TryNormalEquations() {
       } else {
         for (Index k = 0; k < h; ++k) pt[k] = 0.0;
       }
-      // Minus Zt b_i over each segment: one matrix-vector product per segment (the zeros inside a
-      // segment cost less than the per-entry axpys would).
+      // Zt b_i by one matrix-vector product per segment (the zeros inside a segment cost less than
+      // per-entry axpys would).
       Eigen::Map<Eigen::VectorXd> column(pt, h);
       auto subtract = [&](int begin, int end) {
         if (end <= begin) return;
@@ -672,7 +668,7 @@ bool ForceDistribution::TryNormalEquations() {
     }
     // E = L Q with Q an orthonormal basis of range(P_sel) in pivot order (the thin QR P~ = Q R of
     // the chosen columns relative to their motors, positive diagonal), so E^T Kbar^-1 E = I. R is
-    // the pivoted Cholesky factor above (R^T R = P~^T P~, R(l, k) = gram_factor_(chosen_(k), l)),
+    // the pivoted Cholesky factor above (R^T R = P~^T P~, R(l, k) = gram_factor_(l, chosen_(k))),
     // and Q = P~ R^-1 (Cholesky QR) when every pivot is well above the Gram matrix's round-off
     // (the loss of orthogonality is about eps / pivot^2); otherwise Gram-Schmidt forms Q.
     auto P = P_.leftCols(h);
@@ -681,7 +677,7 @@ bool ForceDistribution::TryNormalEquations() {
     auto R = gram_r_.topLeftCorner(h, h);
     for (Index k = 0; k < h; ++k) {
       P.col(k) *= motor_scale_(chosen_(k));
-      for (Index l = 0; l <= k; ++l) R(l, k) = gram_factor_(chosen_(k), l);
+      R.col(k).head(k + 1) = gram_factor_.col(chosen_(k)).head(k + 1);
       smallest_pivot = std::min(smallest_pivot, R(k, k));
     }
     if (smallest_pivot > kCholeskyQRPivot) {

@@ -247,7 +247,7 @@ class ForceDistribution {
   Eigen::MatrixXd Yp_;            // nv x q, permuted: B^T X, then L_S^-1 B^T X
   mutable Eigen::MatrixXd Zp_;    // nv x q, permuted: S^-1 B^T X (the chosen columns first; N on demand)
   Eigen::MatrixXd gram_;          // q x q, P^T P (columns of P relative to their motors)
-  Eigen::MatrixXd gram_factor_;   // q x h, pivoted Cholesky columns of gram_ (rows: P's columns)
+  Eigen::MatrixXd gram_factor_;   // h x q, pivoted Cholesky rows of gram_ (columns: P's columns)
   Eigen::VectorXd gram_diagonal_; // q, the remaining diagonal
   Eigen::VectorXi chosen_;        // q, P's columns in pivot order (the first h chosen)
   Eigen::MatrixXd Zt_;            // h x nv, permuted: Z^T of the chosen columns

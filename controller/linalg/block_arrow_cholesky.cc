@@ -7,13 +7,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "controller/linalg/axpy.h"
+
 namespace biomorph {
 namespace {
-
-// y[0..n) -= a x[0..n) (x and y do not overlap: the loop vectorises without alias checks).
-inline void SubtractScaled(double a, const double* __restrict x, double* __restrict y, Eigen::Index n) {
-  for (Eigen::Index i = 0; i < n; ++i) y[i] -= a * x[i];
-}
 
 // In-place dense Cholesky of the diagonal block L(o..e-1, o..e-1) (lower triangle holds the matrix
 // on entry, the factor on return; left-looking, column by column, each update an axpy down a

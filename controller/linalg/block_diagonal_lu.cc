@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "controller/linalg/axpy.h"
+
 namespace biomorph {
 
 BlockDiagonalLU::BlockDiagonalLU(Index n, const std::vector<Block>& blocks) : n_(n) {
@@ -94,7 +96,7 @@ void BlockDiagonalLU::Compute(const Eigen::Ref<const Eigen::MatrixXd>& A) {
         double* column = &f.A(k, j);
         const double a = column[0];
         if (a == 0.0) continue;
-        for (Index i = 1; i <= below; ++i) column[i] -= a * lk[i];
+        SubtractScaled(a, lk + 1, column + 1, below);
       }
     }
     smallest = first ? block_smallest : std::min(smallest, block_smallest);
