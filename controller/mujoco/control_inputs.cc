@@ -7,7 +7,7 @@ namespace biomorph {
 void ControlInputs::Resize(const mjModel* m, const Plant& plant) {
   qpos.resize(m->nq);
   qvel.resize(m->nv);
-  M.resize(m->nv, m->nv);
+  M.resize(m->nC);
   bias.resize(m->nv);
   tendon_length.resize(plant.num_tendons());
   tendon_velocity.resize(plant.num_tendons());
@@ -21,7 +21,7 @@ void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plan
   time = d->time;
   qpos = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
   qvel = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
-  mj_fullM(m, d, M.data());  // symmetric: MuJoCo's row-major layout reads the same
+  M = Eigen::Map<const Eigen::VectorXd>(d->M, m->nC);
   bias = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, m->nv);
   cdof = Eigen::Map<const Eigen::VectorXd>(d->cdof, 6 * m->nv);
   subtree_com = Eigen::Map<const Eigen::VectorXd>(d->subtree_com, 3 * m->nbody);

@@ -25,7 +25,7 @@ struct ControlInputs {
   double time = 0.0;        // s
   Eigen::VectorXd qpos;     // nq
   Eigen::VectorXd qvel;     // nv
-  Eigen::MatrixXd M;        // nv x nv mass matrix (mj_fullM)
+  Eigen::VectorXd M;        // nC: the mass matrix in MuJoCo's sparse layout (d->M; mj_mulM multiplies by it)
   Eigen::VectorXd bias;     // nv: Coriolis, centrifugal and gravity forces (qfrc_bias)
   Eigen::VectorXd tendon_length;    // r: the plant's tendons in plant order (m)
   Eigen::VectorXd tendon_velocity;  // r (m/s)

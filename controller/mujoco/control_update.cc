@@ -412,7 +412,10 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
     Fail(ControlIssue::kSingularHand, text, command);
     return;
   }
-  FB_.noalias() = in.M * qacc_;  // eq. 3.17
+  // Eq. 3.17: FB = M q'' + bias, M q'' by MuJoCo's sparse product on the scratch data (the
+  // inputs' M in its sparse layout: no nv x nv matrix is formed).
+  mju_copy(scratch_->M, in.M.data(), m_->nC);
+  mj_mulM(m_, scratch_.get(), FB_.data(), qacc_.data());
   FB_ += in.bias;
 
   // Gbar = [G T] with G = J_c^T and T = -ten_J^T (eq. 2.32).

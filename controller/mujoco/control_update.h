@@ -28,8 +28,8 @@
 //
 // The update keeps state between calls: the reference trajectory (started by Reset) and the
 // optimizer's warm start (the last internal forces E y, projected onto each update's E). It owns
-// a scratch mjData for MuJoCo's kinematics and Jacobians; nothing else of MuJoCo's is touched, so
-// it may run on any one thread at a time.
+// a scratch mjData for MuJoCo's kinematics, Jacobians and mass-matrix product; nothing else of
+// MuJoCo's is touched, so it may run on any one thread at a time.
 #pragma once
 
 #include <memory>
@@ -136,7 +136,7 @@ class ControlUpdate {
   void Fail(ControlIssue issue, const char* message, ControlCommand* command);
 
   const mjModel* m_;
-  DataPtr scratch_;  // kinematics for mj_jac; its plugin instances hold the constants below
+  DataPtr scratch_;  // kinematics, the dof axes, M for mj_mulM; its plugin instances hold the constants below
   Plant plant_;
   std::vector<const ContactModel*> contacts_;
   std::vector<const TendonModel*> tendons_;
