@@ -235,8 +235,9 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   const Index h = m - nv_;  // dimension of the internal forces when Gbar has full row rank
   const double tol = options_.rank_tolerance;
   DistributionStatus st;
-  if (!(st = CheckInput("G", G, nv_, s_)).ok()) return Fail(st);
-  if (!(st = CheckInput("T", T, nv_, r_)).ok()) return Fail(st);
+  // G's and T's sizes here, their entries on the pass that copies them into Gbar (below).
+  if (G.rows() != nv_ || G.cols() != s_) return Fail(SizeMismatch("G", G.rows(), G.cols(), nv_, s_));
+  if (T.rows() != nv_ || T.cols() != r_) return Fail(SizeMismatch("T", T.rows(), T.cols(), nv_, r_));
   // The stiffnesses and the motor map are usually the same every step: bit for bit the last
   // accepted ones (Kbar_, Gamma_, checked then) they are finite, and they are checked and factored
   // only when they differ.
@@ -274,20 +275,28 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     motors_factored_ = true;
   }
 
-  // B = L^T Gbar^T with unit columns (column i: the stiffness-weighted row i of Gbar, so the units
-  // of the generalized coordinates drop out), held as its transpose Bt = D Gbar L (the rows of B
-  // contiguous); its column-pivoted QR B = Q R P^T gives the rank. Diagonal stiffnesses (the usual
+  // B = L^T Gbar^T D with unit columns (column i: the stiffness-weighted row i of Gbar, so the
+  // units of the generalized coordinates drop out), held before the scaling as Bt = Gbar L (the
+  // rows of B contiguous; D is applied where B is read: the fast path's permuted copy, the QR
+  // path's B); its column-pivoted QR B = Q R P^T gives the rank. Diagonal stiffnesses (the usual
   // case: one spring per component) give a diagonal L, and the product is a column scaling
   // instead of an m x m x nv matrix product.
-  // Gbar = [G T] (eq. 2.32) and Bt, with the squared row norms of Bt accumulated on the way.
+  // Gbar = [G T] (eq. 2.32) and Bt in one pass, with the squared row norms of Bt on the way (a
+  // non-finite entry of G or T makes its row's norm non-finite: L is finite with a positive
+  // diagonal).
   work_nv_.setZero();
   if (stiffness_diagonal_) {
+    double* __restrict norms = work_nv_.data();
     for (Index i = 0; i < m; ++i) {
-      auto g = Gbar_.col(i);
-      g = i < s_ ? G.col(i) : T.col(i - s_);
-      auto b = Bt_.col(i);
-      b = Lbar_(i, i) * g;
-      work_nv_ += b.cwiseAbs2();
+      const double* __restrict source = i < s_ ? G.col(i).data() : T.col(i - s_).data();
+      double* __restrict g = Gbar_.col(i).data();
+      double* __restrict b = Bt_.col(i).data();
+      const double l = Lbar_(i, i);
+      for (Index k = 0; k < nv_; ++k) {
+        g[k] = source[k];
+        b[k] = l * source[k];
+        norms[k] += b[k] * b[k];
+      }
     }
   } else {
     Gbar_.leftCols(s_) = G;
@@ -295,17 +304,20 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     Bt_.noalias() = Gbar_ * Lbar_.triangularView<Eigen::Lower>();
     for (Index i = 0; i < m; ++i) work_nv_ += Bt_.col(i).cwiseAbs2();
   }
+  if (!work_nv_.allFinite()) {  // name the first non-finite entry (none: a norm overflowed)
+    if (!(st = FindNonFinite("G", G)).ok()) return Fail(st);
+    if (!(st = FindNonFinite("T", T)).ok()) return Fail(st);
+  }
   for (Index k = 0; k < nv_; ++k) {
     const double norm = std::sqrt(work_nv_(k));
     column_scale_(k) = norm > 0.0 ? 1.0 / norm : 0.0;
   }
-  for (Index i = 0; i < m; ++i) Bt_.col(i).array() *= column_scale_.array();
   normal_path_ = false;
   if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations()) {
     status_ = Ok();
     return status_;
   }
-  B_ = Bt_.transpose();
+  B_.noalias() = Bt_.transpose() * column_scale_.asDiagonal();
   b_basis_.Compute(B_, tol, /*form_q=*/false, /*reference=*/1.0);
   gbar_rank_ = b_basis_.rank();
   const auto& qr = b_basis_.qr();
@@ -526,12 +538,12 @@ bool ForceDistribution::TryNormalEquations() {
     }
     pattern_valid_ = true;
   }
-  // B's rows in the permuted coordinates, each as its block segment and its hub segment.
+  // B's rows (D applied) in the permuted coordinates, each as its block segment and its hub segment.
   for (Index i = 0; i < m; ++i) {
     const int* nz = row_nz_.col(i).data();
     double* column = Btp_.col(i).data();
     const double* b = Bt_.col(i).data();
-    for (int a = 0; a < row_nnz_(i); ++a) column[position_(nz[a])] = b[nz[a]];
+    for (int a = 0; a < row_nnz_(i); ++a) column[position_(nz[a])] = b[nz[a]] * column_scale_(nz[a]);
   }
   // S = B^T B = sum over rows of b_i b_i^T in the permuted order: the lower triangle of each row's
   // segments' outer products (block x block, hub x block, hub x hub), the arrow's parts only.

@@ -231,7 +231,7 @@ class ForceDistribution {
   OrthonormalBasis b_basis_;  // on B_ (m x nv): rank(Gbar), Householder reflectors of Q
   OrthonormalBasis w_basis_;  // on W_ (h x q): range(W) and its complement
   // Normal-equations path. "Permuted": rows in the block-arrow order (position_).
-  Eigen::MatrixXd Bt_;            // nv x m, B^T (the rows of B, contiguous)
+  Eigen::MatrixXd Bt_;            // nv x m, Gbar L: B^T before the column scaling D (the rows of B, contiguous)
   Eigen::MatrixXd Sp_;            // nv x nv, B^T B permuted (lower triangle of the arrow)
   BlockArrowCholesky arrow_;      // of Sp_
   std::vector<char> is_hub_;      // nv: options.hub_coordinates
