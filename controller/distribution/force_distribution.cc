@@ -489,12 +489,24 @@ bool ForceDistribution::TryNormalEquations() {
   // of the pattern's entries and zero at every other (zero_mask_ is 1 there, 0 on the pattern: B is
   // finite, so the masked sum of |B| is 0 exactly when those entries are), and then the ordering
   // and the segments are kept.
-  bool same_pattern = pattern_valid_ && (Bt_.array() * zero_mask_.array()).abs().sum() == 0.0;
-  for (Index i = 0; i < m && same_pattern; ++i) {
-    const double* b = Bt_.col(i).data();
-    const int* nz = row_nz_.col(i).data();
-    for (int a = 0; a < row_nnz_(i); ++a) same_pattern &= b[nz[a]] != 0.0;
-  }
+  // permute_rows: B's rows (D applied) in the permuted coordinates, each as its block segment and
+  // its hub segment, written over the pattern's entries; true when each of those is nonzero (so
+  // the check of the pattern's nonzeros costs no pass of its own).
+  auto permute_rows = [&]() {
+    bool nonzero = true;
+    for (Index i = 0; i < m; ++i) {
+      const int* nz = row_nz_.col(i).data();
+      double* column = Btp_.col(i).data();
+      const double* b = Bt_.col(i).data();
+      for (int a = 0; a < row_nnz_(i); ++a) {
+        const double v = b[nz[a]];
+        nonzero &= v != 0.0;
+        column[position_(nz[a])] = v * column_scale_(nz[a]);
+      }
+    }
+    return nonzero;
+  };
+  bool same_pattern = pattern_valid_ && (Bt_.array() * zero_mask_.array()).abs().sum() == 0.0 && permute_rows();
   if (!same_pattern) {
     pattern_valid_ = false;
     for (Index i = 0; i < m; ++i) {
@@ -537,13 +549,7 @@ bool ForceDistribution::TryNormalEquations() {
       for (int p = hub_lo; p < hub_hi; ++p) column[p] = 0.0;
     }
     pattern_valid_ = true;
-  }
-  // B's rows (D applied) in the permuted coordinates, each as its block segment and its hub segment.
-  for (Index i = 0; i < m; ++i) {
-    const int* nz = row_nz_.col(i).data();
-    double* column = Btp_.col(i).data();
-    const double* b = Bt_.col(i).data();
-    for (int a = 0; a < row_nnz_(i); ++a) column[position_(nz[a])] = b[nz[a]] * column_scale_(nz[a]);
+    permute_rows();
   }
   // S = B^T B = sum over rows of b_i b_i^T in the permuted order: the lower triangle of each row's
   // segments' outer products (block x block, hub x block, hub x hub), the arrow's parts only.
