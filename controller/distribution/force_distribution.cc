@@ -401,7 +401,7 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     e_ = w_basis_.rank();
     p_ = h - e_;
     // F = L Q2 [U1 U2] (m x h): Q [0; U] by the reflectors from the last one (Q = H_0 ... H_{nv-1}),
-    // then L; then orthonormalise its two column groups separately.
+    // then L.
     QZ_.topRows(nv_).setZero();
     QZ_.bottomRows(h) = w_basis_.Q();
     for (Index k = nv_ - 1; k >= 0; --k) {
