@@ -14,17 +14,15 @@ namespace {
 
 // In-place dense Cholesky of the diagonal block L(o..e-1, o..e-1) (lower triangle holds the matrix
 // on entry, the factor on return; left-looking, column by column, each update an axpy down a
-// contiguous column). False at a non-positive pivot.
+// contiguous column, two columns per pass). False at a non-positive pivot.
 bool FactorDiagonalBlock(Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index e, double* min_pivot,
                          double* max_pivot) {
   for (Eigen::Index j = o; j < e; ++j) {
     double* column = &L(j, j);
     const Eigen::Index length = e - j;
-    for (Eigen::Index k = o; k < j; ++k) {
-      const double a = L(j, k);
-      if (a == 0.0) continue;
-      SubtractScaled(a, &L(j, k), column, length);
-    }
+    Eigen::Index k = o;
+    for (; k + 1 < j; k += 2) SubtractScaled2(L(j, k), &L(j, k), L(j, k + 1), &L(j, k + 1), column, length);
+    if (k < j) SubtractScaled(L(j, k), &L(j, k), column, length);
     const double d = column[0];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double pivot = std::sqrt(d);
@@ -39,12 +37,17 @@ bool FactorDiagonalBlock(Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index e, dou
 
 // x <- L_b^-1 x and x <- L_b^-T x for the diagonal block at o of size n (x: n entries).
 void LowerSolve(const Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index n, double* __restrict x) {
-  for (Eigen::Index j = 0; j < n; ++j) {
-    if (x[j] == 0.0) continue;
-    const double* __restrict column = &L(o + j, o + j);
-    const double v = x[j] /= column[0];
-    for (Eigen::Index i = j + 1; i < n; ++i) x[i] -= v * column[i - j];
+  // Two columns of L per pass over x (half the loads and stores of x).
+  Eigen::Index j = 0;
+  for (; j + 1 < n; j += 2) {
+    const double* __restrict c0 = &L(o + j, o + j);
+    const double* __restrict c1 = &L(o + j + 1, o + j + 1);
+    const double v0 = x[j] /= c0[0];
+    const double v1 = x[j + 1] = (x[j + 1] - v0 * c0[1]) / c1[0];
+    if (v0 == 0.0 && v1 == 0.0) continue;
+    SubtractScaled2(v0, c0 + 2, v1, c1 + 1, x + j + 2, n - j - 2);
   }
+  if (j < n) x[j] /= L(o + j, o + j);
 }
 void LowerTransposeSolve(const Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index n, double* __restrict x) {
   for (Eigen::Index j = n - 1; j >= 0; --j) {

@@ -124,7 +124,7 @@
         <config key="type" value="rolling"/>
         <config key="stiffness" value="5000,0.02"/>
         <config key="damping" value="7.76,0.000108"/>
-        <config key="preload" value="-0.2616,-2.58748627e-13,1.66875753,-0.0576116969"/>
+        <config key="preload" value="-0.2616,-2.57124468e-13,1.66875753,-0.0576116969"/>
         <config key="friction" value="0.9"/>
         <config key="fmin" value="0.3"/>
         <config key="fmax" value="10"/>
@@ -206,7 +206,7 @@
         <config key="type" value="rolling"/>
         <config key="stiffness" value="5000,0.02"/>
         <config key="damping" value="7.76,0.000108"/>
-        <config key="preload" value="-0.2616,-1.69977473e-12,1.66875753,-0.0576116969"/>
+        <config key="preload" value="-0.2616,-1.50145667e-12,1.66875753,-0.0576116969"/>
         <config key="friction" value="0.9"/>
         <config key="fmin" value="0.3"/>
         <config key="fmax" value="10"/>
@@ -288,7 +288,7 @@
         <config key="type" value="rolling"/>
         <config key="stiffness" value="5000,0.02"/>
         <config key="damping" value="7.76,0.000108"/>
-        <config key="preload" value="-0.2616,2.94305838e-13,1.66875753,-0.0576116969"/>
+        <config key="preload" value="-0.2616,4.18854052e-13,1.66875753,-0.0576116969"/>
         <config key="friction" value="0.9"/>
         <config key="fmin" value="0.3"/>
         <config key="fmax" value="10"/>
