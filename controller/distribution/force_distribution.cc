@@ -9,6 +9,8 @@
 #include <utility>
 #include <string>
 
+#include "controller/linalg/axpy.h"
+
 namespace biomorph {
 namespace {
 
@@ -36,6 +38,10 @@ bool AllFinite(const Eigen::Ref<const Eigen::MatrixXd>& A) {
 
 // The smallest pivot of the fast path's factorisations, relative (see force_distribution.h).
 constexpr double kNormalPivotRatio = 1e-5;
+
+// The smallest pivot of the motor responses' Gram factor (columns of unit scale) for which the fast
+// path forms E by Cholesky QR: its loss of orthogonality, about eps / pivot^2, stays below ~1e-13.
+constexpr double kCholeskyQRPivot = 0.05;
 
 // The first non-finite entry (column-major order) of A, or an ok status.
 DistributionStatus FindNonFinite(const char* input, const Eigen::Ref<const Eigen::MatrixXd>& A) {
@@ -128,6 +134,7 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   work_m_.setZero(m);
   work_m2_.setZero(m);
   work_m3_.setZero(m);
+  work_coordinates_.setZero(m);
   work_nv2_.setZero(nv);
   work_nv3_.setZero(nv);
   unit_nv_.setZero(nv);
@@ -149,13 +156,15 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   block_ends_.assign(nv, 0);
   row_nz_.setZero(nv, m);
   row_nnz_.setZero(m);
+  zero_mask_.setZero(nv, m);
   Yp_.setZero(nv, q);
   Zp_.setZero(nv, q);
   gram_.setZero(q, q);
-  gram_factor_.setZero(q, h);
+  gram_factor_.setZero(h, q);
   gram_diagonal_.setZero(q);
   chosen_.setZero(q);
   P_.setZero(m, h);
+  gram_r_.setZero(h, h);
   Zt_.setZero(h, nv);
   Pt_.setZero(h, m);
   Btp_.setZero(nv, m);
@@ -226,8 +235,9 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   const Index h = m - nv_;  // dimension of the internal forces when Gbar has full row rank
   const double tol = options_.rank_tolerance;
   DistributionStatus st;
-  if (!(st = CheckInput("G", G, nv_, s_)).ok()) return Fail(st);
-  if (!(st = CheckInput("T", T, nv_, r_)).ok()) return Fail(st);
+  // G's and T's sizes here, their entries on the pass that copies them into Gbar (below).
+  if (G.rows() != nv_ || G.cols() != s_) return Fail(SizeMismatch("G", G.rows(), G.cols(), nv_, s_));
+  if (T.rows() != nv_ || T.cols() != r_) return Fail(SizeMismatch("T", T.rows(), T.cols(), nv_, r_));
   // The stiffnesses and the motor map are usually the same every step: bit for bit the last
   // accepted ones (Kbar_, Gamma_, checked then) they are finite, and they are checked and factored
   // only when they differ.
@@ -265,20 +275,28 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     motors_factored_ = true;
   }
 
-  // B = L^T Gbar^T with unit columns (column i: the stiffness-weighted row i of Gbar, so the units
-  // of the generalized coordinates drop out), held as its transpose Bt = D Gbar L (the rows of B
-  // contiguous); its column-pivoted QR B = Q R P^T gives the rank. Diagonal stiffnesses (the usual
+  // B = L^T Gbar^T D with unit columns (column i: the stiffness-weighted row i of Gbar, so the
+  // units of the generalized coordinates drop out), held before the scaling as Bt = Gbar L (the
+  // rows of B contiguous; D is applied where B is read: the fast path's permuted copy, the QR
+  // path's B); its column-pivoted QR B = Q R P^T gives the rank. Diagonal stiffnesses (the usual
   // case: one spring per component) give a diagonal L, and the product is a column scaling
   // instead of an m x m x nv matrix product.
-  // Gbar = [G T] (eq. 2.32) and Bt, with the squared row norms of Bt accumulated on the way.
+  // Gbar = [G T] (eq. 2.32) and Bt in one pass, with the squared row norms of Bt on the way (a
+  // non-finite entry of G or T makes its row's norm non-finite: L is finite with a positive
+  // diagonal).
   work_nv_.setZero();
   if (stiffness_diagonal_) {
+    double* __restrict norms = work_nv_.data();
     for (Index i = 0; i < m; ++i) {
-      auto g = Gbar_.col(i);
-      g = i < s_ ? G.col(i) : T.col(i - s_);
-      auto b = Bt_.col(i);
-      b = Lbar_(i, i) * g;
-      work_nv_ += b.cwiseAbs2();
+      const double* __restrict source = i < s_ ? G.col(i).data() : T.col(i - s_).data();
+      double* __restrict g = Gbar_.col(i).data();
+      double* __restrict b = Bt_.col(i).data();
+      const double l = Lbar_(i, i);
+      for (Index k = 0; k < nv_; ++k) {
+        g[k] = source[k];
+        b[k] = l * source[k];
+        norms[k] += b[k] * b[k];
+      }
     }
   } else {
     Gbar_.leftCols(s_) = G;
@@ -286,17 +304,20 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     Bt_.noalias() = Gbar_ * Lbar_.triangularView<Eigen::Lower>();
     for (Index i = 0; i < m; ++i) work_nv_ += Bt_.col(i).cwiseAbs2();
   }
+  if (!work_nv_.allFinite()) {  // name the first non-finite entry (none: a norm overflowed)
+    if (!(st = FindNonFinite("G", G)).ok()) return Fail(st);
+    if (!(st = FindNonFinite("T", T)).ok()) return Fail(st);
+  }
   for (Index k = 0; k < nv_; ++k) {
     const double norm = std::sqrt(work_nv_(k));
     column_scale_(k) = norm > 0.0 ? 1.0 / norm : 0.0;
   }
-  for (Index i = 0; i < m; ++i) Bt_.col(i).array() *= column_scale_.array();
   normal_path_ = false;
   if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations()) {
     status_ = Ok();
     return status_;
   }
-  B_ = Bt_.transpose();
+  B_.noalias() = Bt_.transpose() * column_scale_.asDiagonal();
   b_basis_.Compute(B_, tol, /*form_q=*/false, /*reference=*/1.0);
   gbar_rank_ = b_basis_.rank();
   const auto& qr = b_basis_.qr();
@@ -380,16 +401,18 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     e_ = w_basis_.rank();
     p_ = h - e_;
     // F = L Q2 [U1 U2] (m x h): Q [0; U] by the reflectors from the last one (Q = H_0 ... H_{nv-1}),
-    // then L; then orthonormalise its two column groups separately.
+    // then L.
     QZ_.topRows(nv_).setZero();
     QZ_.bottomRows(h) = w_basis_.Q();
     for (Index k = nv_ - 1; k >= 0; --k) {
       QZ_.bottomRows(m - k).applyHouseholderOnTheLeft(QR.col(k).tail(m - k - 1), qr.hCoeffs().coeff(k),
                                                       work_m_.data());
     }
+    // Q2 [U1 U2] has orthonormal columns, so E = L Q2 U1 and Ep = L Q2 U2 are orthonormal in the
+    // Kbar^-1 metric and Kbar^-1-orthogonal to each other.
     MultiplyByL(QZ_, F_);
-    Orthonormalise(F_.leftCols(e_), E_.leftCols(e_));
-    Orthonormalise(F_.rightCols(p_), Ep_.leftCols(p_));
+    E_.leftCols(e_) = F_.leftCols(e_);
+    Ep_.leftCols(p_) = F_.rightCols(p_);
   } else {
     e_ = 0;
     p_ = 0;
@@ -462,18 +485,28 @@ bool ForceDistribution::TryNormalEquations() {
   if (h > q_) return false;  // e <= q < h: a preload subspace is left, which the QR path forms
   // The nonzero columns of every row of B (a contact joins two bodies, a tendon the few it
   // crosses): row i's are row_nz_(0..row_nnz_(i)-1, i). The pattern is the same from one update to
-  // the next while the contacts and tendons are: a row whose count of nonzeros is the last
-  // pattern's and which is nonzero at each of the last pattern's columns has that pattern (the
-  // count excludes any other nonzero), and then the ordering and the segments are kept.
-  bool same_pattern = pattern_valid_;
-  for (Index i = 0; i < m && same_pattern; ++i) {
-    const double* b = Bt_.col(i).data();
-    int nnz = 0;
-    for (Index j = 0; j < nv_; ++j) nnz += b[j] != 0.0;
-    const int* nz = row_nz_.col(i).data();
-    same_pattern = nnz == row_nnz_(i);
-    for (int a = 0; a < nnz && same_pattern; ++a) same_pattern = b[nz[a]] != 0.0;
-  }
+  // the next while the contacts and tendons are: B has the last pattern when it is nonzero at each
+  // of the pattern's entries and zero at every other (zero_mask_ is 1 there, 0 on the pattern: B is
+  // finite, so the masked sum of |B| is 0 exactly when those entries are), and then the ordering
+  // and the segments are kept.
+  // permute_rows: B's rows (D applied) in the permuted coordinates, each as its block segment and
+  // its hub segment, written over the pattern's entries; true when each of those is nonzero (so
+  // the check of the pattern's nonzeros costs no pass of its own).
+  auto permute_rows = [&]() {
+    bool nonzero = true;
+    for (Index i = 0; i < m; ++i) {
+      const int* nz = row_nz_.col(i).data();
+      double* column = Btp_.col(i).data();
+      const double* b = Bt_.col(i).data();
+      for (int a = 0; a < row_nnz_(i); ++a) {
+        const double v = b[nz[a]];
+        nonzero &= v != 0.0;
+        column[position_(nz[a])] = v * column_scale_(nz[a]);
+      }
+    }
+    return nonzero;
+  };
+  bool same_pattern = pattern_valid_ && (Bt_.array() * zero_mask_.array()).abs().sum() == 0.0 && permute_rows();
   if (!same_pattern) {
     pattern_valid_ = false;
     for (Index i = 0; i < m; ++i) {
@@ -485,6 +518,8 @@ bool ForceDistribution::TryNormalEquations() {
         nnz += b[j] != 0.0;
       }
       row_nnz_(i) = nnz;
+      zero_mask_.col(i).setOnes();
+      for (int k = 0; k < nnz; ++k) zero_mask_(nz[k], i) = 0.0;
     }
     OrderCoordinates();
     // Each row's block segment and hub segment in the permuted coordinates; the entries of Btp_
@@ -514,18 +549,21 @@ bool ForceDistribution::TryNormalEquations() {
       for (int p = hub_lo; p < hub_hi; ++p) column[p] = 0.0;
     }
     pattern_valid_ = true;
-  }
-  // B's rows in the permuted coordinates, each as its block segment and its hub segment.
-  for (Index i = 0; i < m; ++i) {
-    const int* nz = row_nz_.col(i).data();
-    double* column = Btp_.col(i).data();
-    const double* b = Bt_.col(i).data();
-    for (int a = 0; a < row_nnz_(i); ++a) column[position_(nz[a])] = b[nz[a]];
+    permute_rows();
   }
   // S = B^T B = sum over rows of b_i b_i^T in the permuted order: the lower triangle of each row's
   // segments' outer products (block x block, hub x block, hub x hub), the arrow's parts only.
   const Index h0 = nv_ - static_cast<Index>(options_.hub_coordinates.size());
-  Sp_.setZero();  // one pass over the whole matrix beats zeroing the arrow's many short columns
+  {  // zero the arrow's lower triangle (the blocks, their hub rows, the hub), the only entries written or read
+    Index o = 0;
+    for (Index b = 0; b < block_count_; o = block_ends_[b], ++b) {
+      for (Index c = o; c < block_ends_[b]; ++c) {
+        Sp_.col(c).segment(c, block_ends_[b] - c).setZero();
+        Sp_.col(c).tail(nv_ - h0).setZero();
+      }
+    }
+    for (Index c = h0; c < nv_; ++c) Sp_.col(c).tail(nv_ - c).setZero();
+  }
   for (Index i = 0; i < m; ++i) {
     const double* b = Btp_.col(i).data();
     const int lo = segment_begin_(i), hi = segment_end_(i);
@@ -534,14 +572,13 @@ bool ForceDistribution::TryNormalEquations() {
       const double v = b[c];
       if (v == 0.0) continue;
       double* column = Sp_.col(c).data();
-      for (int r = c; r < hi; ++r) column[r] += v * b[r];
-      for (int r = hub_lo; r < hub_hi; ++r) column[r] += v * b[r];
+      AddScaled(v, b + c, column + c, hi - c);
+      AddScaled(v, b + hub_lo, column + hub_lo, hub_hi - hub_lo);
     }
     for (int c = hub_lo; c < hub_hi; ++c) {
       const double v = b[c];
       if (v == 0.0) continue;
-      double* column = Sp_.col(c).data();
-      for (int r = c; r < hub_hi; ++r) column[r] += v * b[r];
+      AddScaled(v, b + c, Sp_.col(c).data() + c, hub_hi - c);
     }
   }
   arrow_.SetStructure(block_ends_.data(), block_count_);
@@ -614,19 +651,18 @@ bool ForceDistribution::TryNormalEquations() {
       // |R_kk| against the unit scale of the normalised columns (the QR path's reference).
       if (!(largest > kNormalPivotRatio * kNormalPivotRatio)) return false;  // a preload force, or nearly
       const double pivot = std::sqrt(largest);
-      gram_factor_(c, k) = pivot;
+      gram_factor_(k, c) = pivot;
       for (Index j = k + 1; j < q_; ++j) {
         const int o = chosen_(j);
         double v = gram_(o, c);
-        for (Index l = 0; l < k; ++l) v -= gram_factor_(o, l) * gram_factor_(c, l);
+        if (k > 0) v -= gram_factor_.col(o).head(k).dot(gram_factor_.col(c).head(k));
         v /= pivot;
-        gram_factor_(o, k) = v;
+        gram_factor_(k, o) = v;
         gram_diagonal_(o) -= v * v;
       }
     }
     // Z of the h chosen columns (S^-1 Y = L_S^-T Yp), held transposed (Zt = Z^T: Zt <- Zt L_S^-1),
-    // then P of those: P^T(:, i) = X^T(:, i) - Zt b_i over row i's two segments (axpys across the
-    // chosen columns).
+    // then P of those: P^T(:, i) = X^T(:, i) - Zt b_i over row i's two segments.
     auto Zt = Zt_.topRows(h);
     for (Index k = 0; k < h; ++k) Zt.row(k) = Yp_.col(chosen_(k)).transpose();
     arrow_.RightSolveInPlace(Zt);
@@ -638,18 +674,41 @@ bool ForceDistribution::TryNormalEquations() {
       } else {
         for (Index k = 0; k < h; ++k) pt[k] = 0.0;
       }
-      auto subtract = [&](int p) {
-        const double v = b[p];
-        if (v == 0.0) return;
-        const double* z = Zt_.col(p).data();
-        for (Index k = 0; k < h; ++k) pt[k] -= v * z[k];
+      // Zt b_i by one matrix-vector product per segment (the zeros inside a segment cost less than
+      // per-entry axpys would).
+      Eigen::Map<Eigen::VectorXd> column(pt, h);
+      auto subtract = [&](int begin, int end) {
+        if (end <= begin) return;
+        column.noalias() -= Zt.middleCols(begin, end - begin) * Eigen::Map<const Eigen::VectorXd>(b + begin, end - begin);
       };
-      for (int p = segment_begin_(i); p < segment_end_(i); ++p) subtract(p);
-      for (int p = hub_segment_begin_(i); p < hub_segment_end_(i); ++p) subtract(p);
+      subtract(segment_begin_(i), segment_end_(i));
+      subtract(hub_segment_begin_(i), hub_segment_end_(i));
     }
-    P_ = Pt_.transpose();
-    MultiplyByL(P_, F_);
-    Orthonormalise(F_.leftCols(h), E_.leftCols(h));
+    // E = L Q with Q an orthonormal basis of range(P_sel) in pivot order (the thin QR P~ = Q R of
+    // the chosen columns relative to their motors, positive diagonal), so E^T Kbar^-1 E = I. R is
+    // the pivoted Cholesky factor above (R^T R = P~^T P~, R(l, k) = gram_factor_(l, chosen_(k))),
+    // and Q = P~ R^-1 (Cholesky QR) when every pivot is well above the Gram matrix's round-off
+    // (the loss of orthogonality is about eps / pivot^2); otherwise Gram-Schmidt forms Q.
+    auto P = P_.leftCols(h);
+    P = Pt_.topRows(h).transpose();
+    double smallest_pivot = std::numeric_limits<double>::infinity();
+    auto R = gram_r_.topLeftCorner(h, h);
+    for (Index k = 0; k < h; ++k) {
+      P.col(k) *= motor_scale_(chosen_(k));
+      R.col(k).head(k + 1) = gram_factor_.col(chosen_(k)).head(k + 1);
+      smallest_pivot = std::min(smallest_pivot, R(k, k));
+    }
+    if (smallest_pivot > kCholeskyQRPivot) {
+      for (Index k = 0; k < h; ++k) {  // Q_k = (P_k - sum_{l<k} Q_l R(l, k)) / R(k, k): axpys of length m
+        auto column = P.col(k);
+        for (Index l = 0; l < k; ++l) column -= R(l, k) * P.col(l);
+        column *= 1.0 / R(k, k);
+      }
+      MultiplyByL(P, E_.leftCols(h));
+    } else {
+      Orthonormalise(P, F_.leftCols(h));
+      MultiplyByL(F_.leftCols(h), E_.leftCols(h));
+    }
   }
   gbar_rank_ = nv_;
   e_ = h;
@@ -789,6 +848,23 @@ DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
   ApplyWeightedRightInverse(work_nv_, work_m2_);
   fbar_p = fbar_hat + work_m2_;
   return Ok();
+}
+
+void ForceDistribution::InternalCoordinates(const VectorRef& f, Eigen::Ref<Eigen::VectorXd> y) const {
+  if (!ready() || f.size() != m() || y.size() != e_) {
+    y.setZero();
+    return;
+  }
+  // Kbar^-1 f = L^-T L^-1 f, then y = E^T Kbar^-1 f.
+  Eigen::VectorXd& w = work_coordinates_;
+  if (stiffness_diagonal_) {
+    w = f.cwiseQuotient(Kbar_.diagonal());
+  } else {
+    w = f;
+    Lbar_.triangularView<Eigen::Lower>().solveInPlace(w);
+    Lbar_.triangularView<Eigen::Lower>().transpose().solveInPlace(w);
+  }
+  y.noalias() = E_.leftCols(e_).transpose() * w;
 }
 
 DistributionStatus ForceDistribution::Compose(const VectorRef& fbar_p, const VectorRef& y,

@@ -7,23 +7,22 @@
 #include <stdexcept>
 #include <string>
 
+#include "controller/linalg/axpy.h"
+
 namespace biomorph {
 namespace {
 
 // In-place dense Cholesky of the diagonal block L(o..e-1, o..e-1) (lower triangle holds the matrix
 // on entry, the factor on return; left-looking, column by column, each update an axpy down a
-// contiguous column). False at a non-positive pivot.
+// contiguous column, two columns per pass). False at a non-positive pivot.
 bool FactorDiagonalBlock(Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index e, double* min_pivot,
                          double* max_pivot) {
   for (Eigen::Index j = o; j < e; ++j) {
     double* column = &L(j, j);
     const Eigen::Index length = e - j;
-    for (Eigen::Index k = o; k < j; ++k) {
-      const double a = L(j, k);
-      if (a == 0.0) continue;
-      const double* source = &L(j, k);
-      for (Eigen::Index i = 0; i < length; ++i) column[i] -= a * source[i];
-    }
+    Eigen::Index k = o;
+    for (; k + 1 < j; k += 2) SubtractScaled2(L(j, k), &L(j, k), L(j, k + 1), &L(j, k + 1), column, length);
+    if (k < j) SubtractScaled(L(j, k), &L(j, k), column, length);
     const double d = column[0];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double pivot = std::sqrt(d);
@@ -38,12 +37,17 @@ bool FactorDiagonalBlock(Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index e, dou
 
 // x <- L_b^-1 x and x <- L_b^-T x for the diagonal block at o of size n (x: n entries).
 void LowerSolve(const Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index n, double* __restrict x) {
-  for (Eigen::Index j = 0; j < n; ++j) {
-    if (x[j] == 0.0) continue;
-    const double* __restrict column = &L(o + j, o + j);
-    const double v = x[j] /= column[0];
-    for (Eigen::Index i = j + 1; i < n; ++i) x[i] -= v * column[i - j];
+  // Two columns of L per pass over x (half the loads and stores of x).
+  Eigen::Index j = 0;
+  for (; j + 1 < n; j += 2) {
+    const double* __restrict c0 = &L(o + j, o + j);
+    const double* __restrict c1 = &L(o + j + 1, o + j + 1);
+    const double v0 = x[j] /= c0[0];
+    const double v1 = x[j + 1] = (x[j + 1] - v0 * c0[1]) / c1[0];
+    if (v0 == 0.0 && v1 == 0.0) continue;
+    SubtractScaled2(v0, c0 + 2, v1, c1 + 1, x + j + 2, n - j - 2);
   }
+  if (j < n) x[j] /= L(o + j, o + j);
 }
 void LowerTransposeSolve(const Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index n, double* __restrict x) {
   for (Eigen::Index j = n - 1; j >= 0; --j) {
@@ -114,8 +118,7 @@ bool BlockArrowCholesky::Compute(const Eigen::Ref<const Eigen::MatrixXd>& S) {
       for (Index k = o; k < j; ++k) {
         const double a = L_(j, k);
         if (a == 0.0) continue;
-        const double* mk = &L_(h0, k);
-        for (Index i = 0; i < nh; ++i) m[i] -= a * mk[i];
+        SubtractScaled(a, &L_(h0, k), m, nh);
       }
       const double inverse = 1.0 / L_(j, j);
       for (Index i = 0; i < nh; ++i) m[i] *= inverse;
@@ -126,7 +129,7 @@ bool BlockArrowCholesky::Compute(const Eigen::Ref<const Eigen::MatrixXd>& S) {
         const double* mk = &L_(h0, k);
         const double a = mk[c];
         if (a == 0.0) continue;
-        for (Index i = c; i < nh; ++i) hub[i - c] -= a * mk[i];
+        SubtractScaled(a, mk + c, hub, nh - c);
       }
     }
     (void)nb;
@@ -150,8 +153,7 @@ void BlockArrowCholesky::ForwardInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
       for (Index j = first; j < nb; ++j) {
         const double v = xb[j];
         if (v == 0.0) continue;
-        const double* mj = &L_(h0, o + j);
-        for (Index i = 0; i < nh; ++i) xh[i] -= v * mj[i];
+        SubtractScaled(v, &L_(h0, o + j), xh, nh);
       }
     }
     if (nh > 0) LowerSolve(L_, h0, nh, x + h0);
@@ -182,22 +184,18 @@ void BlockArrowCholesky::BackwardInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
 void BlockArrowCholesky::RightSolveInPlace(Eigen::Ref<Eigen::MatrixXd> Y) const {
   // Z L = Y column by column from the last: Z(:, j) = (Y(:, j) - sum_{i > j} Z(:, i) L(i, j)) / L(j, j),
   // the i > j of a block column being the block's own rows and the hub.
-  const Index rows = Y.rows(), h0 = hub_begin_;
+  const Index h0 = hub_begin_;
   auto column_step = [&](Index j, Index end) {  // rows i of L below j: j+1..end-1 and the hub
-    double* z = Y.col(j).data();
+    auto z = Y.col(j);
     const double* l = L_.col(j).data();
-    auto subtract = [&](Index i) {
-      const double a = l[i];
-      if (a == 0.0) return;
-      const double* zi = Y.col(i).data();
-      for (Index k = 0; k < rows; ++k) z[k] -= a * zi[k];
+    // Z(:, j) -= Z(:, i..) L(i.., j) over a contiguous run of rows i: one matrix-vector product.
+    auto subtract = [&](Index begin, Index stop) {
+      if (stop <= begin) return;
+      z.noalias() -= Y.middleCols(begin, stop - begin) * Eigen::Map<const Eigen::VectorXd>(l + begin, stop - begin);
     };
-    for (Index i = j + 1; i < end; ++i) subtract(i);
-    if (end <= h0) {
-      for (Index i = h0; i < n_; ++i) subtract(i);
-    }
-    const double inverse = 1.0 / l[j];
-    for (Index k = 0; k < rows; ++k) z[k] *= inverse;
+    subtract(j + 1, end);
+    if (end <= h0) subtract(h0, n_);
+    z *= 1.0 / l[j];
   };
   for (Index j = n_ - 1; j >= h0; --j) column_step(j, n_);
   Index o = 0;
