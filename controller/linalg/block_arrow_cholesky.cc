@@ -104,7 +104,7 @@ bool BlockArrowCholesky::Compute(const Eigen::Ref<const Eigen::MatrixXd>& S) {
   for (Index c = h0; c < n_; ++c) L_.col(c).segment(c, n_ - c) = S.col(c).segment(c, n_ - c);
   Index o = 0;
   for (Index b = 0; b < block_count_; o = ends_[b], ++b) {
-    const Index e = ends_[b], nb = e - o;
+    const Index e = ends_[b];
     // L_b = chol(S_b).
     for (Index c = o; c < e; ++c) L_.col(c).segment(c, e - c) = S.col(c).segment(c, e - c);
     if (!FactorDiagonalBlock(L_, o, e, &min_pivot_, &max_pivot_)) return false;
@@ -132,7 +132,6 @@ bool BlockArrowCholesky::Compute(const Eigen::Ref<const Eigen::MatrixXd>& S) {
         SubtractScaled(a, mk + c, hub, nh - c);
       }
     }
-    (void)nb;
   }
   return FactorDiagonalBlock(L_, h0, n_, &min_pivot_, &max_pivot_);
 }
