@@ -263,9 +263,41 @@ void BM_WithPluginExplicit(benchmark::State& state) {
   state.SetLabel(s.name + " integration=explicit");
 }
 
+// The three in turn on the same recorded states: each iteration steps 20 states with MuJoCo
+// alone, with the plugin and with it explicit, one state after another, so that the machine's
+// drift (a shared host's speed changes from one second to the next) falls on all three alike. The
+// counters are the medians over the iterations of each round's added cost, as a fraction of
+// MuJoCo's step: the figures to quote when the separate medians above disagree.
+double Median(std::vector<double> x) {
+  if (x.empty()) return NAN;
+  std::nth_element(x.begin(), x.begin() + x.size() / 2, x.end());
+  return x[x.size() / 2];
+}
+
+void BM_Interleaved(benchmark::State& state) {
+  Setup& s = GetSetup();
+  std::vector<double> added, added_explicit;
+  size_t i = 0;
+  for (auto _ : state) {
+    double alone = 0.0, with = 0.0, explicit_with = 0.0;
+    for (int k = 0; k < 20; ++k, ++i) {
+      alone += StepTime(s.plain.get(), s.plain_work.get(), s.plain_states, kWithoutPlugin, i);
+      with += StepTime(s.model.get(), s.work.get(), s.states, kWithPlugin, i);
+      explicit_with += StepTime(s.explicit_model.get(), s.explicit_work.get(), s.states, kWithPlugin, i);
+    }
+    state.SetIterationTime(alone + with + explicit_with);
+    added.push_back((with - alone) / alone);
+    added_explicit.push_back((explicit_with - alone) / alone);
+  }
+  state.counters["added_x"] = Median(added);
+  state.counters["added_explicit_x"] = Median(added_explicit);
+  state.SetLabel(s.name + ": 20 states x (alone, with, explicit) per iteration");
+}
+
 BENCHMARK(BM_MuJoCoAlone)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_WithPlugin)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
 BENCHMARK(BM_WithPluginExplicit)->UseManualTime()->Unit(benchmark::kMicrosecond)->MinTime(0.5);
+BENCHMARK(BM_Interleaved)->UseManualTime()->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // Records the per-benchmark medians (or the single run) for the summary.
 class SummaryReporter : public benchmark::ConsoleReporter {
@@ -278,6 +310,7 @@ class SummaryReporter : public benchmark::ConsoleReporter {
       const bool median = run.run_type == Run::RT_Aggregate && run.aggregate_name == "median";
       if (median || (run.run_type == Run::RT_Iteration && !medians_.count(base + "#median"))) {
         (median ? medians_[base + "#median"] : singles_[base]) = run.GetAdjustedRealTime();
+        for (const auto& [key, counter] : run.counters) (median ? medians_ : singles_)[base + "." + key] = counter.value;
       }
     }
   }
@@ -285,6 +318,13 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     auto it = medians_.find(base + "#median");
     if (it != medians_.end()) return it->second;
     auto single = singles_.find(base);
+    return single != singles_.end() ? single->second : NAN;
+  }
+  // A counter of `base` (the median of the repetitions' values, or the single run's).
+  double Counter(const std::string& base, const std::string& key) const {
+    auto it = medians_.find(base + "." + key);
+    if (it != medians_.end()) return it->second;
+    auto single = singles_.find(base + "." + key);
     return single != singles_.end() ? single->second : NAN;
   }
   bool HasMedians() const { return !medians_.empty(); }
@@ -314,6 +354,9 @@ int main(int argc, char** argv) {
               explicit_with, explicit_with - alone, (explicit_with - alone) / alone);
   std::printf("  the implicit system alone: %.2f us = %.2f x MuJoCo's step\n", with - explicit_with,
               (with - explicit_with) / alone);
+  std::printf("interleaved (the three in turn on each state, medians over rounds of 20 states): plugin adds %.2f x "
+              "MuJoCo's step (budget 1.00), explicit %.2f x\n",
+              reporter.Counter("BM_Interleaved", "added_x"), reporter.Counter("BM_Interleaved", "added_explicit_x"));
   benchmark::Shutdown();
   return 0;
 }
