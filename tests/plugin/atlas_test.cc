@@ -62,6 +62,27 @@ struct LoopRun {
   bool clean = true;   // every evaluation's status kOk
 };
 
+// Drives the body through pose(t) over 1 s in the model's n steps (test::DriveTo, mj_step), then
+// an mj_forward at t = 1: counts the ball's chart switches from `chart` and any evaluation whose
+// status is not kOk. The caller takes the anchors' error from the final contact.
+template <typename PoseAt>
+LoopRun DriveCountingSwitches(const mjModel* m, mjData* d, const Plant& plant, int n, int chart, const PoseAt& pose) {
+  LoopRun run;
+  for (int i = 0; i < n; ++i) {
+    test::DriveTo(m, d, pose((i + 1) * m->opt.timestep));
+    mj_step(m, d);
+    const ContactView c = plant.contact(d, 0);
+    if (c.status() != ContactStatus::kOk) run.clean = false;
+    if (c.chart(0) != chart) ++run.switches;
+    chart = c.chart(0);
+  }
+  mj_forward(m, d);
+  const ContactView c = plant.contact(d, 0);
+  if (c.status() != ContactStatus::kOk) run.clean = false;
+  if (c.chart(0) != chart) ++run.switches;
+  return run;
+}
+
 // One loop (1 s) at n steps from orientation R0; the contact starts on the ball at R0^T (-z) R.
 LoopRun RunLoop(const Mat3& R0, int n) {
   const double R = 0.02, rho = 0.02, omega = 2.0 * kPi;
@@ -75,21 +96,10 @@ LoopRun RunLoop(const Mat3& R0, int n) {
   const Plant plant(m);
   DataPtr data = MakeData(m);
   mjData* d = data.get();
-  LoopRun run;
   mj_forward(m, d);
-  int chart = plant.contact(d, 0).chart(0);
-  for (int i = 0; i < n; ++i) {
-    test::DriveTo(m, d, LoopPose(R, rho, omega, R0, (i + 1) * m->opt.timestep));
-    mj_step(m, d);
-    const ContactView c = plant.contact(d, 0);
-    if (c.status() != ContactStatus::kOk) run.clean = false;
-    if (c.chart(0) != chart) ++run.switches;
-    chart = c.chart(0);
-  }
-  mj_forward(m, d);
+  LoopRun run = DriveCountingSwitches(m, d, plant, n, plant.contact(d, 0).chart(0),
+                                      [&](double t) { return LoopPose(R, rho, omega, R0, t); });
   const ContactView c = plant.contact(d, 0);
-  if (c.status() != ContactStatus::kOk) run.clean = false;
-  if (c.chart(0) != chart) ++run.switches;
   const RigidTransform X = LoopPose(R, rho, omega, R0, 1.0);
   const Vec3 bottom_W(X.translation().x(), X.translation().y(), 0.0);
   run.error = test::AnchorErrorOf(c, X.linear(), Mat3::Identity(), X.inverse() * bottom_W, bottom_W);
@@ -442,22 +452,10 @@ LoopRun RunMeridian(const SpheroidShape& shape, double lambda0, int n, int start
   const Plant plant(m);
   DataPtr data = MakeData(m);
   mjData* d = data.get();
-  LoopRun run;
   mj_forward(m, d);
   if (start_chart != 0) MoveSide1ToChart(m, d, plant, start_chart);
-  int chart = start_chart;
-  for (int i = 0; i < n; ++i) {
-    test::DriveTo(m, d, roll.Pose((i + 1) * m->opt.timestep));
-    mj_step(m, d);
-    const ContactView c = plant.contact(d, 0);
-    if (c.status() != ContactStatus::kOk) run.clean = false;
-    if (c.chart(0) != chart) ++run.switches;
-    chart = c.chart(0);
-  }
-  mj_forward(m, d);
+  LoopRun run = DriveCountingSwitches(m, d, plant, n, start_chart, [&](double t) { return roll.Pose(t); });
   const ContactView c = plant.contact(d, 0);
-  if (c.status() != ContactStatus::kOk) run.clean = false;
-  if (c.chart(0) != chart) ++run.switches;
   const RigidTransform X = roll.Pose(1.0);
   run.error = test::AnchorErrorOf(c, X.linear(), Mat3::Identity(), roll.BodyPoint(1.0), roll.FloorPoint(1.0));
   return run;
