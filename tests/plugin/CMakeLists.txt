@@ -14,6 +14,7 @@ biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_
 biomorph_plugin_test(plugin_implicit_stability_test SOURCES implicit_stability_test.cc LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_geometric_stiffness_edge_test SOURCES geometric_stiffness_edge_test.cc LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_turntable_test SOURCES turntable_test.cc LINK biomorph_plugin LABELS scenario)
+biomorph_plugin_test(plugin_rolling_valley_edge_test SOURCES rolling_valley_edge_test.cc LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_config_test SOURCES config_test.cc config_override_test.cc LINK biomorph_plugin LABELS unit asan)
 biomorph_plugin_test(plugin_registration_test SOURCES registration_test.cc collision_check_test.cc
                      LINK biomorph_plugin LABELS unit asan)
