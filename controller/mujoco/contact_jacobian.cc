@@ -43,8 +43,8 @@ ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactMode
   dof_begin_.push_back(static_cast<int>(dofs_.size()));
 }
 
-void ContactJacobian::Compute(const mjModel* /*m*/, const mjData* d, const std::vector<ContactInput>& frames,
-                              Eigen::Ref<Eigen::MatrixXd> Jc) {
+void ContactJacobian::Compute(const mjData* d, const std::vector<ContactInput>& frames,
+                              Eigen::Ref<Eigen::MatrixXd> Jc) const {
   Jc.setZero();
   for (size_t j = 0; j < contacts_.size(); ++j) {
     const Vec3& p = frames[j].X_W_C.translation();

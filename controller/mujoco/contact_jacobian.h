@@ -37,8 +37,7 @@ class ContactJacobian {
   // what mj_jac forms for the two sides, from the com-based dof axes cdof and the subtree centres
   // of mass subtree_com (mj_kinematics and mj_comPos must have run for d's qpos), over each
   // contact's own dofs only.
-  void Compute(const mjModel* m, const mjData* d, const std::vector<ContactInput>& frames,
-               Eigen::Ref<Eigen::MatrixXd> Jc);
+  void Compute(const mjData* d, const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::MatrixXd> Jc) const;
   // v_c = J_c q' (s entries) without forming J_c: the velocities of each contact's two bodies at
   // its application point from MuJoCo's com-based body velocities cvel (mj_comVel must have run
   // for d's qpos and qvel), v_p = v_c + w x (p - c) with c the subtree centre of mass of the

@@ -259,7 +259,7 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   mju_copy(s->qvel, in.qvel.data(), m->nv);
   mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
   mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
-  jacobian_.Compute(m, s, in.contacts, Jc_);
+  jacobian_.Compute(s, in.contacts, Jc_);
   mj_comVel(m, s);
   jacobian_.Velocity(s, in.contacts, v_c_);
   const double h = settings_.jdot_step;

@@ -168,8 +168,9 @@ ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
 
 namespace {
 
-// Both surfaces' geometry at eta, for the convenience overloads: kNonFiniteInput for a non-finite
-// eta, kSingularChart where a chart is singular (Surface::Geometry throws there).
+// Both surfaces' geometry at eta (for the convenience overloads and the midpoint stage):
+// kNonFiniteInput for a non-finite eta, kSingularChart where a chart is singular
+// (Surface::Geometry throws there).
 ContactKinematicsStatus GeometriesAt(const Surface& surface_f, const Surface& surface_o,
                                      const ContactCoordinates& eta, SurfaceGeometry* geometry_f,
                                      SurfaceGeometry* geometry_o) {
@@ -236,12 +237,8 @@ ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surfac
   middle.alpha_o += 0.5 * k1.alpha_o_dot;
   middle.psi += 0.5 * k1.psi_dot;
   SurfaceGeometry gf, go;
-  try {
-    gf = surface_f.Geometry(middle.alpha_f);
-    go = surface_o.Geometry(middle.alpha_o);
-  } catch (const SurfaceError&) {
-    return ContactKinematicsStatus::kSingularChart;
-  }
+  status = GeometriesAt(surface_f, surface_o, middle, &gf, &go);
+  if (status != ContactKinematicsStatus::kOk) return status;
   status = MontanaRates(gf, go, middle.psi, TwistAtContact(gf, xi_Sf), options, &k2);
   if (status != ContactKinematicsStatus::kOk) return status;
   advanced->alpha_f = eta.alpha_f + k2.alpha_f_dot;

@@ -155,7 +155,7 @@ TEST(ReferenceAcceleration, TheContactVelocityFromBodyVelocitiesIsJcTimesQdot) {
   inputs.Capture(m, d, u.plant());
   ContactJacobian layout = u.contact_jacobian();
   Eigen::MatrixXd Jc(layout.rows(), m->nv);
-  layout.Compute(m, d, inputs.contacts, Jc);
+  layout.Compute(d, inputs.contacts, Jc);
   Eigen::VectorXd v_c(layout.rows());
   layout.Velocity(d, inputs.contacts, v_c);
   const Eigen::Map<const Eigen::VectorXd> qvel(d->qvel, m->nv);
