@@ -9,3 +9,10 @@ target_compile_definitions(bench_plugin PRIVATE BIOMORPH_MODEL_DIR="${BIOMORPH_M
 # block pattern: assembly, factorization, solve.
 add_executable(bench_implicit_system implicit_system_bench.cc)
 target_link_libraries(bench_implicit_system PRIVATE biomorph_core benchmark::benchmark)
+
+# rolling_valley_sweep: the preloaded contact's rolling mode across timesteps under one contact
+# stiffness and integration form (plugin/README.md, "Integration"; the scene of
+# tests/plugin/rolling_valley_edge_test.cc).
+find_package(CLI11 REQUIRED)
+add_executable(rolling_valley_sweep rolling_valley_sweep.cc)
+target_link_libraries(rolling_valley_sweep PRIVATE biomorph::plugin CLI11::CLI11)

@@ -18,6 +18,7 @@
 #include "plugin/mujoco/model_loader.h"
 #include "plugin/mujoco/mujoco_eigen.h"
 #include "plugin/mujoco/plant.h"
+#include "tests/plugin/mjcf_number.h"
 
 namespace biomorph::test {
 
@@ -34,13 +35,6 @@ inline std::string ReadFile(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-// A number as MJCF attribute text, round-trip exact (17 significant digits).
-inline std::string Num(double x) {
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.17g", x);
-  return text;
 }
 
 // Writes xml to a file in the test's temporary directory; returns its path. The name carries the
