@@ -91,6 +91,24 @@ void AddBodyJacobian(const mjModel* m, const mjData* d, const BodyAccess& access
   }
 }
 
+// J's factored form (ImplicitFreeContact) for a contact between free roots: per tree, the sign
+// of AddBodyJacobian (O: +1, F: -1), the body's rotation and the point's offset from the anchor.
+void SetFreeForm(const mjData* d, const ContactModel& model, const Mat3& R_Cf, const Vec3& p,
+                 ImplicitElement* element) {
+  ImplicitFreeContact& free = element->lin.free;
+  free.set = true;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) free.R_C[i * 3 + j] = R_Cf(i, j);
+  }
+  for (size_t t = 0; t < element->trees.size(); ++t) {
+    const BodyAccess& access = model.access[element->free_access[t]];
+    ImplicitFreeBody& body = free.body[t];
+    body.sign = element->free_access[t] == 1 ? 1.0 : -1.0;
+    for (int i = 0; i < 9; ++i) body.R[i] = d->xmat[9 * access.body + i];
+    for (int i = 0; i < 3; ++i) body.r[i] = p(i) - d->xanchor[3 * access.free_joint + i];
+  }
+}
+
 }  // namespace
 
 Integration ReadIntegration(const mjModel* m, int instance) {
@@ -130,6 +148,18 @@ ImplicitElement MakeContactElement(const mjModel* m, const ContactModel& model) 
   if (element.trees.empty()) return element;
   element.rows = 6;
   element.lin.J.assign(static_cast<size_t>(element.rows * element.columns), 0.0);
+  element.free_form = true;
+  for (size_t t = 0; t < element.trees.size(); ++t) {
+    for (int a = 0; a < 2; ++a) {
+      const BodyAccess& access = model.access[a];
+      if (access.has_dofs && m->body_treeid[access.body] == element.trees[t]) {
+        // Two bodies in one tree sum into the same columns: not the factored form.
+        element.free_form = element.free_form && element.free_access[t] < 0 && access.free_root &&
+                            m->tree_dofnum[element.trees[t]] == 6;
+        element.free_access[t] = a;
+      }
+    }
+  }
   if (!model.access[0].free_root || !model.access[1].free_root) element.jac.assign(6 * static_cast<size_t>(m->nv), 0.0);
   return element;
 }
@@ -152,7 +182,6 @@ void LinearizeContact(const mjModel* m, const mjData* d, const ContactModel& mod
                       bool separated, ImplicitElement* element) {
   if (element->rows == 0) return;
   ImplicitElementLinearization& lin = element->lin;
-  std::fill(lin.J.begin(), lin.J.end(), 0.0);
   lin.active = !separated && out.status != ContactStatus::kSingularChart && out.force.allFinite() &&
                out.p_WC.allFinite() && out.R_WC.allFinite();
   if (!lin.active) return;
@@ -167,7 +196,13 @@ void LinearizeContact(const mjModel* m, const mjData* d, const ContactModel& mod
     lin.damping[r] = tangential ? 0.0 : mask(r) * (r < 3 ? p.d_t : p.d_r);
   }
   // J: the velocity of O relative to F at the application point and their relative angular
-  // velocity, in C_f (the spring's dv).
+  // velocity, in C_f (the spring's dv); between free roots its factored form, which the implicit
+  // system reads instead of J.
+  if (element->free_form) {
+    SetFreeForm(d, model, out.R_WC, out.p_WC, element);
+    return;
+  }
+  std::fill(lin.J.begin(), lin.J.end(), 0.0);
   AddBodyJacobian(m, d, model.access[1], out.R_WC, out.p_WC, 1.0, element);
   AddBodyJacobian(m, d, model.access[0], out.R_WC, out.p_WC, -1.0, element);
 }

@@ -54,6 +54,11 @@ struct ImplicitElement {
   ImplicitElementLinearization lin;
   std::vector<mjtNum> jac;            // 6 x nv scratch (mj_jac), for bodies that are not free roots
   std::vector<int> nonzero_column;    // tendon: J's column of each entry of its ten_J row
+  // Contact: every body with dofs a free root alone in its tree (of 6 dofs), so that J has the
+  // factored form ImplicitFreeContact (lin.free, set by LinearizeContact instead of lin.J);
+  // free_access[t]: the model's access of tree t.
+  bool free_form = false;
+  int free_access[2] = {-1, -1};
 };
 
 ImplicitElement MakeContactElement(const mjModel* m, const ContactModel& model);

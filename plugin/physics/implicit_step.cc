@@ -46,6 +46,133 @@ void AddTransposedProduct6(const double* A, const double* B, const double* w, in
   }
 }
 
+// One free body's factors of a contact's block x (ImplicitFreeContact), with c_i the contact
+// frame's axes in world (R_C's columns) and w the rows' weights W = diag(h D + h^2 K):
+//   a_i = M^T c_i = R^T (c_i x r), M = [r]_x R: J_x's linear row i is s [c_i^T, -a_i^T];
+//   b_i = R^T c_i:                             its angular row 3 + i is s [0, b_i^T];
+//   P = sum_i w_i c_i a_i^T = T M, T = R_C W_t R_C^T (the linear rows' weights W_t, world);
+// stored compactly over the active rows (w != 0: the rest add nothing), with wa_n = w_i a_i,
+// wb_n = w_{3+i} b_i.
+struct FreeBlock {
+  double a[3][3], wa[3][3], b[3][3], wb[3][3], P[3][3];
+};
+
+struct FreeRows {
+  double c[3][3];       // c[i]: the contact frame's axis i, world
+  double T[3][3];       // R_C W_t R_C^T
+  int linear[3], angular[3];  // the active linear rows i (row i), angular rows i (row 3 + i)
+  int linear_count, angular_count;
+};
+
+void MakeFreeRows(const double* R_C, const double* w, FreeRows* f) {
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 3; ++k) f->c[i][k] = R_C[k * 3 + i];
+  }
+  f->linear_count = f->angular_count = 0;
+  for (int i = 0; i < 3; ++i) {
+    if (w[i] != 0.0) f->linear[f->linear_count++] = i;
+    if (w[3 + i] != 0.0) f->angular[f->angular_count++] = i;
+  }
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 3; ++j) f->T[k][j] = 0.0;
+  }
+  for (int n = 0; n < f->linear_count; ++n) {
+    const double* c = f->c[f->linear[n]];
+    const double wi = w[f->linear[n]];
+    for (int k = 0; k < 3; ++k) {
+      const double wc = wi * c[k];
+      for (int j = 0; j < 3; ++j) f->T[k][j] += wc * c[j];
+    }
+  }
+}
+
+// v = R^T u for row-major R.
+void TransposedRotate(const double* R, const double* u, double* v) {
+  for (int j = 0; j < 3; ++j) v[j] = R[j] * u[0] + R[3 + j] * u[1] + R[6 + j] * u[2];
+}
+
+void MakeFreeBlock(const ImplicitFreeBody& body, const FreeRows& rows, const double* w, FreeBlock* f) {
+  for (int k = 0; k < 3; ++k) {
+    for (int j = 0; j < 3; ++j) f->P[k][j] = 0.0;
+  }
+  const double* r = body.r;
+  for (int n = 0; n < rows.linear_count; ++n) {
+    const int i = rows.linear[n];
+    const double* c = rows.c[i];
+    const double u[3] = {c[1] * r[2] - c[2] * r[1], c[2] * r[0] - c[0] * r[2], c[0] * r[1] - c[1] * r[0]};  // c x r
+    TransposedRotate(body.R, u, f->a[n]);
+    for (int j = 0; j < 3; ++j) f->wa[n][j] = w[i] * f->a[n][j];
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j < 3; ++j) f->P[k][j] += c[k] * f->wa[n][j];
+    }
+  }
+  for (int n = 0; n < rows.angular_count; ++n) {
+    const int i = rows.angular[n];
+    TransposedRotate(body.R, rows.c[i], f->b[n]);
+    for (int j = 0; j < 3; ++j) f->wb[n][j] = w[3 + i] * f->b[n][j];
+  }
+}
+
+// rate += J_x v for a free block x (v: its 6 dofs), on the active rows:
+//   row i: s (c_i . v_lin - a_i . omega), row 3 + i: s b_i . omega.
+void AddFreeRowRates(const FreeRows& rows, const FreeBlock& x, double s, const double* v, double* rate) {
+  const double* omega = v + 3;
+  for (int n = 0; n < rows.linear_count; ++n) {
+    const int i = rows.linear[n];
+    const double* c = rows.c[i];
+    const double* a = x.a[n];
+    rate[i] += s * (c[0] * v[0] + c[1] * v[1] + c[2] * v[2] - a[0] * omega[0] - a[1] * omega[1] - a[2] * omega[2]);
+  }
+  for (int n = 0; n < rows.angular_count; ++n) {
+    const double* b = x.b[n];
+    rate[3 + rows.angular[n]] += s * (b[0] * omega[0] + b[1] * omega[1] + b[2] * omega[2]);
+  }
+}
+
+// g += J_x^T f for a free block x, on the active rows:
+//   g_lin += s sum_i f_i c_i,  g_omega += s (-sum_i f_i a_i + sum_i f_{3+i} b_i).
+void AddFreeTransposed(const FreeRows& rows, const FreeBlock& x, double s, const double* f, double* g) {
+  for (int n = 0; n < rows.linear_count; ++n) {
+    const int i = rows.linear[n];
+    const double sf = s * f[i];
+    for (int k = 0; k < 3; ++k) {
+      g[k] += sf * rows.c[i][k];
+      g[3 + k] -= sf * x.a[n][k];
+    }
+  }
+  for (int n = 0; n < rows.angular_count; ++n) {
+    const double sf = s * f[3 + rows.angular[n]];
+    for (int k = 0; k < 3; ++k) g[3 + k] += sf * x.b[n][k];
+  }
+}
+
+// out += J_x^T W J_y for free blocks x, y of a contact (row-major 6 x 6, s = s_x s_y):
+//   s [[T, -P_y], [-P_x^T, M_x^T T M_y + R_x^T Q R_y]],  Q = R_C W_r R_C^T,
+// with M_x^T T M_y = sum_i w_i a_x,i a_y,i^T and R_x^T Q R_y = sum_i w_{3+i} b_x,i b_y,i^T.
+void AddFreeProduct(const FreeRows& rows, const FreeBlock& x, const FreeBlock& y, double s, double* out) {
+  double S[3][3] = {};
+  for (int n = 0; n < rows.linear_count; ++n) {
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j < 3; ++j) S[k][j] += x.wa[n][k] * y.a[n][j];
+    }
+  }
+  for (int n = 0; n < rows.angular_count; ++n) {
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j < 3; ++j) S[k][j] += x.wb[n][k] * y.b[n][j];
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    double* top = out + k * 6;
+    double* bottom = out + (3 + k) * 6;
+    for (int j = 0; j < 3; ++j) {
+      top[j] += s * rows.T[k][j];
+      top[3 + j] -= s * y.P[k][j];
+      bottom[j] -= s * x.P[j][k];
+      bottom[3 + j] += s * S[k][j];
+    }
+  }
+}
+
 // T -= L R^T for row-major L (R x I), R (C x I), T (R x C) of compile-time sizes; Lower: T's
 // lower triangle only (a diagonal block, L = R).
 template <int Rows, int Cols, int Inner, bool Lower>
@@ -284,6 +411,9 @@ ImplicitSystem::ImplicitSystem(std::vector<int> block_sizes, std::vector<Implici
     }
     element_begin_.push_back(static_cast<int>(targets_.size()));
     element_columns_.push_back(columns);
+    bool free = p.rows == 6 && !p.blocks.empty() && p.blocks.size() <= 2;
+    for (int b : p.blocks) free = free && block_size_[b] == 6;
+    element_free_.push_back(free ? 1 : 0);
     scratch = std::max(scratch, static_cast<size_t>(p.rows * columns));
   }
   values_.assign(size, 0.0);
@@ -310,6 +440,10 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
   if (!lin.active) return;
   const ImplicitElementPattern& p = elements_[e];
   const int rows = p.rows;
+  if (lin.free.set && element_free_[e]) {
+    AddFreeContact(e, lin, h, v_n);
+    return;
+  }
   // The element's column groups: block p.blocks[a] at columns element_column_[base + a].
   const int base = element_group_begin_[e], columns = element_columns_[e];
   // W = diag(h D + h^2 K) per row (rows with W = 0, the free components, add nothing), and the
@@ -361,6 +495,38 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
     const Target& target = targets_[t];
     AddRankOneTarget(lin, target, base, columns, w, active, count, block_size_[p.blocks[target.a]],
                      block_size_[p.blocks[target.b]]);
+  }
+}
+
+// A contact between free bodies from its factored form: the factors once per contact (T) and per
+// body (a_i, b_i, P), the backward-Euler constant from them (FreeConstant), then each slot's
+// product (AddFreeProduct).
+void ImplicitSystem::AddFreeContact(int e, const ImplicitElementLinearization& lin, double h, const double* v_n) {
+  const ImplicitFreeContact& free = lin.free;
+  double w[6];
+  for (int r = 0; r < 6; ++r) w[r] = h * lin.damping[r] + h * h * lin.stiffness[r];
+  FreeRows rows;
+  MakeFreeRows(free.R_C, w, &rows);
+  FreeBlock block[2];
+  const ImplicitElementPattern& p = elements_[e];
+  const int count = static_cast<int>(p.blocks.size());
+  for (int x = 0; x < count; ++x) MakeFreeBlock(free.body[x], rows, w, &block[x]);
+  if (v_n) {
+    // K J v_n per active row (a row of W = 0 has K = 0), then h^2 J^T K J v_n.
+    double kjv[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (int x = 0; x < count; ++x) {
+      AddFreeRowRates(rows, block[x], free.body[x].sign, v_n + block_offset_[p.blocks[x]], kjv);
+    }
+    for (int r = 0; r < 6; ++r) kjv[r] *= h * h * lin.stiffness[r];
+    for (int x = 0; x < count; ++x) {
+      AddFreeTransposed(rows, block[x], free.body[x].sign, kjv, constant_.data() + block_offset_[p.blocks[x]]);
+    }
+  }
+  for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
+    const Target& target = targets_[t];
+    const int x = target.transpose ? target.b : target.a, y = target.transpose ? target.a : target.b;
+    AddFreeProduct(rows, block[x], block[y], free.body[x].sign * free.body[y].sign,
+                   values_.data() + slot_offset_[target.slot]);
   }
 }
 
@@ -458,6 +624,32 @@ void ImplicitSystem::MultiplyMass(const double* x, double* y) const {
       double sum = 0.0;
       for (int j = 0; j < s; ++j) sum += m[i * s + j] * x[o + j];
       y[o + i] = sum;
+    }
+  }
+}
+
+void ImplicitSystem::DenseMatrix(double* A) const {
+  std::fill(A, A + static_cast<size_t>(dofs_) * dofs_, 0.0);
+  for (int b = 0; b < blocks(); ++b) {
+    const int s = block_size_[b], o = block_offset_[b];
+    const double* v = values_.data() + slot_offset_[b];
+    const double* m = mass_.data() + mass_offset_[b];
+    for (int i = 0; i < s; ++i) {
+      for (int j = 0; j < s; ++j) A[(o + i) * dofs_ + o + j] = v[i * s + j] + m[i * s + j];
+    }
+  }
+  // Off-diagonal slots: block (row j, column K) of A and its transpose.
+  for (int k = 0; k < blocks(); ++k) {
+    const int K = order_[k], s = block_size_[K], oK = block_offset_[K];
+    for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
+      const int j = column_row_[q], rows = block_size_[j], oj = block_offset_[j];
+      const double* v = values_.data() + slot_offset_[column_slot_[q]];
+      for (int x = 0; x < rows; ++x) {
+        for (int y = 0; y < s; ++y) {
+          A[(oj + x) * dofs_ + oK + y] = v[x * s + y];
+          A[(oK + y) * dofs_ + oj + x] = v[x * s + y];
+        }
+      }
     }
   }
 }

@@ -47,12 +47,33 @@ struct ImplicitElementPattern {
   std::vector<int> blocks;  // distinct block indices; the Jacobian's columns are their dofs, in this order
 };
 
+// A free body's columns of a contact's Jacobian (a free joint: its 6 dofs are the joint anchor's
+// linear velocity, world axes, then the angular velocity, body axes).
+struct ImplicitFreeBody {
+  double sign = 1.0;  // s: +1 or -1
+  double R[9] = {};   // world from body, row-major
+  double r[3] = {};   // the contact point minus the joint's anchor, world
+};
+
+// The factored form of a 6-row contact element whose blocks are all free bodies (one or two
+// blocks of 6 dofs, body[x] for the pattern's block x). Its rows are in the contact frame C
+// (R_C: world from C), 3 linear then 3 angular; with [r]_x the cross-product matrix, block x of J is
+//   J_x = s_x [[R_C^T, -R_C^T [r_x]_x R_x], [0, R_C^T R_x]].
+// When it is set (and the element's blocks are such free bodies), ImplicitSystem::AddElement
+// assembles A's blocks and the backward-Euler constant from this form and does not read J.
+struct ImplicitFreeContact {
+  bool set = false;
+  double R_C[9] = {};  // row-major
+  ImplicitFreeBody body[2];
+};
+
 // An element's linearization at the step's start.
 struct ImplicitElementLinearization {
   bool active = false;        // false: the element adds nothing this step (a slack tendon, an open contact)
   double stiffness[6] = {};   // K_e per row (>= 0)
   double damping[6] = {};     // D_e per row (>= 0)
   std::vector<double> J;      // r_e x (sum of the blocks' sizes), row-major
+  ImplicitFreeContact free;   // optional: J's factored form (a contact between free bodies), read instead of J
 };
 
 class ImplicitSystem {
@@ -89,6 +110,10 @@ class ImplicitSystem {
   void Solve(const double* dv_exp, double* dv);
   // The number of dofs M (its mass blocks) times x, for the caller's checks: y = M x.
   void MultiplyMass(const double* x, double* y) const;
+  // For checks, after the elements are added and before Factor: A = M + h D_q + h^2 K_q as a dense
+  // row-major dofs x dofs matrix into A, and the constant h^2 K_q v_n (system vector).
+  void DenseMatrix(double* A) const;
+  const double* constant() const { return constant_.data(); }
 
  private:
   struct Update {  // A_ij -= L_ik L_jk^T at the elimination of k (i, j in the column of k)
@@ -115,6 +140,9 @@ class ImplicitSystem {
     bool transpose;  // the slot holds block (b, a)
   };
   std::vector<int> element_begin_, element_column_, element_group_begin_, element_columns_;
+  // element e's 6-row contact can take the factored form (every block of 6 dofs, at most two).
+  std::vector<char> element_free_;
+  void AddFreeContact(int e, const ImplicitElementLinearization& lin, double h, const double* v_n);
   void AddRankOneTarget(const ImplicitElementLinearization& lin, const Target& target, int base, int columns,
                         const double* w, const int* active, int count, int sa, int sb);
   std::vector<Target> targets_;

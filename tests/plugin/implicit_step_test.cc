@@ -3,6 +3,7 @@
 #include "plugin/physics/implicit_step.h"
 
 #include <algorithm>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -165,6 +166,148 @@ TEST(ImplicitSystemSolve, RefusesAMatrixThatIsNotPositiveDefinite) {
   double* M = system.MassBlock(0);
   M[0] = 1.0, M[1] = 2.0, M[2] = 2.0, M[3] = 1.0;  // eigenvalues 3, -1
   EXPECT_FALSE(system.Factor());
+}
+
+// A random rotation, row-major (a normalized random quaternion).
+void RandomRotation(std::mt19937* rng, double* R) {
+  std::normal_distribution<double> g;
+  const Eigen::Quaterniond q = Eigen::Quaterniond(g(*rng), g(*rng), g(*rng), g(*rng)).normalized();
+  Eigen::Map<Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> map(R);
+  map = q.toRotationMatrix();
+}
+
+// Block x of a free-pair contact's J, from ImplicitFreeContact's equation:
+// J_x = s_x [[R_C^T, -R_C^T [r_x]_x R_x], [0, R_C^T R_x]].
+Eigen::Matrix<double, 6, 6> FreeBlockJacobian(const double* R_C, const ImplicitFreeBody& body) {
+  using Mat3 = Eigen::Matrix3d;
+  const Mat3 C = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R_C);
+  const Mat3 R = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(body.R);
+  Mat3 skew;
+  skew << 0.0, -body.r[2], body.r[1], body.r[2], 0.0, -body.r[0], -body.r[1], body.r[0], 0.0;
+  Eigen::Matrix<double, 6, 6> J = Eigen::Matrix<double, 6, 6>::Zero();
+  J.block<3, 3>(0, 0) = C.transpose();
+  J.block<3, 3>(0, 3) = -C.transpose() * skew * R;
+  J.block<3, 3>(3, 3) = C.transpose() * R;
+  return body.sign * J;
+}
+
+// The rows a contact leaves free (W = 0): none, the rolling rows (3, 4), a slipping contact's
+// tangential rows too (0, 1), or each row at random.
+void RandomMask(std::mt19937* rng, int kind, bool* free_row) {
+  std::bernoulli_distribution coin(0.4);
+  for (int r = 0; r < 6; ++r) {
+    switch (kind % 4) {
+      case 0: free_row[r] = false; break;
+      case 1: free_row[r] = r == 3 || r == 4; break;
+      case 2: free_row[r] = r == 0 || r == 1 || r == 3 || r == 4; break;
+      default: free_row[r] = coin(*rng); break;
+    }
+  }
+}
+
+// The same random linearizations (contacts between free bodies: their J from the factored form,
+// masked rows; tendons: random rows) into two systems: the contacts' J to `generic`, their
+// factored form to `factored`.
+void FillFreeContacts(const Problem& p, std::mt19937* rng, double h, const Eigen::VectorXd& v_n,
+                      ImplicitSystem* factored, ImplicitSystem* generic) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), positive(0.0, 1.0);
+  factored->Begin();
+  generic->Begin();
+  for (int b = 0; b < factored->blocks(); ++b) {
+    const int s = factored->block_size(b);
+    Eigen::MatrixXd G(s, s);
+    for (int i = 0; i < s * s; ++i) G.data()[i] = u(*rng);
+    const Eigen::MatrixXd Mb = G * G.transpose() + 0.1 * Eigen::MatrixXd::Identity(s, s);
+    for (int i = 0; i < s * s; ++i) factored->MassBlock(b)[i] = generic->MassBlock(b)[i] = Mb.data()[i];
+  }
+  for (size_t e = 0; e < p.patterns.size(); ++e) {
+    ImplicitElementLinearization lin = factored->MakeLinearization(static_cast<int>(e));
+    lin.active = true;
+    const int rows = p.patterns[e].rows;
+    const int columns = static_cast<int>(lin.J.size()) / rows;
+    bool free_row[6] = {};
+    if (rows == 6) {
+      RandomMask(rng, static_cast<int>(e), free_row);
+      lin.free.set = true;
+      RandomRotation(rng, lin.free.R_C);
+      for (size_t x = 0; x < p.patterns[e].blocks.size(); ++x) {
+        ImplicitFreeBody& body = lin.free.body[x];
+        body.sign = x == 0 ? -1.0 : 1.0;
+        RandomRotation(rng, body.R);
+        for (double& c : body.r) c = 0.05 * u(*rng);
+        const Eigen::Matrix<double, 6, 6> Jx = FreeBlockJacobian(lin.free.R_C, body);
+        for (int r = 0; r < 6; ++r) {
+          for (int c = 0; c < 6; ++c) lin.J[r * columns + 6 * x + c] = Jx(r, c);
+        }
+      }
+    } else {
+      for (double& x : lin.J) x = u(*rng);
+    }
+    for (int r = 0; r < rows; ++r) {
+      lin.stiffness[r] = free_row[r] ? 0.0 : 1e4 * positive(*rng);
+      lin.damping[r] = free_row[r] ? 0.0 : 10.0 * positive(*rng);
+    }
+    const bool free = lin.free.set;
+    lin.free.set = false;
+    generic->AddElement(static_cast<int>(e), lin, h, v_n.data());
+    if (free) {  // the factored form replaces J: a J of NaNs must not be read
+      lin.free.set = true;
+      std::fill(lin.J.begin(), lin.J.end(), std::numeric_limits<double>::quiet_NaN());
+    }
+    factored->AddElement(static_cast<int>(e), lin, h, v_n.data());
+  }
+}
+
+TEST(ImplicitSystemFreeContact, TheFactoredFormAssemblesTheSameSystemAsTheJacobian) {
+  // The default hand's pattern (contacts on one and on two blocks, tendons), several hands so that
+  // every mask meets both kinds of contact.
+  const Problem p = HandPattern(3, 3, 4);
+  ImplicitSystem factored(p.sizes, p.patterns), generic(p.sizes, p.patterns);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = factored.dofs();
+  const double h = 1e-3;
+  for (int trial = 0; trial < 5; ++trial) {
+    Eigen::VectorXd v_n(n), dv_exp(n);
+    for (int i = 0; i < n; ++i) {
+      v_n(i) = u(rng);
+      dv_exp(i) = u(rng);
+    }
+    FillFreeContacts(p, &rng, h, v_n, &factored, &generic);
+    Eigen::MatrixXd A_factored(n, n), A_generic(n, n);  // row-major data = transposed: both symmetric
+    factored.DenseMatrix(A_factored.data());
+    generic.DenseMatrix(A_generic.data());
+    // The same sums in another order: round-off (measured ~1e-16 relative).
+    EXPECT_LT((A_factored - A_generic).lpNorm<Eigen::Infinity>(), 1e-12 * A_generic.lpNorm<Eigen::Infinity>())
+        << "trial " << trial;
+    // The backward-Euler constant h^2 J^T K J v_n, likewise.
+    const Eigen::Map<const Eigen::VectorXd> c_factored(factored.constant(), n), c_generic(generic.constant(), n);
+    EXPECT_LT((c_factored - c_generic).lpNorm<Eigen::Infinity>(), 1e-12 * c_generic.lpNorm<Eigen::Infinity>())
+        << "trial " << trial;
+    ASSERT_TRUE(factored.Factor());
+    ASSERT_TRUE(generic.Factor());
+    Eigen::VectorXd dv_factored(n), dv_generic(n);
+    factored.Solve(dv_exp.data(), dv_factored.data());
+    generic.Solve(dv_exp.data(), dv_generic.data());
+    // A's condition is ~1e4: its round-off difference moves the solve by at most ~1e-12.
+    EXPECT_LT((dv_factored - dv_generic).norm(), 1e-10 * dv_generic.norm()) << "trial " << trial;
+  }
+}
+
+TEST(ImplicitSystemFreeContact, AnElementThatIsNotAFreeContactIgnoresTheFactoredForm) {
+  // A 6-row element on a block of 4 dofs: the factored form does not apply; J is used.
+  ImplicitSystem system({4}, {ImplicitElementPattern{6, {0}}});
+  ImplicitElementLinearization lin = system.MakeLinearization(0);
+  lin.active = true;
+  lin.free.set = true;  // nonsense factors (zero rotations) that must not be read
+  for (size_t i = 0; i < lin.J.size(); ++i) lin.J[i] = (i % 4 == i / 4) ? 1.0 : 0.0;  // J = [I_4; 0]
+  for (int r = 0; r < 6; ++r) lin.stiffness[r] = 1.0;
+  system.Begin();
+  for (int i = 0; i < 16; ++i) system.MassBlock(0)[i] = i % 5 == 0 ? 1.0 : 0.0;
+  system.AddElement(0, lin, 1.0, nullptr);
+  std::vector<double> A(16);
+  system.DenseMatrix(A.data());
+  for (int i = 0; i < 16; ++i) EXPECT_EQ(A[i], i % 5 == 0 ? 2.0 : 0.0) << i;
 }
 
 }  // namespace
