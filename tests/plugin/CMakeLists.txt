@@ -11,7 +11,8 @@ endfunction()
 
 biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_tendon_test.cc implicit_step_test.cc
                      LINK biomorph_core LABELS unit)
-biomorph_plugin_test(plugin_implicit_stability_test SOURCES implicit_stability_test.cc LINK biomorph_plugin LABELS unit)
+biomorph_plugin_test(plugin_implicit_stability_test SOURCES implicit_stability_test.cc free_contact_form_test.cc
+                     LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_geometric_stiffness_edge_test SOURCES geometric_stiffness_edge_test.cc LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_turntable_test SOURCES turntable_test.cc LINK biomorph_plugin LABELS scenario)
 biomorph_plugin_test(plugin_rolling_valley_edge_test SOURCES rolling_valley_edge_test.cc LINK biomorph_plugin LABELS unit)
