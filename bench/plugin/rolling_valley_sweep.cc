@@ -53,9 +53,18 @@ int main(int argc, char** argv) {
   std::vector<double> factors = {0.1, 0.2, 0.3, 0.45, 0.5, 0.6, 0.75, 0.9};
   app.add_option("--integration", contact.integration, "the contact's integration form")
       ->check(CLI::IsMember({"implicit", "backward_euler", "explicit"}));
+  // Numbers and commas only: the text goes into the scene's MJCF, where the plugin checks its values.
+  const CLI::Validator numbers(
+      [](const std::string& text) {
+        return text.find_first_not_of("0123456789.eE+-,") == std::string::npos ? std::string()
+                                                                             : "numbers separated by commas";
+      },
+      "K_t,K_r");
   app.add_option("--stiffness", contact.stiffness, "the contact's stiffness (translational, rotational)")
+      ->check(numbers)
       ->capture_default_str();
   app.add_option("--damping", contact.damping, "the contact's damping (translational, rotational)")
+      ->check(numbers)
       ->capture_default_str();
   app.add_option("--steps", steps, "steps per timestep")->check(CLI::Range(1000, 1000000))->capture_default_str();
   app.add_option("--factors", factors, "timesteps as fractions of the explicit edge, in (0, 2)")
