@@ -3,7 +3,9 @@
 // 6 dofs); per finger four rolling contacts (palm-p1 on p1 alone, p1-p2, p2-p3, p3-object; 6 rows
 // each, the two rolling rows free) and eight tendons (one row; to bone b they span p1..pb).
 // Random Jacobians (a contact's angular rows zero on the translational dofs, as for free joints) and
-// SPD mass blocks from a fixed seed; h = 1 ms.
+// SPD mass blocks from a fixed seed; h = 1 ms. Argument 0: every element by its J; argument 1: the
+// contacts by their Jacobians' factored form (ImplicitFreeContact: random frames, rotations and
+// levers, as the adapter hands it for free bodies), the tendons by J.
 //   BM_ImplicitAssemble           Begin, the mass blocks, AddElement for every element
 //   BM_ImplicitAssembleFactor     the same and Factor
 //   BM_ImplicitAssembleFactorSolve  the same and Solve
@@ -12,6 +14,7 @@
 //   build/bench/plugin/bench_implicit_system --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <random>
 #include <vector>
@@ -21,13 +24,26 @@
 namespace biomorph {
 namespace {
 
+// A rotation (row-major) from a random unit quaternion.
+void RandomRotation(std::mt19937& random, double* R) {
+  std::normal_distribution<double> n;
+  double q[4] = {n(random), n(random), n(random), n(random)};
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  for (double& v : q) v /= norm;
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double M[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z),     2 * (x * z + w * y),
+                       2 * (x * y + w * z),     1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                       2 * (x * z - w * y),     2 * (y * z + w * x),     1 - 2 * (x * x + y * y)};
+  for (int i = 0; i < 9; ++i) R[i] = M[i];
+}
+
 struct HandSystem {
   ImplicitSystem system;
   std::vector<ImplicitElementLinearization> lin;
   std::vector<std::vector<double>> mass;
   std::vector<double> dv_exp, dv;
 
-  HandSystem() {
+  explicit HandSystem(bool factored) {
     const int fingers = 3, object = 9;
     std::vector<ImplicitElementPattern> elements;
     std::vector<bool> contact;
@@ -54,7 +70,16 @@ struct HandSystem {
       for (double& x : l.J) x = u(random);
       // A contact's angular rows do not reach a free body's translational dofs (each block's first
       // three columns), as MuJoCo's free joints give them.
-      if (contact[e]) {
+      if (contact[e] && factored) {
+        l.free.set = true;
+        RandomRotation(random, l.free.R_C);
+        for (size_t x = 0; x < elements[e].blocks.size(); ++x) {
+          ImplicitFreeBody& body = l.free.body[x];
+          body.sign = x + 1 == elements[e].blocks.size() ? 1.0 : -1.0;
+          RandomRotation(random, body.R);
+          for (double& v : body.r) v = 0.02 * u(random);
+        }
+      } else if (contact[e]) {
         const int columns = static_cast<int>(l.J.size()) / 6;
         for (int r = 3; r < 6; ++r) {
           for (int c = 0; c < columns; ++c) {
@@ -90,26 +115,26 @@ struct HandSystem {
 };
 
 void BM_ImplicitAssemble(benchmark::State& state) {
-  HandSystem s;
+  HandSystem s(state.range(0) == 1);
   for (auto _ : state) {
     s.Assemble();
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_ImplicitAssemble)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ImplicitAssemble)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_ImplicitAssembleFactor(benchmark::State& state) {
-  HandSystem s;
+  HandSystem s(state.range(0) == 1);
   for (auto _ : state) {
     s.Assemble();
     if (!s.system.Factor()) std::abort();
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_ImplicitAssembleFactor)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ImplicitAssembleFactor)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_ImplicitAssembleFactorSolve(benchmark::State& state) {
-  HandSystem s;
+  HandSystem s(state.range(0) == 1);
   for (auto _ : state) {
     s.Assemble();
     if (!s.system.Factor()) std::abort();
@@ -118,7 +143,7 @@ void BM_ImplicitAssembleFactorSolve(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_ImplicitAssembleFactorSolve)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ImplicitAssembleFactorSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace biomorph
