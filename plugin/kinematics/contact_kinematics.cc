@@ -86,19 +86,17 @@ bool InvertMetric(const Mat2& M, Vec2* M_inv_diagonal) {
 
 }  // namespace
 
-ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
-                                     const SurfaceGeometry& geometry_o, double psi,
-                                     const Vec6& relative_twist, const MontanaOptions& options,
-                                     ContactCoordinateRates* rates) {
-  *rates = ContactCoordinateRates{};
+void PrepareMontana(const SurfaceGeometry& geometry_f, const SurfaceGeometry& geometry_o, double psi,
+                    const MontanaOptions& options, MontanaMap* map) {
+  map->motion = options.motion;
   if (!Finite(geometry_f) || !Finite(geometry_o) || !std::isfinite(psi) ||
-      !relative_twist.allFinite() || !std::isfinite(options.curvature_tolerance) ||
-      !std::isfinite(options.hinge_relative_tolerance)) {
-    return ContactKinematicsStatus::kNonFiniteInput;
+      !std::isfinite(options.curvature_tolerance) || !std::isfinite(options.hinge_relative_tolerance)) {
+    map->status = ContactKinematicsStatus::kNonFiniteInput;
+    return;
   }
-  Vec2 M_f_inv, M_o_inv;
-  if (!InvertMetric(geometry_f.metric, &M_f_inv) || !InvertMetric(geometry_o.metric, &M_o_inv)) {
-    return ContactKinematicsStatus::kSingularChart;
+  if (!InvertMetric(geometry_f.metric, &map->M_f_inv) || !InvertMetric(geometry_o.metric, &map->M_o_inv)) {
+    map->status = ContactKinematicsStatus::kSingularChart;
+    return;
   }
 
   // Eq. 1.44: K~_o = R_psi K_o R_psi, the curvature of o in C_f's tangent axes.
@@ -116,11 +114,17 @@ ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
   const Vec2 lambda(mean - radius, mean + radius);  // ascending
   const double threshold =
       std::max(options.curvature_tolerance, 1e-10 * lambda.cwiseAbs().maxCoeff());
-  if (lambda(0) < -threshold) return ContactKinematicsStatus::kIndefiniteRelativeCurvature;
+  if (lambda(0) < -threshold) {
+    map->status = ContactKinematicsStatus::kIndefiniteRelativeCurvature;
+    return;
+  }
 
   Mat2 K_rel_inv = Mat2::Zero();
   if (options.motion == ContactMotion::kRolling1Dof) {
-    if (!(lambda(1) > threshold)) return ContactKinematicsStatus::kSingularRelativeCurvature;
+    if (!(lambda(1) > threshold)) {
+      map->status = ContactKinematicsStatus::kSingularRelativeCurvature;
+      return;
+    }
     const double hinge_threshold =
         std::max(threshold, options.hinge_relative_tolerance * lambda(1));
     // The unit eigenvector of lambda(1): (K - lambda(0) I) has it as its column space; take the
@@ -133,37 +137,62 @@ ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
     K_rel_inv = (e1 * e1.transpose()) / lambda(1);
     if (lambda(0) > hinge_threshold) K_rel_inv += (e0 * e0.transpose()) / lambda(0);
   } else {
-    if (!(lambda(0) > threshold)) return ContactKinematicsStatus::kSingularRelativeCurvature;
+    if (!(lambda(0) > threshold)) {
+      map->status = ContactKinematicsStatus::kSingularRelativeCurvature;
+      return;
+    }
     // K^-1 = adj(K) / det(K), det = lambda(0) lambda(1) (positive here).
     K_rel_inv << k11, -k01, -k01, k00;
     K_rel_inv /= lambda(0) * lambda(1);
   }
+  map->status = ContactKinematicsStatus::kOk;
+  map->K_rel_inv = K_rel_inv;
+  map->R_psi = R_psi;
+  map->K_f = K_f;
+  map->K_o_tilde = K_o_tilde;
+  map->torsion_f = geometry_f.torsion;
+  map->torsion_o = geometry_o.torsion;
+}
 
+ContactKinematicsStatus ApplyMontana(const MontanaMap& map, const Vec6& relative_twist,
+                                     ContactCoordinateRates* rates) {
+  *rates = ContactCoordinateRates{};
+  if (!relative_twist.allFinite()) return ContactKinematicsStatus::kNonFiniteInput;
+  if (map.status != ContactKinematicsStatus::kOk) return map.status;
   const Vec3 v = relative_twist.head<3>();
   const Vec3 w = relative_twist.tail<3>();
   const Vec2 rolling(-w.y(), w.x());  // [-w_y, w_x]
   Vec2 speed_f, speed_o;               // M_f alpha_f', M_o alpha_o'
   double w_z = 0.0;
-  if (options.motion == ContactMotion::kSliding) {  // eq. 1.45
+  if (map.motion == ContactMotion::kSliding) {  // eq. 1.45
     const Vec2 v_t(v.x(), v.y());
-    speed_f = K_rel_inv * (rolling - K_o_tilde * v_t);
-    speed_o = R_psi * (K_rel_inv * (rolling + K_f * v_t));
+    speed_f = map.K_rel_inv * (rolling - map.K_o_tilde * v_t);
+    speed_o = map.R_psi * (map.K_rel_inv * (rolling + map.K_f * v_t));
     w_z = w.z();
   } else {  // eq. 1.46 / 2.7
-    speed_f = K_rel_inv * rolling;
-    speed_o = R_psi * speed_f;
+    speed_f = map.K_rel_inv * rolling;
+    speed_o = map.R_psi * speed_f;
     // A point contact spins freely: the relative spin enters psi' as in eq. 1.45.
-    if (options.motion == ContactMotion::kRollingSpin) w_z = w.z();
+    if (map.motion == ContactMotion::kRollingSpin) w_z = w.z();
   }
-  rates->alpha_f_dot = M_f_inv.cwiseProduct(speed_f);
-  rates->alpha_o_dot = M_o_inv.cwiseProduct(speed_o);
-  rates->psi_dot = w_z + geometry_f.torsion.dot(speed_f) + geometry_o.torsion.dot(speed_o);
+  rates->alpha_f_dot = map.M_f_inv.cwiseProduct(speed_f);
+  rates->alpha_o_dot = map.M_o_inv.cwiseProduct(speed_o);
+  rates->psi_dot = w_z + map.torsion_f.dot(speed_f) + map.torsion_o.dot(speed_o);
   if (!rates->alpha_f_dot.allFinite() || !rates->alpha_o_dot.allFinite() ||
       !std::isfinite(rates->psi_dot)) {
     *rates = ContactCoordinateRates{};
     return ContactKinematicsStatus::kNonFiniteInput;
   }
   return ContactKinematicsStatus::kOk;
+}
+
+ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
+                                     const SurfaceGeometry& geometry_o, double psi,
+                                     const Vec6& relative_twist, const MontanaOptions& options,
+                                     ContactCoordinateRates* rates) {
+  MontanaMap map;
+  PrepareMontana(geometry_f, geometry_o, psi, options, &map);
+  return ApplyMontana(map, relative_twist, rates);
 }
 
 namespace {
@@ -219,18 +248,17 @@ Vec6 TwistAtContact(const SurfaceGeometry& geometry_f, const Vec6& xi_Sf) {
 }
 
 ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
-                                          const SurfaceGeometry& geometry_f, const SurfaceGeometry& geometry_o,
+                                          const SurfaceGeometry& geometry_f, const MontanaMap& map_at_eta,
                                           const ContactCoordinates& eta, const Vec6& xi_Sf,
                                           const MontanaOptions& options, ContactCoordinates* advanced) {
   *advanced = eta;
   if (!xi_Sf.allFinite() || !eta.alpha_f.allFinite() || !eta.alpha_o.allFinite() || !std::isfinite(eta.psi)) {
     return ContactKinematicsStatus::kNonFiniteInput;
   }
-  // k1 = F(eta) at the given geometry; k2 = F(eta + k1 / 2), its geometry evaluated here (the
-  // twist depends on f's Gauss frame, so not through the convenience overload).
+  // k1 = F(eta) by the given map; k2 = F(eta + k1 / 2), its geometry evaluated here (the twist
+  // depends on f's Gauss frame, so not through the convenience overload).
   ContactCoordinateRates k1, k2;
-  ContactKinematicsStatus status =
-      MontanaRates(geometry_f, geometry_o, eta.psi, TwistAtContact(geometry_f, xi_Sf), options, &k1);
+  ContactKinematicsStatus status = ApplyMontana(map_at_eta, TwistAtContact(geometry_f, xi_Sf), &k1);
   if (status != ContactKinematicsStatus::kOk) return status;
   ContactCoordinates middle = eta;
   middle.alpha_f += 0.5 * k1.alpha_f_dot;
@@ -245,6 +273,15 @@ ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surfac
   advanced->alpha_o = eta.alpha_o + k2.alpha_o_dot;
   advanced->psi = eta.psi + k2.psi_dot;
   return ContactKinematicsStatus::kOk;
+}
+
+ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
+                                          const SurfaceGeometry& geometry_f, const SurfaceGeometry& geometry_o,
+                                          const ContactCoordinates& eta, const Vec6& xi_Sf,
+                                          const MontanaOptions& options, ContactCoordinates* advanced) {
+  MontanaMap map;
+  PrepareMontana(geometry_f, geometry_o, eta.psi, options, &map);
+  return AdvanceAlongScrew(surface_f, surface_o, geometry_f, map, eta, xi_Sf, options, advanced);
 }
 
 ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,

@@ -114,6 +114,31 @@ ContactKinematicsStatus MontanaRates(const SurfaceGeometry& geometry_f,
                                      const Vec6& relative_twist, const MontanaOptions& options,
                                      ContactCoordinateRates* rates);
 
+// Montana's equations as a linear map of the twist at one state: what the rates take from the
+// geometry, psi and the options (K_f + K~_o and its (pseudo-)inverse, K~_o, K_f, R_psi, the metrics'
+// inverses, the torsions). The rates for a twist are then a few products:
+//   MontanaRates(gf, go, psi, twist, options) = ApplyMontana(PrepareMontana(gf, go, psi, options), twist),
+// bitwise (the same operations in the same order), statuses included.
+struct MontanaMap {
+  // kOk, or why no rate can be computed at this state (the twist's finiteness is ApplyMontana's);
+  // the rest is set, and read, only with kOk.
+  ContactKinematicsStatus status = ContactKinematicsStatus::kNonFiniteInput;
+  ContactMotion motion = ContactMotion::kRolling;
+  Mat2 K_rel_inv;   // (K_f + K~_o)^-1, or its pseudo-inverse (kRolling1Dof)
+  Mat2 R_psi;       // eq. 1.44
+  Mat2 K_f;         // symmetrized
+  Mat2 K_o_tilde;   // R_psi K_o R_psi
+  Vec2 M_f_inv;     // diagonal of M_f^-1
+  Vec2 M_o_inv;
+  RowVec2 torsion_f;
+  RowVec2 torsion_o;
+};
+void PrepareMontana(const SurfaceGeometry& geometry_f, const SurfaceGeometry& geometry_o, double psi,
+                    const MontanaOptions& options, MontanaMap* map);
+// eta' for the relative twist at the map's state: kOk and *rates, or a status and *rates zero.
+ContactKinematicsStatus ApplyMontana(const MontanaMap& map, const Vec6& relative_twist,
+                                     ContactCoordinateRates* rates);
+
 // Convenience: evaluates both surfaces' geometry at eta and calls MontanaRates. A chart
 // singularity at eta (Surface::Geometry throws) is returned as kSingularChart.
 ContactKinematicsStatus MontanaRates(const Surface& surface_f, const Surface& surface_o,
@@ -142,6 +167,13 @@ ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surfac
 // geometry_o likewise), which the caller has already evaluated.
 ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
                                           const SurfaceGeometry& geometry_f, const SurfaceGeometry& geometry_o,
+                                          const ContactCoordinates& eta, const Vec6& xi_Sf,
+                                          const MontanaOptions& options, ContactCoordinates* advanced);
+
+// The same with the map of Montana's equations at eta given (PrepareMontana(geometry_f,
+// geometry_o, eta.psi, options)), for its first stage k1 = F(eta).
+ContactKinematicsStatus AdvanceAlongScrew(const Surface& surface_f, const Surface& surface_o,
+                                          const SurfaceGeometry& geometry_f, const MontanaMap& map_at_eta,
                                           const ContactCoordinates& eta, const Vec6& xi_Sf,
                                           const MontanaOptions& options, ContactCoordinates* advanced);
 

@@ -275,7 +275,7 @@ constexpr double kStill = 1e-12;
 // the present pose, the spring evaluated there and its wrench applied. commit: the evaluation
 // after a completed step, whose state is kept (it alone rolls the misalignment away).
 void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum* s, bool commit,
-                     GeometryMemo memo[2], ContactOutputs* out) {
+                     GeometryMemo memo[2], MontanaMemo* montana_memo, ContactOutputs* out) {
   const ContactConfig& c = ci.config;
   ContactCoordinates eta = ReadEta(s);
   int chart[2] = {ChartOf(ci, s, 0), ChartOf(ci, s, 1)};
@@ -362,10 +362,12 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
       xi.head<3>() -= gf.point.cross(phi_Sf);
       xi.tail<3>() -= phi_Sf;
     }
+    // The first stage takes the map at eta, which the last evaluation's reported eta' prepared.
     ContactCoordinates advanced;
     if (xi.squaredNorm() > 0.0 &&
-        AdvanceAlongScrew(charted.f, charted.o, gf, go, eta, xi, ci.montana, &advanced) ==
-            ContactKinematicsStatus::kOk) {
+        AdvanceAlongScrew(charted.f, charted.o, gf,
+                          montana_memo->Get(charted.f, eta.alpha_f, gf, charted.o, eta.alpha_o, go, eta.psi, ci.montana),
+                          eta, xi, ci.montana, &advanced) == ContactKinematicsStatus::kOk) {
       const ContactCoordinates before = eta;
       eta = advanced;
       if (c.passive_rolling) {
@@ -403,8 +405,8 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
       RelativeTwist(X_W_Cf, motion_f.VelocityAt(X_W_Cf.translation()), motion_f.w, X_W_Co,
                     motion_o.VelocityAt(X_W_Co.translation()), motion_o.w);
   ContactCoordinateRates rates;
-  const ContactKinematicsStatus kinematics =
-      MontanaRates(gf, go, eta.psi, twist, ci.montana, &rates);
+  const ContactKinematicsStatus kinematics = ApplyMontana(
+      montana_memo->Get(charted.f, eta.alpha_f, gf, charted.o, eta.alpha_o, go, eta.psi, ci.montana), twist, &rates);
   if (kinematics != ContactKinematicsStatus::kOk) {
     rates = ContactCoordinateRates();
     if (status == ContactStatus::kOk) status = StatusOf(kinematics);
@@ -484,7 +486,7 @@ void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* state) {
   mjtNum s[cs::kSize];
   for (int i = 0; i < cs::kSize; ++i) s[i] = state[i];
   try {
-    EvaluateContact(model_, m, d, s, commit, memo_, &outputs_);
+    EvaluateContact(model_, m, d, s, commit, memo_, &montana_memo_, &outputs_);
   } catch (...) {
     // A chart singularity (Surface::Geometry throws SurfaceError there): keep eta, apply nothing,
     // say so. Nothing may cross MuJoCo's C frames. The coordinates stay with the present pose.

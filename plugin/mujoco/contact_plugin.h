@@ -58,6 +58,7 @@
 #include "plugin/mujoco/contact_model.h"
 #include "plugin/mujoco/contact_state.h"
 #include "plugin/mujoco/implicit_integration.h"
+#include "plugin/kinematics/montana_memo.h"
 #include "plugin/surfaces/geometry_memo.h"
 
 namespace biomorph {
@@ -97,6 +98,7 @@ class ContactPlugin {
   ImplicitElement implicit_element_;
   std::unique_ptr<ImplicitIntegrator> integrator_;
   GeometryMemo memo_[2];  // per side (f, o): the geometries of the last evaluations' points
+  MontanaMemo montana_memo_;  // the map of Montana's equations at the last evaluations' points
 };
 
 // The contact frame C (origin: midpoint of the anchors; axes: C_f) of `model` at coordinates eta,

@@ -10,3 +10,5 @@ biomorph_add_test(kinematics_rolling_invariant_test SOURCES rolling_invariant_te
                   LINK biomorph_kinematics_test_harness LABELS unit)
 biomorph_add_test(kinematics_relative_twist_test SOURCES relative_twist_test.cc
                   LINK biomorph_core LABELS unit)
+biomorph_add_test(kinematics_montana_memo_test SOURCES montana_memo_test.cc
+                  LINK biomorph_core LABELS unit)
