@@ -36,9 +36,11 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Test executables (CMake targets) grouped as the mutants use them. Tiers run in order; the cheap
 # unit tests come first.
 SURFACES = ["surfaces_test"]
-KINEMATICS = ["kinematics_montana_test", "kinematics_rolling_invariant_test", "kinematics_relative_twist_test"]
+KINEMATICS = ["kinematics_montana_test", "kinematics_rolling_invariant_test", "kinematics_relative_twist_test",
+              "kinematics_montana_memo_test"]
 PLUGIN_UNIT = ["plugin_physics_test", "plugin_state_test", "plugin_config_test", "plugin_registration_test",
-               "plugin_allocation_test", "models_hand3_test", "models_hand3_plugin_test"]
+               "plugin_allocation_test", "plugin_implicit_stability_test", "models_hand3_test",
+               "models_hand3_plugin_test"]
 PLUGIN_SCENARIO = ["plugin_scenario_test", "models_hand3_passive_test", "plugin_plain_mujoco_test",
                    "plugin_rolling_order_test", "plugin_atlas_test", "plugin_turntable_test"]
 CONTROL_UNIT = ["control_unit_test", "control_no_allocation_test", "dynamics_mujoco_test"]
@@ -93,6 +95,9 @@ MUTANTS = [
     mutant("K5", "kinematics", "plugin/kinematics/contact_kinematics.cc",
            "advanced->alpha_f = eta.alpha_f + k2.alpha_f_dot;", "advanced->alpha_f = eta.alpha_f + k1.alpha_f_dot;",
            [KINEMATICS] + CORE_TIERS, "the screw advance of alpha_f first order (k1 for the midpoint's k2)"),
+    mutant("K6", "kinematics", "plugin/kinematics/montana_memo.h",
+           "alpha_o(0), alpha_o(1), psi,", "alpha_o(0), alpha_o(1), 0.0,",
+           [KINEMATICS] + CORE_TIERS, "the Montana memo keyed without psi"),
     # Virtual springs (plugin/physics).
     mutant("P1", "springs", "plugin/physics/virtual_spring.cc",
            "Vec6 force = elastic - mask.cwiseProduct(damping.cwiseProduct(relative_velocity_Cf));",
@@ -150,6 +155,13 @@ MUTANTS = [
     mutant("A6", "plugin adapter", "plugin/mujoco/contact_plugin.cc",
            "*psi = WrapAngle(*psi + best_change.theta);", "*psi = WrapAngle(*psi - best_change.theta);",
            [SURFACES] + PLUGIN_TIERS, "a chart switch turns psi the wrong way"),
+    mutant("A7", "plugin adapter", "plugin/mujoco/implicit_integration.cc",
+           "for (int i = 0; i < 9; ++i) body.R[i] = d->xmat[9 * access.body + i];",
+           "for (int i = 0; i < 9; ++i) body.R[i] = d->xmat[9 * access.body + (i % 3) * 3 + i / 3];",
+           PLUGIN_TIERS, "the free-body contact's factored Jacobian with the body's rotation transposed"),
+    mutant("A8", "plugin adapter", "plugin/physics/implicit_step.cc",
+           "top[3 + j] -= s * y.P[k][j];", "top[3 + j] += s * y.P[k][j];",
+           PLUGIN_TIERS, "the factored free-body block's upper right (-T [r]_x R) with its sign flipped"),
     # Force distribution (controller/distribution).
     mutant("D1", "distribution", "controller/distribution/force_distribution.cc",
            "fbar_p = fbar_hat + work_m2_;", "fbar_p = fbar_hat - work_m2_;",
