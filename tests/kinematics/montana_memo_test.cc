@@ -1,9 +1,9 @@
-// The map of Montana's equations (PrepareMontana / ApplyMontana, contact_kinematics.h) and its
-// memo (kinematics/montana_memo.h): the map applied to a twist is bitwise MontanaRates, statuses
-// included; a remembered state returns bitwise the prepared map without preparing it again; one
-// ulp of any coordinate or psi, another surface or other options miss; and a rolling run whose
-// advances take their first stage from the memo (as the contact plugin does) is bitwise the
-// uncached run.
+// The map of Montana's equations (PrepareMontana / ApplyMontana, contact_kinematics.h; MontanaRates
+// is the two in turn, checked against closed forms in montana_test.cc) and its memo
+// (kinematics/montana_memo.h): the rates are linear in the twist at a prepared state; a remembered
+// state returns bitwise the prepared map without preparing it again; one ulp of any coordinate or
+// psi, another surface or other options miss; and a rolling run whose advances take their first
+// stage from the memo (as the contact plugin does) is bitwise the uncached run.
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -44,7 +44,17 @@ void ExpectMapIsThePreparedOne(const MontanaMap& map, const SurfaceGeometry& gf,
   }
 }
 
-TEST(MontanaMap, AppliedToATwistIsBitwiseMontanaRatesInEveryMotion) {
+// eta' stacked (alpha_f', alpha_o', psi').
+Eigen::Matrix<double, 5, 1> Stacked(const ContactCoordinateRates& r) {
+  Eigen::Matrix<double, 5, 1> x;
+  x << r.alpha_f_dot, r.alpha_o_dot, r.psi_dot;
+  return x;
+}
+
+// The split rests on eta' being linear in the twist at a fixed state (eqs. 1.45, 1.46): what
+// PrepareMontana keeps must not depend on the twist, and ApplyMontana must add nothing of its own.
+// The statuses belong to the state (the map) or to the twist (ApplyMontana).
+TEST(MontanaMap, TheRatesAreLinearInTheTwistAndTheStatusesAreTheStatesOrTheTwists) {
   const Ellipsoid f(0.011, 0.017);
   const Sphere sphere(0.02);
   const Cylinder cylinder(0.015, 0.05);
@@ -59,30 +69,35 @@ TEST(MontanaMap, AppliedToATwistIsBitwiseMontanaRatesInEveryMotion) {
     const Surface& o = motion == ContactMotion::kRolling1Dof ? static_cast<const Surface&>(cylinder) : sphere;
     for (int i = 0; i < 300; ++i) {
       const Vec2 alpha_f(3.0 * uni(rng), 1.3 * uni(rng)), alpha_o(3.0 * uni(rng), 0.04 * uni(rng));
-      const double psi = 3.0 * uni(rng);
-      Vec6 twist;
-      for (int k = 0; k < 6; ++k) twist(k) = uni(rng);
-      const SurfaceGeometry gf = f.Geometry(alpha_f), go = o.Geometry(alpha_o);
+      const double psi = 3.0 * uni(rng), a = 2.0 * uni(rng), b = 2.0 * uni(rng);
+      Vec6 t1, t2;
+      for (int k = 0; k < 6; ++k) {
+        t1(k) = uni(rng);
+        t2(k) = uni(rng);
+      }
       MontanaMap map;
-      PrepareMontana(gf, go, psi, options, &map);
-      ContactCoordinateRates expected, got;
-      const ContactKinematicsStatus status = MontanaRates(gf, go, psi, twist, options, &expected);
-      EXPECT_EQ(ApplyMontana(map, twist, &got), status);
-      EXPECT_TRUE(BitwiseEqual(got, expected));
-      ok += status == ContactKinematicsStatus::kOk;
+      PrepareMontana(f.Geometry(alpha_f), o.Geometry(alpha_o), psi, options, &map);
+      ContactCoordinateRates r1, r2, r12;
+      const ContactKinematicsStatus status = ApplyMontana(map, t1, &r1);
+      EXPECT_EQ(ApplyMontana(map, t2, &r2), status);
+      EXPECT_EQ(ApplyMontana(map, a * t1 + b * t2, &r12), status);
+      EXPECT_EQ(status, map.status) << "a finite twist: the state's status";
+      if (status != ContactKinematicsStatus::kOk) continue;
+      const auto x1 = Stacked(r1), x2 = Stacked(r2);
+      EXPECT_LE((Stacked(r12) - (a * x1 + b * x2)).norm(), 1e-12 * (std::abs(a) * x1.norm() + std::abs(b) * x2.norm()));
+      ++ok;
     }
   }
   EXPECT_GT(ok, 1000);
-  // The statuses: a non-finite twist (the map's own check comes after it, as in MontanaRates), a
-  // non-finite psi, and an interpenetrating pair (o's curvature made concave and tighter than f's).
+  // A non-finite twist is the twist's status, whatever the state; a non-finite psi and an
+  // interpenetrating pair (o's curvature made concave and tighter than f's) are the state's.
   const SurfaceGeometry gf = f.Geometry(Vec2(0.2, 0.1)), go = sphere.Geometry(Vec2(-0.3, 0.2));
   const MontanaOptions options;
   Vec6 twist = Vec6::Ones();
   MontanaMap map;
   PrepareMontana(gf, go, 0.4, options, &map);
-  ContactCoordinateRates expected, got;
+  ContactCoordinateRates got;
   twist(4) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(ApplyMontana(map, twist, &got), MontanaRates(gf, go, 0.4, twist, options, &expected));
   EXPECT_EQ(ApplyMontana(map, twist, &got), ContactKinematicsStatus::kNonFiniteInput);
   EXPECT_TRUE(BitwiseEqual(got, ContactCoordinateRates()));
   PrepareMontana(gf, go, std::numeric_limits<double>::quiet_NaN(), options, &map);
@@ -90,8 +105,9 @@ TEST(MontanaMap, AppliedToATwistIsBitwiseMontanaRatesInEveryMotion) {
   SurfaceGeometry concave = go;
   concave.curvature = -10.0 * go.curvature;
   PrepareMontana(gf, concave, 0.4, options, &map);
-  EXPECT_EQ(ApplyMontana(map, Vec6::Ones(), &got), MontanaRates(gf, concave, 0.4, Vec6::Ones(), options, &expected));
   EXPECT_EQ(map.status, ContactKinematicsStatus::kIndefiniteRelativeCurvature);
+  EXPECT_EQ(ApplyMontana(map, Vec6::Ones(), &got), ContactKinematicsStatus::kIndefiniteRelativeCurvature);
+  EXPECT_TRUE(BitwiseEqual(got, ContactCoordinateRates()));
 }
 
 TEST(MontanaMemo, ARememberedStateIsBitwiseThePreparedMapWithoutPreparingIt) {
