@@ -76,8 +76,8 @@ MUTANTS = [
            "g.torsion << y.dot(d.c_uu) / (norm_u * norm_v),",
            [SURFACES] + CORE_TIERS, "torsion form: |c_u| |c_v| for |c_u|^2"),
     mutant("S5", "surfaces", "plugin/surfaces/geometry_memo.h",
-           "std::memcmp(entry.alpha, alpha.data(), sizeof(entry.alpha)) == 0",
-           "std::memcmp(entry.alpha, alpha.data(), sizeof(double)) == 0",
+           "std::memcmp(alpha, other.alpha, sizeof(alpha)) == 0;",
+           "std::memcmp(alpha, other.alpha, sizeof(double)) == 0;",
            [SURFACES] + CORE_TIERS, "geometry memo keyed on u alone"),
     # Contact kinematics (plugin/kinematics).
     mutant("K1", "kinematics", "plugin/kinematics/contact_kinematics.cc",

@@ -6,11 +6,13 @@
 // match bitwise is what PrepareMontana would return. The contact plugin keeps one per contact: an
 // evaluation reports eta' at the coordinates it ends at, and the next step's advance starts there
 // (its first stage k1 = F(eta) takes the same map with the screw's twist instead of the bodies'
-// velocities), so the map is prepared once for both. Two entries, as in GeometryMemo.
+// velocities), so the map is prepared once for both. The two entries are a PairMemo's
+// (geometry/pair_memo.h).
 #pragma once
 
 #include <cstring>
 
+#include "plugin/geometry/pair_memo.h"
 #include "plugin/kinematics/contact_kinematics.h"
 
 namespace biomorph {
@@ -31,19 +33,11 @@ class MontanaMemo {
     const double values[kValues] = {alpha_f(0), alpha_f(1), alpha_o(0), alpha_o(1), psi,
                                     options.curvature_tolerance, options.hinge_relative_tolerance};
     std::memcpy(key.values, values, sizeof(key.values));
-    for (const Entry& entry : entries_) {
-      if (entry.key.Matches(key)) return entry.map;
-    }
-    Entry& entry = entries_[next_];
-    PrepareMontana(geometry_f, geometry_o, psi, options, &entry.map);
-    entry.key = key;
-    next_ = 1 - next_;
-    ++evaluations_;
-    return entry.map;
+    return memo_.Get(key, [&](MontanaMap* map) { PrepareMontana(geometry_f, geometry_o, psi, options, map); });
   }
 
   // How many maps Get has prepared (its misses).
-  long evaluations() const { return evaluations_; }
+  long evaluations() const { return memo_.evaluations(); }
 
  private:
   static constexpr int kValues = 7;
@@ -52,18 +46,12 @@ class MontanaMemo {
     const Surface* surface_o = nullptr;
     ContactMotion motion = ContactMotion::kRolling;
     double values[kValues] = {};  // alpha_f, alpha_o, psi, the options' tolerances (compared bitwise)
-    bool Matches(const Key& other) const {
+    bool operator==(const Key& other) const {
       return surface_f == other.surface_f && surface_o == other.surface_o && motion == other.motion &&
              std::memcmp(values, other.values, sizeof(values)) == 0;
     }
   };
-  struct Entry {
-    Key key;  // surfaces null: empty
-    MontanaMap map;
-  };
-  Entry entries_[2];
-  int next_ = 0;
-  long evaluations_ = 0;
+  PairMemo<Key, MontanaMap> memo_;
 };
 
 }  // namespace biomorph

@@ -4,12 +4,13 @@
 // surface and alpha match bitwise is what a new call would return. The contact plugin keeps one
 // per side: a step's advance starts at the coordinates the last commit ended at, whose geometry
 // that evaluation computed, so the first stage finds it here (and an evaluation that does not
-// move, a repeated mj_forward, finds both of its points). Two entries, so that an evaluation's
-// start and end points both stay while RK4's stages alternate between them.
+// move, a repeated mj_forward, finds both of its points). The two entries are a PairMemo's
+// (geometry/pair_memo.h).
 #pragma once
 
 #include <cstring>
 
+#include "plugin/geometry/pair_memo.h"
 #include "plugin/surfaces/surface.h"
 
 namespace biomorph {
@@ -19,26 +20,21 @@ class GeometryMemo {
   // surface.Geometry(alpha), from memory when it was the last or the one before. Throws what
   // Geometry throws (SurfaceError at a singular point); nothing is remembered then.
   SurfaceGeometry Get(const Surface& surface, const Vec2& alpha) {
-    for (const Entry& entry : entries_) {
-      if (entry.surface == &surface && std::memcmp(entry.alpha, alpha.data(), sizeof(entry.alpha)) == 0) {
-        return entry.geometry;
-      }
-    }
-    Entry& entry = entries_[next_];
-    entry.geometry = surface.Geometry(alpha);
-    entry.surface = &surface;
-    std::memcpy(entry.alpha, alpha.data(), sizeof(entry.alpha));
-    next_ = 1 - next_;
-    return entry.geometry;
+    Key key;
+    key.surface = &surface;
+    std::memcpy(key.alpha, alpha.data(), sizeof(key.alpha));
+    return memo_.Get(key, [&](SurfaceGeometry* g) { *g = surface.Geometry(alpha); });
   }
+
  private:
-  struct Entry {
+  struct Key {
     const Surface* surface = nullptr;
     double alpha[2] = {0.0, 0.0};
-    SurfaceGeometry geometry;
+    bool operator==(const Key& other) const {
+      return surface == other.surface && std::memcmp(alpha, other.alpha, sizeof(alpha)) == 0;
+    }
   };
-  Entry entries_[2];
-  int next_ = 0;
+  PairMemo<Key, SurfaceGeometry> memo_;
 };
 
 }  // namespace biomorph
