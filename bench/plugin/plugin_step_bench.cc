@@ -346,17 +346,29 @@ int main(int argc, char** argv) {
   const biomorph::Setup& s = biomorph::GetSetup();
   std::printf("\nmodel: %s (%d free bodies, %d contacts, %d tendons, nv = %d, dt = %g s)\n", s.name.c_str(),
               s.free_bodies, s.contacts, s.tendons, static_cast<int>(s.model->nv), s.model->opt.timestep);
-  std::printf("mj_step %s: MuJoCo alone %.2f us\n",
-              reporter.HasMedians() ? "medians" : "(single run; use --benchmark_repetitions=5 for medians)", alone);
-  std::printf("  with plugin, implicit (default): %.2f us | plugin adds %.2f us = %.2f x MuJoCo's step (budget 1.00)\n",
-              with, with - alone, (with - alone) / alone);
-  std::printf("  with plugin, explicit:           %.2f us | plugin adds %.2f us = %.2f x MuJoCo's step\n",
-              explicit_with, explicit_with - alone, (explicit_with - alone) / alone);
-  std::printf("  the implicit system alone: %.2f us = %.2f x MuJoCo's step\n", with - explicit_with,
-              (with - explicit_with) / alone);
-  std::printf("interleaved (the three in turn on each state, medians over rounds of 20 states): plugin adds %.2f x "
-              "MuJoCo's step (budget 1.00), explicit %.2f x\n",
-              reporter.Counter("BM_Interleaved", "added_x"), reporter.Counter("BM_Interleaved", "added_explicit_x"));
+  // Only the figures whose benchmarks ran (a --benchmark_filter may leave some out).
+  const bool have_alone = std::isfinite(alone), have_with = std::isfinite(with);
+  const bool have_explicit = std::isfinite(explicit_with);
+  const char* kind = reporter.HasMedians() ? "medians" : "(single run; use --benchmark_repetitions=5 for medians)";
+  if (have_alone) std::printf("mj_step %s: MuJoCo alone %.2f us\n", kind, alone);
+  if (have_alone && have_with) {
+    std::printf("  with plugin, implicit (default): %.2f us | plugin adds %.2f us = %.2f x MuJoCo's step (budget 1.00)\n",
+                with, with - alone, (with - alone) / alone);
+  }
+  if (have_alone && have_explicit) {
+    std::printf("  with plugin, explicit:           %.2f us | plugin adds %.2f us = %.2f x MuJoCo's step\n",
+                explicit_with, explicit_with - alone, (explicit_with - alone) / alone);
+  }
+  if (have_alone && have_with && have_explicit) {
+    std::printf("  the implicit system alone: %.2f us = %.2f x MuJoCo's step\n", with - explicit_with,
+                (with - explicit_with) / alone);
+  }
+  const double added = reporter.Counter("BM_Interleaved", "added_x");
+  if (std::isfinite(added)) {
+    std::printf("interleaved (the three in turn on each state, medians over rounds of 20 states): plugin adds %.2f x "
+                "MuJoCo's step (budget 1.00), explicit %.2f x\n",
+                added, reporter.Counter("BM_Interleaved", "added_explicit_x"));
+  }
   benchmark::Shutdown();
   return 0;
 }
