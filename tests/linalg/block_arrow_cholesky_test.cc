@@ -4,6 +4,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -125,6 +126,38 @@ TEST(BlockArrowCholesky, RightHandSidesConfinedToOneBlockSkipTheOthersExactly) {
   EXPECT_EQ(F.col(0).head(6).norm(), 0.0);
   EXPECT_EQ(F.col(0).segment(12, 6).norm(), 0.0);
   EXPECT_EQ(F.col(1).head(12).norm(), 0.0);
+}
+
+TEST(BlockArrowCholesky, ManyRightHandSidesInAnyOrderOfBlocksMatchTheDenseSolves) {
+  // The forward solve takes the columns four at a time: columns confined to different blocks in one
+  // pass, a pass with fewer than four, columns reaching two blocks or only the hub, and a zero
+  // column, each against the dense solve (the confined ones exactly zero outside their block).
+  std::mt19937 rng(11);
+  const std::vector<Index> sizes = {5, 7, 4};
+  const MatrixXd S = RandomArrow(rng, sizes, 3);
+  const Index n = S.rows();
+  BlockArrowCholesky arrow(n);
+  const std::vector<Index> ends = Ends(sizes);
+  arrow.SetStructure(ends.data(), 3);
+  ASSERT_TRUE(arrow.Compute(S));
+  const std::vector<std::pair<Index, Index>> support = {
+      {5, 7}, {0, 5}, {12, 4}, {5, 7}, {0, 12}, {16, 3}, {0, 0}, {12, 4}, {3, 2}, {0, 19}, {7, 5}};
+  MatrixXd B = MatrixXd::Zero(n, static_cast<Index>(support.size()));
+  for (size_t c = 0; c < support.size(); ++c) {
+    B.col(static_cast<Index>(c)).segment(support[c].first, support[c].second).setRandom();
+  }
+  MatrixXd F = B;
+  arrow.ForwardInPlace(F);
+  const MatrixXd F_dense = Eigen::LLT<MatrixXd>(S).matrixL().solve(B);
+  EXPECT_LT((F - F_dense).norm(), 1e-12 * F_dense.norm());
+  EXPECT_EQ(F.col(0).head(5).norm(), 0.0);           // the second block's column: not the first block
+  EXPECT_EQ(F.col(0).segment(12, 4).norm(), 0.0);    // nor the third
+  EXPECT_EQ(F.col(2).head(12).norm(), 0.0);          // the third block's column
+  EXPECT_EQ(F.col(6).norm(), 0.0);                   // the zero column
+  MatrixXd Y = B.transpose();
+  arrow.RightSolveInPlace(Y);
+  const MatrixXd G_dense = Eigen::LLT<MatrixXd>(S).matrixU().solve(B);
+  EXPECT_LT((Y.transpose() - G_dense).norm(), 1e-12 * G_dense.norm());
 }
 
 TEST(BlockArrowCholesky, ANonPositiveDefiniteMatrixIsRefused) {
