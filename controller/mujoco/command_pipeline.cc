@@ -5,15 +5,7 @@ namespace biomorph {
 CommandPipeline::CommandPipeline(ControlUpdate* update, const mjModel* m, bool threaded) : update_(update) {
   inputs_.Resize(m, update->plant());
   command_.motor.resize(update->plant().num_tendons());
-  // The calling thread runs the update's first stages at Submit (J_c, the reference, FB), the
-  // worker the force distribution and the optimizer: the two threads' shares of a period are then
-  // about even (the physics step and the reference beside the distribution and the optimizer).
-  if (threaded) {
-    worker_ = std::make_unique<BackgroundWorker>([this] {
-      update_->Distribute(inputs_);
-      update_->Finish(inputs_, &command_);
-    });
-  }
+  if (threaded) worker_ = std::make_unique<BackgroundWorker>([this] { update_->Compute(inputs_, &command_); });
 }
 
 CommandPipeline::~CommandPipeline() { worker_.reset(); }  // waits for a running update, joins
@@ -22,8 +14,6 @@ void CommandPipeline::Submit(const mjModel* m, const mjData* d) {
   inputs_.Capture(m, d, update_->plant());
   pending_ = true;
   if (worker_) {
-    update_->Begin(inputs_, &command_);
-    update_->Reference(inputs_, &command_);
     worker_->Start();
   } else {
     update_->Compute(inputs_, &command_);

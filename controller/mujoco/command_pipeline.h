@@ -1,9 +1,8 @@
 // The pipelined control loop (settings.delay = period), as a class of its own: each update works
 // on inputs captured at t while the physics steps on, and its command takes effect one period
 // later, at t + 1/rate. Submit copies the inputs into the pipeline's own buffer and starts the
-// update (when `threaded`, its reference stages at once on the calling thread and the force
-// distribution and optimizer on the background worker; else all of it at once on the calling
-// thread: the same numbers); Collect waits for it and hands over its command. The update itself (ControlUpdate) is
+// update (on the background worker when `threaded`, else at once on the calling thread: the same
+// numbers); Collect waits for it and hands over its command. The update itself (ControlUpdate) is
 // only touched by one thread at a time: the worker between Submit and Collect, the caller
 // otherwise.
 #pragma once

@@ -248,12 +248,18 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
 bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   // J_c q' at the inputs' state, then at the state advanced along the present motion by h (the
   // bodies by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of
-  // J_c' matter), differenced. J_c q' at both states comes from the com-based body velocities
-  // (mj_comVel on MuJoCo's com-based dof axes), without forming the advanced state's J_c. The
-  // inputs carry the axes and centres for their state (Begin put them into the scratch data); the
-  // advanced state's come from a kinematics pass on the scratch data.
+  // J_c' matter), differenced. J_c itself (for G) comes from mj_jac, which reads MuJoCo's com-based
+  // dof axes and subtree centres of mass; J_c q' at both states from the com-based body velocities
+  // (mj_comVel on the same dof axes), without forming the advanced state's J_c. The inputs carry
+  // the axes and centres for their state; the advanced state's come from a kinematics pass on the
+  // scratch data.
   const mjModel* m = m_;
   mjData* s = scratch_.get();
+  mju_copy(s->qpos, in.qpos.data(), m->nq);
+  mju_copy(s->qvel, in.qvel.data(), m->nv);
+  mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
+  mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
+  jacobian_.Compute(s, in.contacts, Jc_);
   mj_comVel(m, s);
   jacobian_.Velocity(s, in.contacts, v_c_);
   const double h = settings_.jdot_step;
@@ -387,32 +393,12 @@ void ControlUpdate::Fail(ControlIssue issue, const char* message, ControlCommand
 }
 
 void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
-  Begin(in, command);
-  Reference(in, command);
-  Distribute(in);
-  Finish(in, command);
-}
-
-void ControlUpdate::Begin(const ControlInputs& in, ControlCommand* command) {
   report_.time = in.time;
   ++report_.attempts;
   report_.ok = true;
   report_.issue = ControlIssue::kNone;
   report_.message.clear();
   command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
-  // J_c at the inputs' state (from mj_jac on MuJoCo's com-based dof axes and subtree centres of
-  // mass, which the inputs carry) and Gbar's G = J_c^T (eq. 2.32).
-  const mjModel* m = m_;
-  mjData* s = scratch_.get();
-  mju_copy(s->qpos, in.qpos.data(), m->nq);
-  mju_copy(s->qvel, in.qvel.data(), m->nv);
-  mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
-  mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
-  jacobian_.Compute(s, in.contacts, Jc_);
-  G_ = Jc_.transpose();
-}
-
-void ControlUpdate::Reference(const ControlInputs& in, ControlCommand* command) {
   if (!ComputeJdotQdot(in)) {
     Fail(ControlIssue::kSingularChart, "a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged", command);
     return;
@@ -431,13 +417,10 @@ void ControlUpdate::Reference(const ControlInputs& in, ControlCommand* command) 
   mju_copy(scratch_->M, in.M.data(), m_->nC);
   mj_mulM(m_, scratch_.get(), FB_.data(), qacc_.data());
   FB_ += in.bias;
-}
 
-void ControlUpdate::Distribute(const ControlInputs& in) { distribution_.Update(G_, in.T, K_, Kt_, Gamma_); }
-
-void ControlUpdate::Finish(const ControlInputs& in, ControlCommand* command) {
-  if (!report_.ok) return;  // Reference failed: its message stands
-  const DistributionStatus& status = distribution_.status();
+  // Gbar = [G T] with G = J_c^T and T = -ten_J^T (eq. 2.32).
+  G_ = Jc_.transpose();
+  const DistributionStatus& status = distribution_.Update(G_, in.T, K_, Kt_, Gamma_);
   if (!status.ok()) {
     Fail(status.code == DistributionCode::kGbarRankDeficient ? ControlIssue::kSingularHand : ControlIssue::kDistribution,
          status.code == DistributionCode::kGbarRankDeficient

@@ -104,19 +104,6 @@ class ControlUpdate {
 
   // One update from `in`; writes the command and the report. No allocation, no exception.
   void Compute(const ControlInputs& in, ControlCommand* command);
-  // Compute's stages, in this order on the same `in` and `command`:
-  //   Begin       J_c at the inputs' state and G = J_c^T; resets the report;
-  //   Reference   J_c' q', the reference accelerations and FB (eqs. 3.10-3.17);
-  //   Distribute  the force distribution's Update on G and the inputs' T (eqs. 2.32-2.40);
-  //   Finish      the particular solution, the optimizer and the motor commands (nothing when
-  //               Reference failed: report().ok is then false and its message stands).
-  // Reference and Distribute read only the inputs and what Begin wrote, and write disjoint members,
-  // so they may run at the same time on two threads (HandController's worker does so); the results
-  // are the same bit for bit.
-  void Begin(const ControlInputs& in, ControlCommand* command);
-  void Reference(const ControlInputs& in, ControlCommand* command);
-  void Distribute(const ControlInputs& in);
-  void Finish(const ControlInputs& in, ControlCommand* command);
 
   const ControlReport& report() const { return report_; }
   const Plant& plant() const { return plant_; }

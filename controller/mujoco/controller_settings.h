@@ -60,9 +60,7 @@ struct ControllerSettings {
   bool warm_start = true;
   double jdot_step = 1e-6;      // time step of the J_c' q' finite difference (s)
   CommandDelay delay = CommandDelay::kNone;
-  bool worker = true;           // a background thread: with delay = period it runs the update's force
-                                // distribution and optimizer while the physics steps on, with delay =
-                                // none the distribution beside the reference (false: everything on
+  bool worker = true;           // delay = period: run the update on a background thread (false: on
                                 // the calling thread; the same numbers, no overlap)
   VerdictSettings verdict;
 };

@@ -14,18 +14,11 @@ HandController::HandController(const mjModel* m, const ControllerSettings& setti
   update_ = std::make_unique<ControlUpdate>(m, settings, model_path);
   inputs_.Resize(m, update_->plant());
   command_.motor.resize(update_->plant().num_tendons());
-  if (update_->latency() > 0.0) {
-    pipeline_ = std::make_unique<CommandPipeline>(update_.get(), m, settings.worker);
-  } else if (settings.worker) {
-    distribute_worker_ = std::make_unique<BackgroundWorker>([this] { update_->Distribute(inputs_); });
-  }
+  if (update_->latency() > 0.0) pipeline_ = std::make_unique<CommandPipeline>(update_.get(), m, settings.worker);
   published_.message.reserve(kReportMessageCapacity);
 }
 
-HandController::~HandController() {  // joins the workers before the update goes
-  pipeline_.reset();
-  distribute_worker_.reset();
-}
+HandController::~HandController() { pipeline_.reset(); }  // joins the worker before the update goes
 
 void HandController::Reset(const mjData* d) {
   if (pipeline_) pipeline_->Drop();
@@ -78,7 +71,7 @@ bool HandController::Update(const mjModel* m, mjData* d) {
     pipeline_->Submit(m, d);
   } else {
     inputs_.Capture(m, d, update_->plant());
-    RunUpdate();
+    update_->Compute(inputs_, &command_);
     Apply(command_, d);
   }
   // The next update: one period on, or as many as have passed (a bounded step for any rate).
@@ -90,27 +83,11 @@ bool HandController::Update(const mjModel* m, mjData* d) {
 void HandController::UpdateNow(const mjModel* m, mjData* d) {
   if (!reset_ || d->time < last_time_) Reset(d);
   last_time_ = d->time;
+  if (pipeline_) pipeline_->Drop();
   inputs_.Capture(m, d, update_->plant());
-  if (pipeline_) {
-    pipeline_->Drop();
-    update_->Compute(inputs_, &command_);
-  } else {
-    RunUpdate();
-  }
+  update_->Compute(inputs_, &command_);
   Apply(command_, d);
   if (pipeline_) published_ = update_->report();
-}
-
-void HandController::RunUpdate() {
-  if (!distribute_worker_) {
-    update_->Compute(inputs_, &command_);
-    return;
-  }
-  update_->Begin(inputs_, &command_);
-  distribute_worker_->Start();
-  update_->Reference(inputs_, &command_);
-  distribute_worker_->Wait();
-  update_->Finish(inputs_, &command_);
 }
 
 }  // namespace biomorph

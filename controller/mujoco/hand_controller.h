@@ -25,10 +25,7 @@
 // 1/rate: the update of the state at t runs on a background thread while the physics steps on
 // (CommandPipeline; settings.worker = false runs it on the calling thread with the same numbers),
 // and it predicts the object's pose and the tendon lengths to t + 1/rate (control_update.h).
-// report() then describes the update whose command was applied last. With `none` and the worker,
-// the update's force distribution runs on the background thread while the calling thread computes
-// the reference (ControlUpdate's stages); settings.worker = false runs both on the calling thread,
-// with the same numbers.
+// report() then describes the update whose command was applied last.
 #pragma once
 
 #include <memory>
@@ -36,7 +33,6 @@
 
 #include <mujoco/mujoco.h>
 
-#include "controller/mujoco/background_worker.h"
 #include "controller/mujoco/command_pipeline.h"
 #include "controller/mujoco/control_inputs.h"
 #include "controller/mujoco/control_update.h"
@@ -75,9 +71,8 @@ class HandController {
   // (with delay = period: the previous update's). d must hold mj_step1's (or mj_forward's) results
   // for its present state. Returns true if it updated. Never writes a non-finite command.
   bool Update(const mjModel* m, mjData* d);
-  // Runs an update now, whatever the schedule, and writes its command into d->ctrl (with delay =
-  // period on the calling thread, and it still predicts to t + 1/rate; a pending update is
-  // dropped; with delay = none as Update runs it).
+  // Runs an update now, whatever the schedule, on the calling thread, and writes its command into
+  // d->ctrl (with delay = period it still predicts to t + 1/rate; a pending update is dropped).
   // Call mj_forward(m, d) first: after a bare mj_step the forward results describe the state
   // before the last integration.
   void UpdateNow(const mjModel* m, mjData* d);
@@ -94,15 +89,11 @@ class HandController {
 
  private:
   void Apply(const ControlCommand& command, mjData* d) const;
-  // delay = none: the update of inputs_ into command_ (the distribution on the worker, if any).
-  void RunUpdate();
 
   std::unique_ptr<ControlUpdate> update_;
   ControlInputs inputs_;       // delay = none: the inputs of the update
   ControlCommand command_;
   std::unique_ptr<CommandPipeline> pipeline_;  // delay = period
-  // delay = none with settings.worker: runs update_->Distribute(inputs_) beside the reference.
-  std::unique_ptr<BackgroundWorker> distribute_worker_;
   ControlReport published_;    // delay = period: what report() shows
   double next_update_ = 0.0;
   bool reset_ = false;      // Reset has run

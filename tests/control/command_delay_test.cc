@@ -1,6 +1,5 @@
 // The pipelined loop (controller setting delay=period): the command of the state at t applies at
-// t + 1/rate; the background worker changes where the update runs, not what it computes. The same
-// holds for the instantaneous loop's worker (delay=none: the distribution beside the reference).
+// t + 1/rate; the background worker changes where the update runs, not what it computes.
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -54,34 +53,6 @@ TEST(CommandDelay, TheWorkerThreadGivesTheSameCommandsAsTheCallingThread) {
   EXPECT_EQ(differing, 0) << "steps whose ctrl or qpos differ bitwise";
   EXPECT_EQ(threaded.controller->report().updates, inline_.controller->report().updates);
   EXPECT_GT(threaded.controller->report().updates, 150);
-}
-
-TEST(CommandDelay, TheInstantaneousLoopsWorkerGivesTheSameCommandsAsTheCallingThread) {
-  PipelinedHand threaded([](ControllerSettings& s) {
-    s.delay = CommandDelay::kNone;
-    s.worker = true;
-  });
-  PipelinedHand inline_([](ControllerSettings& s) {
-    s.delay = CommandDelay::kNone;
-    s.worker = false;
-  });
-  const mjModel* m = threaded.m;
-  const int steps = static_cast<int>(std::lround(0.2 / m->opt.timestep));
-  int differing = 0;
-  for (int i = 0; i < steps; ++i) {
-    threaded.Step();
-    inline_.Step();
-    if (std::memcmp(threaded.d->ctrl, inline_.d->ctrl, sizeof(mjtNum) * m->nu) != 0 ||
-        std::memcmp(threaded.d->qpos, inline_.d->qpos, sizeof(mjtNum) * m->nq) != 0) {
-      ++differing;
-    }
-  }
-  EXPECT_EQ(differing, 0) << "steps whose ctrl or qpos differ bitwise";
-  const ControlReport& report = threaded.controller->report();
-  EXPECT_TRUE(report.ok) << report.message;
-  EXPECT_EQ(report.updates, inline_.controller->report().updates);
-  EXPECT_GT(report.updates, 150);
-  EXPECT_GT(report.internal_dimension, 0);  // the distribution ran (on the worker)
 }
 
 TEST(CommandDelay, EachCommandAppliesOnePeriodAfterItsState) {
