@@ -23,6 +23,13 @@ const char* ToString(ContactKinematicsStatus status) {
   return "unknown contact kinematics status";
 }
 
+void GaussFrameMotion(const SurfaceGeometry& g, const Vec2& alpha_dot, Vec3* velocity, Vec3* angular_velocity) {
+  const Vec2 a = g.metric * alpha_dot;
+  const Vec2 n_rate = g.curvature * a;
+  *velocity = Vec3(a(0), a(1), 0.0);
+  *angular_velocity = Vec3(-n_rate(1), n_rate(0), g.torsion.dot(a));
+}
+
 Mat3 PsiRotation(double psi) {  // thesis 2.4 (eq. 2.7)
   const double c = std::cos(psi), s = std::sin(psi);
   Mat3 R;

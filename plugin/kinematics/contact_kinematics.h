@@ -58,6 +58,12 @@ enum class ContactKinematicsStatus {
 };
 const char* ToString(ContactKinematicsStatus status);
 
+// The motion of a surface's Gauss frame (x, y, n at c(alpha); surfaces/surface.h) as its point
+// moves at alpha_dot on the surface, in the frame's own axes: the point's velocity (M alpha_dot, 0)
+// and the frame's angular velocity (-(K a)_y, (K a)_x, T a), a = M alpha_dot (n' = [x y] K a and
+// x' . y = T a: eqs. 1.39-1.41).
+void GaussFrameMotion(const SurfaceGeometry& g, const Vec2& alpha_dot, Vec3* velocity, Vec3* angular_velocity);
+
 // Which contact the coordinates describe.
 enum class ContactMotion {
   kSliding,   // general form, eq. 1.45: v_x, v_y, w_x, w_y, w_z enter (v_z = 0 is the contact

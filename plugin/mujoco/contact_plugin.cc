@@ -274,7 +274,7 @@ constexpr double kStill = 1e-12;
 // One evaluation on the working copy s of the state (contact_plugin.h): the coordinates carried to
 // the present pose, the spring evaluated there and its wrench applied. commit: the evaluation
 // after a completed step, whose state is kept (it alone rolls the misalignment away).
-void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum* s, bool commit,
+void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum* s, bool commit, bool want_rate,
                      GeometryMemo memo[2], MontanaMemo* montana_memo, ContactOutputs* out) {
   const ContactConfig& c = ci.config;
   ContactCoordinates eta = ReadEta(s);
@@ -432,6 +432,23 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
     status = ContactStatus::kSingularChart;
   }
 
+  // Under backward_euler: the deflection's own rate, along the bodies' motion and the anchors' (the
+  // frames C_f, C_o move with their bodies and along their surfaces at eta'), for the implicit
+  // step's constant. (After a slip move of alpha_o the frames are those of the spring's evaluation,
+  // the deflection the moved one: they differ by the move, in the rate's second order.)
+  out->deflection_rate_set = false;
+  if (want_rate && finite && !r.separated) {
+    Vec3 a_f, w_Gf, a_o, w_Go;
+    GaussFrameMotion(gf, rates.alpha_f_dot, &a_f, &w_Gf);
+    GaussFrameMotion(go, rates.alpha_o_dot, &a_o, &w_Go);
+    const Mat3 R_Co = X_W_Co.linear();
+    const Vec3 p_f = X_W_Cf.translation(), p_o = X_W_Co.translation();
+    out->deflection_rate = ContactDeflectionRate(
+        X_W_Cf, X_W_Co, eta.psi, r.deflection, motion_f.w + R_Cf * w_Gf, motion_f.VelocityAt(p_f) + R_Cf * a_f,
+        motion_o.w + R_Co * w_Go, motion_o.VelocityAt(p_o) + R_Co * a_o, rates.psi_dot);
+    out->deflection_rate_set = out->deflection_rate.allFinite();
+  }
+
   WriteEta(eta, s);
   s[cs::kChart + 0] = chart[0];
   s[cs::kChart + 1] = chart[1];
@@ -469,7 +486,9 @@ const char* ToString(ContactStatus status) {
 
 ContactPlugin::ContactPlugin(const mjModel* m, const mjData* d, int instance)
     : model_(BuildContactModel(m, d, instance)) {
-  if (ReadIntegration(m, instance) != Integration::kExplicit) implicit_element_ = MakeContactElement(m, model_);
+  const Integration integration = ReadIntegration(m, instance);
+  if (integration != Integration::kExplicit) implicit_element_ = MakeContactElement(m, model_);
+  implicit_element_.wants_rate = integration == Integration::kBackwardEuler && implicit_element_.rows > 0;
 }
 
 void ContactPlugin::Reset(mjtNum* state) {
@@ -486,7 +505,7 @@ void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* state) {
   mjtNum s[cs::kSize];
   for (int i = 0; i < cs::kSize; ++i) s[i] = state[i];
   try {
-    EvaluateContact(model_, m, d, s, commit, memo_, &montana_memo_, &outputs_);
+    EvaluateContact(model_, m, d, s, commit, implicit_element_.wants_rate, memo_, &montana_memo_, &outputs_);
   } catch (...) {
     // A chart singularity (Surface::Geometry throws SurfaceError there): keep eta, apply nothing,
     // say so. Nothing may cross MuJoCo's C frames. The coordinates stay with the present pose.

@@ -74,6 +74,11 @@ struct ContactOutputs {
   bool slipping = false;                 // Coulomb slip this step
   ContactStatus status = ContactStatus::kOk;
   double energy = 0.0;                   // spring potential energy (J)
+  // Under backward_euler only (deflection_rate_set): the deflection's rate at the state along the
+  // bodies' motion and Montana's rates eta' (in C, m/s and rad/s), which the implicit step's
+  // constant takes (implicit_integration.h).
+  Vec6 deflection_rate = Vec6::Zero();
+  bool deflection_rate_set = false;
 };
 
 struct TendonOutputs {

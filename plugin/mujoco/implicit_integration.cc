@@ -175,6 +175,7 @@ ImplicitElement MakeTendonElement(const mjModel* m, const TendonModel& model) {
   for (int k = 0; k < m->ten_J_rownnz[id]; ++k) {
     element.nonzero_column.push_back(ColumnOf(m, element, m->ten_J_colind[adr + k]));
   }
+  if (model.config.motor >= 0) element.motor = &model.config;
   return element;
 }
 
@@ -185,6 +186,8 @@ void LinearizeContact(const mjModel* m, const mjData* d, const ContactModel& mod
   lin.active = !separated && out.status != ContactStatus::kSingularChart && out.force.allFinite() &&
                out.p_WC.allFinite() && out.R_WC.allFinite();
   if (!lin.active) return;
+  lin.rate_set = element->wants_rate && out.deflection_rate_set;
+  for (int r = 0; r < 6; ++r) lin.rate[r] = lin.rate_set ? out.deflection_rate(r) : 0.0;
   // f = S (-K dx - D dv) + f^ on O (virtual_spring.h) with dx' = dv = J v to first order: the
   // rows' stiffness and damping are S K S and S D S; a slipping contact's tangential force sits on
   // its cone (no tangential stiffness or damping this step).
@@ -218,6 +221,7 @@ void LinearizeTendon(const mjModel* m, const mjData* d, const TendonModel& model
   std::fill(lin.J.begin(), lin.J.end(), 0.0);
   const int adr = m->ten_J_rowadr[model.config.tendon];
   for (size_t k = 0; k < element->nonzero_column.size(); ++k) lin.J[element->nonzero_column[k]] += d->ten_J[adr + k];
+  if (element->motor) element->motor_displacement = MotorDisplacement(m, d, *element->motor);
 }
 
 ImplicitIntegrator::ImplicitIntegrator(const mjModel* m, std::vector<const ImplicitElement*> elements,
@@ -242,6 +246,14 @@ ImplicitIntegrator::ImplicitIntegrator(const mjModel* m, std::vector<const Impli
     elements_.push_back(e);
   }
   system_ = ImplicitSystem(sizes, patterns);
+  if (backward_euler_) {
+    for (size_t e = 0; e < elements_.size(); ++e) {
+      if (!elements_[e]->motor) continue;
+      motor_elements_.push_back(static_cast<int>(e));
+      motor_lin_.push_back(system_.MakeLinearization(static_cast<int>(e)));
+      motor_latched_.push_back(0.0);
+    }
+  }
   v_n_.assign(system_.dofs(), 0.0);
   dv_.assign(system_.dofs(), 0.0);
   qvel_delta_.assign(m->nv, 0.0);
@@ -276,6 +288,17 @@ void ImplicitIntegrator::Latch(const mjModel* m, const mjData* d) {
   for (size_t e = 0; e < elements_.size(); ++e) {
     system_.AddElement(static_cast<int>(e), elements_[e]->lin, h, backward_euler_ ? v_n_.data() : nullptr);
   }
+  for (size_t k = 0; k < motor_elements_.size(); ++k) {
+    const ImplicitElement& element = *elements_[motor_elements_[k]];
+    ImplicitElementLinearization& lin = motor_lin_[k];
+    lin.active = element.lin.active;
+    for (int r = 0; r < 6; ++r) {
+      lin.stiffness[r] = element.lin.stiffness[r];
+      lin.damping[r] = element.lin.damping[r];
+    }
+    std::copy(element.lin.J.begin(), element.lin.J.end(), lin.J.begin());
+    motor_latched_[k] = element.motor_displacement;
+  }
   factored_ = system_.Factor();
   latched_ = true;
   latch_time_ = d->time;
@@ -289,6 +312,15 @@ void ImplicitIntegrator::Advance(const mjModel* m, mjData* d) {
   for (int b = 0; b < system_.blocks(); ++b) {
     const int adr = m->tree_dofadr[block_tree_[b]], s = system_.block_size(b), o = system_.block_offset(b);
     for (int i = 0; i < s; ++i) dv_[o + i] = d->qvel[adr + i] - v_n_[o + i];
+  }
+  // backward_euler: a motor that moved over the step (the controller's command, written between
+  // mj_step1 and mj_step2): the stretch's rate is L' - (q_end - q) / h, not L' = J v_n alone.
+  for (size_t k = 0; k < motor_elements_.size(); ++k) {
+    if (!motor_lin_[k].active) continue;
+    const double moved = MotorDisplacement(m, d, *elements_[motor_elements_[k]]->motor) - motor_latched_[k];
+    if (moved == 0.0 || !std::isfinite(moved)) continue;
+    const double rate = -moved / h;
+    system_.AddElementConstant(motor_elements_[k], motor_lin_[k], h, &rate);
   }
   system_.Solve(dv_.data(), dv_.data());
   for (double x : dv_) {
@@ -309,6 +341,8 @@ void ImplicitIntegrator::Advance(const mjModel* m, mjData* d) {
 void ImplicitIntegrator::CopyStateFrom(const ImplicitIntegrator& other) {
   system_ = other.system_;
   v_n_ = other.v_n_;
+  motor_lin_ = other.motor_lin_;
+  motor_latched_ = other.motor_latched_;
   latched_ = other.latched_;
   factored_ = other.factored_;
   latch_time_ = other.latch_time_;

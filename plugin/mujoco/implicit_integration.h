@@ -15,6 +15,10 @@
 //    same). Under RK4 nothing is latched and the springs stay explicit: (I.1) needs the explicit
 //    step's velocity change to be h M^-1 f_n, and RK4's is a combination of stage evaluations
 //    along the step.
+//  - Under backward_euler the constant takes each element's own deflection rate: a contact's
+//    (ContactOutputs::deflection_rate: its frames moving with the bodies and along the surfaces at
+//    Montana's rates), a tendon's L' = J v_n less its motor's move over the step, known at advance
+//    (the controller writes d->ctrl between mj_step1 and mj_step2): -(q_end - q) / h.
 //  - In mj_advance (MuJoCo calls the plugins' `advance` after it has updated qvel, qpos and time,
 //    at the end of every integrator) under Euler, implicit and implicitfast the owner solves (I.1)
 //    with v_exp = qvel, sets qvel = v and qpos += h (v - v_exp) (mj_integratePos). Dofs of trees
@@ -59,6 +63,13 @@ struct ImplicitElement {
   // free_access[t]: the model's access of tree t.
   bool free_form = false;
   int free_access[2] = {-1, -1};
+  // backward_euler: the evaluation hands its deflection's own rate (lin.rate) for the constant.
+  bool wants_rate = false;
+  // A tendon's motor (null: none, or a contact) and its displacement q at the linearization: under
+  // backward_euler, Advance adds the motor's move over the step, q at the step's end (d->ctrl then)
+  // minus q here, to the stretch's rate L' - q' (the constant's -h k J^T (q_end - q)).
+  const TendonConfig* motor = nullptr;
+  double motor_displacement = 0.0;
 };
 
 ImplicitElement MakeContactElement(const mjModel* m, const ContactModel& model);
@@ -89,6 +100,11 @@ class ImplicitIntegrator {
   std::vector<int> block_tree_;  // system block -> kinematic tree
   ImplicitSystem system_;
   std::vector<mjtNum> v_n_, dv_, qvel_delta_;
+  // backward_euler: the elements with a motor (system element indices), their linearizations and
+  // motor displacements as latched (so that a copy of the latched system finishes the step alike).
+  std::vector<int> motor_elements_;
+  std::vector<ImplicitElementLinearization> motor_lin_;
+  std::vector<double> motor_latched_;
   bool backward_euler_ = false;  // (I.1), else (I.2)
   bool latched_ = false;
   bool factored_ = false;

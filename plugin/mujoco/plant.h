@@ -42,6 +42,10 @@ struct ContactView {
   // m_spin; F (geom1's body) receives the opposite.
   const Vec6& force() const { return outputs->force; }
   const Vec6& deflection() const { return outputs->deflection; }  // delta x in the contact frame
+  // Under backward_euler (else zeros, deflection_rate_set() false): the deflection's own rate at the
+  // state, which the implicit step's constant takes (plugin/README.md "Integration").
+  const Vec6& deflection_rate() const { return outputs->deflection_rate; }
+  bool deflection_rate_set() const { return outputs->deflection_rate_set; }
   double normal_force() const { return outputs->force(2); }
 
   const std::string& name() const { return constants->config.name; }

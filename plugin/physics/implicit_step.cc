@@ -454,12 +454,12 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
     w[r] = h * lin.damping[r] + h * h * lin.stiffness[r];
     if (w[r] != 0.0) active[count++] = r;
     double jv = 0.0;
-    for (size_t a = 0; v_n && a < p.blocks.size(); ++a) {
+    for (size_t a = 0; v_n && !lin.rate_set && a < p.blocks.size(); ++a) {
       const int block = p.blocks[a], c0 = element_column_[base + a];
       const double* v = v_n + block_offset_[block];
       for (int c = 0; c < block_size_[block]; ++c) jv += lin.J[r * columns + c0 + c] * v[c];
     }
-    kjv[r] = lin.stiffness[r] * jv;
+    kjv[r] = lin.stiffness[r] * (lin.rate_set ? lin.rate[r] : jv);
   }
   // h^2 J^T K J v_n (the right-hand side's constant part, I.1).
   for (size_t a = 0; v_n && a < p.blocks.size(); ++a) {
@@ -498,6 +498,36 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
   }
 }
 
+void ImplicitSystem::AddElementConstant(int e, const ImplicitElementLinearization& lin, double h, const double* rate) {
+  if (!lin.active) return;
+  const ImplicitElementPattern& p = elements_[e];
+  const int rows = p.rows;
+  double krate[6];
+  for (int r = 0; r < rows; ++r) krate[r] = h * h * lin.stiffness[r] * rate[r];
+  if (lin.free.set && element_free_[e]) {
+    double w[6];
+    for (int r = 0; r < 6; ++r) w[r] = h * lin.damping[r] + h * h * lin.stiffness[r];
+    FreeRows free_rows;
+    MakeFreeRows(lin.free.R_C, w, &free_rows);
+    for (size_t x = 0; x < p.blocks.size(); ++x) {
+      FreeBlock block;
+      MakeFreeBlock(lin.free.body[x], free_rows, w, &block);
+      AddFreeTransposed(free_rows, block, lin.free.body[x].sign, krate, constant_.data() + block_offset_[p.blocks[x]]);
+    }
+    return;
+  }
+  const int base = element_group_begin_[e], columns = element_columns_[e];
+  for (size_t a = 0; a < p.blocks.size(); ++a) {
+    const int block = p.blocks[a], c0 = element_column_[base + a];
+    double* g = constant_.data() + block_offset_[block];
+    for (int c = 0; c < block_size_[block]; ++c) {
+      double sum = 0.0;
+      for (int r = 0; r < rows; ++r) sum += lin.J[r * columns + c0 + c] * krate[r];
+      g[c] += sum;
+    }
+  }
+}
+
 // A contact between free bodies from its factored form: the factors once per contact (T) and per
 // body (a_i, b_i, P), the backward-Euler constant from them (FreeConstant), then each slot's
 // product (AddFreeProduct).
@@ -514,8 +544,12 @@ void ImplicitSystem::AddFreeContact(int e, const ImplicitElementLinearization& l
   if (v_n) {
     // K J v_n per active row (a row of W = 0 has K = 0), then h^2 J^T K J v_n.
     double kjv[6] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-    for (int x = 0; x < count; ++x) {
-      AddFreeRowRates(rows, block[x], free.body[x].sign, v_n + block_offset_[p.blocks[x]], kjv);
+    if (lin.rate_set) {
+      for (int r = 0; r < 6; ++r) kjv[r] = lin.rate[r];
+    } else {
+      for (int x = 0; x < count; ++x) {
+        AddFreeRowRates(rows, block[x], free.body[x].sign, v_n + block_offset_[p.blocks[x]], kjv);
+      }
     }
     for (int r = 0; r < 6; ++r) kjv[r] *= h * h * lin.stiffness[r];
     for (int x = 0; x < count; ++x) {

@@ -10,17 +10,21 @@
 // springs' too, at the step's start: M (v_exp - v_n) = h f_n), K_q = sum_e J_e^T K_e J_e and
 // D_q = sum_e J_e^T D_e J_e, two forms:
 //
-//   velocity form    (M + h D_q + h^2 K_q) (v - v_n) = M (v_exp - v_n)                    (I.2)
-//   backward Euler   (M + h D_q + h^2 K_q) (v - v_n) = M (v_exp - v_n) - h^2 K_q v_n      (I.1)
+//   velocity form    (M + h D_q + h^2 K_q) (v - v_n) = M (v_exp - v_n)                         (I.2)
+//   backward Euler   (M + h D_q + h^2 K_q) (v - v_n) = M (v_exp - v_n) - h^2 sum_e J_e^T K_e r_e (I.1)
 //
-// (I.1) is backward Euler linearized at the step's start, M (v - v_n) = h (f_n - K_q h v -
-// D_q (v - v_n)) (the position step q_{n+1} - q_n = h v in the spring force); (I.2) lets the
-// stiffness act on the velocity change only. Both keep an equilibrium (v_n = 0, f_n = 0) exactly
-// and are stable at any h for the linear part. For one mode x'' + c x' + omega^2 x = 0 after the
+// (I.1) is backward Euler linearized at the step's start, M (v - v_n) = h (f_n - sum_e J_e^T K_e
+// (h r_e + h J_e (v - v_n)) - D_q (v - v_n)): each deflection at the step's end taken as its value
+// at the start plus h times its own rate r_e there and h J_e times the velocity change. r_e is
+// J_e v_n unless the element gives it (ImplicitElementLinearization::rate: J_e v_n leaves out the
+// motion of its anchors and of its motor); (I.2) lets the stiffness act on the velocity change
+// only. Both keep an equilibrium (v_n = 0, f_n = 0) exactly and are stable at any h for the linear
+// part. For one mode x'' + c x' + omega^2 x = 0 after the
 // semi-implicit explicit step (a = (omega h)^2):
 //  - (I.1): backward Euler: the undamped energy falls by exactly 1 / (1 + a) per step (L-stable:
 //    modes with omega h >> 1 vanish within a step); a motor-driven equilibrium moving at speed u is
-//    followed h u behind (the spring force is taken at the step's end with the motor at its start);
+//    followed h u behind unless r_e takes the motor's move over the step (the caller's
+//    AddElementConstant: mujoco/implicit_integration.h);
 //  - (I.2): semi-implicit Euler with omega'^2 = omega^2 / (1 + c h + a), c' = c / (1 + c h + a):
 //    (omega' h)^2 + 2 c' h < 2, stable at any h; undamped it conserves
 //    v^2 + omega'^2 x^2 - h omega'^2 x v (no numerical dissipation; stiff modes are slowed to
@@ -74,6 +78,11 @@ struct ImplicitElementLinearization {
   double damping[6] = {};     // D_e per row (>= 0)
   std::vector<double> J;      // r_e x (sum of the blocks' sizes), row-major
   ImplicitFreeContact free;   // optional: J's factored form (a contact between free bodies), read instead of J
+  // Optional: the deflections' own rate at the step's start per row (in the rows' coordinates, those
+  // K_e acts on), which backward Euler's constant h^2 J^T K_e rate then takes instead of
+  // h^2 J^T K_e J v_n (J v_n leaves out the motion of the springs' anchors and motors).
+  bool rate_set = false;
+  double rate[6] = {};
 };
 
 class ImplicitSystem {
@@ -100,8 +109,12 @@ class ImplicitSystem {
   void Begin();
   double* MassBlock(int b) { return mass_.data() + mass_offset_[b]; }
   // Adds element e's h D_e + h^2 K_e to A and, for backward Euler (v_n: the system vector at the
-  // step's start; null for the velocity form), h^2 J^T K J v_n to the right-hand side's constant.
+  // step's start; null for the velocity form), h^2 J^T K J v_n to the right-hand side's constant
+  // (h^2 J^T K rate when lin.rate_set).
   void AddElement(int e, const ImplicitElementLinearization& lin, double h, const double* v_n);
+  // Adds h^2 J^T K_e rate (rate: element e's r_e rows) to the constant (backward Euler), after
+  // AddElement and before Solve; the factorization is unchanged. An inactive element adds nothing.
+  void AddElementConstant(int e, const ImplicitElementLinearization& lin, double h, const double* rate);
   // Factors A = M + h D_q + h^2 K_q. False when A is not positive definite (or not finite): Solve
   // must then not be used.
   bool Factor();

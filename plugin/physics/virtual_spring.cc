@@ -37,6 +37,29 @@ Vec6 ContactDeflection(const RigidTransform& X_W_Cf, const RigidTransform& X_W_C
   return dx;
 }
 
+Vec6 ContactDeflectionRate(const RigidTransform& X_W_Cf, const RigidTransform& X_W_Co, double psi,
+                           const Vec6& deflection, const Vec3& w_f, const Vec3& v_f, const Vec3& w_o,
+                           const Vec3& v_o, double psi_dot) {
+  const Mat3 R_Cf = X_W_Cf.linear();
+  const Mat3 E = X_W_Co.linear() * (R_Cf * PsiRotation(psi)).transpose();
+  const Vec3 W = R_Cf.transpose() * w_f;
+  const Vec3 dx_p = deflection.head<3>(), dx_r = deflection.tail<3>();
+  const Vec3 phi = R_Cf * dx_r;
+  const Vec3 w_ideal = w_f - psi_dot * R_Cf.col(2);
+  const Vec3 w = w_o - E * w_ideal;  // dE/dt E^T = [w]
+  // J_l^-1(phi) w = w - phi x w / 2 + c phi x (phi x w), c = 1/theta^2 - (1 + cos theta) /
+  // (2 theta sin theta) (-> 1/12 + theta^2 / 720 near 0).
+  const double theta = phi.norm();
+  const double c = theta < 1e-3 ? 1.0 / 12.0 + theta * theta / 720.0
+                                : 1.0 / (theta * theta) - (1.0 + std::cos(theta)) / (2.0 * theta * std::sin(theta));
+  const Vec3 phi_w = phi.cross(w);
+  const Vec3 log_rate = w - 0.5 * phi_w + c * phi.cross(phi_w);
+  Vec6 rate;
+  rate.head<3>() = R_Cf.transpose() * (v_o - v_f) - W.cross(dx_p);
+  rate.tail<3>() = R_Cf.transpose() * log_rate - W.cross(dx_r);
+  return rate;
+}
+
 double VirtualSpringEnergy(const VirtualSpringParameters& p, const Vec6& deflection) {
   const Vec6 mask = ConstraintMask(p);
   Vec6 stiffness;

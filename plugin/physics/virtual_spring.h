@@ -72,6 +72,18 @@ Vec6 ConstraintMask(const VirtualSpringParameters& parameters);
 // The finite SE(3) deflection of C_o from its ideal pose X_W_Cf * R_psi, in C_f (see above).
 Vec6 ContactDeflection(const RigidTransform& X_W_Cf, const RigidTransform& X_W_Co, double psi);
 
+// The rate of the deflection ContactDeflection(X_W_Cf, X_W_Co, psi) = `deflection` when the frame
+// C_f turns at the world angular velocity w_f with its origin moving at v_f, C_o likewise (w_o,
+// v_o), and psi changes at psi_dot (the frames' motions: the bodies' and the anchors' along their
+// surfaces, contact_kinematics.h GaussFrameMotion). Components in C_f, like the deflection:
+//   translation  R_Cf^T (v_o - v_f) - W x dx_p,                          W = R_Cf^T w_f
+//   rotation     R_Cf^T J_l^-1(phi) (w_o - E w_ideal) - W x dx_r,        phi = R_Cf dx_r = Log E,
+// with E = R_Co R_ideal^T, w_ideal = w_f - psi_dot R_Cf z (R_ideal = R_Cf R_psi, R_psi = R_x(pi)
+// R_z(psi)) and J_l^-1 the inverse of SO(3)'s left Jacobian (d Log E / dt for dE/dt E^T = [w]).
+Vec6 ContactDeflectionRate(const RigidTransform& X_W_Cf, const RigidTransform& X_W_Co, double psi,
+                           const Vec6& deflection, const Vec3& w_f, const Vec3& v_f, const Vec3& w_o,
+                           const Vec3& v_o, double psi_dot);
+
 struct VirtualSpringResult {
   Vec6 deflection = Vec6::Zero();  // dx in C_f (after a slip move)
   Vec6 force = Vec6::Zero();       // wrench on O in C_f: (f_tx, f_ty, p_n, m_x, m_y, m_spin)

@@ -10,8 +10,10 @@ function(biomorph_plugin_test name)
 endfunction()
 
 biomorph_plugin_test(plugin_physics_test SOURCES virtual_spring_test.cc elastic_tendon_test.cc implicit_step_test.cc
+                     deflection_rate_test.cc
                      LINK biomorph_core LABELS unit)
 biomorph_plugin_test(plugin_implicit_stability_test SOURCES implicit_stability_test.cc free_contact_form_test.cc
+                     backward_euler_rate_test.cc
                      LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_geometric_stiffness_edge_test SOURCES geometric_stiffness_edge_test.cc LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_turntable_test SOURCES turntable_test.cc LINK biomorph_plugin LABELS scenario)

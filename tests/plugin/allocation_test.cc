@@ -96,6 +96,11 @@ std::vector<AllocationCase> Cases() {
                                          "value=\"2,2e-4\"", "value=\"2,0\""))},
       {"ABallRollingOverItsChartsPoles", test::ModelPath("sphere_plane.xml"), 0.0, 40.0},
       {"TheHandWithExplicitSprings", HandWithIntegration("explicit")},
+      // backward_euler: the contacts' deflection rates and the motors' moves in the constant.
+      {"TheHandUnderBackwardEuler", HandWithIntegration("backward_euler")},
+      {"ASlippingContactUnderBackwardEuler",
+       BouncingBall("alloc_slipping_be.xml", "<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0\"/>"
+                                             "<config key=\"integration\" value=\"backward_euler\"/>")},
       {"PassiveRollingOnTheHinge",
        test::WithKeyOnEveryContact("rolling_hinge.xml", "passive_rolling", "true", "alloc_passive_hinge.xml", &edited)},
   };

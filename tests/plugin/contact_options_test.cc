@@ -54,9 +54,15 @@ TEST(ContactOptions, UnilateralContactSeparatesAndLandsAgain) {
   EXPECT_NEAR(c.eta()(0), d->qpos[0], 1e-6);  // the floor's anchor under the ball
 }
 
-TEST(ContactOptions, SlipKeepsTheTangentialForceOnTheCone) {
+// Under both implicit forms: backward_euler's constant takes the deflection's own rate (the anchors
+// roll and slide; J v_n, the bodies' relative velocity at the application point, put the normal
+// force 0.14 N off the weight: plugin/README.md "Integration").
+class SlipUnder : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(SlipUnder, SlipKeepsTheTangentialForceOnTheCone) {
   const double mu = 0.2, weight = 0.03 * 9.81;
-  ModelPtr model = LoadModel(BallModel("<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0.2\"/>"));
+  ModelPtr model = LoadModel(BallModel("<config key=\"slip\" value=\"true\"/><config key=\"friction\" value=\"0.2\"/>"
+                                       "<config key=\"integration\" value=\"" + GetParam() + "\"/>"));
   const mjModel* m = model.get();
   const Plant p(m);
   const int ball = mj_name2id(m, mjOBJ_BODY, "ball");
@@ -87,8 +93,11 @@ TEST(ContactOptions, SlipKeepsTheTangentialForceOnTheCone) {
               0.02 * angle);
   EXPECT_GT(slipping_steps, 2000);
   EXPECT_GT(distance - 0.02 * angle, 0.01);  // it slid, not rolled
+  std::printf("%s: normal force %.4f N, weight %.4f N\n", GetParam().c_str(), p.contact(d.get(), 0).force()(2), weight);
   EXPECT_NEAR(p.contact(d.get(), 0).force()(2), weight, 0.02 * weight);
 }
+
+INSTANTIATE_TEST_SUITE_P(ContactOptions, SlipUnder, ::testing::Values("implicit", "backward_euler"));
 
 }  // namespace
 }  // namespace biomorph

@@ -310,5 +310,72 @@ TEST(ImplicitSystemFreeContact, AnElementThatIsNotAFreeContactIgnoresTheFactored
   for (int i = 0; i < 16; ++i) EXPECT_EQ(A[i], i % 5 == 0 ? 2.0 : 0.0) << i;
 }
 
+
+// backward Euler's constant with an element's own deflection rate (rate_set): h^2 J^T K rate in
+// place of h^2 J^T K J v_n, from J and from the factored form alike; AddElementConstant adds
+// h^2 J^T K rate to it.
+TEST(ImplicitSystemConstant, TakesTheElementsOwnRateWhenGiven) {
+  // Two free bodies: a contact between them (6 rows, factored form or J) and a tendon (1 row).
+  const std::vector<ImplicitElementPattern> patterns = {ImplicitElementPattern{6, {0, 1}},
+                                                        ImplicitElementPattern{1, {0, 1}}};
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), positive(0.1, 1.0);
+  const double h = 2e-3;
+  for (int form = 0; form < 2; ++form) {  // 0: the contact's J, 1: its factored form
+    ImplicitSystem system({6, 6}, patterns);
+    Eigen::VectorXd v_n(12), expected = Eigen::VectorXd::Zero(12), extra = Eigen::VectorXd::Zero(12);
+    for (int i = 0; i < 12; ++i) v_n(i) = u(rng);
+    system.Begin();
+    for (int b = 0; b < 2; ++b) {
+      for (int i = 0; i < 36; ++i) system.MassBlock(b)[i] = i % 7 == 0 ? 1.0 : 0.0;
+    }
+    std::vector<ImplicitElementLinearization> lins;
+    for (int e = 0; e < 2; ++e) {
+      ImplicitElementLinearization lin = system.MakeLinearization(e);
+      lin.active = true;
+      const int rows = patterns[e].rows;
+      if (e == 0) {
+        RandomRotation(&rng, lin.free.R_C);
+        for (int x = 0; x < 2; ++x) {
+          ImplicitFreeBody& body = lin.free.body[x];
+          body.sign = x == 0 ? -1.0 : 1.0;
+          RandomRotation(&rng, body.R);
+          for (double& c : body.r) c = 0.05 * u(rng);
+          const Eigen::Matrix<double, 6, 6> Jx = FreeBlockJacobian(lin.free.R_C, body);
+          for (int r = 0; r < 6; ++r) {
+            for (int c = 0; c < 6; ++c) lin.J[r * 12 + 6 * x + c] = Jx(r, c);
+          }
+        }
+        lin.free.set = form == 1;
+      } else {
+        for (double& x : lin.J) x = u(rng);
+      }
+      lin.rate_set = true;
+      Eigen::VectorXd rate(rows), krate(rows), added(rows);
+      for (int r = 0; r < rows; ++r) {
+        lin.stiffness[r] = (e == 0 && (r == 3 || r == 4)) ? 0.0 : 1e4 * positive(rng);  // rolling rows free
+        lin.damping[r] = lin.stiffness[r] > 0.0 ? 10.0 * positive(rng) : 0.0;
+        lin.rate[r] = rate(r) = u(rng);
+        added(r) = u(rng);
+        krate(r) = h * h * lin.stiffness[r];
+      }
+      const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(lin.J.data(), rows, 12);
+      expected += J.transpose() * krate.cwiseProduct(rate);
+      extra += J.transpose() * krate.cwiseProduct(added);
+      system.AddElement(e, lin, h, v_n.data());
+      lins.push_back(lin);
+      // v_n is not read for a rate: J v_n differs from it by O(1) here.
+      EXPECT_GT((J * v_n - rate).norm(), 0.1);
+      lins.back().rate[0] = added(0);
+      for (int r = 0; r < rows; ++r) lins.back().rate[r] = added(r);
+    }
+    const Eigen::Map<const Eigen::VectorXd> constant(system.constant(), 12);
+    EXPECT_LT((constant - expected).lpNorm<Eigen::Infinity>(), 1e-12 * expected.lpNorm<Eigen::Infinity>()) << form;
+    for (int e = 0; e < 2; ++e) system.AddElementConstant(e, lins[e], h, lins[e].rate);
+    EXPECT_LT((constant - expected - extra).lpNorm<Eigen::Infinity>(), 1e-12 * (expected + extra).lpNorm<Eigen::Infinity>())
+        << form;
+  }
+}
+
 }  // namespace
 }  // namespace biomorph
