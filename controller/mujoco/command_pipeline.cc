@@ -3,21 +3,44 @@
 namespace biomorph {
 
 CommandPipeline::CommandPipeline(ControlUpdate* update, const mjModel* m, bool threaded) : update_(update) {
-  inputs_.Resize(m, update->plant());
+  for (Slot& slot : slots_) {
+    slot.inputs.Resize(m, update->plant());
+    slot.reference = update->MakeReferenceResult();
+  }
   command_.motor.resize(update->plant().num_tendons());
-  if (threaded) worker_ = std::make_unique<BackgroundWorker>([this] { update_->Compute(inputs_, &command_); });
+  if (threaded) {
+    worker_ = std::make_unique<BackgroundWorker>([this] {
+      const Slot& slot = slots_[running_];
+      update_->Distribute(slot.inputs, slot.reference, &command_);
+    });
+  }
 }
 
 CommandPipeline::~CommandPipeline() { worker_.reset(); }  // waits for a running update, joins
 
-void CommandPipeline::Submit(const mjModel* m, const mjData* d) {
-  inputs_.Capture(m, d, update_->plant());
+void CommandPipeline::Prepare(const mjModel* m, const mjData* d) {
+  const int slot = running_ == 0 ? 1 : 0;  // not the pending update's
+  Slot& s = slots_[slot];
+  s.inputs.Capture(m, d, update_->plant());
+  update_->Reference(s.inputs, &s.reference);
+  prepared_ = slot;
+}
+
+void CommandPipeline::Launch() {
+  running_ = prepared_;
+  prepared_ = -1;
   pending_ = true;
   if (worker_) {
     worker_->Start();
   } else {
-    update_->Compute(inputs_, &command_);
+    const Slot& slot = slots_[running_];
+    update_->Distribute(slot.inputs, slot.reference, &command_);
   }
+}
+
+void CommandPipeline::Submit(const mjModel* m, const mjData* d) {
+  Prepare(m, d);
+  Launch();
 }
 
 bool CommandPipeline::Collect(ControlCommand* command, ControlReport* report) {
@@ -32,6 +55,7 @@ bool CommandPipeline::Collect(ControlCommand* command, ControlReport* report) {
 void CommandPipeline::Drop() {
   if (worker_) worker_->Wait();
   pending_ = false;
+  prepared_ = -1;
 }
 
 }  // namespace biomorph

@@ -212,15 +212,12 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   v_c_.resize(s_);
   A_h_.resize(s_, s_);
   A_o_.resize(s_, 6);
-  G_.resize(nv_, s_);
   Jdot_qdot_.resize(s_);
   qacc_.resize(nv_);
   qacc_o_.resize(6);
   rhs_.resize(s_);
   qacc_h_.resize(s_);
   qvel_ref_h_.resize(s_);
-  qvel_ref_.setZero(nv_);
-  FB_.resize(nv_);
   fbar_p_.resize(s_ + r_);
   fbar_.resize(s_ + r_);
   internal_.setZero(s_ + r_);
@@ -230,6 +227,7 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   problem_.Resize(static_cast<int>(contacts_.size()), r_, 0);
   y_.resize(0);
   report_.message.reserve(kReportMessageCapacity);
+  result_ = MakeReferenceResult();
 }
 
 void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
@@ -243,6 +241,7 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   report_ = ControlReport{};
   report_.message.reserve(kReportMessageCapacity);
   report_.reference.X_WO = X_WO;  // until the first update: the start pose, at rest
+  last_reference_ = &result_;
 }
 
 bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
@@ -285,16 +284,14 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   return true;
 }
 
-bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in) {
-  report_.reference = trajectory_->Evaluate(in.time);
+bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out) {
+  const ControlReport& report = out->report;  // its reference and pose errors at in.time, set by Reference
   const double* qpos = in.qpos.data() + object_qpos_;
   const Vec3 v = in.qvel.segment<3>(object_dof_);
   const Vec3 w = in.qvel.segment<3>(object_dof_ + 3);
   Vec3 e_p, e_w;
-  PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report_.reference, &e_p, &e_w);
-  report_.position_error = e_p.norm();  // measured, at in.time
-  report_.orientation_error = e_w.norm();
-  ObjectReference ref = report_.reference;
+  PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report.reference, &e_p, &e_w);
+  ObjectReference ref = report.reference;
   if (latency_ > 0.0) {
     // The command takes effect at t + tau: predict the pose there (constant velocity) and aim at
     // the reference of that time.
@@ -321,11 +318,12 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in) {
   if (latency_ > 0.0) {
     // The reference velocities at t + tau (hand by the rolling constraints, eq. 3.12): the tendon
     // lengths move along them while the command holds.
-    qvel_ref_.segment<3>(object_dof_) = ref.v_W;
-    qvel_ref_.segment<3>(object_dof_ + 3) = ref.w_B;
-    rhs_.noalias() = A_o_ * qvel_ref_.segment<6>(object_dof_);
+    Eigen::VectorXd& qvel_ref = out->qvel_ref;
+    qvel_ref.segment<3>(object_dof_) = ref.v_W;
+    qvel_ref.segment<3>(object_dof_ + 3) = ref.w_B;
+    rhs_.noalias() = A_o_ * qvel_ref.segment<6>(object_dof_);
     lu_h_.Solve(rhs_, qvel_ref_h_);
-    for (int k = 0; k < s_; ++k) qvel_ref_(hand_dofs_[k]) = -qvel_ref_h_(k);
+    for (int k = 0; k < s_; ++k) qvel_ref(hand_dofs_[k]) = -qvel_ref_h_(k);
   }
   for (int k = 0; k < s_; ++k) qacc_(hand_dofs_[k]) = -qacc_h_(k);
   qacc_.segment<6>(object_dof_) = qacc_o_;
@@ -348,7 +346,7 @@ void ControlUpdate::FillBarrierProblem() {
   for (int h = 0; h < r_; ++h) problem_.SetTendon(h, fbar_p_(s_ + h), E.row(s_ + h));
 }
 
-void ControlUpdate::CommandMotors(const ControlInputs& in, ControlCommand* command) {
+void ControlUpdate::CommandMotors(const ControlInputs& in, const Eigen::VectorXd& qvel_ref, ControlCommand* command) {
   report_.clamped_motors = 0;
   for (int h = 0; h < r_; ++h) {
     const int a = motor_[h];
@@ -360,7 +358,7 @@ void ControlUpdate::CommandMotors(const ControlInputs& in, ControlCommand* comma
     // the reference velocities, L + tau J_t q'_r (J_t = -T^T; the measured L' would feed the
     // fingers' vibration back one period late, which destabilises the loop).
     const double length =
-        latency_ > 0.0 ? in.tendon_length(h) - latency_ * in.T.col(h).dot(qvel_ref_) : in.tendon_length(h);
+        latency_ > 0.0 ? in.tendon_length(h) - latency_ * in.T.col(h).dot(qvel_ref) : in.tendon_length(h);
     double q = length - law.rest_length - (t_star - law.preload - law.damping * in.tendon_velocity(h)) / law.stiffness;
     if (m_->actuator_ctrllimited[a]) {
       const double lo = m_->actuator_ctrlrange[2 * a], hi = m_->actuator_ctrlrange[2 * a + 1];
@@ -392,35 +390,75 @@ void ControlUpdate::Fail(ControlIssue issue, const char* message, ControlCommand
   command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
+ReferenceResult ControlUpdate::MakeReferenceResult() const {
+  ReferenceResult out;
+  out.G.setZero(nv_, s_);
+  out.FB.setZero(nv_);
+  out.qvel_ref.setZero(nv_);
+  out.report.message.reserve(kReportMessageCapacity);
+  return out;
+}
+
 void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
-  report_.time = in.time;
-  ++report_.attempts;
-  report_.ok = true;
-  report_.issue = ControlIssue::kNone;
-  report_.message.clear();
-  command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
+  Reference(in, &result_);
+  Distribute(in, result_, command);
+}
+
+void ControlUpdate::Reference(const ControlInputs& in, ReferenceResult* out) {
+  ControlReport& report = out->report;
+  report.time = in.time;
+  report.ok = true;
+  report.issue = ControlIssue::kNone;
+  report.message.clear();
+  // The reference at in.time and the measured pose error there.
+  report.reference = trajectory_->Evaluate(in.time);
+  {
+    const double* qpos = in.qpos.data() + object_qpos_;
+    Vec3 e_p, e_w;
+    PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report.reference, &e_p, &e_w);
+    report.position_error = e_p.norm();
+    report.orientation_error = e_w.norm();
+  }
+  auto fail = [&report](ControlIssue issue, const char* message) {
+    report.ok = false;
+    report.issue = issue;
+    report.message.assign(message);
+  };
   if (!ComputeJdotQdot(in)) {
-    Fail(ControlIssue::kSingularChart, "a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged", command);
+    fail(ControlIssue::kSingularChart, "a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged");
     return;
   }
-  if (!ComputeReferenceAccelerations(in)) {
+  if (!ComputeReferenceAccelerations(in, out)) {
     char text[kReportMessageCapacity];
     std::snprintf(text, sizeof(text),
                   "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "
                   "constrained contact component, so eq. 3.12 gives no reference; motors left unchanged",
                   lu_h_.pivot_ratio());
-    Fail(ControlIssue::kSingularHand, text, command);
+    fail(ControlIssue::kSingularHand, text);
     return;
   }
   // Eq. 3.17: FB = M q'' + bias, M q'' by MuJoCo's sparse product on the scratch data (the
   // inputs' M in its sparse layout: no nv x nv matrix is formed).
   mju_copy(scratch_->M, in.M.data(), m_->nC);
-  mj_mulM(m_, scratch_.get(), FB_.data(), qacc_.data());
-  FB_ += in.bias;
-
+  mj_mulM(m_, scratch_.get(), out->FB.data(), qacc_.data());
+  out->FB += in.bias;
   // Gbar = [G T] with G = J_c^T and T = -ten_J^T (eq. 2.32).
-  G_ = Jc_.transpose();
-  const DistributionStatus& status = distribution_.Update(G_, in.T, K_, Kt_, Gamma_);
+  out->G = Jc_.transpose();
+}
+
+void ControlUpdate::Distribute(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command) {
+  last_reference_ = &ref;
+  report_.time = ref.report.time;
+  ++report_.attempts;
+  report_.ok = ref.report.ok;
+  report_.issue = ref.report.issue;
+  report_.message.assign(ref.report.message);
+  report_.reference = ref.report.reference;
+  report_.position_error = ref.report.position_error;
+  report_.orientation_error = ref.report.orientation_error;
+  command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
+  if (!report_.ok) return;  // the reference failed: its message stands, the motors are left alone
+  const DistributionStatus& status = distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
   if (!status.ok()) {
     Fail(status.code == DistributionCode::kGbarRankDeficient ? ControlIssue::kSingularHand : ControlIssue::kDistribution,
          status.code == DistributionCode::kGbarRankDeficient
@@ -429,7 +467,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
          command);
     return;
   }
-  if (!distribution_.ParticularSolution(FB_, fbar_p_).ok()) {  // eq. 2.36
+  if (!distribution_.ParticularSolution(ref.FB, fbar_p_).ok()) {  // eq. 2.36
     Fail(ControlIssue::kDistribution, "particular solution failed; motors left unchanged", command);
     return;
   }
@@ -510,7 +548,7 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
     report_.message.assign(text);
     report_.issue = ControlIssue::kInfeasible;
   }
-  CommandMotors(in, command);
+  CommandMotors(in, ref.qvel_ref, command);
   ++report_.updates;
 }
 

@@ -91,6 +91,17 @@ struct ControlCommand {
   Eigen::VectorXd motor;
 };
 
+// What an update's first stage (ControlUpdate::Reference) hands to its second (Distribute). Sized
+// by ControlUpdate::MakeReferenceResult; the stages never reallocate it.
+struct ReferenceResult {
+  Eigen::MatrixXd G;         // nv x s: G = J_c^T at the inputs' state (eq. 2.32)
+  Eigen::VectorXd FB;        // nv: the computed-torque generalized force FB = M q'' + bias (eq. 3.17)
+  Eigen::VectorXd qvel_ref;  // nv: the reference velocities at t + tau (with a latency; else zeros)
+  // time, reference, position_error, orientation_error; ok, issue and message when the stage failed
+  // (the counters and the distribution's fields are Distribute's).
+  ControlReport report;
+};
+
 class ControlUpdate {
  public:
   // Validates the settings against the model (object body, square hand Jacobian, motorised
@@ -103,7 +114,17 @@ class ControlUpdate {
   void Reset(const Eigen::VectorXd& qpos);
 
   // One update from `in`; writes the command and the report. No allocation, no exception.
+  // Compute = Reference into the update's own ReferenceResult, then Distribute from it.
   void Compute(const ControlInputs& in, ControlCommand* command);
+  // The two stages. Reference: J_c, J_c' q', the reference accelerations (eqs. 3.10-3.16) and FB
+  // (eq. 3.17) of `in`, into *out. Distribute: the force distribution, the optimizer and the motor
+  // commands from `in` and `ref` (nothing but the report's failure when ref's reference failed).
+  // They touch disjoint members, so Reference of one update may run on one thread while Distribute
+  // of the previous one runs on another, with their own inputs and results (CommandPipeline); the
+  // numbers are those of Compute. Each stage itself runs on one thread at a time.
+  void Reference(const ControlInputs& in, ReferenceResult* out);
+  void Distribute(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command);
+  ReferenceResult MakeReferenceResult() const;  // allocates
 
   const ControlReport& report() const { return report_; }
   const Plant& plant() const { return plant_; }
@@ -114,7 +135,7 @@ class ControlUpdate {
   const Eigen::VectorXd& commanded() const { return fbar_; }
   const Eigen::VectorXd& particular() const { return fbar_p_; }
   const Eigen::VectorXd& internal_coefficients() const { return y_; }
-  const Eigen::VectorXd& generalized_force() const { return FB_; }
+  const Eigen::VectorXd& generalized_force() const { return last_reference_->FB; }
   // The last update's constrained contact Jacobian J_c (s x nv).
   const Eigen::MatrixXd& Jc() const { return Jc_; }
   // The last update's J_c' q' (s).
@@ -130,9 +151,9 @@ class ControlUpdate {
 
  private:
   bool ComputeJdotQdot(const ControlInputs& in);
-  bool ComputeReferenceAccelerations(const ControlInputs& in);  // false: A_h singular
+  bool ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out);  // false: A_h singular
   void FillBarrierProblem();
-  void CommandMotors(const ControlInputs& in, ControlCommand* command);
+  void CommandMotors(const ControlInputs& in, const Eigen::VectorXd& qvel_ref, ControlCommand* command);
   void Fail(ControlIssue issue, const char* message, ControlCommand* command);
 
   const mjModel* m_;
@@ -154,11 +175,17 @@ class ControlUpdate {
   BarrierOptimizer optimizer_;
   std::vector<ContactInput> advanced_;  // the contact frames advanced along the motion (J_c' q')
 
-  Eigen::MatrixXd Jc_, A_h_, A_o_, G_, K_, Kt_, Gamma_;
-  Eigen::VectorXd v_c_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_, qvel_ref_h_, FB_, fbar_p_, fbar_, y_;
+  // Reference's workspace.
+  Eigen::MatrixXd Jc_, A_h_, A_o_;
+  Eigen::VectorXd v_c_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
+  // Distribute's constants and workspace.
+  Eigen::MatrixXd K_, Kt_, Gamma_;
+  Eigen::VectorXd fbar_p_, fbar_, y_;
   Eigen::VectorXd internal_;  // E y of the last update (s + r): the next update's warm start
   BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
   ControlReport report_;
+  ReferenceResult result_;                        // Compute's
+  const ReferenceResult* last_reference_ = &result_;  // the last Distribute's (generalized_force)
 };
 
 }  // namespace biomorph

@@ -66,9 +66,10 @@ bool HandController::Update(const mjModel* m, mjData* d) {
   if (d->time + 1e-9 < next_update_) return false;
   if (pipeline_) {
     // The command of the state one period ago takes effect now; the next update works on this
-    // instant's state.
+    // instant's state (its reference computed here while the last one may still be distributing).
+    pipeline_->Prepare(m, d);
     if (pipeline_->Collect(&command_, &published_)) Apply(command_, d);
-    pipeline_->Submit(m, d);
+    pipeline_->Launch();
   } else {
     inputs_.Capture(m, d, update_->plant());
     update_->Compute(inputs_, &command_);

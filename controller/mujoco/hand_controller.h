@@ -23,7 +23,8 @@
 // Command delay (settings.delay). With `none` the command computed from the state at t drives the
 // motors from t on (the thesis's loop). With `period` it drives them from the next update, t +
 // 1/rate: the update of the state at t runs on a background thread while the physics steps on
-// (CommandPipeline; settings.worker = false runs it on the calling thread with the same numbers),
+// (CommandPipeline: the update's reference on the calling thread, beside the last update's force
+// distribution; settings.worker = false runs it all on the calling thread with the same numbers),
 // and it predicts the object's pose and the tendon lengths to t + 1/rate (control_update.h).
 // report() then describes the update whose command was applied last.
 #pragma once
