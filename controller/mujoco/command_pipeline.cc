@@ -38,11 +38,6 @@ void CommandPipeline::Launch() {
   }
 }
 
-void CommandPipeline::Submit(const mjModel* m, const mjData* d) {
-  Prepare(m, d);
-  Launch();
-}
-
 bool CommandPipeline::Collect(ControlCommand* command, ControlReport* report) {
   if (!pending_) return false;
   if (worker_) worker_->Wait();

@@ -33,8 +33,6 @@ class CommandPipeline {
   // Starts the prepared update's distribution. Precondition: prepared, nothing pending (Collect or
   // Drop first).
   void Launch();
-  // Prepare and Launch (nothing pending).
-  void Submit(const mjModel* m, const mjData* d);
   // Waits for the pending update and copies its command and report out; false when none is pending.
   bool Collect(ControlCommand* command, ControlReport* report);
   // Waits for a pending update and forgets it and any prepared one.
