@@ -29,7 +29,8 @@
 // The update keeps state between calls: the reference trajectory (started by Reset) and the
 // optimizer's warm start (the last internal forces E y, projected onto each update's E). It owns
 // a scratch mjData for MuJoCo's kinematics, Jacobians and mass-matrix product; nothing else of
-// MuJoCo's is touched, so it may run on any one thread at a time.
+// MuJoCo's is touched, so it may run on any thread; its two stages (Reference, Distribute) each on
+// one thread at a time, and one update's Reference beside the previous update's Distribute.
 #pragma once
 
 #include <memory>
