@@ -284,14 +284,11 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   return true;
 }
 
-bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out) {
-  const ControlReport& report = out->report;  // its reference and pose errors at in.time, set by Reference
+bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Vec3 e_p, Vec3 e_w, ReferenceResult* out) {
   const double* qpos = in.qpos.data() + object_qpos_;
   const Vec3 v = in.qvel.segment<3>(object_dof_);
   const Vec3 w = in.qvel.segment<3>(object_dof_ + 3);
-  Vec3 e_p, e_w;
-  PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report.reference, &e_p, &e_w);
-  ObjectReference ref = report.reference;
+  ObjectReference ref = out->report.reference;
   if (latency_ > 0.0) {
     // The command takes effect at t + tau: predict the pose there (constant velocity) and aim at
     // the reference of that time.
@@ -412,13 +409,11 @@ void ControlUpdate::Reference(const ControlInputs& in, ReferenceResult* out) {
   report.message.clear();
   // The reference at in.time and the measured pose error there.
   report.reference = trajectory_->Evaluate(in.time);
-  {
-    const double* qpos = in.qpos.data() + object_qpos_;
-    Vec3 e_p, e_w;
-    PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report.reference, &e_p, &e_w);
-    report.position_error = e_p.norm();
-    report.orientation_error = e_w.norm();
-  }
+  const double* qpos = in.qpos.data() + object_qpos_;
+  Vec3 e_p, e_w;
+  PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report.reference, &e_p, &e_w);
+  report.position_error = e_p.norm();
+  report.orientation_error = e_w.norm();
   auto fail = [&report](ControlIssue issue, const char* message) {
     report.ok = false;
     report.issue = issue;
@@ -428,7 +423,7 @@ void ControlUpdate::Reference(const ControlInputs& in, ReferenceResult* out) {
     fail(ControlIssue::kSingularChart, "a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged");
     return;
   }
-  if (!ComputeReferenceAccelerations(in, out)) {
+  if (!ComputeReferenceAccelerations(in, e_p, e_w, out)) {
     char text[kReportMessageCapacity];
     std::snprintf(text, sizeof(text),
                   "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "

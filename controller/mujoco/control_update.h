@@ -152,7 +152,8 @@ class ControlUpdate {
 
  private:
   bool ComputeJdotQdot(const ControlInputs& in);
-  bool ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out);  // false: A_h singular
+  // From the pose error e_p, e_w at in.time (Reference's) and out's reference; false: A_h singular.
+  bool ComputeReferenceAccelerations(const ControlInputs& in, Vec3 e_p, Vec3 e_w, ReferenceResult* out);
   void FillBarrierProblem();
   void CommandMotors(const ControlInputs& in, const Eigen::VectorXd& qvel_ref, ControlCommand* command);
   void Fail(ControlIssue issue, const char* message, ControlCommand* command);
