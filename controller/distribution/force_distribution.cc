@@ -157,7 +157,9 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   row_nz_.setZero(nv, m);
   row_nnz_.setZero(m);
   zero_mask_.setZero(nv, m);
-  Yp_.setZero(nv, q);
+  Ypt_.setZero(q, nv);
+  motor_begin_.assign(nv, 0);
+  motor_end_.assign(nv, 0);
   Zp_.setZero(nv, q);
   gram_.setZero(q, q);
   gram_factor_.setZero(h, q);
@@ -173,7 +175,6 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   hub_segment_begin_.setZero(m);
   hub_segment_end_.setZero(m);
   block_of_position_.setZero(nv);
-  column_block_.setZero(q);
 }
 
 DistributionStatus ForceDistribution::Fail(const DistributionStatus& status) {
@@ -586,10 +587,14 @@ bool ForceDistribution::TryNormalEquations() {
   if (!(arrow_.min_pivot() > kNormalPivotRatio * arrow_.max_pivot())) return false;  // cond(B) above ~1e5
 
   // Y = B^T X (X = [0; Lt^T Gamma^T] = L^T Gamma_T^T: only the tendon rows of B, and a motor's
-  // column only where its tendons are), permuted; then Yp = L_S^-1 Y. column_block_ notes the one
-  // block each column touches (the forward solve keeps it there and in the hub).
-  Yp_.setZero();
-  column_block_.setConstant(-1);
+  // column only where its tendons are), permuted and held transposed (Ypt: row j is motor j's
+  // column of Y); then Ypt <- Ypt L_S^-T (Yp = L_S^-1 Y). motor_begin_ and motor_end_ bound the
+  // motors whose columns touch each block, so the forward solve works on those rows in that block.
+  Ypt_.setZero();
+  for (Index b = 0; b < block_count_; ++b) {
+    motor_begin_[b] = q_;
+    motor_end_[b] = 0;
+  }
   for (Index t = 0; t < r_; ++t) {
     const Index i = s_ + t;
     const double* b = Btp_.col(i).data();
@@ -598,41 +603,42 @@ bool ForceDistribution::TryNormalEquations() {
     for (Index j = 0; j < q_; ++j) {
       const double x = LtGam_(t, j);
       if (x == 0.0) continue;
-      double* y = Yp_.col(j).data();
-      for (int p = lo; p < hi; ++p) y[p] += x * b[p];
-      for (int p = hub_lo; p < hub_hi; ++p) y[p] += x * b[p];
+      for (int p = lo; p < hi; ++p) Ypt_(j, p) += x * b[p];
+      for (int p = hub_lo; p < hub_hi; ++p) Ypt_(j, p) += x * b[p];
       if (hi > lo) {
         const int block = block_of_position_(lo);
-        column_block_(j) = column_block_(j) == -1 || column_block_(j) == block ? block : -2;
+        motor_begin_[block] = std::min(motor_begin_[block], j);
+        motor_end_[block] = std::max(motor_end_[block], j + 1);
       }
     }
   }
-  arrow_.ForwardInPlace(Yp_);
+  arrow_.RightTransposeSolveInPlace(Ypt_, motor_begin_.data(), motor_end_.data());
 
   if (h > 0) {
     // P = X - B Z = Q2 W (Z = S^-1 Y; eq. 2.40 before the stiffness: Kbar Mx N = -L P), each column
     // relative to its motor's own square-root stiffness |X_j| as on the QR path. Its Gram matrix
-    // P^T P = X^T X - Y^T S^-1 Y = X^T X - Yp^T Yp (two columns in different blocks meet in the
-    // hub only), and the diagonally pivoted Cholesky of that chooses P's columns in the order of
-    // P's column-pivoted QR (the largest remaining norm; ties to the first, columns swapped as the
-    // QR swaps them).
-    for (Index j = 0; j < q_; ++j) {
-      const double* yj = Yp_.col(j).data();
-      for (Index i = j; i < q_; ++i) {
-        const double* yi = Yp_.col(i).data();
-        using Segment = Eigen::Map<const Eigen::VectorXd>;
-        auto dot_over = [&](Index begin, Index end) {
-          return end > begin ? Segment(yi + begin, end - begin).dot(Segment(yj + begin, end - begin)) : 0.0;
-        };
-        double dot = dot_over(h0, nv_);
-        const int bi = column_block_(i), bj = column_block_(j);
-        if (bi == -2 || bj == -2) {
-          dot += dot_over(0, h0);
-        } else if (bi >= 0 && bi == bj) {
-          dot += dot_over(bi == 0 ? 0 : block_ends_[bi - 1], block_ends_[bi]);
-        }
-        gram_(i, j) = gram_(j, i) = (XtX_(i, j) - dot) * motor_scale_(i) * motor_scale_(j);
+    // P^T P = X^T X - Y^T S^-1 Y = X^T X - Yp^T Yp: the lower triangle of X^T X less the outer
+    // products of Ypt's columns, each block's over its motors (two motors of different blocks meet
+    // in the hub only) and the hub's over all. The diagonally pivoted Cholesky of that chooses P's
+    // columns in the order of P's column-pivoted QR (the largest remaining norm; ties to the first,
+    // columns swapped as the QR swaps them).
+    for (Index j = 0; j < q_; ++j) gram_.col(j).tail(q_ - j) = XtX_.col(j).tail(q_ - j);
+    auto subtract_outer = [&](Index p, Index first, Index count) {  // coordinate p, motors first..first+count-1
+      const double* y = Ypt_.col(p).data() + first;
+      for (Index a = 0; a < count; ++a) {
+        if (y[a] != 0.0) SubtractScaled(y[a], y + a, &gram_(first + a, first + a), count - a);
       }
+    };
+    {
+      Index o = 0;
+      for (Index b = 0; b < block_count_; o = block_ends_[b], ++b) {
+        if (motor_end_[b] <= motor_begin_[b]) continue;
+        for (Index p = o; p < block_ends_[b]; ++p) subtract_outer(p, motor_begin_[b], motor_end_[b] - motor_begin_[b]);
+      }
+      for (Index p = h0; p < nv_; ++p) subtract_outer(p, 0, q_);
+    }
+    for (Index j = 0; j < q_; ++j) {
+      for (Index i = j; i < q_; ++i) gram_(i, j) = gram_(j, i) = gram_(i, j) * motor_scale_(i) * motor_scale_(j);
       chosen_(j) = static_cast<int>(j);
     }
     gram_diagonal_ = gram_.diagonal();
@@ -664,7 +670,7 @@ bool ForceDistribution::TryNormalEquations() {
     // Z of the h chosen columns (S^-1 Y = L_S^-T Yp), held transposed (Zt = Z^T: Zt <- Zt L_S^-1),
     // then P of those: P^T(:, i) = X^T(:, i) - Zt b_i over row i's two segments.
     auto Zt = Zt_.topRows(h);
-    for (Index k = 0; k < h; ++k) Zt.row(k) = Yp_.col(chosen_(k)).transpose();
+    for (Index k = 0; k < h; ++k) Zt.row(k) = Ypt_.row(chosen_(k));
     arrow_.RightSolveInPlace(Zt);
     for (Index i = 0; i < m; ++i) {
       const double* b = Btp_.col(i).data();
@@ -803,7 +809,7 @@ const Eigen::MatrixXd& ForceDistribution::MotionMatrix() const {
 const Eigen::MatrixXd& ForceDistribution::NullSpace() const {
   if (!n_valid_ && ready() && normal_path_) {
     // N = [-D Z; I_q], Z = S^-1 B^T X = L_S^-T Yp for every motor (eqs. 2.38-2.39).
-    Zp_ = Yp_;
+    Zp_ = Ypt_.transpose();
     arrow_.BackwardInPlace(Zp_);
     for (Index k = 0; k < nv_; ++k) N_.row(k).head(q_) = -column_scale_(k) * Zp_.row(position_(k));
     N_.bottomRows(q_).setIdentity();

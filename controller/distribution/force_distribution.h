@@ -244,7 +244,8 @@ class ForceDistribution {
   Eigen::VectorXi row_nnz_;       // m
   Eigen::MatrixXd zero_mask_;     // nv x m: 1 where B^T's pattern is zero, 0 on its nonzeros
   bool pattern_valid_ = false;    // row_nz_, the ordering and the segments are B's last pattern's
-  Eigen::MatrixXd Yp_;            // nv x q, permuted: B^T X, then L_S^-1 B^T X
+  Eigen::MatrixXd Ypt_;           // q x nv, permuted: (B^T X)^T, then (L_S^-1 B^T X)^T
+  std::vector<Eigen::Index> motor_begin_, motor_end_;  // nv capacity, block_count_ used: the motors touching each block
   mutable Eigen::MatrixXd Zp_;    // nv x q, permuted: S^-1 B^T X (the chosen columns first; N on demand)
   Eigen::MatrixXd gram_;          // q x q, P^T P (columns of P relative to their motors)
   Eigen::MatrixXd gram_factor_;   // h x q, pivoted Cholesky rows of gram_ (columns: P's columns)
@@ -259,7 +260,6 @@ class ForceDistribution {
   // hub segment [hub_segment_begin_, hub_segment_end_) (a row touches one block at most).
   Eigen::VectorXi segment_begin_, segment_end_, hub_segment_begin_, hub_segment_end_;  // m each
   Eigen::VectorXi block_of_position_;  // nv: the block of each permuted row, -1 for the hub
-  Eigen::VectorXi column_block_;  // q: the one block a motor's column of Yp touches, -1 none, -2 several
   bool normal_path_ = false;
   Index gbar_rank_ = 0, e_ = 0, p_ = 0;
   bool stiffness_factored_ = false;  // Kbar_, Lbar_ hold a checked, factored K and Kt

@@ -3,6 +3,8 @@
 // vectorises without run-time alias checks.
 #pragma once
 
+#include <cstring>
+
 #include <Eigen/Core>
 
 namespace biomorph {
@@ -19,6 +21,56 @@ inline void SubtractScaled(double a, const double* __restrict x, double* __restr
 inline void SubtractScaled2(double a0, const double* __restrict x0, double a1, const double* __restrict x1,
                             double* __restrict y, Eigen::Index n) {
   for (Eigen::Index i = 0; i < n; ++i) y[i] -= a0 * x0[i] + a1 * x1[i];
+}
+
+// Two doubles in one vector register (GCC and Clang vector extensions; SSE2 on x86-64), loaded
+// and stored unaligned.
+typedef double Double2 __attribute__((vector_size(16)));
+inline Double2 LoadDouble2(const double* p) {
+  Double2 v;
+  std::memcpy(&v, p, sizeof(v));
+  return v;
+}
+inline void StoreDouble2(double* p, Double2 v) { std::memcpy(p, &v, sizeof(v)); }
+
+// y[0..n) -= sum_{k < count} a[k a_stride] x_k[0..n), x_k = x + k x_stride: a combination of
+// columns held at a fixed stride, with y kept in registers across the sum (eight rows at a time),
+// so each column costs its loads and multiply-subtracts only. (Written with explicit vectors: left
+// to itself the compiler vectorises across k, gathering the columns' entries pairwise.)
+inline void SubtractCombination(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
+                                Eigen::Index count, double* __restrict y, Eigen::Index n) {
+  Eigen::Index i = 0;
+  for (; i + 8 <= n; i += 8) {
+    Double2 y0 = LoadDouble2(y + i), y1 = LoadDouble2(y + i + 2), y2 = LoadDouble2(y + i + 4),
+            y3 = LoadDouble2(y + i + 6);
+    for (Eigen::Index k = 0; k < count; ++k) {
+      const double c = a[k * a_stride];
+      const Double2 cc = {c, c};
+      const double* xk = x + k * x_stride + i;
+      y0 -= cc * LoadDouble2(xk);
+      y1 -= cc * LoadDouble2(xk + 2);
+      y2 -= cc * LoadDouble2(xk + 4);
+      y3 -= cc * LoadDouble2(xk + 6);
+    }
+    StoreDouble2(y + i, y0);
+    StoreDouble2(y + i + 2, y1);
+    StoreDouble2(y + i + 4, y2);
+    StoreDouble2(y + i + 6, y3);
+  }
+  for (; i + 2 <= n; i += 2) {
+    Double2 y0 = LoadDouble2(y + i);
+    for (Eigen::Index k = 0; k < count; ++k) {
+      const double c = a[k * a_stride];
+      const Double2 cc = {c, c};
+      y0 -= cc * LoadDouble2(x + k * x_stride + i);
+    }
+    StoreDouble2(y + i, y0);
+  }
+  if (i < n) {
+    double acc = y[i];
+    for (Eigen::Index k = 0; k < count; ++k) acc -= a[k * a_stride] * x[k * x_stride + i];
+    y[i] = acc;
+  }
 }
 
 }  // namespace biomorph

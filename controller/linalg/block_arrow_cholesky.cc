@@ -187,10 +187,10 @@ void BlockArrowCholesky::RightSolveInPlace(Eigen::Ref<Eigen::MatrixXd> Y) const 
   auto column_step = [&](Index j, Index end) {  // rows i of L below j: j+1..end-1 and the hub
     auto z = Y.col(j);
     const double* l = L_.col(j).data();
-    // Z(:, j) -= Z(:, i..) L(i.., j) over a contiguous run of rows i: one matrix-vector product.
+    // Z(:, j) -= Z(:, i..) L(i.., j) over a contiguous run of rows i.
     auto subtract = [&](Index begin, Index stop) {
       if (stop <= begin) return;
-      z.noalias() -= Y.middleCols(begin, stop - begin) * Eigen::Map<const Eigen::VectorXd>(l + begin, stop - begin);
+      SubtractCombination(l + begin, 1, &Y(0, begin), Y.outerStride(), stop - begin, z.data(), Y.rows());
     };
     subtract(j + 1, end);
     if (end <= h0) subtract(h0, n_);
@@ -200,6 +200,38 @@ void BlockArrowCholesky::RightSolveInPlace(Eigen::Ref<Eigen::MatrixXd> Y) const 
   Index o = 0;
   for (Index b = 0; b < block_count_; o = ends_[b], ++b) {
     for (Index j = ends_[b] - 1; j >= o; --j) column_step(j, ends_[b]);
+  }
+}
+
+void BlockArrowCholesky::RightTransposeSolveInPlace(Eigen::Ref<Eigen::MatrixXd> Y, const Index* row_begin,
+                                                    const Index* row_end) const {
+  // Column j of Y holds coordinate j of every right-hand side: y_j <- (y_j - sum_{t < j} L(j, t) y_t)
+  // / L(j, j), t running over j's own block and, for a hub column, every block and the hub before it.
+  const Index h0 = hub_begin_, stride = Y.outerStride();
+  double* y = Y.data();
+  // y_j[0..len) -= sum_{t = begin..end-1} L(j, t) y_t[0..len) (offset: the first row).
+  auto subtract_run = [&](Index j, Index begin, Index end, Index offset, Index len) {
+    if (end <= begin) return;
+    SubtractCombination(&L_(j, begin), n_, y + begin * stride + offset, stride, end - begin, y + j * stride + offset, len);
+  };
+  auto scale = [&](Index j, Index offset, Index len) {
+    double* target = y + j * stride + offset;
+    const double inverse = 1.0 / L_(j, j);
+    for (Index i = 0; i < len; ++i) target[i] *= inverse;
+  };
+  Index o = 0;
+  for (Index b = 0; b < block_count_; o = ends_[b], ++b) {
+    const Index first = row_begin ? row_begin[b] : 0, len = (row_end ? row_end[b] : Y.rows()) - first;
+    if (len <= 0) continue;
+    for (Index j = o; j < ends_[b]; ++j) {
+      subtract_run(j, o, j, first, len);
+      scale(j, first, len);
+    }
+    for (Index j = h0; j < n_; ++j) subtract_run(j, o, ends_[b], first, len);  // M_b's share of the hub
+  }
+  for (Index j = h0; j < n_; ++j) {
+    subtract_run(j, h0, j, 0, Y.rows());
+    scale(j, 0, Y.rows());
   }
 }
 

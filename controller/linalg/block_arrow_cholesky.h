@@ -50,6 +50,13 @@ class BlockArrowCholesky {
   // Y <- Y L^-1 (Y: n columns), i.e. L^-T applied to the right-hand sides held as the rows of Y
   // (Y = X^T): every update is an axpy across the right-hand sides, which suits many of them.
   void RightSolveInPlace(Eigen::Ref<Eigen::MatrixXd> Y) const;
+  // Y <- Y L^-T (Y: n columns), i.e. L^-1 applied to the right-hand sides held as the rows of Y:
+  // the forward solve with every update an axpy across the right-hand sides. row_begin and row_end
+  // (block_count() entries each, or both null for all rows) bound the rows that may be nonzero on
+  // each block's columns: the others must be zero there, and they stay zero (the block's work covers
+  // only its rows; the hub's covers every row).
+  void RightTransposeSolveInPlace(Eigen::Ref<Eigen::MatrixXd> Y, const Index* row_begin = nullptr,
+                                  const Index* row_end = nullptr) const;
 
   Index size() const { return n_; }
   Index block_count() const { return static_cast<Index>(block_count_); }

@@ -1,6 +1,7 @@
 // BlockArrowCholesky against Eigen's dense Cholesky of the same matrices: the Cholesky factor of a
 // positive definite matrix is unique, so the arrow's L must be Eigen's L (not just reproduce S),
 // and every solve must agree with the dense one.
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -103,6 +104,10 @@ TEST(BlockArrowCholesky, FactorIsTheDenseCholeskyFactorAndSolvesAgree) {
     MatrixXd Y = B.transpose();
     arrow.RightSolveInPlace(Y);
     EXPECT_LT((Y.transpose() - G_dense).norm(), 1e-10 * G_dense.norm());
+    // The forward solve on the transposed right-hand sides: Y L^-T = (L^-1 Y^T)^T.
+    MatrixXd Yf = B.transpose();
+    arrow.RightTransposeSolveInPlace(Yf);
+    EXPECT_LT((Yf.transpose() - F_dense).norm(), 1e-10 * F_dense.norm());
   }
 }
 
@@ -189,6 +194,45 @@ TEST(BlockArrowCholesky, ABadStructureIsRefusedWithItsNumbers) {
     EXPECT_NE(std::string(error.what()).find("block 1 ends at 11"), std::string::npos) << error.what();
   }
   EXPECT_THROW(arrow.Compute(MatrixXd::Identity(9, 9)), std::invalid_argument);
+}
+
+TEST(BlockArrowCholesky, RowRangesLeaveTheRowsOutsideABlockUntouchedAndMatchTheDenseSolve) {
+  // Right-hand sides held as rows, each confined to one block and the hub (a motor's tendon row of
+  // B^T), some on two blocks, one on the hub only: each block's row range covers the rows that
+  // touch it (with rows inside the range that do not, which must come out as the dense solve's
+  // zeros there), and the result is the dense forward solve.
+  std::mt19937 rng(23);
+  const std::vector<Index> sizes = {5, 7, 4};
+  const Index hub = 3;
+  const MatrixXd S = RandomArrow(rng, sizes, hub);
+  const Index n = S.rows();
+  BlockArrowCholesky arrow(n);
+  const std::vector<Index> ends = Ends(sizes);
+  arrow.SetStructure(ends.data(), 3);
+  ASSERT_TRUE(arrow.Compute(S));
+  // Row r: the blocks it touches (by index), and the hub except row 0 (row 3: the hub only).
+  const std::vector<std::vector<int>> touches = {{0}, {0}, {1}, {}, {1}, {0, 1}, {2}, {2}, {1}};
+  const Index rows = static_cast<Index>(touches.size());
+  MatrixXd B = MatrixXd::Zero(rows, n);
+  std::vector<Index> begin(3, rows), end(3, 0);
+  const Index starts[3] = {0, 5, 12};
+  for (Index r = 0; r < rows; ++r) {
+    for (int b : touches[r]) {
+      B.row(r).segment(starts[b], sizes[b]).setRandom();
+      begin[b] = std::min(begin[b], r);
+      end[b] = std::max(end[b], r + 1);
+    }
+    if (r != 0) B.row(r).tail(hub).setRandom();
+  }
+  for (int b = 0; b < 3; ++b) ASSERT_LT(begin[b], end[b]);
+  MatrixXd Y = B;
+  arrow.RightTransposeSolveInPlace(Y, begin.data(), end.data());
+  const MatrixXd F_dense = Eigen::LLT<MatrixXd>(S).matrixL().solve(MatrixXd(B.transpose()));
+  EXPECT_LT((Y.transpose() - F_dense).norm(), 1e-12 * F_dense.norm());
+  EXPECT_EQ(Y.row(4).head(5).norm(), 0.0);         // inside block 0's range, not on block 0
+  EXPECT_EQ(Y.row(6).head(12).norm(), 0.0);        // block 2's row: nothing on blocks 0 and 1
+  EXPECT_EQ(Y.row(3).head(n - hub).norm(), 0.0);   // the hub-only row
+  EXPECT_GT(Y.row(3).tail(hub).norm(), 0.0);
 }
 
 }  // namespace
