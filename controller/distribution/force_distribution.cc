@@ -705,9 +705,9 @@ bool ForceDistribution::TryNormalEquations() {
       smallest_pivot = std::min(smallest_pivot, R(k, k));
     }
     if (smallest_pivot > kCholeskyQRPivot) {
-      for (Index k = 0; k < h; ++k) {  // Q_k = (P_k - sum_{l<k} Q_l R(l, k)) / R(k, k): axpys of length m
+      for (Index k = 0; k < h; ++k) {  // Q_k = (P_k - sum_{l<k} Q_l R(l, k)) / R(k, k), Q_l in P's first columns
         auto column = P.col(k);
-        for (Index l = 0; l < k; ++l) column -= R(l, k) * P.col(l);
+        if (k > 0) SubtractCombination(&R(0, k), 1, P.data(), P.outerStride(), k, column.data(), m);
         column *= 1.0 / R(k, k);
       }
       MultiplyByL(P, E_.leftCols(h));
