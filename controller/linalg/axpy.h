@@ -33,39 +33,32 @@ inline Double2 LoadDouble2(const double* p) {
 }
 inline void StoreDouble2(double* p, Double2 v) { std::memcpy(p, &v, sizeof(v)); }
 
+// The rows [0, 2 Pairs) of SubtractCombination, held in Pairs vector registers across the sum.
+template <int Pairs>
+inline void SubtractCombinationRows(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
+                                    Eigen::Index count, double* __restrict y) {
+  Double2 acc[Pairs];
+  for (int r = 0; r < Pairs; ++r) acc[r] = LoadDouble2(y + 2 * r);
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const double c = a[k * a_stride];
+    const Double2 cc = {c, c};
+    const double* xk = x + k * x_stride;
+    for (int r = 0; r < Pairs; ++r) acc[r] -= cc * LoadDouble2(xk + 2 * r);
+  }
+  for (int r = 0; r < Pairs; ++r) StoreDouble2(y + 2 * r, acc[r]);
+}
+
 // y[0..n) -= sum_{k < count} a[k a_stride] x_k[0..n), x_k = x + k x_stride: a combination of
-// columns held at a fixed stride, with y kept in registers across the sum (eight rows at a time),
-// so each column costs its loads and multiply-subtracts only. (Written with explicit vectors: left
-// to itself the compiler vectorises across k, gathering the columns' entries pairwise.)
+// columns held at a fixed stride, with y kept in registers across the sum (sixteen, eight or two
+// rows at a time), so each column costs its loads and multiply-subtracts only. (Written with
+// explicit vectors: left to itself the compiler vectorises across k, gathering the columns'
+// entries pairwise.)
 inline void SubtractCombination(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
                                 Eigen::Index count, double* __restrict y, Eigen::Index n) {
   Eigen::Index i = 0;
-  for (; i + 8 <= n; i += 8) {
-    Double2 y0 = LoadDouble2(y + i), y1 = LoadDouble2(y + i + 2), y2 = LoadDouble2(y + i + 4),
-            y3 = LoadDouble2(y + i + 6);
-    for (Eigen::Index k = 0; k < count; ++k) {
-      const double c = a[k * a_stride];
-      const Double2 cc = {c, c};
-      const double* xk = x + k * x_stride + i;
-      y0 -= cc * LoadDouble2(xk);
-      y1 -= cc * LoadDouble2(xk + 2);
-      y2 -= cc * LoadDouble2(xk + 4);
-      y3 -= cc * LoadDouble2(xk + 6);
-    }
-    StoreDouble2(y + i, y0);
-    StoreDouble2(y + i + 2, y1);
-    StoreDouble2(y + i + 4, y2);
-    StoreDouble2(y + i + 6, y3);
-  }
-  for (; i + 2 <= n; i += 2) {
-    Double2 y0 = LoadDouble2(y + i);
-    for (Eigen::Index k = 0; k < count; ++k) {
-      const double c = a[k * a_stride];
-      const Double2 cc = {c, c};
-      y0 -= cc * LoadDouble2(x + k * x_stride + i);
-    }
-    StoreDouble2(y + i, y0);
-  }
+  for (; i + 16 <= n; i += 16) SubtractCombinationRows<8>(a, a_stride, x + i, x_stride, count, y + i);
+  for (; i + 8 <= n; i += 8) SubtractCombinationRows<4>(a, a_stride, x + i, x_stride, count, y + i);
+  for (; i + 2 <= n; i += 2) SubtractCombinationRows<1>(a, a_stride, x + i, x_stride, count, y + i);
   if (i < n) {
     double acc = y[i];
     for (Eigen::Index k = 0; k < count; ++k) acc -= a[k * a_stride] * x[k * x_stride + i];
