@@ -18,6 +18,120 @@ constexpr double kPivotRatio = 1e-14;
 constexpr double kFirstShift = 1e-12;
 constexpr int kMaxShifts = 12;
 
+// Two consecutive doubles as one SSE2 register (Eigen's fixed-size packets; unaligned access).
+using Pair = Eigen::Array2d;
+using PairMap = Eigen::Map<Pair>;
+using ConstPairMap = Eigen::Map<const Pair>;
+
+// The lower triangle of the e x e column-major H plus sum_r s_r v_r c_r^T over four terms (v_r, c_r
+// of length e): column b gains sum_r (s_r c_r(b)) v_r(b:e). Eigen's rank update runs its packed
+// matrix kernels, whose set-up outweighs the arithmetic at these sizes; this is one pass over the
+// triangle per four terms, two columns b, b + 1 (b even) at a time over the rows b..e - 1 in pairs,
+// so the two columns share their loads of v_r. Column b + 1 thereby also gets its entry in row b,
+// above the diagonal, which nothing reads.
+void AddLowerProducts(int e, const double* v0, const double* v1, const double* v2, const double* v3,
+                      const double* c0, const double* c1, const double* c2, const double* c3, double s0,
+                      double s1, double s2, double s3, double* hess) {
+  int b = 0;
+  for (; b + 2 <= e; b += 2) {
+    const double k0 = s0 * c0[b], k1 = s1 * c1[b], k2 = s2 * c2[b], k3 = s3 * c3[b];
+    const double l0 = s0 * c0[b + 1], l1 = s1 * c1[b + 1], l2 = s2 * c2[b + 1], l3 = s3 * c3[b + 1];
+    double* h0 = hess + static_cast<Eigen::Index>(b) * e;
+    double* h1 = h0 + e;
+    int a = b;
+    for (; a + 2 <= e; a += 2) {
+      const Pair x0 = ConstPairMap(v0 + a), x1 = ConstPairMap(v1 + a), x2 = ConstPairMap(v2 + a),
+                 x3 = ConstPairMap(v3 + a);
+      PairMap(h0 + a) += k0 * x0 + k1 * x1 + k2 * x2 + k3 * x3;
+      PairMap(h1 + a) += l0 * x0 + l1 * x1 + l2 * x2 + l3 * x3;
+    }
+    if (a < e) {  // an odd e's last row
+      h0[a] += k0 * v0[a] + k1 * v1[a] + k2 * v2[a] + k3 * v3[a];
+      h1[a] += l0 * v0[a] + l1 * v1[a] + l2 * v2[a] + l3 * v3[a];
+    }
+  }
+  if (b < e) {  // an odd e's last column: its diagonal entry
+    const double k0 = s0 * c0[b], k1 = s1 * c1[b], k2 = s2 * c2[b], k3 = s3 * c3[b];
+    hess[static_cast<Eigen::Index>(b) * e + b] += k0 * v0[b] + k1 * v1[b] + k2 * v2[b] + k3 * v3[b];
+  }
+}
+
+// The lower triangle of H plus s v v^T (one term).
+void AddLowerProduct(int e, const double* __restrict v, double s, double* __restrict hess) {
+  for (int b = 0; b < e; ++b) {
+    const double k = s * v[b];
+    double* __restrict column = hess + static_cast<Eigen::Index>(b) * e;
+    for (int a = b; a < e; ++a) column[a] += k * v[a];
+  }
+}
+
+// The tendons' Hessian terms: the lower triangle of H plus sum_h s_h et_h et_h^T, et_h the columns of
+// the e x nr column-major EtT, four tendons per pass.
+void AddTendonCurvatures(int e, int nr, const double* EtT, const double* s, double* hess) {
+  int h = 0;
+  for (; h + 4 <= nr; h += 4) {
+    const double* t0 = EtT + static_cast<Eigen::Index>(h) * e;
+    const double* t1 = t0 + e;
+    const double* t2 = t1 + e;
+    const double* t3 = t2 + e;
+    AddLowerProducts(e, t0, t1, t2, t3, t0, t1, t2, t3, s[h], s[h + 1], s[h + 2], s[h + 3], hess);
+  }
+  for (; h < nr; ++h) AddLowerProduct(e, EtT + static_cast<Eigen::Index>(h) * e, s[h], hess);
+}
+
+// The Cholesky factor L (L L^T = A) of the lower triangle of the n x n column-major A, in place,
+// column by column: column j less its products with the columns before it (two per pass, over
+// the rows from j rounded down to even, in pairs; for an odd j that touches row j - 1, above the
+// diagonal, which nothing reads), then divided by its pivot. False at the first pivot that is not
+// positive (or is NaN). Eigen's LLT runs blocked kernels at these sizes (n = e or e + 1, ~20),
+// whose set-up outweighs the work.
+bool FactorCholesky(int n, double* a) {
+  for (int j = 0; j < n; ++j) {
+    double* column = a + static_cast<Eigen::Index>(j) * n;
+    const int first = j & ~1;
+    int k = 0;
+    for (; k + 2 <= j; k += 2) {
+      const double* c0 = a + static_cast<Eigen::Index>(k) * n;
+      const double* c1 = c0 + n;
+      const double l0 = c0[j], l1 = c1[j];
+      int i = first;
+      for (; i + 2 <= n; i += 2)
+        PairMap(column + i) -= l0 * ConstPairMap(c0 + i) + l1 * ConstPairMap(c1 + i);
+      if (i < n) column[i] -= l0 * c0[i] + l1 * c1[i];
+    }
+    if (k < j) {
+      const double* c0 = a + static_cast<Eigen::Index>(k) * n;
+      const double l0 = c0[j];
+      int i = first;
+      for (; i + 2 <= n; i += 2) PairMap(column + i) -= l0 * ConstPairMap(c0 + i);
+      if (i < n) column[i] -= l0 * c0[i];
+    }
+    const double d = column[j];
+    if (!(d > 0.0)) return false;
+    const double pivot = std::sqrt(d);
+    column[j] = pivot;
+    for (int i = j + 1; i < n; ++i) column[i] /= pivot;
+  }
+  return true;
+}
+
+// x = (L L^T)^-1 x for the factor L of FactorCholesky: L z = x by columns, then L^T x = z by rows
+// of L^T (the columns of L).
+void SolveCholesky(int n, const double* factor, double* __restrict x) {
+  for (int j = 0; j < n; ++j) {
+    const double* __restrict column = factor + static_cast<Eigen::Index>(j) * n;
+    const double z = x[j] / column[j];
+    x[j] = z;
+    for (int i = j + 1; i < n; ++i) x[i] -= z * column[i];
+  }
+  for (int j = n - 1; j >= 0; --j) {
+    const double* __restrict column = factor + static_cast<Eigen::Index>(j) * n;
+    double sum = x[j];
+    for (int i = j + 1; i < n; ++i) sum -= column[i] * x[i];
+    x[j] = sum / column[j];
+  }
+}
+
 }  // namespace
 
 const char* ToString(BarrierConstraintKind kind) {
@@ -91,15 +205,13 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   m_trial_.setZero(num_contacts);
   t_trial_.setZero(num_tendons);
   grad_.setZero(e);
-  column_.setZero(e);
   EpT_.setZero(e, 3 * num_contacts);
   EmT_.setZero(e, num_contacts);
   EtT_.setZero(e, num_tendons);
-  // Per contact at most 7 Hessian factors (sigma_1, sigma_2, sigma_3, the curvature of beta |m|,
-  // three for the curvature of |p|); one per tendon.
-  factors_.setZero(e, 7 * num_contacts + num_tendons);
+  contact_product_.setZero(e, 4);
+  tendon_curvature_.setZero(num_tendons);
   hess_.setZero(e, e);
-  llt_.compute(Eigen::MatrixXd::Identity(e, e));  // sizes the factorization's storage
+  hess_factor_.setZero(e, e);
   z_.setZero(e + 1);
   phase_step_.setZero(e + 1);
   phase_trial_.setZero(e + 1);
@@ -111,7 +223,7 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   // tendon bound, the cap on t and the ball.
   phase_factors_.setZero(e + 1, 13 * num_contacts + 2 * num_tendons + 2);
   phase_hess_.setZero(e + 1, e + 1);
-  phase_llt_.compute(Eigen::MatrixXd::Identity(e + 1, e + 1));
+  phase_hess_factor_.setZero(e + 1, e + 1);
   result_ = BarrierResult{};
   result_.y.setZero(e);
 }
@@ -171,119 +283,149 @@ double BarrierOptimizer::CostFromValues(const BarrierProblem& problem, const Eig
 // Cost (eq. 3.30), gradient (eqs. 3.31-3.32) and Hessian (eqs. 3.33-3.34), corrected. For one
 // constraint s(y) with weight w:
 //   grad = w V'(s) ds,   Hess = w V''(s) ds ds^T + w V'(s) d2s,
-// with V' = -s^-3, V'' = 3 s^-4 inside (s < -kappa) and V' = 2 a s + b, V'' = 2 a outside. The
-// constraint derivatives, with the smoothed norms n_p = sqrt(|p|^2 + eps^2) and
-// n_m = sqrt((beta m)^2 + eps^2):
-//   d n_p = Ep^T p / n_p,                     d2 n_p = Ep^T (I - p p^T / n_p^2) Ep / n_p,
-//   d n_m = beta^2 m Em^T / n_m,              d2 n_m = beta^2 eps^2 Em^T Em / n_m^3,
-//   sigma_1: ds = d n_p, sigma_2: ds = -Ep_z^T, sigma_3: ds = alpha d n_p + d n_m - Ep_z^T.
-// (With eps = 0, d2 n_p is the thesis's Ep^T (I - p^ p^T) Ep / |p|.) Every Hessian term is written
-// as F F^T with the columns of F stored in factors_: V'' ds ds^T gives the column sqrt(w V'') ds;
-// the norm curvature c d2 n_p, c = sum of w V' times the norm's coefficient, gives the three columns
-// sqrt(c / n_p) Ep^T (I - k p p^T) with k = 1 / (n_p (n_p + eps)), because
-// (I - k p p^T)^2 = I - p p^T / n_p^2.
+// with V' = -s^-3, V'' = 3 s^-4 inside (s < -kappa) and V' = 2 a s + b, V'' = 2 a outside. A
+// contact's constraints depend on y only through its own q = (p, m) = q0 + Q_j^T y (Q_j = [Ep_j^T
+// Em_j^T], e x 4), so its terms are formed in q (ContactTerms: a 4-vector g and a 4 x 4 hq) and
+// mapped once: grad += Q_j g, Hess += Q_j hq Q_j^T (AddContactDerivatives). A tendon's bounds
+// depend on t_h alone: grad += (sum w V' dt) Et_h^T, Hess += (sum w V'') Et_h^T Et_h.
 double BarrierOptimizer::Derivatives(const BarrierProblem& problem) {
   if (num_internal_ == 0) return CostFromValues(problem, p_, m_, t_);  // nothing to differentiate
   const BarrierFunction V(problem.kappa());
-  const double eps = problem.smoothing();
-  const double eps2 = eps * eps;
-  // The transposed copies made by Prepare: the rows of Ep, Em, Et are contiguous columns here.
-  const Eigen::MatrixXd& EpT = EpT_;
-  const Eigen::MatrixXd& EmT = EmT_;
-  const Eigen::MatrixXd& EtT = EtT_;
   double cost = 0.0;
   grad_.setZero();
-  int col = 0;
+  hess_.setZero();
   for (int j = 0; j < num_contacts_; ++j) {
-    const ContactLimits& limits = problem.contact_limits(j);
-    const Eigen::Vector3d p_j = p_.segment<3>(3 * j);
-    const auto ex = EpT.col(3 * j);      // d p_x / dy
-    const auto ey = EpT.col(3 * j + 1);  // d p_y / dy
-    const auto ez = EpT.col(3 * j + 2);  // d p_n / dy
-    const double norm_p = std::sqrt(p_j.squaredNorm() + eps2);
-    const bool use_max = Active(limits.weight_max, limits.f_max);
-    const bool use_min = Active(limits.weight_min, limits.f_min);
-    const bool use_friction = limits.weight_friction > 0.0;
-    double curvature = 0.0;  // coefficient of d2 n_p
-    if (use_max || use_friction) {
-      const Eigen::Vector3d u = p_j / norm_p;
-      column_ = u.x() * ex + u.y() * ey + u.z() * ez;  // d n_p = Ep_j^T p / n_p
-    }
-    if (use_max) {
-      const double w = limits.weight_max;
-      const BarrierFunction::Value v = V.Evaluate(norm_p - limits.f_max);
-      cost += w * v.value;
-      grad_.noalias() += (w * v.first) * column_;
-      factors_.col(col++) = std::sqrt(w * v.second) * column_;
-      curvature += w * v.first;
-    }
-    if (use_min) {
-      const double w = limits.weight_min;
-      const BarrierFunction::Value v = V.Evaluate(limits.f_min - p_j.z());
-      cost += w * v.value;
-      grad_.noalias() -= (w * v.first) * ez;
-      factors_.col(col++) = std::sqrt(w * v.second) * ez;
-    }
-    if (use_friction) {
-      const double w = limits.weight_friction;
-      const double alpha = problem.alpha(j);
-      auto ds = factors_.col(col++);
-      double s = alpha * norm_p - p_j.z();
-      ds = alpha * column_ - ez;
-      double norm_m = 0.0;
-      if (limits.beta > 0.0) {
-        const double beta_m = limits.beta * m_(j);
-        norm_m = std::sqrt(beta_m * beta_m + eps2);
-        s += norm_m;
-        ds += (limits.beta * beta_m / norm_m) * EmT.col(j);
-      }
-      const BarrierFunction::Value v = V.Evaluate(s);
-      cost += w * v.value;
-      grad_.noalias() += (w * v.first) * ds;
-      ds *= std::sqrt(w * v.second);
-      curvature += w * v.first * alpha;
-      if (limits.beta > 0.0) {
-        const double coefficient = std::sqrt(w * v.first / (norm_m * norm_m * norm_m)) * limits.beta * eps;
-        factors_.col(col++) = coefficient * EmT.col(j);
-      }
-    }
-    if (curvature > 0.0) {
-      const double scale = std::sqrt(curvature / norm_p);
-      const double k = 1.0 / (norm_p * (norm_p + eps));
-      // Columns r = x, y, z: scale (Ep_j^T e_r - k (Ep_j^T p) p_r), with Ep_j^T p = n_p column_.
-      const double c = scale * k * norm_p;
-      factors_.col(col++) = scale * ex - (c * p_j.x()) * column_;
-      factors_.col(col++) = scale * ey - (c * p_j.y()) * column_;
-      factors_.col(col++) = scale * ez - (c * p_j.z()) * column_;
-    }
+    Eigen::Vector4d g;
+    Eigen::Matrix4d hq;
+    if (ContactTerms(problem, j, &cost, &g, &hq)) AddContactDerivatives(j, g, hq);
   }
   for (int h = 0; h < num_tendons_; ++h) {
     const TendonLimits& limits = problem.tendon_limits(h);
     double first = 0.0;   // sum of w V' ds/dt
     double second = 0.0;  // sum of w V''
-    bool any = false;
     if (Active(limits.weight_max, limits.t_max)) {
       const BarrierFunction::Value v = V.Evaluate(t_(h) - limits.t_max);
       cost += limits.weight_max * v.value;
       first += limits.weight_max * v.first;
       second += limits.weight_max * v.second;
-      any = true;
     }
     if (Active(limits.weight_min, limits.t_min)) {
       const BarrierFunction::Value v = V.Evaluate(limits.t_min - t_(h));
       cost += limits.weight_min * v.value;
       first -= limits.weight_min * v.first;
       second += limits.weight_min * v.second;
-      any = true;
     }
-    if (any) {
-      grad_.noalias() += first * EtT.col(h);
-      factors_.col(col++) = std::sqrt(second) * EtT.col(h);
-    }
+    if (first != 0.0) grad_.noalias() += first * EtT_.col(h);
+    tendon_curvature_(h) = second;
   }
-  hess_.setZero();
-  if (col > 0) hess_.selfadjointView<Eigen::Lower>().rankUpdate(factors_.leftCols(col));
+  AddTendonCurvatures(num_internal_, num_tendons_, EtT_.data(), tendon_curvature_.data(), hess_.data());
   return cost;
+}
+
+// The derivatives in q of the contact's three constraints, with the smoothed norms
+// n_p = sqrt(|p|^2 + eps^2), u = p / n_p, and n_m = sqrt((beta m)^2 + eps^2):
+//   sigma_1: ds = (u, 0),                          d2s = (I - u u^T) / n_p in the p block;
+//   sigma_2: ds = (0, 0, -1, 0),                   d2s = 0;
+//   sigma_3: ds = (alpha u - e_z, beta^2 m / n_m), d2s = alpha (I - u u^T) / n_p in the p block
+//            plus beta^2 eps^2 / n_m^3 in the m entry.
+// (With eps = 0, Ep^T (I - u u^T) Ep / n_p is the thesis's Ep^T (I - p^ p^T) Ep / |p|.) The norm
+// curvature's coefficient, sum of w V' times the norm's coefficient, is gathered in `curvature`.
+bool BarrierOptimizer::ContactTerms(const BarrierProblem& problem, int j, double* cost, Eigen::Vector4d* g,
+                                    Eigen::Matrix4d* hq) const {
+  const ContactLimits& limits = problem.contact_limits(j);
+  const bool use_max = Active(limits.weight_max, limits.f_max);
+  const bool use_min = Active(limits.weight_min, limits.f_min);
+  const bool use_friction = limits.weight_friction > 0.0;
+  if (!use_max && !use_min && !use_friction) return false;
+  const BarrierFunction V(problem.kappa());
+  const double eps = problem.smoothing();
+  const double eps2 = eps * eps;
+  const Eigen::Vector3d p_j = p_.segment<3>(3 * j);
+  const double norm_p = std::sqrt(p_j.squaredNorm() + eps2);
+  const Eigen::Vector3d u = p_j / norm_p;
+  g->setZero();
+  hq->setZero();
+  double curvature = 0.0;  // coefficient of d2 n_p
+  if (use_max) {
+    const double w = limits.weight_max;
+    const BarrierFunction::Value v = V.Evaluate(norm_p - limits.f_max);
+    *cost += w * v.value;
+    g->head<3>() += (w * v.first) * u;
+    hq->topLeftCorner<3, 3>() += (w * v.second) * u * u.transpose();
+    curvature += w * v.first;
+  }
+  if (use_min) {
+    const double w = limits.weight_min;
+    const BarrierFunction::Value v = V.Evaluate(limits.f_min - p_j.z());
+    *cost += w * v.value;
+    (*g)(2) -= w * v.first;
+    (*hq)(2, 2) += w * v.second;
+  }
+  if (use_friction) {
+    const double w = limits.weight_friction;
+    const double alpha = problem.alpha(j);
+    Eigen::Vector4d ds;
+    ds << alpha * u, 0.0;
+    ds(2) -= 1.0;
+    double s = alpha * norm_p - p_j.z();
+    double norm_m = 0.0;
+    if (limits.beta > 0.0) {
+      const double beta_m = limits.beta * m_(j);
+      norm_m = std::sqrt(beta_m * beta_m + eps2);
+      s += norm_m;
+      ds(3) = limits.beta * beta_m / norm_m;
+    }
+    const BarrierFunction::Value v = V.Evaluate(s);
+    *cost += w * v.value;
+    *g += (w * v.first) * ds;
+    *hq += (w * v.second) * ds * ds.transpose();
+    curvature += w * v.first * alpha;
+    if (limits.beta > 0.0) (*hq)(3, 3) += w * v.first * limits.beta * limits.beta * eps2 / (norm_m * norm_m * norm_m);
+  }
+  if (curvature > 0.0) {
+    const double scale = curvature / norm_p;
+    hq->topLeftCorner<3, 3>() += scale * (Eigen::Matrix3d::Identity() - u * u.transpose());
+  }
+  return true;
+}
+
+void BarrierOptimizer::AddContactDerivatives(int j, const Eigen::Vector4d& g, const Eigen::Matrix4d& hq) {
+  const int e = num_internal_;
+  const double* ex = EpT_.col(3 * j).data();  // d p_x / dy
+  const double* ey = EpT_.col(3 * j + 1).data();
+  const double* ez = EpT_.col(3 * j + 2).data();
+  const double* em = EmT_.col(j).data();      // d m / dy
+  double* grad = grad_.data();
+  // One pass over the rows of Q_j, two at a time: grad += Q_j g and contact_product_ = Q_j hq
+  // (hq symmetric).
+  double* w0 = contact_product_.col(0).data();
+  double* w1 = contact_product_.col(1).data();
+  double* w2 = contact_product_.col(2).data();
+  double* w3 = contact_product_.col(3).data();
+  const double g0 = g(0), g1 = g(1), g2 = g(2), g3 = g(3);
+  const double h00 = hq(0, 0), h10 = hq(1, 0), h20 = hq(2, 0), h30 = hq(3, 0);
+  const double h11 = hq(1, 1), h21 = hq(2, 1), h31 = hq(3, 1);
+  const double h22 = hq(2, 2), h32 = hq(3, 2), h33 = hq(3, 3);
+  int a = 0;
+  for (; a + 2 <= e; a += 2) {
+    const Pair x = ConstPairMap(ex + a), y = ConstPairMap(ey + a), z = ConstPairMap(ez + a),
+               m = ConstPairMap(em + a);
+    PairMap(grad + a) += g0 * x + g1 * y + g2 * z + g3 * m;
+    PairMap(w0 + a) = h00 * x + h10 * y + h20 * z + h30 * m;
+    PairMap(w1 + a) = h10 * x + h11 * y + h21 * z + h31 * m;
+    PairMap(w2 + a) = h20 * x + h21 * y + h22 * z + h32 * m;
+    PairMap(w3 + a) = h30 * x + h31 * y + h32 * z + h33 * m;
+  }
+  for (; a < e; ++a) {  // an odd e's last row
+    const double x = ex[a], y = ey[a], z = ez[a], m = em[a];
+    grad[a] += g0 * x + g1 * y + g2 * z + g3 * m;
+    w0[a] = h00 * x + h10 * y + h20 * z + h30 * m;
+    w1[a] = h10 * x + h11 * y + h21 * z + h31 * m;
+    w2[a] = h20 * x + h21 * y + h22 * z + h32 * m;
+    w3[a] = h30 * x + h31 * y + h32 * z + h33 * m;
+  }
+  // Hess += (Q_j hq) Q_j^T, lower triangle (symmetric since hq is).
+  AddLowerProducts(e, w0, w1, w2, w3, ex, ey, ez, em, 1.0, 1.0, 1.0, 1.0, hess_.data());
 }
 
 BarrierMargin BarrierOptimizer::MarginFromValues(const BarrierProblem& problem) const {
@@ -320,11 +462,12 @@ BarrierMargin BarrierOptimizer::MarginFromValues(const BarrierProblem& problem) 
 
 bool BarrierOptimizer::NewtonDirection() {
   if (num_internal_ == 0) return true;
-  return SolveNewtonSystem(hess_, grad_, llt_, step_);
+  return SolveNewtonSystem(hess_, grad_, hess_factor_, step_);
 }
 
 bool BarrierOptimizer::SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad,
-                                         Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::VectorXd& step) {
+                                         Eigen::MatrixXd& factor, Eigen::VectorXd& step) {
+  const int n = static_cast<int>(hess.rows());
   double max_diag = hess.diagonal().maxCoeff();
   if (!(max_diag > 0.0)) max_diag = 1.0;  // no curvature at all: a pure gradient step
   double shift = 0.0;
@@ -334,12 +477,12 @@ bool BarrierOptimizer::SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::Vec
       hess.diagonal().array() += next - shift;
       shift = next;
     }
-    llt.compute(hess);
-    if (llt.info() != Eigen::Success) continue;
-    const double min_pivot = llt.matrixLLT().diagonal().minCoeff();
+    factor = hess;
+    if (!FactorCholesky(n, factor.data())) continue;
+    const double min_pivot = factor.diagonal().minCoeff();
     if (!(min_pivot * min_pivot >= kPivotRatio * max_diag)) continue;
     step = -grad;
-    llt.solveInPlace(step);
+    SolveCholesky(n, factor.data(), step.data());
     return step.allFinite();
   }
   return false;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "controller/optimizer/barrier_problem.h"
@@ -84,8 +83,9 @@ struct BarrierOptions {
 };
 
 // Minimises V(y) = sum_k w_k V(s_k(y)) (eq. 3.30) by Newton's method (eq. 3.36 with a line search).
-// V is convex and twice continuously differentiable; its Hessian is accumulated as B^T B (each
-// term is positive semidefinite), factored by Cholesky, and regularised by a multiple of the
+// V is convex and twice continuously differentiable; its Hessian is accumulated as Q M Q^T (each
+// contact's positive semidefinite 4 x 4 Hessian in its own force and moment, each tendon's
+// curvature, mapped to y), factored by Cholesky, and regularised by a multiple of the
 // identity when it is singular to working precision. The step is the Newton step shortened by
 // Armijo backtracking. Workspace is allocated at construction / Resize (or by Solve when the
 // problem's sizes differ from the workspace's); solving never allocates otherwise.
@@ -136,13 +136,21 @@ class BarrierOptimizer {
                         const Eigen::VectorXd& t) const;
   // Cost, gradient grad_ and lower triangle of hess_ from p_, m_, t_.
   double Derivatives(const BarrierProblem& problem);
+  // Contact j's cost and its gradient g and Hessian hq in the contact's own coordinates
+  // q = (p_x, p_y, p_z, m) (smoothed norms); false (and nothing set) if no constraint is active.
+  bool ContactTerms(const BarrierProblem& problem, int j, double* cost, Eigen::Vector4d* g,
+                    Eigen::Matrix4d* hq) const;
+  // Adds contact j's gradient Q_j g and Hessian Q_j hq Q_j^T (lower triangle) to grad_ and hess_,
+  // Q_j = [Ep_j^T Em_j^T] the e x 4 map from q to y.
+  void AddContactDerivatives(int j, const Eigen::Vector4d& g, const Eigen::Matrix4d& hq);
   BarrierMargin MarginFromValues(const BarrierProblem& problem) const;
   // Newton direction step_ = -(H + reg I)^-1 grad_; false if no factorization succeeded.
   bool NewtonDirection();
   // step = -(H + shift I)^-1 grad for the lower triangle `hess` (shifted in place when singular to
-  // working precision: 1e-12 max(diag H), x100 per retry); false if no factorization succeeded.
-  static bool SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad,
-                                Eigen::LLT<Eigen::MatrixXd>& llt, Eigen::VectorXd& step);
+  // working precision: 1e-12 max(diag H), x100 per retry), its Cholesky factor left in the lower
+  // triangle of `factor` (same size); false if no factorization succeeded.
+  static bool SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad, Eigen::MatrixXd& factor,
+                                Eigen::VectorXd& step);
   static bool Active(double weight, double bound) { return weight > 0.0 && std::isfinite(bound); }
   // The max-min margin phase (max_margin_phase.cc), from y_ whose smallest margin is start_margin
   // (< 0): leaves its y in z_.head(e) and returns kConverged or why it stopped.
@@ -161,17 +169,17 @@ class BarrierOptimizer {
   Eigen::VectorXd dp_, dm_, dt_;                // their rates along step_
   Eigen::VectorXd p_trial_, m_trial_, t_trial_; // values at a line-search trial point
   Eigen::VectorXd grad_;
-  Eigen::VectorXd column_;                      // one constraint gradient
   Eigen::MatrixXd EpT_, EmT_, EtT_;             // Ep^T, Em^T, Et^T
-  Eigen::MatrixXd factors_;                     // B^T: Hessian = factors_ factors_^T (eq. 3.33)
+  Eigen::Matrix<double, Eigen::Dynamic, 4> contact_product_;  // Q_j hq of one contact (e x 4)
+  Eigen::VectorXd tendon_curvature_;            // sum of w V'' of each tendon's bounds
   Eigen::MatrixXd hess_;                        // lower triangle
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  Eigen::MatrixXd hess_factor_;                 // its Cholesky factor (lower triangle)
   // Max-min margin phase workspace, z = (y, t): e + 1 entries.
   Eigen::VectorXd z_, phase_step_, phase_trial_, phase_grad_, phase_column_, phase_center_;
   Eigen::Matrix<double, Eigen::Dynamic, 4> phase_cone_;  // du/dz, dv_1..3/dz of one cone term
   Eigen::MatrixXd phase_factors_;                      // Hessian = factors factors^T (+ ball)
   Eigen::MatrixXd phase_hess_;                         // lower triangle
-  Eigen::LLT<Eigen::MatrixXd> phase_llt_;
+  Eigen::MatrixXd phase_hess_factor_;                  // its Cholesky factor (lower triangle)
   double phase_radius_ = 0.0;
   double phase_ball_curvature_ = 0.0;
   BarrierResult result_;

@@ -208,7 +208,7 @@ BarrierStatus BarrierOptimizer::MaximiseMargin(const BarrierProblem& problem, do
       phase_hess_.setZero();
       phase_hess_.selfadjointView<Eigen::Lower>().rankUpdate(phase_factors_.leftCols(columns));
       phase_hess_.diagonal().head(e).array() += phase_ball_curvature_;
-      if (!SolveNewtonSystem(phase_hess_, phase_grad_, phase_llt_, phase_step_))
+      if (!SolveNewtonSystem(phase_hess_, phase_grad_, phase_hess_factor_, phase_step_))
         return BarrierStatus::kNumericalFailure;
       if (r.margin_phase_iterations >= options_.max_margin_iterations) return BarrierStatus::kMaxIterations;
       ++r.margin_phase_iterations;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
 #include "controller/optimizer/barrier_optimizer.h"
