@@ -19,20 +19,14 @@ void CheckWeight(const char* element, int index, const char* field, double weigh
   if (!std::isfinite(weight) || weight < 0.0) Reject(element, index, field, weight, "finite, >= 0");
 }
 
-bool AllFinite(const Eigen::MatrixXd& matrix, int* index) {
-  const double* data = matrix.data();
-  for (Eigen::Index k = 0; k < matrix.size(); ++k) {
+// Whether the `size` values at `data` are all finite; if not, *index is the first that is not.
+// The test is one vectorised sum: x * 0 is 0 for finite x and NaN for an infinite or NaN x, so
+// the sum is 0 exactly when every value is finite; only then is the offending index searched.
+bool AllFinite(const double* data, Eigen::Index size, int* index) {
+  const Eigen::Map<const Eigen::ArrayXd> values(data, size);
+  if ((values * 0.0).sum() == 0.0) return true;
+  for (Eigen::Index k = 0; k < size; ++k) {
     if (!std::isfinite(data[k])) {
-      *index = static_cast<int>(k);
-      return false;
-    }
-  }
-  return true;
-}
-
-bool AllFinite(const Eigen::VectorXd& vector, int* index) {
-  for (Eigen::Index k = 0; k < vector.size(); ++k) {
-    if (!std::isfinite(vector(k))) {
       *index = static_cast<int>(k);
       return false;
     }
@@ -121,7 +115,8 @@ bool BarrierProblem::DataFinite(const char** field, int* index) const {
       {"tendon tension offset t0", nullptr, &t0_},  {"tendon tension matrix Et", &Et_, nullptr},
   };
   for (const Entry& entry : entries) {
-    const bool finite = entry.matrix ? AllFinite(*entry.matrix, index) : AllFinite(*entry.vector, index);
+    const bool finite = entry.matrix ? AllFinite(entry.matrix->data(), entry.matrix->size(), index)
+                                     : AllFinite(entry.vector->data(), entry.vector->size(), index);
     if (!finite) {
       *field = entry.name;
       return false;
