@@ -3,6 +3,7 @@
 // the constraints sit on both branches of V (inside and beyond -kappa, including violated ones).
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
@@ -96,6 +97,41 @@ TEST(BarrierDerivatives, MatchFiniteDifferencesOnBothBranches) {
   EXPECT_GT(inside, 50);
   EXPECT_GT(beyond, 50);
   EXPECT_GT(violated, 10);
+}
+
+// The Hessian's triangle update and the gradient run two rows and two columns at a time, with
+// separate paths for an odd last row or column and for tendon counts that are not a multiple of
+// four: even and odd e, the hand's size (12 contacts, 24 tendons, e = 18) and e = 1.
+TEST(BarrierDerivatives, MatchFiniteDifferencesAcrossSizes) {
+  struct Size {
+    int nc, nr, e;
+  };
+  int points = 0;
+  for (const Size& size : {Size{4, 7, 8}, Size{5, 9, 7}, Size{12, 24, 18}, Size{2, 3, 1}, Size{0, 6, 4}}) {
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      Instance inst = MakeFeasibleInstance(size.nc, size.nr, size.e, 50 * size.e + seed, /*kappa=*/1.0);
+      BarrierOptimizer optimizer(inst.problem);
+      std::mt19937 rng(200 + seed);
+      std::normal_distribution<double> normal(0.0, 1.0);
+      Eigen::VectorXd y = inst.y_feasible;
+      for (int i = 0; i < y.size(); ++i) y(i) += 0.3 * normal(rng);
+      bool near_switch = false;
+      for (const auto& c : ReferenceConstraints(inst.problem, y)) {
+        if (std::abs(c.s + 1.0) < 1e-2) near_switch = true;  // FD would straddle -kappa
+      }
+      if (near_switch) continue;
+      ++points;
+      const Check c = CheckAt(optimizer, inst.problem, y);
+      SCOPED_TRACE("nc " + std::to_string(size.nc) + " nr " + std::to_string(size.nr) + " e " +
+                   std::to_string(size.e) + " seed " + std::to_string(seed));
+      EXPECT_LT(c.cost_error, 1e-12);
+      EXPECT_LT(c.gradient_error, 1e-6);
+      EXPECT_LT(c.hessian_error, 1e-6);
+      EXPECT_LT(c.dual_error, 1e-11);
+      EXPECT_GT(c.min_eigen_ratio, -1e-12);
+    }
+  }
+  EXPECT_GE(points, 12);
 }
 
 // Where |p| = 0 and m = 0 the smoothed norms are still differentiable: derivatives stay finite
