@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <iterator>
 #include <map>
 #include <set>
@@ -11,6 +12,19 @@
 
 namespace biomorph {
 namespace {
+
+// Two doubles as one SSE2 register (the GCC / Clang vector extension): the 6-wide rows of the
+// free bodies' blocks as three pairs, each lane the same operations in the same order as the
+// scalar code (the results are bitwise the scalar loops').
+typedef double Pair __attribute__((vector_size(16)));
+
+Pair LoadPair(const double* x) {
+  Pair v;
+  std::memcpy(&v, x, sizeof v);
+  return v;
+}
+
+void StorePair(double* x, Pair v) { std::memcpy(x, &v, sizeof v); }
 
 // out += A^T diag(w) B for 6 x 6 column groups A, B of row-major 6-row matrices of row stride
 // `stride`, into row-major 6 x 6 out. A contact's rows 3..5 (angular) have zeros in a free body's
@@ -173,15 +187,40 @@ void AddFreeProduct(const FreeRows& rows, const FreeBlock& x, const FreeBlock& y
   }
 }
 
-// T -= L R^T for row-major L (R x I), R (C x I), T (R x C) of compile-time sizes; Lower: T's
-// lower triangle only (a diagonal block, L = R).
+// T -= P^T Q for row-major P (I x R), Q (I x C), T (R x C) of compile-time sizes (0: runtime
+// sizes rows, cols, inner). Row by row of T, T_x -= sum_t P_tx Q_t (Q's rows t, contiguous), the
+// sum accumulated over t in order before it is subtracted. Lower: a diagonal block (P = Q), of
+// which only the lower triangle is read and computed (the compile-time form: whole pairs of
+// columns, rows two at a time sharing Q's loads, so a few entries above the diagonal are
+// computed too).
 template <int Rows, int Cols, int Inner, bool Lower>
-void SubtractProductTransposed(const double* L, const double* R, double* T) {
-  for (int x = 0; x < Rows; ++x) {
-    for (int y = 0; y < (Lower ? x + 1 : Cols); ++y) {
+void SubtractTransposedProducts(int rows, int cols, int inner, const double* P, const double* Q, double* T) {
+  if constexpr (Rows > 0 && Cols > 0 && Inner > 0) {
+    static_assert(Rows % 2 == 0 && Cols % 2 == 0, "pairs of rows and columns");
+    constexpr int kPairs = Cols / 2;
+    for (int x = 0; x < Rows; x += 2) {
+      const int pairs = Lower ? x / 2 + 1 : kPairs;  // rows x, x + 1 reach column x + 1
+      Pair first[kPairs] = {}, second[kPairs] = {};
+      for (int t = 0; t < Inner; ++t) {
+        const double p0 = P[t * Rows + x], p1 = P[t * Rows + x + 1];
+        for (int y = 0; y < pairs; ++y) {
+          const Pair q = LoadPair(Q + t * Cols + 2 * y);
+          first[y] += p0 * q;
+          second[y] += p1 * q;
+        }
+      }
+      for (int y = 0; y < pairs; ++y) {
+        StorePair(T + x * Cols + 2 * y, LoadPair(T + x * Cols + 2 * y) - first[y]);
+        StorePair(T + (x + 1) * Cols + 2 * y, LoadPair(T + (x + 1) * Cols + 2 * y) - second[y]);
+      }
+    }
+    return;
+  }
+  for (int x = 0; x < rows; ++x) {
+    for (int y = 0; y < (Lower ? x + 1 : cols); ++y) {
       double sum = 0.0;
-      for (int t = 0; t < Inner; ++t) sum += L[x * Inner + t] * R[y * Inner + t];
-      T[x * Cols + y] -= sum;
+      for (int t = 0; t < inner; ++t) sum += P[t * rows + x] * Q[t * cols + y];
+      T[x * cols + y] -= sum;
     }
   }
 }
@@ -208,30 +247,34 @@ bool FactorDiagonal(int runtime_size, double* L, double* inverse) {
   return true;
 }
 
-// B = B L^-T in place for row-major B (rows x s) and the factored diagonal block L (s x s, its
-// reciprocal diagonal in inverse); compile-time sizes Rows, S (0: runtime).
-template <int Rows, int S>
-void SolveRowsTransposed(int runtime_rows, int runtime_size, const double* L, const double* inverse, double* B) {
-  if constexpr (Rows > 0 && S > 0) {
-    // Compile-time sizes: column by column across the rows, so that the rows' independent
-    // substitutions interleave (the same operations in the same order per row).
+// B = L^-1 B in place for row-major B (s x cols) and the factored diagonal block L (s x s, its
+// reciprocal diagonal in inverse): forward substitution on B's rows, B_c = (B_c - sum_{t<c} L_ct
+// B_t) / L_cc (contiguous rows); compile-time sizes S, Cols (0: runtime).
+template <int S, int Cols>
+void ForwardSubstituteRows(int runtime_size, int runtime_cols, const double* L, const double* inverse, double* B) {
+  if constexpr (S > 0 && Cols > 0) {
+    static_assert(Cols % 2 == 0, "rows of pairs");
+    constexpr int kPairs = Cols / 2;
     for (int c = 0; c < S; ++c) {
-      for (int x = 0; x < Rows; ++x) {
-        double v = B[x * S + c];
-        for (int t = 0; t < c; ++t) v -= B[x * S + t] * L[c * S + t];
-        B[x * S + c] = v * inverse[c];
+      Pair row[kPairs];
+      for (int x = 0; x < kPairs; ++x) row[x] = LoadPair(B + c * Cols + 2 * x);
+      for (int t = 0; t < c; ++t) {
+        const double l = L[c * S + t];
+        for (int x = 0; x < kPairs; ++x) row[x] -= l * LoadPair(B + t * Cols + 2 * x);
       }
+      for (int x = 0; x < kPairs; ++x) StorePair(B + c * Cols + 2 * x, row[x] * inverse[c]);
     }
     return;
   }
-  const int rows = Rows > 0 ? Rows : runtime_rows, s = S > 0 ? S : runtime_size;
-  for (int x = 0; x < rows; ++x) {
-    double* row = B + x * s;
-    for (int c = 0; c < s; ++c) {
-      double v = row[c];
-      for (int t = 0; t < c; ++t) v -= row[t] * L[c * s + t];
-      row[c] = v * inverse[c];
+  const int s = S > 0 ? S : runtime_size, cols = Cols > 0 ? Cols : runtime_cols;
+  for (int c = 0; c < s; ++c) {
+    double* row = B + c * cols;
+    for (int t = 0; t < c; ++t) {
+      const double l = L[c * s + t];
+      const double* above = B + t * cols;
+      for (int x = 0; x < cols; ++x) row[x] -= l * above[x];
     }
+    for (int x = 0; x < cols; ++x) row[x] *= inverse[c];
   }
 }
 
@@ -268,10 +311,20 @@ void SubtractProduct(int runtime_rows, int runtime_cols, const double* B, const 
   }
 }
 
-// y -= B^T x for row-major B (rows x cols).
+// y -= B^T x for row-major B (rows x cols): the sums over B's rows (contiguous) in order.
 template <int Rows, int Cols>
 void SubtractTransposedProduct(int runtime_rows, int runtime_cols, const double* B, const double* x, double* y) {
   const int rows = Rows > 0 ? Rows : runtime_rows, cols = Cols > 0 ? Cols : runtime_cols;
+  if constexpr (Rows > 0 && Cols > 0) {
+    static_assert(Cols % 2 == 0, "rows of pairs");
+    constexpr int kPairs = Cols / 2;
+    Pair sum[kPairs] = {};
+    for (int r = 0; r < Rows; ++r) {
+      for (int c = 0; c < kPairs; ++c) sum[c] += LoadPair(B + r * Cols + 2 * c) * x[r];
+    }
+    for (int c = 0; c < kPairs; ++c) StorePair(y + 2 * c, LoadPair(y + 2 * c) - sum[c]);
+    return;
+  }
   for (int c = 0; c < cols; ++c) {
     double sum = 0.0;
     for (int r = 0; r < rows; ++r) sum += B[r * cols + c] * x[r];
@@ -353,7 +406,8 @@ ImplicitSystem::ImplicitSystem(std::vector<int> block_sizes, std::vector<Implici
   position_.resize(n);
   for (int k = 0; k < n; ++k) position_[order_[k]] = k;
 
-  // Slots: the diagonal blocks (slot b), then L's off-diagonal blocks (row block later than column).
+  // Slots: the diagonal blocks (slot b), then L's off-diagonal blocks (row block later than column;
+  // each stored transposed, s_column x s_row).
   slot_offset_.resize(n);
   size_t size = 0;
   for (int b = 0; b < n; ++b) {
@@ -400,13 +454,24 @@ ImplicitSystem::ImplicitSystem(std::vector<int> block_sizes, std::vector<Implici
       columns += block_size_[p.blocks[a]];
       for (size_t b = 0; b <= a; ++b) {
         const int i = p.blocks[a], j = p.blocks[b];
+        Target target{};
+        target.a = static_cast<int>(a);
+        target.b = static_cast<int>(b);
         if (i == j) {
-          targets_.push_back(Target{i, static_cast<int>(a), static_cast<int>(b), false});
-        } else if (position_[i] > position_[j]) {
-          targets_.push_back(Target{slot(i, j), static_cast<int>(a), static_cast<int>(b), false});
+          target.slot = i;
+        } else if (position_[i] > position_[j]) {  // slot (i, j) holds A_ij^T = A_ji: block (b, a)
+          target.slot = slot(i, j);
+          target.transpose = true;
         } else {
-          targets_.push_back(Target{slot(j, i), static_cast<int>(a), static_cast<int>(b), true});
+          target.slot = slot(j, i);
         }
+        const int first = target.transpose ? target.b : target.a, second = target.transpose ? target.a : target.b;
+        target.rows = block_size_[p.blocks[first]];
+        target.cols = block_size_[p.blocks[second]];
+        target.first_column = element_column_[element_group_begin_.back() + first];
+        target.second_column = element_column_[element_group_begin_.back() + second];
+        target.offset = slot_offset_[target.slot];
+        targets_.push_back(target);
       }
     }
     element_begin_.push_back(static_cast<int>(targets_.size()));
@@ -491,10 +556,43 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
     }
     return;
   }
+  if (rows == 1) {
+    if (count == 1) AddRowElement(e, lin, w[0]);
+    return;
+  }
   for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
     const Target& target = targets_[t];
     AddRankOneTarget(lin, target, base, columns, w, active, count, block_size_[p.blocks[target.a]],
                      block_size_[p.blocks[target.b]]);
+  }
+}
+
+// A one-row element (a tendon): w J_a^T J_b into each target's slot, with w J (its row weighted
+// once, in scratch_) and, for two free bodies, J_b's row held as three pairs.
+void ImplicitSystem::AddRowElement(int e, const ImplicitElementLinearization& lin, double w) {
+  const int columns = element_columns_[e];
+  const double* J = lin.J.data();
+  double* wJ = scratch_.data();
+  for (int c = 0; c < columns; ++c) wJ[c] = w * J[c];
+  for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
+    const Target& target = targets_[t];
+    const int rows = target.rows, cols = target.cols;
+    const double* u = wJ + target.first_column;
+    const double* v = J + target.second_column;
+    double* out = values_.data() + target.offset;
+    if (rows == 6 && cols == 6) {
+      const Pair pairs[3] = {LoadPair(v), LoadPair(v + 2), LoadPair(v + 4)};
+      for (int x = 0; x < 6; ++x) {
+        double* row = out + x * 6;
+        // A diagonal block: its lower triangle (the pairs that reach column x) is all that is kept.
+        const int reach = target.a == target.b ? x / 2 + 1 : 3;
+        for (int y = 0; y < reach; ++y) StorePair(row + 2 * y, LoadPair(row + 2 * y) + u[x] * pairs[y]);
+      }
+      continue;
+    }
+    for (int x = 0; x < rows; ++x) {
+      for (int y = 0; y < cols; ++y) out[x * cols + y] += u[x] * v[y];
+    }
   }
 }
 
@@ -574,13 +672,16 @@ void ImplicitSystem::AddRankOneTarget(const ImplicitElementLinearization& lin, c
     const int r = active[i];
     const double* Ja = lin.J.data() + r * columns + ca;
     const double* Jb = lin.J.data() + r * columns + cb;
-    if (sa == 6 && sb == 6) {  // free bodies: fixed sizes, unrolled
+    if (sa == 6 && sb == 6) {  // free bodies: fixed sizes, rows of pairs
       const double* first = target.transpose ? Jb : Ja;
       const double* second = target.transpose ? Ja : Jb;
+      const Pair pairs[3] = {LoadPair(second), LoadPair(second + 2), LoadPair(second + 4)};
       for (int x = 0; x < 6; ++x) {
         const double wx = w[r] * first[x];
         double* row = out + x * 6;
-        for (int y = 0; y < 6; ++y) row[y] += wx * second[y];
+        // A diagonal block: its lower triangle (the pairs that reach column x) is all that is kept.
+        const int reach = target.a == target.b ? x / 2 + 1 : 3;
+        for (int y = 0; y < reach; ++y) StorePair(row + 2 * y, LoadPair(row + 2 * y) + wx * pairs[y]);
       }
       continue;
     }
@@ -605,7 +706,12 @@ bool ImplicitSystem::Factor() {
   for (int b = 0; b < n; ++b) {
     double* a = values_.data() + slot_offset_[b];
     const double* m = mass_.data() + mass_offset_[b];
-    for (int i = 0; i < block_size_[b] * block_size_[b]; ++i) a[i] += m[i];
+    const int size = block_size_[b] * block_size_[b];
+    if (size == 36) {  // free bodies: pairs
+      for (int i = 0; i < 36; i += 2) StorePair(a + i, LoadPair(a + i) + LoadPair(m + i));
+      continue;
+    }
+    for (int i = 0; i < size; ++i) a[i] += m[i];
   }
   for (int k = 0; k < n; ++k) {
     const int K = order_[k];
@@ -613,17 +719,19 @@ bool ImplicitSystem::Factor() {
     double* L = values_.data() + slot_offset_[K];
     double* inverse = inverse_diagonal_.data() + block_offset_[K];
     if (!(s == 6 ? FactorDiagonal<6>(s, L, inverse) : FactorDiagonal<0>(s, L, inverse))) return false;
-    // L_jk = A_jk L_kk^-T.
+    // L_jk^T = L_kk^-1 A_kj (the slot holds A_kj = A_jk^T, s x rows).
     for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
-      const int rows = block_size_[column_row_[q]];
+      const int cols = block_size_[column_row_[q]];
       double* B = values_.data() + slot_offset_[column_slot_[q]];
-      if (rows == 6 && s == 6) {
-        SolveRowsTransposed<6, 6>(rows, s, L, inverse, B);  // free bodies: fixed sizes, unrolled
+      if (cols == 6 && s == 6) {
+        ForwardSubstituteRows<6, 6>(s, cols, L, inverse, B);  // free bodies: fixed sizes, unrolled
       } else {
-        SolveRowsTransposed<0, 0>(rows, s, L, inverse, B);
+        ForwardSubstituteRows<0, 0>(s, cols, L, inverse, B);
       }
     }
-    // Schur complement: A_ij -= L_ik L_jk^T (a diagonal target: its lower triangle, all that is read).
+    // Schur complement: A_ij -= L_ik L_jk^T, from the stored L_ik^T, L_jk^T: a diagonal target
+    // A_ii -= (L_ik^T)^T L_ik^T (its lower triangle is all that is read); an off-diagonal one is
+    // stored as A_ij^T = A_ji -= (L_jk^T)^T L_ik^T.
     for (int u = update_begin_[k]; u < update_begin_[k + 1]; ++u) {
       const Update& up = updates_[u];
       double* T = values_.data() + slot_offset_[up.target];
@@ -632,18 +740,14 @@ bool ImplicitSystem::Factor() {
       const bool diagonal = up.left == up.right;
       if (up.rows == 6 && up.cols == 6 && up.inner == 6) {  // free bodies: fixed sizes, unrolled
         if (diagonal) {
-          SubtractProductTransposed<6, 6, 6, true>(left, right, T);
+          SubtractTransposedProducts<6, 6, 6, true>(6, 6, 6, left, left, T);
         } else {
-          SubtractProductTransposed<6, 6, 6, false>(left, right, T);
+          SubtractTransposedProducts<6, 6, 6, false>(6, 6, 6, right, left, T);
         }
-        continue;
-      }
-      for (int x = 0; x < up.rows; ++x) {
-        for (int y = 0; y < (diagonal ? x + 1 : up.cols); ++y) {
-          double sum = 0.0;
-          for (int t = 0; t < up.inner; ++t) sum += left[x * up.inner + t] * right[y * up.inner + t];
-          T[x * up.cols + y] -= sum;
-        }
+      } else if (diagonal) {
+        SubtractTransposedProducts<0, 0, 0, true>(up.rows, up.rows, up.inner, left, left, T);
+      } else {
+        SubtractTransposedProducts<0, 0, 0, false>(up.cols, up.rows, up.inner, right, left, T);
       }
     }
   }
@@ -664,24 +768,28 @@ void ImplicitSystem::MultiplyMass(const double* x, double* y) const {
 
 void ImplicitSystem::DenseMatrix(double* A) const {
   std::fill(A, A + static_cast<size_t>(dofs_) * dofs_, 0.0);
+  // Diagonal blocks: their lower triangles (the upper ones are not kept), mirrored.
   for (int b = 0; b < blocks(); ++b) {
     const int s = block_size_[b], o = block_offset_[b];
     const double* v = values_.data() + slot_offset_[b];
     const double* m = mass_.data() + mass_offset_[b];
     for (int i = 0; i < s; ++i) {
-      for (int j = 0; j < s; ++j) A[(o + i) * dofs_ + o + j] = v[i * s + j] + m[i * s + j];
+      for (int j = 0; j <= i; ++j) {
+        A[(o + i) * dofs_ + o + j] = v[i * s + j] + m[i * s + j];
+        A[(o + j) * dofs_ + o + i] = v[i * s + j] + m[i * s + j];
+      }
     }
   }
-  // Off-diagonal slots: block (row j, column K) of A and its transpose.
+  // Off-diagonal slots: the slot of (row j, column K) holds A_Kj = A_jK^T (s x rows).
   for (int k = 0; k < blocks(); ++k) {
     const int K = order_[k], s = block_size_[K], oK = block_offset_[K];
     for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
       const int j = column_row_[q], rows = block_size_[j], oj = block_offset_[j];
       const double* v = values_.data() + slot_offset_[column_slot_[q]];
-      for (int x = 0; x < rows; ++x) {
-        for (int y = 0; y < s; ++y) {
-          A[(oj + x) * dofs_ + oK + y] = v[x * s + y];
-          A[(oK + y) * dofs_ + oj + x] = v[x * s + y];
+      for (int y = 0; y < s; ++y) {
+        for (int x = 0; x < rows; ++x) {
+          A[(oj + x) * dofs_ + oK + y] = v[y * rows + x];
+          A[(oK + y) * dofs_ + oj + x] = v[y * rows + x];
         }
       }
     }
@@ -705,13 +813,14 @@ void ImplicitSystem::Solve(const double* dv_exp, double* dv) {
     } else {
       ForwardSubstitute<0>(s, L, inverse, xk);
     }
+    // x_j -= L_jk x_k (the slot holds L_jk^T, s x cols).
     for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
-      const int j = column_row_[q], rows = block_size_[j];
+      const int j = column_row_[q], cols = block_size_[j];
       const double* B = values_.data() + slot_offset_[column_slot_[q]];
-      if (rows == 6 && s == 6) {
-        SubtractProduct<6, 6>(rows, s, B, xk, x + block_offset_[j]);
+      if (cols == 6 && s == 6) {
+        SubtractTransposedProduct<6, 6>(s, cols, B, xk, x + block_offset_[j]);
       } else {
-        SubtractProduct<0, 0>(rows, s, B, xk, x + block_offset_[j]);
+        SubtractTransposedProduct<0, 0>(s, cols, B, xk, x + block_offset_[j]);
       }
     }
   }
@@ -721,13 +830,14 @@ void ImplicitSystem::Solve(const double* dv_exp, double* dv) {
     const double* L = values_.data() + slot_offset_[K];
     const double* inverse = inverse_diagonal_.data() + block_offset_[K];
     double* xk = x + block_offset_[K];
+    // x_k -= L_jk^T x_j.
     for (int q = column_begin_[k]; q < column_begin_[k + 1]; ++q) {
-      const int j = column_row_[q], rows = block_size_[j];
+      const int j = column_row_[q], cols = block_size_[j];
       const double* B = values_.data() + slot_offset_[column_slot_[q]];
-      if (rows == 6 && s == 6) {
-        SubtractTransposedProduct<6, 6>(rows, s, B, x + block_offset_[j], xk);
+      if (cols == 6 && s == 6) {
+        SubtractProduct<6, 6>(s, cols, B, x + block_offset_[j], xk);
       } else {
-        SubtractTransposedProduct<0, 0>(rows, s, B, x + block_offset_[j], xk);
+        SubtractProduct<0, 0>(s, cols, B, x + block_offset_[j], xk);
       }
     }
     if (s == 6) {

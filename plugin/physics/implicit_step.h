@@ -41,6 +41,7 @@
 // "arrow": no fill across fingers); the cost is linear in the number of fingers and of hands.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace biomorph {
@@ -138,7 +139,9 @@ class ImplicitSystem {
   std::vector<int> order_;     // elimination order (block indices)
   std::vector<int> position_;  // block -> position in the order
   // L's storage: the diagonal block of each block (slot = block index), then the off-diagonal
-  // blocks; slot_offset_ into values_.
+  // blocks; slot_offset_ into values_. The slot of the off-diagonal block (j, k) (j later in the
+  // order) holds its transpose, row-major: A_kj = A_jk^T while A is assembled, then L_jk^T, so that
+  // the factorization's and the solve's inner loops run along contiguous rows.
   std::vector<int> slot_offset_;
   size_t off_slot_count_ = 0;
   int fill_blocks_ = 0;
@@ -151,6 +154,9 @@ class ImplicitSystem {
   struct Target {
     int slot, a, b;  // a, b: the element's block positions (0-based within its list)
     bool transpose;  // the slot holds block (b, a)
+    // The slot's block (first, second) = (a, b), or (b, a) when transposed: their sizes, their
+    // first columns in the element's Jacobian, and the slot's offset into values_.
+    int rows, cols, first_column, second_column, offset;
   };
   std::vector<int> element_begin_, element_column_, element_group_begin_, element_columns_;
   // element e's 6-row contact can take the factored form (every block of 6 dofs, at most two).
@@ -158,6 +164,7 @@ class ImplicitSystem {
   void AddFreeContact(int e, const ImplicitElementLinearization& lin, double h, const double* v_n);
   void AddRankOneTarget(const ImplicitElementLinearization& lin, const Target& target, int base, int columns,
                         const double* w, const int* active, int count, int sa, int sb);
+  void AddRowElement(int e, const ImplicitElementLinearization& lin, double w);
   std::vector<Target> targets_;
   std::vector<double> values_, mass_, constant_, scratch_;
   std::vector<double> inverse_diagonal_;  // 1 / L's diagonal, per dof (Factor)
