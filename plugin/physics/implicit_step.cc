@@ -187,6 +187,30 @@ void AddFreeProduct(const FreeRows& rows, const FreeBlock& x, const FreeBlock& y
   }
 }
 
+// out += J_x^T W J_x for a free block x of a contact, a diagonal block of which only the lower
+// triangle is kept (AddFreeProduct with y = x, s = s_x^2 = 1): [[T, .], [-P_x^T, S]] with
+// S = M_x^T T M_x + R_x^T Q R_x, T and S symmetric (their lower triangles).
+void AddFreeDiagonal(const FreeRows& rows, const FreeBlock& x, double* out) {
+  double S[3][3] = {};
+  for (int n = 0; n < rows.linear_count; ++n) {
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j <= k; ++j) S[k][j] += x.wa[n][k] * x.a[n][j];
+    }
+  }
+  for (int n = 0; n < rows.angular_count; ++n) {
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j <= k; ++j) S[k][j] += x.wb[n][k] * x.b[n][j];
+    }
+  }
+  for (int k = 0; k < 3; ++k) {
+    double* top = out + k * 6;
+    double* bottom = out + (3 + k) * 6;
+    for (int j = 0; j <= k; ++j) top[j] += rows.T[k][j];
+    for (int j = 0; j < 3; ++j) bottom[j] -= x.P[j][k];
+    for (int j = 0; j <= k; ++j) bottom[3 + j] += S[k][j];
+  }
+}
+
 // T -= P^T Q for row-major P (I x R), Q (I x C), T (R x C) of compile-time sizes (0: runtime
 // sizes rows, cols, inner). Row by row of T, T_x -= sum_t P_tx Q_t (Q's rows t, contiguous), the
 // sum accumulated over t in order before it is subtracted. Lower: a diagonal block (P = Q), of
@@ -657,6 +681,10 @@ void ImplicitSystem::AddFreeContact(int e, const ImplicitElementLinearization& l
   for (int t = element_begin_[e]; t < element_begin_[e + 1]; ++t) {
     const Target& target = targets_[t];
     const int x = target.transpose ? target.b : target.a, y = target.transpose ? target.a : target.b;
+    if (x == y) {
+      AddFreeDiagonal(rows, block[x], values_.data() + target.offset);
+      continue;
+    }
     AddFreeProduct(rows, block[x], block[y], free.body[x].sign * free.body[y].sign,
                    values_.data() + slot_offset_[target.slot]);
   }
@@ -758,6 +786,16 @@ void ImplicitSystem::MultiplyMass(const double* x, double* y) const {
   for (int b = 0; b < blocks(); ++b) {
     const int s = block_size_[b], o = block_offset_[b];
     const double* m = mass_.data() + mass_offset_[b];
+    if (s == 6) {
+      // A free body: M symmetric, y = sum_j x_j M_j (M's rows, contiguous; each y_i the row form's
+      // sum in the same order).
+      Pair sum[3] = {};
+      for (int j = 0; j < 6; ++j) {
+        for (int i = 0; i < 3; ++i) sum[i] += x[o + j] * LoadPair(m + j * 6 + 2 * i);
+      }
+      for (int i = 0; i < 3; ++i) StorePair(y + o + 2 * i, sum[i]);
+      continue;
+    }
     for (int i = 0; i < s; ++i) {
       double sum = 0.0;
       for (int j = 0; j < s; ++j) sum += m[i * s + j] * x[o + j];

@@ -105,8 +105,8 @@ class ImplicitSystem {
   ImplicitElementLinearization MakeLinearization(int e) const;
 
   // --- per step (allocation-free) ---
-  // Starts a new A: M's blocks are set from mass(b) (row-major block_size(b)^2, written by the
-  // caller through MassBlock after Begin), elements are added with AddElement.
+  // Starts a new A: M's blocks are set from mass(b) (row-major block_size(b)^2, symmetric, written
+  // by the caller through MassBlock after Begin), elements are added with AddElement.
   void Begin();
   double* MassBlock(int b) { return mass_.data() + mass_offset_[b]; }
   // Adds element e's h D_e + h^2 K_e to A and, for backward Euler (v_n: the system vector at the
