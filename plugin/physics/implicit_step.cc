@@ -254,6 +254,25 @@ void SubtractTransposedProducts(int rows, int cols, int inner, const double* P, 
 // when the block is not positive definite (or not finite).
 template <int S>
 bool FactorDiagonal(int runtime_size, double* L, double* inverse) {
+  if constexpr (S > 0) {
+    // Compile-time size: right-looking, column c's entries scaled and then subtracted from the
+    // trailing lower triangle at once, A_rt -= L_rc L_tc (each entry's products subtracted in the
+    // same order as the left-looking loop below, and the loops unrolled).
+#pragma GCC unroll 8
+    for (int c = 0; c < S; ++c) {
+      const double d = L[c * S + c];
+      if (!(d > 0.0) || !std::isfinite(d)) return false;
+      const double root = std::sqrt(d);
+      L[c * S + c] = root;
+      inverse[c] = 1.0 / root;
+      double column[S];
+      for (int r = c + 1; r < S; ++r) column[r] = L[r * S + c] *= inverse[c];
+      for (int r = c + 1; r < S; ++r) {
+        for (int t = c + 1; t <= r; ++t) L[r * S + t] -= column[r] * column[t];
+      }
+    }
+    return true;
+  }
   const int s = S > 0 ? S : runtime_size;
   for (int c = 0; c < s; ++c) {
     double d = L[c * s + c];
