@@ -121,6 +121,40 @@ TEST_P(ImplicitSystemSolve, AgreesWithADenseCholeskyOfTheSameMatrix) {
   EXPECT_LT((A * dv - rhs).norm(), 1e-9 * rhs.norm()) << c.name;
 }
 
+// Blocks of mixed sizes (hinges, a ball, free bodies) and a cycle of elements (fill): the runtime-size
+// kernels and the transposed storage of the off-diagonal blocks, every slot's orientation, against
+// the dense matrix and its Cholesky solve.
+TEST(ImplicitSystemSolve, MixedBlockSizesWithFillAgreeWithADenseCholesky) {
+  Problem p;
+  p.sizes = {1, 6, 3, 2, 6, 1};
+  // The cycles 0-1-2-3 and 1-2-3-4-5 (no chords): fill.
+  p.patterns = {ImplicitElementPattern{6, {0, 1}}, ImplicitElementPattern{3, {1, 2}}, ImplicitElementPattern{2, {2, 3}},
+                ImplicitElementPattern{1, {3, 0}}, ImplicitElementPattern{6, {4, 3}}, ImplicitElementPattern{1, {4, 5, 1}},
+                ImplicitElementPattern{6, {1, 4}}, ImplicitElementPattern{1, {5}}};
+  ImplicitSystem system(p.sizes, p.patterns);
+  EXPECT_GT(system.fill_blocks(), 0);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = system.dofs();
+  Eigen::VectorXd v_n(n), dv_exp(n);
+  for (int i = 0; i < n; ++i) {
+    v_n(i) = u(rng);
+    dv_exp(i) = u(rng);
+  }
+  Eigen::MatrixXd A;
+  Eigen::VectorXd rhs;
+  RandomFill(p, &system, &rng, 1e-3, v_n, dv_exp, &A, &rhs);
+  Eigen::MatrixXd dense(n, n);
+  system.DenseMatrix(dense.data());  // row-major; A is symmetric
+  EXPECT_LT((dense - A).norm(), 1e-12 * A.norm());
+  ASSERT_TRUE(system.Factor());
+  Eigen::VectorXd dv(n);
+  system.Solve(dv_exp.data(), dv.data());
+  const Eigen::VectorXd expected = A.llt().solve(rhs);
+  EXPECT_LT((dv - expected).norm(), 1e-9 * expected.norm());
+  EXPECT_LT((A * dv - rhs).norm(), 1e-9 * rhs.norm());
+}
+
 INSTANTIATE_TEST_SUITE_P(Patterns, ImplicitSystemSolve,
                          ::testing::Values(SolveCase{"one finger of one bone", 1, 1, 1},
                                            SolveCase{"the default hand: three fingers of four bones", 1, 3, 4},
