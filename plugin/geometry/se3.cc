@@ -62,11 +62,17 @@ Vec3 LogSO3(const Mat3& R) {
   const Vec3 sin_axis = Vee(R - R.transpose()) * 0.5;
   const double sin_theta = sin_axis.norm();
   const double cos_theta = 0.5 * (R.trace() - 1.0);
-  const double theta = std::atan2(sin_theta, cos_theta);
-  if (cos_theta > 0.0) {
-    // theta / sin(theta) ~ 1 + theta^2 / 6 near zero.
-    return sin_axis * (theta < 1e-4 ? 1.0 + theta * theta / 6.0 : theta / sin_theta);
+  if (cos_theta > 0.0 && sin_theta < 1e-2 * cos_theta) {
+    // Small angles (the per-step rotations and the springs' deflections): theta = atan(t),
+    // t = sin / cos < 1e-2, so theta / sin(theta) = atan(t) / (t cos) by atan's series through
+    // t^8 (the first term left out, t^10 / 11, is below 1e-21), without atan2.
+    const double inverse_cos = 1.0 / cos_theta;
+    const double t2 = sin_theta * sin_theta * inverse_cos * inverse_cos;
+    const double atan_t_over_t = 1.0 + t2 * (-1.0 / 3.0 + t2 * (1.0 / 5.0 + t2 * (-1.0 / 7.0 + t2 / 9.0)));
+    return sin_axis * (atan_t_over_t * inverse_cos);
   }
+  const double theta = std::atan2(sin_theta, cos_theta);
+  if (cos_theta > 0.0) return sin_axis * (theta / sin_theta);
   // theta >= pi/2: sym(R) - cos(theta) I = (1 - cos(theta)) n n^T exactly; its largest column
   // gives the axis, the antisymmetric part its sign.
   const Mat3 B = 0.5 * (R + R.transpose()) - cos_theta * Mat3::Identity();
