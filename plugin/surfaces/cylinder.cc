@@ -26,6 +26,21 @@ ChartDerivatives Cylinder::Chart(const Vec2& alpha) const {
   return d;
 }
 
+SurfaceGeometry Cylinder::Geometry(const Vec2& alpha) const {
+  const double cu = std::cos(alpha.x()), su = std::sin(alpha.x());
+  const double R = radius_;
+  RequireRegularChart(*this, alpha, R, 1.0);  // |c_u| = R, |c_v| = 1
+  SurfaceGeometry g;
+  g.point = Vec3(R * cu, R * su, alpha.y());
+  g.gauss_frame << -su, 0.0, cu,  //
+      cu, 0.0, su,                  //
+      0.0, 1.0, 0.0;
+  g.metric << R, 0.0, 0.0, 1.0;
+  g.curvature << 1.0 / R, 0.0, 0.0, 0.0;  // -c_uu.n / R^2 = R / R^2; c_uv = c_vv = 0
+  g.torsion << 0.0, 0.0;                  // y = z_S is normal to c_uu and c_uv
+  return g;
+}
+
 ChartDomain Cylinder::Domain() const {
   ChartDomain domain;
   domain.lower = Vec2(-kPi, -half_length_);

@@ -15,6 +15,9 @@ class Cylinder final : public Surface {
   Cylinder(double radius, double half_length = std::numeric_limits<double>::infinity());
   std::string Kind() const override { return "cylinder"; }
   ChartDerivatives Chart(const Vec2& alpha) const override;
+  // Closed form: x = (-sin u, cos u, 0), y = z_S, n = (cos u, sin u, 0), M = diag(R, 1),
+  // K = diag(1 / R, 0), T = 0.
+  SurfaceGeometry Geometry(const Vec2& alpha) const override;
   ChartDomain Domain() const override;
   // Closed form: the angle of p_S about the axis (the guess's on the axis) and its clamped height.
   Vec2 Project(const Vec3& p_S, const Vec2& alpha_guess) const override;

@@ -37,6 +37,32 @@ ChartDerivatives Saddle::Chart(const Vec2& alpha) const {
   return d;
 }
 
+SurfaceGeometry Saddle::Geometry(const Vec2& alpha) const {
+  const double cu = std::cos(alpha.x()), su = std::sin(alpha.x());
+  const double v = alpha.y();
+  const double r = ProfileRadius(v);
+  const double r1 = 2.0 * a_ * v;  // r'
+  const double r2 = 2.0 * a_;      // r''
+  // |c_u| = |r|, |c_v| = q; c_u x c_v = r (cos u, sin u, -r').
+  const double q = std::sqrt(1.0 + r1 * r1);
+  const double norm_u = std::abs(r);
+  RequireRegularChart(*this, alpha, norm_u, q);
+  const double sign = r > 0.0 ? 1.0 : -1.0;
+  const double inverse_q = 1.0 / q;
+  SurfaceGeometry g;
+  g.point = Vec3(r * cu, r * su, v);
+  const double y_t = r1 * inverse_q;  // y's radial component; n's axial one is -sign y_t
+  g.gauss_frame << -sign * su, y_t * cu, sign * cu * inverse_q,  //
+      sign * cu, y_t * su, sign * su * inverse_q,                  //
+      0.0, inverse_q, -sign * y_t;
+  g.metric << norm_u, 0.0, 0.0, q;
+  // K: -c_uu.n / r^2 = 1 / (|r| q), c_uv.n = 0, -c_vv.n / q^2 = -sign r'' / q^3.
+  g.curvature << inverse_q / norm_u, 0.0, 0.0, -sign * r2 * inverse_q * inverse_q * inverse_q;
+  // T = (y.c_uu / r^2, y.c_uv / (|r| q)) = (-r r' / (q r^2), 0).
+  g.torsion << -y_t / r, 0.0;
+  return g;
+}
+
 ChartDomain Saddle::Domain() const {
   ChartDomain domain;
   domain.lower = Vec2(-kPi, -0.5 * length_);

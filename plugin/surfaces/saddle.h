@@ -21,6 +21,10 @@ class Saddle final : public Surface {
   Saddle(double r_c, double a, double length);
   std::string Kind() const override { return "saddle"; }
   ChartDerivatives Chart(const Vec2& alpha) const override;
+  // Closed form (r = r(v) > 0, r' = 2 a v, q = sqrt(1 + r'^2)): x = (-sin u, cos u, 0),
+  // y = (r' cos u, r' sin u, 1) / q, n = (cos u, sin u, -r') / q, M = diag(r, q),
+  // K = diag(1 / (r q), -2 a / q^3), T = (-r' / (q r), 0).
+  SurfaceGeometry Geometry(const Vec2& alpha) const override;
   ChartDomain Domain() const override;
   double ProfileRadius(double v) const { return r_c_ + a_ * v * v; }
 

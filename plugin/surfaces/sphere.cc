@@ -25,6 +25,28 @@ ChartDerivatives Sphere::Chart(const Vec2& alpha) const {
   return d;
 }
 
+SurfaceGeometry Sphere::Geometry(const Vec2& alpha) const {
+  const double cu = std::cos(alpha.x()), su = std::sin(alpha.x());
+  const double cv = std::cos(alpha.y()), sv = std::sin(alpha.y());
+  const double R = radius_;
+  // |c_u| = R |cos v|, |c_v| = R; c_u x c_v = R^2 cos v (cos v cos u, cos v sin u, sin v).
+  const double norm_u = R * std::abs(cv);
+  RequireRegularChart(*this, alpha, norm_u, R);
+  const double sign = cv > 0.0 ? 1.0 : -1.0;
+  SurfaceGeometry g;
+  g.point = R * Vec3(cv * cu, cv * su, sv);
+  g.gauss_frame << -sign * su, -sv * cu, sign * cv * cu,  //
+      sign * cu, -sv * su, sign * cv * su,                  //
+      0.0, cv, sign * sv;
+  g.metric << norm_u, 0.0, 0.0, R;
+  // K = -[c_uu.n / |c_u|^2, c_uv.n / (|c_u| |c_v|); ., c_vv.n / |c_v|^2], with c_uv.n = 0.
+  const double k = sign / R;
+  g.curvature << k, 0.0, 0.0, k;
+  // T = (y.c_uu / |c_u|^2, y.c_uv / (|c_u| |c_v|)) = (R sin v cos v / (R cos v)^2, 0).
+  g.torsion << sv / (R * cv), 0.0;
+  return g;
+}
+
 ChartDomain Sphere::Domain() const {
   ChartDomain domain;
   domain.lower = Vec2(-kPi, -(0.5 * kPi - kPoleMargin));

@@ -22,6 +22,9 @@ class Sphere final : public Surface {
   explicit Sphere(double radius);
   std::string Kind() const override { return "sphere"; }
   ChartDerivatives Chart(const Vec2& alpha) const override;
+  // Closed form: x = (-sin u, cos u, 0), n = the point / R, M = diag(R cos v, R), K = I / R,
+  // T = (tan v / R, 0) (for cos v > 0; the signs follow cos v as the chart's do).
+  SurfaceGeometry Geometry(const Vec2& alpha) const override;
   // u in [-pi, pi) periodic, |v| <= pi/2 - kPoleMargin.
   ChartDomain Domain() const override;
   // Closed form: longitude and latitude of p_S (clamped to the domain); on the axis the guess's

@@ -44,6 +44,13 @@ void GaussVectors(const Surface& surface, const Vec2& alpha, const ChartDerivati
 
 }  // namespace
 
+void ThrowSingularChart(const Surface& surface, const Vec2& alpha, double norm_u, double norm_v) {
+  if (!alpha.allFinite() || !std::isfinite(norm_u) || !std::isfinite(norm_v)) {
+    ThrowSingular(surface, alpha, "non-finite chart derivatives");
+  }
+  ThrowSingular(surface, alpha, "c_u x c_v vanishes (a pole of the chart)");
+}
+
 bool ChartDomain::Contains(const Vec2& alpha) const {
   if (!alpha.allFinite()) return false;
   const bool u_ok = u_periodic || (alpha.x() >= lower.x() && alpha.x() <= upper.x());
@@ -64,7 +71,7 @@ Vec2 ChartDomain::Wrap(const Vec2& alpha) const {
   return wrapped;
 }
 
-SurfaceGeometry Surface::Geometry(const Vec2& alpha) const {
+SurfaceGeometry Surface::ChartGeometry(const Vec2& alpha) const {
   const ChartDerivatives d = Chart(alpha);
   double norm_u = 0.0, norm_v = 0.0;
   Vec3 n;
@@ -199,6 +206,14 @@ ChartDerivatives PlacedChart::Chart(const Vec2& alpha) const {
   out.c_uv = R * d.c_uv;
   out.c_vv = R * d.c_vv;
   return out;
+}
+
+SurfaceGeometry PlacedChart::Geometry(const Vec2& alpha) const {
+  // A rigid placement keeps M, K and T (they are the chart's own, whatever its frame).
+  SurfaceGeometry g = inner_->Geometry(alpha);
+  g.point = X_S_Si_ * g.point;
+  g.gauss_frame = X_S_Si_.linear() * g.gauss_frame;
+  return g;
 }
 
 Vec2 PlacedChart::Project(const Vec3& p_S, const Vec2& alpha_guess) const {

@@ -73,8 +73,12 @@ class Surface {
   virtual ChartDerivatives Chart(const Vec2& alpha) const = 0;
   virtual ChartDomain Domain() const = 0;
 
+  // Geometric parameters at alpha. The default is ChartGeometry; a surface with a closed form
+  // (sphere, cylinder, saddle, a placed chart) overrides it with the same values to round-off and
+  // the same SurfaceError at the same singular points (tests/surfaces/geometry_test.cc).
+  virtual SurfaceGeometry Geometry(const Vec2& alpha) const { return ChartGeometry(alpha); }
   // Geometric parameters from the chart derivatives (generic for every orthogonal chart).
-  SurfaceGeometry Geometry(const Vec2& alpha) const;
+  SurfaceGeometry ChartGeometry(const Vec2& alpha) const;
   Vec3 Point(const Vec2& alpha) const { return Chart(alpha).c; }
   Vec3 Normal(const Vec2& alpha) const;
 
@@ -93,6 +97,21 @@ class Surface {
   virtual double Regularity(const Vec2& /*alpha*/) const { return 1.0; }
 };
 
+// For a closed-form Geometry: throws the SurfaceError ChartGeometry throws at alpha when alpha is
+// not finite or the chart's metric |c_u|, |c_v| (norm_u, norm_v; |c_u x c_v| = norm_u norm_v for an
+// orthogonal chart) is singular by ChartGeometry's tests. Inline: a Geometry's per-call check;
+// ThrowSingularChart builds ChartGeometry's message.
+[[noreturn]] void ThrowSingularChart(const Surface& surface, const Vec2& alpha, double norm_u, double norm_v);
+inline void RequireRegularChart(const Surface& surface, const Vec2& alpha, double norm_u, double norm_v) {
+  // x * 0 is 0 exactly for every finite x (types.h), so one comparison covers the four values.
+  const bool finite = (alpha.x() * 0.0 + alpha.y() * 0.0 + norm_u * 0.0 + norm_v * 0.0) == 0.0;
+  // GaussVectors' tests (surface.cc) with |c_u x c_v| = |c_u| |c_v|.
+  const double shorter = norm_u < norm_v ? norm_u : norm_v, longer = norm_u < norm_v ? norm_v : norm_u;
+  if (!finite || !(norm_u * norm_v > 1e-300) || !(shorter > 1e-12 * longer)) {
+    ThrowSingularChart(surface, alpha, norm_u, norm_v);
+  }
+}
+
 // A chart of `inner` placed in the frame S by X_S_Si (inner's own frame S_i in S): c(alpha) =
 // X_S_Si c_i(alpha), its derivatives rotated, Project through X_S_Si^-1. A rigid placement keeps
 // the chart orthogonal and its normal outward, so Geometry (generic) gives the same M, K, T as the
@@ -105,6 +124,8 @@ class PlacedChart final : public Surface {
   ChartDerivatives Chart(const Vec2& alpha) const override;
   ChartDomain Domain() const override { return inner_->Domain(); }
   Vec2 Project(const Vec3& p_S, const Vec2& alpha_guess) const override;
+  // The inner chart's geometry with its point and Gauss frame carried into S.
+  SurfaceGeometry Geometry(const Vec2& alpha) const override;
   double Regularity(const Vec2& alpha) const override { return inner_->Regularity(alpha); }
   const RigidTransform& X_S_Si() const { return X_S_Si_; }
 

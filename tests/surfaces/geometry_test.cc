@@ -4,6 +4,9 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <utility>
+#include <vector>
 
 #include "plugin/surfaces/surfaces.h"
 #include "tests/surfaces/surface_test_util.h"
@@ -223,6 +226,54 @@ TEST(Geometry, TorsionWithUnitYInsteadOfCvWouldBeWrong) {
   ASSERT_GT(std::abs(nv - 1.0), 0.1);
   EXPECT_GT(std::abs(t1_with_unit_y - g.torsion(0)), 0.1 * std::abs(g.torsion(0)));
   EXPECT_NEAR(t1_with_unit_y * nv, g.torsion(0), 1e-12);
+}
+
+// The closed forms (sphere, cylinder, saddle, a placed chart) give the chart-derivative
+// formulas' values (ChartGeometry) to round-off, over the domain and beyond it (a sphere past its
+// poles, where cos v < 0; a barrel saddle past the end where its profile radius turns negative),
+// and throw where those throw.
+void ExpectClosedFormIsTheChartGeometry(const Surface& s, const Vec2& alpha) {
+  SCOPED_TRACE(::testing::Message() << s.Kind() << " at " << alpha.transpose());
+  const SurfaceGeometry closed = s.Geometry(alpha), generic = s.ChartGeometry(alpha);
+  const double scale = 1.0 + generic.curvature.norm() + generic.torsion.norm() + generic.metric.norm();
+  EXPECT_LT((closed.point - generic.point).norm(), 1e-15 * (1.0 + generic.point.norm()));
+  EXPECT_LT((closed.gauss_frame - generic.gauss_frame).norm(), 1e-15);
+  EXPECT_LT((closed.metric - generic.metric).norm(), 1e-15 * scale);
+  EXPECT_LT((closed.curvature - generic.curvature).norm(), 1e-14 * scale);
+  EXPECT_LT((closed.torsion - generic.torsion).norm(), 1e-14 * scale);
+}
+
+TEST(Geometry, ClosedFormsAreTheChartDerivativesGeometry) {
+  const Sphere sphere(0.7);
+  const std::shared_ptr<const Surface> placed = sphere.AlternativeCharts().at(0);
+  const Cylinder cylinder(0.4, 1.0);
+  const Saddle saddle(0.3, 2.0, 0.6), barrel(0.5, -0.6, 1.2);
+  for (const Surface* s : {static_cast<const Surface*>(&sphere), placed.get(), static_cast<const Surface*>(&cylinder),
+                           static_cast<const Surface*>(&saddle), static_cast<const Surface*>(&barrel)}) {
+    for (const Vec2& alpha : DomainGrid(*s, 9, 9, 1.0)) ExpectClosedFormIsTheChartGeometry(*s, alpha);
+  }
+  for (double v : {1.7, 2.5, -2.0, 3.0}) ExpectClosedFormIsTheChartGeometry(sphere, Vec2(0.3, v));
+  for (double v : {1.0, -1.2}) ExpectClosedFormIsTheChartGeometry(barrel, Vec2(-2.0, v));  // r < 0 there
+  for (double v : {0.9, 1.5}) ExpectClosedFormIsTheChartGeometry(saddle, Vec2(2.0, v));   // beyond the ends
+}
+
+TEST(Geometry, ClosedFormsThrowWhereTheChartGeometryThrows) {
+  const Sphere sphere(0.7);
+  const std::shared_ptr<const Surface> placed = sphere.AlternativeCharts().at(0);
+  const Saddle barrel(0.5, -0.6, 1.2);
+  const double nan = std::nan(""), inf = INFINITY;
+  const double neck = std::sqrt(0.5 / 0.6);  // the barrel's profile radius vanishes there
+  const std::vector<std::pair<const Surface*, Vec2>> singular = {
+      {&sphere, Vec2(0.3, 0.5 * kPi)}, {&sphere, Vec2(nan, 0.1)},       {&sphere, Vec2(0.1, inf)},
+      {placed.get(), Vec2(1.0, -0.5 * kPi)}, {&barrel, Vec2(0.2, neck)}, {&barrel, Vec2(nan, 0.0)}};
+  for (const auto& [s, alpha] : singular) {
+    SCOPED_TRACE(::testing::Message() << s->Kind() << " at " << alpha.transpose());
+    EXPECT_THROW(s->ChartGeometry(alpha), SurfaceError);
+    EXPECT_THROW(s->Geometry(alpha), SurfaceError);
+  }
+  const Cylinder cylinder(0.4, 1.0);
+  EXPECT_THROW(cylinder.ChartGeometry(Vec2(inf, 0.0)), SurfaceError);
+  EXPECT_THROW(cylinder.Geometry(Vec2(inf, 0.0)), SurfaceError);
 }
 
 }  // namespace
