@@ -85,6 +85,20 @@ void RandomFill(const Problem& p, ImplicitSystem* system, std::mt19937* rng, dou
   *rhs = M * dv_exp - h * h * K * v_n;
 }
 
+// v_n and dv_exp uniform in [-1, 1] per dof, then RandomFill at h = 1e-3 with them.
+void FillWithRandomVelocities(const Problem& p, ImplicitSystem* system, std::mt19937* rng, Eigen::VectorXd* v_n,
+                              Eigen::VectorXd* dv_exp, Eigen::MatrixXd* A, Eigen::VectorXd* rhs) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = system->dofs();
+  v_n->resize(n);
+  dv_exp->resize(n);
+  for (int i = 0; i < n; ++i) {
+    (*v_n)(i) = u(*rng);
+    (*dv_exp)(i) = u(*rng);
+  }
+  RandomFill(p, system, rng, 1e-3, *v_n, *dv_exp, A, rhs);
+}
+
 struct SolveCase {
   const char* name;
   int hands, fingers, bones;
@@ -100,16 +114,11 @@ TEST_P(ImplicitSystemSolve, AgreesWithADenseCholeskyOfTheSameMatrix) {
   const Problem p = HandPattern(c.hands, c.fingers, c.bones);
   ImplicitSystem system(p.sizes, p.patterns);
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = system.dofs();
-  Eigen::VectorXd v_n(n), dv_exp(n);
-  for (int i = 0; i < n; ++i) {
-    v_n(i) = u(rng);
-    dv_exp(i) = u(rng);
-  }
+  Eigen::VectorXd v_n, dv_exp;
   Eigen::MatrixXd A;
   Eigen::VectorXd rhs;
-  RandomFill(p, &system, &rng, 1e-3, v_n, dv_exp, &A, &rhs);
+  FillWithRandomVelocities(p, &system, &rng, &v_n, &dv_exp, &A, &rhs);
   ASSERT_TRUE(system.Factor());
   Eigen::VectorXd dv(n);
   system.Solve(dv_exp.data(), dv.data());
@@ -134,16 +143,11 @@ TEST(ImplicitSystemSolve, MixedBlockSizesWithFillAgreeWithADenseCholesky) {
   ImplicitSystem system(p.sizes, p.patterns);
   EXPECT_GT(system.fill_blocks(), 0);
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const int n = system.dofs();
-  Eigen::VectorXd v_n(n), dv_exp(n);
-  for (int i = 0; i < n; ++i) {
-    v_n(i) = u(rng);
-    dv_exp(i) = u(rng);
-  }
+  Eigen::VectorXd v_n, dv_exp;
   Eigen::MatrixXd A;
   Eigen::VectorXd rhs;
-  RandomFill(p, &system, &rng, 1e-3, v_n, dv_exp, &A, &rhs);
+  FillWithRandomVelocities(p, &system, &rng, &v_n, &dv_exp, &A, &rhs);
   Eigen::MatrixXd dense(n, n);
   system.DenseMatrix(dense.data());  // row-major; A is symmetric
   EXPECT_LT((dense - A).norm(), 1e-12 * A.norm());
