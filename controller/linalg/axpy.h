@@ -3,9 +3,9 @@
 // vectorises without run-time alias checks.
 #pragma once
 
-#include <cstring>
-
 #include <Eigen/Core>
+
+#include "plugin/geometry/double2.h"
 
 namespace biomorph {
 
@@ -22,16 +22,6 @@ inline void SubtractScaled2(double a0, const double* __restrict x0, double a1, c
                             double* __restrict y, Eigen::Index n) {
   for (Eigen::Index i = 0; i < n; ++i) y[i] -= a0 * x0[i] + a1 * x1[i];
 }
-
-// Two doubles in one vector register (GCC and Clang vector extensions; SSE2 on x86-64), loaded
-// and stored unaligned.
-typedef double Double2 __attribute__((vector_size(16)));
-inline Double2 LoadDouble2(const double* p) {
-  Double2 v;
-  std::memcpy(&v, p, sizeof(v));
-  return v;
-}
-inline void StoreDouble2(double* p, Double2 v) { std::memcpy(p, &v, sizeof(v)); }
 
 // The rows [0, 2 Pairs) of SubtractCombination, held in Pairs vector registers across the sum.
 template <int Pairs>

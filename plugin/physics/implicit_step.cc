@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <iterator>
 #include <map>
 #include <set>
@@ -10,21 +9,10 @@
 #include <string>
 #include <utility>
 
+#include "plugin/geometry/double2.h"
+
 namespace biomorph {
 namespace {
-
-// Two doubles as one SSE2 register (the GCC / Clang vector extension): the 6-wide rows of the
-// free bodies' blocks as three pairs, each lane the same operations in the same order as the
-// scalar code (the results are bitwise the scalar loops').
-typedef double Pair __attribute__((vector_size(16)));
-
-Pair LoadPair(const double* x) {
-  Pair v;
-  std::memcpy(&v, x, sizeof v);
-  return v;
-}
-
-void StorePair(double* x, Pair v) { std::memcpy(x, &v, sizeof v); }
 
 // out += A^T diag(w) B for 6 x 6 column groups A, B of row-major 6-row matrices of row stride
 // `stride`, into row-major 6 x 6 out. A contact's rows 3..5 (angular) have zeros in a free body's
@@ -224,18 +212,18 @@ void SubtractTransposedProducts(int rows, int cols, int inner, const double* P, 
     constexpr int kPairs = Cols / 2;
     for (int x = 0; x < Rows; x += 2) {
       const int pairs = Lower ? x / 2 + 1 : kPairs;  // rows x, x + 1 reach column x + 1
-      Pair first[kPairs] = {}, second[kPairs] = {};
+      Double2 first[kPairs] = {}, second[kPairs] = {};
       for (int t = 0; t < Inner; ++t) {
         const double p0 = P[t * Rows + x], p1 = P[t * Rows + x + 1];
         for (int y = 0; y < pairs; ++y) {
-          const Pair q = LoadPair(Q + t * Cols + 2 * y);
+          const Double2 q = LoadDouble2(Q + t * Cols + 2 * y);
           first[y] += p0 * q;
           second[y] += p1 * q;
         }
       }
       for (int y = 0; y < pairs; ++y) {
-        StorePair(T + x * Cols + 2 * y, LoadPair(T + x * Cols + 2 * y) - first[y]);
-        StorePair(T + (x + 1) * Cols + 2 * y, LoadPair(T + (x + 1) * Cols + 2 * y) - second[y]);
+        StoreDouble2(T + x * Cols + 2 * y, LoadDouble2(T + x * Cols + 2 * y) - first[y]);
+        StoreDouble2(T + (x + 1) * Cols + 2 * y, LoadDouble2(T + (x + 1) * Cols + 2 * y) - second[y]);
       }
     }
     return;
@@ -299,13 +287,13 @@ void ForwardSubstituteRows(int runtime_size, int runtime_cols, const double* L, 
     static_assert(Cols % 2 == 0, "rows of pairs");
     constexpr int kPairs = Cols / 2;
     for (int c = 0; c < S; ++c) {
-      Pair row[kPairs];
-      for (int x = 0; x < kPairs; ++x) row[x] = LoadPair(B + c * Cols + 2 * x);
+      Double2 row[kPairs];
+      for (int x = 0; x < kPairs; ++x) row[x] = LoadDouble2(B + c * Cols + 2 * x);
       for (int t = 0; t < c; ++t) {
         const double l = L[c * S + t];
-        for (int x = 0; x < kPairs; ++x) row[x] -= l * LoadPair(B + t * Cols + 2 * x);
+        for (int x = 0; x < kPairs; ++x) row[x] -= l * LoadDouble2(B + t * Cols + 2 * x);
       }
-      for (int x = 0; x < kPairs; ++x) StorePair(B + c * Cols + 2 * x, row[x] * inverse[c]);
+      for (int x = 0; x < kPairs; ++x) StoreDouble2(B + c * Cols + 2 * x, row[x] * inverse[c]);
     }
     return;
   }
@@ -361,11 +349,11 @@ void SubtractTransposedProduct(int runtime_rows, int runtime_cols, const double*
   if constexpr (Rows > 0 && Cols > 0) {
     static_assert(Cols % 2 == 0, "rows of pairs");
     constexpr int kPairs = Cols / 2;
-    Pair sum[kPairs] = {};
+    Double2 sum[kPairs] = {};
     for (int r = 0; r < Rows; ++r) {
-      for (int c = 0; c < kPairs; ++c) sum[c] += LoadPair(B + r * Cols + 2 * c) * x[r];
+      for (int c = 0; c < kPairs; ++c) sum[c] += LoadDouble2(B + r * Cols + 2 * c) * x[r];
     }
-    for (int c = 0; c < kPairs; ++c) StorePair(y + 2 * c, LoadPair(y + 2 * c) - sum[c]);
+    for (int c = 0; c < kPairs; ++c) StoreDouble2(y + 2 * c, LoadDouble2(y + 2 * c) - sum[c]);
     return;
   }
   for (int c = 0; c < cols; ++c) {
@@ -624,12 +612,12 @@ void ImplicitSystem::AddRowElement(int e, const ImplicitElementLinearization& li
     const double* v = J + target.second_column;
     double* out = values_.data() + target.offset;
     if (rows == 6 && cols == 6) {
-      const Pair pairs[3] = {LoadPair(v), LoadPair(v + 2), LoadPair(v + 4)};
+      const Double2 pairs[3] = {LoadDouble2(v), LoadDouble2(v + 2), LoadDouble2(v + 4)};
       for (int x = 0; x < 6; ++x) {
         double* row = out + x * 6;
         // A diagonal block: its lower triangle (the pairs that reach column x) is all that is kept.
         const int reach = target.a == target.b ? x / 2 + 1 : 3;
-        for (int y = 0; y < reach; ++y) StorePair(row + 2 * y, LoadPair(row + 2 * y) + u[x] * pairs[y]);
+        for (int y = 0; y < reach; ++y) StoreDouble2(row + 2 * y, LoadDouble2(row + 2 * y) + u[x] * pairs[y]);
       }
       continue;
     }
@@ -722,13 +710,13 @@ void ImplicitSystem::AddRankOneTarget(const ImplicitElementLinearization& lin, c
     if (sa == 6 && sb == 6) {  // free bodies: fixed sizes, rows of pairs
       const double* first = target.transpose ? Jb : Ja;
       const double* second = target.transpose ? Ja : Jb;
-      const Pair pairs[3] = {LoadPair(second), LoadPair(second + 2), LoadPair(second + 4)};
+      const Double2 pairs[3] = {LoadDouble2(second), LoadDouble2(second + 2), LoadDouble2(second + 4)};
       for (int x = 0; x < 6; ++x) {
         const double wx = w[r] * first[x];
         double* row = out + x * 6;
         // A diagonal block: its lower triangle (the pairs that reach column x) is all that is kept.
         const int reach = target.a == target.b ? x / 2 + 1 : 3;
-        for (int y = 0; y < reach; ++y) StorePair(row + 2 * y, LoadPair(row + 2 * y) + wx * pairs[y]);
+        for (int y = 0; y < reach; ++y) StoreDouble2(row + 2 * y, LoadDouble2(row + 2 * y) + wx * pairs[y]);
       }
       continue;
     }
@@ -755,7 +743,7 @@ bool ImplicitSystem::Factor() {
     const double* m = mass_.data() + mass_offset_[b];
     const int size = block_size_[b] * block_size_[b];
     if (size == 36) {  // free bodies: pairs
-      for (int i = 0; i < 36; i += 2) StorePair(a + i, LoadPair(a + i) + LoadPair(m + i));
+      for (int i = 0; i < 36; i += 2) StoreDouble2(a + i, LoadDouble2(a + i) + LoadDouble2(m + i));
       continue;
     }
     for (int i = 0; i < size; ++i) a[i] += m[i];
@@ -808,11 +796,11 @@ void ImplicitSystem::MultiplyMass(const double* x, double* y) const {
     if (s == 6) {
       // A free body: M symmetric, y = sum_j x_j M_j (M's rows, contiguous; each y_i the row form's
       // sum in the same order).
-      Pair sum[3] = {};
+      Double2 sum[3] = {};
       for (int j = 0; j < 6; ++j) {
-        for (int i = 0; i < 3; ++i) sum[i] += x[o + j] * LoadPair(m + j * 6 + 2 * i);
+        for (int i = 0; i < 3; ++i) sum[i] += x[o + j] * LoadDouble2(m + j * 6 + 2 * i);
       }
-      for (int i = 0; i < 3; ++i) StorePair(y + o + 2 * i, sum[i]);
+      for (int i = 0; i < 3; ++i) StoreDouble2(y + o + 2 * i, sum[i]);
       continue;
     }
     for (int i = 0; i < s; ++i) {
