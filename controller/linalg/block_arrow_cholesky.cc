@@ -148,6 +148,7 @@ void BlockArrowCholesky::ForwardInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
       while (first < nb && xb[first] == 0.0) ++first;
       if (first == nb) continue;  // L_b^-1 0 = 0 and M_b 0 = 0
       LowerSolve(L_, o + first, nb - first, xb + first);  // the leading zeros stay zero
+      if (nh == 0) continue;  // no hub: no M_b to apply (and no row h0 to address)
       double* xh = x + h0;
       for (Index j = first; j < nb; ++j) {
         const double v = xb[j];
@@ -169,7 +170,7 @@ void BlockArrowCholesky::BackwardInPlace(Eigen::Ref<Eigen::MatrixXd> X) const {
     for (Index b = 0; b < block_count_; o = ends_[b], ++b) {
       const Index nb = ends_[b] - o;
       double* xb = x + o;
-      for (Index j = 0; j < nb; ++j) {
+      for (Index j = 0; nh > 0 && j < nb; ++j) {
         const double* mj = &L_(h0, o + j);
         double v = xb[j];
         for (Index i = 0; i < nh; ++i) v -= mj[i] * xh[i];

@@ -79,59 +79,6 @@ void AddTendonCurvatures(int e, int nr, const double* EtT, const double* s, doub
   for (; h < nr; ++h) AddLowerProduct(e, EtT + static_cast<Eigen::Index>(h) * e, s[h], hess);
 }
 
-// The Cholesky factor L (L L^T = A) of the lower triangle of the n x n column-major A, in place,
-// column by column: column j less its products with the columns before it (two per pass, over
-// the rows from j rounded down to even, in pairs; for an odd j that touches row j - 1, above the
-// diagonal, which nothing reads), then divided by its pivot. False at the first pivot that is not
-// positive (or is NaN). Eigen's LLT runs blocked kernels at these sizes (n = e or e + 1, ~20),
-// whose set-up outweighs the work.
-bool FactorCholesky(int n, double* a) {
-  for (int j = 0; j < n; ++j) {
-    double* column = a + static_cast<Eigen::Index>(j) * n;
-    const int first = j & ~1;
-    int k = 0;
-    for (; k + 2 <= j; k += 2) {
-      const double* c0 = a + static_cast<Eigen::Index>(k) * n;
-      const double* c1 = c0 + n;
-      const double l0 = c0[j], l1 = c1[j];
-      int i = first;
-      for (; i + 2 <= n; i += 2)
-        PairMap(column + i) -= l0 * ConstPairMap(c0 + i) + l1 * ConstPairMap(c1 + i);
-      if (i < n) column[i] -= l0 * c0[i] + l1 * c1[i];
-    }
-    if (k < j) {
-      const double* c0 = a + static_cast<Eigen::Index>(k) * n;
-      const double l0 = c0[j];
-      int i = first;
-      for (; i + 2 <= n; i += 2) PairMap(column + i) -= l0 * ConstPairMap(c0 + i);
-      if (i < n) column[i] -= l0 * c0[i];
-    }
-    const double d = column[j];
-    if (!(d > 0.0)) return false;
-    const double pivot = std::sqrt(d);
-    column[j] = pivot;
-    for (int i = j + 1; i < n; ++i) column[i] /= pivot;
-  }
-  return true;
-}
-
-// x = (L L^T)^-1 x for the factor L of FactorCholesky: L z = x by columns, then L^T x = z by rows
-// of L^T (the columns of L).
-void SolveCholesky(int n, const double* factor, double* __restrict x) {
-  for (int j = 0; j < n; ++j) {
-    const double* __restrict column = factor + static_cast<Eigen::Index>(j) * n;
-    const double z = x[j] / column[j];
-    x[j] = z;
-    for (int i = j + 1; i < n; ++i) x[i] -= z * column[i];
-  }
-  for (int j = n - 1; j >= 0; --j) {
-    const double* __restrict column = factor + static_cast<Eigen::Index>(j) * n;
-    double sum = x[j];
-    for (int i = j + 1; i < n; ++i) sum -= column[i] * x[i];
-    x[j] = sum / column[j];
-  }
-}
-
 }  // namespace
 
 const char* ToString(BarrierConstraintKind kind) {
@@ -211,7 +158,7 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   contact_product_.setZero(e, 4);
   tendon_curvature_.setZero(num_tendons);
   hess_.setZero(e, e);
-  hess_factor_.setZero(e, e);
+  hess_factor_ = BlockArrowCholesky(e);  // one dense block
   z_.setZero(e + 1);
   phase_step_.setZero(e + 1);
   phase_trial_.setZero(e + 1);
@@ -223,7 +170,7 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   // tendon bound, the cap on t and the ball.
   phase_factors_.setZero(e + 1, 13 * num_contacts + 2 * num_tendons + 2);
   phase_hess_.setZero(e + 1, e + 1);
-  phase_hess_factor_.setZero(e + 1, e + 1);
+  phase_hess_factor_ = BlockArrowCholesky(e + 1);
   result_ = BarrierResult{};
   result_.y.setZero(e);
 }
@@ -466,7 +413,7 @@ bool BarrierOptimizer::NewtonDirection() {
 }
 
 bool BarrierOptimizer::SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad,
-                                         Eigen::MatrixXd& factor, Eigen::VectorXd& step) {
+                                         BlockArrowCholesky& factor, Eigen::VectorXd& step) {
   const int n = static_cast<int>(hess.rows());
   double max_diag = hess.diagonal().maxCoeff();
   if (!(max_diag > 0.0)) max_diag = 1.0;  // no curvature at all: a pure gradient step
@@ -477,12 +424,11 @@ bool BarrierOptimizer::SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::Vec
       hess.diagonal().array() += next - shift;
       shift = next;
     }
-    factor = hess;
-    if (!FactorCholesky(n, factor.data())) continue;
-    const double min_pivot = factor.diagonal().minCoeff();
+    if (!factor.Compute(hess)) continue;
+    const double min_pivot = factor.min_pivot();
     if (!(min_pivot * min_pivot >= kPivotRatio * max_diag)) continue;
     step = -grad;
-    SolveCholesky(n, factor.data(), step.data());
+    factor.SolveInPlace(step);
     return step.allFinite();
   }
   return false;

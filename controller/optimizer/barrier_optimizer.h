@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "controller/linalg/block_arrow_cholesky.h"
 #include "controller/optimizer/barrier_problem.h"
 
 namespace biomorph {
@@ -147,9 +148,9 @@ class BarrierOptimizer {
   // Newton direction step_ = -(H + reg I)^-1 grad_; false if no factorization succeeded.
   bool NewtonDirection();
   // step = -(H + shift I)^-1 grad for the lower triangle `hess` (shifted in place when singular to
-  // working precision: 1e-12 max(diag H), x100 per retry), its Cholesky factor left in the lower
-  // triangle of `factor` (same size); false if no factorization succeeded.
-  static bool SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad, Eigen::MatrixXd& factor,
+  // working precision: 1e-12 max(diag H), x100 per retry), its Cholesky factor left in `factor`
+  // (sized for hess, one dense block); false if no factorization succeeded.
+  static bool SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad, BlockArrowCholesky& factor,
                                 Eigen::VectorXd& step);
   static bool Active(double weight, double bound) { return weight > 0.0 && std::isfinite(bound); }
   // The max-min margin phase (max_margin_phase.cc), from y_ whose smallest margin is start_margin
@@ -173,13 +174,13 @@ class BarrierOptimizer {
   Eigen::Matrix<double, Eigen::Dynamic, 4> contact_product_;  // Q_j hq of one contact (e x 4)
   Eigen::VectorXd tendon_curvature_;            // sum of w V'' of each tendon's bounds
   Eigen::MatrixXd hess_;                        // lower triangle
-  Eigen::MatrixXd hess_factor_;                 // its Cholesky factor (lower triangle)
+  BlockArrowCholesky hess_factor_;              // its Cholesky factor (one dense block)
   // Max-min margin phase workspace, z = (y, t): e + 1 entries.
   Eigen::VectorXd z_, phase_step_, phase_trial_, phase_grad_, phase_column_, phase_center_;
   Eigen::Matrix<double, Eigen::Dynamic, 4> phase_cone_;  // du/dz, dv_1..3/dz of one cone term
   Eigen::MatrixXd phase_factors_;                      // Hessian = factors factors^T (+ ball)
   Eigen::MatrixXd phase_hess_;                         // lower triangle
-  Eigen::MatrixXd phase_hess_factor_;                  // its Cholesky factor (lower triangle)
+  BlockArrowCholesky phase_hess_factor_;               // its Cholesky factor (one dense block)
   double phase_radius_ = 0.0;
   double phase_ball_curvature_ = 0.0;
   BarrierResult result_;

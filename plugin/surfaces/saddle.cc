@@ -21,12 +21,14 @@ Saddle::Saddle(double r_c, double a, double length) : r_c_(r_c), a_(a), length_(
   }
 }
 
-ChartDerivatives Saddle::Chart(const Vec2& alpha) const {
-  const double cu = std::cos(alpha.x()), su = std::sin(alpha.x());
+Saddle::Profile Saddle::ProfileAt(const Vec2& alpha) const {
   const double v = alpha.y();
-  const double r = ProfileRadius(v);
-  const double r1 = 2.0 * a_ * v;  // r'
-  const double r2 = 2.0 * a_;      // r''
+  return Profile{std::cos(alpha.x()), std::sin(alpha.x()), v, ProfileRadius(v), 2.0 * a_ * v, 2.0 * a_};
+}
+
+ChartDerivatives Saddle::Chart(const Vec2& alpha) const {
+  const Profile pr = ProfileAt(alpha);
+  const double cu = pr.cu, su = pr.su, v = pr.v, r = pr.r, r1 = pr.r1, r2 = pr.r2;
   ChartDerivatives d;
   d.c = Vec3(r * cu, r * su, v);
   d.c_u = Vec3(-r * su, r * cu, 0.0);
@@ -38,11 +40,8 @@ ChartDerivatives Saddle::Chart(const Vec2& alpha) const {
 }
 
 SurfaceGeometry Saddle::Geometry(const Vec2& alpha) const {
-  const double cu = std::cos(alpha.x()), su = std::sin(alpha.x());
-  const double v = alpha.y();
-  const double r = ProfileRadius(v);
-  const double r1 = 2.0 * a_ * v;  // r'
-  const double r2 = 2.0 * a_;      // r''
+  const Profile pr = ProfileAt(alpha);
+  const double cu = pr.cu, su = pr.su, v = pr.v, r = pr.r, r1 = pr.r1, r2 = pr.r2;
   // |c_u| = |r|, |c_v| = q; c_u x c_v = r (cos u, sin u, -r').
   const double q = std::sqrt(1.0 + r1 * r1);
   const double norm_u = std::abs(r);

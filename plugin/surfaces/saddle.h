@@ -29,6 +29,12 @@ class Saddle final : public Surface {
   double ProfileRadius(double v) const { return r_c_ + a_ * v * v; }
 
  private:
+  // At alpha = (u, v): cos u, sin u, v, the profile radius r(v) and its derivatives r', r''.
+  struct Profile {
+    double cu, su, v, r, r1, r2;
+  };
+  Profile ProfileAt(const Vec2& alpha) const;
+
   double r_c_, a_, length_;
 };
 

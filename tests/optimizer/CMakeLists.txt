@@ -16,6 +16,7 @@ biomorph_add_test(optimizer_no_alloc_test
           ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/barrier_optimizer.cc
           ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/barrier_problem.cc
           ${BIOMORPH_SOURCE_ROOT}/controller/optimizer/max_margin_phase.cc
+          ${BIOMORPH_SOURCE_ROOT}/controller/linalg/block_arrow_cholesky.cc
   LINK Eigen3::Eigen
   LABELS unit
   NO_PCH)
