@@ -3,7 +3,8 @@
 // solve, motor commands), one force distribution by each method, one physics step of the plant
 // alone, and the closed-loop real-time factor (simulated seconds per wall second) with physics and
 // control (rate from the model) together: arg 0 the model's own loop (pipelined when its delay is
-// a period), arg 1 the instantaneous loop (delay = none: update and physics add up on one thread).
+// a period), arg 1 the instantaneous loop (delay = none: update and physics add up, the update's
+// factorisation on the worker beside its reference).
 //   build/bench/controller/bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //       [--model=PATH] [--timestep=DT]     (DT overrides the model's option timestep, seconds)
 //       [--native=NATIVE.xml] [--native-timestep=DT]   (BM_NativeVsBiomorph: the jointed analog by
@@ -33,18 +34,19 @@ biomorph::ModelPtr LoadBenchModel() {
   return model;
 }
 
-biomorph::ControllerSettings Settings(const mjModel* m, bool instantaneous) {
+biomorph::ControllerSettings Settings(const mjModel* m, bool instantaneous, bool worker) {
   biomorph::ControllerSettings settings = biomorph::ReadControllerSettings(m, g_model);
   if (instantaneous) settings.delay = biomorph::CommandDelay::kNone;
+  if (!worker) settings.worker = false;
   return settings;
 }
 
 struct Hand {
-  explicit Hand(bool instantaneous = false)
+  explicit Hand(bool instantaneous = false, bool worker = true)
       : model(LoadBenchModel()),
         data(biomorph::MakeData(model.get())),
         d(data.get()),
-        controller(model.get(), Settings(model.get(), instantaneous), g_model) {
+        controller(model.get(), Settings(model.get(), instantaneous, worker), g_model) {
     mj_forward(model.get(), d);
     controller.Reset(d);
   }
@@ -55,8 +57,12 @@ struct Hand {
   void Step() { controller.Step(model.get(), d); }
 };
 
+// One whole update (UpdateNow): arg 0 on the calling thread alone (worker = false), arg 1 the
+// instantaneous loop's (delay = none), its force distribution's factorisation on the worker beside
+// the rest of the reference (OverlappedUpdate).
 void BM_ControlUpdate(benchmark::State& state) {
-  Hand hand;
+  const bool overlapped = state.range(0) == 1;
+  Hand hand(/*instantaneous=*/overlapped, /*worker=*/overlapped);
   const mjModel* m = hand.model.get();
   for (int i = 0; i < 200; ++i) mj_step(m, hand.d);  // a realistic, already-loaded grasp (plant alone)
   mj_forward(m, hand.d);
@@ -67,7 +73,7 @@ void BM_ControlUpdate(benchmark::State& state) {
   }
   state.counters["newton_iterations"] = hand.controller.report().iterations;
 }
-BENCHMARK(BM_ControlUpdate)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControlUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One ForceDistribution::Update on the hand's matrices at a loaded grasp: arg 0 the default method
 // (the normal equations there, the object's coordinates as the hub of the block-arrow Cholesky, as

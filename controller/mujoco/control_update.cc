@@ -244,14 +244,9 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   last_reference_ = &result_;
 }
 
-bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
-  // J_c q' at the inputs' state, then at the state advanced along the present motion by h (the
-  // bodies by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of
-  // J_c' matter), differenced. J_c itself (for G) comes from mj_jac, which reads MuJoCo's com-based
-  // dof axes and subtree centres of mass; J_c q' at both states from the com-based body velocities
-  // (mj_comVel on the same dof axes), without forming the advanced state's J_c. The inputs carry
-  // the axes and centres for their state; the advanced state's come from a kinematics pass on the
-  // scratch data.
+void ControlUpdate::ComputeJacobian(const ControlInputs& in) {
+  // J_c (for G) comes from mj_jac, which reads MuJoCo's com-based dof axes and subtree centres of
+  // mass: the inputs carry them for their state.
   const mjModel* m = m_;
   mjData* s = scratch_.get();
   mju_copy(s->qpos, in.qpos.data(), m->nq);
@@ -259,6 +254,16 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
   mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
   jacobian_.Compute(s, in.contacts, Jc_);
+}
+
+bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
+  // J_c q' at the inputs' state, then at the state advanced along the present motion by h (the
+  // bodies by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of
+  // J_c' matter), differenced: J_c q' at both states from the com-based body velocities
+  // (mj_comVel on the dof axes ComputeJacobian copied), without forming the advanced state's J_c.
+  // The advanced state's axes and centres come from a kinematics pass on the scratch data.
+  const mjModel* m = m_;
+  mjData* s = scratch_.get();
   mj_comVel(m, s);
   jacobian_.Velocity(s, in.contacts, v_c_);
   const double h = settings_.jdot_step;
@@ -402,6 +407,26 @@ void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
 }
 
 void ControlUpdate::Reference(const ControlInputs& in, ReferenceResult* out) {
+  BeginReference(in, out);
+  EndReference(in, out);
+}
+
+void ControlUpdate::Distribute(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command) {
+  Factor(in, ref);
+  Finish(in, ref, command);
+}
+
+void ControlUpdate::BeginReference(const ControlInputs& in, ReferenceResult* out) {
+  ComputeJacobian(in);
+  // Gbar = [G T] with G = J_c^T and T = -ten_J^T (eq. 2.32).
+  out->G = Jc_.transpose();
+}
+
+void ControlUpdate::Factor(const ControlInputs& in, const ReferenceResult& ref) {
+  factor_status_ = distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
+}
+
+void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) {
   ControlReport& report = out->report;
   report.time = in.time;
   report.ok = true;
@@ -437,11 +462,9 @@ void ControlUpdate::Reference(const ControlInputs& in, ReferenceResult* out) {
   mju_copy(scratch_->M, in.M.data(), m_->nC);
   mj_mulM(m_, scratch_.get(), out->FB.data(), qacc_.data());
   out->FB += in.bias;
-  // Gbar = [G T] with G = J_c^T and T = -ten_J^T (eq. 2.32).
-  out->G = Jc_.transpose();
 }
 
-void ControlUpdate::Distribute(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command) {
+void ControlUpdate::Finish(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command) {
   last_reference_ = &ref;
   report_.time = ref.report.time;
   ++report_.attempts;
@@ -453,7 +476,7 @@ void ControlUpdate::Distribute(const ControlInputs& in, const ReferenceResult& r
   report_.orientation_error = ref.report.orientation_error;
   command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
   if (!report_.ok) return;  // the reference failed: its message stands, the motors are left alone
-  const DistributionStatus& status = distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
+  const DistributionStatus& status = factor_status_;
   if (!status.ok()) {
     Fail(status.code == DistributionCode::kGbarRankDeficient ? ControlIssue::kSingularHand : ControlIssue::kDistribution,
          status.code == DistributionCode::kGbarRankDeficient

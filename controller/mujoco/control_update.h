@@ -125,6 +125,17 @@ class ControlUpdate {
   // numbers are those of Compute. Each stage itself runs on one thread at a time.
   void Reference(const ControlInputs& in, ReferenceResult* out);
   void Distribute(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command);
+  // The stages in halves, so that the force distribution's factorisation can run beside the rest
+  // of the reference (OverlappedUpdate): Reference = BeginReference, EndReference; Distribute =
+  // Factor, Finish. BeginReference writes J_c and out->G (J_c^T at the inputs' state). Factor (the
+  // force distribution's Update from ref.G and in.T) reads nothing else of ref and touches only
+  // the distribution, which EndReference never reads; so once BeginReference has returned, Factor
+  // and EndReference may run on two threads at once. Finish needs both done. The distribution is
+  // factored even when EndReference fails (Finish then reports the reference's failure).
+  void BeginReference(const ControlInputs& in, ReferenceResult* out);
+  void EndReference(const ControlInputs& in, ReferenceResult* out);
+  void Factor(const ControlInputs& in, const ReferenceResult& ref);
+  void Finish(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command);
   ReferenceResult MakeReferenceResult() const;  // allocates
 
   const ControlReport& report() const { return report_; }
@@ -151,6 +162,9 @@ class ControlUpdate {
   const TendonModel& tendon(int h) const { return *tendons_[h]; }
 
  private:
+  // J_c at the inputs' state (into Jc_), then J_c' q' (into Jdot_qdot_; false: a singular chart
+  // point along the motion).
+  void ComputeJacobian(const ControlInputs& in);
   bool ComputeJdotQdot(const ControlInputs& in);
   // From the pose error e_p, e_w at in.time (Reference's) and out's reference; false: A_h singular.
   bool ComputeReferenceAccelerations(const ControlInputs& in, Vec3 e_p, Vec3 e_w, ReferenceResult* out);
@@ -186,6 +200,7 @@ class ControlUpdate {
   Eigen::VectorXd internal_;  // E y of the last update (s + r): the next update's warm start
   BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
   ControlReport report_;
+  DistributionStatus factor_status_;  // the last Factor's
   ReferenceResult result_;                        // Compute's
   const ReferenceResult* last_reference_ = &result_;  // the last Distribute's (generalized_force)
 };

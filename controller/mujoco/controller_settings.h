@@ -60,8 +60,10 @@ struct ControllerSettings {
   bool warm_start = true;
   double jdot_step = 1e-6;      // time step of the J_c' q' finite difference (s)
   CommandDelay delay = CommandDelay::kNone;
-  bool worker = true;           // delay = period: run the update on a background thread (false: on
-                                // the calling thread; the same numbers, no overlap)
+  bool worker = true;           // use a background thread: with delay = period for the update's
+                                // distribution beside the physics, with delay = none for its
+                                // factorisation beside its reference (false: all on the calling
+                                // thread; the same numbers, no overlap)
   VerdictSettings verdict;
 };
 

@@ -14,11 +14,18 @@ HandController::HandController(const mjModel* m, const ControllerSettings& setti
   update_ = std::make_unique<ControlUpdate>(m, settings, model_path);
   inputs_.Resize(m, update_->plant());
   command_.motor.resize(update_->plant().num_tendons());
-  if (update_->latency() > 0.0) pipeline_ = std::make_unique<CommandPipeline>(update_.get(), m, settings.worker);
+  if (update_->latency() > 0.0) {
+    pipeline_ = std::make_unique<CommandPipeline>(update_.get(), m, settings.worker);
+  } else {
+    overlapped_ = std::make_unique<OverlappedUpdate>(update_.get(), m, settings.worker);
+  }
   published_.message.reserve(kReportMessageCapacity);
 }
 
-HandController::~HandController() { pipeline_.reset(); }  // joins the worker before the update goes
+HandController::~HandController() {  // joins the worker before the update goes
+  pipeline_.reset();
+  overlapped_.reset();
+}
 
 void HandController::Reset(const mjData* d) {
   if (pipeline_) pipeline_->Drop();
@@ -71,8 +78,7 @@ bool HandController::Update(const mjModel* m, mjData* d) {
     if (pipeline_->Collect(&command_, &published_)) Apply(command_, d);
     pipeline_->Launch();
   } else {
-    inputs_.Capture(m, d, update_->plant());
-    update_->Compute(inputs_, &command_);
+    overlapped_->Run(m, d, &command_);
     Apply(command_, d);
   }
   // The next update: one period on, or as many as have passed (a bounded step for any rate).
@@ -84,11 +90,15 @@ bool HandController::Update(const mjModel* m, mjData* d) {
 void HandController::UpdateNow(const mjModel* m, mjData* d) {
   if (!reset_ || d->time < last_time_) Reset(d);
   last_time_ = d->time;
-  if (pipeline_) pipeline_->Drop();
-  inputs_.Capture(m, d, update_->plant());
-  update_->Compute(inputs_, &command_);
+  if (pipeline_) {
+    pipeline_->Drop();
+    inputs_.Capture(m, d, update_->plant());
+    update_->Compute(inputs_, &command_);
+    published_ = update_->report();
+  } else {
+    overlapped_->Run(m, d, &command_);
+  }
   Apply(command_, d);
-  if (pipeline_) published_ = update_->report();
 }
 
 }  // namespace biomorph

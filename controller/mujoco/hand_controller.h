@@ -21,7 +21,9 @@
 // implicit integrators), never RK4, so the controller refuses an RK4 model.
 //
 // Command delay (settings.delay). With `none` the command computed from the state at t drives the
-// motors from t on (the thesis's loop). With `period` it drives them from the next update, t +
+// motors from t on (the thesis's loop); the update's force-distribution factorisation then runs on a
+// background thread beside the rest of its reference (OverlappedUpdate; settings.worker = false:
+// all on the calling thread, the same numbers). With `period` it drives them from the next update, t +
 // 1/rate: the update of the state at t runs on a background thread while the physics steps on
 // (CommandPipeline: the update's reference on the calling thread, beside the last update's force
 // distribution; settings.worker = false runs it all on the calling thread with the same numbers),
@@ -38,6 +40,7 @@
 #include "controller/mujoco/control_inputs.h"
 #include "controller/mujoco/control_update.h"
 #include "controller/mujoco/controller_settings.h"
+#include "controller/mujoco/overlapped_update.h"
 
 namespace biomorph {
 
@@ -72,8 +75,9 @@ class HandController {
   // (with delay = period: the previous update's). d must hold mj_step1's (or mj_forward's) results
   // for its present state. Returns true if it updated. Never writes a non-finite command.
   bool Update(const mjModel* m, mjData* d);
-  // Runs an update now, whatever the schedule, on the calling thread, and writes its command into
-  // d->ctrl (with delay = period it still predicts to t + 1/rate; a pending update is dropped).
+  // Runs an update now, whatever the schedule, and writes its command into d->ctrl (with delay =
+  // period on the calling thread alone: it still predicts to t + 1/rate, and a pending update is
+  // dropped; with delay = none as Update does).
   // Call mj_forward(m, d) first: after a bare mj_step the forward results describe the state
   // before the last integration.
   void UpdateNow(const mjModel* m, mjData* d);
@@ -92,9 +96,10 @@ class HandController {
   void Apply(const ControlCommand& command, mjData* d) const;
 
   std::unique_ptr<ControlUpdate> update_;
-  ControlInputs inputs_;       // delay = none: the inputs of the update
+  ControlInputs inputs_;       // delay = period: UpdateNow's inputs
   ControlCommand command_;
   std::unique_ptr<CommandPipeline> pipeline_;  // delay = period
+  std::unique_ptr<OverlappedUpdate> overlapped_;  // delay = none
   ControlReport published_;    // delay = period: what report() shows
   double next_update_ = 0.0;
   bool reset_ = false;      // Reset has run

@@ -1,5 +1,6 @@
 // The pipelined loop (controller setting delay=period): the command of the state at t applies at
-// t + 1/rate; the background worker changes where the update runs, not what it computes.
+// t + 1/rate; the background worker, in either loop, changes where the update runs, not what it
+// computes.
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -40,6 +41,33 @@ TEST(CommandDelay, TheWorkerThreadGivesTheSameCommandsAsTheCallingThread) {
   });
   const mjModel* m = threaded.m;
   // 0.2 s: 200 updates, the first 0.05 s of the motion after the hold is not needed for this.
+  const int steps = static_cast<int>(std::lround(0.2 / m->opt.timestep));
+  int differing = 0;
+  for (int i = 0; i < steps; ++i) {
+    threaded.Step();
+    inline_.Step();
+    if (std::memcmp(threaded.d->ctrl, inline_.d->ctrl, sizeof(mjtNum) * m->nu) != 0 ||
+        std::memcmp(threaded.d->qpos, inline_.d->qpos, sizeof(mjtNum) * m->nq) != 0) {
+      ++differing;
+    }
+  }
+  EXPECT_EQ(differing, 0) << "steps whose ctrl or qpos differ bitwise";
+  EXPECT_EQ(threaded.controller->report().updates, inline_.controller->report().updates);
+  EXPECT_GT(threaded.controller->report().updates, 150);
+}
+
+TEST(CommandDelay, TheInstantaneousLoopGivesTheSameCommandsWithAndWithoutTheWorker) {
+  // delay = none: the worker factors the force distribution while the calling thread finishes the
+  // reference (OverlappedUpdate); without it both run on the calling thread.
+  PipelinedHand threaded([](ControllerSettings& s) {
+    s.delay = CommandDelay::kNone;
+    s.worker = true;
+  });
+  PipelinedHand inline_([](ControllerSettings& s) {
+    s.delay = CommandDelay::kNone;
+    s.worker = false;
+  });
+  const mjModel* m = threaded.m;
   const int steps = static_cast<int>(std::lround(0.2 / m->opt.timestep));
   int differing = 0;
   for (int i = 0; i < steps; ++i) {
