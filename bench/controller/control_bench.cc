@@ -3,8 +3,9 @@
 // solve, motor commands), one force distribution by each method, one physics step of the plant
 // alone, and the closed-loop real-time factor (simulated seconds per wall second) with physics and
 // control (rate from the model) together: arg 0 the model's own loop (pipelined when its delay is
-// a period), arg 1 the instantaneous loop (delay = none: update and physics add up, the update's
-// factorisation on the worker beside its reference).
+// a period), arg 1 the instantaneous loop (delay = none: update and physics add up, the rest of
+// the update's reference on the worker beside its factorisation), arg 2 the same on the calling
+// thread alone (worker = false).
 //   build/bench/controller/bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //       [--model=PATH] [--timestep=DT]     (DT overrides the model's option timestep, seconds)
 //       [--native=NATIVE.xml] [--native-timestep=DT]   (BM_NativeVsBiomorph: the jointed analog by
@@ -58,8 +59,8 @@ struct Hand {
 };
 
 // One whole update (UpdateNow): arg 0 on the calling thread alone (worker = false), arg 1 the
-// instantaneous loop's (delay = none), its force distribution's factorisation on the worker beside
-// the rest of the reference (OverlappedUpdate).
+// instantaneous loop's (delay = none), the rest of its reference on the worker beside the force
+// distribution's factorisation (OverlappedUpdate).
 void BM_ControlUpdate(benchmark::State& state) {
   const bool overlapped = state.range(0) == 1;
   Hand hand(/*instantaneous=*/overlapped, /*worker=*/overlapped);
@@ -122,7 +123,7 @@ void BM_PhysicsStep(benchmark::State& state) {
 BENCHMARK(BM_PhysicsStep)->Unit(benchmark::kMicrosecond);
 
 void BM_ClosedLoop(benchmark::State& state) {
-  Hand hand(/*instantaneous=*/state.range(0) == 1);
+  Hand hand(/*instantaneous=*/state.range(0) >= 1, /*worker=*/state.range(0) != 2);
   const mjModel* m = hand.model.get();
   const int steps = static_cast<int>(0.1 / m->opt.timestep);  // 0.1 s of simulated time
   double simulated = 0.0, wall = 0.0;
@@ -140,7 +141,7 @@ void BM_ClosedLoop(benchmark::State& state) {
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["timestep_us"] = 1e6 * m->opt.timestep;
 }
-BENCHMARK(BM_ClosedLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoop)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The biomorph closed loop and the jointed MuJoCo-native analog of the same hand, side by side over
 // the same simulated span (0.1 s, alternating, repeated by the benchmark), each real-time factor and

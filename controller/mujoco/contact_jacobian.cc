@@ -46,6 +46,18 @@ ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactMode
 void ContactJacobian::Compute(const mjData* d, const std::vector<ContactInput>& frames,
                               Eigen::Ref<Eigen::MatrixXd> Jc) const {
   Jc.setZero();
+  ForEachEntry(d->cdof, d->subtree_com, frames, [&Jc](int i, int dof, double value) { Jc(i, dof) = value; });
+}
+
+void ContactJacobian::ComputeTransposed(const mjtNum* cdof, const mjtNum* subtree_com,
+                                        const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::MatrixXd> G) const {
+  G.setZero();
+  ForEachEntry(cdof, subtree_com, frames, [&G](int i, int dof, double value) { G(dof, i) = value; });
+}
+
+template <typename Store>
+void ContactJacobian::ForEachEntry(const mjtNum* cdof_all, const mjtNum* subtree_com,
+                                   const std::vector<ContactInput>& frames, Store store) const {
   for (size_t j = 0; j < contacts_.size(); ++j) {
     const Vec3& p = frames[j].X_W_C.translation();
     const auto R_W_C = frames[j].X_W_C.linear();  // columns: C_f's axes
@@ -54,14 +66,14 @@ void ContactJacobian::Compute(const mjData* d, const std::vector<ContactInput>& 
     // side's root) and the angular velocity w.
     Vec3 offset[2];
     for (int side = 0; side < 2; ++side) {
-      const mjtNum* c = d->subtree_com + 3 * root_[2 * j + side];
+      const mjtNum* c = subtree_com + 3 * root_[2 * j + side];
       offset[side] = p - Vec3(c[0], c[1], c[2]);
     }
     // Row i: the contact-frame axis of component k against O's point (or angular) velocity
     // minus F's, over the dofs that move either side (the other columns stay zero).
     for (int a = dof_begin_[j]; a < dof_begin_[j + 1]; ++a) {
       const int dof = dofs_[a];
-      const mjtNum* cdof = d->cdof + 6 * dof;
+      const mjtNum* cdof = cdof_all + 6 * dof;
       const Vec3 w_dof(cdof[0], cdof[1], cdof[2]), v_dof(cdof[3], cdof[4], cdof[5]);
       Vec3 v = Vec3::Zero(), w = Vec3::Zero();
       for (int side = 0; side < 2; ++side) {
@@ -72,7 +84,7 @@ void ContactJacobian::Compute(const mjData* d, const std::vector<ContactInput>& 
       }
       for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
         const int k = component_[i];
-        Jc(i, dof) = k < 3 ? R_W_C.col(k).dot(v) : R_W_C.col(k - 3).dot(w);
+        store(i, dof, k < 3 ? R_W_C.col(k).dot(v) : R_W_C.col(k - 3).dot(w));
       }
     }
   }

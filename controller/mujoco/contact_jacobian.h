@@ -38,6 +38,10 @@ class ContactJacobian {
   // of mass subtree_com (mj_kinematics and mj_comPos must have run for d's qpos), over each
   // contact's own dofs only.
   void Compute(const mjData* d, const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::MatrixXd> Jc) const;
+  // G = J_c^T (nv x s) from the arrays themselves (cdof: 6 nv, subtree_com: 3 nbody, MuJoCo's
+  // layout): the same entries as Compute's, transposed.
+  void ComputeTransposed(const mjtNum* cdof, const mjtNum* subtree_com, const std::vector<ContactInput>& frames,
+                         Eigen::Ref<Eigen::MatrixXd> G) const;
   // v_c = J_c q' (s entries) without forming J_c: the velocities of each contact's two bodies at
   // its application point from MuJoCo's com-based body velocities cvel (mj_comVel must have run
   // for d's qpos and qvel), v_p = v_c + w x (p - c) with c the subtree centre of mass of the
@@ -45,6 +49,11 @@ class ContactJacobian {
   void Velocity(const mjData* d, const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::VectorXd> v_c) const;
 
  private:
+  // Calls store(i, dof, value) for every structurally nonzero entry (i, dof) of J_c.
+  template <typename Store>
+  void ForEachEntry(const mjtNum* cdof, const mjtNum* subtree_com, const std::vector<ContactInput>& frames,
+                    Store store) const;
+
   std::vector<const ContactModel*> contacts_;
   int nv_ = 0, rows_ = 0;
   std::vector<int> root_;  // per contact and side (2 j + side): the root body of the side's body

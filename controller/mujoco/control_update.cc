@@ -244,26 +244,19 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   last_reference_ = &result_;
 }
 
-void ControlUpdate::ComputeJacobian(const ControlInputs& in) {
-  // J_c (for G) comes from mj_jac, which reads MuJoCo's com-based dof axes and subtree centres of
-  // mass: the inputs carry them for their state.
+bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
+  // J_c q' at the inputs' state, then at the state advanced along the present motion by h (the
+  // bodies by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of
+  // J_c' matter), differenced: J_c q' at both states from the com-based body velocities
+  // (mj_comVel on the inputs' dof axes and subtree centres of mass, the ones J_c was formed
+  // from), without forming the advanced state's J_c. The advanced state's axes and centres come
+  // from a kinematics pass on the scratch data.
   const mjModel* m = m_;
   mjData* s = scratch_.get();
   mju_copy(s->qpos, in.qpos.data(), m->nq);
   mju_copy(s->qvel, in.qvel.data(), m->nv);
   mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
   mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
-  jacobian_.Compute(s, in.contacts, Jc_);
-}
-
-bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
-  // J_c q' at the inputs' state, then at the state advanced along the present motion by h (the
-  // bodies by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of
-  // J_c' matter), differenced: J_c q' at both states from the com-based body velocities
-  // (mj_comVel on the dof axes ComputeJacobian copied), without forming the advanced state's J_c.
-  // The advanced state's axes and centres come from a kinematics pass on the scratch data.
-  const mjModel* m = m_;
-  mjData* s = scratch_.get();
   mj_comVel(m, s);
   jacobian_.Velocity(s, in.contacts, v_c_);
   const double h = settings_.jdot_step;
@@ -289,21 +282,12 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   return true;
 }
 
-bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Vec3 e_p, Vec3 e_w, ReferenceResult* out) {
-  const double* qpos = in.qpos.data() + object_qpos_;
+bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out) {
   const Vec3 v = in.qvel.segment<3>(object_dof_);
   const Vec3 w = in.qvel.segment<3>(object_dof_ + 3);
-  ObjectReference ref = out->report.reference;
-  if (latency_ > 0.0) {
-    // The command takes effect at t + tau: predict the pose there (constant velocity) and aim at
-    // the reference of that time.
-    const double tau = latency_;
-    ref = trajectory_->Evaluate(in.time + tau);
-    mjtNum quat[4] = {qpos[3], qpos[4], qpos[5], qpos[6]};
-    const mjtNum w_B[3] = {w(0), w(1), w(2)};
-    mju_quatIntegrate(quat, w_B, tau);
-    PoseError(Vec3(qpos[0], qpos[1], qpos[2]) + tau * v, quat, ref, &e_p, &e_w);
-  }
+  const ObjectReference& ref = out->target;
+  const Vec3& e_p = out->e_p;
+  const Vec3& e_w = out->e_w;
   // Eq. 3.17 on the object's coordinates.
   qacc_o_.head<3>() = ref.a_W - settings_.kv * (v - ref.v_W) - settings_.kp * e_p;
   qacc_o_.tail<3>() = ref.dw_B - settings_.kv * (w - ref.w_B) - settings_.kp * e_w;
@@ -417,16 +401,6 @@ void ControlUpdate::Distribute(const ControlInputs& in, const ReferenceResult& r
 }
 
 void ControlUpdate::BeginReference(const ControlInputs& in, ReferenceResult* out) {
-  ComputeJacobian(in);
-  // Gbar = [G T] with G = J_c^T and T = -ten_J^T (eq. 2.32).
-  out->G = Jc_.transpose();
-}
-
-void ControlUpdate::Factor(const ControlInputs& in, const ReferenceResult& ref) {
-  factor_status_ = distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
-}
-
-void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) {
   ControlReport& report = out->report;
   report.time = in.time;
   report.ok = true;
@@ -435,20 +409,42 @@ void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) 
   // The reference at in.time and the measured pose error there.
   report.reference = trajectory_->Evaluate(in.time);
   const double* qpos = in.qpos.data() + object_qpos_;
-  Vec3 e_p, e_w;
-  PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report.reference, &e_p, &e_w);
-  report.position_error = e_p.norm();
-  report.orientation_error = e_w.norm();
+  PoseError(Vec3(qpos[0], qpos[1], qpos[2]), qpos + 3, report.reference, &out->e_p, &out->e_w);
+  report.position_error = out->e_p.norm();
+  report.orientation_error = out->e_w.norm();
+  out->target = report.reference;
+  if (latency_ > 0.0) {
+    // The command takes effect at t + tau: predict the pose there (constant velocity) and aim at
+    // the reference of that time.
+    const double tau = latency_;
+    const Vec3 v = in.qvel.segment<3>(object_dof_);
+    const mjtNum w_B[3] = {in.qvel(object_dof_ + 3), in.qvel(object_dof_ + 4), in.qvel(object_dof_ + 5)};
+    out->target = trajectory_->Evaluate(in.time + tau);
+    mjtNum quat[4] = {qpos[3], qpos[4], qpos[5], qpos[6]};
+    mju_quatIntegrate(quat, w_B, tau);
+    PoseError(Vec3(qpos[0], qpos[1], qpos[2]) + tau * v, quat, out->target, &out->e_p, &out->e_w);
+  }
+  // Gbar = [G T] with G = J_c^T (eq. 2.32) and T = -ten_J^T, at the inputs' state.
+  jacobian_.ComputeTransposed(in.cdof.data(), in.subtree_com.data(), in.contacts, out->G);
+}
+
+void ControlUpdate::Factor(const ControlInputs& in, const ReferenceResult& ref) {
+  factor_status_ = distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
+}
+
+void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) {
+  ControlReport& report = out->report;
   auto fail = [&report](ControlIssue issue, const char* message) {
     report.ok = false;
     report.issue = issue;
     report.message.assign(message);
   };
+  Jc_ = out->G.transpose();
   if (!ComputeJdotQdot(in)) {
     fail(ControlIssue::kSingularChart, "a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged");
     return;
   }
-  if (!ComputeReferenceAccelerations(in, e_p, e_w, out)) {
+  if (!ComputeReferenceAccelerations(in, out)) {
     char text[kReportMessageCapacity];
     std::snprintf(text, sizeof(text),
                   "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "

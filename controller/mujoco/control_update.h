@@ -96,6 +96,11 @@ struct ControlCommand {
 // by ControlUpdate::MakeReferenceResult; the stages never reallocate it.
 struct ReferenceResult {
   Eigen::MatrixXd G;         // nv x s: G = J_c^T at the inputs' state (eq. 2.32)
+  // The object's reference the accelerations aim at (at t + tau with a latency, else at t) and the
+  // pose error against it (the pose predicted to t + tau with a latency): position (m), rotation
+  // vector (rad, object frame).
+  ObjectReference target;
+  Vec3 e_p = Vec3::Zero(), e_w = Vec3::Zero();
   Eigen::VectorXd FB;        // nv: the computed-torque generalized force FB = M q'' + bias (eq. 3.17)
   Eigen::VectorXd qvel_ref;  // nv: the reference velocities at t + tau (with a latency; else zeros)
   // time, reference, position_error, orientation_error; ok, issue and message when the stage failed
@@ -125,12 +130,14 @@ class ControlUpdate {
   // numbers are those of Compute. Each stage itself runs on one thread at a time.
   void Reference(const ControlInputs& in, ReferenceResult* out);
   void Distribute(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command);
-  // The stages in halves, so that the force distribution's factorisation can run beside the rest
-  // of the reference (OverlappedUpdate): Reference = BeginReference, EndReference; Distribute =
-  // Factor, Finish. BeginReference writes J_c and out->G (J_c^T at the inputs' state). Factor (the
-  // force distribution's Update from ref.G and in.T) reads nothing else of ref and touches only
-  // the distribution, which EndReference never reads; so once BeginReference has returned, Factor
-  // and EndReference may run on two threads at once. Finish needs both done. The distribution is
+  // The stages in halves, so that the rest of the reference can run beside the force
+  // distribution's factorisation (OverlappedUpdate): Reference = BeginReference, EndReference;
+  // Distribute = Factor, Finish. BeginReference evaluates the object's trajectory (so a caller's
+  // trajectory runs where BeginReference does) and writes out's report, target, pose error and G
+  // (J_c^T at the inputs' state). EndReference (J_c, J_c' q', the reference accelerations, FB on
+  // the scratch data) and Factor (the force distribution's Update from ref.G and in.T, touching
+  // only the distribution) read what BeginReference wrote and share nothing else, so once it has
+  // returned they may run on two threads at once. Finish needs both done. The distribution is
   // factored even when EndReference fails (Finish then reports the reference's failure).
   void BeginReference(const ControlInputs& in, ReferenceResult* out);
   void EndReference(const ControlInputs& in, ReferenceResult* out);
@@ -162,12 +169,10 @@ class ControlUpdate {
   const TendonModel& tendon(int h) const { return *tendons_[h]; }
 
  private:
-  // J_c at the inputs' state (into Jc_), then J_c' q' (into Jdot_qdot_; false: a singular chart
-  // point along the motion).
-  void ComputeJacobian(const ControlInputs& in);
+  // J_c' q' into Jdot_qdot_ (false: a singular chart point along the motion).
   bool ComputeJdotQdot(const ControlInputs& in);
-  // From the pose error e_p, e_w at in.time (Reference's) and out's reference; false: A_h singular.
-  bool ComputeReferenceAccelerations(const ControlInputs& in, Vec3 e_p, Vec3 e_w, ReferenceResult* out);
+  // From out's target and pose error (BeginReference's); false: A_h singular.
+  bool ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out);
   void FillBarrierProblem();
   void CommandMotors(const ControlInputs& in, const Eigen::VectorXd& qvel_ref, ControlCommand* command);
   void Fail(ControlIssue issue, const char* message, ControlCommand* command);

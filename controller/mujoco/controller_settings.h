@@ -61,8 +61,8 @@ struct ControllerSettings {
   double jdot_step = 1e-6;      // time step of the J_c' q' finite difference (s)
   CommandDelay delay = CommandDelay::kNone;
   bool worker = true;           // use a background thread: with delay = period for the update's
-                                // distribution beside the physics, with delay = none for its
-                                // factorisation beside its reference (false: all on the calling
+                                // distribution beside the physics, with delay = none for the rest
+                                // of its reference beside its factorisation (false: all on the calling
                                 // thread; the same numbers, no overlap)
   VerdictSettings verdict;
 };

@@ -5,7 +5,7 @@ namespace biomorph {
 OverlappedUpdate::OverlappedUpdate(ControlUpdate* update, const mjModel* m, bool threaded)
     : update_(update), reference_(update->MakeReferenceResult()) {
   inputs_.Resize(m, update->plant());
-  if (threaded) worker_ = std::make_unique<BackgroundWorker>([this] { update_->Factor(inputs_, reference_); });
+  if (threaded) worker_ = std::make_unique<BackgroundWorker>([this] { update_->EndReference(inputs_, &reference_); });
 }
 
 OverlappedUpdate::~OverlappedUpdate() { worker_.reset(); }  // joins the worker before the members go
@@ -15,11 +15,11 @@ void OverlappedUpdate::Run(const mjModel* m, const mjData* d, ControlCommand* co
   update_->BeginReference(inputs_, &reference_);
   if (worker_) {
     worker_->Start();
-    update_->EndReference(inputs_, &reference_);
+    update_->Factor(inputs_, reference_);
     worker_->Wait();
   } else {
-    update_->Factor(inputs_, reference_);
     update_->EndReference(inputs_, &reference_);
+    update_->Factor(inputs_, reference_);
   }
   update_->Finish(inputs_, reference_, command);
 }

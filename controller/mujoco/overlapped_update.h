@@ -1,13 +1,17 @@
-// The instantaneous control loop's update (settings.delay = none) on two threads: the force
-// distribution's factorisation (ControlUpdate::Factor, about three quarters of the update's work)
-// runs on a background worker while the calling thread finishes the reference beside it (J_c' q',
-// the reference accelerations, FB); the calling thread then solves for the forces and commands.
+// The instantaneous control loop's update (settings.delay = none) on two threads: the rest of the
+// reference (ControlUpdate::EndReference: J_c' q', the reference accelerations, FB, on the
+// update's scratch data) runs on a background worker while the calling thread factors the force
+// distribution (ControlUpdate::Factor, about three quarters of the update's work); the calling
+// thread then solves for the forces and commands.
 //
-//   calling thread:  capture, BeginReference (J_c, G) | EndReference ......... | Finish
-//   worker:                                           | Factor ..................|
+//   calling thread:  capture, BeginReference (trajectory, G) | Factor ................ | Finish
+//   worker:                                                  | EndReference ...  |
 //
-// The halves touch disjoint members (control_update.h), so the command is bitwise the one of
-// ControlUpdate::Compute; `threaded` = false runs the same halves on the calling thread.
+// The distribution's matrices, which Finish reads, stay in the calling thread's cache; the worker
+// reads the captured inputs and G and hands over FB and a few vectors. The halves touch disjoint
+// members (control_update.h), so the command is bitwise the one of ControlUpdate::Compute;
+// `threaded` = false runs the same halves on the calling thread. The object's trajectory is only
+// ever evaluated on the calling thread (in BeginReference).
 #pragma once
 
 #include <memory>

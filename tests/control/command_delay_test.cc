@@ -57,8 +57,8 @@ TEST(CommandDelay, TheWorkerThreadGivesTheSameCommandsAsTheCallingThread) {
 }
 
 TEST(CommandDelay, TheInstantaneousLoopGivesTheSameCommandsWithAndWithoutTheWorker) {
-  // delay = none: the worker factors the force distribution while the calling thread finishes the
-  // reference (OverlappedUpdate); without it both run on the calling thread.
+  // delay = none: the worker finishes the reference while the calling thread factors the force
+  // distribution (OverlappedUpdate); without it both run on the calling thread.
   PipelinedHand threaded([](ControllerSettings& s) {
     s.delay = CommandDelay::kNone;
     s.worker = true;
