@@ -164,6 +164,25 @@ TEST(ReferenceAcceleration, TheContactVelocityFromBodyVelocitiesIsJcTimesQdot) {
   EXPECT_LT((v_c - expected).norm(), 1e-12 * Jc.norm() * qvel.norm());
 }
 
+// G = J_c^T formed from the captured arrays (what the update uses) holds the entries of J_c formed
+// on d's own kinematics, transposed, and every entry of it outside each contact's dofs is zero.
+TEST(ReferenceAcceleration, TheTransposedJacobianFromTheCapturedArraysIsJcTransposed) {
+  MovingHand moving;
+  const mjModel* m = moving.m;
+  mjData* d = moving.d;
+  const ControlUpdate& u = moving.controller.update();
+  ControlInputs inputs;
+  inputs.Resize(m, u.plant());
+  inputs.Capture(m, d, u.plant());
+  const ContactJacobian& layout = u.contact_jacobian();
+  Eigen::MatrixXd Jc(layout.rows(), m->nv), G = Eigen::MatrixXd::Constant(m->nv, layout.rows(), 7.0);
+  layout.Compute(d, inputs.contacts, Jc);
+  layout.ComputeTransposed(inputs.cdof.data(), inputs.subtree_com.data(), inputs.contacts, G);
+  EXPECT_GT(Jc.norm(), 1.0);
+  EXPECT_EQ((G - Jc.transpose()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ((u.Jc() - Jc).cwiseAbs().maxCoeff(), 0.0) << "the update's J_c at the same state";
+}
+
 TEST(ReferenceAcceleration, TheCommandedAccelerationsKeepTheRollingConstraintsAtSecondOrder) {
   MovingHand moving;
   const mjModel* m = moving.m;
