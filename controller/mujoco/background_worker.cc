@@ -59,6 +59,12 @@ void BackgroundWorker::Wait() {
   cv_.wait(lock, idle);
 }
 
+bool BackgroundWorker::Withdraw() {
+  int queued = kQueued;
+  // The worker takes a job by the same exchange (kQueued to kRunning), so exactly one side wins it.
+  return state_.compare_exchange_strong(queued, kIdle, std::memory_order_acq_rel);
+}
+
 void BackgroundWorker::Loop() {
   auto has_work = [this] {
     const int s = state_.load(std::memory_order_acquire);
@@ -69,8 +75,11 @@ void BackgroundWorker::Loop() {
       std::unique_lock<std::mutex> lock(mutex_);
       cv_.wait(lock, has_work);
     }
-    if (state_.load(std::memory_order_acquire) == kStop) return;
-    state_.store(kRunning, std::memory_order_release);
+    int queued = kQueued;
+    if (!state_.compare_exchange_strong(queued, kRunning, std::memory_order_acq_rel)) {
+      if (queued == kStop) return;
+      continue;  // withdrawn before it began
+    }
     job_();
     {
       std::lock_guard<std::mutex> lock(mutex_);

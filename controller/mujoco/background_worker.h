@@ -26,6 +26,9 @@ class BackgroundWorker {
   void Start();
   // Blocks until the job started last has finished (returns at once when none is in flight).
   void Wait();
+  // Withdraws the job started last if the worker has not begun it yet: true when withdrawn (it
+  // will not run; the caller may run it itself), false when it is running or done (then Wait).
+  bool Withdraw();
 
  private:
   enum State : int { kIdle = 0, kQueued = 1, kRunning = 2, kStop = 3 };

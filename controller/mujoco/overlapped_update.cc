@@ -16,7 +16,13 @@ void OverlappedUpdate::Run(const mjModel* m, const mjData* d, ControlCommand* co
   if (worker_) {
     worker_->Start();
     update_->Factor(inputs_, reference_);
-    worker_->Wait();
+    // A worker that has not begun yet (asleep after a long pause between updates, or its core
+    // taken) is not waited for: the calling thread runs the reference itself.
+    if (worker_->Withdraw()) {
+      update_->EndReference(inputs_, &reference_);
+    } else {
+      worker_->Wait();
+    }
   } else {
     update_->EndReference(inputs_, &reference_);
     update_->Factor(inputs_, reference_);
