@@ -10,6 +10,7 @@
 #include <string>
 
 #include "controller/linalg/axpy.h"
+#include "plugin/geometry/double2.h"
 
 namespace biomorph {
 namespace {
@@ -232,13 +233,11 @@ DistributionStatus ForceDistribution::CheckStiffness(const char* name, const Mat
 DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef& T,
                                              const MatrixRef& K, const MatrixRef& Kt,
                                              const MatrixRef& Gamma) {
-  const Index m = s_ + r_;
-  const Index h = m - nv_;  // dimension of the internal forces when Gbar has full row rank
-  const double tol = options_.rank_tolerance;
   DistributionStatus st;
-  // G's and T's sizes here, their entries on the pass that copies them into Gbar (below).
+  // G's and T's sizes here, their entries on the pass that copies them into Gbar (FactorGeometry).
   if (G.rows() != nv_ || G.cols() != s_) return Fail(SizeMismatch("G", G.rows(), G.cols(), nv_, s_));
   if (T.rows() != nv_ || T.cols() != r_) return Fail(SizeMismatch("T", T.rows(), T.cols(), nv_, r_));
+  constants_accepted_ = false;
   // The stiffnesses and the motor map are usually the same every step: bit for bit the last
   // accepted ones (Kbar_, Gamma_, checked then) they are finite, and they are checked and factored
   // only when they differ.
@@ -275,6 +274,27 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     for (Index j = 0; j < q_; ++j) motor_scale_(j) = XtX_(j, j) > 0.0 ? 1.0 / std::sqrt(XtX_(j, j)) : 0.0;
     motors_factored_ = true;
   }
+  constants_accepted_ = true;
+  return FactorGeometry(G, T);
+}
+
+DistributionStatus ForceDistribution::UpdateGeometry(const MatrixRef& G, const MatrixRef& T) {
+  if (!constants_accepted_) {
+    DistributionStatus status;
+    status.code = DistributionCode::kNotReady;
+    return Fail(status);
+  }
+  if (G.rows() != nv_ || G.cols() != s_) return Fail(SizeMismatch("G", G.rows(), G.cols(), nv_, s_));
+  if (T.rows() != nv_ || T.cols() != r_) return Fail(SizeMismatch("T", T.rows(), T.cols(), nv_, r_));
+  gr_valid_ = mx_valid_ = n_valid_ = false;
+  return FactorGeometry(G, T);
+}
+
+DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const MatrixRef& T) {
+  const Index m = s_ + r_;
+  const Index h = m - nv_;  // dimension of the internal forces when Gbar has full row rank
+  const double tol = options_.rank_tolerance;
+  DistributionStatus st;
 
   // B = L^T Gbar^T D with unit columns (column i: the stiffness-weighted row i of Gbar, so the
   // units of the generalized coordinates drop out), held before the scaling as Bt = Gbar L (the
@@ -287,13 +307,23 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
   // diagonal).
   work_nv_.setZero();
   if (stiffness_diagonal_) {
+    // Two coordinates per vector register (the compiler left this loop scalar).
     double* __restrict norms = work_nv_.data();
     for (Index i = 0; i < m; ++i) {
       const double* __restrict source = i < s_ ? G.col(i).data() : T.col(i - s_).data();
       double* __restrict g = Gbar_.col(i).data();
       double* __restrict b = Bt_.col(i).data();
       const double l = Lbar_(i, i);
-      for (Index k = 0; k < nv_; ++k) {
+      const Double2 ll = {l, l};
+      Index k = 0;
+      for (; k + 2 <= nv_; k += 2) {
+        const Double2 x = LoadDouble2(source + k);
+        const Double2 y = ll * x;
+        StoreDouble2(g + k, x);
+        StoreDouble2(b + k, y);
+        StoreDouble2(norms + k, LoadDouble2(norms + k) + y * y);
+      }
+      for (; k < nv_; ++k) {
         g[k] = source[k];
         b[k] = l * source[k];
         norms[k] += b[k] * b[k];

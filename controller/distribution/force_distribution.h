@@ -133,6 +133,10 @@ class ForceDistribution {
   // Recompute Gbar, Kbar, Gbar_K^R, Mx, N, E and Ep for the current configuration.
   DistributionStatus Update(const MatrixRef& G, const MatrixRef& T, const MatrixRef& K,
                             const MatrixRef& Kt, const MatrixRef& Gamma);
+  // The same with the K, Kt and Gamma of the last Update, which must have accepted them (its
+  // failure, if any, came from G or T); else kNotReady. Bitwise the results of Update with those
+  // matrices, without comparing them (a controller's stiffnesses and motor map are constants).
+  DistributionStatus UpdateGeometry(const MatrixRef& G, const MatrixRef& T);
 
   // fbar_p = Gbar_K^R FB (eq. 2.36, sign of eq. 2.32), or with the preload fbar^.
   DistributionStatus ParticularSolution(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> fbar_p);
@@ -179,6 +183,8 @@ class ForceDistribution {
 
  private:
   DistributionStatus Fail(const DistributionStatus& status);
+  // Update's work after the constants: Gbar, B, the fast path or the QR path.
+  DistributionStatus FactorGeometry(const MatrixRef& G, const MatrixRef& T);
   // The checks both ParticularSolution overloads share (fbar_p's size, ready, FB's size); zeroes fbar_p.
   DistributionStatus CheckParticularInputs(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> fbar_p) const;
   // out = Gbar_K^R FB through the factorisation (no matrix formed, no allocation).
@@ -265,6 +271,7 @@ class ForceDistribution {
   bool stiffness_factored_ = false;  // Kbar_, Lbar_ hold a checked, factored K and Kt
   bool stiffness_diagonal_ = false;  // ... and both are diagonal
   bool motors_factored_ = false;     // Gamma_, LtGam_, XtX_ hold the last accepted Gamma (and Kt)
+  bool constants_accepted_ = false;  // the last Update accepted K, Kt and Gamma (UpdateGeometry)
 };
 
 }  // namespace biomorph

@@ -211,7 +211,6 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   Jc_.resize(s_, nv_);
   v_c_.resize(s_);
   A_h_.resize(s_, s_);
-  A_o_.resize(s_, 6);
   Jdot_qdot_.resize(s_);
   qacc_.resize(nv_);
   qacc_o_.resize(6);
@@ -292,9 +291,11 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Refer
   qacc_o_.head<3>() = ref.a_W - settings_.kv * (v - ref.v_W) - settings_.kp * e_p;
   qacc_o_.tail<3>() = ref.dw_B - settings_.kv * (w - ref.w_B) - settings_.kp * e_w;
   // The hand's accelerations from the rolling constraints: A_h q_h'' = -(A_o q_o'' + J_c' q').
-  for (int k = 0; k < s_; ++k) A_h_.col(k) = Jc_.col(hand_dofs_[k]);
-  A_o_ = Jc_.middleCols(object_dof_, 6);
-  rhs_.noalias() = A_o_ * qacc_o_;
+  // A_h and A_o from G = J_c^T: A_h's column k is G's row of hand dof k, A_o = G's object rows^T.
+  const Eigen::MatrixXd& G = out->G;
+  for (int k = 0; k < s_; ++k) A_h_.col(k) = G.row(hand_dofs_[k]).transpose();
+  const auto A_o = G.middleRows(object_dof_, 6).transpose();
+  rhs_.noalias() = A_o * qacc_o_;
   rhs_ += Jdot_qdot_;
   lu_h_.Compute(A_h_);
   // A singular A_h (a finger motion that no constrained component sees, e.g. planar fingers whose
@@ -307,7 +308,7 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Refer
     Eigen::VectorXd& qvel_ref = out->qvel_ref;
     qvel_ref.segment<3>(object_dof_) = ref.v_W;
     qvel_ref.segment<3>(object_dof_ + 3) = ref.w_B;
-    rhs_.noalias() = A_o_ * qvel_ref.segment<6>(object_dof_);
+    rhs_.noalias() = A_o * qvel_ref.segment<6>(object_dof_);
     lu_h_.Solve(rhs_, qvel_ref_h_);
     for (int k = 0; k < s_; ++k) qvel_ref(hand_dofs_[k]) = -qvel_ref_h_(k);
   }
@@ -376,6 +377,11 @@ void ControlUpdate::Fail(ControlIssue issue, const char* message, ControlCommand
   command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
 }
 
+const Eigen::MatrixXd& ControlUpdate::Jc() const {
+  Jc_ = last_reference_->G.transpose();
+  return Jc_;
+}
+
 ReferenceResult ControlUpdate::MakeReferenceResult() const {
   ReferenceResult out;
   out.G.setZero(nv_, s_);
@@ -429,7 +435,11 @@ void ControlUpdate::BeginReference(const ControlInputs& in, ReferenceResult* out
 }
 
 void ControlUpdate::Factor(const ControlInputs& in, const ReferenceResult& ref) {
-  factor_status_ = distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
+  // K_, Kt_ and Gamma_ are the update's constants: once the distribution has accepted them, only
+  // the geometry changes.
+  factor_status_ = constants_given_ ? distribution_.UpdateGeometry(ref.G, in.T)
+                                    : distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
+  if (!constants_given_ && factor_status_.ok()) constants_given_ = true;
 }
 
 void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) {
@@ -439,7 +449,6 @@ void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) 
     report.issue = issue;
     report.message.assign(message);
   };
-  Jc_ = out->G.transpose();
   if (!ComputeJdotQdot(in)) {
     fail(ControlIssue::kSingularChart, "a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged");
     return;

@@ -155,8 +155,9 @@ class ControlUpdate {
   const Eigen::VectorXd& particular() const { return fbar_p_; }
   const Eigen::VectorXd& internal_coefficients() const { return y_; }
   const Eigen::VectorXd& generalized_force() const { return last_reference_->FB; }
-  // The last update's constrained contact Jacobian J_c (s x nv).
-  const Eigen::MatrixXd& Jc() const { return Jc_; }
+  // The last update's constrained contact Jacobian J_c (s x nv), transposed from its G when called
+  // (the update itself works on G).
+  const Eigen::MatrixXd& Jc() const;
   // The last update's J_c' q' (s).
   const Eigen::VectorXd& Jdot_qdot() const { return Jdot_qdot_; }
   int object_body() const { return object_body_; }
@@ -197,7 +198,8 @@ class ControlUpdate {
   std::vector<ContactInput> advanced_;  // the contact frames advanced along the motion (J_c' q')
 
   // Reference's workspace.
-  Eigen::MatrixXd Jc_, A_h_, A_o_;
+  mutable Eigen::MatrixXd Jc_;  // Jc()'s
+  Eigen::MatrixXd A_h_;
   Eigen::VectorXd v_c_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
   // Distribute's constants and workspace.
   Eigen::MatrixXd K_, Kt_, Gamma_;
@@ -206,6 +208,7 @@ class ControlUpdate {
   BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
   ControlReport report_;
   DistributionStatus factor_status_;  // the last Factor's
+  bool constants_given_ = false;      // the distribution has accepted K_, Kt_ and Gamma_
   ReferenceResult result_;                        // Compute's
   const ReferenceResult* last_reference_ = &result_;  // the last Distribute's (generalized_force)
 };

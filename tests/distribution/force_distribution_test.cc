@@ -512,6 +512,48 @@ TEST(ForceDistributionTest, AnUpdateAfterThePatternChangedMatchesAFreshOne) {
   }
 }
 
+// UpdateGeometry keeps the last Update's K, Kt and Gamma: on a second hand it gives bitwise what
+// Update with those constants gives, on both paths; it refuses (kNotReady) before any Update and
+// after an Update that rejected its constants, and answers again once one accepts them.
+TEST(ForceDistributionTest, AGeometryUpdateIsAnUpdateWithTheLastConstants) {
+  std::mt19937 rng(61);
+  const RandomHand first = MakeRandomHand(rng, 3, 3, 4);
+  const RandomHand second = MakeRandomHand(rng, 3, 3, 4);
+  const int nv = first.nv, s = static_cast<int>(first.G.cols()), r = static_cast<int>(first.T.cols()), q = r;
+  for (const ForceDistributionMethod method : {ForceDistributionMethod::kAuto, ForceDistributionMethod::kQR}) {
+    SCOPED_TRACE(method == ForceDistributionMethod::kAuto ? "normal equations" : "QR path");
+    ForceDistributionOptions options;
+    options.method = method;
+    for (int k = 0; k < 6; ++k) options.hub_coordinates.push_back(k);
+    ForceDistribution geometry(nv, s, r, q, options), full(nv, s, r, q, options);
+    EXPECT_EQ(geometry.UpdateGeometry(first.G, first.T).code, DistributionCode::kNotReady);
+    EXPECT_FALSE(geometry.ready());
+    ASSERT_TRUE(geometry.Update(first.G, first.T, first.K, first.Kt, first.Gamma).ok());
+    ASSERT_TRUE(geometry.UpdateGeometry(second.G, second.T).ok());
+    ASSERT_TRUE(full.Update(second.G, second.T, first.K, first.Kt, first.Gamma).ok());
+    EXPECT_EQ(geometry.used_normal_equations(), method == ForceDistributionMethod::kAuto);
+    const VectorXd FB = RandomWrench(rng, nv);
+    VectorXd fg(s + r), ff(s + r);
+    ASSERT_TRUE(geometry.ParticularSolution(FB, fg).ok());
+    ASSERT_TRUE(full.ParticularSolution(FB, ff).ok());
+    EXPECT_EQ((fg - ff).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((MatrixXd(geometry.ActiveInternalBasis()) - MatrixXd(full.ActiveInternalBasis())).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((geometry.NullSpace() - full.NullSpace()).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_LT((geometry.Gbar() * fg - FB).norm(), 1e-10 * (FB.norm() + geometry.Gbar().norm() * fg.norm()));
+    // Rejected constants (K not positive definite) leave nothing to keep.
+    MatrixXd K_bad = first.K;
+    K_bad(0, 0) = -1.0;
+    EXPECT_EQ(geometry.Update(first.G, first.T, K_bad, first.Kt, first.Gamma).code, DistributionCode::kNotPositiveDefinite);
+    EXPECT_EQ(geometry.UpdateGeometry(second.G, second.T).code, DistributionCode::kNotReady);
+    // A geometry failure (here a G of the wrong size) keeps them.
+    ASSERT_TRUE(geometry.Update(first.G, first.T, first.K, first.Kt, first.Gamma).ok());
+    EXPECT_EQ(geometry.UpdateGeometry(second.G.leftCols(s - 1), second.T).code, DistributionCode::kSizeMismatch);
+    ASSERT_TRUE(geometry.UpdateGeometry(second.G, second.T).ok());
+    ASSERT_TRUE(geometry.ParticularSolution(FB, fg).ok());
+    EXPECT_EQ((fg - ff).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
 // The fast path's E column by column from an independent recipe: the internal-force projector
 // from a Householder QR of B = L Gbar^T (Pi = I - Q1 Q1^T), the motor responses P = Pi X (X =
 // [0; Lt^T Gamma^T], each column relative to |X_j|), their order from Eigen's column-pivoted QR of

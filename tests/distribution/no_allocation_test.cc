@@ -54,9 +54,10 @@ TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
       DistributionStatus st3 = fd.ParticularSolution(FB, fhat, fbar_p);
       DistributionStatus st4 = fd.Compose(fbar_p, y.head(fd.active_dimension()), fbar);
       DistributionStatus st5 = fd.Update(G, T, K, Kt, Gamma);
+      DistributionStatus st6 = fd.UpdateGeometry(G, T);
       g_counting = false;
       ASSERT_TRUE(st1.ok()) << st1.Describe();
-      ASSERT_TRUE(st2.ok() && st3.ok() && st4.ok() && st5.ok());
+      ASSERT_TRUE(st2.ok() && st3.ok() && st4.ok() && st5.ok() && st6.ok());
       EXPECT_EQ(g_allocations.load(), 0) << "nv = " << nv;
       // Both paths are covered: these sizes leave no preload subspace (q >= s + r - nv).
       EXPECT_EQ(fd.used_normal_equations(), method == ForceDistributionMethod::kAuto) << "nv = " << nv;
