@@ -143,6 +143,40 @@ void BM_ClosedLoop(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosedLoop)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
+// The closed loop with its background worker and the same loop on the calling thread alone
+// (worker = false: the same numbers), side by side over the same simulated span (0.1 s,
+// alternating, repeated by the benchmark), so that a machine whose speed drifts sees both alike:
+// each real-time factor and their ratio. Arg 0: the model's own loop (pipelined when its delay is
+// a period); arg 1: instantaneous (delay = none, OverlappedUpdate).
+void BM_WorkerVsCallingThread(benchmark::State& state) {
+  const bool instantaneous = state.range(0) == 1;
+  Hand threaded(instantaneous, /*worker=*/true), alone(instantaneous, /*worker=*/false);
+  const mjModel* m = threaded.model.get();
+  const int steps = static_cast<int>(0.1 / m->opt.timestep + 0.5);
+  double wall_threaded = 0.0, wall_alone = 0.0, simulated = 0.0;
+  auto run = [steps](Hand& hand) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < steps; ++i) hand.Step();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  for (auto _ : state) {
+    wall_threaded += run(threaded);
+    wall_alone += run(alone);
+    simulated += steps * m->opt.timestep;
+    state.PauseTiming();
+    for (Hand* hand : {&threaded, &alone}) {
+      mj_resetData(hand->model.get(), hand->d);
+      mj_forward(hand->model.get(), hand->d);
+      hand->controller.Reset(hand->d);
+    }
+    state.ResumeTiming();
+  }
+  state.counters["worker_real_time_factor"] = simulated / wall_threaded;
+  state.counters["alone_real_time_factor"] = simulated / wall_alone;
+  state.counters["worker_speedup"] = wall_alone / wall_threaded;
+}
+BENCHMARK(BM_WorkerVsCallingThread)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // The biomorph closed loop and the jointed MuJoCo-native analog of the same hand, side by side over
 // the same simulated span (0.1 s, alternating, repeated by the benchmark), each real-time factor and
 // their ratio. The native loop: hinge joints for the bone contacts, MuJoCo contacts at the

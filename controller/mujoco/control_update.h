@@ -30,7 +30,9 @@
 // optimizer's warm start (the last internal forces E y, projected onto each update's E). It owns
 // a scratch mjData for MuJoCo's kinematics, Jacobians and mass-matrix product; nothing else of
 // MuJoCo's is touched, so it may run on any thread; its two stages (Reference, Distribute) each on
-// one thread at a time, and one update's Reference beside the previous update's Distribute.
+// one thread at a time, and one update's Reference beside the previous update's Distribute
+// (CommandPipeline), or within one update the rest of the reference beside the factorisation
+// (EndReference beside Factor, OverlappedUpdate).
 #pragma once
 
 #include <memory>

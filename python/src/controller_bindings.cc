@@ -269,8 +269,9 @@ barrier optimizer for the internal forces; it writes the motor commands into dat
 The first step (or update) attaches the controller to data: the reference starts at data's object
 pose. It does so again whenever data's time has gone back (mujoco.mj_resetData, a keyframe).
 
-delay and worker override the element's values ('none' | 'period'; worker: run a delayed update on
-a background thread). waypoints, an (n, 7) array of rows t, x, y, z, rx, ry, rz (s; displacement
+delay and worker override the element's values ('none' | 'period'; worker: use a background
+thread, with delay='period' for the update's distribution beside the physics, with delay='none'
+for the rest of its reference beside its factorisation; the same numbers either way). waypoints, an (n, 7) array of rows t, x, y, z, rx, ry, rz (s; displacement
 from the start position, world axes, m; rotation vector from the start orientation, body axes,
 deg: the waypoints key's convention), replaces the element's reference: the trajectory runs in
 C++, so it costs nothing per step. trajectory, a trajectory of your own, replaces it too:
@@ -282,8 +283,8 @@ C++, so it costs nothing per step. trajectory, a trajectory of your own, replace
 
 evaluate runs in every control update (twice with delay='period') on the calling thread, holding
 the GIL: a Python call per update (~10 us each here, against ~300 us for the update), no other
-Python thread runs meanwhile, and a delayed update runs without the worker thread (worker=False,
-the same numbers); an exception in it stops step and is raised as RuntimeError. Several controllers (one per MjData) may run at once, in threads: step
+Python thread runs meanwhile, and the update runs without the worker thread (worker=False, the
+same numbers); an exception in it stops step and is raised as RuntimeError. Several controllers (one per MjData) may run at once, in threads: step
 releases the GIL.
 )doc")
       .def(py::init<py::object, const std::string&, const py::object&, const py::object&, const py::object&,
