@@ -30,17 +30,18 @@ struct PipelinedHand {
   mjData* d = nullptr;
 };
 
-TEST(CommandDelay, TheWorkerThreadGivesTheSameCommandsAsTheCallingThread) {
-  PipelinedHand threaded([](ControllerSettings& s) {
-    s.delay = CommandDelay::kPeriod;
+// The default hand under `delay` with and without the worker, stepped side by side for 0.2 s (200
+// updates): every step's ctrl and qpos bitwise the same, and the same number of updates.
+void ExpectTheWorkerChangesNothing(CommandDelay delay) {
+  PipelinedHand threaded([delay](ControllerSettings& s) {
+    s.delay = delay;
     s.worker = true;
   });
-  PipelinedHand inline_([](ControllerSettings& s) {
-    s.delay = CommandDelay::kPeriod;
+  PipelinedHand inline_([delay](ControllerSettings& s) {
+    s.delay = delay;
     s.worker = false;
   });
   const mjModel* m = threaded.m;
-  // 0.2 s: 200 updates, the first 0.05 s of the motion after the hold is not needed for this.
   const int steps = static_cast<int>(std::lround(0.2 / m->opt.timestep));
   int differing = 0;
   for (int i = 0; i < steps; ++i) {
@@ -56,31 +57,16 @@ TEST(CommandDelay, TheWorkerThreadGivesTheSameCommandsAsTheCallingThread) {
   EXPECT_GT(threaded.controller->report().updates, 150);
 }
 
+TEST(CommandDelay, TheWorkerThreadGivesTheSameCommandsAsTheCallingThread) {
+  // delay = period: the worker distributes one update while the calling thread steps the physics
+  // and computes the next one's reference (CommandPipeline).
+  ExpectTheWorkerChangesNothing(CommandDelay::kPeriod);
+}
+
 TEST(CommandDelay, TheInstantaneousLoopGivesTheSameCommandsWithAndWithoutTheWorker) {
   // delay = none: the worker finishes the reference while the calling thread factors the force
   // distribution (OverlappedUpdate); without it both run on the calling thread.
-  PipelinedHand threaded([](ControllerSettings& s) {
-    s.delay = CommandDelay::kNone;
-    s.worker = true;
-  });
-  PipelinedHand inline_([](ControllerSettings& s) {
-    s.delay = CommandDelay::kNone;
-    s.worker = false;
-  });
-  const mjModel* m = threaded.m;
-  const int steps = static_cast<int>(std::lround(0.2 / m->opt.timestep));
-  int differing = 0;
-  for (int i = 0; i < steps; ++i) {
-    threaded.Step();
-    inline_.Step();
-    if (std::memcmp(threaded.d->ctrl, inline_.d->ctrl, sizeof(mjtNum) * m->nu) != 0 ||
-        std::memcmp(threaded.d->qpos, inline_.d->qpos, sizeof(mjtNum) * m->nq) != 0) {
-      ++differing;
-    }
-  }
-  EXPECT_EQ(differing, 0) << "steps whose ctrl or qpos differ bitwise";
-  EXPECT_EQ(threaded.controller->report().updates, inline_.controller->report().updates);
-  EXPECT_GT(threaded.controller->report().updates, 150);
+  ExpectTheWorkerChangesNothing(CommandDelay::kNone);
 }
 
 TEST(CommandDelay, EachCommandAppliesOnePeriodAfterItsState) {
