@@ -1,7 +1,7 @@
 // The instantaneous control loop's update (settings.delay = none) on two threads: the rest of the
 // reference (ControlUpdate::EndReference: J_c' q', the reference accelerations, FB, on the
 // update's scratch data) runs on a background worker while the calling thread factors the force
-// distribution (ControlUpdate::Factor, about three quarters of the update's work); the calling
+// distribution (ControlUpdate::Factor, nearly three fifths of the update's instructions); the calling
 // thread then solves for the forces and commands.
 //
 //   calling thread:  capture, BeginReference (trajectory, G) | Factor ................ | Finish
