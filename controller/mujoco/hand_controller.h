@@ -23,12 +23,13 @@
 // Command delay (settings.delay). With `none` the command computed from the state at t drives the
 // motors from t on (the thesis's loop); the rest of the update's reference (J_c' q', the reference
 // accelerations) then runs on a background thread beside its force-distribution factorisation
-// (OverlappedUpdate; settings.worker = false: all on the calling thread, the same numbers). With `period` it drives them from the next update, t +
-// 1/rate: the update of the state at t runs on a background thread while the physics steps on
-// (CommandPipeline: the update's reference on the calling thread, beside the last update's force
-// distribution; settings.worker = false runs it all on the calling thread with the same numbers),
-// and it predicts the object's pose and the tendon lengths to t + 1/rate (control_update.h).
-// report() then describes the update whose command was applied last.
+// (OverlappedUpdate; settings.worker = false: all on the calling thread, the same numbers). With
+// `period` it drives them from the next update, t + 1/rate: the update of the state at t runs on a
+// background thread while the physics steps on (CommandPipeline: the update's reference on the
+// calling thread, beside the last update's force distribution; settings.worker = false runs it all
+// on the calling thread with the same numbers), and it predicts the object's pose and the tendon
+// lengths to t + 1/rate (control_update.h). report() then describes the update whose command was
+// applied last. Either way the object's trajectory is evaluated on the calling thread.
 #pragma once
 
 #include <memory>

@@ -58,7 +58,7 @@ struct PythonTrajectoryError {
 
 // A trajectory of the caller's own in Python: evaluate(t) returns (position (3,), quaternion (4,)
 // w x y z, v_W (3,), w_B (3,), a_W (3,), dw_B (3,)), the fields of ObjectReference. Each update
-// calls it (twice with delay='period') on the calling thread (worker = false), taking the GIL
+// calls it (twice with delay='period') on the calling thread (BeginReference), taking the GIL
 // that step released; after an error it holds the last good reference and calls no more.
 class PythonTrajectory final : public ObjectTrajectory {
  public:
@@ -162,12 +162,9 @@ struct PyController {
     if (!waypoints.is_none()) settings.waypoints = WaypointsOf(waypoints);
     if (!trajectory.is_none()) {
       if (!waypoints.is_none()) throw py::value_error("give waypoints or trajectory, not both");
-      // No Python on the worker thread: an update left running when control returns to Python
-      // would wait for the GIL, and die waiting if the interpreter exits.
-      if (!worker.is_none() && worker.cast<bool>()) {
-        throw py::value_error("a Python trajectory runs the update on the calling thread: worker must be False");
-      }
-      settings.worker = false;
+      // The trajectory is evaluated on the calling thread only (ControlUpdate::BeginReference), so
+      // the worker never runs Python: an update left running when control returns to Python never
+      // waits for the GIL.
       trajectory_error = std::make_shared<PythonTrajectoryError>();
       settings.custom_trajectory = PythonTrajectoryFactory(trajectory, trajectory_error);
     }
@@ -282,9 +279,9 @@ C++, so it costs nothing per step. trajectory, a trajectory of your own, replace
         return evaluate                  # (3,), (4,), (3,) x 4: v_W, a_W world, w_B, dw_B body axes
 
 evaluate runs in every control update (twice with delay='period') on the calling thread, holding
-the GIL: a Python call per update (~10 us each here, against ~300 us for the update), no other
-Python thread runs meanwhile, and the update runs without the worker thread (worker=False, the
-same numbers); an exception in it stops step and is raised as RuntimeError. Several controllers (one per MjData) may run at once, in threads: step
+the GIL: a Python call per update (~10 us each here, against ~60 us for the update), and no other
+Python thread runs meanwhile; the worker thread runs no Python and is used as with the element's
+reference; an exception in it stops step and is raised as RuntimeError. Several controllers (one per MjData) may run at once, in threads: step
 releases the GIL.
 )doc")
       .def(py::init<py::object, const std::string&, const py::object&, const py::object&, const py::object&,

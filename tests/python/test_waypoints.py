@@ -178,7 +178,20 @@ def test_a_trajectory_must_be_a_callable_that_makes_a_callable(hand_path):
         biomorph.HandController(model, trajectory=lambda position, quaternion: None)
     with pytest.raises(ValueError, match="not both"):
         biomorph.HandController(model, waypoints=ROWS, trajectory=minimum_jerk(ROWS))
-    # Python runs on the calling thread only: a delayed update goes without the worker.
-    with pytest.raises(ValueError, match="worker must be False"):
-        biomorph.HandController(model, trajectory=minimum_jerk(ROWS), worker=True)
-    assert biomorph.HandController(model, trajectory=minimum_jerk(ROWS)).settings["worker"] is False
+
+
+@pytest.mark.parametrize("delay", ["none", "period"])
+def test_a_python_trajectory_runs_the_same_with_and_without_the_worker(hand_path, delay):
+    # The trajectory is evaluated on the calling thread only, so the worker keeps its share of the
+    # update (the element's default, worker=true) and changes no number.
+    model = biomorph.load_model(hand_path)
+    finals = []
+    for worker in (None, False):
+        data, controller = run(model, delay=delay, worker=worker, trajectory=minimum_jerk(ROWS))
+        assert controller.settings["worker"] is (worker is None)
+        for _ in range(3):
+            controller.step(data, 100)
+        finals.append((data.qpos.copy(), data.ctrl.copy(), controller.report.updates))
+    (qpos_a, ctrl_a, updates_a), (qpos_b, ctrl_b, updates_b) = finals
+    assert updates_a == updates_b > 50
+    assert np.array_equal(qpos_a, qpos_b) and np.array_equal(ctrl_a, ctrl_b)
