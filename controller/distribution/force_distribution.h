@@ -137,6 +137,8 @@ class ForceDistribution {
   // failure, if any, came from G or T); else kNotReady. Bitwise the results of Update with those
   // matrices, without comparing them (a controller's stiffnesses and motor map are constants).
   DistributionStatus UpdateGeometry(const MatrixRef& G, const MatrixRef& T);
+  // True when the last Update accepted its K, Kt and Gamma (UpdateGeometry may follow).
+  bool constants_accepted() const { return constants_accepted_; }
 
   // fbar_p = Gbar_K^R FB (eq. 2.36, sign of eq. 2.32), or with the preload fbar^.
   DistributionStatus ParticularSolution(const VectorRef& FB, Eigen::Ref<Eigen::VectorXd> fbar_p);

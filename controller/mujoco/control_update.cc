@@ -437,9 +437,8 @@ void ControlUpdate::BeginReference(const ControlInputs& in, ReferenceResult* out
 void ControlUpdate::Factor(const ControlInputs& in, const ReferenceResult& ref) {
   // K_, Kt_ and Gamma_ are the update's constants: once the distribution has accepted them, only
   // the geometry changes.
-  factor_status_ = constants_given_ ? distribution_.UpdateGeometry(ref.G, in.T)
-                                    : distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
-  if (!constants_given_ && factor_status_.ok()) constants_given_ = true;
+  factor_status_ = distribution_.constants_accepted() ? distribution_.UpdateGeometry(ref.G, in.T)
+                                                       : distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
 }
 
 void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) {

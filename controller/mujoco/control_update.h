@@ -210,7 +210,6 @@ class ControlUpdate {
   BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
   ControlReport report_;
   DistributionStatus factor_status_;  // the last Factor's
-  bool constants_given_ = false;      // the distribution has accepted K_, Kt_ and Gamma_
   ReferenceResult result_;                        // Compute's
   const ReferenceResult* last_reference_ = &result_;  // the last Distribute's (generalized_force)
 };

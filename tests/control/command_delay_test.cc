@@ -11,8 +11,8 @@ namespace biomorph {
 namespace {
 
 // The default hand with its controller under `settings`, at its initial state.
-struct PipelinedHand {
-  explicit PipelinedHand(const std::function<void(ControllerSettings&)>& tweak)
+struct ControlledHand {
+  explicit ControlledHand(const std::function<void(ControllerSettings&)>& tweak)
       : model(LoadModel(HandModelPath())), m(model.get()), settings(ReadControllerSettings(m, HandModelPath())) {
     tweak(settings);
     controller = std::make_unique<HandController>(m, settings);
@@ -33,11 +33,11 @@ struct PipelinedHand {
 // The default hand under `delay` with and without the worker, stepped side by side for 0.2 s (200
 // updates): every step's ctrl and qpos bitwise the same, and the same number of updates.
 void ExpectTheWorkerChangesNothing(CommandDelay delay) {
-  PipelinedHand threaded([delay](ControllerSettings& s) {
+  ControlledHand threaded([delay](ControllerSettings& s) {
     s.delay = delay;
     s.worker = true;
   });
-  PipelinedHand inline_([delay](ControllerSettings& s) {
+  ControlledHand inline_([delay](ControllerSettings& s) {
     s.delay = delay;
     s.worker = false;
   });
@@ -70,7 +70,7 @@ TEST(CommandDelay, TheInstantaneousLoopGivesTheSameCommandsWithAndWithoutTheWork
 }
 
 TEST(CommandDelay, EachCommandAppliesOnePeriodAfterItsState) {
-  PipelinedHand hand([](ControllerSettings& s) {
+  ControlledHand hand([](ControllerSettings& s) {
     s.delay = CommandDelay::kPeriod;
     s.worker = true;
   });
@@ -105,7 +105,7 @@ TEST(CommandDelay, EachCommandAppliesOnePeriodAfterItsState) {
 }
 
 TEST(CommandDelay, ResetDropsThePendingUpdate) {
-  PipelinedHand hand([](ControllerSettings& s) { s.delay = CommandDelay::kPeriod; });
+  ControlledHand hand([](ControllerSettings& s) { s.delay = CommandDelay::kPeriod; });
   const mjModel* m = hand.m;
   const int period = static_cast<int>(std::lround(1e-3 / m->opt.timestep));  // steps per 1 kHz update
   for (int i = 0; i < period + 1; ++i) hand.Step();  // updates at steps 0 and period: one applied, one pending
