@@ -157,7 +157,6 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   block_ends_.assign(nv, 0);
   row_nz_.setZero(nv, m);
   row_nnz_.setZero(m);
-  zero_mask_.setZero(nv, m);
   Ypt_.setZero(q, nv);
   motor_begin_.assign(nv, 0);
   motor_end_.assign(nv, 0);
@@ -302,17 +301,21 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   // path's B); its column-pivoted QR B = Q R P^T gives the rank. Diagonal stiffnesses (the usual
   // case: one spring per component) give a diagonal L, and the product is a column scaling
   // instead of an m x m x nv matrix product.
-  // Gbar = [G T] (eq. 2.32) and Bt in one pass, with the squared row norms of Bt on the way (a
-  // non-finite entry of G or T makes its row's norm non-finite: L is finite with a positive
-  // diagonal).
+  // Gbar = [G T] (eq. 2.32) in one pass with the squared row norms of Bt and the count of Bt's
+  // nonzeros (a non-finite entry of G or T makes its row's norm non-finite: L is finite with a
+  // positive diagonal). With diagonal stiffnesses Bt's column i is L_ii Gbar's, formed where it is
+  // read (the fast path's permuted rows) or for the QR path (FormBt); otherwise Bt is formed here.
   work_nv_.setZero();
   if (stiffness_diagonal_) {
     // Two coordinates per vector register (the compiler left this loop scalar).
+    typedef long long Long2 __attribute__((vector_size(16)));
     double* __restrict norms = work_nv_.data();
+    Long2 zeros = {0, 0};  // minus the count of nonzeros, per lane (a true comparison is -1)
+    const Double2 zero = {0.0, 0.0};
+    Index nonzeros = 0;
     for (Index i = 0; i < m; ++i) {
       const double* __restrict source = i < s_ ? G.col(i).data() : T.col(i - s_).data();
       double* __restrict g = Gbar_.col(i).data();
-      double* __restrict b = Bt_.col(i).data();
       const double l = Lbar_(i, i);
       const Double2 ll = {l, l};
       Index k = 0;
@@ -320,20 +323,28 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
         const Double2 x = LoadDouble2(source + k);
         const Double2 y = ll * x;
         StoreDouble2(g + k, x);
-        StoreDouble2(b + k, y);
         StoreDouble2(norms + k, LoadDouble2(norms + k) + y * y);
+        zeros += y != zero;
       }
       for (; k < nv_; ++k) {
         g[k] = source[k];
-        b[k] = l * source[k];
-        norms[k] += b[k] * b[k];
+        const double y = l * source[k];
+        norms[k] += y * y;
+        nonzeros += y != 0.0;
       }
     }
+    b_nonzeros_ = nonzeros - zeros[0] - zeros[1];
+    bt_formed_ = false;
   } else {
     Gbar_.leftCols(s_) = G;
     Gbar_.rightCols(r_) = T;
     Bt_.noalias() = Gbar_ * Lbar_.triangularView<Eigen::Lower>();
-    for (Index i = 0; i < m; ++i) work_nv_ += Bt_.col(i).cwiseAbs2();
+    b_nonzeros_ = 0;
+    for (Index i = 0; i < m; ++i) {
+      work_nv_ += Bt_.col(i).cwiseAbs2();
+      for (Index k = 0; k < nv_; ++k) b_nonzeros_ += Bt_(k, i) != 0.0;
+    }
+    bt_formed_ = true;
   }
   if (!work_nv_.allFinite()) {  // name the first non-finite entry (none: a norm overflowed)
     if (!(st = FindNonFinite("G", G)).ok()) return Fail(st);
@@ -348,6 +359,7 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
     status_ = Ok();
     return status_;
   }
+  FormBt();
   B_.noalias() = Bt_.transpose() * column_scale_.asDiagonal();
   b_basis_.Compute(B_, tol, /*form_q=*/false, /*reference=*/1.0);
   gbar_rank_ = b_basis_.rank();
@@ -453,6 +465,17 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   return status_;
 }
 
+void ForceDistribution::FormBt() {
+  if (bt_formed_) return;
+  for (Index i = 0; i < s_ + r_; ++i) {
+    const double l = Lbar_(i, i);
+    const double* g = Gbar_.col(i).data();
+    double* b = Bt_.col(i).data();
+    for (Index k = 0; k < nv_; ++k) b[k] = l * g[k];
+  }
+  bt_formed_ = true;
+}
+
 void ForceDistribution::OrderCoordinates() {
   // Union-find: the non-hub coordinates one row of B touches are in one block.
   const Index m = s_ + r_;
@@ -517,29 +540,32 @@ bool ForceDistribution::TryNormalEquations() {
   // The nonzero columns of every row of B (a contact joins two bodies, a tendon the few it
   // crosses): row i's are row_nz_(0..row_nnz_(i)-1, i). The pattern is the same from one update to
   // the next while the contacts and tendons are: B has the last pattern when it is nonzero at each
-  // of the pattern's entries and zero at every other (zero_mask_ is 1 there, 0 on the pattern: B is
-  // finite, so the masked sum of |B| is 0 exactly when those entries are), and then the ordering
-  // and the segments are kept.
+  // of the pattern's entries and has as many nonzeros as the pattern has entries (so none
+  // elsewhere), and then the ordering and the segments are kept.
   // permute_rows: B's rows (D applied) in the permuted coordinates, each as its block segment and
   // its hub segment, written over the pattern's entries; true when each of those is nonzero (so
   // the check of the pattern's nonzeros costs no pass of its own).
+  // B's entry (k, i) before D: Bt's, or L_ii Gbar's when Bt is not formed (the same product).
   auto permute_rows = [&]() {
     bool nonzero = true;
     for (Index i = 0; i < m; ++i) {
       const int* nz = row_nz_.col(i).data();
       double* column = Btp_.col(i).data();
-      const double* b = Bt_.col(i).data();
+      const double* b = (bt_formed_ ? Bt_ : Gbar_).col(i).data();
+      const double l = bt_formed_ ? 1.0 : Lbar_(i, i);
       for (int a = 0; a < row_nnz_(i); ++a) {
-        const double v = b[nz[a]];
+        const double v = bt_formed_ ? b[nz[a]] : l * b[nz[a]];
         nonzero &= v != 0.0;
         column[position_(nz[a])] = v * column_scale_(nz[a]);
       }
     }
     return nonzero;
   };
-  bool same_pattern = pattern_valid_ && (Bt_.array() * zero_mask_.array()).abs().sum() == 0.0 && permute_rows();
+  bool same_pattern = pattern_valid_ && b_nonzeros_ == pattern_nonzeros_ && permute_rows();
   if (!same_pattern) {
     pattern_valid_ = false;
+    pattern_nonzeros_ = 0;
+    FormBt();
     for (Index i = 0; i < m; ++i) {
       int nnz = 0;
       const double* b = Bt_.col(i).data();
@@ -549,8 +575,7 @@ bool ForceDistribution::TryNormalEquations() {
         nnz += b[j] != 0.0;
       }
       row_nnz_(i) = nnz;
-      zero_mask_.col(i).setOnes();
-      for (int k = 0; k < nnz; ++k) zero_mask_(nz[k], i) = 0.0;
+      pattern_nonzeros_ += nnz;
     }
     OrderCoordinates();
     // Each row's block segment and hub segment in the permuted coordinates; the entries of Btp_

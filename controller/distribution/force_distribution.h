@@ -196,6 +196,8 @@ class ForceDistribution {
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
   // The fast path (see above); false (nothing committed) when it does not apply.
   bool TryNormalEquations();
+  // Bt_ = Gbar L for this update, when the first pass did not form it (diagonal stiffnesses).
+  void FormBt();
   // The block-arrow order of the coordinates from the nonzeros of B's rows (position_, block_ends_).
   void OrderCoordinates();
   // out = Lbar x (a row scaling when the stiffnesses are diagonal).
@@ -239,7 +241,8 @@ class ForceDistribution {
   OrthonormalBasis b_basis_;  // on B_ (m x nv): rank(Gbar), Householder reflectors of Q
   OrthonormalBasis w_basis_;  // on W_ (h x q): range(W) and its complement
   // Normal-equations path. "Permuted": rows in the block-arrow order (position_).
-  Eigen::MatrixXd Bt_;            // nv x m, Gbar L: B^T before the column scaling D (the rows of B, contiguous)
+  Eigen::MatrixXd Bt_;            // nv x m, Gbar L: B^T before the column scaling D (the rows of B,
+                                  // contiguous); with diagonal stiffnesses formed only when needed
   Eigen::MatrixXd Sp_;            // nv x nv, B^T B permuted (lower triangle of the arrow)
   BlockArrowCholesky arrow_;      // of Sp_
   std::vector<char> is_hub_;      // nv: options.hub_coordinates
@@ -250,7 +253,9 @@ class ForceDistribution {
   Eigen::Index block_count_ = 0;
   Eigen::MatrixXi row_nz_;        // nv x m: column i lists row i's nonzero columns (row_nnz_(i))
   Eigen::VectorXi row_nnz_;       // m
-  Eigen::MatrixXd zero_mask_;     // nv x m: 1 where B^T's pattern is zero, 0 on its nonzeros
+  Index b_nonzeros_ = 0;          // Bt's nonzeros in this update
+  Index pattern_nonzeros_ = 0;    // the entries of the pattern (row_nnz_'s sum)
+  bool bt_formed_ = false;        // Bt_ holds this update's Gbar L (FormBt)
   bool pattern_valid_ = false;    // row_nz_, the ordering and the segments are B's last pattern's
   Eigen::MatrixXd Ypt_;           // q x nv, permuted: (B^T X)^T, then (L_S^-1 B^T X)^T
   std::vector<Eigen::Index> motor_begin_, motor_end_;  // nv capacity, block_count_ used: the motors touching each block
