@@ -157,6 +157,7 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   block_ends_.assign(nv, 0);
   row_nz_.setZero(nv, m);
   row_nnz_.setZero(m);
+  row_values_.setZero(nv, m);
   Ypt_.setZero(q, nv);
   motor_begin_.assign(nv, 0);
   motor_end_.assign(nv, 0);
@@ -301,10 +302,14 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   // path's B); its column-pivoted QR B = Q R P^T gives the rank. Diagonal stiffnesses (the usual
   // case: one spring per component) give a diagonal L, and the product is a column scaling
   // instead of an m x m x nv matrix product.
-  // Gbar = [G T] (eq. 2.32) in one pass with the squared row norms of Bt and the count of Bt's
-  // nonzeros (a non-finite entry of G or T makes its row's norm non-finite: L is finite with a
-  // positive diagonal). With diagonal stiffnesses Bt's column i is L_ii Gbar's, formed where it is
-  // read (the fast path's permuted rows) or for the QR path (FormBt); otherwise Bt is formed here.
+  // One pass over G and T (Gbar = [G T], eq. 2.32) for the squared row norms of Bt and the count
+  // of Bt's nonzeros (a non-finite entry of G or T makes its row's norm non-finite: L is finite
+  // with a positive diagonal). With diagonal stiffnesses Bt's column i is L_ii Gbar's and neither
+  // is copied here: the fast path reads them at the pattern's entries, and Gbar and Bt are formed
+  // densely for a new pattern or the QR path (FormBt) or on demand (Gbar()); otherwise both are
+  // formed here.
+  input_G_ = &G;
+  input_T_ = &T;
   work_nv_.setZero();
   if (stiffness_diagonal_) {
     // Two coordinates per vector register (the compiler left this loop scalar).
@@ -314,30 +319,27 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
     const Double2 zero = {0.0, 0.0};
     Index nonzeros = 0;
     for (Index i = 0; i < m; ++i) {
-      const double* __restrict source = i < s_ ? G.col(i).data() : T.col(i - s_).data();
-      double* __restrict g = Gbar_.col(i).data();
+      const double* __restrict source = InputColumn(i);
       const double l = Lbar_(i, i);
       const Double2 ll = {l, l};
       Index k = 0;
       for (; k + 2 <= nv_; k += 2) {
-        const Double2 x = LoadDouble2(source + k);
-        const Double2 y = ll * x;
-        StoreDouble2(g + k, x);
+        const Double2 y = ll * LoadDouble2(source + k);
         StoreDouble2(norms + k, LoadDouble2(norms + k) + y * y);
         zeros += y != zero;
       }
       for (; k < nv_; ++k) {
-        g[k] = source[k];
         const double y = l * source[k];
         norms[k] += y * y;
         nonzeros += y != 0.0;
       }
     }
     b_nonzeros_ = nonzeros - zeros[0] - zeros[1];
-    bt_formed_ = false;
+    gbar_formed_ = bt_formed_ = false;
   } else {
     Gbar_.leftCols(s_) = G;
     Gbar_.rightCols(r_) = T;
+    gbar_formed_ = true;
     Bt_.noalias() = Gbar_ * Lbar_.triangularView<Eigen::Lower>();
     b_nonzeros_ = 0;
     for (Index i = 0; i < m; ++i) {
@@ -347,6 +349,7 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
     bt_formed_ = true;
   }
   if (!work_nv_.allFinite()) {  // name the first non-finite entry (none: a norm overflowed)
+    FormGbar();
     if (!(st = FindNonFinite("G", G)).ok()) return Fail(st);
     if (!(st = FindNonFinite("T", T)).ok()) return Fail(st);
   }
@@ -465,8 +468,29 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   return status_;
 }
 
+void ForceDistribution::FormGbar() {
+  if (gbar_formed_) return;
+  for (Index i = 0; i < s_ + r_; ++i) {
+    const double* source = InputColumn(i);
+    std::copy(source, source + nv_, Gbar_.col(i).data());
+  }
+  gbar_formed_ = true;
+}
+
+const Eigen::MatrixXd& ForceDistribution::Gbar() const {
+  if (!gbar_formed_) {  // from the pattern's values (row_values_): B's pattern is Gbar's here
+    Gbar_.setZero();
+    for (Index i = 0; i < s_ + r_; ++i) {
+      for (int a = 0; a < row_nnz_(i); ++a) Gbar_(row_nz_(a, i), i) = row_values_(a, i);
+    }
+    gbar_formed_ = true;
+  }
+  return Gbar_;
+}
+
 void ForceDistribution::FormBt() {
   if (bt_formed_) return;
+  FormGbar();
   for (Index i = 0; i < s_ + r_; ++i) {
     const double l = Lbar_(i, i);
     const double* g = Gbar_.col(i).data();
@@ -545,18 +569,30 @@ bool ForceDistribution::TryNormalEquations() {
   // permute_rows: B's rows (D applied) in the permuted coordinates, each as its block segment and
   // its hub segment, written over the pattern's entries; true when each of those is nonzero (so
   // the check of the pattern's nonzeros costs no pass of its own).
-  // B's entry (k, i) before D: Bt's, or L_ii Gbar's when Bt is not formed (the same product).
+  // B's entry (k, i) before D: Bt's, or L_ii Gbar's when Bt is not formed (the same product);
+  // then Gbar's values on the pattern are kept (row_values_) for Gbar().
   auto permute_rows = [&]() {
     bool nonzero = true;
     for (Index i = 0; i < m; ++i) {
       const int* nz = row_nz_.col(i).data();
       double* column = Btp_.col(i).data();
-      const double* b = (bt_formed_ ? Bt_ : Gbar_).col(i).data();
-      const double l = bt_formed_ ? 1.0 : Lbar_(i, i);
-      for (int a = 0; a < row_nnz_(i); ++a) {
-        const double v = bt_formed_ ? b[nz[a]] : l * b[nz[a]];
-        nonzero &= v != 0.0;
-        column[position_(nz[a])] = v * column_scale_(nz[a]);
+      if (bt_formed_) {
+        const double* b = Bt_.col(i).data();
+        for (int a = 0; a < row_nnz_(i); ++a) {
+          const double v = b[nz[a]];
+          nonzero &= v != 0.0;
+          column[position_(nz[a])] = v * column_scale_(nz[a]);
+        }
+      } else {  // Gbar's values at the pattern's entries, kept for Gbar()
+        const double* g = InputColumn(i);
+        double* kept = row_values_.col(i).data();
+        const double l = Lbar_(i, i);
+        for (int a = 0; a < row_nnz_(i); ++a) {
+          const double x = kept[a] = g[nz[a]];
+          const double v = l * x;
+          nonzero &= v != 0.0;
+          column[position_(nz[a])] = v * column_scale_(nz[a]);
+        }
       }
     }
     return nonzero;
@@ -853,7 +889,7 @@ const Eigen::MatrixXd& ForceDistribution::WeightedRightInverse() const {
 const Eigen::MatrixXd& ForceDistribution::MotionMatrix() const {
   if (!mx_valid_ && ready()) {
     // Mx = -[Gbar^T | Gamma_T^T], Gamma_T = [0 Gamma] (eq. 2.33 with the passive sign).
-    Mx_.leftCols(nv_) = -Gbar_.transpose();
+    Mx_.leftCols(nv_) = -Gbar().transpose();
     Mx_.rightCols(q_).topRows(s_).setZero();
     Mx_.rightCols(q_).bottomRows(r_) = -Gamma_.transpose();
     mx_valid_ = true;
@@ -905,7 +941,7 @@ DistributionStatus ForceDistribution::ParticularSolution(const VectorRef& FB,
   if (!(st = FindNonFinite("fbar_hat", fbar_hat)).ok()) return st;
   // fbar_p = fbar^ + Gbar_K^R (FB - Gbar fbar^).
   work_nv_ = FB;
-  work_nv_.noalias() -= Gbar_ * fbar_hat;
+  work_nv_.noalias() -= Gbar() * fbar_hat;
   ApplyWeightedRightInverse(work_nv_, work_m2_);
   fbar_p = fbar_hat + work_m2_;
   return Ok();

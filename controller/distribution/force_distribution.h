@@ -164,7 +164,7 @@ class ForceDistribution {
   Index m() const { return s_ + r_; }  // size of fbar
 
   // Valid after a successful Update.
-  const Eigen::MatrixXd& Gbar() const { return Gbar_; }                // nv x m
+  const Eigen::MatrixXd& Gbar() const;                                 // nv x m (formed on demand)
   const Eigen::MatrixXd& Kbar() const { return Kbar_; }                // m x m
   // Gbar_K^R, m x nv: formed on the first call after an Update (nv solves; ParticularSolution
   // never needs the matrix).
@@ -196,7 +196,9 @@ class ForceDistribution {
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
   // The fast path (see above); false (nothing committed) when it does not apply.
   bool TryNormalEquations();
-  // Bt_ = Gbar L for this update, when the first pass did not form it (diagonal stiffnesses).
+  // Gbar_ from the inputs, and Bt_ = Gbar L, for this update when the first pass formed neither
+  // (diagonal stiffnesses); inside Update / UpdateGeometry only.
+  void FormGbar();
   void FormBt();
   // The block-arrow order of the coordinates from the nonzeros of B's rows (position_, block_ends_).
   void OrderCoordinates();
@@ -210,7 +212,14 @@ class ForceDistribution {
   DistributionStatus status_;
 
   // h = s + r - nv: the dimension of the internal forces.
-  Eigen::MatrixXd Gbar_;          // nv x m
+  mutable Eigen::MatrixXd Gbar_;  // nv x m, formed when needed (gbar_formed_)
+  mutable bool gbar_formed_ = false;
+  // The inputs of the update in progress (valid only inside Update / UpdateGeometry).
+  const MatrixRef* input_G_ = nullptr;
+  const MatrixRef* input_T_ = nullptr;
+  const double* InputColumn(Index i) const {
+    return i < s_ ? input_G_->col(i).data() : input_T_->col(i - s_).data();
+  }
   Eigen::MatrixXd Kbar_;          // m x m
   Eigen::MatrixXd Lbar_;          // m x m, blockdiag of the Cholesky factors of K and Kt
   Eigen::MatrixXd B_;             // m x nv, Lbar^T Gbar^T D (unit columns)
@@ -253,6 +262,7 @@ class ForceDistribution {
   Eigen::Index block_count_ = 0;
   Eigen::MatrixXi row_nz_;        // nv x m: column i lists row i's nonzero columns (row_nnz_(i))
   Eigen::VectorXi row_nnz_;       // m
+  Eigen::MatrixXd row_values_;    // nv x m: column i, Gbar's values at row i's pattern entries
   Index b_nonzeros_ = 0;          // Bt's nonzeros in this update
   Index pattern_nonzeros_ = 0;    // the entries of the pattern (row_nnz_'s sum)
   bool bt_formed_ = false;        // Bt_ holds this update's Gbar L (FormBt)

@@ -509,6 +509,12 @@ TEST(ForceDistributionTest, AnUpdateAfterThePatternChangedMatchesAFreshOne) {
     EXPECT_LT((MatrixXd(reused.ActiveInternalBasis()) - MatrixXd(fresh.ActiveInternalBasis())).norm(), 1e-12);
     EXPECT_LT((reused.Gbar() * MatrixXd(reused.ActiveInternalBasis())).norm(), 1e-9 * reused.Gbar().norm());
     EXPECT_LT((reused.NullSpace() - fresh.NullSpace()).norm(), 1e-12 * fresh.NullSpace().norm());
+    // Gbar() is the inputs, bitwise, whether the update copied them (a new pattern) or kept only
+    // their values at the pattern's entries (the same pattern).
+    MatrixXd inputs(nv, s + r);
+    inputs << second.G, second.T;
+    EXPECT_EQ((reused.Gbar() - inputs).cwiseAbs().maxCoeff(), 0.0);
+    EXPECT_EQ((fresh.Gbar() - inputs).cwiseAbs().maxCoeff(), 0.0);
   }
 }
 
