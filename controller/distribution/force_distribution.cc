@@ -787,11 +787,10 @@ bool ForceDistribution::TryNormalEquations() {
     // and Q = P~ R^-1 (Cholesky QR) when every pivot is well above the Gram matrix's round-off
     // (the loss of orthogonality is about eps / pivot^2); otherwise Gram-Schmidt forms Q.
     auto P = P_.leftCols(h);
-    P = Pt_.topRows(h).transpose();
     double smallest_pivot = std::numeric_limits<double>::infinity();
     auto R = gram_r_.topLeftCorner(h, h);
     for (Index k = 0; k < h; ++k) {
-      P.col(k) *= motor_scale_(chosen_(k));
+      P.col(k).noalias() = motor_scale_(chosen_(k)) * Pt_.row(k).transpose();
       R.col(k).head(k + 1) = gram_factor_.col(chosen_(k)).head(k + 1);
       smallest_pivot = std::min(smallest_pivot, R(k, k));
     }
