@@ -310,6 +310,10 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   // formed here.
   input_G_ = &G;
   input_T_ = &T;
+  struct InputsInScope {  // the inputs are read through input_G_ and input_T_ during this call only
+    ForceDistribution* distribution;
+    ~InputsInScope() { distribution->input_G_ = distribution->input_T_ = nullptr; }
+  } inputs_in_scope{this};
   work_nv_.setZero();
   if (stiffness_diagonal_) {
     // Two coordinates per vector register (the compiler left this loop scalar).
