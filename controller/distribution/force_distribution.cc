@@ -83,6 +83,12 @@ bool SameBits(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const
   return true;
 }
 
+// Column i of Gbar = [G T].
+const double* InputColumn(const Eigen::Ref<const Eigen::MatrixXd>& G, const Eigen::Ref<const Eigen::MatrixXd>& T,
+                          Eigen::Index i) {
+  return i < G.cols() ? G.col(i).data() : T.col(i - G.cols()).data();
+}
+
 }  // namespace
 
 ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
@@ -308,13 +314,8 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   // is copied here: the fast path reads them at the pattern's entries, and Gbar and Bt are formed
   // densely for a new pattern or the QR path (FormBt) or on demand (Gbar()); otherwise both are
   // formed here.
-  input_G_ = &G;
-  input_T_ = &T;
-  struct InputsInScope {  // the inputs are read through input_G_ and input_T_ during this call only
-    ForceDistribution* distribution;
-    ~InputsInScope() { distribution->input_G_ = distribution->input_T_ = nullptr; }
-  } inputs_in_scope{this};
   work_nv_.setZero();
+  gbar_formed_ = bt_formed_ = false;
   if (stiffness_diagonal_) {
     // Two coordinates per vector register (the compiler left this loop scalar).
     typedef long long Long2 __attribute__((vector_size(16)));
@@ -323,7 +324,7 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
     const Double2 zero = {0.0, 0.0};
     Index nonzeros = 0;
     for (Index i = 0; i < m; ++i) {
-      const double* __restrict source = InputColumn(i);
+      const double* __restrict source = InputColumn(G, T, i);
       const double l = Lbar_(i, i);
       const Double2 ll = {l, l};
       Index k = 0;
@@ -339,11 +340,8 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
       }
     }
     b_nonzeros_ = nonzeros - zeros[0] - zeros[1];
-    gbar_formed_ = bt_formed_ = false;
   } else {
-    Gbar_.leftCols(s_) = G;
-    Gbar_.rightCols(r_) = T;
-    gbar_formed_ = true;
+    FormGbar(G, T);
     Bt_.noalias() = Gbar_ * Lbar_.triangularView<Eigen::Lower>();
     b_nonzeros_ = 0;
     for (Index i = 0; i < m; ++i) {
@@ -353,7 +351,7 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
     bt_formed_ = true;
   }
   if (!work_nv_.allFinite()) {  // name the first non-finite entry (none: a norm overflowed)
-    FormGbar();
+    FormGbar(G, T);
     if (!(st = FindNonFinite("G", G)).ok()) return Fail(st);
     if (!(st = FindNonFinite("T", T)).ok()) return Fail(st);
   }
@@ -362,11 +360,11 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
     column_scale_(k) = norm > 0.0 ? 1.0 / norm : 0.0;
   }
   normal_path_ = false;
-  if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations()) {
+  if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations(G, T)) {
     status_ = Ok();
     return status_;
   }
-  FormBt();
+  FormBt(G, T);
   B_.noalias() = Bt_.transpose() * column_scale_.asDiagonal();
   b_basis_.Compute(B_, tol, /*form_q=*/false, /*reference=*/1.0);
   gbar_rank_ = b_basis_.rank();
@@ -472,10 +470,10 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   return status_;
 }
 
-void ForceDistribution::FormGbar() {
+void ForceDistribution::FormGbar(const MatrixRef& G, const MatrixRef& T) {
   if (gbar_formed_) return;
   for (Index i = 0; i < s_ + r_; ++i) {
-    const double* source = InputColumn(i);
+    const double* source = InputColumn(G, T, i);
     std::copy(source, source + nv_, Gbar_.col(i).data());
   }
   gbar_formed_ = true;
@@ -492,9 +490,9 @@ const Eigen::MatrixXd& ForceDistribution::Gbar() const {
   return Gbar_;
 }
 
-void ForceDistribution::FormBt() {
+void ForceDistribution::FormBt(const MatrixRef& G, const MatrixRef& T) {
   if (bt_formed_) return;
-  FormGbar();
+  FormGbar(G, T);
   for (Index i = 0; i < s_ + r_; ++i) {
     const double l = Lbar_(i, i);
     const double* g = Gbar_.col(i).data();
@@ -560,7 +558,7 @@ void ForceDistribution::OrderCoordinates() {
   }
 }
 
-bool ForceDistribution::TryNormalEquations() {
+bool ForceDistribution::TryNormalEquations(const MatrixRef& G, const MatrixRef& T) {
   const Index m = s_ + r_;
   const Index h = m - nv_;
   if (h < 0) return false;  // Gbar cannot have full row rank: the QR path names the motion
@@ -580,32 +578,23 @@ bool ForceDistribution::TryNormalEquations() {
     for (Index i = 0; i < m; ++i) {
       const int* nz = row_nz_.col(i).data();
       double* column = Btp_.col(i).data();
-      if (bt_formed_) {
-        const double* b = Bt_.col(i).data();
-        for (int a = 0; a < row_nnz_(i); ++a) {
-          const double v = b[nz[a]];
-          nonzero &= v != 0.0;
-          column[position_(nz[a])] = v * column_scale_(nz[a]);
-        }
-      } else {  // Gbar's values at the pattern's entries, kept for Gbar()
-        const double* g = InputColumn(i);
-        double* kept = row_values_.col(i).data();
-        const double l = Lbar_(i, i);
-        for (int a = 0; a < row_nnz_(i); ++a) {
-          const double x = kept[a] = g[nz[a]];
-          const double v = l * x;
-          nonzero &= v != 0.0;
-          column[position_(nz[a])] = v * column_scale_(nz[a]);
-        }
+      const double* source = bt_formed_ ? Bt_.col(i).data() : InputColumn(G, T, i);
+      const double l = bt_formed_ ? 1.0 : Lbar_(i, i);
+      double* kept = bt_formed_ ? nullptr : row_values_.col(i).data();  // Gbar's values, for Gbar()
+      for (int a = 0; a < row_nnz_(i); ++a) {
+        const double x = source[nz[a]];
+        if (kept) kept[a] = x;
+        const double v = l * x;
+        nonzero &= v != 0.0;
+        column[position_(nz[a])] = v * column_scale_(nz[a]);
       }
     }
     return nonzero;
   };
-  bool same_pattern = pattern_valid_ && b_nonzeros_ == pattern_nonzeros_ && permute_rows();
+  bool same_pattern = pattern_valid_ && b_nonzeros_ == row_nnz_.sum() && permute_rows();
   if (!same_pattern) {
     pattern_valid_ = false;
-    pattern_nonzeros_ = 0;
-    FormBt();
+    FormBt(G, T);
     for (Index i = 0; i < m; ++i) {
       int nnz = 0;
       const double* b = Bt_.col(i).data();
@@ -615,7 +604,6 @@ bool ForceDistribution::TryNormalEquations() {
         nnz += b[j] != 0.0;
       }
       row_nnz_(i) = nnz;
-      pattern_nonzeros_ += nnz;
     }
     OrderCoordinates();
     // Each row's block segment and hub segment in the permuted coordinates; the entries of Btp_

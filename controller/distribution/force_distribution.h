@@ -195,11 +195,11 @@ class ForceDistribution {
   DistributionStatus CheckStiffness(const char* name, const MatrixRef& A,
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
   // The fast path (see above); false (nothing committed) when it does not apply.
-  bool TryNormalEquations();
-  // Gbar_ from the inputs, and Bt_ = Gbar L, for this update when the first pass formed neither
-  // (diagonal stiffnesses); inside Update / UpdateGeometry only.
-  void FormGbar();
-  void FormBt();
+  bool TryNormalEquations(const MatrixRef& G, const MatrixRef& T);
+  // Gbar_ = [G T], and Bt_ = Gbar L, for this update when the first pass formed neither (diagonal
+  // stiffnesses).
+  void FormGbar(const MatrixRef& G, const MatrixRef& T);
+  void FormBt(const MatrixRef& G, const MatrixRef& T);
   // The block-arrow order of the coordinates from the nonzeros of B's rows (position_, block_ends_).
   void OrderCoordinates();
   // out = Lbar x (a row scaling when the stiffnesses are diagonal).
@@ -214,12 +214,6 @@ class ForceDistribution {
   // h = s + r - nv: the dimension of the internal forces.
   mutable Eigen::MatrixXd Gbar_;  // nv x m, formed when needed (gbar_formed_)
   mutable bool gbar_formed_ = false;
-  // The inputs of the update in progress (valid only inside Update / UpdateGeometry).
-  const MatrixRef* input_G_ = nullptr;
-  const MatrixRef* input_T_ = nullptr;
-  const double* InputColumn(Index i) const {
-    return i < s_ ? input_G_->col(i).data() : input_T_->col(i - s_).data();
-  }
   Eigen::MatrixXd Kbar_;          // m x m
   Eigen::MatrixXd Lbar_;          // m x m, blockdiag of the Cholesky factors of K and Kt
   Eigen::MatrixXd B_;             // m x nv, Lbar^T Gbar^T D (unit columns)
@@ -264,7 +258,6 @@ class ForceDistribution {
   Eigen::VectorXi row_nnz_;       // m
   Eigen::MatrixXd row_values_;    // nv x m: column i, Gbar's values at row i's pattern entries
   Index b_nonzeros_ = 0;          // Bt's nonzeros in this update
-  Index pattern_nonzeros_ = 0;    // the entries of the pattern (row_nnz_'s sum)
   bool bt_formed_ = false;        // Bt_ holds this update's Gbar L (FormBt)
   bool pattern_valid_ = false;    // row_nz_, the ordering and the segments are B's last pattern's
   Eigen::MatrixXd Ypt_;           // q x nv, permuted: (B^T X)^T, then (L_S^-1 B^T X)^T
