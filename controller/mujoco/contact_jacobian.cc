@@ -52,6 +52,11 @@ void ContactJacobian::Compute(const mjData* d, const std::vector<ContactInput>& 
 void ContactJacobian::ComputeTransposed(const mjtNum* cdof, const mjtNum* subtree_com,
                                         const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::MatrixXd> G) const {
   G.setZero();
+  UpdateTransposed(cdof, subtree_com, frames, G);
+}
+
+void ContactJacobian::UpdateTransposed(const mjtNum* cdof, const mjtNum* subtree_com,
+                                       const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::MatrixXd> G) const {
   ForEachEntry(cdof, subtree_com, frames, [&G](int i, int dof, double value) { G(dof, i) = value; });
 }
 

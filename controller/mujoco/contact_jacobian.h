@@ -42,6 +42,12 @@ class ContactJacobian {
   // layout): the same entries as Compute's, transposed.
   void ComputeTransposed(const mjtNum* cdof, const mjtNum* subtree_com, const std::vector<ContactInput>& frames,
                          Eigen::Ref<Eigen::MatrixXd> G) const;
+  // The same, writing only J_c's structural entries (each contact's rows over its own dofs, the
+  // same entries at every state): G's other entries must be zero already, as ComputeTransposed or
+  // an earlier UpdateTransposed leaves them. A G that another thread reads then keeps its
+  // all-zero cache lines in that thread's cache from one update to the next.
+  void UpdateTransposed(const mjtNum* cdof, const mjtNum* subtree_com, const std::vector<ContactInput>& frames,
+                        Eigen::Ref<Eigen::MatrixXd> G) const;
   // v_c = J_c q' (s entries) without forming J_c: the velocities of each contact's two bodies at
   // its application point from MuJoCo's com-based body velocities cvel (mj_comVel must have run
   // for d's qpos and qvel), v_p = v_c + w x (p - c) with c the subtree centre of mass of the

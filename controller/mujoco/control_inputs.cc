@@ -11,7 +11,7 @@ void ControlInputs::Resize(const mjModel* m, const Plant& plant) {
   bias.resize(m->nv);
   tendon_length.resize(plant.num_tendons());
   tendon_velocity.resize(plant.num_tendons());
-  T.resize(m->nv, plant.num_tendons());
+  T.setZero(m->nv, plant.num_tendons());
   contacts.resize(plant.num_contacts());
   cdof.resize(6 * m->nv);
   subtree_com.resize(3 * m->nbody);
@@ -25,12 +25,16 @@ void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plan
   bias = Eigen::Map<const Eigen::VectorXd>(d->qfrc_bias, m->nv);
   cdof = Eigen::Map<const Eigen::VectorXd>(d->cdof, 6 * m->nv);
   subtree_com = Eigen::Map<const Eigen::VectorXd>(d->subtree_com, 3 * m->nbody);
-  T.setZero();
+  // T on the tendons' patterns only (the rest stays zero): a T that another thread read keeps its
+  // all-zero cache lines in that thread's cache (command_pipeline.h).
   for (int h = 0; h < plant.num_tendons(); ++h) {
     const int id = plant.tendon(d, h).constants->config.tendon;
     tendon_length(h) = d->ten_length[id];
     tendon_velocity(h) = d->ten_velocity[id];
-    AddTendonRow(m, d, id, -1.0, T.col(h).data());
+    double* column = T.col(h).data();
+    const int adr = m->ten_J_rowadr[id];
+    for (int k = 0; k < m->ten_J_rownnz[id]; ++k) column[m->ten_J_colind[adr + k]] = 0.0;
+    AddTendonRow(m, d, id, -1.0, column);
   }
   for (int k = 0; k < plant.num_contacts(); ++k) {
     const ContactView c = plant.contact(d, k);

@@ -29,14 +29,16 @@ struct ControlInputs {
   Eigen::VectorXd bias;     // nv: Coriolis, centrifugal and gravity forces (qfrc_bias)
   Eigen::VectorXd tendon_length;    // r: the plant's tendons in plant order (m)
   Eigen::VectorXd tendon_velocity;  // r (m/s)
-  Eigen::MatrixXd T;        // nv x r: the tendons' generalized-force map -ten_J^T (thesis 2.26)
+  // nv x r: the tendons' generalized-force map -ten_J^T (thesis 2.26). Zero off the tendons' ten_J
+  // patterns (model constants): Resize zeroes it and Capture writes only the patterns.
+  Eigen::MatrixXd T;
   std::vector<ContactInput> contacts;  // the plant's contacts in plant order
   // MuJoCo's com-based dof axes (cdof, 6 nv) and subtree centres of mass (subtree_com, 3 nbody) at
   // this state: all that mj_jac reads, so the update's Jacobians at this state need no kinematics
   // pass of their own.
   Eigen::VectorXd cdof, subtree_com;
 
-  // Sizes every member for m and plant (allocates; Capture then does not).
+  // Sizes every member for m and plant (allocates; Capture then does not) and zeroes T.
   void Resize(const mjModel* m, const Plant& plant);
   // Copies d's state and forward results (after mj_step1 or mj_forward) and the plugin's contact
   // frames and coordinates. No allocation.

@@ -430,8 +430,9 @@ void ControlUpdate::BeginReference(const ControlInputs& in, ReferenceResult* out
     mju_quatIntegrate(quat, w_B, tau);
     PoseError(Vec3(qpos[0], qpos[1], qpos[2]) + tau * v, quat, out->target, &out->e_p, &out->e_w);
   }
-  // Gbar = [G T] with G = J_c^T (eq. 2.32) and T = -ten_J^T, at the inputs' state.
-  jacobian_.ComputeTransposed(in.cdof.data(), in.subtree_com.data(), in.contacts, out->G);
+  // Gbar = [G T] with G = J_c^T (eq. 2.32) and T = -ten_J^T, at the inputs' state: out->G's entries
+  // off J_c's pattern are zero since MakeReferenceResult, so only the pattern is written.
+  jacobian_.UpdateTransposed(in.cdof.data(), in.subtree_com.data(), in.contacts, out->G);
 }
 
 void ControlUpdate::Factor(const ControlInputs& in, const ReferenceResult& ref) {

@@ -97,7 +97,9 @@ struct ControlCommand {
 // What an update's first stage (ControlUpdate::Reference) hands to its second (Distribute). Sized
 // by ControlUpdate::MakeReferenceResult; the stages never reallocate it.
 struct ReferenceResult {
-  Eigen::MatrixXd G;         // nv x s: G = J_c^T at the inputs' state (eq. 2.32)
+  // nv x s: G = J_c^T at the inputs' state (eq. 2.32). Zero off J_c's pattern (MakeReferenceResult
+  // zeroes it and the reference writes only the pattern).
+  Eigen::MatrixXd G;
   // The object's reference the accelerations aim at (at t + tau with a latency, else at t) and the
   // pose error against it (the pose predicted to t + tau with a latency): position (m), rotation
   // vector (rad, object frame).

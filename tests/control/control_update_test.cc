@@ -183,6 +183,43 @@ TEST(ReferenceAcceleration, TheTransposedJacobianFromTheCapturedArraysIsJcTransp
   EXPECT_EQ((u.Jc() - Jc).cwiseAbs().maxCoeff(), 0.0) << "the update's J_c at the same state";
 }
 
+// The captures write T and the reference writes G on their patterns only (the other entries stay
+// zero from Resize and MakeReferenceResult): inputs captured again at a later state, and a G
+// written over the earlier state's, equal a fresh capture's T (= -ten_J^T, from MuJoCo's own
+// sparse-to-dense conversion) and a fresh ComputeTransposed bitwise.
+TEST(ReferenceAcceleration, InputsCapturedAgainAtALaterStateEqualAFreshCapture) {
+  MovingHand moving;
+  const mjModel* m = moving.m;
+  mjData* d = moving.d;
+  const ControlUpdate& u = moving.controller.update();
+  const ContactJacobian& layout = u.contact_jacobian();
+  ControlInputs reused;
+  reused.Resize(m, u.plant());
+  reused.Capture(m, d, u.plant());
+  Eigen::MatrixXd G_reused(m->nv, layout.rows());
+  layout.ComputeTransposed(reused.cdof.data(), reused.subtree_com.data(), reused.contacts, G_reused);
+  const Eigen::MatrixXd G_before = G_reused;
+  for (int i = 0; i < 50; ++i) mj_step(m, d);  // the bones move along the motion
+  reused.Capture(m, d, u.plant());
+  layout.UpdateTransposed(reused.cdof.data(), reused.subtree_com.data(), reused.contacts, G_reused);
+  ControlInputs fresh;
+  fresh.Resize(m, u.plant());
+  fresh.Capture(m, d, u.plant());
+  Eigen::MatrixXd G_fresh = Eigen::MatrixXd::Constant(m->nv, layout.rows(), 7.0);
+  layout.ComputeTransposed(fresh.cdof.data(), fresh.subtree_com.data(), fresh.contacts, G_fresh);
+  EXPECT_GT((G_fresh - G_before).cwiseAbs().maxCoeff(), 1e-6) << "the state moved";
+  EXPECT_TRUE(G_reused == G_fresh);
+  Eigen::Matrix<mjtNum, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> ten_J(m->ntendon, m->nv);
+  mju_sparse2dense(ten_J.data(), d->ten_J, m->ntendon, m->nv, m->ten_J_rownnz, m->ten_J_rowadr, m->ten_J_colind);
+  ASSERT_EQ(fresh.T.cols(), u.plant().num_tendons());
+  for (int h = 0; h < u.plant().num_tendons(); ++h) {
+    const int id = u.plant().tendon(d, h).constants->config.tendon;
+    EXPECT_TRUE(fresh.T.col(h) == -ten_J.row(id).transpose()) << "tendon " << h;
+  }
+  EXPECT_GT(fresh.T.cwiseAbs().maxCoeff(), 0.1);
+  EXPECT_TRUE(reused.T == fresh.T);
+}
+
 TEST(ReferenceAcceleration, TheCommandedAccelerationsKeepTheRollingConstraintsAtSecondOrder) {
   MovingHand moving;
   const mjModel* m = moving.m;
