@@ -10,8 +10,8 @@ CommandPipeline::CommandPipeline(ControlUpdate* update, const mjModel* m, bool t
   command_.motor.resize(update->plant().num_tendons());
   if (threaded) {
     worker_ = std::make_unique<BackgroundWorker>([this] {
-      const Slot& slot = slots_[running_];
-      update_->Distribute(slot.inputs, slot.reference, &command_);
+      Slot& slot = slots_[running_];
+      update_->Distribute(slot.inputs, &slot.reference, &command_);
     });
   }
 }
@@ -33,8 +33,8 @@ void CommandPipeline::Launch() {
   if (worker_) {
     worker_->Start();
   } else {
-    const Slot& slot = slots_[running_];
-    update_->Distribute(slot.inputs, slot.reference, &command_);
+    Slot& slot = slots_[running_];
+    update_->Distribute(slot.inputs, &slot.reference, &command_);
   }
 }
 

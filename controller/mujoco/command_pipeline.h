@@ -2,14 +2,15 @@
 // on inputs captured at t while the physics steps on, and its command takes effect one period
 // later, at t + 1/rate.
 //
-// An update runs in its two stages (ControlUpdate::Reference, then Distribute). Prepare captures
-// the inputs into a free slot and runs the reference there on the calling thread, beside the
-// previous update's distribution on the background worker; Launch then starts this update's
-// distribution (on the worker when `threaded`, else at once on the calling thread: the same
-// numbers); Collect waits for it and hands over its command. Two slots (inputs and reference
-// result) let one update's reference overlap the last one's distribution: a period costs about the
-// larger of (physics + reference) and (distribution + optimizer), not their sum. Each stage of the
-// update is touched by one thread at a time.
+// An update runs in its two stages (ControlUpdate::Reference, then Distribute; control_update.h).
+// Prepare captures the inputs into a free slot and runs the reference there on the calling thread
+// (the object's reference, G and J_c' q'), beside the previous update's Distribute on the
+// background worker (the reference accelerations and FB, the force distribution, the optimizer and
+// the commands); Launch then starts this update's Distribute (on the worker when `threaded`, else
+// at once on the calling thread: the same numbers); Collect waits for it and hands over its
+// command. Two slots (inputs and reference result) let one update's reference overlap the last
+// one's distribution: a period costs about the larger of (physics + reference) and Distribute, not
+// their sum. Each stage of the update is touched by one thread at a time.
 #pragma once
 
 #include <memory>

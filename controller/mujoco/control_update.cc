@@ -111,6 +111,7 @@ void PoseError(const Vec3& p, const mjtNum quat[4], const ObjectReference& ref, 
 ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& settings, const std::string& model_path)
     : m_(m),
       scratch_(MakeData(m)),
+      mass_scratch_(MakeData(m)),
       plant_(m),
       contacts_(ContactModels(plant_, scratch_.get())),
       tendons_(TendonModels(plant_, scratch_.get())),
@@ -211,7 +212,6 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   Jc_.resize(s_, nv_);
   v_c_.resize(s_);
   A_h_.resize(s_, s_);
-  Jdot_qdot_.resize(s_);
   qacc_.resize(nv_);
   qacc_o_.resize(6);
   rhs_.resize(s_);
@@ -243,7 +243,7 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   last_reference_ = &result_;
 }
 
-bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
+bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in, ReferenceResult* out) {
   // J_c q' at the inputs' state, then at the state advanced along the present motion by h (the
   // bodies by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of
   // J_c' matter), differenced: J_c q' at both states from the com-based body velocities
@@ -275,9 +275,10 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in) {
   } catch (const std::exception&) {
     return false;  // a singular chart point on the way
   }
-  jacobian_.Velocity(s, advanced_, Jdot_qdot_);
-  Jdot_qdot_ -= v_c_;
-  Jdot_qdot_ /= h;
+  Eigen::VectorXd& Jdot_qdot = out->Jdot_qdot;
+  jacobian_.Velocity(s, advanced_, Jdot_qdot);
+  Jdot_qdot -= v_c_;
+  Jdot_qdot /= h;
   return true;
 }
 
@@ -296,7 +297,7 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Refer
   for (int k = 0; k < s_; ++k) A_h_.col(k) = G.row(hand_dofs_[k]).transpose();
   const auto A_o = G.middleRows(object_dof_, 6).transpose();
   rhs_.noalias() = A_o * qacc_o_;
-  rhs_ += Jdot_qdot_;
+  rhs_ += out->Jdot_qdot;
   lu_h_.Compute(A_h_);
   // A singular A_h (a finger motion that no constrained component sees, e.g. planar fingers whose
   // pad normal lies in the flexion plane) has no reference: say so instead of dividing by ~0.
@@ -385,6 +386,7 @@ const Eigen::MatrixXd& ControlUpdate::Jc() const {
 ReferenceResult ControlUpdate::MakeReferenceResult() const {
   ReferenceResult out;
   out.G.setZero(nv_, s_);
+  out.Jdot_qdot.setZero(s_);
   out.FB.setZero(nv_);
   out.qvel_ref.setZero(nv_);
   out.report.message.reserve(kReportMessageCapacity);
@@ -393,17 +395,23 @@ ReferenceResult ControlUpdate::MakeReferenceResult() const {
 
 void ControlUpdate::Compute(const ControlInputs& in, ControlCommand* command) {
   Reference(in, &result_);
-  Distribute(in, result_, command);
+  Distribute(in, &result_, command);
 }
 
 void ControlUpdate::Reference(const ControlInputs& in, ReferenceResult* out) {
   BeginReference(in, out);
-  EndReference(in, out);
+  ReferenceKinematics(in, out);
 }
 
-void ControlUpdate::Distribute(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command) {
-  Factor(in, ref);
-  Finish(in, ref, command);
+void ControlUpdate::Distribute(const ControlInputs& in, ReferenceResult* ref, ControlCommand* command) {
+  ReferenceDynamics(in, ref);
+  Factor(in, *ref);
+  Finish(in, *ref, command);
+}
+
+void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) {
+  ReferenceKinematics(in, out);
+  ReferenceDynamics(in, out);
 }
 
 void ControlUpdate::BeginReference(const ControlInputs& in, ReferenceResult* out) {
@@ -442,30 +450,34 @@ void ControlUpdate::Factor(const ControlInputs& in, const ReferenceResult& ref) 
                                                        : distribution_.Update(ref.G, in.T, K_, Kt_, Gamma_);
 }
 
-void ControlUpdate::EndReference(const ControlInputs& in, ReferenceResult* out) {
-  ControlReport& report = out->report;
-  auto fail = [&report](ControlIssue issue, const char* message) {
+void ControlUpdate::ReferenceKinematics(const ControlInputs& in, ReferenceResult* out) {
+  if (!ComputeJdotQdot(in, out)) {
+    ControlReport& report = out->report;
     report.ok = false;
-    report.issue = issue;
-    report.message.assign(message);
-  };
-  if (!ComputeJdotQdot(in)) {
-    fail(ControlIssue::kSingularChart, "a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged");
-    return;
+    report.issue = ControlIssue::kSingularChart;
+    report.message.assign("a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged");
   }
+}
+
+void ControlUpdate::ReferenceDynamics(const ControlInputs& in, ReferenceResult* out) {
+  ControlReport& report = out->report;
+  if (!report.ok) return;  // the kinematics failed: no J_c' q'
   if (!ComputeReferenceAccelerations(in, out)) {
     char text[kReportMessageCapacity];
     std::snprintf(text, sizeof(text),
                   "the hand Jacobian A_h is singular (pivot ratio %.2g): a finger can move without moving any "
                   "constrained contact component, so eq. 3.12 gives no reference; motors left unchanged",
                   lu_h_.pivot_ratio());
-    fail(ControlIssue::kSingularHand, text);
+    report.ok = false;
+    report.issue = ControlIssue::kSingularHand;
+    report.message.assign(text);
     return;
   }
-  // Eq. 3.17: FB = M q'' + bias, M q'' by MuJoCo's sparse product on the scratch data (the
-  // inputs' M in its sparse layout: no nv x nv matrix is formed).
-  mju_copy(scratch_->M, in.M.data(), m_->nC);
-  mj_mulM(m_, scratch_.get(), out->FB.data(), qacc_.data());
+  // Eq. 3.17: FB = M q'' + bias, M q'' by MuJoCo's sparse product on the mass scratch data (the
+  // inputs' M in its sparse layout: no nv x nv matrix is formed; not the kinematics scratch, which
+  // the next update's ReferenceKinematics may be using on another thread).
+  mju_copy(mass_scratch_->M, in.M.data(), m_->nC);
+  mj_mulM(m_, mass_scratch_.get(), out->FB.data(), qacc_.data());
   out->FB += in.bias;
 }
 

@@ -28,11 +28,11 @@
 //
 // The update keeps state between calls: the reference trajectory (started by Reset) and the
 // optimizer's warm start (the last internal forces E y, projected onto each update's E). It owns
-// a scratch mjData for MuJoCo's kinematics, Jacobians and mass-matrix product; nothing else of
-// MuJoCo's is touched, so it may run on any thread; its two stages (Reference, Distribute) each on
-// one thread at a time, and one update's Reference beside the previous update's Distribute
-// (CommandPipeline), or within one update the rest of the reference beside the factorisation
-// (EndReference beside Factor, OverlappedUpdate).
+// two scratch mjData, one for MuJoCo's kinematics and Jacobians, one for its mass-matrix product;
+// nothing else of MuJoCo's is touched, so it may run on any thread; its two stages (Reference,
+// Distribute) each on one thread at a time, and one update's Reference beside the previous
+// update's Distribute (CommandPipeline), or within one update the rest of the reference beside the
+// factorisation (EndReference beside Factor, OverlappedUpdate).
 #pragma once
 
 #include <memory>
@@ -105,6 +105,7 @@ struct ReferenceResult {
   // vector (rad, object frame).
   ObjectReference target;
   Vec3 e_p = Vec3::Zero(), e_w = Vec3::Zero();
+  Eigen::VectorXd Jdot_qdot;  // s: J_c' q' at the inputs' state
   Eigen::VectorXd FB;        // nv: the computed-torque generalized force FB = M q'' + bias (eq. 3.17)
   Eigen::VectorXd qvel_ref;  // nv: the reference velocities at t + tau (with a latency; else zeros)
   // time, reference, position_error, orientation_error; ok, issue and message when the stage failed
@@ -126,24 +127,32 @@ class ControlUpdate {
   // One update from `in`; writes the command and the report. No allocation, no exception.
   // Compute = Reference into the update's own ReferenceResult, then Distribute from it.
   void Compute(const ControlInputs& in, ControlCommand* command);
-  // The two stages. Reference: J_c, J_c' q', the reference accelerations (eqs. 3.10-3.16) and FB
-  // (eq. 3.17) of `in`, into *out. Distribute: the force distribution, the optimizer and the motor
-  // commands from `in` and `ref` (nothing but the report's failure when ref's reference failed).
-  // They touch disjoint members, so Reference of one update may run on one thread while Distribute
-  // of the previous one runs on another, with their own inputs and results (CommandPipeline); the
-  // numbers are those of Compute. Each stage itself runs on one thread at a time.
+  // The update in parts, on ReferenceResult (the reference's results, one per update in flight):
+  //   BeginReference       the object's reference and pose error, G = J_c^T (eq. 2.32);
+  //   ReferenceKinematics  J_c' q' (a kinematics pass on the kinematics scratch data);
+  //   ReferenceDynamics    the reference accelerations (eqs. 3.10-3.16) and FB (eq. 3.17, on the
+  //                        mass scratch data); nothing when the kinematics failed;
+  //   Factor               the force distribution's Update from ref.G and in.T;
+  //   Finish               the particular solution, the optimizer and the motor commands (nothing
+  //                        but the report's failure when the reference failed).
+  // Each part touches its own members only (the trajectory: BeginReference's; the kinematics
+  // scratch: ReferenceKinematics's; the hand Jacobian's factor and the mass scratch:
+  // ReferenceDynamics's; the distribution: Factor's; the optimizer and the report: Finish's) and
+  // reads what the earlier parts wrote into the ReferenceResult, so parts of different updates, or
+  // Factor beside ReferenceKinematics and ReferenceDynamics of the same update, may run on two
+  // threads at once, each part on one thread at a time. The numbers are those of Compute.
+  //
+  // The pipelined loop's two stages (CommandPipeline): Reference = BeginReference,
+  // ReferenceKinematics on the calling thread, beside the previous update's Distribute =
+  // ReferenceDynamics, Factor, Finish on the worker. The instantaneous loop's (OverlappedUpdate):
+  // BeginReference, then EndReference = ReferenceKinematics, ReferenceDynamics on the worker beside
+  // Factor, then Finish. The distribution is factored even when the reference fails. A caller's
+  // trajectory runs where BeginReference does.
   void Reference(const ControlInputs& in, ReferenceResult* out);
-  void Distribute(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command);
-  // The stages in halves, so that the rest of the reference can run beside the force
-  // distribution's factorisation (OverlappedUpdate): Reference = BeginReference, EndReference;
-  // Distribute = Factor, Finish. BeginReference evaluates the object's trajectory (so a caller's
-  // trajectory runs where BeginReference does) and writes out's report, target, pose error and G
-  // (J_c^T at the inputs' state). EndReference (J_c, J_c' q', the reference accelerations, FB on
-  // the scratch data) and Factor (the force distribution's Update from ref.G and in.T, touching
-  // only the distribution) read what BeginReference wrote and share nothing else, so once it has
-  // returned they may run on two threads at once. Finish needs both done. The distribution is
-  // factored even when EndReference fails (Finish then reports the reference's failure).
+  void Distribute(const ControlInputs& in, ReferenceResult* ref, ControlCommand* command);
   void BeginReference(const ControlInputs& in, ReferenceResult* out);
+  void ReferenceKinematics(const ControlInputs& in, ReferenceResult* out);
+  void ReferenceDynamics(const ControlInputs& in, ReferenceResult* out);
   void EndReference(const ControlInputs& in, ReferenceResult* out);
   void Factor(const ControlInputs& in, const ReferenceResult& ref);
   void Finish(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command);
@@ -163,7 +172,7 @@ class ControlUpdate {
   // (the update itself works on G).
   const Eigen::MatrixXd& Jc() const;
   // The last update's J_c' q' (s).
-  const Eigen::VectorXd& Jdot_qdot() const { return Jdot_qdot_; }
+  const Eigen::VectorXd& Jdot_qdot() const { return last_reference_->Jdot_qdot; }
   int object_body() const { return object_body_; }
   int object_dof() const { return object_dof_; }
   int motor_of(int h) const { return motor_[h]; }  // tendon h's motor actuator, or -1
@@ -174,8 +183,8 @@ class ControlUpdate {
   const TendonModel& tendon(int h) const { return *tendons_[h]; }
 
  private:
-  // J_c' q' into Jdot_qdot_ (false: a singular chart point along the motion).
-  bool ComputeJdotQdot(const ControlInputs& in);
+  // J_c' q' into out->Jdot_qdot (false: a singular chart point along the motion).
+  bool ComputeJdotQdot(const ControlInputs& in, ReferenceResult* out);
   // From out's target and pose error (BeginReference's); false: A_h singular.
   bool ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out);
   void FillBarrierProblem();
@@ -183,7 +192,8 @@ class ControlUpdate {
   void Fail(ControlIssue issue, const char* message, ControlCommand* command);
 
   const mjModel* m_;
-  DataPtr scratch_;  // kinematics, the dof axes, M for mj_mulM; its plugin instances hold the constants below
+  DataPtr scratch_;       // kinematics and the dof axes; its plugin instances hold the constants below
+  DataPtr mass_scratch_;  // M for mj_mulM (ReferenceDynamics's)
   Plant plant_;
   std::vector<const ContactModel*> contacts_;
   std::vector<const TendonModel*> tendons_;
@@ -201,15 +211,15 @@ class ControlUpdate {
   BarrierOptimizer optimizer_;
   std::vector<ContactInput> advanced_;  // the contact frames advanced along the motion (J_c' q')
 
-  // Reference's workspace.
+  // The reference's workspace: ReferenceKinematics's (v_c_), ReferenceDynamics's (the rest).
   mutable Eigen::MatrixXd Jc_;  // Jc()'s
   Eigen::MatrixXd A_h_;
-  Eigen::VectorXd v_c_, Jdot_qdot_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
+  Eigen::VectorXd v_c_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
   // Distribute's constants and workspace.
   Eigen::MatrixXd K_, Kt_, Gamma_;
   Eigen::VectorXd fbar_p_, fbar_, y_;
   Eigen::VectorXd internal_;  // E y of the last update (s + r): the next update's warm start
-  BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger
+  BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger (ReferenceDynamics's)
   ControlReport report_;
   DistributionStatus factor_status_;  // the last Factor's
   ReferenceResult result_;                        // Compute's
