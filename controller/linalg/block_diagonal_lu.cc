@@ -64,13 +64,14 @@ void BlockDiagonalLU::Compute(const Eigen::Ref<const Eigen::MatrixXd>& A) {
                                 std::to_string(A.cols()) + ", expected " + std::to_string(n_) + " x " +
                                 std::to_string(n_));
   }
+  ComputeFrom([&A](Index i, Index j) { return A(i, j); });
+}
+
+void BlockDiagonalLU::FactorBlocks() {
   double smallest = 0.0, largest = 0.0;
   bool first = true;
   for (Factor& f : blocks_) {
     const Index size = f.A.rows();
-    for (Index b = 0; b < size; ++b) {
-      for (Index a = 0; a < size; ++a) f.A(a, b) = A(f.rows[a], f.cols[b]);
-    }
     // P A = L U, column by column: pivot, scale the column below it, update the trailing columns.
     double block_smallest = 0.0, block_largest = 0.0;
     for (Index k = 0; k < size; ++k) {

@@ -34,6 +34,18 @@ class BlockDiagonalLU {
 
   // Factor A (n x n; only the blocks' entries are read).
   void Compute(const Eigen::Ref<const Eigen::MatrixXd>& A);
+  // Factor the n x n matrix whose entry (i, j) is entry(i, j), called once for each of the blocks'
+  // entries (so A need not be formed: a view of another matrix's entries will do).
+  template <typename Entry>
+  void ComputeFrom(Entry entry) {
+    for (Factor& f : blocks_) {
+      const Index size = f.A.rows();
+      for (Index b = 0; b < size; ++b) {
+        for (Index a = 0; a < size; ++a) f.A(a, b) = entry(f.rows[a], f.cols[b]);
+      }
+    }
+    FactorBlocks();
+  }
   // Smallest |U_kk| over all blocks divided by the largest (0 for a zero matrix): the regularity
   // test of a partially pivoted LU.
   double pivot_ratio() const { return pivot_ratio_; }
@@ -52,6 +64,8 @@ class BlockDiagonalLU {
     std::vector<Index> transposition;  // row k was swapped with row transposition[k] >= k
     Eigen::VectorXd x;
   };
+  void FactorBlocks();  // each block's A, gathered, into its factors
+
   Index n_ = 0;
   std::vector<Factor> blocks_;
   double pivot_ratio_ = 0.0;

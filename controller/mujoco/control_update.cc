@@ -211,7 +211,6 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   // Workspace.
   Jc_.resize(s_, nv_);
   v_c_.resize(s_);
-  A_h_.resize(s_, s_);
   qacc_.resize(nv_);
   qacc_o_.resize(6);
   rhs_.resize(s_);
@@ -292,13 +291,13 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Refer
   qacc_o_.head<3>() = ref.a_W - settings_.kv * (v - ref.v_W) - settings_.kp * e_p;
   qacc_o_.tail<3>() = ref.dw_B - settings_.kv * (w - ref.w_B) - settings_.kp * e_w;
   // The hand's accelerations from the rolling constraints: A_h q_h'' = -(A_o q_o'' + J_c' q').
-  // A_h and A_o from G = J_c^T: A_h's column k is G's row of hand dof k, A_o = G's object rows^T.
+  // A_h and A_o from G = J_c^T: A_h's column k is G's row of hand dof k (read from G by the
+  // factorisation, not formed), A_o = G's object rows^T.
   const Eigen::MatrixXd& G = out->G;
-  for (int k = 0; k < s_; ++k) A_h_.col(k) = G.row(hand_dofs_[k]).transpose();
   const auto A_o = G.middleRows(object_dof_, 6).transpose();
   rhs_.noalias() = A_o * qacc_o_;
   rhs_ += out->Jdot_qdot;
-  lu_h_.Compute(A_h_);
+  lu_h_.ComputeFrom([&](Eigen::Index i, Eigen::Index k) { return G(hand_dofs_[k], i); });
   // A singular A_h (a finger motion that no constrained component sees, e.g. planar fingers whose
   // pad normal lies in the flexion plane) has no reference: say so instead of dividing by ~0.
   if (!(lu_h_.pivot_ratio() > kSingularHandJacobian)) return false;

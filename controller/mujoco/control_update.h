@@ -213,7 +213,6 @@ class ControlUpdate {
 
   // The reference's workspace: ReferenceKinematics's (v_c_), ReferenceDynamics's (the rest).
   mutable Eigen::MatrixXd Jc_;  // Jc()'s
-  Eigen::MatrixXd A_h_;
   Eigen::VectorXd v_c_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
   // Distribute's constants and workspace.
   Eigen::MatrixXd K_, Kt_, Gamma_;

@@ -57,6 +57,34 @@ TEST(BlockDiagonalLU, SolvesLikeADenseLU) {
   EXPECT_EQ(BlockDiagonalLU::Dense(10).block_count(), 1);
 }
 
+// ComputeFrom reads the entries through a view (here of A's transpose, as the controller reads A_h
+// from G = J_c^T) and gives the factors of Compute on A itself: the same solution bit for bit, and
+// it reads only the blocks' entries.
+TEST(BlockDiagonalLU, FactoringThroughAnEntryViewEqualsFactoringTheMatrix) {
+  std::mt19937 rng(5);
+  const std::vector<Block> blocks = ScatteredBlocks();
+  BlockDiagonalLU formed(10, blocks), viewed(10, blocks);
+  const MatrixXd A = RandomBlockMatrix(rng, blocks, 10);
+  const MatrixXd At = A.transpose();
+  const VectorXd b = VectorXd::Random(10);
+  formed.Compute(A);
+  int reads = 0, outside = 0;
+  viewed.ComputeFrom([&](Eigen::Index i, Eigen::Index j) {
+    ++reads;
+    outside += A(i, j) == 0.0;
+    return At(j, i);
+  });
+  VectorXd x_formed(10), x_viewed(10);
+  formed.Solve(b, x_formed);
+  viewed.Solve(b, x_viewed);
+  EXPECT_TRUE(x_viewed == x_formed);
+  EXPECT_EQ(viewed.pivot_ratio(), formed.pivot_ratio());
+  int entries = 0;
+  for (const Block& block : blocks) entries += static_cast<int>(block.rows.size() * block.cols.size());
+  EXPECT_EQ(reads, entries);
+  EXPECT_EQ(outside, 0);
+}
+
 TEST(BlockDiagonalLU, ASingularBlockGivesARoundOffPivotRatio) {
   std::mt19937 rng(4);
   const std::vector<Block> blocks = ScatteredBlocks();
