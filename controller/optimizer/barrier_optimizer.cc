@@ -414,7 +414,6 @@ bool BarrierOptimizer::NewtonDirection() {
 
 bool BarrierOptimizer::SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad,
                                          BlockArrowCholesky& factor, Eigen::VectorXd& step) {
-  const int n = static_cast<int>(hess.rows());
   double max_diag = hess.diagonal().maxCoeff();
   if (!(max_diag > 0.0)) max_diag = 1.0;  // no curvature at all: a pure gradient step
   double shift = 0.0;
