@@ -94,8 +94,9 @@ struct ControlCommand {
   Eigen::VectorXd motor;
 };
 
-// What an update's first stage (ControlUpdate::Reference) hands to its second (Distribute). Sized
-// by ControlUpdate::MakeReferenceResult; the stages never reallocate it.
+// The reference's results for one update: what its first stage (ControlUpdate::Reference) hands to
+// its second (Distribute), whose first part (ReferenceDynamics) adds FB and qvel_ref. Sized by
+// ControlUpdate::MakeReferenceResult; the stages never reallocate it.
 struct ReferenceResult {
   // nv x s: G = J_c^T at the inputs' state (eq. 2.32). Zero off J_c's pattern (MakeReferenceResult
   // zeroes it and the reference writes only the pattern).
