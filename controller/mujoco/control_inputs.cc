@@ -31,10 +31,7 @@ void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plan
     const int id = plant.tendon(d, h).constants->config.tendon;
     tendon_length(h) = d->ten_length[id];
     tendon_velocity(h) = d->ten_velocity[id];
-    double* column = T.col(h).data();
-    const int adr = m->ten_J_rowadr[id];
-    for (int k = 0; k < m->ten_J_rownnz[id]; ++k) column[m->ten_J_colind[adr + k]] = 0.0;
-    AddTendonRow(m, d, id, -1.0, column);
+    SetTendonRow(m, d, id, -1.0, T.col(h).data());
   }
   for (int k = 0; k < plant.num_contacts(); ++k) {
     const ContactView c = plant.contact(d, k);

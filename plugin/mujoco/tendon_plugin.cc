@@ -26,6 +26,11 @@ void AddTendonRow(const mjModel* m, const mjData* d, int tendon, double scale, m
   for (int k = 0; k < m->ten_J_rownnz[tendon]; ++k) out[m->ten_J_colind[adr + k]] += scale * d->ten_J[adr + k];
 }
 
+void SetTendonRow(const mjModel* m, const mjData* d, int tendon, double scale, mjtNum* out) {
+  const int adr = m->ten_J_rowadr[tendon];
+  for (int k = 0; k < m->ten_J_rownnz[tendon]; ++k) out[m->ten_J_colind[adr + k]] = 0.0 + scale * d->ten_J[adr + k];
+}
+
 void TendonPlugin::Compute(const mjModel* m, mjData* d) {
   const int id = model_.config.tendon;
   const double q = MotorDisplacement(m, d, model_.config);

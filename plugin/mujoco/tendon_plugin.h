@@ -53,5 +53,8 @@ double MotorDisplacement(const mjModel* m, const mjData* d, const TendonConfig& 
 
 // out += scale * ten_J(row tendon): MuJoCo's sparse tendon Jacobian row, scattered into nv entries.
 void AddTendonRow(const mjModel* m, const mjData* d, int tendon, double scale, mjtNum* out);
+// The same written over the row's pattern (a model constant) instead of added: what AddTendonRow
+// gives onto zeros there, bit for bit; out's other entries are left as they are.
+void SetTendonRow(const mjModel* m, const mjData* d, int tendon, double scale, mjtNum* out);
 
 }  // namespace biomorph
