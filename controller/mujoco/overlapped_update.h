@@ -4,8 +4,12 @@
 // distribution (ControlUpdate::Factor, nearly three fifths of the update's instructions); the calling
 // thread then solves for the forces and commands.
 //
-//   calling thread:  capture, BeginReference (trajectory, G) | Factor ................ | Finish
-//   worker:                                                  | EndReference ...  |
+//   calling thread:  capture, BeginReference (trajectory, G) | Factor ..................... | Finish
+//   worker:                                                  | EndReference ... | Prepare |
+//
+// The worker then prepares the physics step's implicit system (PrepareImplicitStep: A's assembly
+// and factor, which mj_step2 would otherwise do at its start; bitwise the same step), touching
+// only the plugins' data, which neither half of the update reads.
 //
 // The distribution's matrices, which Finish reads, stay in the calling thread's cache; the worker
 // reads the captured inputs and G and hands over FB and a few vectors. The halves touch disjoint
@@ -29,15 +33,17 @@ class OverlappedUpdate {
   OverlappedUpdate(const OverlappedUpdate&) = delete;
   OverlappedUpdate& operator=(const OverlappedUpdate&) = delete;
 
-  // Captures d (after mj_step1 or mj_forward), runs one update on it and writes its command. No
-  // allocation, no exception.
-  void Run(const mjModel* m, const mjData* d, ControlCommand* command);
+  // Captures d (after mj_step1 or mj_forward), runs one update on it and writes its command; d's
+  // implicit step is prepared (PrepareImplicitStep) when the worker ran. No allocation, no exception.
+  void Run(const mjModel* m, mjData* d, ControlCommand* command);
 
  private:
   ControlUpdate* update_;
   ControlInputs inputs_;
   ReferenceResult reference_;
   std::unique_ptr<BackgroundWorker> worker_;  // null: not threaded
+  const mjModel* step_model_ = nullptr;  // the step the worker prepares, set before each Start
+  mjData* step_data_ = nullptr;
 };
 
 }  // namespace biomorph

@@ -264,9 +264,10 @@ void ImplicitIntegrator::Latch(const mjModel* m, const mjData* d) {
   // springs along the step), which (I.1) needs.
   if (m->opt.integrator == mjINT_RK4) {
     latched_ = false;
+    pending_ = false;
     return;
   }
-  const double h = m->opt.timestep;
+  h_ = m->opt.timestep;
   for (int b = 0; b < system_.blocks(); ++b) {
     const int tree = block_tree_[b];
     const int adr = m->tree_dofadr[tree], s = system_.block_size(b), o = system_.block_offset(b);
@@ -284,10 +285,6 @@ void ImplicitIntegrator::Latch(const mjModel* m, const mjData* d) {
       }
     }
   }
-  system_.Begin();
-  for (size_t e = 0; e < elements_.size(); ++e) {
-    system_.AddElement(static_cast<int>(e), elements_[e]->lin, h, backward_euler_ ? v_n_.data() : nullptr);
-  }
   for (size_t k = 0; k < motor_elements_.size(); ++k) {
     const ImplicitElement& element = *elements_[motor_elements_[k]];
     ImplicitElementLinearization& lin = motor_lin_[k];
@@ -299,16 +296,31 @@ void ImplicitIntegrator::Latch(const mjModel* m, const mjData* d) {
     std::copy(element.lin.J.begin(), element.lin.J.end(), lin.J.begin());
     motor_latched_[k] = element.motor_displacement;
   }
-  factored_ = system_.Factor();
   latched_ = true;
+  pending_ = true;
   latch_time_ = d->time;
+}
+
+void ImplicitIntegrator::Prepare() {
+  if (!pending_) return;
+  Assemble(elements_);
+}
+
+void ImplicitIntegrator::Assemble(const std::vector<const ImplicitElement*>& elements) {
+  system_.Begin();
+  for (size_t e = 0; e < elements.size(); ++e) {
+    system_.AddElement(static_cast<int>(e), elements[e]->lin, h_, backward_euler_ ? v_n_.data() : nullptr);
+  }
+  factored_ = system_.Factor();
+  pending_ = false;
 }
 
 void ImplicitIntegrator::Advance(const mjModel* m, mjData* d) {
   if (!latched_) return;
+  Prepare();
   latched_ = false;
   if (!factored_) return;
-  const double h = m->opt.timestep;
+  const double h = h_;
   for (int b = 0; b < system_.blocks(); ++b) {
     const int adr = m->tree_dofadr[block_tree_[b]], s = system_.block_size(b), o = system_.block_offset(b);
     for (int i = 0; i < s; ++i) dv_[o + i] = d->qvel[adr + i] - v_n_[o + i];
@@ -346,6 +358,11 @@ void ImplicitIntegrator::CopyStateFrom(const ImplicitIntegrator& other) {
   latched_ = other.latched_;
   factored_ = other.factored_;
   latch_time_ = other.latch_time_;
+  h_ = other.h_;
+  // A latch not yet assembled is assembled here from the source's elements (this mjData's own
+  // instances hold their own last evaluations, not the source's).
+  pending_ = other.pending_;
+  if (pending_) Assemble(other.elements_);
 }
 
 std::unique_ptr<ImplicitIntegrator> MakeImplicitIntegrator(const mjModel* m, const mjData* d, int owner,
@@ -379,6 +396,14 @@ const ImplicitIntegrator* FindImplicitIntegrator(const mjModel* m, const mjData*
     return reinterpret_cast<const TendonPlugin*>(d->plugin_data[j])->integrator();
   }
   return nullptr;
+}
+
+ImplicitIntegrator* FindImplicitIntegrator(const mjModel* m, mjData* d) {
+  return const_cast<ImplicitIntegrator*>(FindImplicitIntegrator(m, static_cast<const mjData*>(d)));
+}
+
+void PrepareImplicitStep(const mjModel* m, mjData* d) {
+  if (ImplicitIntegrator* integrator = FindImplicitIntegrator(m, d)) integrator->Prepare();
 }
 
 }  // namespace biomorph

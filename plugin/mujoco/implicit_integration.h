@@ -9,12 +9,14 @@
 // passive plugins in id order) owns the ImplicitIntegrator in its plugin data; it reads the other
 // instances' elements through d->plugin_data, so there is one system per mjData.
 //  - At the owner's evaluation (the end of mj_passive, every instance evaluated) it latches the
-//    step's start: v_n = qvel, M's blocks from MuJoCo's sparse d->M (the kinematic trees the
-//    elements touch; M is block diagonal over trees), A = M + h D_q + h^2 K_q, factored. Every
-//    evaluation latches (one per step, plus any mj_forward at the same state, which latches the
-//    same). Under RK4 nothing is latched and the springs stay explicit: (I.1) needs the explicit
-//    step's velocity change to be h M^-1 f_n, and RK4's is a combination of stage evaluations
-//    along the step.
+//    step's start: v_n = qvel and M's blocks from MuJoCo's sparse d->M (the kinematic trees the
+//    elements touch; M is block diagonal over trees). Every evaluation latches (one per step, plus
+//    any mj_forward at the same state, which latches the same). A = M + h D_q + h^2 K_q is
+//    assembled from the elements' linearizations and factored by Prepare, which reads no mjData
+//    array: at advance, or earlier through PrepareImplicitStep (below), on any thread, between
+//    mj_step1 and mj_step2. Under RK4 nothing is latched and the springs stay explicit: (I.1)
+//    needs the explicit step's velocity change to be h M^-1 f_n, and RK4's is a combination of
+//    stage evaluations along the step.
 //  - Under backward_euler the constant takes each element's own deflection rate: a contact's
 //    (ContactOutputs::deflection_rate: its frames moving with the bodies and along the surfaces at
 //    Montana's rates), a tendon's L' = J v_n less its motor's move over the step, known at advance
@@ -85,17 +87,26 @@ class ImplicitIntegrator {
   // elements: every biomorph instance's element, in plugin id order (those with rows == 0 skipped).
   ImplicitIntegrator(const mjModel* m, std::vector<const ImplicitElement*> elements, Integration form);
 
+  // Latch records the step's start (v_n, M's blocks, the motors' displacements); Prepare
+  // assembles and factors A from the elements' present linearizations when a latch is waiting for
+  // it (else it does nothing); Advance prepares if need be, then solves and corrects d.
   void Latch(const mjModel* m, const mjData* d);
+  void Prepare();
   void Advance(const mjModel* m, mjData* d);
-  void Reset() { latched_ = false; }
+  void Reset() { latched_ = pending_ = false; }
+  // True from a latch until its A is assembled and factored (Prepare or Advance).
+  bool pending() const { return pending_; }
   // The state of another mjData's integrator of the same model (mj_copyData).
   void CopyStateFrom(const ImplicitIntegrator& other);
 
   const ImplicitSystem& system() const { return system_; }
-  // False when the last latched A was not positive definite: that step kept MuJoCo's velocity.
+  // False when the last prepared A was not positive definite: that step keeps MuJoCo's velocity.
   bool factored() const { return factored_; }
 
  private:
+  // A's assembly from `elements` (this integrator's, or a copied one's) and its factor.
+  void Assemble(const std::vector<const ImplicitElement*>& elements);
+
   std::vector<const ImplicitElement*> elements_;
   std::vector<int> block_tree_;  // system block -> kinematic tree
   ImplicitSystem system_;
@@ -107,8 +118,10 @@ class ImplicitIntegrator {
   std::vector<double> motor_latched_;
   bool backward_euler_ = false;  // (I.1), else (I.2)
   bool latched_ = false;
+  bool pending_ = false;  // latched, A not yet assembled
   bool factored_ = false;
   double latch_time_ = 0.0;
+  double h_ = 0.0;  // the latched step's timestep (s)
 };
 
 // The integrator for instance `owner` when it is the model's last biomorph instance and the
@@ -120,5 +133,14 @@ std::unique_ptr<ImplicitIntegrator> MakeImplicitIntegrator(const mjModel* m, con
 // The model's implicit system in d (its last biomorph instance's), null when the integration is
 // explicit or the model has no biomorph instance.
 const ImplicitIntegrator* FindImplicitIntegrator(const mjModel* m, const mjData* d);
+ImplicitIntegrator* FindImplicitIntegrator(const mjModel* m, mjData* d);
+
+// Assembles and factors the implicit system that d's last mj_step1 (or mj_forward) latched, which
+// mj_step2 would otherwise do at its start of `advance`: bitwise the same step either way. It reads
+// and writes only the owner's plugin data (no mjData array), so it may run on another thread
+// between mj_step1 and mj_step2 beside anything that does not evaluate or step d (a controller's
+// force distribution, say). Does nothing when nothing is latched or it is already prepared, under
+// explicit integration and under RK4. No allocation, no exception.
+void PrepareImplicitStep(const mjModel* m, mjData* d);
 
 }  // namespace biomorph
