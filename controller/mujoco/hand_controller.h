@@ -74,7 +74,10 @@ class HandController {
 
   // Runs one control update if one is due at d->time and writes the motor commands into d->ctrl
   // (with delay = period: the previous update's). d must hold mj_step1's (or mj_forward's) results
-  // for its present state. Returns true if it updated. Never writes a non-finite command.
+  // for its present state. Returns true if it updated. Never writes a non-finite command. With
+  // delay = none and the worker, the worker also prepares d's implicit step (PrepareImplicitStep,
+  // plugin/mujoco/implicit_integration.h) beside the force distribution: mj_step2 then takes
+  // bitwise the step it would have taken.
   bool Update(const mjModel* m, mjData* d);
   // Runs an update now, whatever the schedule, and writes its command into d->ctrl (with delay =
   // period on the calling thread alone: it still predicts to t + 1/rate, and a pending update is

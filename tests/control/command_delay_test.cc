@@ -64,8 +64,9 @@ TEST(CommandDelay, TheWorkerThreadGivesTheSameCommandsAsTheCallingThread) {
 }
 
 TEST(CommandDelay, TheInstantaneousLoopGivesTheSameCommandsWithAndWithoutTheWorker) {
-  // delay = none: the worker finishes the reference while the calling thread factors the force
-  // distribution (OverlappedUpdate); without it both run on the calling thread.
+  // delay = none: the worker finishes the reference and prepares the physics step's implicit
+  // system while the calling thread factors the force distribution (OverlappedUpdate); without it
+  // the reference runs on the calling thread and mj_step2 prepares the system.
   ExpectTheWorkerChangesNothing(CommandDelay::kNone);
 }
 
