@@ -8,15 +8,7 @@ namespace {
 // How long either side polls before it sleeps on the condition variable.
 constexpr std::chrono::microseconds kSpin{200};
 
-// A polling pause: tells the core (or its hyper-thread sibling, which may be the other side) that
-// this is a spin loop.
-inline void Pause() {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#elif defined(__aarch64__)
-  asm volatile("yield");
-#endif
-}
+using internal::Pause;
 
 template <typename Done>
 bool SpinUntil(Done done) {

@@ -14,6 +14,19 @@
 #include <thread>
 
 namespace biomorph {
+namespace internal {
+
+// A polling pause: tells the core (or its hyper-thread sibling, which may be the other side) that
+// this is a spin loop.
+inline void Pause() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
+}  // namespace internal
 
 class BackgroundWorker {
  public:

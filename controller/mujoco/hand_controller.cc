@@ -46,7 +46,11 @@ int DivergenceResets(const mjData* d) {
 bool HandController::Step(const mjModel* m, mjData* d) {
   if (diverged_) return false;
   const int resets = DivergenceResets(d);
-  mj_step1(m, d);
+  if (overlapped_) {
+    overlapped_->Step1(m, d);  // the worker, if any, evaluates half of the contacts
+  } else {
+    mj_step1(m, d);
+  }
   if (DivergenceResets(d) == resets) Update(m, d);
   mj_step2(m, d);
   if (DivergenceResets(d) != resets) {

@@ -18,7 +18,9 @@
 // positions, velocities and the plugin's forces at the present state; Update runs an update when
 // one is due at d->time (settings.rate) and writes the motor commands into d->ctrl; mj_step2
 // computes the accelerations with them and integrates. mj_step2 integrates with Euler (or the
-// implicit integrators), never RK4, so the controller refuses an RK4 model.
+// implicit integrators), never RK4, so the controller refuses an RK4 model. With delay = none and
+// the worker, the worker evaluates half of the plugin's contacts during mj_step1
+// (SetContactEvaluationRunner, plugin/mujoco/evaluation_runner.h): bitwise the same step.
 //
 // Command delay (settings.delay). With `none` the command computed from the state at t drives the
 // motors from t on (the thesis's loop); the rest of the update's reference (J_c' q', the reference

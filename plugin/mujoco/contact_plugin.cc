@@ -274,8 +274,8 @@ constexpr double kStill = 1e-12;
 // One evaluation on the working copy s of the state (contact_plugin.h): the coordinates carried to
 // the present pose, the spring evaluated there and its wrench applied. commit: the evaluation
 // after a completed step, whose state is kept (it alone rolls the misalignment away).
-void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum* s, bool commit, bool want_rate,
-                     GeometryMemo memo[2], MontanaMemo* montana_memo, ContactOutputs* out) {
+void EvaluateContact(const ContactModel& ci, const mjModel* m, const mjData* d, mjtNum* s, bool commit, bool want_rate,
+                     GeometryMemo memo[2], MontanaMemo* montana_memo, ContactOutputs* out, ContactWrench* wrench) {
   const ContactConfig& c = ci.config;
   ContactCoordinates eta = ReadEta(s);
   int chart[2] = {ChartOf(ci, s, 0), ChartOf(ci, s, 1)};
@@ -464,10 +464,10 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, mjData* d, mjtNum
   out->status = status;
   out->energy = r.energy;
 
-  if (finite && !r.separated) {
-    ApplyWrench(m, d, ci.access[1], r.force_O_W, r.moment_O_W, point);
-    ApplyWrench(m, d, ci.access[0], -r.force_O_W, -r.moment_O_W, point);
-  }
+  wrench->apply = finite && !r.separated;
+  wrench->force_O_W = r.force_O_W;
+  wrench->moment_O_W = r.moment_O_W;
+  wrench->point = point;
 }
 
 }  // namespace
@@ -486,6 +486,8 @@ const char* ToString(ContactStatus status) {
 
 ContactPlugin::ContactPlugin(const mjModel* m, const mjData* d, int instance)
     : model_(BuildContactModel(m, d, instance)) {
+  batch_.members.assign(m->nplugin, nullptr);
+  batch_.states.assign(m->nplugin, nullptr);
   const Integration integration = ReadIntegration(m, instance);
   if (integration != Integration::kExplicit) implicit_element_ = MakeContactElement(m, model_);
   implicit_element_.wants_rate = integration == Integration::kBackwardEuler && implicit_element_.rows > 0;
@@ -499,28 +501,72 @@ void ContactPlugin::Reset(mjtNum* state) {
 }
 
 void ContactPlugin::Compute(const mjModel* m, mjData* d, mjtNum* state) {
+  if (batch_.runner) EvaluateBatch(m, d);
+  if (evaluated_) {
+    evaluated_ = false;  // the batch evaluated this instance already
+  } else {
+    Evaluate(m, d, state);
+  }
+  if (wrench_.apply) {
+    ApplyWrench(m, d, model_.access[1], wrench_.force_O_W, wrench_.moment_O_W, wrench_.point);
+    ApplyWrench(m, d, model_.access[0], -wrench_.force_O_W, -wrench_.moment_O_W, wrench_.point);
+  }
+  if (integrator_) integrator_->Latch(m, d);
+}
+
+void ContactPlugin::Evaluate(const mjModel* m, const mjData* d, mjtNum* state) {
   // The evaluation works on a copy of the state; the evaluation after a completed step (or the
   // seating one) keeps it (contact_plugin.h).
   const bool commit = state[cs::kSeated] == 0.0 || state[cs::kStepCompleted] != 0.0;
   mjtNum s[cs::kSize];
   for (int i = 0; i < cs::kSize; ++i) s[i] = state[i];
   try {
-    EvaluateContact(model_, m, d, s, commit, implicit_element_.wants_rate, memo_, &montana_memo_, &outputs_);
+    EvaluateContact(model_, m, d, s, commit, implicit_element_.wants_rate, memo_, &montana_memo_, &outputs_,
+                    &wrench_);
   } catch (...) {
     // A chart singularity (Surface::Geometry throws SurfaceError there): keep eta, apply nothing,
     // say so. Nothing may cross MuJoCo's C frames. The coordinates stay with the present pose.
     for (int i = 0; i < cs::kSize; ++i) s[i] = state[i];
     outputs_ = ContactOutputs();
     outputs_.status = ContactStatus::kSingularChart;
+    wrench_.apply = false;
     s[cs::kSeated] = 1.0;
     WritePose(SurfacePose(d, model_.config.side[1]).inverse() * SurfacePose(d, model_.config.side[0]), s);
   }
   LinearizeContact(m, d, model_, outputs_, s[cs::kSeparated] != 0.0, &implicit_element_);
-  if (integrator_) integrator_->Latch(m, d);
   if (!commit) return;
   s[cs::kStamp] = d->time;
   s[cs::kStepCompleted] = 0.0;
   for (int i = 0; i < cs::kSize; ++i) state[i] = s[i];
+}
+
+void ContactPlugin::EvaluateBatch(const mjModel* m, mjData* d) {
+  // Every contact instance of d, in id order (all made by now: MuJoCo makes the instances before
+  // the first evaluation).
+  batch_.count = 0;
+  int contact_slot = -1;
+  mjp_getPlugin(kContactPluginName, &contact_slot);
+  for (int i = 0; i < m->nplugin && batch_.count < static_cast<int>(batch_.members.size()); ++i) {
+    if (m->plugin[i] != contact_slot || !d->plugin_data[i]) continue;
+    batch_.members[batch_.count] = reinterpret_cast<ContactPlugin*>(d->plugin_data[i]);
+    batch_.states[batch_.count] = d->plugin_state + m->plugin_stateadr[i];
+    ++batch_.count;
+  }
+  struct Task {
+    ContactBatch* batch;
+    const mjModel* m;
+    const mjData* d;
+  } task{&batch_, m, d};
+  batch_.runner->RunHalves(
+      [](void* context, int half) {
+        const Task& t = *static_cast<const Task*>(context);
+        const int n = t.batch->count, begin = half == 0 ? 0 : n / 2, end = half == 0 ? n / 2 : n;
+        for (int k = begin; k < end; ++k) {
+          t.batch->members[k]->Evaluate(t.m, t.d, t.batch->states[k]);
+          t.batch->members[k]->evaluated_ = true;
+        }
+      },
+      &task);
 }
 
 void ContactPlugin::StepCompleted(mjtNum* state) { state[cs::kStepCompleted] = 1.0; }
@@ -534,6 +580,16 @@ RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const 
   RigidTransform X_W_C = X_W_Cf;
   X_W_C.translation() = 0.5 * (X_W_Cf.translation() + X_W_Co.translation());
   return X_W_C;
+}
+
+void SetContactEvaluationRunner(const mjModel* m, mjData* d, EvaluationRunner* runner) {
+  int contact_slot = -1;
+  if (!mjp_getPlugin(kContactPluginName, &contact_slot)) return;
+  for (int i = 0; i < m->nplugin; ++i) {
+    if (m->plugin[i] != contact_slot || !d->plugin_data[i]) continue;
+    reinterpret_cast<ContactPlugin*>(d->plugin_data[i])->set_evaluation_runner(runner);
+    return;  // the first contact instance runs the batch
+  }
 }
 
 }  // namespace biomorph

@@ -54,14 +54,34 @@
 #include <mujoco/mujoco.h>
 
 #include <memory>
+#include <vector>
 
 #include "plugin/mujoco/contact_model.h"
 #include "plugin/mujoco/contact_state.h"
+#include "plugin/mujoco/evaluation_runner.h"
 #include "plugin/mujoco/implicit_integration.h"
 #include "plugin/kinematics/montana_memo.h"
 #include "plugin/surfaces/geometry_memo.h"
 
 namespace biomorph {
+
+// The wrench an evaluation found, which its instance applies (world frame, at `point`; on O, F
+// gets the opposite).
+struct ContactWrench {
+  bool apply = false;
+  Vec3 force_O_W = Vec3::Zero(), moment_O_W = Vec3::Zero(), point = Vec3::Zero();
+};
+
+class ContactPlugin;
+
+// The model's first contact instance's batch (evaluation_runner.h): its runner (null: none) and
+// every contact instance of the mjData with its state, gathered at each batch (capacity: nplugin).
+struct ContactBatch {
+  EvaluationRunner* runner = nullptr;
+  std::vector<ContactPlugin*> members;
+  std::vector<mjtNum*> states;
+  int count = 0;
+};
 
 class ContactPlugin {
  public:
@@ -76,9 +96,13 @@ class ContactPlugin {
   // The state after a reset: eta0, unseated, closed, no misalignment; outputs cleared.
   void Reset(mjtNum* state);
   // The per-step evaluation (see above). state: this instance's d->plugin_state entries. Ends
-  // with the spring's linearization (implicit_integration.h) and, in the model's last biomorph
-  // instance, the implicit system's latch.
+  // with the spring's linearization (implicit_integration.h), the wrench's application and, in the
+  // model's last biomorph instance, the implicit system's latch. With a runner set on the model's
+  // first contact instance, that instance's Compute evaluates every contact instance first
+  // (evaluation_runner.h), and each Compute then applies its instance's wrench.
   void Compute(const mjModel* m, mjData* d, mjtNum* state);
+  // The batch's runner (set on the model's first contact instance; SetContactEvaluationRunner).
+  void set_evaluation_runner(EvaluationRunner* runner) { batch_.runner = runner; }
   // The advance callback (MuJoCo's mj_advance, after qpos, qvel and time were updated): marks the
   // step completed, so that the next evaluation commits its coordinates.
   static void StepCompleted(mjtNum* state);
@@ -93,8 +117,16 @@ class ContactPlugin {
   }
 
  private:
+  // The evaluation without the wrench's application: reads d, writes this instance's state (a
+  // commit), outputs, wrench_ and linearization only, so instances may be evaluated at once.
+  void Evaluate(const mjModel* m, const mjData* d, mjtNum* state);
+  void EvaluateBatch(const mjModel* m, mjData* d);
+
   ContactModel model_;
   ContactOutputs outputs_;
+  ContactWrench wrench_;   // the last evaluation's
+  bool evaluated_ = false;  // the batch evaluated this instance for the Compute to come
+  ContactBatch batch_;
   ImplicitElement implicit_element_;
   std::unique_ptr<ImplicitIntegrator> integrator_;
   GeometryMemo memo_[2];  // per side (f, o): the geometries of the last evaluations' points

@@ -24,7 +24,8 @@ biomorph_plugin_test(plugin_registration_test SOURCES registration_test.cc colli
 biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc contact_options_test.cc rigid_motion_test.cc
                      visualize_test.cc
                      LINK biomorph_plugin LABELS unit asan)
-biomorph_plugin_test(plugin_threads_test SOURCES threads_test.cc implicit_prepare_test.cc LINK biomorph_plugin Threads::Threads LABELS unit asan)
+biomorph_plugin_test(plugin_threads_test SOURCES threads_test.cc implicit_prepare_test.cc evaluation_runner_test.cc
+                     LINK biomorph_plugin Threads::Threads LABELS unit asan)
 biomorph_plugin_test(plugin_allocation_test SOURCES allocation_test.cc
                      LINK biomorph_plugin LABELS unit)
 biomorph_plugin_test(plugin_point_contact_test SOURCES point_contact_test.cc LINK biomorph_plugin LABELS unit)
