@@ -53,11 +53,20 @@ void OverlappedUpdate::Step1(const mjModel* m, mjData* d) {
   help_job_ = true;
   helping_.store(true, std::memory_order_relaxed);
   worker_->Start();  // publishes help_job_ and helping_
+  // The runner is cleared and the worker released however mj_step1 ends (MuJoCo's error handler
+  // may throw, as the Python bindings' does).
+  struct Release {
+    OverlappedUpdate* self;
+    const mjModel* m;
+    mjData* d;
+    ~Release() {
+      SetContactEvaluationRunner(m, d, nullptr);
+      self->helping_.store(false, std::memory_order_release);
+      if (!self->worker_->Withdraw()) self->worker_->Wait();
+    }
+  } release{this, m, d};
   SetContactEvaluationRunner(m, d, this);
   mj_step1(m, d);
-  SetContactEvaluationRunner(m, d, nullptr);
-  helping_.store(false, std::memory_order_release);
-  if (!worker_->Withdraw()) worker_->Wait();
 }
 
 void OverlappedUpdate::RunHalves(Part part, void* context) {
