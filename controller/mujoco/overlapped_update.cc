@@ -16,7 +16,6 @@ void OverlappedUpdate::Run(const mjModel* m, mjData* d, ControlCommand* command)
   inputs_.Capture(m, d, update_->plant());
   update_->BeginReference(inputs_, &reference_);
   if (worker_) {
-    step_model_ = m;
     step_data_ = d;
     help_job_ = false;
     worker_->Start();
@@ -42,7 +41,7 @@ void OverlappedUpdate::Job() {
     return;
   }
   update_->EndReference(inputs_, &reference_);
-  PrepareImplicitStep(step_model_, step_data_);
+  if (ImplicitIntegrator* integrator = update_->plant().implicit_integrator(step_data_)) integrator->Prepare();
 }
 
 void OverlappedUpdate::Step1(const mjModel* m, mjData* d) {
@@ -57,15 +56,14 @@ void OverlappedUpdate::Step1(const mjModel* m, mjData* d) {
   // may throw, as the Python bindings' does).
   struct Release {
     OverlappedUpdate* self;
-    const mjModel* m;
     mjData* d;
     ~Release() {
-      SetContactEvaluationRunner(m, d, nullptr);
+      self->update_->plant().SetContactEvaluationRunner(d, nullptr);
       self->helping_.store(false, std::memory_order_release);
       if (!self->worker_->Withdraw()) self->worker_->Wait();
     }
-  } release{this, m, d};
-  SetContactEvaluationRunner(m, d, this);
+  } release{this, d};
+  update_->plant().SetContactEvaluationRunner(d, this);
   mj_step1(m, d);
 }
 

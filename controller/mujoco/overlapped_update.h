@@ -58,8 +58,7 @@ class OverlappedUpdate : private EvaluationRunner {
   ControlInputs inputs_;
   ReferenceResult reference_;
   std::unique_ptr<BackgroundWorker> worker_;  // null: not threaded
-  const mjModel* step_model_ = nullptr;  // the step the worker prepares, set before each Start
-  mjData* step_data_ = nullptr;
+  mjData* step_data_ = nullptr;  // the step the worker prepares, set before each Start
   // The hand-over of an evaluation batch's second half: helping_ is set before the Start that lets
   // the worker help and cleared when mj_step1 returns. Each posted half has the next number: part_
   // and context_ are written before posted_ is raised to it, and whichever side first raises

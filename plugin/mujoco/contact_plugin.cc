@@ -541,16 +541,17 @@ void ContactPlugin::Evaluate(const mjModel* m, const mjData* d, mjtNum* state) {
 }
 
 void ContactPlugin::EvaluateBatch(const mjModel* m, mjData* d) {
-  // Every contact instance of d, in id order (all made by now: MuJoCo makes the instances before
-  // the first evaluation).
-  batch_.count = 0;
-  int contact_slot = -1;
-  mjp_getPlugin(kContactPluginName, &contact_slot);
-  for (int i = 0; i < m->nplugin && batch_.count < static_cast<int>(batch_.members.size()); ++i) {
-    if (m->plugin[i] != contact_slot || !d->plugin_data[i]) continue;
-    batch_.members[batch_.count] = reinterpret_cast<ContactPlugin*>(d->plugin_data[i]);
-    batch_.states[batch_.count] = d->plugin_state + m->plugin_stateadr[i];
-    ++batch_.count;
+  // Every contact instance of d, in id order, gathered at the first batch (all made by then: MuJoCo
+  // makes the instances before the first evaluation) and the same for d's lifetime.
+  if (batch_.count == 0) {
+    int contact_slot = -1;
+    mjp_getPlugin(kContactPluginName, &contact_slot);
+    for (int i = 0; i < m->nplugin && batch_.count < static_cast<int>(batch_.members.size()); ++i) {
+      if (m->plugin[i] != contact_slot || !d->plugin_data[i]) continue;
+      batch_.members[batch_.count] = reinterpret_cast<ContactPlugin*>(d->plugin_data[i]);
+      batch_.states[batch_.count] = d->plugin_state + m->plugin_stateadr[i];
+      ++batch_.count;
+    }
   }
   struct Task {
     ContactBatch* batch;

@@ -75,7 +75,8 @@ struct ContactWrench {
 class ContactPlugin;
 
 // The model's first contact instance's batch (evaluation_runner.h): its runner (null: none) and
-// every contact instance of the mjData with its state, gathered at each batch (capacity: nplugin).
+// every contact instance of the mjData with its state, gathered at the first batch (capacity:
+// nplugin).
 struct ContactBatch {
   EvaluationRunner* runner = nullptr;
   std::vector<ContactPlugin*> members;

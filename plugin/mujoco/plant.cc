@@ -65,6 +65,20 @@ double Plant::PotentialEnergy(const mjData* d) const {
   return energy;
 }
 
+void Plant::SetContactEvaluationRunner(mjData* d, EvaluationRunner* runner) const {
+  if (contacts_.empty()) return;
+  reinterpret_cast<ContactPlugin*>(d->plugin_data[contacts_.front()])->set_evaluation_runner(runner);
+}
+
+ImplicitIntegrator* Plant::implicit_integrator(mjData* d) const {
+  // The owner is the model's last biomorph instance (implicit_integration.h).
+  const int last_contact = contacts_.empty() ? -1 : contacts_.back();
+  const int last_tendon = tendons_.empty() ? -1 : tendons_.back();
+  if (last_contact < 0 && last_tendon < 0) return nullptr;
+  if (last_contact > last_tendon) return reinterpret_cast<ContactPlugin*>(d->plugin_data[last_contact])->integrator();
+  return reinterpret_cast<TendonPlugin*>(d->plugin_data[last_tendon])->integrator();
+}
+
 void ReseatContacts(const mjModel* m, mjData* d) {
   const Plant plant(m);
   for (int k = 0; k < plant.num_contacts(); ++k) {

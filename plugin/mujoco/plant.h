@@ -26,6 +26,9 @@
 
 namespace biomorph {
 
+class EvaluationRunner;
+class ImplicitIntegrator;
+
 struct ContactView {
   const ContactModel* constants;   // config: name, geoms, bounds (fmin, fmax), friction, K...
   const mjtNum* state;             // contact_state layout (contact_state.h)
@@ -87,6 +90,12 @@ class Plant {
 
   // Total plugin potential energy in d: the springs' and the tendons' (J).
   double PotentialEnergy(const mjData* d) const;
+
+  // SetContactEvaluationRunner (evaluation_runner.h) and FindImplicitIntegrator
+  // (implicit_integration.h) for d, from the instances found at construction: no lookup by name,
+  // for the per-step path.
+  void SetContactEvaluationRunner(mjData* d, EvaluationRunner* runner) const;
+  ImplicitIntegrator* implicit_integrator(mjData* d) const;  // null: explicit, or no instance
 
  private:
   const mjModel* m_;

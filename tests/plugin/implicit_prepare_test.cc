@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "plugin/mujoco/implicit_integration.h"
+#include "plugin/mujoco/plant.h"
 #include "tests/plugin/plugin_test_util.h"
 
 namespace biomorph {
@@ -96,6 +97,19 @@ INSTANTIATE_TEST_SUITE_P(Integrations, PreparedStep,
                          [](const ::testing::TestParamInfo<PrepareCase>& info) {
                            return std::string(info.param.integration);
                          });
+
+// The plant's lookup-free access (for the per-step path) finds the integrator the lookup by name
+// finds, and none under explicit integration.
+TEST(PreparedStepOwner, ThePlantFindsTheIntegratorTheLookupByNameFinds) {
+  for (const char* integration : {"implicit", "explicit"}) {
+    ModelPtr model = HandWith(integration);
+    const mjModel* m = model.get();
+    DataPtr d = MakeData(m);
+    const Plant plant(m);
+    EXPECT_EQ(plant.implicit_integrator(d.get()), FindImplicitIntegrator(m, d.get())) << integration;
+    EXPECT_EQ(plant.implicit_integrator(d.get()) == nullptr, std::string(integration) == "explicit") << integration;
+  }
+}
 
 TEST(PreparedStepWithoutASystem, ExplicitIntegrationAndRK4LeaveNothingToPrepare) {
   for (const char* integration : {"explicit", "implicit"}) {
