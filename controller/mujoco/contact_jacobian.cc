@@ -6,6 +6,26 @@
 #include "plugin/physics/virtual_spring.h"
 
 namespace biomorph {
+namespace {
+
+// The rate of a relative velocity u (world) seen in a frame that turns at w_WC (world): the
+// components of d/dt (R_W_C^T u) = R_W_C^T (u' - w_WC x u), in C.
+Vec3 RateInTurningFrame(const Eigen::Ref<const Mat3>& R_W_C, const Vec3& w_WC, const Vec3& u, const Vec3& u_dot) {
+  return R_W_C.transpose() * (u_dot - w_WC.cross(u));
+}
+
+}  // namespace
+
+void VelocityProductAccelerations(const mjModel* m, const mjData* d, mjtNum* cacc_bias) {
+  mju_zero(cacc_bias, 6);  // the world
+  for (int b = 1; b < m->nbody; ++b) {
+    mjtNum* a = cacc_bias + 6 * b;
+    mju_copy(a, cacc_bias + 6 * m->body_parentid[b], 6);
+    for (int k = m->body_dofadr[b]; k < m->body_dofadr[b] + m->body_dofnum[b]; ++k) {
+      mju_addToScl(a, d->cdof_dot + 6 * k, d->qvel[k], 6);
+    }
+  }
+}
 
 ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactModel*> contacts)
     : contacts_(std::move(contacts)), nv_(m->nv) {
@@ -114,6 +134,35 @@ void ContactJacobian::Velocity(const mjData* d, const std::vector<ContactInput>&
     for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
       const int k = component_[i];
       v_c(i) = k < 3 ? dv_C(k) : dw_C(k - 3);
+    }
+  }
+}
+
+void ContactJacobian::VelocityRate(const mjData* d, const mjtNum* cacc_bias, const std::vector<ContactInput>& frames,
+                                   Eigen::Ref<Eigen::VectorXd> rate) const {
+  for (size_t j = 0; j < contacts_.size(); ++j) {
+    const ContactModel& contact = *contacts_[j];
+    const Vec3& p_WoCo_W = frames[j].X_W_C.translation();
+    const auto R_W_C = frames[j].X_W_C.linear();
+    const Vec3& v_WC = frames[j].v_WC;  // p'
+    Vec3 v_W[2], w_W[2], a_W[2], alpha_W[2];  // each side's V(p), w, V(p)'s rate along p', alpha
+    for (int side = 0; side < 2; ++side) {
+      const int body = contact.config.side[side].body;
+      const mjtNum* cvel = d->cvel + 6 * body;       // [w; v at the root's subtree com]
+      const mjtNum* cacc = cacc_bias + 6 * body;     // [alpha; a] at the same point
+      const mjtNum* c = d->subtree_com + 3 * root_[2 * j + side];
+      const Vec3 r = p_WoCo_W - Vec3(c[0], c[1], c[2]);
+      w_W[side] = Vec3(cvel[0], cvel[1], cvel[2]);
+      v_W[side] = Vec3(cvel[3], cvel[4], cvel[5]) + w_W[side].cross(r);
+      alpha_W[side] = Vec3(cacc[0], cacc[1], cacc[2]);
+      a_W[side] = Vec3(cacc[3], cacc[4], cacc[5]) + alpha_W[side].cross(r) + w_W[side].cross(v_WC);
+    }
+    const Vec3 dw = w_W[1] - w_W[0];
+    const Vec3 rate_v_C = RateInTurningFrame(R_W_C, frames[j].w_WC, v_W[1] - v_W[0], a_W[1] - a_W[0]);
+    const Vec3 rate_w_C = RateInTurningFrame(R_W_C, frames[j].w_WC, dw, alpha_W[1] - alpha_W[0]);
+    for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
+      const int k = component_[i];
+      rate(i) = k < 3 ? rate_v_C(k) : rate_w_C(k - 3);
     }
   }
 }

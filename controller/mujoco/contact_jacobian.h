@@ -18,6 +18,12 @@
 
 namespace biomorph {
 
+// Every body's com-based spatial acceleration [alpha; a] (6 nbody, MuJoCo's layout and reference
+// points, world axes) at q'' = 0 and without gravity: the velocity-product terms sum cdof_dot q'
+// over the body's chain, the accumulation of mj_rne's forward pass. d's cdof_dot and qvel are read
+// (mj_comVel must have run). No allocation.
+void VelocityProductAccelerations(const mjModel* m, const mjData* d, mjtNum* cacc_bias);
+
 class ContactJacobian {
  public:
   // Precomputes the row layout of `contacts` (the plant's, in plant order). Allocates; Compute does not.
@@ -53,6 +59,16 @@ class ContactJacobian {
   // for d's qpos and qvel), v_p = v_c + w x (p - c) with c the subtree centre of mass of the
   // body's root (MuJoCo's reference point of cvel), differenced O minus F and expressed in C_f.
   void Velocity(const mjData* d, const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::VectorXd> v_c) const;
+  // J_c' q' (s entries): the rate of v_c along the present motion at constant q', the bodies moving
+  // by q' and the contact frames by their reported motion (ContactInput::v_WC, w_WC: the anchors
+  // rolling at eta'). Per contact, with u = V_O(p) - V_F(p) (linear rows) or w_O - w_F (angular)
+  // and V_X(p) = v_X + w_X x (p - c) X's velocity field at the frame's origin p,
+  //   d/dt (R_W_C^T u) = R_W_C^T (u' - w_WC x u),   u' = A_O(p) - A_F(p) + (w_O - w_F) x p'
+  // (angular: u' = alpha_O - alpha_F), A_X(p) = a_X + alpha_X x (p - c) from X's com-based
+  // acceleration at q'' = 0, cacc_bias [alpha; a] (VelocityProductAccelerations). Reads cvel and
+  // subtree_com of d (mj_comVel must have run for d's qpos and qvel).
+  void VelocityRate(const mjData* d, const mjtNum* cacc_bias, const std::vector<ContactInput>& frames,
+                    Eigen::Ref<Eigen::VectorXd> rate) const;
 
  private:
   // Calls store(i, dof, value) for every structurally nonzero entry (i, dof) of J_c.

@@ -40,6 +40,8 @@ void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plan
     contacts[k].chart[0] = c.chart(0);
     contacts[k].chart[1] = c.chart(1);
     contacts[k].eta_dot = c.eta_dot();
+    contacts[k].v_WC = c.origin_velocity();
+    contacts[k].w_WC = c.angular_velocity();
   }
 }
 

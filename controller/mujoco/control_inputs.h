@@ -19,6 +19,8 @@ struct ContactInput {
   Vec5 eta = Vec5::Zero();      // contact coordinates (alpha_f, alpha_o, psi)
   int chart[2] = {0, 0};        // the atlas charts alpha_f and alpha_o are in (ContactView::chart)
   Vec5 eta_dot = Vec5::Zero();  // Montana's rates at the same state
+  Vec3 v_WC = Vec3::Zero();     // the frame's origin velocity (m/s, world; ContactView::origin_velocity)
+  Vec3 w_WC = Vec3::Zero();     // its axes' angular velocity (rad/s, world; ContactView::angular_velocity)
 };
 
 struct ControlInputs {

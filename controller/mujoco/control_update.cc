@@ -210,7 +210,6 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
 
   // Workspace.
   Jc_.resize(s_, nv_);
-  v_c_.resize(s_);
   qacc_.resize(nv_);
   qacc_o_.resize(6);
   rhs_.resize(s_);
@@ -219,7 +218,7 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   fbar_p_.resize(s_ + r_);
   fbar_.resize(s_ + r_);
   internal_.setZero(s_ + r_);
-  advanced_.resize(contacts_.size());
+  cacc_bias_.resize(6 * m->nbody);
   const std::vector<BlockDiagonalLU::Block> blocks = HandJacobianBlocks(m, contacts_, jacobian_, hand_dofs_);
   lu_h_ = blocks.empty() ? BlockDiagonalLU::Dense(s_) : BlockDiagonalLU(s_, blocks);
   problem_.Resize(static_cast<int>(contacts_.size()), r_, 0);
@@ -243,42 +242,21 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
 }
 
 bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in, ReferenceResult* out) {
-  // J_c q' at the inputs' state, then at the state advanced along the present motion by h (the
-  // bodies by h q', the contact coordinates by h eta', so the frames roll with eta: both parts of
-  // J_c' matter), differenced: J_c q' at both states from the com-based body velocities
-  // (mj_comVel on the inputs' dof axes and subtree centres of mass, the ones J_c was formed
-  // from), without forming the advanced state's J_c. The advanced state's axes and centres come
-  // from a kinematics pass on the scratch data.
+  // In closed form (ContactJacobian::VelocityRate): the bodies' velocities and their velocity-product
+  // accelerations from MuJoCo's com-based quantities at the inputs' state (mj_comVel on the
+  // inputs' dof axes and subtree centres of mass, the ones J_c was formed from), the contact frames'
+  // motion as the plugin reported it.
   const mjModel* m = m_;
   mjData* s = scratch_.get();
-  mju_copy(s->qpos, in.qpos.data(), m->nq);
   mju_copy(s->qvel, in.qvel.data(), m->nv);
   mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
   mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
   mj_comVel(m, s);
-  jacobian_.Velocity(s, in.contacts, v_c_);
-  const double h = settings_.jdot_step;
-  mj_integratePos(m, s->qpos, in.qvel.data(), h);
-  mj_kinematics(m, s);
-  mj_comPos(m, s);
-  mj_comVel(m, s);
-  try {
-    for (size_t j = 0; j < contacts_.size(); ++j) {
-      const Vec5 eta = in.contacts[j].eta + h * in.contacts[j].eta_dot;
-      ContactCoordinates c;
-      c.alpha_f = eta.head<2>();
-      c.alpha_o = eta.segment<2>(2);
-      c.psi = eta(4);
-      advanced_[j].X_W_C = ContactFrameAt(*contacts_[j], s, c, in.contacts[j].chart);
-    }
-  } catch (const std::exception&) {
-    return false;  // a singular chart point on the way
-  }
-  Eigen::VectorXd& Jdot_qdot = out->Jdot_qdot;
-  jacobian_.Velocity(s, advanced_, Jdot_qdot);
-  Jdot_qdot -= v_c_;
-  Jdot_qdot /= h;
-  return true;
+  VelocityProductAccelerations(m, s, cacc_bias_.data());
+  jacobian_.VelocityRate(s, cacc_bias_.data(), in.contacts, out->Jdot_qdot);
+  // A frame the plugin could not move (a singular chart point) reports no motion; a non-finite
+  // state gives no reference.
+  return out->Jdot_qdot.allFinite();
 }
 
 bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out) {
@@ -362,7 +340,6 @@ const char* ToString(ControlIssue issue) {
   switch (issue) {
     case ControlIssue::kNone: return "none";
     case ControlIssue::kInfeasible: return "infeasible";
-    case ControlIssue::kSingularChart: return "singular_chart";
     case ControlIssue::kSingularHand: return "singular_hand";
     case ControlIssue::kDistribution: return "distribution";
     case ControlIssue::kNonFinite: return "non_finite";
@@ -453,8 +430,8 @@ void ControlUpdate::ReferenceKinematics(const ControlInputs& in, ReferenceResult
   if (!ComputeJdotQdot(in, out)) {
     ControlReport& report = out->report;
     report.ok = false;
-    report.issue = ControlIssue::kSingularChart;
-    report.message.assign("a contact frame hit a singular chart point along the motion (J_c' q'); motors left unchanged");
+    report.issue = ControlIssue::kNonFinite;
+    report.message.assign("non-finite J_c' q' (the state's velocities); motors left unchanged");
   }
 }
 

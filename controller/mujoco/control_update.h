@@ -13,8 +13,9 @@
 // The object's desired acceleration is the computed-torque law on its pose error,
 //   q_o'' = q_o^r'' - Kv (q_o' - q_o^r') - Kp (q_o (-) q_o^r),
 // the hand's follows from the constraint, and FB = M q'' + bias (MuJoCo's mass matrix and
-// qfrc_bias). J_c' q' is a difference of J_c q' (ContactJacobian::Velocity, from cvel) along the motion:
-// bodies advanced by h q', contact coordinates by h eta', their frames from ContactFrameAt.
+// qfrc_bias). J_c' q' is the rate of J_c q' along the motion at constant q' in closed form
+// (ContactJacobian::VelocityRate): the bodies' velocity-product accelerations and the contact
+// frames' motion, which the plugin reports (the anchors rolling at eta').
 //
 // Latency (settings.delay = period): the command computed from the inputs at t takes effect at
 // t + tau, tau = 1/rate. The update then predicts the object's pose error to t + tau
@@ -62,10 +63,9 @@ inline constexpr size_t kReportMessageCapacity = 256;
 enum class ControlIssue {
   kNone,
   kInfeasible,      // ok, but the best effort violates a bound (ControlReport::worst, commanded_margin)
-  kSingularChart,   // failed: a contact frame hit a singular chart point along the motion (J_c' q')
   kSingularHand,    // failed: A_h singular, or Gbar = [G T] rank deficient (a motion nothing resists)
   kDistribution,    // failed: the force distribution rejected its inputs (not positive definite...)
-  kNonFinite,       // failed: a non-finite force request
+  kNonFinite,       // failed: a non-finite force request or J_c' q'
 };
 const char* ToString(ControlIssue issue);
 
@@ -130,7 +130,7 @@ class ControlUpdate {
   void Compute(const ControlInputs& in, ControlCommand* command);
   // The update in parts, on ReferenceResult (the reference's results, one per update in flight):
   //   BeginReference       the object's reference and pose error, G = J_c^T (eq. 2.32);
-  //   ReferenceKinematics  J_c' q' (a kinematics pass on the kinematics scratch data);
+  //   ReferenceKinematics  J_c' q' (the velocity-product terms, on the kinematics scratch data);
   //   ReferenceDynamics    the reference accelerations (eqs. 3.10-3.16) and FB (eq. 3.17, on the
   //                        mass scratch data); nothing when the kinematics failed;
   //   Factor               the force distribution's Update from ref.G and in.T;
@@ -184,7 +184,7 @@ class ControlUpdate {
   const TendonModel& tendon(int h) const { return *tendons_[h]; }
 
  private:
-  // J_c' q' into out->Jdot_qdot (false: a singular chart point along the motion).
+  // J_c' q' into out->Jdot_qdot (false: not finite, from a non-finite state).
   bool ComputeJdotQdot(const ControlInputs& in, ReferenceResult* out);
   // From out's target and pose error (BeginReference's); false: A_h singular.
   bool ComputeReferenceAccelerations(const ControlInputs& in, ReferenceResult* out);
@@ -210,11 +210,11 @@ class ControlUpdate {
   ForceDistribution distribution_;
   BarrierProblem problem_;
   BarrierOptimizer optimizer_;
-  std::vector<ContactInput> advanced_;  // the contact frames advanced along the motion (J_c' q')
+  Eigen::VectorXd cacc_bias_;  // 6 nbody: the bodies' velocity-product accelerations (J_c' q')
 
-  // The reference's workspace: ReferenceKinematics's (v_c_), ReferenceDynamics's (the rest).
+  // ReferenceDynamics's workspace.
   mutable Eigen::MatrixXd Jc_;  // Jc()'s
-  Eigen::VectorXd v_c_, qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
+  Eigen::VectorXd qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
   // Distribute's constants and workspace.
   Eigen::MatrixXd K_, Kt_, Gamma_;
   Eigen::VectorXd fbar_p_, fbar_, y_;

@@ -123,7 +123,9 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   s.waypoints = ReadWaypoints(e, model_path);
   s.kappa = e.InRange("kappa", s.kappa, 0.0, false, 1e6, true, "N");
   s.beta = e.InRange("beta", s.beta, 0.0, true, 1e3, true, "1/m");
-  s.jdot_step = e.InRange("jdot_step", s.jdot_step, 0.0, false, 1e-2, true, "s");
+  if (e.Has("jdot_step")) {
+    e.Fail("jdot_step", e.Raw("jdot_step"), "is no longer read: J_c' q' is computed in closed form (remove the key)");
+  }
   s.internal = e.Choice("internal", s.internal,
                         {{"optimize", InternalForceMode::kOptimize}, {"zero", InternalForceMode::kZero}});
   s.warm_start = e.Bool("warm_start", s.warm_start);

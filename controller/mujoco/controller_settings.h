@@ -58,7 +58,6 @@ struct ControllerSettings {
   double kappa = 0.5;           // barrier margin (N)
   double beta = 0.0;            // torsional coefficient of the friction constraint (1/m)
   bool warm_start = true;
-  double jdot_step = 1e-6;      // time step of the J_c' q' finite difference (s)
   CommandDelay delay = CommandDelay::kNone;
   bool worker = true;           // use a background thread: with delay = period for the update's
                                 // distribution beside the physics, with delay = none for the rest

@@ -19,7 +19,6 @@ bool Listed(const std::vector<std::string>& names, const std::string& name) {
 const char* IssueBound(ControlIssue issue) {
   switch (issue) {
     case ControlIssue::kSingularHand: return "singular (A_h singular, or Gbar rank deficient)";
-    case ControlIssue::kSingularChart: return "a contact frame at a singular chart point (J_c' q')";
     case ControlIssue::kDistribution: return "force distribution failed";
     case ControlIssue::kNonFinite: return "non-finite force request";
     case ControlIssue::kInfeasible:

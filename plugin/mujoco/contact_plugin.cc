@@ -401,9 +401,10 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, const mjData* d, 
                                                 relative_velocity);
 
   // eta' at the current state (reported).
-  const Vec6 twist =
-      RelativeTwist(X_W_Cf, motion_f.VelocityAt(X_W_Cf.translation()), motion_f.w, X_W_Co,
-                    motion_o.VelocityAt(X_W_Co.translation()), motion_o.w);
+  // F's and O's material velocities at their own anchors (world).
+  const Vec3 v_anchor_f = motion_f.VelocityAt(X_W_Cf.translation());
+  const Vec3 v_anchor_o = motion_o.VelocityAt(X_W_Co.translation());
+  const Vec6 twist = RelativeTwist(X_W_Cf, v_anchor_f, motion_f.w, X_W_Co, v_anchor_o, motion_o.w);
   ContactCoordinateRates rates;
   const ContactKinematicsStatus kinematics = ApplyMontana(
       montana_memo->Get(charted.f, eta.alpha_f, gf, charted.o, eta.alpha_o, go, eta.psi, ci.montana), twist, &rates);
@@ -432,20 +433,21 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, const mjData* d, 
     status = ContactStatus::kSingularChart;
   }
 
-  // Under backward_euler: the deflection's own rate, along the bodies' motion and the anchors' (the
-  // frames C_f, C_o move with their bodies and along their surfaces at eta'), for the implicit
-  // step's constant. (After a slip move of alpha_o the frames are those of the spring's evaluation,
-  // the deflection the moved one: they differ by the move, in the rate's second order.)
+  // The frames' motion: C_f and C_o move with their bodies and along their surfaces at eta' (the
+  // anchors' velocities on the surfaces and the Gauss frames' turning, in the frames' own axes).
+  // (After a slip move of alpha_o the frames are those of the spring's evaluation, the deflection
+  // the moved one: they differ by the move, in the rates' second order.)
+  Vec3 a_f, w_Gf, a_o, w_Go;
+  GaussFrameMotion(gf, rates.alpha_f_dot, &a_f, &w_Gf);
+  GaussFrameMotion(go, rates.alpha_o_dot, &a_o, &w_Go);
+  const Mat3 R_Co = X_W_Co.linear();
+  const Vec3 w_WCf = motion_f.w + R_Cf * w_Gf, w_WCo = motion_o.w + R_Co * w_Go;
+  const Vec3 v_WCf = v_anchor_f + R_Cf * a_f, v_WCo = v_anchor_o + R_Co * a_o;
+  // Under backward_euler: the deflection's own rate, for the implicit step's constant.
   out->deflection_rate_set = false;
   if (want_rate && finite && !r.separated) {
-    Vec3 a_f, w_Gf, a_o, w_Go;
-    GaussFrameMotion(gf, rates.alpha_f_dot, &a_f, &w_Gf);
-    GaussFrameMotion(go, rates.alpha_o_dot, &a_o, &w_Go);
-    const Mat3 R_Co = X_W_Co.linear();
-    const Vec3 p_f = X_W_Cf.translation(), p_o = X_W_Co.translation();
-    out->deflection_rate = ContactDeflectionRate(
-        X_W_Cf, X_W_Co, eta.psi, r.deflection, motion_f.w + R_Cf * w_Gf, motion_f.VelocityAt(p_f) + R_Cf * a_f,
-        motion_o.w + R_Co * w_Go, motion_o.VelocityAt(p_o) + R_Co * a_o, rates.psi_dot);
+    out->deflection_rate =
+        ContactDeflectionRate(X_W_Cf, X_W_Co, eta.psi, r.deflection, w_WCf, v_WCf, w_WCo, v_WCo, rates.psi_dot);
     out->deflection_rate_set = out->deflection_rate.allFinite();
   }
 
@@ -458,6 +460,10 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, const mjData* d, 
   out->eta_dot << rates.alpha_f_dot, rates.alpha_o_dot, rates.psi_dot;
   out->p_WC = finite ? point : Vec3::Zero();
   out->R_WC = R_Cf;
+  const Vec3 v_WC = 0.5 * (v_WCf + v_WCo);
+  const bool moving = finite && v_WC.allFinite() && w_WCf.allFinite();
+  out->v_WC = moving ? v_WC : Vec3::Zero();
+  out->w_WC = moving ? w_WCf : Vec3::Zero();
   out->force = r.force;
   out->deflection = r.deflection;
   out->slipping = r.slipping;

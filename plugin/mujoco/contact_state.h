@@ -67,6 +67,11 @@ struct ContactOutputs {
   Vec5 eta_dot = Vec5::Zero();           // Montana's rates at the current state (eqs. 1.46 / 2.7)
   Vec3 p_WC = Vec3::Zero();              // origin of C, world (m)
   Mat3 R_WC = Mat3::Identity();          // axes of C in the world (columns)
+  // C's motion at the state, along the bodies' motion and Montana's rates eta': the velocity of
+  // its origin (the anchors' midpoint; m/s, world) and the angular velocity of its axes (C_f's, which
+  // turn with F and along f's surface; rad/s, world).
+  Vec3 v_WC = Vec3::Zero();
+  Vec3 w_WC = Vec3::Zero();
   // Wrench on O (geom2's body) in C: f_tx, f_ty, p_n (normal, compression positive), m_x, m_y
   // (rolling), m_spin (N, N m); F gets the opposite.
   Vec6 force = Vec6::Zero();

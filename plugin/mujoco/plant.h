@@ -41,6 +41,10 @@ struct ContactView {
   const Vec5& eta_dot() const { return outputs->eta_dot; }  // Montana's rates at the current state
   const Vec3& origin() const { return outputs->p_WC; }      // world contact frame origin (m)
   const Mat3& rotation() const { return outputs->R_WC; }    // world contact frame axes (columns)
+  // The contact frame's motion at the state (the bodies' and the anchors' at eta'): its origin's
+  // velocity (m/s) and its axes' angular velocity (rad/s), world.
+  const Vec3& origin_velocity() const { return outputs->v_WC; }
+  const Vec3& angular_velocity() const { return outputs->w_WC; }
   // Wrench on O (geom2's body) in the contact frame: f_tx, f_ty, p_n (compression +), m_x, m_y,
   // m_spin; F (geom1's body) receives the opposite.
   const Vec6& force() const { return outputs->force; }

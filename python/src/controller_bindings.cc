@@ -195,7 +195,6 @@ py::dict SettingsDict(const ControllerSettings& s) {
   out["translation"] = std::vector<double>(s.trajectory.translation_W.data(), s.trajectory.translation_W.data() + 3);
   out["axis"] = std::vector<double>(s.trajectory.axis_B.data(), s.trajectory.axis_B.data() + 3);
   out["angle_deg"] = s.trajectory.angle * 180.0 / M_PI;
-  out["jdot_step"] = s.jdot_step;
   py::array_t<double> rows({static_cast<py::ssize_t>(s.waypoints.size()), py::ssize_t{7}});
   auto r = rows.mutable_unchecked<2>();
   for (size_t k = 0; k < s.waypoints.size(); ++k) {

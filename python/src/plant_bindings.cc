@@ -201,6 +201,21 @@ body (O), geom1's body (F) receives the opposite.
              });
            },
            py::arg("data"), "(num_contacts, 3, 3): R_WC, the contact frame axes (columns) in the world frame")
+      .def("contact_frame_velocities",
+           [](const PyPlant& p, const py::handle& d) {
+             const mjData* data = p.data(d);
+             return p.Rows(p.plant.num_contacts(), {p.plant.num_contacts(), 6}, [&](int k, double* row) {
+               const ContactView c = p.plant.contact(data, k);
+               for (int i = 0; i < 3; ++i) {
+                 row[i] = c.origin_velocity()(i);
+                 row[3 + i] = c.angular_velocity()(i);
+               }
+             });
+           },
+           py::arg("data"),
+           "(num_contacts, 6): the contact frames' motion in the world frame, the origin's velocity (m/s) then "
+           "the axes' angular velocity (rad/s), with the bodies and the anchors rolling at the contact "
+           "coordinates' rates")
       .def("separated",
            [](const PyPlant& p, const py::handle& d) { return p.PerContactFlag(d, &ContactView::separated); },
            py::arg("data"), "(num_contacts,) bool: the unilateral contacts that have opened")

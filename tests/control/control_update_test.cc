@@ -4,9 +4,9 @@
 // The reference motion (eqs. 3.12-3.16), checked with:
 //   v_c, the constrained components of the velocity of O relative to F at every contact point in
 //   the contact frame the plugin reports, from MuJoCo's body velocities (mj_objectVelocity);
-//   its rate along a motion of constant q', a central difference over +-dt, the contact frames
+//   its rate along a motion of constant q', central differences over +-dt, the contact frames
 //   rolled there by the plugin's own integration of Montana's equations (an mj_forward at a later
-//   time advances them), which at constant q' is J_c' q'.
+//   time advances them), which at constant q' is J_c' q' (to O(dt^2): two steps show the order).
 // At a state moving with the rolling constraints (v_c = 0), the update's J_c' q' must equal that
 // rate, and its accelerations q'' = M^-1 (FB - bias) must keep the constraints at second order:
 // J_c q'' + J_c' q' = 0 (the derivative of J_c q' = 0).
@@ -118,24 +118,53 @@ TEST(ReferenceAcceleration, TheRollingVelocityLeavesEveryConstrainedComponentAtR
   EXPECT_LT(v_c.norm(), 1e-12 * qvel.norm()) << "|v_c| with |q'| = " << qvel.norm();
 }
 
-TEST(ReferenceAcceleration, JcDotQdotIsTheRateOfTheConstrainedVelocityAlongTheMotion) {
-  MovingHand moving;
-  const mjModel* m = moving.m;
-  const ControlUpdate& u = moving.controller.update();
-  ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
-  const double dt = 1e-5;  // s: the central difference's error (dt w)^2 ~ 1e-10
-  const DataPtr ahead = MovedAlongTheMotion(m, moving.d, dt, +1.0);
-  const DataPtr behind = MovedAlongTheMotion(m, moving.d, dt, -1.0);
+// |J_c' q' - (v_c(+dt) - v_c(-dt)) / 2 dt| at d's state: the central difference's error, O(dt^2)
+// when J_c' q' is the exact rate (an error of J_c' q' itself would not shrink with dt).
+double RateMismatch(const mjModel* m, const mjData* d, const ControlUpdate& u, double dt, double* rate_norm) {
+  const DataPtr ahead = MovedAlongTheMotion(m, d, dt, +1.0);
+  const DataPtr behind = MovedAlongTheMotion(m, d, dt, -1.0);
   const Eigen::VectorXd rate =
       (ConstrainedRelativeVelocity(m, ahead.get(), u) - ConstrainedRelativeVelocity(m, behind.get(), u)) / (2 * dt);
-  const Eigen::VectorXd& Jdot_qdot = u.Jdot_qdot();
-  ASSERT_EQ(Jdot_qdot.size(), rate.size());
-  std::printf("|J_c' q'| = %.4g, |rate of v_c| = %.4g, difference %.3g\n", Jdot_qdot.norm(), rate.norm(),
-              (Jdot_qdot - rate).norm());
-  // Centripetal-size terms |q'|^2 R ~ 1e-2 m/s^2 (so zero would not pass); the update's forward
-  // difference (jdot_step = 1e-6 s) agrees to O(jdot_step |w|) ~ 1e-6 of them.
-  EXPECT_GT(rate.norm(), 1e-3);
-  EXPECT_LT((Jdot_qdot - rate).norm(), 1e-5 * rate.norm());
+  EXPECT_EQ(u.Jdot_qdot().size(), rate.size());
+  *rate_norm = rate.norm();
+  return (u.Jdot_qdot() - rate).norm();
+}
+
+// The closed form (ContactJacobian::VelocityRate, with the plugin's frame motion) against central
+// differences at two steps: the mismatch is the difference's own error, falling 4x as dt halves.
+void ExpectTheRateOfTheConstrainedVelocity(const mjModel* m, const mjData* d, const ControlUpdate& u) {
+  double rate = 0.0, rate_half = 0.0;
+  const double coarse = RateMismatch(m, d, u, 4e-5, &rate);
+  const double fine = RateMismatch(m, d, u, 2e-5, &rate_half);
+  std::printf("|J_c' q'| = %.4g, |rate of v_c| = %.4g, mismatch %.3g (dt = 4e-5 s), %.3g (2e-5 s)\n",
+              u.Jdot_qdot().norm(), rate, coarse, fine);
+  // Centripetal-size terms |q'|^2 R ~ 1e-2 m/s^2 or more (so zero would not pass).
+  EXPECT_GT(rate, 1e-3);
+  EXPECT_LT(fine, 1e-8 * rate);
+  EXPECT_GT(coarse / fine, 3.0) << "second order: the closed form is the rate itself";
+  EXPECT_LT(coarse / fine, 5.0);
+}
+
+TEST(ReferenceAcceleration, JcDotQdotIsTheRateOfTheConstrainedVelocityAlongTheMotion) {
+  MovingHand moving;
+  ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
+  ExpectTheRateOfTheConstrainedVelocity(moving.m, moving.d, moving.controller.update());
+}
+
+// Off the rolling constraints (an arbitrary velocity: every component of v_c nonzero) the frames'
+// turning w_WC x u counts too.
+TEST(ReferenceAcceleration, JcDotQdotAtAnArbitraryVelocityIncludesTheContactFramesTurning) {
+  MovingHand moving;
+  const mjModel* m = moving.m;
+  mjData* d = moving.d;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> uniform(-0.5, 0.5);
+  for (int i = 0; i < m->nv; ++i) d->qvel[i] = uniform(rng);
+  mj_forward(m, d);  // the plugin's rates and frame motion at this velocity (same time: no integration)
+  moving.controller.UpdateNow(m, d);
+  const ControlUpdate& u = moving.controller.update();
+  EXPECT_GT(ConstrainedRelativeVelocity(m, d, u).norm(), 1e-2) << "the contacts slide and spin";
+  ExpectTheRateOfTheConstrainedVelocity(m, d, u);
 }
 
 // ContactJacobian::Velocity (the contacts' relative velocities from MuJoCo's com-based body

@@ -58,7 +58,7 @@ std::string ErrorOf(const std::string& data) {
 TEST(ControllerSettings, ReadsEveryKey) {
   TextModel model(
       "object=ball rate=500 kp=100 kv=20 start=0.2 duration=1.5 translation=0,0,0.01 axis=1,0,0 angle_deg=90 "
-      "kappa=0.2 beta=0.01 internal=zero warm_start=false jdot_step=1e-5 delay=period worker=false");
+      "kappa=0.2 beta=0.01 internal=zero warm_start=false delay=period worker=false");
   ASSERT_NE(model.m, nullptr);
   ASSERT_TRUE(HasControllerConfig(model.m));
   const ControllerSettings s = ReadControllerSettings(model.m, "x.xml");
@@ -75,7 +75,6 @@ TEST(ControllerSettings, ReadsEveryKey) {
   EXPECT_DOUBLE_EQ(s.beta, 0.01);
   EXPECT_EQ(s.internal, InternalForceMode::kZero);
   EXPECT_FALSE(s.warm_start);
-  EXPECT_DOUBLE_EQ(s.jdot_step, 1e-5);
   EXPECT_EQ(s.delay, CommandDelay::kPeriod);
   EXPECT_FALSE(s.worker);
 }
@@ -124,7 +123,7 @@ const RangeCase kRangeCases[] = {
     {"ANegativeDuration", "object=ball duration=-1", "duration: \"-1\" must be in (0, 1e+06] s"},
     {"ATranslationOfAKilometre", "object=ball translation=0,0,1000", "translation: \"0,0,1000\" must have a length"},
     {"AZeroKappa", "object=ball kappa=0", "kappa: \"0\" must be in (0, 1e+06] N"},
-    {"ALargeJdotStep", "object=ball jdot_step=1", "jdot_step: \"1\" must be in (0, 0.01] s"},
+    {"TheFiniteDifferenceStepIsNoLongerRead", "object=ball jdot_step=1e-6", "jdot_step: \"1e-6\" is no longer read: J_c' q' is computed in closed form"},
 };
 
 void PrintTo(const RangeCase& c, std::ostream* os) { *os << c.sentence; }

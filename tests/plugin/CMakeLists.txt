@@ -22,6 +22,7 @@ biomorph_plugin_test(plugin_config_test SOURCES config_test.cc config_override_t
 biomorph_plugin_test(plugin_registration_test SOURCES registration_test.cc collision_check_test.cc
                      LINK biomorph_plugin LABELS unit asan)
 biomorph_plugin_test(plugin_state_test SOURCES state_test.cc applied_force_test.cc contact_options_test.cc rigid_motion_test.cc
+                     frame_motion_test.cc
                      visualize_test.cc
                      LINK biomorph_plugin LABELS unit asan)
 biomorph_plugin_test(plugin_threads_test SOURCES threads_test.cc implicit_prepare_test.cc evaluation_runner_test.cc

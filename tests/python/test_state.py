@@ -116,3 +116,26 @@ def test_contact_charts_name_the_chart_of_the_coordinates(hand_path):
     mujoco.mju_quat2Mat(R_GS, q2)
     p_W = data.geom_xpos[geom] + data.geom_xmat[geom].reshape(3, 3) @ R_GS.reshape(3, 3) @ surface.point(alpha_o)
     assert abs(p_W[2]) < 1e-4  # within the spring's deflection of the floor
+
+
+def test_contact_frame_velocities_follow_a_rolling_ball(hand_path):
+    """A ball rolling on the floor (sphere_plane.xml, rolling about the world x axis at 40 rad/s):
+    the contact frame's origin (the anchors' midpoint) moves along the floor with the ball's centre,
+    -0.02 m * 40 rad/s along y, and at half the ball's speed of settling on its spring normal to it
+    (the floor's anchor stays on the floor); its axes (the floor's Gauss frame) do not turn."""
+    model = biomorph.load_model(hand_path.parent / "sphere_plane.xml")
+    data = mujoco.MjData(model)
+    plant = biomorph.Plant(model)
+    mujoco.mj_step(model, data)
+    data.qvel[1] -= 0.02 * 40.0
+    data.qvel[3] += 40.0
+    for _ in range(20):
+        mujoco.mj_step(model, data)
+    mujoco.mj_forward(model, data)
+    motion = plant.contact_frame_velocities(data)
+    assert motion.shape == (1, 6)
+    centre = data.qvel[0:3]
+    assert abs(centre[1] + 0.8) < 0.02  # still rolling at about the set speed
+    assert abs(centre[2]) > 1e-3  # settling: the normal part is not zero
+    assert np.linalg.norm(motion[0, 0:3] - np.array([centre[0], centre[1], 0.5 * centre[2]])) < 1e-3 * 0.8
+    assert np.linalg.norm(motion[0, 3:6]) < 1e-9
