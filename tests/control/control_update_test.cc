@@ -20,6 +20,7 @@
 #include <random>
 
 #include "tests/control/hand_scenario.h"
+#include "tests/motion_util.h"
 
 namespace biomorph {
 namespace {
@@ -48,20 +49,6 @@ Eigen::VectorXd ConstrainedRelativeVelocity(const mjModel* m, const mjData* d, c
     }
   }
   return v;
-}
-
-// d moved along its velocity for `dt` (direction +1 or -1) at constant q': positions by
-// mj_integratePos, contact coordinates by the plugin (rolling over dt at the moved pose), then
-// evaluated there with d's velocity.
-DataPtr MovedAlongTheMotion(const mjModel* m, const mjData* d, double dt, double direction) {
-  DataPtr moved(mj_copyData(nullptr, m, d));
-  mju_scl(moved->qvel, d->qvel, direction, m->nv);
-  mj_integratePos(m, moved->qpos, moved->qvel, dt);
-  moved->time += dt;
-  mj_forward(m, moved.get());  // the plugin integrates eta over dt
-  mju_copy(moved->qvel, d->qvel, m->nv);
-  mj_forward(m, moved.get());  // same time: no integration, the frames at the rolled eta
-  return moved;
 }
 
 // The default hand at its initial pose, moving: the object with a twist of a few cm/s and ~1 rad/s,
@@ -121,8 +108,8 @@ TEST(ReferenceAcceleration, TheRollingVelocityLeavesEveryConstrainedComponentAtR
 // |J_c' q' - (v_c(+dt) - v_c(-dt)) / 2 dt| at d's state: the central difference's error, O(dt^2)
 // when J_c' q' is the exact rate (an error of J_c' q' itself would not shrink with dt).
 double RateMismatch(const mjModel* m, const mjData* d, const ControlUpdate& u, double dt, double* rate_norm) {
-  const DataPtr ahead = MovedAlongTheMotion(m, d, dt, +1.0);
-  const DataPtr behind = MovedAlongTheMotion(m, d, dt, -1.0);
+  const DataPtr ahead = test::MovedAlongTheMotion(m, d, dt, +1.0);
+  const DataPtr behind = test::MovedAlongTheMotion(m, d, dt, -1.0);
   const Eigen::VectorXd rate =
       (ConstrainedRelativeVelocity(m, ahead.get(), u) - ConstrainedRelativeVelocity(m, behind.get(), u)) / (2 * dt);
   EXPECT_EQ(u.Jdot_qdot().size(), rate.size());
@@ -256,8 +243,8 @@ TEST(ReferenceAcceleration, TheCommandedAccelerationsKeepTheRollingConstraintsAt
   const ControlUpdate& u = moving.controller.update();
   ASSERT_TRUE(moving.controller.report().ok) << moving.controller.report().message;
   const double dt = 1e-5;
-  const DataPtr ahead = MovedAlongTheMotion(m, d, dt, +1.0);
-  const DataPtr behind = MovedAlongTheMotion(m, d, dt, -1.0);
+  const DataPtr ahead = test::MovedAlongTheMotion(m, d, dt, +1.0);
+  const DataPtr behind = test::MovedAlongTheMotion(m, d, dt, -1.0);
   const Eigen::VectorXd rate =
       (ConstrainedRelativeVelocity(m, ahead.get(), u) - ConstrainedRelativeVelocity(m, behind.get(), u)) / (2 * dt);
   // The accelerations the computed torque asks for: FB = M q'' + bias (eq. 3.17).

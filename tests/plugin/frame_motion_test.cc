@@ -12,32 +12,19 @@
 #include <gtest/gtest.h>
 
 #include "plugin/geometry/se3.h"
+#include "tests/motion_util.h"
 #include "tests/plugin/plugin_test_util.h"
 
 namespace biomorph {
 namespace {
-
-// d's state at d->time + direction dt along its motion at constant q': the positions moved by
-// direction dt q', the contact coordinates by the plugin's integration over dt of the motion's
-// (reversed, for direction -1) rates, evaluated at d's own q'.
-DataPtr MovedAlongTheMotion(const mjModel* m, const mjData* d, double dt, double direction) {
-  DataPtr moved(mj_copyData(nullptr, m, d));
-  mju_scl(moved->qvel, d->qvel, direction, m->nv);
-  mj_integratePos(m, moved->qpos, moved->qvel, dt);
-  moved->time += dt;
-  mj_forward(m, moved.get());  // the plugin integrates eta over dt
-  mju_copy(moved->qvel, d->qvel, m->nv);
-  mj_forward(m, moved.get());  // the same time: no integration
-  return moved;
-}
 
 struct Mismatch {
   double linear = 0.0, angular = 0.0;  // largest over the contacts (m/s, rad/s)
 };
 
 Mismatch FrameMotionMismatch(const mjModel* m, const mjData* d, const Plant& plant, double dt) {
-  const DataPtr ahead = MovedAlongTheMotion(m, d, dt, +1.0);
-  const DataPtr behind = MovedAlongTheMotion(m, d, dt, -1.0);
+  const DataPtr ahead = test::MovedAlongTheMotion(m, d, dt, +1.0);
+  const DataPtr behind = test::MovedAlongTheMotion(m, d, dt, -1.0);
   Mismatch out;
   for (int k = 0; k < plant.num_contacts(); ++k) {
     const ContactView now = plant.contact(d, k), a = plant.contact(ahead.get(), k), b = plant.contact(behind.get(), k);

@@ -89,15 +89,22 @@ def test_a_copy_of_the_data_continues_like_the_original(hand_path):
     assert np.array_equal(plant.contact_forces(data), plant.contact_forces(twin))
 
 
-def test_contact_charts_name_the_chart_of_the_coordinates(hand_path):
-    """A ball rolled across its chart's poles (sphere_plane.xml, rolling about the world x axis)
-    changes charts; the coordinates stay the ball's lowest point in the chart contact_charts names."""
+def rolling_ball(hand_path):
+    """sphere_plane.xml's ball (radius 0.02 m) after its first step, set rolling about the world x
+    axis at 40 rad/s (its centre at -0.8 m/s along y): the model, its data and its Plant."""
     model = biomorph.load_model(hand_path.parent / "sphere_plane.xml")
     data = mujoco.MjData(model)
     plant = biomorph.Plant(model)
     mujoco.mj_step(model, data)
     data.qvel[1] -= 0.02 * 40.0
     data.qvel[3] += 40.0
+    return model, data, plant
+
+
+def test_contact_charts_name_the_chart_of_the_coordinates(hand_path):
+    """A ball rolled across its chart's poles (sphere_plane.xml, rolling about the world x axis)
+    changes charts; the coordinates stay the ball's lowest point in the chart contact_charts names."""
+    model, data, plant = rolling_ball(hand_path)
     (ball,) = biomorph.Surface("sphere", [0.02]).alternative_charts
     seen = set()
     for _ in range(500):
@@ -123,12 +130,7 @@ def test_contact_frame_velocities_follow_a_rolling_ball(hand_path):
     the contact frame's origin (the anchors' midpoint) moves along the floor with the ball's centre,
     -0.02 m * 40 rad/s along y, and at half the ball's speed of settling on its spring normal to it
     (the floor's anchor stays on the floor); its axes (the floor's Gauss frame) do not turn."""
-    model = biomorph.load_model(hand_path.parent / "sphere_plane.xml")
-    data = mujoco.MjData(model)
-    plant = biomorph.Plant(model)
-    mujoco.mj_step(model, data)
-    data.qvel[1] -= 0.02 * 40.0
-    data.qvel[3] += 40.0
+    model, data, plant = rolling_ball(hand_path)
     for _ in range(20):
         mujoco.mj_step(model, data)
     mujoco.mj_forward(model, data)
