@@ -254,8 +254,8 @@ bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in, ReferenceResult* ou
   mj_comVel(m, s);
   VelocityProductAccelerations(m, s, cacc_bias_.data());
   jacobian_.VelocityRate(s, cacc_bias_.data(), in.contacts, out->Jdot_qdot);
-  // A frame the plugin could not move (a singular chart point) reports no motion; a non-finite
-  // state gives no reference.
+  // Where Montana's map failed (ContactView::status) the plugin holds the anchors, and the frame
+  // moves with the bodies alone, as the plugin integrates it; a non-finite state gives no reference.
   return out->Jdot_qdot.allFinite();
 }
 

@@ -60,10 +60,11 @@ TEST(ContactFrameMotion, IsTheRateOfTheContactFramesOriginAndAxesAtAnArbitraryVe
   EXPECT_GT(v_min, 1e-3) << "every frame moves (m/s)";
   EXPECT_GT(w_min, 1e-2) << "every frame turns (rad/s)";
 
-  // The mismatch is the central differences' own error, O(dt^2): it falls 4x as dt halves.
-  const Mismatch coarse = FrameMotionMismatch(m, d, plant, 4e-5);
-  const Mismatch fine = FrameMotionMismatch(m, d, plant, 2e-5);
-  std::printf("mismatch %.3g m/s, %.3g rad/s (dt = 4e-5 s); %.3g m/s, %.3g rad/s (2e-5 s)\n", coarse.linear,
+  // The mismatch is the central differences' own error, O(dt^2): it falls 4x as dt halves (steps
+  // long enough for the truncation to stand well above the positions' round-off, ~1e-13 m/s).
+  const Mismatch coarse = FrameMotionMismatch(m, d, plant, 1.6e-4);
+  const Mismatch fine = FrameMotionMismatch(m, d, plant, 8e-5);
+  std::printf("mismatch %.3g m/s, %.3g rad/s (dt = 1.6e-4 s); %.3g m/s, %.3g rad/s (8e-5 s)\n", coarse.linear,
               coarse.angular, fine.linear, fine.angular);
   EXPECT_LT(fine.linear, 1e-8 * v_max);
   EXPECT_LT(fine.angular, 1e-8 * w_max);
