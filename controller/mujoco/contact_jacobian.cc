@@ -115,55 +115,51 @@ void ContactJacobian::ForEachEntry(const mjtNum* cdof_all, const mjtNum* subtree
   }
 }
 
+ContactJacobian::SideMotion ContactJacobian::MotionAt(const mjData* d, const mjtNum* motion, size_t j, int side,
+                                                      const Vec3& p_WoP_W) const {
+  const mjtNum* x = motion + 6 * contacts_[j]->config.side[side].body;
+  const mjtNum* c = d->subtree_com + 3 * root_[2 * j + side];
+  const Vec3 angular(x[0], x[1], x[2]);
+  return {angular, Vec3(x[3], x[4], x[5]) + angular.cross(p_WoP_W - Vec3(c[0], c[1], c[2]))};
+}
+
+void ContactJacobian::SetRows(size_t j, const Vec3& linear_C, const Vec3& angular_C,
+                              Eigen::Ref<Eigen::VectorXd> out) const {
+  for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
+    const int k = component_[i];
+    out(i) = k < 3 ? linear_C(k) : angular_C(k - 3);
+  }
+}
+
 void ContactJacobian::Velocity(const mjData* d, const std::vector<ContactInput>& frames,
                                Eigen::Ref<Eigen::VectorXd> v_c) const {
   for (size_t j = 0; j < contacts_.size(); ++j) {
-    const ContactModel& contact = *contacts_[j];
     const Vec3& p_WoCo_W = frames[j].X_W_C.translation();
     const auto R_W_C = frames[j].X_W_C.linear();
-    Vec3 v_W[2], w_W[2];  // each side's velocity of its point at p, angular velocity (world)
-    for (int side = 0; side < 2; ++side) {
-      const int body = contact.config.side[side].body;
-      const mjtNum* cvel = d->cvel + 6 * body;  // [w; v at the root's subtree com], world axes
-      const mjtNum* c = d->subtree_com + 3 * root_[2 * j + side];
-      w_W[side] = Vec3(cvel[0], cvel[1], cvel[2]);
-      v_W[side] = Vec3(cvel[3], cvel[4], cvel[5]) + w_W[side].cross(p_WoCo_W - Vec3(c[0], c[1], c[2]));
-    }
-    const Vec3 dv_C = R_W_C.transpose() * (v_W[1] - v_W[0]);
-    const Vec3 dw_C = R_W_C.transpose() * (w_W[1] - w_W[0]);
-    for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
-      const int k = component_[i];
-      v_c(i) = k < 3 ? dv_C(k) : dw_C(k - 3);
-    }
+    // Each side's velocity of its point at p and its angular velocity (world).
+    const SideMotion f = MotionAt(d, d->cvel, j, 0, p_WoCo_W), o = MotionAt(d, d->cvel, j, 1, p_WoCo_W);
+    SetRows(j, R_W_C.transpose() * (o.linear - f.linear), R_W_C.transpose() * (o.angular - f.angular), v_c);
   }
 }
 
 void ContactJacobian::VelocityRate(const mjData* d, const mjtNum* cacc_bias, const std::vector<ContactInput>& frames,
                                    Eigen::Ref<Eigen::VectorXd> rate) const {
   for (size_t j = 0; j < contacts_.size(); ++j) {
-    const ContactModel& contact = *contacts_[j];
     const Vec3& p_WoCo_W = frames[j].X_W_C.translation();
     const auto R_W_C = frames[j].X_W_C.linear();
     const Vec3& v_WC = frames[j].v_WC;  // p'
     Vec3 v_W[2], w_W[2], a_W[2], alpha_W[2];  // each side's V(p), w, V(p)'s rate along p', alpha
     for (int side = 0; side < 2; ++side) {
-      const int body = contact.config.side[side].body;
-      const mjtNum* cvel = d->cvel + 6 * body;       // [w; v at the root's subtree com]
-      const mjtNum* cacc = cacc_bias + 6 * body;     // [alpha; a] at the same point
-      const mjtNum* c = d->subtree_com + 3 * root_[2 * j + side];
-      const Vec3 r = p_WoCo_W - Vec3(c[0], c[1], c[2]);
-      w_W[side] = Vec3(cvel[0], cvel[1], cvel[2]);
-      v_W[side] = Vec3(cvel[3], cvel[4], cvel[5]) + w_W[side].cross(r);
-      alpha_W[side] = Vec3(cacc[0], cacc[1], cacc[2]);
-      a_W[side] = Vec3(cacc[3], cacc[4], cacc[5]) + alpha_W[side].cross(r) + w_W[side].cross(v_WC);
+      const SideMotion velocity = MotionAt(d, d->cvel, j, side, p_WoCo_W);
+      const SideMotion acceleration = MotionAt(d, cacc_bias, j, side, p_WoCo_W);  // A(p) at q'' = 0
+      w_W[side] = velocity.angular;
+      v_W[side] = velocity.linear;
+      alpha_W[side] = acceleration.angular;
+      a_W[side] = acceleration.linear + w_W[side].cross(v_WC);
     }
-    const Vec3 dw = w_W[1] - w_W[0];
-    const Vec3 rate_v_C = RateInTurningFrame(R_W_C, frames[j].w_WC, v_W[1] - v_W[0], a_W[1] - a_W[0]);
-    const Vec3 rate_w_C = RateInTurningFrame(R_W_C, frames[j].w_WC, dw, alpha_W[1] - alpha_W[0]);
-    for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
-      const int k = component_[i];
-      rate(i) = k < 3 ? rate_v_C(k) : rate_w_C(k - 3);
-    }
+    const Vec3& w_WC = frames[j].w_WC;
+    SetRows(j, RateInTurningFrame(R_W_C, w_WC, v_W[1] - v_W[0], a_W[1] - a_W[0]),
+            RateInTurningFrame(R_W_C, w_WC, w_W[1] - w_W[0], alpha_W[1] - alpha_W[0]), rate);
   }
 }
 

@@ -76,6 +76,16 @@ class ContactJacobian {
   void ForEachEntry(const mjtNum* cdof, const mjtNum* subtree_com, const std::vector<ContactInput>& frames,
                     Store store) const;
 
+  // The com-based motion of contact j's side `side` (world axes): its body's angular part (the
+  // first three of a 6-vector in cvel's layout, [w; v]) and its linear part moved from the root's
+  // subtree centre of mass c to the point p, v + w x (p - c).
+  struct SideMotion {
+    Vec3 angular, linear;
+  };
+  SideMotion MotionAt(const mjData* d, const mjtNum* motion, size_t j, int side, const Vec3& p_WoP_W) const;
+  // Contact j's constrained rows of out from its relative linear and angular parts in C.
+  void SetRows(size_t j, const Vec3& linear_C, const Vec3& angular_C, Eigen::Ref<Eigen::VectorXd> out) const;
+
   std::vector<const ContactModel*> contacts_;
   int nv_ = 0, rows_ = 0;
   std::vector<int> root_;  // per contact and side (2 j + side): the root body of the side's body

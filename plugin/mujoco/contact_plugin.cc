@@ -476,6 +476,17 @@ void EvaluateContact(const ContactModel& ci, const mjModel* m, const mjData* d, 
   wrench->point = point;
 }
 
+// Calls visit(i) for every biomorph.contact instance i of d (made: its plugin_data set), in id
+// order, while visit returns true.
+template <typename Visit>
+void ForEachContactInstance(const mjModel* m, const mjData* d, Visit visit) {
+  int contact_slot = -1;
+  if (!mjp_getPlugin(kContactPluginName, &contact_slot)) return;
+  for (int i = 0; i < m->nplugin; ++i) {
+    if (m->plugin[i] == contact_slot && d->plugin_data[i] && !visit(i)) return;
+  }
+}
+
 }  // namespace
 
 const char* ToString(ContactStatus status) {
@@ -550,14 +561,11 @@ void ContactPlugin::EvaluateBatch(const mjModel* m, mjData* d) {
   // Every contact instance of d, in id order, gathered at the first batch (all made by then: MuJoCo
   // makes the instances before the first evaluation) and the same for d's lifetime.
   if (batch_.count == 0) {
-    int contact_slot = -1;
-    mjp_getPlugin(kContactPluginName, &contact_slot);
-    for (int i = 0; i < m->nplugin && batch_.count < static_cast<int>(batch_.members.size()); ++i) {
-      if (m->plugin[i] != contact_slot || !d->plugin_data[i]) continue;
+    ForEachContactInstance(m, d, [&](int i) {
       batch_.members[batch_.count] = reinterpret_cast<ContactPlugin*>(d->plugin_data[i]);
       batch_.states[batch_.count] = d->plugin_state + m->plugin_stateadr[i];
-      ++batch_.count;
-    }
+      return ++batch_.count < static_cast<int>(batch_.members.size());
+    });
   }
   struct Task {
     ContactBatch* batch;
@@ -590,13 +598,10 @@ RigidTransform ContactFrameAt(const ContactModel& model, const mjData* d, const 
 }
 
 void SetContactEvaluationRunner(const mjModel* m, mjData* d, EvaluationRunner* runner) {
-  int contact_slot = -1;
-  if (!mjp_getPlugin(kContactPluginName, &contact_slot)) return;
-  for (int i = 0; i < m->nplugin; ++i) {
-    if (m->plugin[i] != contact_slot || !d->plugin_data[i]) continue;
+  ForEachContactInstance(m, d, [&](int i) {
     reinterpret_cast<ContactPlugin*>(d->plugin_data[i])->set_evaluation_runner(runner);
-    return;  // the first contact instance runs the batch
-  }
+    return false;  // the first contact instance runs the batch
+  });
 }
 
 }  // namespace biomorph
