@@ -309,7 +309,8 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   // case: one spring per component) give a diagonal L, and the product is a column scaling
   // instead of an m x m x nv matrix product.
   // One pass over G and T (Gbar = [G T], eq. 2.32) for the squared row norms of Bt and the count
-  // of Bt's nonzeros (a non-finite entry of G or T makes its row's norm non-finite: L is finite
+  // of Bt's nonzeros (its products only at the last pattern's entries while B keeps that pattern:
+  // NormsOverPattern; a non-finite entry of G or T makes its row's norm non-finite: L is finite
   // with a positive diagonal). With diagonal stiffnesses Bt's column i is L_ii Gbar's and neither
   // is copied here: the fast path reads them at the pattern's entries, and Gbar and Bt are formed
   // densely for a new pattern or the QR path (FormBt) or on demand (Gbar()); otherwise both are
@@ -317,29 +318,7 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
   work_nv_.setZero();
   gbar_formed_ = bt_formed_ = false;
   if (stiffness_diagonal_) {
-    // Two coordinates per vector register (the compiler left this loop scalar).
-    typedef long long Long2 __attribute__((vector_size(16)));
-    double* __restrict norms = work_nv_.data();
-    Long2 zeros = {0, 0};  // minus the count of nonzeros, per lane (a true comparison is -1)
-    const Double2 zero = {0.0, 0.0};
-    Index nonzeros = 0;
-    for (Index i = 0; i < m; ++i) {
-      const double* __restrict source = InputColumn(G, T, i);
-      const double l = Lbar_(i, i);
-      const Double2 ll = {l, l};
-      Index k = 0;
-      for (; k + 2 <= nv_; k += 2) {
-        const Double2 y = ll * LoadDouble2(source + k);
-        StoreDouble2(norms + k, LoadDouble2(norms + k) + y * y);
-        zeros += y != zero;
-      }
-      for (; k < nv_; ++k) {
-        const double y = l * source[k];
-        norms[k] += y * y;
-        nonzeros += y != 0.0;
-      }
-    }
-    b_nonzeros_ = nonzeros - zeros[0] - zeros[1];
+    if (!(pattern_valid_ && NormsOverPattern(G, T))) DenseNormsAndCount(G, T);
   } else {
     FormGbar(G, T);
     Bt_.noalias() = Gbar_ * Lbar_.triangularView<Eigen::Lower>();
@@ -468,6 +447,78 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
 
   status_ = Ok();
   return status_;
+}
+
+// The squared norms of Bt's rows (work_nv_, zeroed by the caller) and Bt's nonzero count
+// (b_nonzeros_), diagonal stiffnesses: one pass over every entry of G and T.
+void ForceDistribution::DenseNormsAndCount(const MatrixRef& G, const MatrixRef& T) {
+  // Two coordinates per vector register (the compiler left this loop scalar).
+  typedef long long Long2 __attribute__((vector_size(16)));
+  double* __restrict norms = work_nv_.data();
+  Long2 zeros = {0, 0};  // minus the count of nonzeros, per lane (a true comparison is -1)
+  const Double2 zero = {0.0, 0.0};
+  Index nonzeros = 0;
+  for (Index i = 0; i < s_ + r_; ++i) {
+    const double* __restrict source = InputColumn(G, T, i);
+    const double l = Lbar_(i, i);
+    const Double2 ll = {l, l};
+    Index k = 0;
+    for (; k + 2 <= nv_; k += 2) {
+      const Double2 y = ll * LoadDouble2(source + k);
+      StoreDouble2(norms + k, LoadDouble2(norms + k) + y * y);
+      zeros += y != zero;
+    }
+    for (; k < nv_; ++k) {
+      const double y = l * source[k];
+      norms[k] += y * y;
+      nonzeros += y != 0.0;
+    }
+  }
+  b_nonzeros_ = nonzeros - zeros[0] - zeros[1];
+}
+
+// The same norms and count when Bt still has the last pattern (row_nz_), read at the pattern's
+// entries only; false (work_nv_ to be zeroed again) when it does not. Gbar's nonzeros are counted
+// over every entry (a comparison, no product): when there are as many as the pattern has entries
+// and L_ii Gbar is nonzero at each of those, Bt's nonzeros are the pattern's exactly, and the
+// norms summed over the pattern (rows in the same order) are bitwise those of the dense pass,
+// whose other terms are +0. A non-finite entry off the pattern counts as a nonzero, so it sends the
+// update to the dense pass, which names it.
+bool ForceDistribution::NormsOverPattern(const MatrixRef& G, const MatrixRef& T) {
+  typedef long long Long2 __attribute__((vector_size(16)));
+  const Double2 zero = {0.0, 0.0};
+  Long2 zeros_a = {0, 0}, zeros_b = {0, 0};  // minus the count of nonzeros, per lane
+  Index nonzeros = 0;
+  for (Index i = 0; i < s_ + r_; ++i) {
+    const double* __restrict source = InputColumn(G, T, i);
+    Index k = 0;
+    for (; k + 4 <= nv_; k += 4) {
+      zeros_a += LoadDouble2(source + k) != zero;
+      zeros_b += LoadDouble2(source + k + 2) != zero;
+    }
+    for (; k < nv_; ++k) nonzeros += source[k] != 0.0;
+  }
+  nonzeros -= zeros_a[0] + zeros_a[1] + zeros_b[0] + zeros_b[1];
+  const Index pattern_entries = row_nnz_.sum();
+  if (nonzeros != pattern_entries) return false;
+  double* __restrict norms = work_nv_.data();
+  bool nonzero = true;
+  for (Index i = 0; i < s_ + r_; ++i) {
+    const double* source = InputColumn(G, T, i);
+    const double l = Lbar_(i, i);
+    const int* nz = row_nz_.col(i).data();
+    for (int a = 0; a < row_nnz_(i); ++a) {
+      const double y = l * source[nz[a]];
+      norms[nz[a]] += y * y;
+      nonzero &= y != 0.0;
+    }
+  }
+  if (!nonzero) {
+    work_nv_.setZero();
+    return false;
+  }
+  b_nonzeros_ = pattern_entries;
+  return true;
 }
 
 void ForceDistribution::FormGbar(const MatrixRef& G, const MatrixRef& T) {

@@ -199,6 +199,10 @@ class ForceDistribution {
   // Gbar_ = [G T], and Bt_ = Gbar L, for this update when the first pass formed neither (diagonal
   // stiffnesses).
   void FormGbar(const MatrixRef& G, const MatrixRef& T);
+  // Diagonal stiffnesses: the squared norms of Bt's rows into work_nv_ and Bt's nonzero count,
+  // over every entry, or over the last pattern's entries when Bt still has it (else false).
+  void DenseNormsAndCount(const MatrixRef& G, const MatrixRef& T);
+  bool NormsOverPattern(const MatrixRef& G, const MatrixRef& T);
   void FormBt(const MatrixRef& G, const MatrixRef& T);
   // The block-arrow order of the coordinates from the nonzeros of B's rows (position_, block_ends_).
   void OrderCoordinates();

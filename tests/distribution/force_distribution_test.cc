@@ -463,10 +463,11 @@ TEST(ForceDistributionTest, BlockArrowEliminationMatchesTheDenseOne) {
 
 // One ForceDistribution updated first on one hand and then on a hand whose B has another sparsity
 // pattern (it keeps the ordering and segments of the last pattern while that holds) against a
-// fresh one on the second hand: the same results to round-off. The pattern changes are a nonzero
-// that vanishes (one fewer per row), a new nonzero within the row's block (one more), both in one
-// row (the same count, another set), and a tendon that crosses into another finger (two blocks
-// merge, so the ordering changes).
+// fresh one on the second hand: bitwise the same results (the same ordering, scaling and operations
+// whether the pattern was kept or found anew). The pattern changes are a nonzero that vanishes (one
+// fewer per row), a new nonzero within the row's block (one more), both in one row (the same count,
+// another set), and a tendon that crosses into another finger (two blocks merge, so the ordering
+// changes).
 TEST(ForceDistributionTest, AnUpdateAfterThePatternChangedMatchesAFreshOne) {
   struct Case {
     const char* name;
@@ -504,17 +505,60 @@ TEST(ForceDistributionTest, AnUpdateAfterThePatternChangedMatchesAFreshOne) {
     VectorXd fr(s + r), ff(s + r);
     ASSERT_TRUE(reused.ParticularSolution(FB, fr).ok());
     ASSERT_TRUE(fresh.ParticularSolution(FB, ff).ok());
-    EXPECT_LT((fr - ff).norm(), 1e-12 * ff.norm());
+    EXPECT_EQ((fr - ff).cwiseAbs().maxCoeff(), 0.0);
     EXPECT_LT((reused.Gbar() * fr - FB).norm(), 1e-10 * (FB.norm() + reused.Gbar().norm() * fr.norm()));
-    EXPECT_LT((MatrixXd(reused.ActiveInternalBasis()) - MatrixXd(fresh.ActiveInternalBasis())).norm(), 1e-12);
+    EXPECT_EQ((MatrixXd(reused.ActiveInternalBasis()) - MatrixXd(fresh.ActiveInternalBasis())).cwiseAbs().maxCoeff(), 0.0);
     EXPECT_LT((reused.Gbar() * MatrixXd(reused.ActiveInternalBasis())).norm(), 1e-9 * reused.Gbar().norm());
-    EXPECT_LT((reused.NullSpace() - fresh.NullSpace()).norm(), 1e-12 * fresh.NullSpace().norm());
+    EXPECT_EQ((reused.NullSpace() - fresh.NullSpace()).cwiseAbs().maxCoeff(), 0.0);
     // Gbar() is the inputs, bitwise, whether the update copied them (a new pattern) or kept only
     // their values at the pattern's entries (the same pattern).
     MatrixXd inputs(nv, s + r);
     inputs << second.G, second.T;
     EXPECT_EQ((reused.Gbar() - inputs).cwiseAbs().maxCoeff(), 0.0);
     EXPECT_EQ((fresh.Gbar() - inputs).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
+// While B keeps its pattern the update reads G and T at the pattern's entries only (and counts the
+// rest's nonzeros): a non-finite entry on the pattern or off it is still named, and the next clean
+// update answers as a fresh one does, bitwise.
+TEST(ForceDistributionTest, ANonFiniteEntryIsNamedOnOrOffTheKeptPattern) {
+  struct Case {
+    const char* name;
+    int row, col;  // of G; row 0 of Gbar touches bone 0 of finger 0 only (coordinates 6..11)
+    double value;
+  };
+  const Case cases[] = {
+      {"a NaN on the pattern", 7, 0, std::nan("")},
+      {"an infinity on the pattern", 6, 0, INFINITY},
+      {"a NaN off the pattern", 40, 0, std::nan("")},
+      {"an infinity off the pattern", 2, 0, -INFINITY},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::mt19937 rng(59);
+    const RandomHand first = MakeRandomHand(rng, 3, 3, 4);
+    const RandomHand second = MakeRandomHand(rng, 3, 3, 4);
+    const int nv = first.nv, s = static_cast<int>(first.G.cols()), r = static_cast<int>(first.T.cols()), q = r;
+    ASSERT_NE(first.G(7, 0), 0.0);
+    ASSERT_EQ(first.G(40, 0), 0.0);
+    ASSERT_EQ(first.G(2, 0), 0.0);
+    ForceDistributionOptions hub_options;
+    for (int k = 0; k < 6; ++k) hub_options.hub_coordinates.push_back(k);
+    ForceDistribution kept(nv, s, r, q, hub_options), fresh(nv, s, r, q, hub_options);
+    ASSERT_TRUE(kept.Update(first.G, first.T, first.K, first.Kt, first.Gamma).ok());
+    ASSERT_TRUE(kept.used_normal_equations());
+    MatrixXd bad = second.G;
+    bad(c.row, c.col) = c.value;
+    const DistributionStatus st = kept.UpdateGeometry(bad, second.T);
+    EXPECT_EQ(st.code, DistributionCode::kNonFinite) << st.Describe();
+    EXPECT_STREQ(st.input, "G");
+    EXPECT_EQ(st.row, c.row);
+    EXPECT_EQ(st.col, c.col);
+    EXPECT_FALSE(kept.ready());
+    ASSERT_TRUE(kept.UpdateGeometry(second.G, second.T).ok());
+    ASSERT_TRUE(fresh.Update(second.G, second.T, first.K, first.Kt, first.Gamma).ok());
+    EXPECT_EQ((MatrixXd(kept.ActiveInternalBasis()) - MatrixXd(fresh.ActiveInternalBasis())).cwiseAbs().maxCoeff(), 0.0);
   }
 }
 
