@@ -757,19 +757,20 @@ bool ForceDistribution::TryNormalEquations(const MatrixRef& G, const MatrixRef& 
     // columns in the order of P's column-pivoted QR (the largest remaining norm; ties to the first,
     // columns swapped as the QR swaps them).
     for (Index j = 0; j < q_; ++j) gram_.col(j).tail(q_ - j) = XtX_.col(j).tail(q_ - j);
-    auto subtract_outer = [&](Index p, Index first, Index count) {  // coordinate p, motors first..first+count-1
-      const double* y = Ypt_.col(p).data() + first;
-      for (Index a = 0; a < count; ++a) {
-        if (y[a] != 0.0) SubtractScaled(y[a], y + a, &gram_(first + a, first + a), count - a);
-      }
+    // Column j of the lower triangle less sum_p Ypt(j, p) Ypt(j.., p) over coordinates begin..end-1
+    // (motors j..end_motor-1), held in registers across the sum; each entry takes the coordinates'
+    // terms in ascending order, the blocks' before the hub's.
+    const Index ypt_stride = Ypt_.outerStride();
+    auto subtract_coordinates = [&](Index begin, Index end, Index j, Index end_motor) {
+      const double* y = Ypt_.data() + j + begin * ypt_stride;
+      SubtractCombination(y, ypt_stride, y, ypt_stride, end - begin, &gram_(j, j), end_motor - j);
     };
     {
       Index o = 0;
       for (Index b = 0; b < block_count_; o = block_ends_[b], ++b) {
-        if (motor_end_[b] <= motor_begin_[b]) continue;
-        for (Index p = o; p < block_ends_[b]; ++p) subtract_outer(p, motor_begin_[b], motor_end_[b] - motor_begin_[b]);
+        for (Index j = motor_begin_[b]; j < motor_end_[b]; ++j) subtract_coordinates(o, block_ends_[b], j, motor_end_[b]);
       }
-      for (Index p = h0; p < nv_; ++p) subtract_outer(p, 0, q_);
+      for (Index j = 0; j < q_; ++j) subtract_coordinates(h0, nv_, j, q_);
     }
     for (Index j = 0; j < q_; ++j) {
       for (Index i = j; i < q_; ++i) gram_(i, j) = gram_(j, i) = gram_(i, j) * motor_scale_(i) * motor_scale_(j);
