@@ -38,6 +38,50 @@ inline void SubtractCombinationRows(const double* a, Eigen::Index a_stride, cons
   for (int r = 0; r < Pairs; ++r) StoreDouble2(y + 2 * r, acc[r]);
 }
 
+// The rows [0, 2 Pairs) of SubtractCombinationInPairs.
+template <int Pairs>
+inline void SubtractCombinationInPairsRows(const double* a, Eigen::Index a_stride, const double* x,
+                                           Eigen::Index x_stride, Eigen::Index count, double* __restrict y) {
+  Double2 acc[Pairs];
+  for (int r = 0; r < Pairs; ++r) acc[r] = LoadDouble2(y + 2 * r);
+  Eigen::Index k = 0;
+  for (; k + 2 <= count; k += 2) {
+    const double c0 = a[k * a_stride], c1 = a[(k + 1) * a_stride];
+    const Double2 cc0 = {c0, c0}, cc1 = {c1, c1};
+    const double* x0 = x + k * x_stride;
+    const double* x1 = x0 + x_stride;
+    for (int r = 0; r < Pairs; ++r) acc[r] -= cc0 * LoadDouble2(x0 + 2 * r) + cc1 * LoadDouble2(x1 + 2 * r);
+  }
+  if (k < count) {
+    const double c = a[k * a_stride];
+    const Double2 cc = {c, c};
+    const double* xk = x + k * x_stride;
+    for (int r = 0; r < Pairs; ++r) acc[r] -= cc * LoadDouble2(xk + 2 * r);
+  }
+  for (int r = 0; r < Pairs; ++r) StoreDouble2(y + 2 * r, acc[r]);
+}
+
+// SubtractCombination with the terms taken two at a time: y -= a_k x_k + a_{k+1} x_{k+1} for
+// k = 0, 2, ..., then an odd last term alone (each entry of y bitwise as SubtractScaled2 over the
+// pairs and SubtractScaled on the last would leave it), y held in registers across the sum.
+inline void SubtractCombinationInPairs(const double* a, Eigen::Index a_stride, const double* x,
+                                       Eigen::Index x_stride, Eigen::Index count, double* __restrict y,
+                                       Eigen::Index n) {
+  Eigen::Index i = 0;
+  for (; i + 16 <= n; i += 16) SubtractCombinationInPairsRows<8>(a, a_stride, x + i, x_stride, count, y + i);
+  for (; i + 8 <= n; i += 8) SubtractCombinationInPairsRows<4>(a, a_stride, x + i, x_stride, count, y + i);
+  for (; i + 2 <= n; i += 2) SubtractCombinationInPairsRows<1>(a, a_stride, x + i, x_stride, count, y + i);
+  if (i < n) {
+    double acc = y[i];
+    Eigen::Index k = 0;
+    for (; k + 2 <= count; k += 2) {
+      acc -= a[k * a_stride] * x[k * x_stride + i] + a[(k + 1) * a_stride] * x[(k + 1) * x_stride + i];
+    }
+    if (k < count) acc -= a[k * a_stride] * x[k * x_stride + i];
+    y[i] = acc;
+  }
+}
+
 // y[0..n) -= sum_{k < count} a[k a_stride] x_k[0..n), x_k = x + k x_stride: a combination of
 // columns held at a fixed stride, with y kept in registers across the sum (sixteen, eight or two
 // rows at a time), so each column costs its loads and multiply-subtracts only. (Written with

@@ -13,16 +13,16 @@ namespace biomorph {
 namespace {
 
 // In-place dense Cholesky of the diagonal block L(o..e-1, o..e-1) (lower triangle holds the matrix
-// on entry, the factor on return; left-looking, column by column, each update an axpy down a
-// contiguous column, two columns per pass). False at a non-positive pivot.
+// on entry, the factor on return; left-looking, column by column: column j less the combination of
+// the columns before it, held in registers across them, two columns per term). False at a
+// non-positive pivot.
 bool FactorDiagonalBlock(Eigen::MatrixXd& L, Eigen::Index o, Eigen::Index e, double* min_pivot,
                          double* max_pivot) {
+  const Eigen::Index ld = L.outerStride();
   for (Eigen::Index j = o; j < e; ++j) {
     double* column = &L(j, j);
     const Eigen::Index length = e - j;
-    Eigen::Index k = o;
-    for (; k + 1 < j; k += 2) SubtractScaled2(L(j, k), &L(j, k), L(j, k + 1), &L(j, k + 1), column, length);
-    if (k < j) SubtractScaled(L(j, k), &L(j, k), column, length);
+    SubtractCombinationInPairs(&L(j, o), ld, &L(j, o), ld, j - o, column, length);
     const double d = column[0];
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double pivot = std::sqrt(d);
@@ -111,26 +111,18 @@ bool BlockArrowCholesky::Compute(const Eigen::Ref<const Eigen::MatrixXd>& S) {
     if (nh == 0) continue;
     // M_b = C_b L_b^-T, column by column (M_b L_b^T = C_b: M(:, j) = (C(:, j) - sum_{k<j} M(:, k)
     // L_b(j, k)) / L_b(j, j)), then S_h -= M_b M_b^T.
+    // Each column held in registers across the sum over k (the terms in ascending k).
+    const Index ld = L_.outerStride();
     for (Index j = o; j < e; ++j) {
       double* m = &L_(h0, j);
       const double* c = S.col(j).data() + h0;
       for (Index i = 0; i < nh; ++i) m[i] = c[i];
-      for (Index k = o; k < j; ++k) {
-        const double a = L_(j, k);
-        if (a == 0.0) continue;
-        SubtractScaled(a, &L_(h0, k), m, nh);
-      }
+      SubtractCombination(&L_(j, o), ld, &L_(h0, o), ld, j - o, m, nh);
       const double inverse = 1.0 / L_(j, j);
       for (Index i = 0; i < nh; ++i) m[i] *= inverse;
     }
     for (Index c = 0; c < nh; ++c) {
-      double* hub = &L_(h0 + c, h0 + c);
-      for (Index k = o; k < e; ++k) {
-        const double* mk = &L_(h0, k);
-        const double a = mk[c];
-        if (a == 0.0) continue;
-        SubtractScaled(a, mk + c, hub, nh - c);
-      }
+      SubtractCombination(&L_(h0 + c, o), ld, &L_(h0 + c, o), ld, e - o, &L_(h0 + c, h0 + c), nh - c);
     }
   }
   return FactorDiagonalBlock(L_, h0, n_, &min_pivot_, &max_pivot_);
