@@ -177,6 +177,7 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   Zt_.setZero(h, nv);
   Pt_.setZero(h, m);
   Btp_.setZero(nv, m);
+  row_group_begin_.assign(m + 1, 0);
   segment_begin_.setZero(m);
   segment_end_.setZero(m);
   hub_segment_begin_.setZero(m);
@@ -683,6 +684,15 @@ bool ForceDistribution::TryNormalEquations(const MatrixRef& G, const MatrixRef& 
       for (int p = lo; p < hi; ++p) column[p] = 0.0;
       for (int p = hub_lo; p < hub_hi; ++p) column[p] = 0.0;
     }
+    // Runs of consecutive rows with the same two segments (a contact's components).
+    row_group_count_ = 0;
+    for (Index i = 0; i < m; ++i) {
+      const bool same = i > 0 && segment_begin_(i) == segment_begin_(i - 1) && segment_end_(i) == segment_end_(i - 1) &&
+                        hub_segment_begin_(i) == hub_segment_begin_(i - 1) &&
+                        hub_segment_end_(i) == hub_segment_end_(i - 1);
+      if (!same) row_group_begin_[row_group_count_++] = i;
+    }
+    row_group_begin_[row_group_count_] = m;
     pattern_valid_ = true;
     permute_rows();
   }
@@ -699,21 +709,22 @@ bool ForceDistribution::TryNormalEquations(const MatrixRef& G, const MatrixRef& 
     }
     for (Index c = h0; c < nv_; ++c) Sp_.col(c).tail(nv_ - c).setZero();
   }
-  for (Index i = 0; i < m; ++i) {
+  // A run of rows with the same segments adds to each column of the lower triangle the combination
+  // of its rows, held in registers across them; every entry takes the rows in ascending order, as
+  // row by row would.
+  const Index stride = Btp_.outerStride();
+  for (Index g = 0; g < row_group_count_; ++g) {
+    const Index i = row_group_begin_[g], count = row_group_begin_[g + 1] - i;
     const double* b = Btp_.col(i).data();
     const int lo = segment_begin_(i), hi = segment_end_(i);
     const int hub_lo = hub_segment_begin_(i), hub_hi = hub_segment_end_(i);
     for (int c = lo; c < hi; ++c) {
-      const double v = b[c];
-      if (v == 0.0) continue;
       double* column = Sp_.col(c).data();
-      AddScaled(v, b + c, column + c, hi - c);
-      AddScaled(v, b + hub_lo, column + hub_lo, hub_hi - hub_lo);
+      AddCombination(b + c, stride, b + c, stride, count, column + c, hi - c);
+      AddCombination(b + c, stride, b + hub_lo, stride, count, column + hub_lo, hub_hi - hub_lo);
     }
     for (int c = hub_lo; c < hub_hi; ++c) {
-      const double v = b[c];
-      if (v == 0.0) continue;
-      AddScaled(v, b + c, Sp_.col(c).data() + c, hub_hi - c);
+      AddCombination(b + c, stride, b + c, stride, count, Sp_.col(c).data() + c, hub_hi - c);
     }
   }
   arrow_.SetStructure(block_ends_.data(), block_count_);

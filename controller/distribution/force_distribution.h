@@ -280,6 +280,10 @@ class ForceDistribution {
   // hub segment [hub_segment_begin_, hub_segment_end_) (a row touches one block at most).
   Eigen::VectorXi segment_begin_, segment_end_, hub_segment_begin_, hub_segment_end_;  // m each
   Eigen::VectorXi block_of_position_;  // nv: the block of each permuted row, -1 for the hub
+  // B's rows in runs of consecutive rows with the same two segments (a contact's components): run g
+  // is rows row_group_begin_[g] .. row_group_begin_[g + 1] - 1.
+  std::vector<Eigen::Index> row_group_begin_;  // m + 1 capacity, row_group_count_ + 1 used
+  Eigen::Index row_group_count_ = 0;
   bool normal_path_ = false;
   Index gbar_rank_ = 0, e_ = 0, p_ = 0;
   bool stiffness_factored_ = false;  // Kbar_, Lbar_ hold a checked, factored K and Kt

@@ -23,20 +23,51 @@ inline void SubtractScaled2(double a0, const double* __restrict x0, double a1, c
   for (Eigen::Index i = 0; i < n; ++i) y[i] -= a0 * x0[i] + a1 * x1[i];
 }
 
-// The rows [0, 2 Pairs) of SubtractCombination, held in Pairs vector registers across the sum.
-template <int Pairs>
-inline void SubtractCombinationRows(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
-                                    Eigen::Index count, double* __restrict y) {
+namespace internal {
+
+// The rows [0, 2 Pairs) of a combination (Add: y += ..., else y -= ...), held in Pairs vector
+// registers across the sum.
+template <int Pairs, bool Add>
+inline void CombinationRows(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
+                            Eigen::Index count, double* __restrict y) {
   Double2 acc[Pairs];
   for (int r = 0; r < Pairs; ++r) acc[r] = LoadDouble2(y + 2 * r);
   for (Eigen::Index k = 0; k < count; ++k) {
     const double c = a[k * a_stride];
     const Double2 cc = {c, c};
     const double* xk = x + k * x_stride;
-    for (int r = 0; r < Pairs; ++r) acc[r] -= cc * LoadDouble2(xk + 2 * r);
+    for (int r = 0; r < Pairs; ++r) {
+      if (Add) {
+        acc[r] += cc * LoadDouble2(xk + 2 * r);
+      } else {
+        acc[r] -= cc * LoadDouble2(xk + 2 * r);
+      }
+    }
   }
   for (int r = 0; r < Pairs; ++r) StoreDouble2(y + 2 * r, acc[r]);
 }
+
+template <bool Add>
+inline void Combination(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
+                        Eigen::Index count, double* __restrict y, Eigen::Index n) {
+  Eigen::Index i = 0;
+  for (; i + 16 <= n; i += 16) CombinationRows<8, Add>(a, a_stride, x + i, x_stride, count, y + i);
+  for (; i + 8 <= n; i += 8) CombinationRows<4, Add>(a, a_stride, x + i, x_stride, count, y + i);
+  for (; i + 2 <= n; i += 2) CombinationRows<1, Add>(a, a_stride, x + i, x_stride, count, y + i);
+  if (i < n) {
+    double acc = y[i];
+    for (Eigen::Index k = 0; k < count; ++k) {
+      if (Add) {
+        acc += a[k * a_stride] * x[k * x_stride + i];
+      } else {
+        acc -= a[k * a_stride] * x[k * x_stride + i];
+      }
+    }
+    y[i] = acc;
+  }
+}
+
+}  // namespace internal
 
 // The rows [0, 2 Pairs) of SubtractCombinationInPairs.
 template <int Pairs>
@@ -84,20 +115,18 @@ inline void SubtractCombinationInPairs(const double* a, Eigen::Index a_stride, c
 
 // y[0..n) -= sum_{k < count} a[k a_stride] x_k[0..n), x_k = x + k x_stride: a combination of
 // columns held at a fixed stride, with y kept in registers across the sum (sixteen, eight or two
-// rows at a time), so each column costs its loads and multiply-subtracts only. (Written with
-// explicit vectors: left to itself the compiler vectorises across k, gathering the columns'
-// entries pairwise.)
+// rows at a time), so each column costs its loads and multiply-subtracts only; each entry of y takes
+// the terms in the order of k. (Written with explicit vectors: left to itself the compiler
+// vectorises across k, gathering the columns' entries pairwise.)
 inline void SubtractCombination(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
                                 Eigen::Index count, double* __restrict y, Eigen::Index n) {
-  Eigen::Index i = 0;
-  for (; i + 16 <= n; i += 16) SubtractCombinationRows<8>(a, a_stride, x + i, x_stride, count, y + i);
-  for (; i + 8 <= n; i += 8) SubtractCombinationRows<4>(a, a_stride, x + i, x_stride, count, y + i);
-  for (; i + 2 <= n; i += 2) SubtractCombinationRows<1>(a, a_stride, x + i, x_stride, count, y + i);
-  if (i < n) {
-    double acc = y[i];
-    for (Eigen::Index k = 0; k < count; ++k) acc -= a[k * a_stride] * x[k * x_stride + i];
-    y[i] = acc;
-  }
+  internal::Combination<false>(a, a_stride, x, x_stride, count, y, n);
+}
+
+// y[0..n) += sum_{k < count} a[k a_stride] x_k[0..n), the same way.
+inline void AddCombination(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
+                           Eigen::Index count, double* __restrict y, Eigen::Index n) {
+  internal::Combination<true>(a, a_stride, x, x_stride, count, y, n);
 }
 
 }  // namespace biomorph
