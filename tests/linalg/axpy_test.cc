@@ -1,6 +1,10 @@
-// The register-held combination kernel against the plain double loop it replaces, over every row
-// count that exercises its sixteen-, eight- and two-row pieces and the odd last row, for strides
-// that leave gaps between the columns and for coefficients read at a stride.
+// The register-held combination kernels against the plain double loops they replace, over every
+// row count that exercises their sixteen-, eight- and two-row pieces and the odd last row, for
+// strides that leave gaps between the columns and for coefficients read at a stride. The results
+// must be bitwise the loops': the force distribution and the block-arrow Cholesky state that their
+// results are bitwise those of the row-by-row updates the kernels replaced, which holds because
+// each entry takes the same terms in the same order.
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -11,26 +15,62 @@
 namespace biomorph {
 namespace {
 
-TEST(SubtractCombination, MatchesTheColumnByColumnSumForEveryLengthAndCount) {
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  for (Eigen::Index n = 0; n <= 41; ++n) {
-    for (Eigen::Index count = 0; count <= 5; ++count) {
-      const Eigen::Index x_stride = n + 3, a_stride = 2;
-      std::vector<double> x(static_cast<size_t>(x_stride * (count + 1))), a(static_cast<size_t>(a_stride * (count + 1)));
-      for (double& v : x) v = uniform(rng);
-      for (double& v : a) v = uniform(rng);
-      std::vector<double> y(static_cast<size_t>(n) + 1), expected;
-      for (double& v : y) v = uniform(rng);
-      expected = y;
-      for (Eigen::Index i = 0; i < n; ++i) {
-        for (Eigen::Index k = 0; k < count; ++k) expected[i] -= a[k * a_stride] * x[k * x_stride + i];
+using Kernel = std::function<void(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
+                                  Eigen::Index count, double* y, Eigen::Index n)>;
+// Entry y_i of the plain loop, over the columns k in order.
+using Reference = std::function<double(double y_i, const std::vector<double>& a, Eigen::Index a_stride,
+                                       const std::vector<double>& x, Eigen::Index x_stride, Eigen::Index count,
+                                       Eigen::Index i)>;
+
+struct Case {
+  const char* name;
+  Kernel kernel;
+  Reference reference;
+};
+
+TEST(CombinationKernels, AreBitwiseTheColumnByColumnLoopForEveryLengthAndCount) {
+  const Case cases[] = {
+      {"SubtractCombination: y -= a_k x_k, one term at a time", SubtractCombination,
+       [](double y, const std::vector<double>& a, Eigen::Index as, const std::vector<double>& x, Eigen::Index xs,
+          Eigen::Index count, Eigen::Index i) {
+         for (Eigen::Index k = 0; k < count; ++k) y -= a[k * as] * x[k * xs + i];
+         return y;
+       }},
+      {"AddCombination: y += a_k x_k, one term at a time", AddCombination,
+       [](double y, const std::vector<double>& a, Eigen::Index as, const std::vector<double>& x, Eigen::Index xs,
+          Eigen::Index count, Eigen::Index i) {
+         for (Eigen::Index k = 0; k < count; ++k) y += a[k * as] * x[k * xs + i];
+         return y;
+       }},
+      {"SubtractCombinationInPairs: y -= a_k x_k + a_k+1 x_k+1, then an odd last term", SubtractCombinationInPairs,
+       [](double y, const std::vector<double>& a, Eigen::Index as, const std::vector<double>& x, Eigen::Index xs,
+          Eigen::Index count, Eigen::Index i) {
+         Eigen::Index k = 0;
+         for (; k + 2 <= count; k += 2) y -= a[k * as] * x[k * xs + i] + a[(k + 1) * as] * x[(k + 1) * xs + i];
+         if (k < count) y -= a[k * as] * x[k * xs + i];
+         return y;
+       }},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+    for (Eigen::Index n = 0; n <= 41; ++n) {
+      for (Eigen::Index count = 0; count <= 7; ++count) {
+        const Eigen::Index x_stride = n + 3, a_stride = 2;
+        std::vector<double> x(static_cast<size_t>(x_stride * (count + 1))), a(static_cast<size_t>(a_stride * (count + 1)));
+        for (double& v : x) v = uniform(rng);
+        for (double& v : a) v = uniform(rng);
+        std::vector<double> y(static_cast<size_t>(n) + 1);
+        for (double& v : y) v = uniform(rng);
+        std::vector<double> expected = y;
+        for (Eigen::Index i = 0; i < n; ++i) expected[i] = c.reference(y[i], a, a_stride, x, x_stride, count, i);
+        c.kernel(a.data(), a_stride, x.data(), x_stride, count, y.data(), n);
+        for (Eigen::Index i = 0; i < n; ++i) {
+          ASSERT_EQ(y[i], expected[i]) << "row " << i << " of " << n << ", " << count << " columns";
+        }
+        ASSERT_EQ(y[n], expected[n]) << "the entry after the last row is untouched (" << n << " rows)";
       }
-      SubtractCombination(a.data(), a_stride, x.data(), x_stride, count, y.data(), n);
-      for (Eigen::Index i = 0; i < n; ++i) {
-        EXPECT_NEAR(y[i], expected[i], 1e-14) << "row " << i << " of " << n << ", " << count << " columns";
-      }
-      EXPECT_EQ(y[n], expected[n]) << "the entry after the last row is untouched (" << n << " rows)";
     }
   }
 }
