@@ -11,10 +11,12 @@ A function whose every call does the same work (the distribution's UpdateGeometr
 benchmark's fixed state) gets an exact, repeatable figure this way, unlike the difference of two
 runs of different lengths over their difference in calls. Needs valgrind and callgrind_annotate on
 PATH. --function is a prefix of the demangled name as callgrind prints it (include the opening
-parenthesis to match one overload set and no longer names). --keep FILE keeps the callgrind output.
+parenthesis to match one overload set and no longer names). --keep FILE keeps the callgrind output
+(a new file: an existing path is refused).
 """
 
 import argparse
+import os
 import re
 import subprocess
 import sys
@@ -63,6 +65,8 @@ def main(argv):
     command = args.command[1:] if args.command[:1] == ["--"] else args.command
     if not command:
         parser.error("no command given (after --)")
+    if args.keep and os.path.lexists(args.keep):
+        parser.error(f"--keep {args.keep}: exists (it is not replaced)")
     with tempfile.TemporaryDirectory() as tmp:
         out = args.keep or f"{tmp}/callgrind.out"
         valgrind = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}"]

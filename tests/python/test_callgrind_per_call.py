@@ -73,3 +73,13 @@ def test_a_command_is_required(capsys):
         per_call.main(["--function", "foo("])
     assert exit_info.value.code == 2
     assert "no command given" in capsys.readouterr().err
+
+
+def test_an_existing_keep_file_is_not_replaced(tmp_path, capsys):
+    kept = tmp_path / "kept.out"
+    kept.write_text("mine")
+    with pytest.raises(SystemExit) as exit_info:
+        per_call.main(["--function", "foo(", "--keep", str(kept), "--", "true"])
+    assert exit_info.value.code == 2
+    assert "exists" in capsys.readouterr().err
+    assert kept.read_text() == "mine"
