@@ -83,6 +83,9 @@ bool SameBits(const Eigen::Ref<const Eigen::MatrixXd>& A, const Eigen::Ref<const
   return true;
 }
 
+// Two 64-bit integers in one vector register: a lane-wise comparison of two Double2 (-1 true, 0 false).
+typedef long long Long2 __attribute__((vector_size(16)));
+
 // Column i of Gbar = [G T].
 const double* InputColumn(const Eigen::Ref<const Eigen::MatrixXd>& G, const Eigen::Ref<const Eigen::MatrixXd>& T,
                           Eigen::Index i) {
@@ -454,7 +457,6 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
 // (b_nonzeros_), diagonal stiffnesses: one pass over every entry of G and T.
 void ForceDistribution::DenseNormsAndCount(const MatrixRef& G, const MatrixRef& T) {
   // Two coordinates per vector register (the compiler left this loop scalar).
-  typedef long long Long2 __attribute__((vector_size(16)));
   double* __restrict norms = work_nv_.data();
   Long2 zeros = {0, 0};  // minus the count of nonzeros, per lane (a true comparison is -1)
   const Double2 zero = {0.0, 0.0};
@@ -486,7 +488,6 @@ void ForceDistribution::DenseNormsAndCount(const MatrixRef& G, const MatrixRef& 
 // whose other terms are +0. A non-finite entry off the pattern counts as a nonzero, so it sends the
 // update to the dense pass, which names it.
 bool ForceDistribution::NormsOverPattern(const MatrixRef& G, const MatrixRef& T) {
-  typedef long long Long2 __attribute__((vector_size(16)));
   const Double2 zero = {0.0, 0.0};
   Long2 zeros_a = {0, 0}, zeros_b = {0, 0};  // minus the count of nonzeros, per lane
   Index nonzeros = 0;

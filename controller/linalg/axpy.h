@@ -9,10 +9,6 @@
 
 namespace biomorph {
 
-inline void AddScaled(double a, const double* __restrict x, double* __restrict y, Eigen::Index n) {
-  for (Eigen::Index i = 0; i < n; ++i) y[i] += a * x[i];
-}
-
 inline void SubtractScaled(double a, const double* __restrict x, double* __restrict y, Eigen::Index n) {
   for (Eigen::Index i = 0; i < n; ++i) y[i] -= a * x[i];
 }
@@ -26,92 +22,60 @@ inline void SubtractScaled2(double a0, const double* __restrict x0, double a1, c
 namespace internal {
 
 // The rows [0, 2 Pairs) of a combination (Add: y += ..., else y -= ...), held in Pairs vector
-// registers across the sum.
-template <int Pairs, bool Add>
+// registers across the sum; the terms one at a time, or (InPairs) two at a time,
+// y -= a_k x_k + a_k+1 x_k+1, with an odd last term alone.
+template <int Pairs, bool Add, bool InPairs>
 inline void CombinationRows(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
                             Eigen::Index count, double* __restrict y) {
   Double2 acc[Pairs];
   for (int r = 0; r < Pairs; ++r) acc[r] = LoadDouble2(y + 2 * r);
-  for (Eigen::Index k = 0; k < count; ++k) {
+  Eigen::Index k = 0;
+  if (InPairs) {
+    for (; k + 2 <= count; k += 2) {
+      const double c0 = a[k * a_stride], c1 = a[(k + 1) * a_stride];
+      const Double2 cc0 = {c0, c0}, cc1 = {c1, c1};
+      const double* x0 = x + k * x_stride;
+      const double* x1 = x0 + x_stride;
+      for (int r = 0; r < Pairs; ++r) {
+        const Double2 sum = cc0 * LoadDouble2(x0 + 2 * r) + cc1 * LoadDouble2(x1 + 2 * r);
+        acc[r] = Add ? acc[r] + sum : acc[r] - sum;
+      }
+    }
+  }
+  for (; k < count; ++k) {
     const double c = a[k * a_stride];
     const Double2 cc = {c, c};
     const double* xk = x + k * x_stride;
     for (int r = 0; r < Pairs; ++r) {
-      if (Add) {
-        acc[r] += cc * LoadDouble2(xk + 2 * r);
-      } else {
-        acc[r] -= cc * LoadDouble2(xk + 2 * r);
-      }
+      const Double2 term = cc * LoadDouble2(xk + 2 * r);
+      acc[r] = Add ? acc[r] + term : acc[r] - term;
     }
   }
   for (int r = 0; r < Pairs; ++r) StoreDouble2(y + 2 * r, acc[r]);
 }
 
-template <bool Add>
+// y[0..n) +=/-= sum_{k < count} a[k a_stride] x_k[0..n), x_k = x + k x_stride: sixteen, eight or
+// two rows at a time in registers, then an odd last row.
+template <bool Add, bool InPairs>
 inline void Combination(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
                         Eigen::Index count, double* __restrict y, Eigen::Index n) {
   Eigen::Index i = 0;
-  for (; i + 16 <= n; i += 16) CombinationRows<8, Add>(a, a_stride, x + i, x_stride, count, y + i);
-  for (; i + 8 <= n; i += 8) CombinationRows<4, Add>(a, a_stride, x + i, x_stride, count, y + i);
-  for (; i + 2 <= n; i += 2) CombinationRows<1, Add>(a, a_stride, x + i, x_stride, count, y + i);
-  if (i < n) {
+  for (; i + 16 <= n; i += 16) CombinationRows<8, Add, InPairs>(a, a_stride, x + i, x_stride, count, y + i);
+  for (; i + 8 <= n; i += 8) CombinationRows<4, Add, InPairs>(a, a_stride, x + i, x_stride, count, y + i);
+  for (; i + 2 <= n; i += 2) CombinationRows<1, Add, InPairs>(a, a_stride, x + i, x_stride, count, y + i);
+  if (i < n) {  // the odd last row, its terms grouped as above
+    auto term = [&](Eigen::Index k) { return a[k * a_stride] * x[k * x_stride + i]; };
     double acc = y[i];
-    for (Eigen::Index k = 0; k < count; ++k) {
-      if (Add) {
-        acc += a[k * a_stride] * x[k * x_stride + i];
-      } else {
-        acc -= a[k * a_stride] * x[k * x_stride + i];
-      }
+    Eigen::Index k = 0;
+    if (InPairs) {
+      for (; k + 2 <= count; k += 2) acc = Add ? acc + (term(k) + term(k + 1)) : acc - (term(k) + term(k + 1));
     }
+    for (; k < count; ++k) acc = Add ? acc + term(k) : acc - term(k);
     y[i] = acc;
   }
 }
 
 }  // namespace internal
-
-// The rows [0, 2 Pairs) of SubtractCombinationInPairs.
-template <int Pairs>
-inline void SubtractCombinationInPairsRows(const double* a, Eigen::Index a_stride, const double* x,
-                                           Eigen::Index x_stride, Eigen::Index count, double* __restrict y) {
-  Double2 acc[Pairs];
-  for (int r = 0; r < Pairs; ++r) acc[r] = LoadDouble2(y + 2 * r);
-  Eigen::Index k = 0;
-  for (; k + 2 <= count; k += 2) {
-    const double c0 = a[k * a_stride], c1 = a[(k + 1) * a_stride];
-    const Double2 cc0 = {c0, c0}, cc1 = {c1, c1};
-    const double* x0 = x + k * x_stride;
-    const double* x1 = x0 + x_stride;
-    for (int r = 0; r < Pairs; ++r) acc[r] -= cc0 * LoadDouble2(x0 + 2 * r) + cc1 * LoadDouble2(x1 + 2 * r);
-  }
-  if (k < count) {
-    const double c = a[k * a_stride];
-    const Double2 cc = {c, c};
-    const double* xk = x + k * x_stride;
-    for (int r = 0; r < Pairs; ++r) acc[r] -= cc * LoadDouble2(xk + 2 * r);
-  }
-  for (int r = 0; r < Pairs; ++r) StoreDouble2(y + 2 * r, acc[r]);
-}
-
-// SubtractCombination with the terms taken two at a time: y -= a_k x_k + a_{k+1} x_{k+1} for
-// k = 0, 2, ..., then an odd last term alone (each entry of y bitwise as SubtractScaled2 over the
-// pairs and SubtractScaled on the last would leave it), y held in registers across the sum.
-inline void SubtractCombinationInPairs(const double* a, Eigen::Index a_stride, const double* x,
-                                       Eigen::Index x_stride, Eigen::Index count, double* __restrict y,
-                                       Eigen::Index n) {
-  Eigen::Index i = 0;
-  for (; i + 16 <= n; i += 16) SubtractCombinationInPairsRows<8>(a, a_stride, x + i, x_stride, count, y + i);
-  for (; i + 8 <= n; i += 8) SubtractCombinationInPairsRows<4>(a, a_stride, x + i, x_stride, count, y + i);
-  for (; i + 2 <= n; i += 2) SubtractCombinationInPairsRows<1>(a, a_stride, x + i, x_stride, count, y + i);
-  if (i < n) {
-    double acc = y[i];
-    Eigen::Index k = 0;
-    for (; k + 2 <= count; k += 2) {
-      acc -= a[k * a_stride] * x[k * x_stride + i] + a[(k + 1) * a_stride] * x[(k + 1) * x_stride + i];
-    }
-    if (k < count) acc -= a[k * a_stride] * x[k * x_stride + i];
-    y[i] = acc;
-  }
-}
 
 // y[0..n) -= sum_{k < count} a[k a_stride] x_k[0..n), x_k = x + k x_stride: a combination of
 // columns held at a fixed stride, with y kept in registers across the sum (sixteen, eight or two
@@ -120,13 +84,22 @@ inline void SubtractCombinationInPairs(const double* a, Eigen::Index a_stride, c
 // vectorises across k, gathering the columns' entries pairwise.)
 inline void SubtractCombination(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
                                 Eigen::Index count, double* __restrict y, Eigen::Index n) {
-  internal::Combination<false>(a, a_stride, x, x_stride, count, y, n);
+  internal::Combination<false, false>(a, a_stride, x, x_stride, count, y, n);
 }
 
 // y[0..n) += sum_{k < count} a[k a_stride] x_k[0..n), the same way.
 inline void AddCombination(const double* a, Eigen::Index a_stride, const double* x, Eigen::Index x_stride,
                            Eigen::Index count, double* __restrict y, Eigen::Index n) {
-  internal::Combination<true>(a, a_stride, x, x_stride, count, y, n);
+  internal::Combination<true, false>(a, a_stride, x, x_stride, count, y, n);
+}
+
+// SubtractCombination with the terms taken two at a time: y -= a_k x_k + a_{k+1} x_{k+1} for
+// k = 0, 2, ..., then an odd last term alone (each entry of y bitwise as SubtractScaled2 over the
+// pairs and SubtractScaled on the last would leave it).
+inline void SubtractCombinationInPairs(const double* a, Eigen::Index a_stride, const double* x,
+                                       Eigen::Index x_stride, Eigen::Index count, double* __restrict y,
+                                       Eigen::Index n) {
+  internal::Combination<false, true>(a, a_stride, x, x_stride, count, y, n);
 }
 
 }  // namespace biomorph
