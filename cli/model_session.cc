@@ -13,11 +13,10 @@ std::vector<ConfigOverride> ParseOverrides(const std::vector<std::string>& texts
   std::vector<ConfigOverride> out;
   for (const std::string& text : texts) {
     try {
-      out.push_back(ParseConfigOverride(text));
+      out.push_back(ParseSettingOverride(text));
     } catch (const ConfigError& e) {
       throw CliError(kExitUsage, e.what());
     }
-    if (out.back().element == "controller") out.back().element = kControllerElement;
   }
   return out;
 }

@@ -8,11 +8,16 @@
 // thread alone (worker = false).
 //   build/bench/controller/bench_controller --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //       [--model=PATH] [--timestep=DT]     (DT overrides the model's option timestep, seconds)
+//       [--set=ELEMENT.KEY=VALUE ...]      (as biomorph simulate's --set, before the model compiles;
+//                                           e.g. --timestep=0.002 --set=controller.rate=500)
 //       [--native=NATIVE.xml] [--native-timestep=DT]   (BM_NativeVsBiomorph: the jointed analog by
 //                                           bench/native/make_native_hand.py, side by side)
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,12 +30,23 @@
 namespace {
 
 std::string g_model = std::string(BIOMORPH_MODEL_DIR) + "/hand3.xml";
+std::vector<biomorph::ConfigOverride> g_overrides;  // --set, applied to the model's text in order
 double g_timestep = 0.0;  // 0: the model's
 std::string g_native;     // the jointed MuJoCo-native analog (bench/native/make_native_hand.py), or none
 double g_native_timestep = 0.0;
 
+// A flag's value in seconds: a finite number above 0, else std::invalid_argument naming the flag.
+double PositiveSeconds(const char* flag, const char* text) {
+  char* end = nullptr;
+  const double value = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(value) || !(value > 0.0)) {
+    throw std::invalid_argument(std::string(flag) + ": \"" + text + "\" is not a positive number of seconds");
+  }
+  return value;
+}
+
 biomorph::ModelPtr LoadBenchModel() {
-  biomorph::ModelPtr model = biomorph::LoadModel(g_model);
+  biomorph::ModelPtr model = biomorph::LoadModel(g_model, g_overrides);
   if (g_timestep > 0.0) model->opt.timestep = g_timestep;
   return model;
 }
@@ -243,19 +259,30 @@ BENCHMARK(BM_NativeVsBiomorph)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
   // This program's own flags first (Google Benchmark refuses the ones it does not know).
+  // A bad flag, model or setting is one line on stderr and exit code 2, before any benchmark runs.
   int kept = 1;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--model=", 8) == 0) {
-      g_model = argv[i] + 8;
-    } else if (std::strncmp(argv[i], "--timestep=", 11) == 0) {
-      g_timestep = std::stod(argv[i] + 11);
-    } else if (std::strncmp(argv[i], "--native=", 9) == 0) {
-      g_native = argv[i] + 9;
-    } else if (std::strncmp(argv[i], "--native-timestep=", 18) == 0) {
-      g_native_timestep = std::stod(argv[i] + 18);
-    } else {
-      argv[kept++] = argv[i];
+  try {
+    for (int i = 1; i < argc; ++i) {
+      if (std::strncmp(argv[i], "--model=", 8) == 0) {
+        g_model = argv[i] + 8;
+      } else if (std::strncmp(argv[i], "--timestep=", 11) == 0) {
+        g_timestep = PositiveSeconds("--timestep", argv[i] + 11);
+      } else if (std::strncmp(argv[i], "--set=", 6) == 0) {
+        g_overrides.push_back(biomorph::ParseSettingOverride(argv[i] + 6));
+      } else if (std::strncmp(argv[i], "--native=", 9) == 0) {
+        g_native = argv[i] + 9;
+      } else if (std::strncmp(argv[i], "--native-timestep=", 18) == 0) {
+        g_native_timestep = PositiveSeconds("--native-timestep", argv[i] + 18);
+      } else {
+        argv[kept++] = argv[i];
+      }
     }
+    // The model and its controller's settings, as the benchmarks will read them.
+    const biomorph::ModelPtr model = LoadBenchModel();
+    biomorph::ReadControllerSettings(model.get(), g_model);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_controller: %s\n", e.what());
+    return 2;
   }
   argc = kept;
   benchmark::Initialize(&argc, argv);

@@ -92,6 +92,12 @@ int FindElement(const mjModel* m, const std::string& model_path) {
 
 bool HasControllerConfig(const mjModel* m, const std::string& model_path) { return FindElement(m, model_path) >= 0; }
 
+ConfigOverride ParseSettingOverride(const std::string& text) {
+  ConfigOverride o = ParseConfigOverride(text);
+  if (o.element == "controller") o.element = kControllerElement;
+  return o;
+}
+
 ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& model_path) {
   const int id = FindElement(m, model_path);
   if (id < 0) {

@@ -12,6 +12,7 @@
 
 #include "controller/trajectory/object_trajectory.h"
 #include "controller/trajectory/waypoint_trajectory.h"
+#include "plugin/mujoco/model_loader.h"
 
 namespace biomorph {
 
@@ -73,6 +74,10 @@ bool HasControllerConfig(const mjModel* m, const std::string& model_path = "");
 // Reads and validates the element (ConfigError names the model file, element, field and value).
 // A relative pose_file is read from the model file's folder.
 ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& model_path);
+
+// One "ELEMENT.KEY=VALUE" override (ParseConfigOverride, plugin/mujoco/model_loader.h), with the
+// element `controller` standing for the biomorph:controller element. Throws ConfigError.
+ConfigOverride ParseSettingOverride(const std::string& text);
 
 // The reference the settings choose (custom_trajectory, else the waypoints, else the move),
 // starting at the object's pose X_WO0. Throws std::invalid_argument if custom_trajectory makes none.

@@ -15,5 +15,8 @@ foreach(file ${test_files})
   if(TARGET biomorph)
     list(APPEND environment "BIOMORPH_CLI=$<TARGET_FILE:biomorph>")
   endif()
+  if(BIOMORPH_BUILD_BENCH)  # bench/ is added after tests/: the target exists at generation
+    list(APPEND environment "BIOMORPH_BENCH_CONTROLLER=$<TARGET_FILE:bench_controller>")
+  endif()
   set_tests_properties(${name} PROPERTIES LABELS python ENVIRONMENT "${environment}" TIMEOUT 600)
 endforeach()

@@ -1,0 +1,56 @@
+"""bench_controller's own flags (bench/controller/control_bench.cc): --timestep, --set and --model
+are checked before any benchmark runs, and a bad one is one line on stderr and exit code 2."""
+
+import os
+import subprocess
+
+import pytest
+
+MODEL = os.path.join(os.environ.get("BIOMORPH_MODEL_DIR", ""), "hand3.xml")
+
+
+def _bench():
+    path = os.environ.get("BIOMORPH_BENCH_CONTROLLER")
+    if not path:
+        pytest.skip("the benchmarks are not built (BIOMORPH_BUILD_BENCH=OFF)")
+    return path
+
+
+def _run(*flags):
+    return subprocess.run([_bench(), "--model=" + MODEL, *flags, "--benchmark_list_tests=true"],
+                          capture_output=True, text=True, timeout=120)
+
+
+CASES = {
+    "a_rate_above_one_update_per_step": (["--timestep=0.002"],
+                                         'biomorph:controller: rate: "1000" must be in [1, 500] Hz'),
+    "a_timestep_that_is_no_number": (["--timestep=2ms"], '--timestep: "2ms" is not a positive number of seconds'),
+    "a_timestep_of_zero": (["--timestep=0"], '--timestep: "0" is not a positive number of seconds'),
+    "an_infinite_native_timestep": (["--native-timestep=inf"],
+                                    '--native-timestep: "inf" is not a positive number of seconds'),
+    "a_setting_without_a_value": (["--set=controller.rate"], "--set controller.rate: has no '='"),
+    "a_setting_out_of_range": (["--set=controller.kappa=-1"], 'biomorph:controller: kappa: "-1"'),
+}
+
+
+@pytest.mark.parametrize("name", sorted(CASES))
+def test_a_bad_flag_is_one_line_and_exit_code_2(name):
+    flags, message = CASES[name]
+    result = _run(*flags)
+    assert result.returncode == 2, result.stdout + result.stderr
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("bench_controller: ") and message in lines[0], result.stderr
+    assert "BM_" not in result.stdout  # nothing listed, nothing run
+
+
+def test_a_missing_model_is_named():
+    result = subprocess.run([_bench(), "--model=/nonexistent/hand.xml", "--benchmark_list_tests=true"],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2
+    assert result.stderr.startswith("bench_controller: /nonexistent/hand.xml: ")
+
+
+def test_a_longer_timestep_runs_with_a_rate_it_allows():
+    result = _run("--timestep=0.002", "--set=controller.rate=500")
+    assert result.returncode == 0, result.stderr
+    assert "BM_ClosedLoop/0" in result.stdout.split()
