@@ -280,6 +280,7 @@ int main(int argc, char** argv) {
     // The model and its controller's settings, as the benchmarks will read them.
     const biomorph::ModelPtr model = LoadBenchModel();
     biomorph::ReadControllerSettings(model.get(), g_model);
+    if (!g_native.empty()) biomorph::LoadModel(g_native);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_controller: %s\n", e.what());
     return 2;

@@ -43,8 +43,9 @@ def test_a_bad_flag_is_one_line_and_exit_code_2(name):
     assert "BM_" not in result.stdout  # nothing listed, nothing run
 
 
-def test_a_missing_model_is_named():
-    result = subprocess.run([_bench(), "--model=/nonexistent/hand.xml", "--benchmark_list_tests=true"],
+@pytest.mark.parametrize("flag", ["--model", "--native"])
+def test_a_missing_model_is_named(flag):
+    result = subprocess.run([_bench(), flag + "=/nonexistent/hand.xml", "--benchmark_list_tests=true"],
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 2
     assert result.stderr.startswith("bench_controller: /nonexistent/hand.xml: ")
