@@ -9,6 +9,7 @@
 #include "controller/mujoco/waypoint_settings.h"
 #include "plugin/mujoco/config.h"
 #include "plugin/mujoco/config_element.h"
+#include "plugin/mujoco/model_loader.h"
 #include "plugin/mujoco/plant.h"
 
 namespace biomorph {

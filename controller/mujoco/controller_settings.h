@@ -12,7 +12,6 @@
 
 #include "controller/trajectory/object_trajectory.h"
 #include "controller/trajectory/waypoint_trajectory.h"
-#include "plugin/mujoco/model_loader.h"
 
 namespace biomorph {
 
@@ -75,6 +74,7 @@ bool HasControllerConfig(const mjModel* m, const std::string& model_path = "");
 // A relative pose_file is read from the model file's folder.
 ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& model_path);
 
+struct ConfigOverride;  // plugin/mujoco/model_loader.h
 // One "ELEMENT.KEY=VALUE" override (ParseConfigOverride, plugin/mujoco/model_loader.h), with the
 // element `controller` standing for the biomorph:controller element. Throws ConfigError.
 ConfigOverride ParseSettingOverride(const std::string& text);

@@ -21,8 +21,7 @@ biomorph_add_test(models_hand3_passive_test
 
 # The committed models are the generator's output (python -m biomorph.make_hand, the source of
 # truth: python/biomorph/make_hand.py) and the parameter table of models/README.md is its --table;
-# the gallery's models hold what their variants say, pass `biomorph analyze` and a short closed loop;
-# the default hand's manipulation holds at README.md's other operating points.
+# the gallery's models hold what their variants say, pass `biomorph analyze` and a short closed loop.
 if(TARGET biomorph_python AND TARGET biomorph)
   set(generator ${BIOMORPH_PYTHON} -m biomorph.make_hand)
   add_test(NAME models.hand3_xml_is_generated COMMAND ${generator} --check ${BIOMORPH_MODEL_DIR}/hand3.xml)
@@ -31,12 +30,9 @@ if(TARGET biomorph_python AND TARGET biomorph)
   add_test(NAME models.gallery
            COMMAND ${BIOMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_gallery.py
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  add_test(NAME models.operating_points
-           COMMAND ${BIOMORPH_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_operating_points.py
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set(generated models.hand3_xml_is_generated models.readme_table_is_generated models.gallery_is_generated)
-  set_tests_properties(${generated} models.gallery models.operating_points PROPERTIES
+  set_tests_properties(${generated} models.gallery PROPERTIES
                        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;BIOMORPH_MODEL_DIR=${BIOMORPH_MODEL_DIR};BIOMORPH_CLI=$<TARGET_FILE:biomorph>")
   set_tests_properties(${generated} PROPERTIES LABELS unit)
-  set_tests_properties(models.gallery models.operating_points PROPERTIES LABELS scenario TIMEOUT 600)
+  set_tests_properties(models.gallery PROPERTIES LABELS scenario TIMEOUT 600)
 endif()

@@ -6,9 +6,6 @@ import subprocess
 
 import pytest
 
-MODEL = os.path.join(os.environ.get("BIOMORPH_MODEL_DIR", ""), "hand3.xml")
-
-
 def _bench():
     path = os.environ.get("BIOMORPH_BENCH_CONTROLLER")
     if not path:
@@ -16,8 +13,8 @@ def _bench():
     return path
 
 
-def _run(*flags):
-    return subprocess.run([_bench(), "--model=" + MODEL, *flags, "--benchmark_list_tests=true"],
+def _run(model, *flags):
+    return subprocess.run([_bench(), "--model=%s" % model, *flags, "--benchmark_list_tests=true"],
                           capture_output=True, text=True, timeout=120)
 
 
@@ -34,9 +31,9 @@ CASES = {
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_a_bad_flag_is_one_line_and_exit_code_2(name):
+def test_a_bad_flag_is_one_line_and_exit_code_2(name, hand_path):
     flags, message = CASES[name]
-    result = _run(*flags)
+    result = _run(hand_path, *flags)
     assert result.returncode == 2, result.stdout + result.stderr
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("bench_controller: ") and message in lines[0], result.stderr
@@ -51,7 +48,7 @@ def test_a_missing_model_is_named(flag):
     assert result.stderr.startswith("bench_controller: /nonexistent/hand.xml: ")
 
 
-def test_a_longer_timestep_runs_with_a_rate_it_allows():
-    result = _run("--timestep=0.002", "--set=controller.rate=500")
+def test_a_longer_timestep_runs_with_a_rate_it_allows(hand_path):
+    result = _run(hand_path, "--timestep=0.002", "--set=controller.rate=500")
     assert result.returncode == 0, result.stderr
     assert "BM_ClosedLoop/0" in result.stdout.split()

@@ -4,15 +4,12 @@ every plant bound held at every step, no separation, every update successful and
 within bounds about 1.6x above the measured peaks."""
 
 import json
-import os
-import pathlib
 import subprocess
 
 import pytest
 
 from biomorph import make_hand
 
-MODEL_DIR = pathlib.Path(os.environ.get("BIOMORPH_MODEL_DIR", pathlib.Path(__file__).parents[2] / "models"))
 DURATION = 3.5
 
 # (generator overrides or None for models/hand3.xml, controller --set overrides, bounds on the peak
@@ -29,23 +26,16 @@ CASES = {
 }
 
 
-def _cli():
-    cli = os.environ.get("BIOMORPH_CLI")
-    if not cli:
-        pytest.fail("BIOMORPH_CLI is not set (run the tests through ctest)")
-    return cli
-
-
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_the_whole_manipulation_holds_every_bound(name, tmp_path):
+def test_the_whole_manipulation_holds_every_bound(name, tmp_path, cli, hand_path):
     overrides, settings, max_position, max_orientation_deg = CASES[name]
     if overrides is None:
-        model = MODEL_DIR / "hand3.xml"
+        model = hand_path
     else:
         xml, _ = make_hand.generate(overrides)
         model = tmp_path / "hand.xml"
         model.write_text(xml)
-    command = [_cli(), "simulate", str(model), "--duration", str(DURATION), "--video", "none", "--no-plots",
+    command = [cli, "simulate", str(model), "--duration", str(DURATION), "--video", "none", "--no-plots",
                "--quiet", "--out", str(tmp_path / "out"),
                "--set", "controller.max_position_error=%g" % max_position,
                "--set", "controller.max_orientation_error_deg=%g" % max_orientation_deg]
