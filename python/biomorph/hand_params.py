@@ -50,7 +50,7 @@ def delay(x):
 
 P = Param
 TABLE = [
-    P("simulation", "dt", 1e-3, "s", "the plugin's springs are implicit (plugin/README.md, Integration): stable at any dt for their linear part",
+    P("simulation", "dt", 2e-3, "s", "the plugin's springs are implicit (plugin/README.md, Integration): stable at any dt for their linear part",
       check=positive),
     P("simulation", "gravity", 9.81, "m/s^2", "along -z", check=non_negative),
     P("hand", "fingers", 3, "-", "number of fingers, 2 to 5", kind="int", check=between(2, 5)),
@@ -119,13 +119,14 @@ TABLE = [
       check=positive),
     P("tendons", "motor_range", 0.05, "m", "ctrl range of every motor (+-): pays out or pulls in 50 mm",
       check=positive),
-    P("controller", "rate", 1000.0, "Hz", "thesis Fig. 3.2 loop at 1 kHz (one physics step at dt = 1 ms)", check=positive),
+    P("controller", "rate", 500.0, "Hz", "one update per physics step (dt = 2 ms), as the thesis computes FB at every "
+      "simulation step (end of 3.4)", check=positive),
     P("controller", "delay", 1, "periods", "1: the command of the state at t applies at t + 1/rate, the "
       "update running on a second core while the physics steps (delay=period); 0: at t (delay=none)",
       kind="int", check=delay),
-    P("controller", "kp", 1600.0, "1/s^2", "object pose gain: natural frequency 40 rad/s (the tracking lag scales "
+    P("controller", "kp", 3200.0, "1/s^2", "object pose gain: natural frequency 56.6 rad/s (the tracking lag scales "
       "~1/kp)", check=positive),
-    P("controller", "kv", 80.0, "1/s", "object velocity gain: critically damped with kp", check=positive),
+    P("controller", "kv", 113.1, "1/s", "object velocity gain: critically damped with kp (2 sqrt(kp))", check=positive),
     P("controller", "start", 0.5, "s", "hold the grasp for 0.5 s, then move", check=non_negative),
     P("controller", "duration", 2.5, "s", "minimum-jerk rest-to-rest motion", check=positive),
     P("controller", "translation_z", 5 * MM, "m", "lift the object 5 mm (+z)"),

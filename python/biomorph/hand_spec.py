@@ -9,6 +9,7 @@ import contextlib
 import ctypes
 import math
 import pathlib
+import re
 
 import mujoco
 import numpy as np
@@ -368,6 +369,18 @@ def xml_precision(digits):
         library._mjPRIVATE__set_xml_precision(before)
 
 
+def with_timestep(xml, timestep):
+    """MuJoCo's writer leaves out an <option> attribute at MuJoCo's default (a timestep of 2 ms);
+    the hand's file states its timestep whatever it is, so that a reader sees it."""
+    if re.search(r"<option\b[^>]*\btimestep=", xml):
+        return xml
+    if "<option" in xml:
+        return xml.replace("<option", '<option timestep="%s"' % repr(timestep), 1)
+    at = xml.index("<compiler")
+    end = xml.index("\n", at) + 1
+    return xml[:end] + '\n  <option timestep="%s"/>\n' % repr(timestep) + xml[end:]
+
+
 def build_model_xml(hand, name, preload=True, comment=""):
     """(xml, info): MuJoCo's XML of the hand. With preload, every contact and tendon carries the
     controller's first request at the initial pose of the model as written (one pass settles it:
@@ -375,12 +388,12 @@ def build_model_xml(hand, name, preload=True, comment=""):
     the first request and the controller's report."""
     spec, net = build_spec(hand, name, None, comment)
     with xml_precision(12):
-        xml = spec.to_xml()
+        xml = with_timestep(spec.to_xml(), spec.option.timestep)
     info = {"network": net}
     if preload:
         request, report = first_request(mujoco.MjModel.from_xml_string(xml))
         spec, net = build_spec(hand, name, request, comment)
         with xml_precision(12):
-            xml = spec.to_xml()
+            xml = with_timestep(spec.to_xml(), spec.option.timestep)
         info.update(preload=request, report=report)
     return xml, info

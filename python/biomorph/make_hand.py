@@ -27,11 +27,12 @@ from biomorph.hand_params import ParameterError
 # The gallery: variants of the default hand, each tuned to pass `biomorph analyze` (every margin
 # positive) and a short closed-loop run with a small lift and turn (tests/models/test_gallery.py).
 # Two opposed fingers hold the object's rotation about the line through their pads by the pads'
-# torsion alone: at the default gains that mode grows within a second, at kp = 400 / s^2 (20 rad/s,
-# critically damped) it stays bounded (measured over 6 s).
+# torsion alone: at the default gains that mode grows within a second, at kp = 800 / s^2 (28 rad/s,
+# critically damped) it stays bounded (measured over 20 s at dt = 2 ms, peak tracking 0.31 mm; at
+# kp = 1200 / s^2 it diverges at 5.5 s, and kp = 400 / s^2 tracks at 0.50 mm).
 SHORT_RUN = {"start": 0.2, "duration": 1.0, "translation_z": 0.003, "angle_deg": 5.0}
 GALLERY = {
-    "hand2": dict(SHORT_RUN, fingers=2, kp=400.0, kv=40.0),
+    "hand2": dict(SHORT_RUN, fingers=2, kp=800.0, kv=56.6),
     "hand4": dict(SHORT_RUN, fingers=4),
     "ellipsoid": dict(SHORT_RUN, object="ellipsoid", c_object=0.034),
     "cylinder": dict(SHORT_RUN, object="cylinder", R_object=0.026, c_object=0.03),

@@ -378,7 +378,7 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
 
   // Rows: the initial state and one after every step (dt from the model).
   const double dt = sidecar["timestep"].get<double>();
-  EXPECT_DOUBLE_EQ(dt, 1e-3);  // the default hand's (python/biomorph/hand_params.py)
+  EXPECT_DOUBLE_EQ(dt, 2e-3);  // the default hand's (python/biomorph/hand_params.py)
   const long steps = std::lround(0.06 / dt);
   ASSERT_EQ(static_cast<long>(log.rows.size()), steps + 1);
   EXPECT_EQ(sidecar["rows"].get<long>(), steps + 1);
@@ -439,7 +439,7 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
   ASSERT_TRUE(std::regex_search(tendon_line, named, std::regex(R"(at tendon (\S+) (lower|upper) )"))) << tendon_line;
   EXPECT_NEAR(smallest_tendon_of[named[1].str() + " " + named[2].str()], smallest_tendon, 2e-5) << tendon_line;
   EXPECT_NE(run.out.find("steps with a separated contact: 0\n"), std::string::npos) << run.out;
-  EXPECT_NE(run.out.find("simulated 0.060 s in " + std::to_string(steps) + " steps (dt = 0.001 s)"), std::string::npos)
+  EXPECT_NE(run.out.find("simulated 0.060 s in " + std::to_string(steps) + " steps (dt = 0.002 s)"), std::string::npos)
       << run.out;
   EXPECT_NE(run.out.find("log: " + dir + "/out/log.csv (" + std::to_string(steps + 1) + " rows, one every 1 steps)"),
             std::string::npos)
@@ -498,17 +498,17 @@ TEST(ControlledRun, TheLogHasEveryColumnAndItsSummaryTheLogsSmallestMargins) {
   EXPECT_EQ(successful, updates);
   EXPECT_NEAR(final_mm, log.at(last, "position_error_mm"), 5e-4);
   EXPECT_NEAR(final_deg, log.at(last, "orientation_error_deg"), 5e-4);
-  EXPECT_GE(updates, 59);
-  EXPECT_LE(updates, 60);
+  EXPECT_GE(updates, steps - 1);  // one per step (rate = 1 / dt), the first command a period late
+  EXPECT_LE(updates, steps);
   EXPECT_EQ(dim_E, 18);  // s + r - nv = 54 + 24 - 60
 }
 
-// The default log interval is one control period (1 ms = 1 step of the hand), and simulate runs
+// The default log interval is one control period (2 ms = 1 step of the hand), and simulate runs
 // scripts/plot_log.py on the log: four images, none blank (a blank one is one colour, a drawn one
 // has its curves' colours over a white page).
 TEST(ControlledRun, PlotsEveryFigureOfTheLog) {
   const std::string dir = TempDir();
-  const CliRun run = Simulate("'" + MovingHand(dir) + "' --duration 0.05 --video none --quiet --out '" + dir + "/out'");
+  const CliRun run = Simulate("'" + MovingHand(dir) + "' --duration 0.1 --video none --quiet --out '" + dir + "/out'");
   ASSERT_EQ(run.code, 0) << run.out;
   EXPECT_NE(run.out.find("log: " + dir + "/out/log.csv (51 rows, one every 1 steps)"), std::string::npos) << run.out;
   EXPECT_EQ(ReadLog(dir + "/out/log.csv").rows.size(), 51u);

@@ -130,7 +130,7 @@ const std::vector<BadRun>& BadRuns() {
       {"AnInfiniteDuration", {"--duration", "inf"}, nullptr, nullptr, "must be a finite number > 0, not inf"},
       {"ADurationBeyondTheCap", {"--duration", "1e20"}, nullptr, nullptr, "--duration 1e+20 s is beyond the cap of 1e6 s"},
       {"ADurationShorterThanATimestep", {"--duration", "1e-9"}, nullptr, nullptr,
-       "--duration 1e-09 s is shorter than one timestep (0.001 s"},
+       "--duration 1e-09 s is shorter than one timestep (0.002 s"},
       {"AFrameRateBeyondTheCap", {"--fps", "1e9"}, nullptr, nullptr, "--fps 1e+09 is beyond the cap of 1000"},
       {"AnImageBeyondTheCap", {"--width", "16384"}, nullptr, nullptr, "--width"},
       {"ALogEveryZeroSteps", {"--log-every", "0"}, nullptr, nullptr, "--log-every: must be an integer >= 1, not 0"},
@@ -140,8 +140,8 @@ const std::vector<BadRun>& BadRuns() {
        "custom element \"biomorph:controler\" is not a biomorph element: did you mean \"biomorph:controller\"?"},
       {"AnOldStyleContactElement", {}, "<text name=\"biomorph:controller\"", "<text name=\"biomorph:Contact:x\" data=\"k=1\"/><text name=\"biomorph:controller\"",
        "custom element \"biomorph:Contact:x\" is not a biomorph element"},
-      {"ARateThatWouldHangTheFirstStep", {}, "rate=1000", "rate=1e308", "rate: \"1e308\" must be in [1, 1000] Hz"},
-      {"ARateThatNeverUpdates", {}, "rate=1000", "rate=1e-300", "rate: \"1e-300\" must be in [1, 1000] Hz"},
+      {"ARateThatWouldHangTheFirstStep", {}, "rate=500", "rate=1e308", "rate: \"1e308\" must be in [1, 500] Hz"},
+      {"ARateThatNeverUpdates", {}, "rate=500", "rate=1e-300", "rate: \"1e-300\" must be in [1, 500] Hz"},
       {"AnAngleThatMakesEveryUpdateFail", {}, "angle_deg=10", "angle_deg=1e308", "angle_deg: \"1e308\" must be in [-360, 360] deg"},
       {"AnFmaxBeyondTheLargestDouble", {}, "<config key=\"fmax\" value=\"40\"/>", "<config key=\"fmax\" value=\"1e400\"/>",
        "fmax: \"1e400\" is out of range"},
@@ -185,7 +185,7 @@ TEST(HostileModel, AControllerThatNeverSucceedsFailsTheRunAsASingularHand) {
   // The "object" is a finger bone: the hand Jacobian is singular at every update.
   const fs::path dir = ScratchFolder();
   const std::string model = Edited(Model("hand3.xml"), "object=object", "object=f1_proximal", dir, "bone.xml");
-  const Result r = RunCli({"simulate", model, "--duration", "0.01", "--video", "none", "--no-plots", "--quiet", "--out",
+  const Result r = RunCli({"simulate", model, "--duration", "0.02", "--video", "none", "--no-plots", "--quiet", "--out",
                         (dir / "out").string()},
                        dir);
   EXPECT_EQ(r.code, 1) << r.out;

@@ -30,7 +30,7 @@ struct ControlledHand {
   mjData* d = nullptr;
 };
 
-// The default hand under `delay` with and without the worker, stepped side by side for 0.2 s (200
+// The default hand under `delay` with and without the worker, stepped side by side for 0.4 s (200
 // updates): every step's ctrl and qpos bitwise the same, and the same number of updates.
 void ExpectTheWorkerChangesNothing(CommandDelay delay) {
   ControlledHand threaded([delay](ControllerSettings& s) {
@@ -42,7 +42,7 @@ void ExpectTheWorkerChangesNothing(CommandDelay delay) {
     s.worker = false;
   });
   const mjModel* m = threaded.m;
-  const int steps = static_cast<int>(std::lround(0.2 / m->opt.timestep));
+  const int steps = static_cast<int>(std::lround(0.4 / m->opt.timestep));
   int differing = 0;
   for (int i = 0; i < steps; ++i) {
     threaded.Step();

@@ -51,12 +51,12 @@ TEST(ControllerAttachment, ADivergedStepReturnsFalseAndTheRunDoesNotStartOver) {
   // they diverge within a few steps.
   const std::string path = EditedHandModel("diverging", [](std::string xml) {
     int replaced = 0;
-    xml = ReplaceAll(xml, "timestep=\"0.001\"", "timestep=\"0.01\"", &replaced);
+    xml = ReplaceAll(xml, "timestep=\"0.002\"", "timestep=\"0.01\"", &replaced);
     EXPECT_EQ(replaced, 1);
     xml = ReplaceAll(xml, "<instance name=\"f1_tip\">",
                      "<instance name=\"f1_tip\"><config key=\"integration\" value=\"explicit\"/>", &replaced);
     EXPECT_EQ(replaced, 1);
-    return ReplaceAll(xml, "rate=1000", "rate=100");
+    return ReplaceAll(xml, "rate=500", "rate=100");
   });
   const RemoveOnExit cleanup{path};
   Hand hand(path);

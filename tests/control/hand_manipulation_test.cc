@@ -23,7 +23,7 @@ constexpr double kTransient = 0.0;
 // torque from the compliant contacts (the pad's torsion spring is 0.02 N m/rad) costs I kp e, i.e.
 // tenths of a degree. The pipelined loop's prediction makes up for most of its extra period.
 //
-// What the runs measure (kp = 1600, kv = 80), and the bounds: kHeadroom over each, so that a
+// What the runs measure (kp = 3200, kv = 113.1), and the bounds: kHeadroom over each, so that a
 // tracking error 1.5 times the measured one, or a plant margin down by a third (a regression of
 // half the margin), fails. The smallest contact margin is the fingertips' friction margin in the
 // first milliseconds (the preloaded grasp), the smallest tendon margin a dip extensor's lower
@@ -33,11 +33,12 @@ struct Measured {
   double position_mm, orientation_deg;  // peak tracking error
   double contact_margin, tendon_margin;  // smallest plant margins (N)
 };
-// Measured at the model's dt = 1e-3 s with the implicit springs (plugin/README.md,
-// "Integration"); with the explicit springs at dt = 2e-4 s the tracking was 0.1144 mm, 0.3955 deg
-// (pipelined) and 0.0898 mm, 0.3111 deg (instantaneous), the margins the same.
-constexpr Measured kPipelined{0.1559, 0.5113, 1.1322, 1.0710};     // delay=period, the default
-constexpr Measured kInstantaneous{0.1383, 0.4514, 1.1322, 1.0710};  // delay=none
+// Measured at the model's dt = 2e-3 s with the implicit springs (plugin/README.md,
+// "Integration"); at dt = 1e-3 s, 1 kHz and kp = 1600 the tracking was 0.1559 mm, 0.5113 deg
+// (pipelined) and 0.1383 mm, 0.4514 deg (instantaneous); with the explicit springs at dt = 2e-4 s
+// and kp = 1600, 0.1144 mm, 0.3955 deg and 0.0898 mm, 0.3111 deg; the margins the same.
+constexpr Measured kPipelined{0.1519, 0.4969, 1.1322, 1.0710};     // delay=period, the default
+constexpr Measured kInstantaneous{0.1364, 0.4447, 1.1322, 1.0710};  // delay=none
 // With unilateral and slipping contacts the run measures the same (no contact opens or leaves its
 // cone).
 constexpr Measured kUnilateralSlip = kPipelined;

@@ -53,14 +53,15 @@ constexpr double kCircleRadius = 0.0015, kCircleStart = 0.3, kCircleDuration = 1
 constexpr double kCircleRun = 2.1;                                                  // s
 
 // The plant margins must stay >= 0 at every control step (measured: the smallest contact margin
-// 1.13 N and tendon margin 1.07 N for the waypoints, as for the model's own move; 0.99 N and 0.99 N
+// 1.13 N and tendon margin 1.07 N for the waypoints, as for the model's own move; 1.00 N and 0.99 N
 // for the circle). The tracking bounds are kHeadroom over the measured peak errors (the model's
-// dt = 1e-3 s with the implicit springs, and delay=period; at the explicit springs' 2e-4 s they
-// were 0.0840 mm, 0.5208 deg and 0.3844 mm, 1.3898 deg), as in hand_manipulation_test.cc (the
+// dt = 2e-3 s, 500 Hz and kp = 3200 with the implicit springs, and delay=period; at 1e-3 s, 1 kHz
+// and kp = 1600 they were 0.1206 mm, 0.5471 deg and 0.4168 mm, 1.4550 deg, at the explicit springs'
+// 2e-4 s 0.0840 mm, 0.5208 deg and 0.3844 mm, 1.3898 deg), as in hand_manipulation_test.cc (the
 // circle's reference holds the orientation: its orientation error is all the loop's).
 constexpr double kHeadroom = 1.5;
-constexpr double kWaypointPositionMm = 0.1206, kWaypointOrientationDeg = 0.5471;  // measured
-constexpr double kCirclePositionMm = 0.4168, kCircleOrientationDeg = 1.4550;      // measured
+constexpr double kWaypointPositionMm = 0.1201, kWaypointOrientationDeg = 0.5397;  // measured
+constexpr double kCirclePositionMm = 0.3292, kCircleOrientationDeg = 1.1288;      // measured
 
 void Print(const char* name, const ScenarioResult& r) {
   std::printf(

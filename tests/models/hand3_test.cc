@@ -247,8 +247,8 @@ std::vector<Config> Hand3Test::tendon_configs_;
 TEST_F(Hand3Test, CompilesWithTheOptionsThePluginNeeds) {
   EXPECT_EQ(model_->opt.integrator, mjINT_EULER);
   EXPECT_GT(model_->opt.timestep, 0.0);
-  // Implicit springs (SpringsAreImplicit): the generator's 1 ms, beyond the explicit edge.
-  EXPECT_DOUBLE_EQ(model_->opt.timestep, 1e-3);
+  // Implicit springs (SpringsAreImplicit): the generator's 2 ms, beyond the explicit edge.
+  EXPECT_DOUBLE_EQ(model_->opt.timestep, 2e-3);
   EXPECT_LT(model_->opt.gravity[2], 0.0);
   EXPECT_EQ(model_->opt.gravity[0], 0.0);
   EXPECT_EQ(model_->opt.gravity[1], 0.0);

@@ -26,9 +26,10 @@ EXPECTED = {
     "cylinder": (3, G.mjGEOM_CYLINDER, [0.026, 0.03], 0.08),
 }
 # The closed loop: 1.5 s (hold 0.2 s, then a 1 s minimum-jerk lift of 3 mm and turn of 5 deg, then
-# hold). Measured worst tracking errors 0.06-0.18 mm and 0.15-0.47 deg: bounds about 2x above.
+# hold). Measured worst tracking errors 0.11-0.31 mm (hand2 the largest) and 0.16-0.54 deg: bounds
+# 1.6x and 1.9x above the largest.
 DURATION = 1.5
-MAX_POSITION_ERROR = 0.4e-3   # m
+MAX_POSITION_ERROR = 0.5e-3   # m
 MAX_ORIENTATION_ERROR = 1.0   # deg
 
 
@@ -91,7 +92,7 @@ def test_analyze_finds_every_bound_kept_at_the_initial_pose(name):
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_a_short_closed_loop_passes_its_verdict_with_tight_tracking(name, tmp_path):
     """`biomorph simulate`'s verdict with the tracking tolerances set to the bounds above: every
-    plant bound held at every step, no separation, tracking within 0.4 mm / 1 deg."""
+    plant bound held at every step, no separation, tracking within 0.5 mm / 1 deg."""
     result = subprocess.run([_cli(), "simulate", str(GALLERY_DIR / (name + ".xml")), "--duration", str(DURATION),
                              "--video", "none", "--no-plots", "--quiet", "--out", str(tmp_path),
                              "--set", "controller.max_position_error=%g" % MAX_POSITION_ERROR,
@@ -100,7 +101,8 @@ def test_a_short_closed_loop_passes_its_verdict_with_tight_tracking(name, tmp_pa
     summary = json.loads((tmp_path / "summary.json").read_text())
     assert result.returncode == 0, result.stdout + result.stderr
     assert summary["verdict"] == "pass" and summary["failures"] == []
-    assert summary["control"]["successful"] == summary["control"]["updates"] >= round(DURATION * 1000) - 1
+    # One update per step (the generator's rate), the first command one period late.
+    assert summary["control"]["successful"] == summary["control"]["updates"] >= round(DURATION / summary["timestep"]) - 1
     assert summary["margins"]["separated_steps"] == 0
     assert summary["tracking"]["peak_position_error"] < MAX_POSITION_ERROR
     # The lift and the turn were made: the object ends at the reference's end (the log's last row).

@@ -28,7 +28,7 @@ long CountAllocationsWhileStepping(const std::string& path, int integrator, doub
   mjModel* m = model.get();
   m->opt.integrator = integrator;
   // RK4 keeps the springs explicit (plugin/README.md, "Integration"): the hand at its implicit
-  // 1 ms would diverge, so RK4 steps it at the explicit springs' 2e-4 s.
+  // 2 ms would diverge, so RK4 steps it at the explicit springs' 2e-4 s.
   if (integrator == mjINT_RK4) m->opt.timestep = std::min(m->opt.timestep, 2e-4);
   const Plant plant(m);
   DataPtr d = MakeData(m);
@@ -67,9 +67,9 @@ std::string HandWithIntegration(const std::string& integration) {
   const std::string xml = test::WithConfigOnEveryInstance(test::ReadFile(test::ModelPath("hand3.xml")), "biomorph.contact",
                                                           "integration", integration, &edited);
   EXPECT_GT(edited, 0);
-  // Explicit springs hold the hand at 2e-4 s, not at its implicit 1 ms.
+  // Explicit springs hold the hand at 2e-4 s, not at its implicit 2 ms.
   return test::WriteModel("alloc_hand_" + integration + ".xml",
-                          integration == "explicit" ? test::Substitute(xml, "timestep=\"0.001\"", "timestep=\"0.0002\"") : xml);
+                          integration == "explicit" ? test::Substitute(xml, "timestep=\"0.002\"", "timestep=\"0.0002\"") : xml);
 }
 
 std::vector<AllocationCase> Cases() {

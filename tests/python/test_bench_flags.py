@@ -19,8 +19,8 @@ def _run(model, *flags):
 
 
 CASES = {
-    "a_rate_above_one_update_per_step": (["--timestep=0.002"],
-                                         'biomorph:controller: rate: "1000" must be in [1, 500] Hz'),
+    "a_rate_above_one_update_per_step": (["--timestep=0.004"],
+                                         'biomorph:controller: rate: "500" must be in [1, 250] Hz'),
     "a_timestep_that_is_no_number": (["--timestep=2ms"], '--timestep: "2ms" is not a positive number of seconds'),
     "a_timestep_of_zero": (["--timestep=0"], '--timestep: "0" is not a positive number of seconds'),
     "an_infinite_native_timestep": (["--native-timestep=inf"],
@@ -49,6 +49,6 @@ def test_a_missing_model_is_named(flag):
 
 
 def test_a_longer_timestep_runs_with_a_rate_it_allows(hand_path):
-    result = _run(hand_path, "--timestep=0.002", "--set=controller.rate=500")
+    result = _run(hand_path, "--timestep=0.004", "--set=controller.rate=250")
     assert result.returncode == 0, result.stderr
     assert "BM_ClosedLoop/0" in result.stdout.split()

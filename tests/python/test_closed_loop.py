@@ -10,7 +10,7 @@ import mujoco
 import biomorph
 import log_format
 
-DURATION = 0.3  # s: the hold phase and the first control updates of the default hand
+DURATION = 0.6  # s: the hold phase and the first 300 control updates of the default hand
 
 
 def python_log(path, log_every):

@@ -123,6 +123,15 @@ def test_the_output_is_well_formed_xml(default_xml):
     assert len(root.findall("./extension/plugin/instance")) == 12 + 24
 
 
+@pytest.mark.parametrize("dt", [0.002, 0.001, 0.0005])
+def test_the_file_states_its_timestep_even_at_mujocos_default(dt):
+    # MuJoCo's writer leaves out a timestep of 2 ms, its own default; the generator writes it.
+    xml, _ = make_hand.generate({"dt": dt, "rate": 1.0 / dt}, preload=False)
+    options = ET.fromstring(xml).findall("./option")
+    assert len(options) == 1 and float(options[0].get("timestep")) == dt
+    assert mujoco.MjModel.from_xml_string(xml).opt.timestep == dt
+
+
 def test_a_variant_with_negative_values_is_well_formed_xml_too():
     # Its leading comment lists the values given: no "--" may reach it.
     xml, _ = make_hand.generate({"angle_deg": -5.0, "translation_z": -0.002, "tilt_metacarpal": -12.0,

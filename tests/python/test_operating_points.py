@@ -15,14 +15,14 @@ DURATION = 3.5
 # (generator overrides or None for models/hand3.xml, controller --set overrides, bounds on the peak
 # position (m) and orientation (deg) errors, measured peaks in the comment).
 CASES = {
-    # dt = 2 ms, one update per step at 500 Hz, kp doubled with kv critically damping it:
-    # measured 0.152 mm / 0.497 deg (the main job at dt = 1 ms: 0.156 mm / 0.511 deg).
-    "the_hand_at_2_ms_and_500_Hz_with_kp_3200_tracks_as_the_main_job": (
-        {"dt": 0.002, "rate": 500.0, "kp": 3200.0, "kv": 113.1}, [], 0.25e-3, 0.8),
-    # The pipelined loop's command held over three physics steps: measured 0.261 mm / 0.829 deg.
-    # (At 250 Hz and below this loop diverges: README.md, "Other timesteps and rates".)
-    "the_pipelined_loop_at_333_Hz_on_the_default_hand_holds_every_bound": (
-        None, ["controller.rate=333"], 0.42e-3, 1.35),
+    # The default hand until 2026-12-24: dt = 1 ms, one update per step at 1 kHz, kp = 1600 / s^2,
+    # kv = 80 / s: measured 0.156 mm / 0.511 deg (the main job at dt = 2 ms: 0.152 mm / 0.497 deg).
+    "the_hand_at_1_ms_and_1_kHz_with_kp_1600_tracks_as_the_main_job": (
+        {"dt": 0.001, "rate": 1000.0, "kp": 1600.0, "kv": 80.0}, [], 0.25e-3, 0.82),
+    # The pipelined loop's command held over two physics steps: measured 0.199 mm / 0.626 deg.
+    # (At 167 Hz and below this loop diverges: README.md, "Other timesteps and rates".)
+    "the_pipelined_loop_at_250_Hz_on_the_default_hand_holds_every_bound": (
+        None, ["controller.rate=250"], 0.32e-3, 1.0),
 }
 
 
