@@ -10,7 +10,7 @@
 //    integration=implicit: the springs' implicit step, plugin/README.md "Integration");
 //  - WithPluginExplicit: the same with integration=explicit (one instance's key governs the
 //    model), the springs' evaluation without the implicit system (one step from each recorded
-//    state: the hand at dt = 1 ms is not stable explicit, but one step times the same work).
+//    state: the hand at dt = 2 ms is not stable explicit, but one step times the same work).
 // The summary prints the medians and the plugins' added time as a fraction of MuJoCo's step
 // (the project's budget: at most 1.0), explicit and implicit.
 //
