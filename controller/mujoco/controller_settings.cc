@@ -112,12 +112,13 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   ControllerSettings s;
   if (!e.Has("object")) e.Missing("object", "the manipulated body's name");
   s.object = e.Raw("object");
-  // The valid ranges (README.md, "The controller's settings"): at most one update per physics step.
+  // The valid ranges (README.md, "The controller's settings"): at most one update per physics step;
+  // by default one update per step up to the struct's 1 kHz (500 Hz at MuJoCo's 2 ms timestep).
   const double max_rate = 1.0 / m->opt.timestep;
-  s.rate = e.InRange("rate", s.rate, 1.0, true, max_rate, true, "Hz (1 Hz to one update per timestep)");
-  if (!e.Has("rate") && s.rate > max_rate) {
-    e.Fail("rate", FormatNumber(s.rate) + " (the default)",
-           "is more than one update per timestep (" + FormatNumber(max_rate) + " Hz): give rate");
+  s.rate = e.InRange("rate", std::min(s.rate, max_rate), 1.0, true, max_rate, true, "Hz (1 Hz to one update per timestep)");
+  if (!e.Has("rate") && s.rate < 1.0) {
+    e.Fail("rate", FormatNumber(s.rate) + " (the default, one update per timestep)",
+           "is below 1 Hz (the timestep is longer than 1 s): give rate");
   }
   s.kp = e.InRange("kp", s.kp, 0.0, true, 1e8, true, "1/s^2");
   s.kv = e.InRange("kv", s.kv, 0.0, true, 1e5, true, "1/s");

@@ -139,15 +139,46 @@ TEST_P(ControllerSettingsRange, IsRefusedNamingKeyValueAndRange) {
 INSTANTIATE_TEST_SUITE_P(Ranges, ControllerSettingsRange, ::testing::ValuesIn(kRangeCases),
                          [](const auto& info) { return std::string(info.param.sentence); });
 
-TEST(ControllerSettings, TheDefaultRateMustFitTheTimestep) {
-  // 1000 Hz by default, but this model steps at 2 ms: the rate must then be given.
-  mjModel* m = LoadString("slow.xml", BallModel("object=ball", "0.002"));
+// Without `rate` the controller updates once per physics step, at most 1 kHz: 500 Hz at MuJoCo's
+// default 2 ms, 1 kHz at 1 ms and below; a given rate is kept as given.
+struct DefaultRateCase {
+  const char* sentence;
+  const char* timestep;
+  const char* data;
+  double rate;
+};
+
+const DefaultRateCase kDefaultRateCases[] = {
+    {"AtMuJoCosDefaultTimestepOneUpdatePerStep", "0.002", "object=ball", 500.0},
+    {"AtThreeMillisecondsOneUpdatePerStep", "0.003", "object=ball", 1.0 / 0.003},
+    {"AtOneMillisecondOneKilohertz", "0.001", "object=ball", 1000.0},
+    {"BelowOneMillisecondStillOneKilohertz", "0.0002", "object=ball", 1000.0},
+    {"AGivenRateIsKept", "0.002", "object=ball rate=250", 250.0},
+};
+
+void PrintTo(const DefaultRateCase& c, std::ostream* os) { *os << c.sentence; }
+
+class ControllerDefaultRate : public ::testing::TestWithParam<DefaultRateCase> {};
+
+TEST_P(ControllerDefaultRate, IsOneUpdatePerStepUpToOneKilohertz) {
+  mjModel* m = LoadString("rate.xml", BallModel(GetParam().data, GetParam().timestep));
+  ASSERT_NE(m, nullptr);
+  EXPECT_DOUBLE_EQ(ReadControllerSettings(m, "rate.xml").rate, GetParam().rate);
+  mj_deleteModel(m);
+}
+
+INSTANTIATE_TEST_SUITE_P(Timesteps, ControllerDefaultRate, ::testing::ValuesIn(kDefaultRateCases),
+                         [](const auto& info) { return std::string(info.param.sentence); });
+
+TEST(ControllerSettings, ATimestepLongerThanASecondMustGiveItsRate) {
+  mjModel* m = LoadString("slow.xml", BallModel("object=ball", "2"));
   ASSERT_NE(m, nullptr);
   try {
     ReadControllerSettings(m, "slow.xml");
-    ADD_FAILURE() << "accepted 1000 Hz at a 2 ms timestep";
+    ADD_FAILURE() << "accepted a default rate below 1 Hz";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("rate: \"1000 (the default)\" is more than one update per timestep (500 Hz)"),
+    EXPECT_NE(std::string(e.what()).find("slow.xml: biomorph:controller: rate: \"0.5 (the default, one update per "
+                                         "timestep)\" is below 1 Hz"),
               std::string::npos)
         << e.what();
   }
