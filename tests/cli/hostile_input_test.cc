@@ -219,7 +219,9 @@ TEST(HostileOutputs, TheModelIsNeverAnOutput) {
     args.insert(args.end(), c.outputs.begin(), c.outputs.end());
     const Result r = RunCli(args, dir);
     EXPECT_EQ(r.code, c.code) << r.out;
-    if (c.code == 2) EXPECT_NE(r.out.find("is the model file"), std::string::npos) << r.out;
+    if (c.code == 2) {
+      EXPECT_NE(r.out.find("is the model file"), std::string::npos) << r.out;
+    }
     EXPECT_EQ(fs::file_size(model), size);
   }
   fs::remove_all(dir);
