@@ -32,7 +32,7 @@
 
 namespace biomorph {
 
-class OverlappedUpdate : private EvaluationRunner {
+class OverlappedUpdate final : private EvaluationRunner {
  public:
   OverlappedUpdate(ControlUpdate* update, const mjModel* m, bool threaded);
   ~OverlappedUpdate();
