@@ -13,16 +13,15 @@
 //       [--native=NATIVE.xml] [--native-timestep=DT]   (BM_NativeVsBiomorph: the jointed analog by
 //                                           bench/native/make_native_hand.py, side by side)
 #include <chrono>
-#include <cmath>
-#include <cstdlib>
 #include <cstdio>
 #include <cstring>
-#include <stdexcept>
+#include <exception>
 #include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
+#include "bench/flag_number.h"
 #include "controller/mujoco/controller_settings.h"
 #include "controller/mujoco/hand_controller.h"
 #include "plugin/mujoco/model_loader.h"
@@ -35,14 +34,9 @@ double g_timestep = 0.0;  // 0: the model's
 std::string g_native;     // the jointed MuJoCo-native analog (bench/native/make_native_hand.py), or none
 double g_native_timestep = 0.0;
 
-// A flag's value in seconds: a finite number above 0, else std::invalid_argument naming the flag.
+// A flag's value in seconds: a finite number above 0.
 double PositiveSeconds(const char* flag, const char* text) {
-  char* end = nullptr;
-  const double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(value) || !(value > 0.0)) {
-    throw std::invalid_argument(std::string(flag) + ": \"" + text + "\" is not a positive number of seconds");
-  }
-  return value;
+  return biomorph::bench::FlagNumber(flag, text, "a positive number of seconds", [](double x) { return x > 0.0; });
 }
 
 biomorph::ModelPtr LoadBenchModel() {

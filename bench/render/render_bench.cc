@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/flag_number.h"
 #include "render/frame_clock.h"
 #include "render/offscreen_renderer.h"
 #include "render/video_writer.h"
@@ -78,20 +79,14 @@ std::string DefaultModel() {
   return BIOMORPH_RENDER_TEST_SCENE;
 }
 
-// A whole-string number, or a one-line error naming the flag.
 double ParseNumber(const std::string& flag, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) {
-    throw std::invalid_argument(flag + " needs a number, got '" + text + "'");
-  }
-  return v;
+  return biomorph::bench::FlagNumber(flag, text, "a number", [](double) { return true; });
 }
 
 int ParseInt(const std::string& flag, const char* text) {
-  const double v = ParseNumber(flag, text);
-  if (v != std::floor(v) || std::abs(v) > 1e6) throw std::invalid_argument(flag + " needs an integer, got '" + text + "'");
-  return static_cast<int>(v);
+  return static_cast<int>(biomorph::bench::FlagNumber(flag, text, "an integer (at most 1e6 in size)", [](double v) {
+    return v == std::floor(v) && std::abs(v) <= 1e6;
+  }));
 }
 
 // Removes --model= etc. from argv (before Google Benchmark sees it).

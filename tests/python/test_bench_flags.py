@@ -1,21 +1,13 @@
 """bench_controller's own flags (bench/controller/control_bench.cc): --timestep, --set and --model
 are checked before any benchmark runs, and a bad one is one line on stderr and exit code 2."""
 
-import os
 import subprocess
 
 import pytest
 
-def _bench():
-    path = os.environ.get("BIOMORPH_BENCH_CONTROLLER")
-    if not path:
-        pytest.skip("the benchmarks are not built (BIOMORPH_BUILD_BENCH=OFF)")
-    return path
 
-
-def _run(model, *flags):
-    return subprocess.run([_bench(), "--model=%s" % model, *flags, "--benchmark_list_tests=true"],
-                          capture_output=True, text=True, timeout=120)
+def _run(bench, *flags):
+    return subprocess.run([bench, *flags, "--benchmark_list_tests=true"], capture_output=True, text=True, timeout=120)
 
 
 CASES = {
@@ -31,9 +23,9 @@ CASES = {
 
 
 @pytest.mark.parametrize("name", sorted(CASES))
-def test_a_bad_flag_is_one_line_and_exit_code_2(name, hand_path):
+def test_a_bad_flag_is_one_line_and_exit_code_2(name, bench_controller, hand_path):
     flags, message = CASES[name]
-    result = _run(hand_path, *flags)
+    result = _run(bench_controller, "--model=%s" % hand_path, *flags)
     assert result.returncode == 2, result.stdout + result.stderr
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("bench_controller: ") and message in lines[0], result.stderr
@@ -41,14 +33,13 @@ def test_a_bad_flag_is_one_line_and_exit_code_2(name, hand_path):
 
 
 @pytest.mark.parametrize("flag", ["--model", "--native"])
-def test_a_missing_model_is_named(flag):
-    result = subprocess.run([_bench(), flag + "=/nonexistent/hand.xml", "--benchmark_list_tests=true"],
-                            capture_output=True, text=True, timeout=120)
+def test_a_missing_model_is_named(flag, bench_controller):
+    result = _run(bench_controller, flag + "=/nonexistent/hand.xml")
     assert result.returncode == 2
     assert result.stderr.startswith("bench_controller: /nonexistent/hand.xml: ")
 
 
-def test_a_longer_timestep_runs_with_a_rate_it_allows(hand_path):
-    result = _run(hand_path, "--timestep=0.004", "--set=controller.rate=250")
+def test_a_longer_timestep_runs_with_a_rate_it_allows(bench_controller, hand_path):
+    result = _run(bench_controller, "--model=%s" % hand_path, "--timestep=0.004", "--set=controller.rate=250")
     assert result.returncode == 0, result.stderr
     assert "BM_ClosedLoop/0" in result.stdout.split()
