@@ -93,6 +93,26 @@ else()
 endif()
 
 add_compile_options(-Wall -Wextra)
+# MuJoCo's wheel is AVX code throughout (no path without it), so a machine that runs biomorph has
+# AVX: the build targets it too (Eigen's four-lane packets, the hand-written kernels' Double4,
+# plugin/geometry/double2.h). Not AVX2 or FMA, which the wheel does not require; without FMA a
+# multiply and an add round separately at every width, so the kernels' results do not depend on it.
+option(BIOMORPH_AVX "Compile for AVX, the instruction set MuJoCo's x86-64 wheel requires" ON)
+# Eigen's alignment stays SSE2's 16 bytes (EIGEN_MAX_ALIGN_BYTES, Eigen's documented switch for
+# AVX code beside SSE code): the layout of every class holding a fixed-size Eigen member, and Eigen's
+# heap blocks, are then those a program compiled without AVX expects when it includes biomorph's
+# headers and links its libraries (tests/install builds such a program).
+if(BIOMORPH_AVX AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  add_compile_options(-mavx)
+  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+  # GCC 12 reads Eigen's four-lane packet branch, which a run-time size below four never takes, as
+  # a read past a fixed-size vector (a comma initializer "z << a, b" into a Vector4d, a Ref of a
+  # Vector3d): a false positive at a dozen such sites. The sanitizer build (clang, CI) checks the
+  # bounds for real.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-array-bounds)
+  endif()
+endif()
 if(BIOMORPH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "controller/optimizer/barrier_function.h"
+#include "plugin/geometry/double2.h"
 
 namespace biomorph {
 namespace {
@@ -20,34 +21,44 @@ constexpr int kMaxShifts = 12;
 
 // Two consecutive doubles as one SSE2 register (Eigen's fixed-size packets; unaligned access).
 using Pair = Eigen::Array2d;
-using PairMap = Eigen::Map<Pair>;
-using ConstPairMap = Eigen::Map<const Pair>;
 
 // The lower triangle of the e x e column-major H plus sum_r s_r v_r c_r^T over four terms (v_r, c_r
 // of length e): column b gains sum_r (s_r c_r(b)) v_r(b:e). Eigen's rank update runs its packed
 // matrix kernels, whose set-up outweighs the arithmetic at these sizes; this is one pass over the
-// triangle per four terms, two columns b, b + 1 (b even) at a time over the rows b..e - 1 in pairs,
-// so the two columns share their loads of v_r. Column b + 1 thereby also gets its entry in row b,
-// above the diagonal, which nothing reads.
+// triangle per four terms, two columns b, b + 1 (b even) at a time over the rows b..e - 1 (four
+// rows per register with AVX, then pairs, then an odd last row), so the two columns share their
+// loads of v_r. Column b + 1 thereby also gets its entry in row b, above the diagonal, which
+// nothing reads. Every entry takes h += ((k0 x0 + k1 x1) + k2 x2) + k3 x3 whatever the width.
+template <typename V>
+inline int AddLowerProductRows(int a, int e, const double* v0, const double* v1, const double* v2,
+                               const double* v3, const double (&k)[4], const double (&l)[4], double* h0,
+                               double* h1) {
+  using L = VectorLanes<V>;
+  const V k0 = L::Splat(k[0]), k1 = L::Splat(k[1]), k2 = L::Splat(k[2]), k3 = L::Splat(k[3]);
+  const V l0 = L::Splat(l[0]), l1 = L::Splat(l[1]), l2 = L::Splat(l[2]), l3 = L::Splat(l[3]);
+  for (; a + L::kCount <= e; a += L::kCount) {
+    const V x0 = L::Load(v0 + a), x1 = L::Load(v1 + a), x2 = L::Load(v2 + a), x3 = L::Load(v3 + a);
+    L::Store(h0 + a, L::Load(h0 + a) + (k0 * x0 + k1 * x1 + k2 * x2 + k3 * x3));
+    L::Store(h1 + a, L::Load(h1 + a) + (l0 * x0 + l1 * x1 + l2 * x2 + l3 * x3));
+  }
+  return a;
+}
+
 void AddLowerProducts(int e, const double* v0, const double* v1, const double* v2, const double* v3,
                       const double* c0, const double* c1, const double* c2, const double* c3, double s0,
                       double s1, double s2, double s3, double* hess) {
   int b = 0;
   for (; b + 2 <= e; b += 2) {
-    const double k0 = s0 * c0[b], k1 = s1 * c1[b], k2 = s2 * c2[b], k3 = s3 * c3[b];
-    const double l0 = s0 * c0[b + 1], l1 = s1 * c1[b + 1], l2 = s2 * c2[b + 1], l3 = s3 * c3[b + 1];
+    const double k[4] = {s0 * c0[b], s1 * c1[b], s2 * c2[b], s3 * c3[b]};
+    const double l[4] = {s0 * c0[b + 1], s1 * c1[b + 1], s2 * c2[b + 1], s3 * c3[b + 1]};
     double* h0 = hess + static_cast<Eigen::Index>(b) * e;
     double* h1 = h0 + e;
     int a = b;
-    for (; a + 2 <= e; a += 2) {
-      const Pair x0 = ConstPairMap(v0 + a), x1 = ConstPairMap(v1 + a), x2 = ConstPairMap(v2 + a),
-                 x3 = ConstPairMap(v3 + a);
-      PairMap(h0 + a) += k0 * x0 + k1 * x1 + k2 * x2 + k3 * x3;
-      PairMap(h1 + a) += l0 * x0 + l1 * x1 + l2 * x2 + l3 * x3;
-    }
+    if (kVectorLanes == 4) a = AddLowerProductRows<Double4>(a, e, v0, v1, v2, v3, k, l, h0, h1);
+    a = AddLowerProductRows<Double2>(a, e, v0, v1, v2, v3, k, l, h0, h1);
     if (a < e) {  // an odd e's last row
-      h0[a] += k0 * v0[a] + k1 * v1[a] + k2 * v2[a] + k3 * v3[a];
-      h1[a] += l0 * v0[a] + l1 * v1[a] + l2 * v2[a] + l3 * v3[a];
+      h0[a] += k[0] * v0[a] + k[1] * v1[a] + k[2] * v2[a] + k[3] * v3[a];
+      h1[a] += l[0] * v0[a] + l[1] * v1[a] + l[2] * v2[a] + l[3] * v3[a];
     }
   }
   if (b < e) {  // an odd e's last column: its diagonal entry
@@ -311,9 +322,7 @@ bool BarrierOptimizer::ContactTerms(const BarrierProblem& problem, int j, double
   if (use_friction) {
     const double w = limits.weight_friction;
     const double alpha = problem.alpha(j);
-    Eigen::Vector4d ds;
-    ds << alpha * u, 0.0;
-    ds(2) -= 1.0;
+    Eigen::Vector4d ds(alpha * u(0), alpha * u(1), alpha * u(2) - 1.0, 0.0);
     double s = alpha * norm_p - p_j.z();
     double norm_m = 0.0;
     if (limits.beta > 0.0) {
@@ -343,7 +352,7 @@ void BarrierOptimizer::AddContactDerivatives(int j, const Eigen::Vector4d& g, co
   const double* ez = EpT_.col(3 * j + 2).data();
   const double* em = EmT_.col(j).data();      // d m / dy
   double* grad = grad_.data();
-  // One pass over the rows of Q_j, two at a time: grad += Q_j g and contact_product_ = Q_j hq
+  // One pass over the rows of Q_j, four or two at a time: grad += Q_j g and contact_product_ = Q_j hq
   // (hq symmetric).
   double* w0 = contact_product_.col(0).data();
   double* w1 = contact_product_.col(1).data();
@@ -353,16 +362,25 @@ void BarrierOptimizer::AddContactDerivatives(int j, const Eigen::Vector4d& g, co
   const double h00 = hq(0, 0), h10 = hq(1, 0), h20 = hq(2, 0), h30 = hq(3, 0);
   const double h11 = hq(1, 1), h21 = hq(2, 1), h31 = hq(3, 1);
   const double h22 = hq(2, 2), h32 = hq(3, 2), h33 = hq(3, 3);
+  // Rows a.. in chunks of the array type A's size (four with AVX, then two); each entry the same
+  // sums in the same order whatever the chunk.
+  auto rows = [&](auto chunk, int a) {
+    using A = decltype(chunk);
+    using Map = Eigen::Map<A>;
+    using ConstMap = Eigen::Map<const A>;
+    for (; a + A::SizeAtCompileTime <= e; a += A::SizeAtCompileTime) {
+      const A x = ConstMap(ex + a), y = ConstMap(ey + a), z = ConstMap(ez + a), m = ConstMap(em + a);
+      Map(grad + a) += g0 * x + g1 * y + g2 * z + g3 * m;
+      Map(w0 + a) = h00 * x + h10 * y + h20 * z + h30 * m;
+      Map(w1 + a) = h10 * x + h11 * y + h21 * z + h31 * m;
+      Map(w2 + a) = h20 * x + h21 * y + h22 * z + h32 * m;
+      Map(w3 + a) = h30 * x + h31 * y + h32 * z + h33 * m;
+    }
+    return a;
+  };
   int a = 0;
-  for (; a + 2 <= e; a += 2) {
-    const Pair x = ConstPairMap(ex + a), y = ConstPairMap(ey + a), z = ConstPairMap(ez + a),
-               m = ConstPairMap(em + a);
-    PairMap(grad + a) += g0 * x + g1 * y + g2 * z + g3 * m;
-    PairMap(w0 + a) = h00 * x + h10 * y + h20 * z + h30 * m;
-    PairMap(w1 + a) = h10 * x + h11 * y + h21 * z + h31 * m;
-    PairMap(w2 + a) = h20 * x + h21 * y + h22 * z + h32 * m;
-    PairMap(w3 + a) = h30 * x + h31 * y + h32 * z + h33 * m;
-  }
+  if (kVectorLanes == 4) a = rows(Eigen::Array4d(), a);
+  a = rows(Pair(), a);
   for (; a < e; ++a) {  // an odd e's last row
     const double x = ex[a], y = ey[a], z = ez[a], m = em[a];
     grad[a] += g0 * x + g1 * y + g2 * z + g3 * m;
