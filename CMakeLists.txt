@@ -98,13 +98,16 @@ add_compile_options(-Wall -Wextra)
 # plugin/geometry/double2.h). Not AVX2 or FMA, which the wheel does not require; without FMA a
 # multiply and an add round separately at every width, so the kernels' results do not depend on it.
 option(BIOMORPH_AVX "Compile for AVX, the instruction set MuJoCo's x86-64 wheel requires" ON)
-# Eigen's alignment stays SSE2's 16 bytes (EIGEN_MAX_ALIGN_BYTES, Eigen's documented switch for
-# AVX code beside SSE code): the layout of every class holding a fixed-size Eigen member, and Eigen's
-# heap blocks, are then those a program compiled without AVX expects when it includes biomorph's
-# headers and links its libraries (tests/install builds such a program).
+# Eigen's alignment is fixed at 16 bytes (EIGEN_MAX_ALIGN_BYTES, Eigen's documented switch for AVX
+# code beside SSE code), whatever either side's instruction set: in every translation unit of this
+# build, and through biomorph::core's interface (plugin/CMakeLists.txt) in every program that links
+# biomorph. The layout of a class with a fixed-size Eigen member, and Eigen's heap blocks, are then
+# the same on both sides of the library's interface (tests/install builds such a program without
+# AVX; with Eigen's own default of 32 bytes under AVX it crashed).
+set(BIOMORPH_EIGEN_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=16)
+add_compile_definitions(${BIOMORPH_EIGEN_DEFINITIONS})
 if(BIOMORPH_AVX AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   add_compile_options(-mavx)
-  add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
   # GCC 12 reads Eigen's four-lane packet branch, which a run-time size below four never takes, as
   # a read past a fixed-size vector (a comma initializer "z << a, b" into a Vector4d, a Ref of a
   # Vector3d): a false positive at a dozen such sites. The sanitizer build (clang, CI) checks the

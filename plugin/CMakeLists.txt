@@ -12,6 +12,8 @@ add_library(biomorph::core ALIAS biomorph_core)
 set_target_properties(biomorph_core PROPERTIES EXPORT_NAME core OUTPUT_NAME biomorph_core)
 biomorph_target_includes(biomorph_core)
 target_link_libraries(biomorph_core PUBLIC Eigen3::Eigen)
+# Programs that link biomorph see Eigen's objects laid out as biomorph does (CMakeLists.txt).
+target_compile_definitions(biomorph_core INTERFACE ${BIOMORPH_EIGEN_DEFINITIONS})
 biomorph_use_library_pch(biomorph_core)
 biomorph_install_headers(${BIOMORPH_CORE_HEADERS})
 

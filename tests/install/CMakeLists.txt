@@ -3,10 +3,12 @@
 if(NOT TARGET biomorph)  # the CLI is part of what gets installed
   return()
 endif()
+# The Eigen alignment the library is built with, which a program that links it must see too.
+string(REGEX REPLACE ".*EIGEN_MAX_ALIGN_BYTES=([0-9]+).*" "\\1" eigen_align "${BIOMORPH_EIGEN_DEFINITIONS}")
 add_test(NAME install.find_package_builds_and_runs
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${BIOMORPH_SOURCE_ROOT}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work -DMUJOCO_VERSION=${BIOMORPH_MUJOCO_VERSION}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
+                 -DEIGEN_ALIGN=${eigen_align} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_test.cmake)
 set_tests_properties(install.find_package_builds_and_runs PROPERTIES LABELS install TIMEOUT 300)
 
 # pip install . (the Python package's wheel build) into a temporary folder, imported from there.

@@ -1,7 +1,9 @@
 # Installs the build into a fresh prefix, then checks what a user of the installed package sees:
 # the installed `biomorph` runs (install RPATH) and says which MuJoCo it was built for, and a project
-# of one's own (consumer/) finds the package, builds against it and holds the ball with it.
-#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DMUJOCO_VERSION=... -P install_test.cmake
+# of one's own (consumer/) finds the package, builds against it and holds the ball with it, compiled
+# for the default instruction set and (on x86-64) for AVX.
+#   cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DWORK_DIR=... -DMUJOCO_VERSION=... -DEIGEN_ALIGN=... -P install_test.cmake
+# EIGEN_ALIGN: the library's Eigen alignment in bytes, which the project must see as well.
 file(REMOVE_RECURSE "${WORK_DIR}")
 set(prefix "${WORK_DIR}/prefix")
 
@@ -24,6 +26,25 @@ run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/c
     -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
 message(STATUS "${output}")
 run(${CMAKE_COMMAND} --build "${WORK_DIR}/consumer" -j2)
+function(check_alignment what)
+  if(NOT output MATCHES "Eigen alignment ${EIGEN_ALIGN} bytes")
+    message(FATAL_ERROR "the project ${what} does not see the library's Eigen alignment (${EIGEN_ALIGN} bytes): ${output}")
+  endif()
+endfunction()
 run(${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${WORK_DIR}/consumer/hold_the_ball"
     "${prefix}/share/biomorph/models/hand3.xml" 0.3)
 message(STATUS "${output}")
+check_alignment("compiled for the default instruction set")
+# The same project compiled for AVX itself, where Eigen's own default alignment would be 32 bytes
+# against the library's 16: the package's interface fixes it at biomorph's (CMakeLists.txt,
+# BIOMORPH_EIGEN_DEFINITIONS), so the two agree on every layout.
+cmake_host_system_information(RESULT platform QUERY OS_PLATFORM)
+if(platform MATCHES "^(x86_64|AMD64|amd64)$")
+  run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer_avx"
+      -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_CXX_FLAGS=-mavx)
+  run(${CMAKE_COMMAND} --build "${WORK_DIR}/consumer_avx" -j2)
+  run(${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${WORK_DIR}/consumer_avx/hold_the_ball"
+      "${prefix}/share/biomorph/models/hand3.xml" 0.3)
+  message(STATUS "compiled for AVX: ${output}")
+  check_alignment("compiled for AVX")
+endif()

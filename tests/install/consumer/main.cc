@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <string>
 
+#include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
 #include "controller/mujoco/controller_settings.h"
@@ -42,8 +43,11 @@ int main(int argc, char** argv) {
       }
     }
     const biomorph::ControlReport& r = controller.report();
-    std::printf("t = %.3f s: %d updates, tracking %.4f mm, smallest normal force %.4f N, MuJoCo %s\n", d->time,
-                r.updates, r.position_error * 1e3, smallest_normal, mj_versionString());
+    // EIGEN_MAX_ALIGN_BYTES: the alignment this program's Eigen uses (Eigen computes it when the
+    // build does not give it), which must be the library's (tests/install/install_test.cmake).
+    std::printf("t = %.3f s: %d updates, tracking %.4f mm, smallest normal force %.4f N, MuJoCo %s, Eigen alignment %d bytes\n",
+                d->time, r.updates, r.position_error * 1e3, smallest_normal, mj_versionString(),
+                static_cast<int>(EIGEN_MAX_ALIGN_BYTES));
     status = r.ok && smallest_normal > 0.0 && r.position_error < 1e-3 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
