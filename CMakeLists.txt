@@ -102,8 +102,8 @@ option(BIOMORPH_AVX "Compile for AVX, the instruction set MuJoCo's x86-64 wheel 
 # code beside SSE code), whatever either side's instruction set: in every translation unit of this
 # build, and through biomorph::core's interface (plugin/CMakeLists.txt) in every program that links
 # biomorph. The layout of a class with a fixed-size Eigen member, and Eigen's heap blocks, are then
-# the same on both sides of the library's interface (tests/install builds such a program without
-# AVX; with Eigen's own default of 32 bytes under AVX it crashed).
+# the same on both sides of the library's interface (tests/install builds a program that links it
+# with and without AVX and checks that each sees these 16 bytes).
 set(BIOMORPH_EIGEN_DEFINITIONS EIGEN_MAX_ALIGN_BYTES=16)
 add_compile_definitions(${BIOMORPH_EIGEN_DEFINITIONS})
 if(BIOMORPH_AVX AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")

@@ -19,9 +19,6 @@ constexpr double kPivotRatio = 1e-14;
 constexpr double kFirstShift = 1e-12;
 constexpr int kMaxShifts = 12;
 
-// Two consecutive doubles as one SSE2 register (Eigen's fixed-size packets; unaligned access).
-using Pair = Eigen::Array2d;
-
 // The lower triangle of the e x e column-major H plus sum_r s_r v_r c_r^T over four terms (v_r, c_r
 // of length e): column b gains sum_r (s_r c_r(b)) v_r(b:e). Eigen's rank update runs its packed
 // matrix kernels, whose set-up outweighs the arithmetic at these sizes; this is one pass over the
@@ -380,7 +377,7 @@ void BarrierOptimizer::AddContactDerivatives(int j, const Eigen::Vector4d& g, co
   };
   int a = 0;
   if (kVectorLanes == 4) a = rows(Eigen::Array4d(), a);
-  a = rows(Pair(), a);
+  a = rows(Eigen::Array2d(), a);
   for (; a < e; ++a) {  // an odd e's last row
     const double x = ex[a], y = ey[a], z = ez[a], m = em[a];
     grad[a] += g0 * x + g1 * y + g2 * z + g3 * m;

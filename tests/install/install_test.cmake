@@ -22,29 +22,24 @@ message(STATUS "${output}")
 if(NOT output MATCHES "built for MuJoCo ${MUJOCO_VERSION} \\(running libmujoco ${MUJOCO_VERSION}\\)")
   message(FATAL_ERROR "the installed biomorph does not say it was built for MuJoCo ${MUJOCO_VERSION}: ${output}")
 endif()
-run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer"
-    -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
-message(STATUS "${output}")
-run(${CMAKE_COMMAND} --build "${WORK_DIR}/consumer" -j2)
-function(check_alignment what)
+# The consumer project built in WORK_DIR/<folder> with the extra configure arguments given after
+# `what`, run for 0.3 s: it must hold the ball and see the library's Eigen alignment.
+function(build_and_run_consumer folder what)
+  run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/${folder}"
+      -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}" ${ARGN})
+  run(${CMAKE_COMMAND} --build "${WORK_DIR}/${folder}" -j2)
+  run(${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${WORK_DIR}/${folder}/hold_the_ball"
+      "${prefix}/share/biomorph/models/hand3.xml" 0.3)
+  message(STATUS "${what}: ${output}")
   if(NOT output MATCHES "Eigen alignment ${EIGEN_ALIGN} bytes")
     message(FATAL_ERROR "the project ${what} does not see the library's Eigen alignment (${EIGEN_ALIGN} bytes): ${output}")
   endif()
 endfunction()
-run(${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${WORK_DIR}/consumer/hold_the_ball"
-    "${prefix}/share/biomorph/models/hand3.xml" 0.3)
-message(STATUS "${output}")
-check_alignment("compiled for the default instruction set")
+build_and_run_consumer(consumer "compiled for the default instruction set")
 # The same project compiled for AVX itself, where Eigen's own default alignment would be 32 bytes
 # against the library's 16: the package's interface fixes it at biomorph's (CMakeLists.txt,
 # BIOMORPH_EIGEN_DEFINITIONS), so the two agree on every layout.
 cmake_host_system_information(RESULT platform QUERY OS_PLATFORM)
 if(platform MATCHES "^(x86_64|AMD64|amd64)$")
-  run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/tests/install/consumer" -B "${WORK_DIR}/consumer_avx"
-      -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}" -DCMAKE_CXX_FLAGS=-mavx)
-  run(${CMAKE_COMMAND} --build "${WORK_DIR}/consumer_avx" -j2)
-  run(${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH "${WORK_DIR}/consumer_avx/hold_the_ball"
-      "${prefix}/share/biomorph/models/hand3.xml" 0.3)
-  message(STATUS "compiled for AVX: ${output}")
-  check_alignment("compiled for AVX")
+  build_and_run_consumer(consumer_avx "compiled for AVX" -DCMAKE_CXX_FLAGS=-mavx)
 endif()
