@@ -206,12 +206,15 @@ Setup& GetSetup() {
   for (int j = 0; j < m->njnt; ++j) s.free_bodies += m->jnt_type[j] == mjJNT_FREE;
   s.contacts = plant.num_contacts();
   s.tendons = plant.num_tendons();
-  // Record states along a trajectory with the motors moving.
+  // Record states along a trajectory with the motors moving. The recording steps through
+  // mj_step1 and mj_step2 (the same step under Euler), so that only the timed steps are calls of
+  // mj_step: `callgrind_per_call.py --toggle mj_step --function mj_step` then counts them alone.
   DataPtr d = MakeData(m);
   std::vector<mjtNum> state(mj_stateSize(m, kWithPlugin)), plain_state(mj_stateSize(m, kWithoutPlugin));
   for (int i = 0; i < 4000; ++i) {
     for (int a = 0; a < m->nu; ++a) d->ctrl[a] = 1e-3 * std::sin(3.0 * d->time + a);
-    mj_step(m, d.get());
+    mj_step1(m, d.get());
+    mj_step2(m, d.get());
     if (i % 20 == 19) {
       mj_getState(m, d.get(), state.data(), kWithPlugin);
       mj_getState(m, d.get(), plain_state.data(), kWithoutPlugin);

@@ -58,4 +58,51 @@ struct VectorLanes<Double4> {
   static Double4 Splat(double c) { return Double4{c, c, c, c}; }
 };
 
+// The first Width doubles (2, 4 or 6) of a short row, such as a row of a free body's 6 x 6 block
+// (plugin/physics/implicit_step.cc), held in registers: four-lane ones when Lanes is 4 (the
+// default where the build targets AVX), then two-lane ones. Every lane takes the scalar code's
+// operations in its order (y + s x, y - s x, y - x, y s), so a kernel written on it gives bitwise
+// the same results at either width (tests/geometry/double2_test.cc).
+template <int Width, int Lanes = kVectorLanes>
+struct RowSegment {
+  static_assert(Width == 2 || Width == 4 || Width == 6, "2, 4 or 6 columns");
+  static constexpr int kFours = Lanes == 4 ? Width / 4 : 0;
+  static constexpr int kTwos = (Width - 4 * kFours) / 2;
+  Double4 four[kFours > 0 ? kFours : 1];
+  Double2 two[kTwos > 0 ? kTwos : 1];
+
+  static RowSegment Zero() {
+    RowSegment r;
+    for (int i = 0; i < kFours; ++i) r.four[i] = Double4{0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < kTwos; ++i) r.two[i] = Double2{0.0, 0.0};
+    return r;
+  }
+  static RowSegment Load(const double* p) {
+    RowSegment r;
+    for (int i = 0; i < kFours; ++i) r.four[i] = LoadDouble4(p + 4 * i);
+    for (int i = 0; i < kTwos; ++i) r.two[i] = LoadDouble2(p + 4 * kFours + 2 * i);
+    return r;
+  }
+  void Store(double* p) const {
+    for (int i = 0; i < kFours; ++i) StoreDouble4(p + 4 * i, four[i]);
+    for (int i = 0; i < kTwos; ++i) StoreDouble2(p + 4 * kFours + 2 * i, two[i]);
+  }
+  void AddScaled(double s, const RowSegment& x) {  // this + s x
+    for (int i = 0; i < kFours; ++i) four[i] += s * x.four[i];
+    for (int i = 0; i < kTwos; ++i) two[i] += s * x.two[i];
+  }
+  void SubtractScaled(double s, const RowSegment& x) {  // this - s x
+    for (int i = 0; i < kFours; ++i) four[i] -= s * x.four[i];
+    for (int i = 0; i < kTwos; ++i) two[i] -= s * x.two[i];
+  }
+  void Subtract(const RowSegment& x) {  // this - x
+    for (int i = 0; i < kFours; ++i) four[i] -= x.four[i];
+    for (int i = 0; i < kTwos; ++i) two[i] -= x.two[i];
+  }
+  void Scale(double s) {  // this s
+    for (int i = 0; i < kFours; ++i) four[i] *= s;
+    for (int i = 0; i < kTwos; ++i) two[i] *= s;
+  }
+};
+
 }  // namespace biomorph

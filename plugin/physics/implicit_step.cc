@@ -14,6 +14,32 @@
 namespace biomorph {
 namespace {
 
+using Row6 = RowSegment<6>;  // a row of a free body's 6 x 6 block
+
+// row[0, Width) += s v[0, Width).
+template <int Width>
+void AddScaledRow(double s, const double* v, double* row) {
+  RowSegment<Width> r = RowSegment<Width>::Load(row);
+  r.AddScaled(s, RowSegment<Width>::Load(v));
+  r.Store(row);
+}
+
+// out += u v^T for 6-vectors u, v into a row-major 6 x 6 block; of a diagonal block (lower) only
+// the rows' leading columns that reach the diagonal in pairs (rows x, x + 1: columns 0..x + 1), so
+// that a few entries above the diagonal are summed too (never read).
+void AddOuterProduct6(const double* u, const double* v, bool lower, double* out) {
+  if (lower) {
+    AddScaledRow<2>(u[0], v, out);
+    AddScaledRow<2>(u[1], v, out + 6);
+    AddScaledRow<4>(u[2], v, out + 12);
+    AddScaledRow<4>(u[3], v, out + 18);
+    AddScaledRow<6>(u[4], v, out + 24);
+    AddScaledRow<6>(u[5], v, out + 30);
+    return;
+  }
+  for (int x = 0; x < 6; ++x) AddScaledRow<6>(u[x], v, out + 6 * x);
+}
+
 // out += A^T diag(w) B for 6 x 6 column groups A, B of row-major 6-row matrices of row stride
 // `stride`, into row-major 6 x 6 out. A contact's rows 3..5 (angular) have zeros in a free body's
 // columns 0..2 (translational, eq. of AddBodyJacobian): when both groups have them, the products
@@ -199,33 +225,42 @@ void AddFreeDiagonal(const FreeRows& rows, const FreeBlock& x, double* out) {
   }
 }
 
-// T -= P^T Q for row-major P (I x R), Q (I x C), T (R x C) of compile-time sizes (0: runtime
-// sizes rows, cols, inner). Row by row of T, T_x -= sum_t P_tx Q_t (Q's rows t, contiguous), the
-// sum accumulated over t in order before it is subtracted. Lower: a diagonal block (P = Q), of
-// which only the lower triangle is read and computed (the compile-time form: whole pairs of
-// columns, rows two at a time sharing Q's loads, so a few entries above the diagonal are
-// computed too).
+// Rows x, x + 1 of T -= P^T Q for row-major 6 x 6 blocks, their first Width columns: T_x -=
+// sum_t P_tx Q_t (Q's rows t, contiguous), the sum accumulated over t in order before it is
+// subtracted, the two rows sharing Q's loads.
+template <int Width>
+void SubtractTransposedProductRows6(int x, const double* P, const double* Q, double* T) {
+  using Segment = RowSegment<Width>;
+  Segment first = Segment::Zero(), second = Segment::Zero();
+  for (int t = 0; t < 6; ++t) {
+    const Segment q = Segment::Load(Q + t * 6);
+    first.AddScaled(P[t * 6 + x], q);
+    second.AddScaled(P[t * 6 + x + 1], q);
+  }
+  Segment row = Segment::Load(T + x * 6);
+  row.Subtract(first);
+  row.Store(T + x * 6);
+  row = Segment::Load(T + (x + 1) * 6);
+  row.Subtract(second);
+  row.Store(T + (x + 1) * 6);
+}
+
+// T -= P^T Q for row-major P (I x R), Q (I x C), T (R x C) of compile-time sizes 6 (free bodies)
+// or runtime sizes rows, cols, inner (Rows = Cols = Inner = 0). Lower: a diagonal block (P = Q),
+// of which only the lower triangle is read and computed (at size 6: rows x, x + 1 to column
+// x + 1, so a few entries above the diagonal are computed too).
 template <int Rows, int Cols, int Inner, bool Lower>
 void SubtractTransposedProducts(int rows, int cols, int inner, const double* P, const double* Q, double* T) {
   if constexpr (Rows > 0 && Cols > 0 && Inner > 0) {
-    static_assert(Rows % 2 == 0 && Cols % 2 == 0, "pairs of rows and columns");
-    constexpr int kPairs = Cols / 2;
-    for (int x = 0; x < Rows; x += 2) {
-      const int pairs = Lower ? x / 2 + 1 : kPairs;  // rows x, x + 1 reach column x + 1
-      Double2 first[kPairs] = {}, second[kPairs] = {};
-      for (int t = 0; t < Inner; ++t) {
-        const double p0 = P[t * Rows + x], p1 = P[t * Rows + x + 1];
-        for (int y = 0; y < pairs; ++y) {
-          const Double2 q = LoadDouble2(Q + t * Cols + 2 * y);
-          first[y] += p0 * q;
-          second[y] += p1 * q;
-        }
-      }
-      for (int y = 0; y < pairs; ++y) {
-        StoreDouble2(T + x * Cols + 2 * y, LoadDouble2(T + x * Cols + 2 * y) - first[y]);
-        StoreDouble2(T + (x + 1) * Cols + 2 * y, LoadDouble2(T + (x + 1) * Cols + 2 * y) - second[y]);
-      }
+    static_assert(Rows == 6 && Cols == 6 && Inner == 6, "free bodies' blocks");
+    if constexpr (Lower) {
+      SubtractTransposedProductRows6<2>(0, P, Q, T);
+      SubtractTransposedProductRows6<4>(2, P, Q, T);
+    } else {
+      SubtractTransposedProductRows6<6>(0, P, Q, T);
+      SubtractTransposedProductRows6<6>(2, P, Q, T);
     }
+    SubtractTransposedProductRows6<6>(4, P, Q, T);
     return;
   }
   for (int x = 0; x < rows; ++x) {
@@ -284,16 +319,12 @@ bool FactorDiagonal(int runtime_size, double* L, double* inverse) {
 template <int S, int Cols>
 void ForwardSubstituteRows(int runtime_size, int runtime_cols, const double* L, const double* inverse, double* B) {
   if constexpr (S > 0 && Cols > 0) {
-    static_assert(Cols % 2 == 0, "rows of pairs");
-    constexpr int kPairs = Cols / 2;
+    static_assert(Cols == 6, "rows of a free body's block");
     for (int c = 0; c < S; ++c) {
-      Double2 row[kPairs];
-      for (int x = 0; x < kPairs; ++x) row[x] = LoadDouble2(B + c * Cols + 2 * x);
-      for (int t = 0; t < c; ++t) {
-        const double l = L[c * S + t];
-        for (int x = 0; x < kPairs; ++x) row[x] -= l * LoadDouble2(B + t * Cols + 2 * x);
-      }
-      for (int x = 0; x < kPairs; ++x) StoreDouble2(B + c * Cols + 2 * x, row[x] * inverse[c]);
+      Row6 row = Row6::Load(B + c * Cols);
+      for (int t = 0; t < c; ++t) row.SubtractScaled(L[c * S + t], Row6::Load(B + t * Cols));
+      row.Scale(inverse[c]);
+      row.Store(B + c * Cols);
     }
     return;
   }
@@ -347,13 +378,12 @@ template <int Rows, int Cols>
 void SubtractTransposedProduct(int runtime_rows, int runtime_cols, const double* B, const double* x, double* y) {
   const int rows = Rows > 0 ? Rows : runtime_rows, cols = Cols > 0 ? Cols : runtime_cols;
   if constexpr (Rows > 0 && Cols > 0) {
-    static_assert(Cols % 2 == 0, "rows of pairs");
-    constexpr int kPairs = Cols / 2;
-    Double2 sum[kPairs] = {};
-    for (int r = 0; r < Rows; ++r) {
-      for (int c = 0; c < kPairs; ++c) sum[c] += LoadDouble2(B + r * Cols + 2 * c) * x[r];
-    }
-    for (int c = 0; c < kPairs; ++c) StoreDouble2(y + 2 * c, LoadDouble2(y + 2 * c) - sum[c]);
+    static_assert(Cols == 6, "rows of a free body's block");
+    Row6 sum = Row6::Zero();
+    for (int r = 0; r < Rows; ++r) sum.AddScaled(x[r], Row6::Load(B + r * Cols));
+    Row6 out = Row6::Load(y);
+    out.Subtract(sum);
+    out.Store(y);
     return;
   }
   for (int c = 0; c < cols; ++c) {
@@ -599,7 +629,7 @@ void ImplicitSystem::AddElement(int e, const ImplicitElementLinearization& lin, 
 }
 
 // A one-row element (a tendon): w J_a^T J_b into each target's slot, with w J (its row weighted
-// once, in scratch_) and, for two free bodies, J_b's row held as three pairs.
+// once, in scratch_) and, for two free bodies, the 6 x 6 outer product of AddOuterProduct6.
 void ImplicitSystem::AddRowElement(int e, const ImplicitElementLinearization& lin, double w) {
   const int columns = element_columns_[e];
   const double* J = lin.J.data();
@@ -612,13 +642,8 @@ void ImplicitSystem::AddRowElement(int e, const ImplicitElementLinearization& li
     const double* v = J + target.second_column;
     double* out = values_.data() + target.offset;
     if (rows == 6 && cols == 6) {
-      const Double2 pairs[3] = {LoadDouble2(v), LoadDouble2(v + 2), LoadDouble2(v + 4)};
-      for (int x = 0; x < 6; ++x) {
-        double* row = out + x * 6;
-        // A diagonal block: its lower triangle (the pairs that reach column x) is all that is kept.
-        const int reach = target.a == target.b ? x / 2 + 1 : 3;
-        for (int y = 0; y < reach; ++y) StoreDouble2(row + 2 * y, LoadDouble2(row + 2 * y) + u[x] * pairs[y]);
-      }
+      // A diagonal block: its lower triangle is all that is kept.
+      AddOuterProduct6(u, v, target.a == target.b, out);
       continue;
     }
     for (int x = 0; x < rows; ++x) {
@@ -707,17 +732,13 @@ void ImplicitSystem::AddRankOneTarget(const ImplicitElementLinearization& lin, c
     const int r = active[i];
     const double* Ja = lin.J.data() + r * columns + ca;
     const double* Jb = lin.J.data() + r * columns + cb;
-    if (sa == 6 && sb == 6) {  // free bodies: fixed sizes, rows of pairs
+    if (sa == 6 && sb == 6) {  // free bodies: fixed sizes, rows in registers
       const double* first = target.transpose ? Jb : Ja;
       const double* second = target.transpose ? Ja : Jb;
-      const Double2 pairs[3] = {LoadDouble2(second), LoadDouble2(second + 2), LoadDouble2(second + 4)};
-      for (int x = 0; x < 6; ++x) {
-        const double wx = w[r] * first[x];
-        double* row = out + x * 6;
-        // A diagonal block: its lower triangle (the pairs that reach column x) is all that is kept.
-        const int reach = target.a == target.b ? x / 2 + 1 : 3;
-        for (int y = 0; y < reach; ++y) StoreDouble2(row + 2 * y, LoadDouble2(row + 2 * y) + wx * pairs[y]);
-      }
+      double wu[6];
+      for (int x = 0; x < 6; ++x) wu[x] = w[r] * first[x];
+      // A diagonal block: its lower triangle is all that is kept.
+      AddOuterProduct6(wu, second, target.a == target.b, out);
       continue;
     }
     if (target.transpose) {  // the slot holds (b, a): sb x sa
@@ -742,8 +763,8 @@ bool ImplicitSystem::Factor() {
     double* a = values_.data() + slot_offset_[b];
     const double* m = mass_.data() + mass_offset_[b];
     const int size = block_size_[b] * block_size_[b];
-    if (size == 36) {  // free bodies: pairs
-      for (int i = 0; i < 36; i += 2) StoreDouble2(a + i, LoadDouble2(a + i) + LoadDouble2(m + i));
+    if (size == 36) {  // free bodies: rows in registers
+      for (int i = 0; i < 36; i += 6) AddScaledRow<6>(1.0, m + i, a + i);
       continue;
     }
     for (int i = 0; i < size; ++i) a[i] += m[i];
@@ -796,11 +817,9 @@ void ImplicitSystem::MultiplyMass(const double* x, double* y) const {
     if (s == 6) {
       // A free body: M symmetric, y = sum_j x_j M_j (M's rows, contiguous; each y_i the row form's
       // sum in the same order).
-      Double2 sum[3] = {};
-      for (int j = 0; j < 6; ++j) {
-        for (int i = 0; i < 3; ++i) sum[i] += x[o + j] * LoadDouble2(m + j * 6 + 2 * i);
-      }
-      for (int i = 0; i < 3; ++i) StoreDouble2(y + o + 2 * i, sum[i]);
+      Row6 sum = Row6::Zero();
+      for (int j = 0; j < 6; ++j) sum.AddScaled(x[o + j], Row6::Load(m + j * 6));
+      sum.Store(y + o);
       continue;
     }
     for (int i = 0; i < s; ++i) {
