@@ -70,6 +70,37 @@ std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const s
   return blocks;
 }
 
+// The moving bodies (those with dofs) that no chain of contacts joins to `object`, as text for an
+// error: the first one's name and how many more there are ("" when there are none). Bodies of one
+// kinematic tree move together; a contact joins the trees of its two bodies (a static body, the
+// world or a palm, joins nothing).
+std::string UnreachedBodies(const mjModel* m, const std::vector<const ContactModel*>& contacts, int object) {
+  std::vector<int> parent(m->ntree);
+  for (int t = 0; t < m->ntree; ++t) parent[t] = t;
+  auto find = [&](int t) {
+    while (parent[t] != t) t = parent[t] = parent[parent[t]];
+    return t;
+  };
+  for (const ContactModel* contact : contacts) {
+    const int a = m->body_treeid[contact->config.side[0].body], b = m->body_treeid[contact->config.side[1].body];
+    if (a >= 0 && b >= 0) parent[find(a)] = find(b);
+  }
+  const int held = find(m->body_treeid[object]);
+  int first = -1, count = 0;
+  for (int body = 1; body < m->nbody; ++body) {
+    const int tree = m->body_treeid[body];
+    if (tree < 0 || m->body_dofnum[body] == 0 || find(tree) == held) continue;
+    if (first < 0) first = body;
+    ++count;
+  }
+  if (first < 0) return "";
+  const char* name = mj_id2name(m, mjOBJ_BODY, first);
+  std::string text = "body \"" + std::string(name ? name : "") + "\"";
+  if (name == nullptr || *name == '\0') text = "body " + std::to_string(first);
+  if (count == 1) return text + " is";
+  return text + " and " + std::to_string(count - 1) + " other moving bod" + (count == 2 ? "y are" : "ies are");
+}
+
 // The force distribution's options: the object's six coordinates as the hub of the normal
 // equations (the fingers couple to each other only through it; force_distribution.h). An object
 // that is not a free body gets no hub here: the constructor then refuses it.
@@ -143,8 +174,20 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
     if (i < object_dof_ || i >= object_dof_ + 6) hand_dofs_.push_back(i);
   }
   if (s_ != static_cast<int>(hand_dofs_.size())) {
-    // Eq. 3.12 needs a square hand Jacobian (u = D for every finger). A point contact (3 rows
-    // instead of a rolling contact's 4) is the likely cause when there is one: it is named.
+    // Eq. 3.12 needs a square hand Jacobian (u = D for every finger). The likely causes are named:
+    // moving bodies that no chain of contacts joins to the object (a second hand, a loose body:
+    // the hand is every moving body but the object), else a point contact (3 rows instead of a
+    // rolling contact's 4).
+    const std::string stray = UnreachedBodies(m, contacts_, object_body_);
+    if (!stray.empty()) {
+      throw ConfigError(ConfigMessage(
+          path, kControllerElement, "object", settings_.object,
+          "leaves a non-square hand Jacobian: " + stray +
+              " not joined to it by any chain of biomorph contacts, but the controller takes every moving body "
+              "except the object as the hand holding it (one hand and one object per model; the contacts "
+              "constrain " + std::to_string(s_) + " components, the hand's bodies have " +
+              std::to_string(hand_dofs_.size()) + " degrees of freedom)"));
+    }
     for (const ContactModel* contact : contacts_) {
       if (contact->config.spring.type != ContactType::kPoint) continue;
       throw ConfigError(ConfigMessage(
