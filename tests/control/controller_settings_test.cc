@@ -237,20 +237,27 @@ TEST(HandControllerChecks, UnknownObjectAndNonSquareHandJacobianAreErrors) {
   }
 }
 
-TEST(HandControllerChecks, NonSquareHandJacobianIsAnError) {
-  // A ball rolling on the floor: 4 constrained components, no hand degrees of freedom.
-  const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/sphere_plane.xml";
+// The HandController's refusal of the model at `path` with the object "ball": its message (a test
+// failure, and "", when it takes the model).
+std::string RefusalWithObjectBall(const std::string& path) {
   ModelPtr model = LoadModel(path);
   ControllerSettings s;
   s.object = "ball";
   try {
     HandController controller(model.get(), s, path);
-    FAIL() << "accepted a non-square hand Jacobian";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("non-square hand Jacobian: the contacts constrain 4 components but the hand has 0"),
-              std::string::npos)
-        << e.what();
+    return e.what();
   }
+  ADD_FAILURE() << "accepted a non-square hand Jacobian";
+  return "";
+}
+
+TEST(HandControllerChecks, NonSquareHandJacobianIsAnError) {
+  // A ball rolling on the floor: 4 constrained components, no hand degrees of freedom.
+  const std::string message = RefusalWithObjectBall(std::string(BIOMORPH_MODEL_DIR) + "/sphere_plane.xml");
+  EXPECT_NE(message.find("non-square hand Jacobian: the contacts constrain 4 components but the hand has 0"),
+            std::string::npos)
+      << message;
 }
 
 // Two balls of 2 cm, "ball" on the floor and "other" either on the floor beside it or on top of
@@ -291,20 +298,12 @@ TEST_P(UnreachedBody, IsNamedWhenTheHandJacobianIsNotSquare) {
     std::ofstream out(path);
     out << TwoBalls(GetParam().other_on_floor);
   }
-  ModelPtr model = LoadModel(path);
-  ControllerSettings s;
-  s.object = "ball";
-  try {
-    HandController controller(model.get(), s, path);
-    FAIL() << "accepted a non-square hand Jacobian";
-  } catch (const ConfigError& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find(path + ": biomorph:controller: object: \"ball\" leaves a non-square hand Jacobian"),
-              std::string::npos)
-        << message;
-    EXPECT_NE(message.find(GetParam().expected), std::string::npos) << message;
-    EXPECT_EQ(message.find(GetParam().absent), std::string::npos) << message;
-  }
+  const std::string message = RefusalWithObjectBall(path);
+  EXPECT_NE(message.find(path + ": biomorph:controller: object: \"ball\" leaves a non-square hand Jacobian"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find(GetParam().expected), std::string::npos) << message;
+  EXPECT_EQ(message.find(GetParam().absent), std::string::npos) << message;
 }
 
 const UnreachedCase kUnreachedCases[] = {
