@@ -23,17 +23,30 @@ std::string Fmt(double x) {
 // planar fingers with a soft-finger pad: ~1e-17).
 constexpr double kSingularHandJacobian = 1e-10;
 
+// Disjoint sets of 0..n-1 (union-find with path halving): the hand Jacobian's blocks and the
+// bodies the contacts join to the object.
+class DisjointSets {
+ public:
+  explicit DisjointSets(int n) : parent_(n) {
+    for (int k = 0; k < n; ++k) parent_[k] = k;
+  }
+  int Find(int k) {
+    while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
+    return k;
+  }
+  void Join(int a, int b) { parent_[Find(a)] = Find(b); }
+
+ private:
+  std::vector<int> parent_;
+};
+
 std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const std::vector<const ContactModel*>& contacts,
                                                        const ContactJacobian& jacobian,
                                                        const std::vector<int>& hand_dofs) {
   const int n = static_cast<int>(hand_dofs.size());
-  std::vector<int> column_of_dof(m->nv, -1), parent(n);
+  std::vector<int> column_of_dof(m->nv, -1);
   for (int k = 0; k < n; ++k) column_of_dof[hand_dofs[k]] = k;
-  for (int k = 0; k < n; ++k) parent[k] = k;
-  auto find = [&](int k) {
-    while (parent[k] != k) k = parent[k] = parent[parent[k]];
-    return k;
-  };
+  DisjointSets sets(n);
   std::vector<int> first_column(contacts.size(), -1);
   for (size_t j = 0; j < contacts.size(); ++j) {
     for (int side = 0; side < 2; ++side) {
@@ -42,7 +55,7 @@ std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const s
           const int k = column_of_dof[dof];
           if (k < 0) continue;
           if (first_column[j] < 0) first_column[j] = k;
-          parent[find(k)] = find(first_column[j]);
+          sets.Join(k, first_column[j]);
         }
       }
     }
@@ -51,7 +64,7 @@ std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const s
   std::vector<int> block_of_root(n, -1);
   std::vector<BlockDiagonalLU::Block> blocks;
   auto block_of = [&](int k) {
-    const int root = find(k);
+    const int root = sets.Find(k);
     if (block_of_root[root] < 0) {
       block_of_root[root] = static_cast<int>(blocks.size());
       blocks.emplace_back();
@@ -75,21 +88,16 @@ std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const s
 // kinematic tree move together; a contact joins the trees of its two bodies (a static body, the
 // world or a palm, joins nothing).
 std::string UnreachedBodies(const mjModel* m, const std::vector<const ContactModel*>& contacts, int object) {
-  std::vector<int> parent(m->ntree);
-  for (int t = 0; t < m->ntree; ++t) parent[t] = t;
-  auto find = [&](int t) {
-    while (parent[t] != t) t = parent[t] = parent[parent[t]];
-    return t;
-  };
+  DisjointSets trees(m->ntree);
   for (const ContactModel* contact : contacts) {
     const int a = m->body_treeid[contact->config.side[0].body], b = m->body_treeid[contact->config.side[1].body];
-    if (a >= 0 && b >= 0) parent[find(a)] = find(b);
+    if (a >= 0 && b >= 0) trees.Join(a, b);
   }
-  const int held = find(m->body_treeid[object]);
+  const int held = trees.Find(m->body_treeid[object]);
   int first = -1, count = 0;
   for (int body = 1; body < m->nbody; ++body) {
     const int tree = m->body_treeid[body];
-    if (tree < 0 || m->body_dofnum[body] == 0 || find(tree) == held) continue;
+    if (tree < 0 || m->body_dofnum[body] == 0 || trees.Find(tree) == held) continue;
     if (first < 0) first = body;
     ++count;
   }

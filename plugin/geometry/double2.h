@@ -61,7 +61,7 @@ struct VectorLanes<Double4> {
 // The first Width doubles (2, 4 or 6) of a short row, such as a row of a free body's 6 x 6 block
 // (plugin/physics/implicit_step.cc), held in registers: four-lane ones when Lanes is 4 (the
 // default where the build targets AVX), then two-lane ones. Every lane takes the scalar code's
-// operations in its order (y + s x, y - s x, y - x, y s), so a kernel written on it gives bitwise
+// operations in its order (y + s x, y - s x, y + x, y - x, y s), so a kernel written on it gives bitwise
 // the same results at either width (tests/geometry/double2_test.cc).
 template <int Width, int Lanes = kVectorLanes>
 struct RowSegment {
@@ -94,6 +94,10 @@ struct RowSegment {
   void SubtractScaled(double s, const RowSegment& x) {  // this - s x
     for (int i = 0; i < kFours; ++i) four[i] -= s * x.four[i];
     for (int i = 0; i < kTwos; ++i) two[i] -= s * x.two[i];
+  }
+  void Add(const RowSegment& x) {  // this + x
+    for (int i = 0; i < kFours; ++i) four[i] += x.four[i];
+    for (int i = 0; i < kTwos; ++i) two[i] += x.two[i];
   }
   void Subtract(const RowSegment& x) {  // this - x
     for (int i = 0; i < kFours; ++i) four[i] -= x.four[i];

@@ -764,7 +764,11 @@ bool ImplicitSystem::Factor() {
     const double* m = mass_.data() + mass_offset_[b];
     const int size = block_size_[b] * block_size_[b];
     if (size == 36) {  // free bodies: rows in registers
-      for (int i = 0; i < 36; i += 6) AddScaledRow<6>(1.0, m + i, a + i);
+      for (int i = 0; i < 36; i += 6) {
+        Row6 row = Row6::Load(a + i);
+        row.Add(Row6::Load(m + i));
+        row.Store(a + i);
+      }
       continue;
     }
     for (int i = 0; i < size; ++i) a[i] += m[i];

@@ -33,12 +33,13 @@ Rows RandomRows(std::mt19937* random) {
 bool Bitwise(double a, double b) { return std::memcmp(&a, &b, sizeof(a)) == 0; }
 
 // Each operation on the segment, and the scalar loop of the same entry.
-enum class Operation { kAddScaled, kSubtractScaled, kSubtract, kScale, kLoadStore, kZero };
+enum class Operation { kAddScaled, kSubtractScaled, kAdd, kSubtract, kScale, kLoadStore, kZero };
 
 double Scalar(Operation op, double y, double x, double s) {
   switch (op) {
     case Operation::kAddScaled: return y + s * x;
     case Operation::kSubtractScaled: return y - s * x;
+    case Operation::kAdd: return y + x;
     case Operation::kSubtract: return y - x;
     case Operation::kScale: return y * s;
     case Operation::kLoadStore: return y;
@@ -55,6 +56,7 @@ void Apply(Operation op, const Rows& in, double* out) {
   switch (op) {
     case Operation::kAddScaled: y.AddScaled(in.s, x); break;
     case Operation::kSubtractScaled: y.SubtractScaled(in.s, x); break;
+    case Operation::kAdd: y.Add(x); break;
     case Operation::kSubtract: y.Subtract(x); break;
     case Operation::kScale: y.Scale(in.s); break;
     case Operation::kLoadStore:
@@ -78,8 +80,9 @@ TEST(RowSegment, EveryOperationIsBitwiseTheScalarLoopOnItsEntriesAndTouchesNoOth
       {"four doubles in four lanes", 4, Apply<4, 4>},
       {"six doubles in four lanes and two", 6, Apply<6, 4>},
   };
-  const Operation operations[] = {Operation::kAddScaled, Operation::kSubtractScaled, Operation::kSubtract,
-                                  Operation::kScale,     Operation::kLoadStore,      Operation::kZero};
+  const Operation operations[] = {Operation::kAddScaled, Operation::kSubtractScaled, Operation::kAdd,
+                                  Operation::kSubtract,  Operation::kScale,          Operation::kLoadStore,
+                                  Operation::kZero};
   std::mt19937 random(17);
   for (const Case& c : cases) {
     for (Operation op : operations) {
