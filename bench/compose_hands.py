@@ -3,8 +3,10 @@
 Every copy k (k = 0..N-1) keeps its bones, object, contacts, tendons and motors, renamed with the
 prefix "h<k>_" (bodies, joints, geoms, sites, tendons, actuators, the plugin instances and the
 names their configurations refer to: geom1, geom2, motor), and is shifted by k * spacing along x.
-The assets, the floor and the options are shared; the controller text is dropped (it names one
-object: a model of several hands has no single controller).
+The assets, the floor and the options are shared. The controller element names copy 0's object
+(object=h0_object): a model of several hands takes one controller per hand, each given its own
+object (biomorph.HandController(model, object="h1_object"), or ControllerSettings::object in C++;
+the hand is the moving bodies that chains of biomorph contacts join to it).
 
     .venv/bin/python bench/compose_hands.py N [--hand models/hand3.xml] [--spacing 0.3] --out FILE
 """
@@ -34,12 +36,24 @@ def shift(body, dx):
     body.set("pos", " ".join("%.12g" % x for x in pos))
 
 
+def first_copy_object(data):
+    """The controller element's data with its object renamed to copy 0's ("object" by default)."""
+    words = data.split()
+    objects = [k for k, w in enumerate(words) if w.startswith("object=")]
+    if not objects:
+        return " ".join(["object=h0_object"] + words)
+    for k in objects:
+        words[k] = "object=h0_" + words[k][len("object="):]
+    return " ".join(words)
+
+
 def compose(source, n, spacing):
     tree = ET.parse(source)
     root = tree.getroot()
     root.set("model", "%s_x%d" % (root.get("model", "hand"), n))
-    for custom in root.findall("custom"):
-        root.remove(custom)
+    for text in root.iter("text"):
+        if text.get("name") == "biomorph:controller":
+            text.set("data", first_copy_object(text.get("data", "")))
     world = root.find("worldbody")
     bodies = [b for b in world.findall("body")]
     sections = {tag: root.find(tag) for tag in ("tendon", "actuator")}

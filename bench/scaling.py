@@ -1,12 +1,12 @@
 """How the per-step (physics) and per-update (control) costs grow with the number of fingers and
 of hands.
 
-Runs build/bench/controller/bench_controller (BM_PhysicsStep, BM_ControlUpdate) on hands of 2 to 5
+Runs build/bench/controller/bench_controller (BM_PhysicsStep, BM_ControlUpdate/0) on hands of 2 to 5
 fingers (models/gallery/hand2.xml, models/hand3.xml, models/gallery/hand4.xml and, when the
-generator can run, `python -m biomorph.make_hand --set fingers=5`), and BM_PhysicsStep on 1, 2, 4
-and 8 copies of the default hand in one model (bench/compose_hands.py; such a model has no
-controller: the controller drives one hand holding one object, so the per-update cost of N hands
-is N single updates). Prints tables of medians and least-squares lines cost = a + b * count.
+generator can run, `python -m biomorph.make_hand --set fingers=5`), and BM_PhysicsStep and
+BM_EveryHand (one controller per hand, one update of each per control period) on 1, 2, 4 and 8
+copies of the default hand in one model (bench/compose_hands.py). Prints tables of medians and
+least-squares lines cost = a + b * count.
 
     PYTHONPATH=build/python .venv/bin/python bench/scaling.py [--repetitions 5] [--timestep DT]
 
@@ -39,7 +39,7 @@ def hands(tmp):
     return out
 
 
-def medians(model, repetitions, timestep, filter="BM_PhysicsStep|BM_ControlUpdate"):
+def medians(model, repetitions, timestep, filter="BM_PhysicsStep$|BM_ControlUpdate/0$"):
     cmd = [str(BENCH), "--model=%s" % model, "--benchmark_filter=%s" % filter,
            "--benchmark_repetitions=%d" % repetitions, "--benchmark_report_aggregates_only=true",
            "--benchmark_format=json"]
@@ -69,13 +69,14 @@ def main():
         rows = []
         for fingers, model in hands(tmp):
             m = medians(model, args.repetitions, args.timestep)
-            rows.append((fingers, m["BM_PhysicsStep"], m["BM_ControlUpdate"]))
+            rows.append((fingers, m["BM_PhysicsStep"], m["BM_ControlUpdate/0"]))
         many = []
         for n in (1, 2, 4, 8):
             path = pathlib.Path(tmp) / ("hands%d.xml" % n)
             subprocess.run([sys.executable, str(ROOT / "bench" / "compose_hands.py"), str(n), "--out", str(path)],
                            check=True)
-            many.append((n, medians(path, args.repetitions, args.timestep, "BM_PhysicsStep")["BM_PhysicsStep"]))
+            m = medians(path, args.repetitions, args.timestep, "BM_PhysicsStep$|BM_EveryHand$")
+            many.append((n, m["BM_PhysicsStep"], m["BM_EveryHand"]))
     print("| fingers | physics step (us) | control update (us) |")
     print("| --- | --- | --- |")
     for fingers, step, update in rows:
@@ -87,12 +88,14 @@ def main():
         print("physics step   ~ %.1f + %.1f us per finger" % (a, b))
         print("control update ~ %.1f + %.1f us per finger" % (c, d))
     print()
-    print("| hands (3 fingers each) | physics step (us) |")
-    print("| --- | --- |")
-    for n, step in many:
-        print("| %d | %.1f |" % (n, step))
+    print("| hands (3 fingers each) | physics step (us) | control period, every hand updated (us) | per hand (us) |")
+    print("| --- | --- | --- | --- |")
+    for n, step, period in many:
+        print("| %d | %.1f | %.1f | %.1f |" % (n, step, period, period / n))
     a, b = fit([r[0] for r in many], [r[1] for r in many])
+    c, d = fit([r[0] for r in many], [r[2] for r in many])
     print("physics step   ~ %.1f + %.1f us per hand" % (a, b))
+    print("control period ~ %.1f + %.1f us per hand" % (c, d))
 
 
 if __name__ == "__main__":

@@ -28,7 +28,7 @@ int RunAnalyze(const AnalyzeOptions& o) {
   const ForceDistribution& dist = update.distribution();
   const ContactJacobian& jac = update.contact_jacobian();
   const Eigen::VectorXd& fbar = update.commanded();
-  const Plant& plant = *session.plant;
+  const Plant& plant = update.plant();  // the controller's contacts and tendons, in fbar's order
   const int s = jac.rows();
 
   if (!r.ok) {

@@ -61,6 +61,7 @@ std::string ModelSession::PreloadMismatch() {
   std::vector<mjtNum> ctrl(data->ctrl, data->ctrl + m->nu);
   controller->UpdateNow(m, data);
   const ControlUpdate& u = controller->update();
+  const Plant& hand = u.plant();  // the controller's contacts and tendons, in fbar's order
   const Eigen::VectorXd& fbar = u.commanded();
   const ContactJacobian& jac = u.contact_jacobian();
   const bool ok = controller->report().ok;
@@ -75,14 +76,14 @@ std::string ModelSession::PreloadMismatch() {
     if (excess > worst_excess) worst_excess = excess, worst_difference = difference, worst = name;
   };
   if (ok) {
-    for (int j = 0; j < plant->num_contacts(); ++j) {
-      const ContactConfig& c = plant->contact(data, j).constants->config;
+    for (int j = 0; j < hand.num_contacts(); ++j) {
+      const ContactConfig& c = hand.contact(data, j).constants->config;
       for (int row = jac.row_offset(j); row < jac.row_offset(j) + jac.row_count(j); ++row) {
         consider(c.name, c.spring.preload(jac.component(row)), fbar(row));
       }
     }
-    for (int h = 0; h < plant->num_tendons(); ++h) {
-      const TendonConfig& t = plant->tendon(data, h).constants->config;
+    for (int h = 0; h < hand.num_tendons(); ++h) {
+      const TendonConfig& t = hand.tendon(data, h).constants->config;
       consider(t.name, t.preload, fbar(jac.rows() + h));
     }
   }

@@ -94,6 +94,12 @@ int RunSimulate(const SimulateOptions& o) {
   }
   const std::string preload_warning = session.PreloadMismatch();
   if (!preload_warning.empty()) std::fprintf(stderr, "warning: %s: %s\n", o.model.c_str(), preload_warning.c_str());
+  if (controller && !controller->update().bodies_left_out().empty()) {
+    std::fprintf(stderr,
+                 "warning: %s: %s not joined to the controller's object \"%s\" by any chain of biomorph contacts: "
+                 "the controller leaves them alone\n",
+                 o.model.c_str(), controller->update().bodies_left_out().c_str(), controller->settings().object.c_str());
+  }
 
   // The outputs: never an input, only regular files replaced, their folders made and held.
   std::vector<std::pair<std::string, std::string>> outputs;  // option, path

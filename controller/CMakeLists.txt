@@ -21,7 +21,8 @@ install(TARGETS biomorph_controller_core EXPORT biomorphTargets
 # biomorph::controller - the MuJoCo adapter: the inputs an update reads (control_inputs), contact
 # Jacobians, the update (control_update), the pipelined loop (command_pipeline + background worker), the
 # instantaneous loop's two-thread update (overlapped_update),
-# the explicitly stepped HandController and the plant monitor.
+# which bodies are the hand holding the object (hand_selection), the explicitly stepped
+# HandController and the plant monitor.
 file(GLOB BIOMORPH_CONTROLLER_SOURCES CONFIGURE_DEPENDS mujoco/*.cc)
 file(GLOB BIOMORPH_CONTROLLER_HEADERS CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} mujoco/*.h)
 add_library(biomorph_controller SHARED ${BIOMORPH_CONTROLLER_SOURCES})

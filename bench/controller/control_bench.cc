@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,35 @@ void BM_ControlUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// One control period of every hand in the model (bench/compose_hands.py: the objects h0_object,
+// h1_object, ...; a model without them is one hand): one controller per hand, each on its own
+// object, all on the calling thread (worker = false), one UpdateNow each, at a loaded grasp.
+// Counter: the hands.
+void BM_EveryHand(benchmark::State& state) {
+  biomorph::ModelPtr model = LoadBenchModel();
+  const mjModel* m = model.get();
+  biomorph::DataPtr data = biomorph::MakeData(m);
+  mjData* d = data.get();
+  std::vector<std::unique_ptr<biomorph::HandController>> hands;
+  for (int k = 0;; ++k) {
+    const std::string object = "h" + std::to_string(k) + "_object";
+    if (mj_name2id(m, mjOBJ_BODY, object.c_str()) < 0 && k > 0) break;
+    biomorph::ControllerSettings settings = Settings(m, /*instantaneous=*/false, /*worker=*/false);
+    if (mj_name2id(m, mjOBJ_BODY, object.c_str()) >= 0) settings.object = object;
+    hands.push_back(std::make_unique<biomorph::HandController>(m, settings, g_model));
+    if (settings.object != object) break;  // one hand, its own object
+  }
+  for (int i = 0; i < 200; ++i) mj_step(m, d);  // a realistic, already-loaded grasp (plant alone)
+  mj_forward(m, d);
+  for (auto& hand : hands) hand->UpdateNow(m, d);  // warm starts available
+  for (auto _ : state) {
+    for (auto& hand : hands) hand->UpdateNow(m, d);
+    benchmark::DoNotOptimize(d->ctrl[0]);
+  }
+  state.counters["hands"] = static_cast<double>(hands.size());
+}
+BENCHMARK(BM_EveryHand)->Unit(benchmark::kMicrosecond);
+
 // One ForceDistribution::Update on the hand's matrices at a loaded grasp: arg 0 the default method
 // (the normal equations there, the object's coordinates as the hub of the block-arrow Cholesky, as
 // the controller sets it), arg 1 the column-pivoted QR path, arg 2 the normal equations without the
@@ -117,7 +147,6 @@ BENCHMARK(BM_ForceDistribution)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicros
 
 // One mj_step of the plant alone (the plugin's springs and tendons, no controller), at a loaded
 // grasp: the physics' per-step cost.
-// (No controller is made: a model of several hands, bench/compose_hands.py, has none.)
 void BM_PhysicsStep(benchmark::State& state) {
   biomorph::ModelPtr model = LoadBenchModel();
   biomorph::DataPtr data = biomorph::MakeData(model.get());

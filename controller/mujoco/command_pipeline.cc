@@ -4,7 +4,7 @@ namespace biomorph {
 
 CommandPipeline::CommandPipeline(ControlUpdate* update, const mjModel* m, bool threaded) : update_(update) {
   for (Slot& slot : slots_) {
-    slot.inputs.Resize(m, update->plant());
+    slot.inputs.Resize(m, update->plant(), update->columns());
     slot.reference = update->MakeReferenceResult();
   }
   command_.motor.resize(update->plant().num_tendons());

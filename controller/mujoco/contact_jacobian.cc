@@ -1,6 +1,8 @@
 #include "controller/mujoco/contact_jacobian.h"
 
 #include <algorithm>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "plugin/physics/virtual_spring.h"
@@ -16,19 +18,27 @@ Vec3 RateInTurningFrame(const Eigen::Ref<const Mat3>& R_W_C, const Vec3& w_WC, c
 
 }  // namespace
 
-void VelocityProductAccelerations(const mjModel* m, const mjData* d, mjtNum* cacc_bias) {
-  mju_zero(cacc_bias, 6);  // the world
-  for (int b = 1; b < m->nbody; ++b) {
-    mjtNum* a = cacc_bias + 6 * b;
-    mju_copy(a, cacc_bias + 6 * m->body_parentid[b], 6);
-    for (int k = m->body_dofadr[b]; k < m->body_dofadr[b] + m->body_dofnum[b]; ++k) {
-      mju_addToScl(a, d->cdof_dot + 6 * k, d->qvel[k], 6);
+void VelocityProductAccelerations(const mjModel* m, const mjtNum* cdof_dot, const mjtNum* qvel,
+                                  const std::vector<int>& trees, mjtNum* cacc_bias) {
+  for (const int tree : trees) {
+    // A tree's bodies in MuJoCo's order, each after its parent; the root's parent is static (its
+    // entry zero).
+    for (int b = m->tree_bodyadr[tree]; b < m->tree_bodyadr[tree] + m->tree_bodynum[tree]; ++b) {
+      mjtNum* a = cacc_bias + 6 * b;
+      mju_copy(a, cacc_bias + 6 * m->body_parentid[b], 6);
+      for (int k = m->body_dofadr[b]; k < m->body_dofadr[b] + m->body_dofnum[b]; ++k) {
+        mju_addToScl(a, cdof_dot + 6 * k, qvel[k], 6);
+      }
     }
   }
 }
 
-ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactModel*> contacts)
-    : contacts_(std::move(contacts)), nv_(m->nv) {
+ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactModel*> contacts,
+                                 const std::vector<int>& columns)
+    : contacts_(std::move(contacts)), cols_(columns.empty() ? m->nv : static_cast<int>(columns.size())) {
+  std::vector<int> column_of_dof(m->nv, -1);
+  for (int k = 0; k < m->nv; ++k) column_of_dof[k] = columns.empty() ? k : -1;
+  for (size_t k = 0; k < columns.size(); ++k) column_of_dof.at(columns[k]) = static_cast<int>(k);
   for (const ContactModel* contact : contacts_) {
     const Vec6 mask = ConstraintMask(contact->config.spring);
     offset_.push_back(rows_);
@@ -58,7 +68,14 @@ ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactMode
     dofs.erase(std::unique(dofs.begin(), dofs.end()), dofs.end());
     dof_begin_.push_back(static_cast<int>(dofs_.size()));
     dofs_.insert(dofs_.end(), dofs.begin(), dofs.end());
-    for (const int dof : dofs) moves_.push_back(static_cast<signed char>(moved[dof]));
+    for (const int dof : dofs) {
+      moves_.push_back(static_cast<signed char>(moved[dof]));
+      if (column_of_dof[dof] < 0) {
+        throw std::invalid_argument("ContactJacobian: dof " + std::to_string(dof) + " moves contact " +
+                                    contact->config.name + " but is not one of the columns");
+      }
+      column_.push_back(column_of_dof[dof]);
+    }
   }
   dof_begin_.push_back(static_cast<int>(dofs_.size()));
 }
@@ -66,7 +83,7 @@ ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactMode
 void ContactJacobian::Compute(const mjData* d, const std::vector<ContactInput>& frames,
                               Eigen::Ref<Eigen::MatrixXd> Jc) const {
   Jc.setZero();
-  ForEachEntry(d->cdof, d->subtree_com, frames, [&Jc](int i, int dof, double value) { Jc(i, dof) = value; });
+  ForEachEntry(d->cdof, d->subtree_com, frames, [&Jc](int i, int column, double value) { Jc(i, column) = value; });
 }
 
 void ContactJacobian::ComputeTransposed(const mjtNum* cdof, const mjtNum* subtree_com,
@@ -77,7 +94,7 @@ void ContactJacobian::ComputeTransposed(const mjtNum* cdof, const mjtNum* subtre
 
 void ContactJacobian::UpdateTransposed(const mjtNum* cdof, const mjtNum* subtree_com,
                                        const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::MatrixXd> G) const {
-  ForEachEntry(cdof, subtree_com, frames, [&G](int i, int dof, double value) { G(dof, i) = value; });
+  ForEachEntry(cdof, subtree_com, frames, [&G](int i, int column, double value) { G(column, i) = value; });
 }
 
 template <typename Store>
@@ -109,16 +126,16 @@ void ContactJacobian::ForEachEntry(const mjtNum* cdof_all, const mjtNum* subtree
       }
       for (int i = offset_[j]; i < offset_[j] + count_[j]; ++i) {
         const int k = component_[i];
-        store(i, dof, k < 3 ? R_W_C.col(k).dot(v) : R_W_C.col(k - 3).dot(w));
+        store(i, column_[a], k < 3 ? R_W_C.col(k).dot(v) : R_W_C.col(k - 3).dot(w));
       }
     }
   }
 }
 
-ContactJacobian::SideMotion ContactJacobian::MotionAt(const mjData* d, const mjtNum* motion, size_t j, int side,
-                                                      const Vec3& p_WoP_W) const {
+ContactJacobian::SideMotion ContactJacobian::MotionAt(const mjtNum* subtree_com, const mjtNum* motion, size_t j,
+                                                      int side, const Vec3& p_WoP_W) const {
   const mjtNum* x = motion + 6 * contacts_[j]->config.side[side].body;
-  const mjtNum* c = d->subtree_com + 3 * root_[2 * j + side];
+  const mjtNum* c = subtree_com + 3 * root_[2 * j + side];
   const Vec3 angular(x[0], x[1], x[2]);
   return {angular, Vec3(x[3], x[4], x[5]) + angular.cross(p_WoP_W - Vec3(c[0], c[1], c[2]))};
 }
@@ -137,21 +154,22 @@ void ContactJacobian::Velocity(const mjData* d, const std::vector<ContactInput>&
     const Vec3& p_WoCo_W = frames[j].X_W_C.translation();
     const auto R_W_C = frames[j].X_W_C.linear();
     // Each side's velocity of its point at p and its angular velocity (world).
-    const SideMotion f = MotionAt(d, d->cvel, j, 0, p_WoCo_W), o = MotionAt(d, d->cvel, j, 1, p_WoCo_W);
+    const SideMotion f = MotionAt(d->subtree_com, d->cvel, j, 0, p_WoCo_W);
+    const SideMotion o = MotionAt(d->subtree_com, d->cvel, j, 1, p_WoCo_W);
     SetRows(j, R_W_C.transpose() * (o.linear - f.linear), R_W_C.transpose() * (o.angular - f.angular), v_c);
   }
 }
 
-void ContactJacobian::VelocityRate(const mjData* d, const mjtNum* cacc_bias, const std::vector<ContactInput>& frames,
-                                   Eigen::Ref<Eigen::VectorXd> rate) const {
+void ContactJacobian::VelocityRate(const mjtNum* cvel, const mjtNum* subtree_com, const mjtNum* cacc_bias,
+                                   const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::VectorXd> rate) const {
   for (size_t j = 0; j < contacts_.size(); ++j) {
     const Vec3& p_WoCo_W = frames[j].X_W_C.translation();
     const auto R_W_C = frames[j].X_W_C.linear();
     const Vec3& v_WC = frames[j].v_WC;  // p'
     Vec3 v_W[2], w_W[2], a_W[2], alpha_W[2];  // each side's V(p), w, V(p)'s rate along p', alpha
     for (int side = 0; side < 2; ++side) {
-      const SideMotion velocity = MotionAt(d, d->cvel, j, side, p_WoCo_W);
-      const SideMotion acceleration = MotionAt(d, cacc_bias, j, side, p_WoCo_W);  // A(p) at q'' = 0
+      const SideMotion velocity = MotionAt(subtree_com, cvel, j, side, p_WoCo_W);
+      const SideMotion acceleration = MotionAt(subtree_com, cacc_bias, j, side, p_WoCo_W);  // A(p) at q'' = 0
       w_W[side] = velocity.angular;
       v_W[side] = velocity.linear;
       alpha_W[side] = acceleration.angular;

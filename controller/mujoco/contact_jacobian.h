@@ -18,19 +18,23 @@
 
 namespace biomorph {
 
-// Every body's com-based spatial acceleration [alpha; a] (6 nbody, MuJoCo's layout and reference
-// points, world axes) at q'' = 0 and without gravity: the velocity-product terms sum cdof_dot q'
-// over the body's chain, the accumulation of mj_rne's forward pass. d's cdof_dot and qvel are read
-// (mj_comVel must have run). No allocation.
-void VelocityProductAccelerations(const mjModel* m, const mjData* d, mjtNum* cacc_bias);
+// The com-based spatial accelerations [alpha; a] at q'' = 0 and without gravity (6 nbody, MuJoCo's
+// layout and reference points, world axes) of the bodies of `trees` (ascending tree ids): the
+// velocity-product terms sum cdof_dot q' over the body's chain, the accumulation of mj_rne's forward
+// pass. Reads cdof_dot (6 nv) and qvel (nv) of those trees' dofs (MuJoCo's mj_comVel computes
+// cdof_dot). Other bodies' entries are not written: a static body's must be zero. No allocation.
+void VelocityProductAccelerations(const mjModel* m, const mjtNum* cdof_dot, const mjtNum* qvel,
+                                  const std::vector<int>& trees, mjtNum* cacc_bias);
 
 class ContactJacobian {
  public:
-  // Precomputes the row layout of `contacts` (the plant's, in plant order). Allocates; Compute does not.
-  ContactJacobian(const mjModel* m, std::vector<const ContactModel*> contacts);
+  // Precomputes the row layout of `contacts` (in the plant's order) and the columns: column k is
+  // the dof columns[k] (ascending; empty: every dof of m, column k dof k). Every dof that moves a
+  // contact's body must be a column (std::invalid_argument otherwise). Allocates; Compute does not.
+  ContactJacobian(const mjModel* m, std::vector<const ContactModel*> contacts, const std::vector<int>& columns = {});
 
   int rows() const { return rows_; }  // s
-  int cols() const { return nv_; }    // nv
+  int cols() const { return cols_; }  // n: the columns' count (nv when every dof is one)
   // First row of contact j and its number of rows (3 point, 4 rolling, 5 hinge).
   int row_offset(int j) const { return offset_[j]; }
   int row_count(int j) const { return count_[j]; }
@@ -39,12 +43,12 @@ class ContactJacobian {
   // Component (0..5 of f_tx, f_ty, p_n, m_x, m_y, m_spin) of row i.
   int component(int i) const { return component_[i]; }
 
-  // J_c with contact j's frame X_W_C[j].X_W_C (origin: the application point), on d's kinematics:
+  // J_c (s x cols()) with contact j's frame X_W_C[j].X_W_C (origin: the application point), on d's kinematics:
   // what mj_jac forms for the two sides, from the com-based dof axes cdof and the subtree centres
   // of mass subtree_com (mj_kinematics and mj_comPos must have run for d's qpos), over each
   // contact's own dofs only.
   void Compute(const mjData* d, const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::MatrixXd> Jc) const;
-  // G = J_c^T (nv x s) from the arrays themselves (cdof: 6 nv, subtree_com: 3 nbody, MuJoCo's
+  // G = J_c^T (cols() x s) from the arrays themselves (cdof: 6 nv, subtree_com: 3 nbody, MuJoCo's
   // layout): the same entries as Compute's, transposed.
   void ComputeTransposed(const mjtNum* cdof, const mjtNum* subtree_com, const std::vector<ContactInput>& frames,
                          Eigen::Ref<Eigen::MatrixXd> G) const;
@@ -65,13 +69,14 @@ class ContactJacobian {
   // and V_X(p) = v_X + w_X x (p - c) X's velocity field at the frame's origin p,
   //   d/dt (R_W_C^T u) = R_W_C^T (u' - w_WC x u),   u' = A_O(p) - A_F(p) + (w_O - w_F) x p'
   // (angular: u' = alpha_O - alpha_F), A_X(p) = a_X + alpha_X x (p - c) from X's com-based
-  // acceleration at q'' = 0, cacc_bias [alpha; a] (VelocityProductAccelerations). Reads cvel and
-  // subtree_com of d (mj_comVel must have run for d's qpos and qvel).
-  void VelocityRate(const mjData* d, const mjtNum* cacc_bias, const std::vector<ContactInput>& frames,
-                    Eigen::Ref<Eigen::VectorXd> rate) const;
+  // acceleration at q'' = 0, cacc_bias [alpha; a] (VelocityProductAccelerations). cvel (6 nbody)
+  // and subtree_com (3 nbody): MuJoCo's, at the state (mj_comVel's and mj_comPos's), read for the
+  // contacts' bodies and their roots only.
+  void VelocityRate(const mjtNum* cvel, const mjtNum* subtree_com, const mjtNum* cacc_bias,
+                    const std::vector<ContactInput>& frames, Eigen::Ref<Eigen::VectorXd> rate) const;
 
  private:
-  // Calls store(i, dof, value) for every structurally nonzero entry (i, dof) of J_c.
+  // Calls store(i, column, value) for every structurally nonzero entry (i, column) of J_c.
   template <typename Store>
   void ForEachEntry(const mjtNum* cdof, const mjtNum* subtree_com, const std::vector<ContactInput>& frames,
                     Store store) const;
@@ -82,15 +87,16 @@ class ContactJacobian {
   struct SideMotion {
     Vec3 angular, linear;
   };
-  SideMotion MotionAt(const mjData* d, const mjtNum* motion, size_t j, int side, const Vec3& p_WoP_W) const;
+  SideMotion MotionAt(const mjtNum* subtree_com, const mjtNum* motion, size_t j, int side, const Vec3& p_WoP_W) const;
   // Contact j's constrained rows of out from its relative linear and angular parts in C.
   void SetRows(size_t j, const Vec3& linear_C, const Vec3& angular_C, Eigen::Ref<Eigen::VectorXd> out) const;
 
   std::vector<const ContactModel*> contacts_;
-  int nv_ = 0, rows_ = 0;
+  int cols_ = 0, rows_ = 0;
   std::vector<int> root_;  // per contact and side (2 j + side): the root body of the side's body
   std::vector<int> offset_, count_, component_;
   std::vector<int> dofs_, dof_begin_;  // contact j's dofs: dofs_[dof_begin_[j] .. dof_begin_[j + 1])
+  std::vector<int> column_;            // per entry of dofs_: its column
   std::vector<signed char> moves_;     // per entry of dofs_: bit s set when the dof moves side s
 };
 

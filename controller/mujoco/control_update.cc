@@ -23,30 +23,13 @@ std::string Fmt(double x) {
 // planar fingers with a soft-finger pad: ~1e-17).
 constexpr double kSingularHandJacobian = 1e-10;
 
-// Disjoint sets of 0..n-1 (union-find with path halving): the hand Jacobian's blocks and the
-// bodies the contacts join to the object.
-class DisjointSets {
- public:
-  explicit DisjointSets(int n) : parent_(n) {
-    for (int k = 0; k < n; ++k) parent_[k] = k;
-  }
-  int Find(int k) {
-    while (parent_[k] != k) k = parent_[k] = parent_[parent_[k]];
-    return k;
-  }
-  void Join(int a, int b) { parent_[Find(a)] = Find(b); }
-
- private:
-  std::vector<int> parent_;
-};
-
 std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const std::vector<const ContactModel*>& contacts,
                                                        const ContactJacobian& jacobian,
                                                        const std::vector<int>& hand_dofs) {
   const int n = static_cast<int>(hand_dofs.size());
   std::vector<int> column_of_dof(m->nv, -1);
   for (int k = 0; k < n; ++k) column_of_dof[hand_dofs[k]] = k;
-  DisjointSets sets(n);
+  internal::DisjointSets sets(n);
   std::vector<int> first_column(contacts.size(), -1);
   for (size_t j = 0; j < contacts.size(); ++j) {
     for (int side = 0; side < 2; ++side) {
@@ -83,41 +66,30 @@ std::vector<BlockDiagonalLU::Block> HandJacobianBlocks(const mjModel* m, const s
   return blocks;
 }
 
-// The moving bodies (those with dofs) that no chain of contacts joins to `object`, as text for an
-// error: the first one's name and how many more there are ("" when there are none). Bodies of one
-// kinematic tree move together; a contact joins the trees of its two bodies (a static body, the
-// world or a palm, joins nothing).
-std::string UnreachedBodies(const mjModel* m, const std::vector<const ContactModel*>& contacts, int object) {
-  DisjointSets trees(m->ntree);
-  for (const ContactModel* contact : contacts) {
-    const int a = m->body_treeid[contact->config.side[0].body], b = m->body_treeid[contact->config.side[1].body];
-    if (a >= 0 && b >= 0) trees.Join(a, b);
+// The object body the settings name, which must be a free body (ConfigError otherwise).
+int ObjectBody(const mjModel* m, const ControllerSettings& settings, const std::string& path) {
+  const int body = mj_name2id(m, mjOBJ_BODY, settings.object.c_str());
+  if (body < 0) {
+    throw ConfigError(ConfigMessage(path, kControllerElement, "object", settings.object, "is not a body of the model"));
   }
-  const int held = trees.Find(m->body_treeid[object]);
-  int first = -1, count = 0;
-  for (int body = 1; body < m->nbody; ++body) {
-    const int tree = m->body_treeid[body];
-    if (tree < 0 || m->body_dofnum[body] == 0 || trees.Find(tree) == held) continue;
-    if (first < 0) first = body;
-    ++count;
+  if (m->body_jntnum[body] != 1 || m->jnt_type[m->body_jntadr[body]] != mjJNT_FREE) {
+    throw ConfigError(ConfigMessage(path, kControllerElement, "object", settings.object,
+                                    "must be a free body (one <freejoint/>)"));
   }
-  if (first < 0) return "";
-  const char* name = mj_id2name(m, mjOBJ_BODY, first);
-  std::string text = "body \"" + std::string(name ? name : "") + "\"";
-  if (name == nullptr || *name == '\0') text = "body " + std::to_string(first);
-  if (count == 1) return text + " is";
-  return text + " and " + std::to_string(count - 1) + " other moving bod" + (count == 2 ? "y are" : "ies are");
+  return body;
 }
 
-// The force distribution's options: the object's six coordinates as the hub of the normal
-// equations (the fingers couple to each other only through it; force_distribution.h). An object
-// that is not a free body gets no hub here: the constructor then refuses it.
-ForceDistributionOptions DistributionOptions(const mjModel* m, const ControllerSettings& settings) {
+// The column of `dof` among `columns` (ascending).
+int ColumnOf(const std::vector<int>& columns, int dof) {
+  return static_cast<int>(std::lower_bound(columns.begin(), columns.end(), dof) - columns.begin());
+}
+
+// The force distribution's options: the object's six coordinates (their columns) as the hub of
+// the normal equations (the fingers couple to each other only through it; force_distribution.h).
+ForceDistributionOptions DistributionOptions(const mjModel* m, int object_body, const std::vector<int>& columns) {
   ForceDistributionOptions options;
-  const int body = mj_name2id(m, mjOBJ_BODY, settings.object.c_str());
-  if (body < 0 || m->body_jntnum[body] != 1 || m->jnt_type[m->body_jntadr[body]] != mjJNT_FREE) return options;
-  const int dof = m->jnt_dofadr[m->body_jntadr[body]];
-  for (int k = 0; k < 6; ++k) options.hub_coordinates.push_back(dof + k);
+  const int column = ColumnOf(columns, m->jnt_dofadr[m->body_jntadr[object_body]]);
+  for (int k = 0; k < 6; ++k) options.hub_coordinates.push_back(column + k);
   return options;
 }
 
@@ -150,52 +122,37 @@ void PoseError(const Vec3& p, const mjtNum quat[4], const ObjectReference& ref, 
 ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& settings, const std::string& model_path)
     : m_(m),
       scratch_(MakeData(m)),
-      mass_scratch_(MakeData(m)),
-      plant_(m),
+      object_body_(ObjectBody(m, settings, model_path)),
+      hand_(SelectHand(m, scratch_.get(), Plant(m), object_body_, model_path)),
+      plant_(Plant(m).Subset(hand_.contacts, hand_.tendons)),
       contacts_(ContactModels(plant_, scratch_.get())),
       tendons_(TendonModels(plant_, scratch_.get())),
       settings_(settings),
-      nv_(m->nv),
+      n_(static_cast<int>(hand_.dofs.size())),
       s_(0),
       r_(plant_.num_tendons()),
       q_(0),
-      jacobian_(m, contacts_),
-      distribution_(m->nv, jacobian_.rows(), plant_.num_tendons(), [&] {
+      jacobian_(m, contacts_, hand_.dofs),
+      distribution_(n_, jacobian_.rows(), plant_.num_tendons(), [&] {
         int q = 0;
         for (const TendonModel* t : tendons_) q += t->config.motor >= 0;
         return q;
-      }(), DistributionOptions(m, settings)) {
+      }(), DistributionOptions(m, object_body_, hand_.dofs)) {
   const std::string& path = model_path;
   s_ = jacobian_.rows();
-  object_body_ = mj_name2id(m, mjOBJ_BODY, settings_.object.c_str());
-  if (object_body_ < 0) {
-    throw ConfigError(ConfigMessage(path, kControllerElement, "object", settings_.object, "is not a body of the model"));
-  }
-  if (m->body_jntnum[object_body_] != 1 || m->jnt_type[m->body_jntadr[object_body_]] != mjJNT_FREE) {
-    throw ConfigError(ConfigMessage(path, kControllerElement, "object", settings_.object,
-                                    "must be a free body (one <freejoint/>)"));
-  }
   object_joint_ = m->body_jntadr[object_body_];
   object_dof_ = m->jnt_dofadr[object_joint_];
   object_qpos_ = m->jnt_qposadr[object_joint_];
-  for (int i = 0; i < nv_; ++i) {
-    if (i < object_dof_ || i >= object_dof_ + 6) hand_dofs_.push_back(i);
+  object_column_ = ColumnOf(hand_.dofs, object_dof_);
+  for (int k = 0; k < n_; ++k) {
+    const int dof = hand_.dofs[k];
+    if (dof >= object_dof_ && dof < object_dof_ + 6) continue;
+    hand_dofs_.push_back(dof);
+    hand_columns_.push_back(k);
   }
   if (s_ != static_cast<int>(hand_dofs_.size())) {
-    // Eq. 3.12 needs a square hand Jacobian (u = D for every finger). The likely causes are named:
-    // moving bodies that no chain of contacts joins to the object (a second hand, a loose body:
-    // the hand is every moving body but the object), else a point contact (3 rows instead of a
-    // rolling contact's 4).
-    const std::string stray = UnreachedBodies(m, contacts_, object_body_);
-    if (!stray.empty()) {
-      throw ConfigError(ConfigMessage(
-          path, kControllerElement, "object", settings_.object,
-          "leaves a non-square hand Jacobian: " + stray +
-              " not joined to it by any chain of biomorph contacts, but the controller takes every moving body "
-              "except the object as the hand holding it (one hand and one object per model; the contacts "
-              "constrain " + std::to_string(s_) + " components, the hand's bodies have " +
-              std::to_string(hand_dofs_.size()) + " degrees of freedom)"));
-    }
+    // Eq. 3.12 needs a square hand Jacobian (u = D for every finger). A point contact (3 rows
+    // instead of a rolling contact's 4) is the likely cause and is named.
     for (const ContactModel* contact : contacts_) {
       if (contact->config.spring.type != ContactType::kPoint) continue;
       throw ConfigError(ConfigMessage(
@@ -209,7 +166,8 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
     throw ConfigError(ConfigMessage(
         path, kControllerElement, "object", settings_.object,
         "leaves a non-square hand Jacobian: the contacts constrain " + std::to_string(s_) +
-            " components but the hand has " + std::to_string(hand_dofs_.size()) +
+            " components but the hand holding it (the moving bodies biomorph contacts join to it) has " +
+            std::to_string(hand_dofs_.size()) +
             " degrees of freedom (the reference by the rolling constraints, eqs. 3.12-3.16, needs them equal)"));
   }
   if (!(settings_.rate > 0.0)) {
@@ -260,8 +218,9 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   }
 
   // Workspace.
-  Jc_.resize(s_, nv_);
-  qacc_.resize(nv_);
+  Jc_.resize(s_, n_);
+  qacc_.setZero(m->nv);  // zero off the hand's dofs: M q'' then has no other bodies' terms
+  Mqacc_.resize(m->nv);
   qacc_o_.resize(6);
   rhs_.resize(s_);
   qacc_h_.resize(s_);
@@ -269,7 +228,7 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   fbar_p_.resize(s_ + r_);
   fbar_.resize(s_ + r_);
   internal_.setZero(s_ + r_);
-  cacc_bias_.resize(6 * m->nbody);
+  cacc_bias_.setZero(6 * m->nbody);  // the static bodies' stay zero
   const std::vector<BlockDiagonalLU::Block> blocks = HandJacobianBlocks(m, contacts_, jacobian_, hand_dofs_);
   lu_h_ = blocks.empty() ? BlockDiagonalLU::Dense(s_) : BlockDiagonalLU(s_, blocks);
   problem_.Resize(static_cast<int>(contacts_.size()), r_, 0);
@@ -293,18 +252,12 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
 }
 
 bool ControlUpdate::ComputeJdotQdot(const ControlInputs& in, ReferenceResult* out) {
-  // In closed form (ContactJacobian::VelocityRate): the bodies' velocities and their velocity-product
-  // accelerations from MuJoCo's com-based quantities at the inputs' state (mj_comVel on the
-  // inputs' dof axes and subtree centres of mass, the ones J_c was formed from), the contact frames'
-  // motion as the plugin reported it.
-  const mjModel* m = m_;
-  mjData* s = scratch_.get();
-  mju_copy(s->qvel, in.qvel.data(), m->nv);
-  mju_copy(s->cdof, in.cdof.data(), 6 * m->nv);
-  mju_copy(s->subtree_com, in.subtree_com.data(), 3 * m->nbody);
-  mj_comVel(m, s);
-  VelocityProductAccelerations(m, s, cacc_bias_.data());
-  jacobian_.VelocityRate(s, cacc_bias_.data(), in.contacts, out->Jdot_qdot);
+  // In closed form (ContactJacobian::VelocityRate): the bodies' velocities (MuJoCo's cvel) and their
+  // velocity-product accelerations from MuJoCo's com-based quantities at the inputs' state (the
+  // ones J_c was formed from), the contact frames' motion as the plugin reported it; over the
+  // hand's trees only.
+  VelocityProductAccelerations(m_, in.cdof_dot.data(), in.qvel.data(), in.trees, cacc_bias_.data());
+  jacobian_.VelocityRate(in.cvel.data(), in.subtree_com.data(), cacc_bias_.data(), in.contacts, out->Jdot_qdot);
   // Where Montana's map failed (ContactView::status) the plugin holds the anchors, and the frame
   // moves with the bodies alone, as the plugin integrates it; a non-finite state gives no reference.
   return out->Jdot_qdot.allFinite();
@@ -323,10 +276,10 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Refer
   // A_h and A_o from G = J_c^T: A_h's column k is G's row of hand dof k (read from G by the
   // factorisation, not formed), A_o = G's object rows^T.
   const Eigen::MatrixXd& G = out->G;
-  const auto A_o = G.middleRows(object_dof_, 6).transpose();
+  const auto A_o = G.middleRows(object_column_, 6).transpose();
   rhs_.noalias() = A_o * qacc_o_;
   rhs_ += out->Jdot_qdot;
-  lu_h_.ComputeFrom([&](Eigen::Index i, Eigen::Index k) { return G(hand_dofs_[k], i); });
+  lu_h_.ComputeFrom([&](Eigen::Index i, Eigen::Index k) { return G(hand_columns_[k], i); });
   // A singular A_h (a finger motion that no constrained component sees, e.g. planar fingers whose
   // pad normal lies in the flexion plane) has no reference: say so instead of dividing by ~0.
   if (!(lu_h_.pivot_ratio() > kSingularHandJacobian)) return false;
@@ -335,11 +288,11 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Refer
     // The reference velocities at t + tau (hand by the rolling constraints, eq. 3.12): the tendon
     // lengths move along them while the command holds.
     Eigen::VectorXd& qvel_ref = out->qvel_ref;
-    qvel_ref.segment<3>(object_dof_) = ref.v_W;
-    qvel_ref.segment<3>(object_dof_ + 3) = ref.w_B;
-    rhs_.noalias() = A_o * qvel_ref.segment<6>(object_dof_);
+    qvel_ref.segment<3>(object_column_) = ref.v_W;
+    qvel_ref.segment<3>(object_column_ + 3) = ref.w_B;
+    rhs_.noalias() = A_o * qvel_ref.segment<6>(object_column_);
     lu_h_.Solve(rhs_, qvel_ref_h_);
-    for (int k = 0; k < s_; ++k) qvel_ref(hand_dofs_[k]) = -qvel_ref_h_(k);
+    for (int k = 0; k < s_; ++k) qvel_ref(hand_columns_[k]) = -qvel_ref_h_(k);
   }
   for (int k = 0; k < s_; ++k) qacc_(hand_dofs_[k]) = -qacc_h_(k);
   qacc_.segment<6>(object_dof_) = qacc_o_;
@@ -412,10 +365,10 @@ const Eigen::MatrixXd& ControlUpdate::Jc() const {
 
 ReferenceResult ControlUpdate::MakeReferenceResult() const {
   ReferenceResult out;
-  out.G.setZero(nv_, s_);
+  out.G.setZero(n_, s_);
   out.Jdot_qdot.setZero(s_);
-  out.FB.setZero(nv_);
-  out.qvel_ref.setZero(nv_);
+  out.FB.setZero(n_);
+  out.qvel_ref.setZero(n_);
   out.report.message.reserve(kReportMessageCapacity);
   return out;
 }
@@ -500,12 +453,10 @@ void ControlUpdate::ReferenceDynamics(const ControlInputs& in, ReferenceResult* 
     report.message.assign(text);
     return;
   }
-  // Eq. 3.17: FB = M q'' + bias, M q'' by MuJoCo's sparse product on the mass scratch data (the
-  // inputs' M in its sparse layout: no nv x nv matrix is formed; not the kinematics scratch, which
-  // the next update's ReferenceKinematics may be using on another thread).
-  mju_copy(mass_scratch_->M, in.M.data(), m_->nC);
-  mj_mulM(m_, mass_scratch_.get(), out->FB.data(), qacc_.data());
-  out->FB += in.bias;
+  // Eq. 3.17: FB = M q'' + bias, M q'' on the inputs' M in MuJoCo's sparse layout (no n x n matrix
+  // is formed), over the hand's rows.
+  internal::MultiplyMassRows(m_, in.M.data(), hand_.dofs, qacc_.data(), Mqacc_.data());
+  for (int k = 0; k < n_; ++k) out->FB(k) = Mqacc_(hand_.dofs[k]) + in.bias(hand_.dofs[k]);
 }
 
 void ControlUpdate::Finish(const ControlInputs& in, const ReferenceResult& ref, ControlCommand* command) {

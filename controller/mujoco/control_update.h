@@ -28,9 +28,9 @@
 // block-arrow Cholesky eliminates them into it.
 //
 // The update keeps state between calls: the reference trajectory (started by Reset) and the
-// optimizer's warm start (the last internal forces E y, projected onto each update's E). It owns
-// two scratch mjData, one for MuJoCo's kinematics and Jacobians, one for its mass-matrix product;
-// nothing else of MuJoCo's is touched, so it may run on any thread; its two stages (Reference,
+// optimizer's warm start (the last internal forces E y, projected onto each update's E). It reads
+// only its ControlInputs and the model (its scratch mjData holds the plugin instances whose
+// constants it keeps), so it may run on any thread; its two stages (Reference,
 // Distribute) each on one thread at a time, and one update's Reference beside the previous
 // update's Distribute (CommandPipeline), or within one update the rest of the reference beside the
 // factorisation (EndReference beside Factor, OverlappedUpdate).
@@ -48,6 +48,7 @@
 #include "controller/mujoco/contact_jacobian.h"
 #include "controller/mujoco/control_inputs.h"
 #include "controller/mujoco/controller_settings.h"
+#include "controller/mujoco/hand_selection.h"
 #include "controller/optimizer/barrier_optimizer.h"
 #include "controller/optimizer/barrier_problem.h"
 #include "controller/trajectory/object_trajectory.h"
@@ -98,7 +99,7 @@ struct ControlCommand {
 // its second (Distribute), whose first part (ReferenceDynamics) adds FB and qvel_ref. Sized by
 // ControlUpdate::MakeReferenceResult; the stages never reallocate it.
 struct ReferenceResult {
-  // nv x s: G = J_c^T at the inputs' state (eq. 2.32). Zero off J_c's pattern (MakeReferenceResult
+  // n x s: G = J_c^T at the inputs' state (eq. 2.32), on the hand's columns (ControlUpdate::columns()). Zero off J_c's pattern (MakeReferenceResult
   // zeroes it and the reference writes only the pattern).
   Eigen::MatrixXd G;
   // The object's reference the accelerations aim at (at t + tau with a latency, else at t) and the
@@ -107,8 +108,8 @@ struct ReferenceResult {
   ObjectReference target;
   Vec3 e_p = Vec3::Zero(), e_w = Vec3::Zero();
   Eigen::VectorXd Jdot_qdot;  // s: J_c' q' at the inputs' state
-  Eigen::VectorXd FB;        // nv: the computed-torque generalized force FB = M q'' + bias (eq. 3.17)
-  Eigen::VectorXd qvel_ref;  // nv: the reference velocities at t + tau (with a latency; else zeros)
+  Eigen::VectorXd FB;        // n: the computed-torque generalized force FB = M q'' + bias (eq. 3.17)
+  Eigen::VectorXd qvel_ref;  // n: the reference velocities at t + tau (with a latency; else zeros)
   // time, reference, position_error, orientation_error; ok, issue and message when the stage failed
   // (the counters and the distribution's fields are Distribute's).
   ControlReport report;
@@ -118,6 +119,8 @@ class ControlUpdate {
  public:
   // Validates the settings against the model (object body, square hand Jacobian, motorised
   // tendons with positive stiffness). Throws ConfigError naming the model file and field.
+  // The hand is the one holding the object (SelectHand, hand_selection.h): the update's plant,
+  // columns, contacts and tendons are its own, and any other moving body is left alone.
   ControlUpdate(const mjModel* m, const ControllerSettings& settings, const std::string& model_path);
   ControlUpdate(const ControlUpdate&) = delete;
   ControlUpdate& operator=(const ControlUpdate&) = delete;
@@ -130,14 +133,14 @@ class ControlUpdate {
   void Compute(const ControlInputs& in, ControlCommand* command);
   // The update in parts, on ReferenceResult (the reference's results, one per update in flight):
   //   BeginReference       the object's reference and pose error, G = J_c^T (eq. 2.32);
-  //   ReferenceKinematics  J_c' q' (the velocity-product terms, on the kinematics scratch data);
-  //   ReferenceDynamics    the reference accelerations (eqs. 3.10-3.16) and FB (eq. 3.17, on the
-  //                        mass scratch data); nothing when the kinematics failed;
+  //   ReferenceKinematics  J_c' q' (the velocity-product terms);
+  //   ReferenceDynamics    the reference accelerations (eqs. 3.10-3.16) and FB (eq. 3.17);
+  //                        nothing when the kinematics failed;
   //   Factor               the force distribution's Update from ref.G and in.T;
   //   Finish               the particular solution, the optimizer and the motor commands (nothing
   //                        but the report's failure when the reference failed).
-  // Each part touches its own members only (the trajectory: BeginReference's; the kinematics
-  // scratch: ReferenceKinematics's; the hand Jacobian's factor and the mass scratch:
+  // Each part touches its own members only (the trajectory: BeginReference's; the velocity-product
+  // accelerations: ReferenceKinematics's; the hand Jacobian's factor and M q'':
   // ReferenceDynamics's; the distribution: Factor's; the optimizer and the report: Finish's) and
   // reads what the earlier parts wrote into the ReferenceResult, so parts of different updates, or
   // Factor beside ReferenceKinematics and ReferenceDynamics of the same update, may run on two
@@ -160,7 +163,14 @@ class ControlUpdate {
   ReferenceResult MakeReferenceResult() const;  // allocates
 
   const ControlReport& report() const { return report_; }
+  // The hand's plant: its contacts and tendons (Plant::Subset of the model's), in plant order;
+  // ControlCommand::motor, commanded() and the report's indices follow it.
   const Plant& plant() const { return plant_; }
+  // The hand's dofs, ascending: column k of J_c, row k of G, T and FB is dof columns()[k]. Every
+  // dof of the model when the model is one hand and its object.
+  const std::vector<int>& columns() const { return hand_.dofs; }
+  // The moving bodies that are not the hand's, as the subject of a sentence ("" none; HandSelection).
+  const std::string& bodies_left_out() const { return hand_.left_out; }
   const ControllerSettings& settings() const { return settings_; }
   const ContactJacobian& contact_jacobian() const { return jacobian_; }
   const ForceDistribution& distribution() const { return distribution_; }
@@ -169,13 +179,14 @@ class ControlUpdate {
   const Eigen::VectorXd& particular() const { return fbar_p_; }
   const Eigen::VectorXd& internal_coefficients() const { return y_; }
   const Eigen::VectorXd& generalized_force() const { return last_reference_->FB; }
-  // The last update's constrained contact Jacobian J_c (s x nv), transposed from its G when called
+  // The last update's constrained contact Jacobian J_c (s x n, on columns()), transposed from its G when called
   // (the update itself works on G).
   const Eigen::MatrixXd& Jc() const;
   // The last update's J_c' q' (s).
   const Eigen::VectorXd& Jdot_qdot() const { return last_reference_->Jdot_qdot; }
   int object_body() const { return object_body_; }
-  int object_dof() const { return object_dof_; }
+  int object_dof() const { return object_dof_; }        // its first dof (MuJoCo's index)
+  int object_column() const { return object_column_; }  // that dof's column
   int motor_of(int h) const { return motor_[h]; }  // tendon h's motor actuator, or -1
   const BlockDiagonalLU& hand_jacobian_factor() const { return lu_h_; }
   double latency() const { return latency_; }
@@ -193,16 +204,18 @@ class ControlUpdate {
   void Fail(ControlIssue issue, const char* message, ControlCommand* command);
 
   const mjModel* m_;
-  DataPtr scratch_;       // kinematics and the dof axes; its plugin instances hold the constants below
-  DataPtr mass_scratch_;  // M for mj_mulM (ReferenceDynamics's)
-  Plant plant_;
+  DataPtr scratch_;       // its plugin instances hold the constants below
+  int object_body_;       // the object, a free body
+  HandSelection hand_;    // the hand holding it
+  Plant plant_;           // the hand's contacts and tendons
   std::vector<const ContactModel*> contacts_;
   std::vector<const TendonModel*> tendons_;
   ControllerSettings settings_;
   std::unique_ptr<ObjectTrajectory> trajectory_;
-  int nv_, s_, r_, q_;
-  int object_body_ = -1, object_joint_ = -1, object_dof_ = -1, object_qpos_ = -1;
-  std::vector<int> hand_dofs_;   // every dof but the object's, in order
+  int n_, s_, r_, q_;  // n: the hand's dofs (the columns), s: J_c's rows, r: tendons, q: motors
+  int object_joint_ = -1, object_dof_ = -1, object_qpos_ = -1, object_column_ = -1;
+  std::vector<int> hand_dofs_;     // the columns' dofs but the object's, ascending (MuJoCo's indices)
+  std::vector<int> hand_columns_;  // their columns
   std::vector<int> motor_;       // tendon -> actuator id or -1
   double latency_ = 0.0;
 
@@ -210,11 +223,13 @@ class ControlUpdate {
   ForceDistribution distribution_;
   BarrierProblem problem_;
   BarrierOptimizer optimizer_;
-  Eigen::VectorXd cacc_bias_;  // 6 nbody: the bodies' velocity-product accelerations (J_c' q')
+  Eigen::VectorXd cacc_bias_;  // 6 nbody: the hand's bodies' velocity-product accelerations (J_c' q'; ReferenceKinematics's)
 
   // ReferenceDynamics's workspace.
   mutable Eigen::MatrixXd Jc_;  // Jc()'s
-  Eigen::VectorXd qacc_, qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
+  Eigen::VectorXd qacc_;   // nv: q'' on the hand's dofs, zero on the others'
+  Eigen::VectorXd Mqacc_;  // nv: M q''
+  Eigen::VectorXd qacc_o_, rhs_, qacc_h_, qvel_ref_h_;
   // Distribute's constants and workspace.
   Eigen::MatrixXd K_, Kt_, Gamma_;
   Eigen::VectorXd fbar_p_, fbar_, y_;

@@ -12,7 +12,7 @@ HandController::HandController(const mjModel* m, const ControllerSettings& setti
                                     "integrate RK4 as Euler; use integrator=\"Euler\""));
   }
   update_ = std::make_unique<ControlUpdate>(m, settings, model_path);
-  inputs_.Resize(m, update_->plant());
+  inputs_.Resize(m, update_->plant(), update_->columns());
   command_.motor.resize(update_->plant().num_tendons());
   if (update_->latency() > 0.0) {
     pipeline_ = std::make_unique<CommandPipeline>(update_.get(), m, settings.worker);

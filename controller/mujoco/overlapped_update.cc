@@ -6,7 +6,7 @@ namespace biomorph {
 
 OverlappedUpdate::OverlappedUpdate(ControlUpdate* update, const mjModel* m, bool threaded)
     : update_(update), reference_(update->MakeReferenceResult()) {
-  inputs_.Resize(m, update->plant());
+  inputs_.Resize(m, update->plant(), update->columns());
   if (threaded) worker_ = std::make_unique<BackgroundWorker>([this] { Job(); });
 }
 

@@ -1,5 +1,6 @@
 #include "plugin/mujoco/plant.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "plugin/mujoco/contact_plugin.h"
@@ -30,6 +31,21 @@ Plant::Plant(const mjModel* m) : m_(m) {
     if (contact_slot >= 0 && m->plugin[i] == contact_slot) contacts_.push_back(i);
     if (tendon_slot >= 0 && m->plugin[i] == tendon_slot) tendons_.push_back(i);
   }
+  if (!contacts_.empty()) runner_instance_ = contacts_.front();
+  // The implicit integrator's owner is the model's last biomorph instance (implicit_integration.h).
+  const int last_contact = contacts_.empty() ? -1 : contacts_.back();
+  const int last_tendon = tendons_.empty() ? -1 : tendons_.back();
+  owner_instance_ = std::max(last_contact, last_tendon);
+  owner_is_contact_ = owner_instance_ >= 0 && owner_instance_ == last_contact;
+}
+
+Plant Plant::Subset(const std::vector<int>& contact_indices, const std::vector<int>& tendon_indices) const {
+  Plant out = *this;
+  out.contacts_.clear();
+  out.tendons_.clear();
+  for (const int k : contact_indices) out.contacts_.push_back(contacts_.at(k));
+  for (const int j : tendon_indices) out.tendons_.push_back(tendons_.at(j));
+  return out;
 }
 
 namespace {
@@ -66,17 +82,14 @@ double Plant::PotentialEnergy(const mjData* d) const {
 }
 
 void Plant::SetContactEvaluationRunner(mjData* d, EvaluationRunner* runner) const {
-  if (contacts_.empty()) return;
-  reinterpret_cast<ContactPlugin*>(d->plugin_data[contacts_.front()])->set_evaluation_runner(runner);
+  if (runner_instance_ < 0) return;
+  reinterpret_cast<ContactPlugin*>(d->plugin_data[runner_instance_])->set_evaluation_runner(runner);
 }
 
 ImplicitIntegrator* Plant::implicit_integrator(mjData* d) const {
-  // The owner is the model's last biomorph instance (implicit_integration.h).
-  const int last_contact = contacts_.empty() ? -1 : contacts_.back();
-  const int last_tendon = tendons_.empty() ? -1 : tendons_.back();
-  if (last_contact < 0 && last_tendon < 0) return nullptr;
-  if (last_contact > last_tendon) return reinterpret_cast<ContactPlugin*>(d->plugin_data[last_contact])->integrator();
-  return reinterpret_cast<TendonPlugin*>(d->plugin_data[last_tendon])->integrator();
+  if (owner_instance_ < 0) return nullptr;
+  if (owner_is_contact_) return reinterpret_cast<ContactPlugin*>(d->plugin_data[owner_instance_])->integrator();
+  return reinterpret_cast<TendonPlugin*>(d->plugin_data[owner_instance_])->integrator();
 }
 
 void ReseatContacts(const mjModel* m, mjData* d) {

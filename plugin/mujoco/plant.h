@@ -79,6 +79,10 @@ class Plant {
   // The biomorph.contact and biomorph.tendon instances of m, each in model order. An m without
   // any is an empty plant.
   explicit Plant(const mjModel* m);
+  // The plant of this one's contacts and tendons at the given indices, in the order given (a hand's
+  // out of a model of several). SetContactEvaluationRunner and implicit_integrator still serve the
+  // whole model: the evaluation runner and the implicit step are the model's, not a hand's.
+  Plant Subset(const std::vector<int>& contact_indices, const std::vector<int>& tendon_indices) const;
 
   int num_contacts() const { return static_cast<int>(contacts_.size()); }
   int num_tendons() const { return static_cast<int>(tendons_.size()); }
@@ -104,6 +108,10 @@ class Plant {
  private:
   const mjModel* m_;
   std::vector<int> contacts_, tendons_;
+  // The model-wide services' instances: the first contact (the evaluation runner's) and the last
+  // biomorph instance (the implicit integrator's owner), -1 where there is none.
+  int runner_instance_ = -1, owner_instance_ = -1;
+  bool owner_is_contact_ = false;
 };
 
 // Unseats every biomorph contact of d: the next evaluation (mj_forward, mj_step) seats the anchors

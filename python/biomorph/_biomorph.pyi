@@ -98,7 +98,8 @@ class ControlReport:
     def reference_quaternion(self) -> npt.NDArray[np.float64]: ...  # (4,) w, x, y, z
 
 class HandController:
-    def __init__(self, model: mujoco.MjModel, *, model_path: str = "", delay: Optional[str] = None,
+    def __init__(self, model: mujoco.MjModel, *, model_path: str = "", object: Optional[str] = None,
+                 delay: Optional[str] = None,
                  worker: Optional[bool] = None, waypoints: Optional[npt.ArrayLike] = None,
                  trajectory: Optional[Callable[[npt.NDArray[np.float64], npt.NDArray[np.float64]],
                                                Callable[[float], tuple]]] = None) -> None: ...
@@ -115,6 +116,10 @@ class HandController:
     def latency(self) -> float: ...
     @property
     def object_body(self) -> int: ...
+    @property
+    def dofs(self) -> list[int]: ...       # the hand's dofs, ascending (the object's among them)
+    @property
+    def bodies_left_out(self) -> str: ...  # the moving bodies not this controller's, '' if none
 
 class Surface:
     def __init__(self, kind: str, params: Sequence[float]) -> None: ...

@@ -139,8 +139,8 @@ struct PyController {
   std::unique_ptr<HandController> controller;
   std::shared_ptr<PythonTrajectoryError> trajectory_error;  // with a Python trajectory
 
-  PyController(py::object model_, const std::string& model_path, const py::object& delay, const py::object& worker,
-               const py::object& waypoints, const py::object& trajectory)
+  PyController(py::object model_, const std::string& model_path, const py::object& object, const py::object& delay,
+               const py::object& worker, const py::object& waypoints, const py::object& trajectory)
       : model(std::move(model_)) {
     const mjModel* m = ModelOf(model, "model");
     if (!HasControllerConfig(m, model_path)) {
@@ -148,6 +148,7 @@ struct PyController {
                             kControllerElement + "\"> element configures the controller");
     }
     ControllerSettings settings = ReadControllerSettings(m, model_path);
+    if (!object.is_none()) settings.object = object.cast<std::string>();
     if (!delay.is_none()) {
       const std::string value = delay.cast<std::string>();
       if (value == "none") {
@@ -265,7 +266,9 @@ barrier optimizer for the internal forces; it writes the motor commands into dat
 The first step (or update) attaches the controller to data: the reference starts at data's object
 pose. It does so again whenever data's time has gone back (mujoco.mj_resetData, a keyframe).
 
-delay and worker override the element's values ('none' | 'period'; worker: use a background
+object names the object in place of the element's (a model of several hands: one controller per
+hand, each for its own object; the hand is the moving bodies that chains of biomorph contacts join
+to the object, bodies_left_out names the others). delay and worker override the element's values ('none' | 'period'; worker: use a background
 thread, with delay='period' for the update's distribution beside the physics, with delay='none'
 for the rest of its reference beside its factorisation; the same numbers either way). waypoints, an (n, 7) array of rows t, x, y, z, rx, ry, rz (s; displacement
 from the start position, world axes, m; rotation vector from the start orientation, body axes,
@@ -284,10 +287,12 @@ reference; an exception in it stops step and is raised as RuntimeError. Several 
 releases the GIL.
 )doc")
       .def(py::init<py::object, const std::string&, const py::object&, const py::object&, const py::object&,
-                    const py::object&>(),
-           py::arg("model"), py::kw_only(), py::arg("model_path") = "", py::arg("delay") = py::none(),
+                    const py::object&, const py::object&>(),
+           py::arg("model"), py::kw_only(), py::arg("model_path") = "", py::arg("object") = py::none(),
+           py::arg("delay") = py::none(),
            py::arg("worker") = py::none(), py::arg("waypoints") = py::none(), py::arg("trajectory") = py::none(),
-           "HandController(model, *, model_path='', delay=None, worker=None, waypoints=None, trajectory=None); "
+           "HandController(model, *, model_path='', object=None, delay=None, worker=None, waypoints=None, "
+           "trajectory=None); "
            "model_path names the file in errors (and is the folder of a relative pose_file)")
       .def("reset",
            [](PyController& c, const py::handle& d) { c.controller->Reset(c.data(d)); }, py::arg("data"),
@@ -377,7 +382,14 @@ releases the GIL.
       .def_property_readonly("latency", [](const PyController& c) { return c.controller->latency(); },
                              "command delay (s): 0, or 1/rate with delay='period'")
       .def_property_readonly("object_body", [](const PyController& c) { return c.controller->update().object_body(); },
-                             "body id of the manipulated object");
+                             "body id of the manipulated object")
+      .def_property_readonly("dofs", [](const PyController& c) { return c.controller->update().columns(); },
+                             "the hand's dofs (ascending; the object's among them): the columns of its contact "
+                             "Jacobian, every dof when the model is one hand and its object")
+      .def_property_readonly("bodies_left_out",
+                             [](const PyController& c) { return c.controller->update().bodies_left_out(); },
+                             "the moving bodies that are not this controller's hand, as a sentence's subject "
+                             "('body \"h1_palm\" and 9 other moving bodies are'), '' when there are none");
 }
 
 }  // namespace biomorph::python

@@ -1,5 +1,6 @@
 biomorph_add_test(control_unit_test
   SOURCES background_worker_test.cc command_delay_test.cc controller_settings_test.cc force_margins_test.cc hand_initial_state_test.cc
+          hand_selection_test.cc
           control_update_test.cc plant_monitor_test.cc controller_attachment_test.cc
   LINK biomorph_controller
   LABELS unit asan)

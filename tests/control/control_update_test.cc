@@ -167,7 +167,7 @@ TEST(ReferenceAcceleration, TheContactVelocityFromBodyVelocitiesIsJcTimesQdot) {
   mj_forward(m, d);
   const ControlUpdate& u = moving.controller.update();
   ControlInputs inputs;
-  inputs.Resize(m, u.plant());
+  inputs.Resize(m, u.plant(), u.columns());
   inputs.Capture(m, d, u.plant());
   ContactJacobian layout = u.contact_jacobian();
   Eigen::MatrixXd Jc(layout.rows(), m->nv);
@@ -188,7 +188,7 @@ TEST(ReferenceAcceleration, TheTransposedJacobianFromTheCapturedArraysIsJcTransp
   mjData* d = moving.d;
   const ControlUpdate& u = moving.controller.update();
   ControlInputs inputs;
-  inputs.Resize(m, u.plant());
+  inputs.Resize(m, u.plant(), u.columns());
   inputs.Capture(m, d, u.plant());
   const ContactJacobian& layout = u.contact_jacobian();
   Eigen::MatrixXd Jc(layout.rows(), m->nv), G = Eigen::MatrixXd::Constant(m->nv, layout.rows(), 7.0);
@@ -210,7 +210,7 @@ TEST(ReferenceAcceleration, InputsCapturedAgainAtALaterStateEqualAFreshCapture) 
   const ControlUpdate& u = moving.controller.update();
   const ContactJacobian& layout = u.contact_jacobian();
   ControlInputs reused;
-  reused.Resize(m, u.plant());
+  reused.Resize(m, u.plant(), u.columns());
   reused.Capture(m, d, u.plant());
   Eigen::MatrixXd G_reused(m->nv, layout.rows());
   layout.ComputeTransposed(reused.cdof.data(), reused.subtree_com.data(), reused.contacts, G_reused);
@@ -219,7 +219,7 @@ TEST(ReferenceAcceleration, InputsCapturedAgainAtALaterStateEqualAFreshCapture) 
   reused.Capture(m, d, u.plant());
   layout.UpdateTransposed(reused.cdof.data(), reused.subtree_com.data(), reused.contacts, G_reused);
   ControlInputs fresh;
-  fresh.Resize(m, u.plant());
+  fresh.Resize(m, u.plant(), u.columns());
   fresh.Capture(m, d, u.plant());
   Eigen::MatrixXd G_fresh = Eigen::MatrixXd::Constant(m->nv, layout.rows(), 7.0);
   layout.ComputeTransposed(fresh.cdof.data(), fresh.subtree_com.data(), fresh.contacts, G_fresh);

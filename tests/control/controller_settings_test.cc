@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -255,69 +254,11 @@ std::string RefusalWithObjectBall(const std::string& path) {
 TEST(HandControllerChecks, NonSquareHandJacobianIsAnError) {
   // A ball rolling on the floor: 4 constrained components, no hand degrees of freedom.
   const std::string message = RefusalWithObjectBall(std::string(BIOMORPH_MODEL_DIR) + "/sphere_plane.xml");
-  EXPECT_NE(message.find("non-square hand Jacobian: the contacts constrain 4 components but the hand has 0"),
+  EXPECT_NE(message.find("non-square hand Jacobian: the contacts constrain 4 components but the hand holding it "
+                         "(the moving bodies biomorph contacts join to it) has 0"),
             std::string::npos)
       << message;
 }
-
-// Two balls of 2 cm, "ball" on the floor and "other" either on the floor beside it or on top of
-// it, each contact a biomorph rolling contact.
-std::string TwoBalls(bool other_on_floor) {
-  const std::string contact =
-      "<config key='stiffness' value='1e4,0.1'/><config key='damping' value='2,2e-4'/></instance>";
-  return std::string("<mujoco><option timestep='1e-4'/><worldbody><geom name='floor' type='plane' size='1 1 0.01'/>"
-                     "<body name='ball' pos='0 0 0.02'><freejoint/><geom name='ball' size='0.02' mass='0.03'/></body>"
-                     "<body name='other' pos='") +
-         (other_on_floor ? "0.1 0 0.02" : "0 0 0.06") +
-         "'><freejoint/><geom name='other' size='0.02' mass='0.03'/></body></worldbody>"
-         "<contact><exclude body1='world' body2='ball'/><exclude body1='world' body2='other'/>"
-         "<exclude body1='ball' body2='other'/></contact><extension><plugin plugin='biomorph.contact'>"
-         "<instance name='ball_floor'><config key='geom1' value='floor'/><config key='geom2' value='ball'/>" +
-         contact + "<instance name='other_contact'><config key='geom1' value='" +
-         (other_on_floor ? "floor" : "ball") + "'/><config key='geom2' value='other'/>" + contact +
-         "</plugin></extension></mujoco>";
-}
-
-struct UnreachedCase {
-  const char* sentence;
-  bool other_on_floor;
-  const char* expected;  // in the message
-  const char* absent;    // not in it
-};
-
-void PrintTo(const UnreachedCase& c, std::ostream* os) { *os << c.sentence; }
-
-class UnreachedBody : public ::testing::TestWithParam<UnreachedCase> {};
-
-// The hand is every moving body but the object; one that no chain of contacts joins to the object
-// is named (a ball on the floor beside it: the floor, a static body, joins nothing), one that a
-// contact joins to it is not (a ball on top of it: the count alone is wrong).
-TEST_P(UnreachedBody, IsNamedWhenTheHandJacobianIsNotSquare) {
-  const std::string path = ::testing::TempDir() + "two_balls.xml";
-  {
-    std::ofstream out(path);
-    out << TwoBalls(GetParam().other_on_floor);
-  }
-  const std::string message = RefusalWithObjectBall(path);
-  EXPECT_NE(message.find(path + ": biomorph:controller: object: \"ball\" leaves a non-square hand Jacobian"),
-            std::string::npos)
-      << message;
-  EXPECT_NE(message.find(GetParam().expected), std::string::npos) << message;
-  EXPECT_EQ(message.find(GetParam().absent), std::string::npos) << message;
-}
-
-const UnreachedCase kUnreachedCases[] = {
-    {"ABallBesideTheObjectOnTheFloorIsNamed", true,
-     "body \"other\" is not joined to it by any chain of biomorph contacts, but the controller takes every moving "
-     "body except the object as the hand holding it (one hand and one object per model; the contacts constrain 8 "
-     "components, the hand's bodies have 6 degrees of freedom)",
-     "but the hand has"},
-    {"ABallOnTopOfTheObjectIsPartOfTheHand", false, "the contacts constrain 8 components but the hand has 6",
-     "not joined"},
-};
-
-INSTANTIATE_TEST_SUITE_P(Models, UnreachedBody, ::testing::ValuesIn(kUnreachedCases),
-                         [](const auto& info) { return std::string(info.param.sentence); });
 
 // Point contacts (type=point, c = 3) at the default hand's fingertips.
 std::vector<ConfigOverride> PointTips() {

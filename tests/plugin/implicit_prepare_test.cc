@@ -4,6 +4,7 @@
 // made before or after the preparation finishes it alike.
 #include <cmath>
 #include <ostream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -109,6 +110,31 @@ TEST(PreparedStepOwner, ThePlantFindsTheIntegratorTheLookupByNameFinds) {
     EXPECT_EQ(plant.implicit_integrator(d.get()), FindImplicitIntegrator(m, d.get())) << integration;
     EXPECT_EQ(plant.implicit_integrator(d.get()) == nullptr, std::string(integration) == "explicit") << integration;
   }
+}
+
+// A subset of the plant (a hand's, Plant::Subset) views the contacts and tendons it was given, in
+// that order, and still finds the model's integrator: the first contact and the last instance,
+// which own the model-wide services, may be outside it.
+TEST(PreparedStepOwner, APlantSubsetViewsItsOwnElementsAndFindsTheModelsIntegrator) {
+  ModelPtr model = HandWith("implicit");
+  const mjModel* m = model.get();
+  DataPtr d = MakeData(m);
+  const Plant plant(m);
+  ASSERT_GE(plant.num_contacts(), 3);
+  ASSERT_GE(plant.num_tendons(), 2);
+  const Plant subset = plant.Subset({2, 1}, {1});
+  ASSERT_EQ(subset.num_contacts(), 2);
+  ASSERT_EQ(subset.num_tendons(), 1);
+  EXPECT_EQ(subset.contact_instance(0), plant.contact_instance(2));
+  EXPECT_EQ(subset.contact_instance(1), plant.contact_instance(1));
+  EXPECT_EQ(subset.tendon_instance(0), plant.tendon_instance(1));
+  EXPECT_EQ(subset.contact(d.get(), 0).name(), plant.contact(d.get(), 2).name());
+  EXPECT_EQ(subset.ContactIndex(plant.contact(d.get(), 1).name()), 1);
+  EXPECT_EQ(subset.ContactIndex(plant.contact(d.get(), 0).name()), -1);
+  ASSERT_NE(plant.implicit_integrator(d.get()), nullptr);
+  EXPECT_EQ(subset.implicit_integrator(d.get()), plant.implicit_integrator(d.get()));
+  EXPECT_EQ(plant.Subset({}, {}).implicit_integrator(d.get()), plant.implicit_integrator(d.get()));
+  EXPECT_THROW(plant.Subset({plant.num_contacts()}, {}), std::out_of_range);
 }
 
 TEST(PreparedStepWithoutASystem, ExplicitIntegrationAndRK4LeaveNothingToPrepare) {

@@ -1,10 +1,7 @@
 """Bad input from Python: a bad plugin configuration fails mujoco's own model loading with a
 ValueError naming the instance, the key and the value; a bad controller element raises
-biomorph.ConfigError (a ValueError) naming the field and the value (a second hand in the model
-names one of its bodies); wrong argument types raise TypeError naming what was expected."""
-
-import subprocess
-import sys
+biomorph.ConfigError (a ValueError) naming the field and the value (the object keyword's too);
+wrong argument types raise TypeError naming what was expected."""
 
 import mujoco
 import pytest
@@ -73,23 +70,10 @@ def test_a_bad_delay_is_refused(hand_path):
         biomorph.HandController(model, delay="later")
 
 
-def test_a_second_hand_in_the_model_is_named_in_the_controllers_refusal(tmp_path, hand_path):
-    """Two default hands composed into one model (bench/compose_hands.py), the controller element
-    given for the first hand's object: the second hand's bodies are joined to it by no chain of
-    contacts, and the refusal says so, naming one of them."""
-    root = MODEL_DIR.parent
-    composed = tmp_path / "two_hands.xml"
-    subprocess.run([sys.executable, str(root / "bench" / "compose_hands.py"), "2", "--hand", str(hand_path),
-                    "--out", str(composed)], check=True)
-    element = ('<custom><text name="biomorph:controller" data="object=h0_object rate=500 kp=3200 kv=113.1"/>'
-               "</custom></mujoco>")
-    text = composed.read_text()
-    assert text.rstrip().endswith("</mujoco>")
-    composed.write_text(text.rstrip()[: -len("</mujoco>")] + element)
-    model = biomorph.load_model(composed)
+def test_an_object_given_from_python_that_is_no_body_is_named(hand_path):
+    model = biomorph.load_model(hand_path)
     with pytest.raises(biomorph.ConfigError) as error:
-        biomorph.HandController(model, model_path=str(composed))
+        biomorph.HandController(model, model_path=str(hand_path), object="no_such_body")
     message = str(error.value)
-    for part in (str(composed), "biomorph:controller", 'object: "h0_object"', 'body "h1_',
-                 "9 other moving bodies are not joined to it by any chain of biomorph contacts"):
+    for part in (str(hand_path), "biomorph:controller", 'object: "no_such_body" is not a body of the model'):
         assert part in message, message
