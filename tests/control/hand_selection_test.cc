@@ -3,6 +3,8 @@
 // hand's trees alone, its commands those of the hand alone.
 #include "controller/mujoco/hand_selection.h"
 
+#include <unistd.h>
+
 #include <fstream>
 #include <random>
 #include <string>
@@ -47,8 +49,10 @@ std::string TwoBalls(bool other_on_floor, bool tendon = false) {
          "</extension></mujoco>";
 }
 
+// `text` as a file in the test's temporary folder, named for this process (ctest runs each case
+// in a process of its own, two at once).
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + name;
+  const std::string path = ::testing::TempDir() + std::to_string(::getpid()) + "_" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -77,6 +81,7 @@ class TwoBallSelection : public ::testing::TestWithParam<SelectionCase> {};
 TEST_P(TwoBallSelection, TakesTheBodiesContactsJoinToTheObject) {
   const SelectionCase& c = GetParam();
   const std::string path = WriteTemp("two_balls.xml", TwoBalls(c.other_on_floor));
+  RemoveOnExit remove{path};
   ModelPtr model = LoadModel(path);
   DataPtr data = MakeData(model.get());
   const Plant plant(model.get());
@@ -113,6 +118,7 @@ TEST(HandSelection, TheDefaultHandIsTheWholeModel) {
 
 TEST(HandSelection, ATendonFromTheHandToABodyOutsideItIsAnError) {
   const std::string path = WriteTemp("two_balls_tendon.xml", TwoBalls(/*other_on_floor=*/true, /*tendon=*/true));
+  RemoveOnExit remove{path};
   ModelPtr model = LoadModel(path);
   DataPtr data = MakeData(model.get());
   try {
