@@ -62,6 +62,21 @@ bool HandController::Step(const mjModel* m, mjData* d) {
   return true;
 }
 
+bool StepHands(const mjModel* m, mjData* d, const std::vector<HandController*>& controllers) {
+  for (const HandController* c : controllers) {
+    if (c->diverged_) return false;
+  }
+  const int resets = DivergenceResets(d);
+  mj_step1(m, d);
+  if (DivergenceResets(d) == resets) {
+    for (HandController* c : controllers) c->Update(m, d);
+  }
+  mj_step2(m, d);
+  if (DivergenceResets(d) == resets) return true;
+  for (HandController* c : controllers) c->diverged_ = true;
+  return false;
+}
+
 void HandController::Apply(const ControlCommand& command, mjData* d) const {
   const ControlUpdate& u = *update_;
   for (int h = 0; h < command.motor.size(); ++h) {

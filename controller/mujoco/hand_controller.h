@@ -36,6 +36,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <mujoco/mujoco.h>
 
@@ -71,6 +72,8 @@ class HandController {
   // false when the state diverged: MuJoCo then warns (mjWARN_BADQACC...) and resets d to the
   // model's initial state, and the controller stops — every later Step returns false and leaves d
   // alone — until Reset is called. A failed run never silently starts over.
+  // Step is for a model of one hand: it steps the whole model. A model of several hands, each with
+  // its controller, steps with StepHands (below).
   bool Step(const mjModel* m, mjData* d);
   bool diverged() const { return diverged_; }
 
@@ -99,6 +102,7 @@ class HandController {
   double latency() const { return update_->latency(); }
 
  private:
+  friend bool StepHands(const mjModel* m, mjData* d, const std::vector<HandController*>& controllers);
   void Apply(const ControlCommand& command, mjData* d) const;
 
   std::unique_ptr<ControlUpdate> update_;
@@ -112,5 +116,13 @@ class HandController {
   bool diverged_ = false;   // a Step found a non-finite state (MuJoCo reset d)
   double last_time_ = 0.0;  // d->time at the last Update / UpdateNow / Reset
 };
+
+// One physics step of a model of several hands, each held by its own controller (a controller per
+// object; control_update.h): mj_step1(m, d), every controller's Update(m, d) in the order given,
+// mj_step2(m, d). Returns false when the state diverged: MuJoCo then resets d, every controller is
+// marked diverged as HandController::Step marks its own, and StepHands returns false and leaves d
+// alone while any of them is, until each is Reset. With one controller it takes HandController::
+// Step's numbers (Step alone lets the worker help with mj_step1's contacts under delay = none).
+bool StepHands(const mjModel* m, mjData* d, const std::vector<HandController*>& controllers);
 
 }  // namespace biomorph

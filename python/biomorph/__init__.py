@@ -43,6 +43,7 @@ from biomorph._biomorph import (  # noqa: E402  (after the version check: this l
     SurfaceError,
     has_controller,
     plugins_registered,
+    step_hands,
 )
 
 if not plugins_registered():

@@ -8,7 +8,8 @@ import mujoco
 from biomorph._biomorph import (ConfigError as ConfigError, ControlReport as ControlReport,
                                 HandController as HandController, Plant as Plant, PlantMonitor as PlantMonitor,
                                 Surface as Surface, SurfaceError as SurfaceError,
-                                has_controller as has_controller, plugins_registered as plugins_registered)
+                                has_controller as has_controller, plugins_registered as plugins_registered,
+                                step_hands as step_hands)
 
 __version__: str
 MUJOCO_VERSION: str

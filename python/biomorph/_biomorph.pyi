@@ -121,6 +121,8 @@ class HandController:
     @property
     def bodies_left_out(self) -> str: ...  # the moving bodies not this controller's, '' if none
 
+def step_hands(data: mujoco.MjData, controllers: Sequence[HandController], nstep: int = 1) -> bool: ...
+
 class Surface:
     def __init__(self, kind: str, params: Sequence[float]) -> None: ...
     @property

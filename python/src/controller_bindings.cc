@@ -390,6 +390,50 @@ releases the GIL.
                              [](const PyController& c) { return c.controller->update().bodies_left_out(); },
                              "the moving bodies that are not this controller's hand, as a sentence's subject "
                              "('body \"h1_palm\" and 9 other moving bodies are'), '' when there are none");
+
+  m.def(
+      "step_hands",
+      [](const py::handle& d, const py::sequence& hands, long nstep) {
+        if (nstep < 0) throw py::value_error("nstep must be >= 0, not " + std::to_string(nstep));
+        if (py::len(hands) == 0) throw py::value_error("step_hands: give at least one HandController");
+        std::vector<PyController*> controllers;
+        for (const py::handle& hand : hands) {
+          if (!py::isinstance<PyController>(hand)) {
+            throw py::type_error("step_hands: controllers must be biomorph.HandController, not " +
+                                 std::string(py::str(py::type::of(hand).attr("__name__"))));
+          }
+          controllers.push_back(&hand.cast<PyController&>());
+          if (!controllers.back()->model.is(controllers.front()->model)) {
+            throw py::value_error("step_hands: every controller must be made on the same model");
+          }
+        }
+        mjData* data = controllers.front()->data(d);
+        const mjModel* model = controllers.front()->m();
+        std::vector<HandController*> raw;
+        for (PyController* c : controllers) raw.push_back(c->controller.get());
+        auto failed = [&] {
+          for (const PyController* c : controllers) {
+            if (c->trajectory_error && c->trajectory_error->failed) return true;
+          }
+          return false;
+        };
+        bool ok = true;
+        {
+          py::gil_scoped_release release;
+          for (long i = 0; i < nstep && !failed(); ++i) {
+            if (!StepHands(model, data, raw)) {
+              ok = false;
+              break;
+            }
+          }
+        }
+        for (const PyController* c : controllers) c->CheckTrajectory();
+        return ok;
+      },
+      py::arg("data"), py::arg("controllers"), py::arg("nstep") = 1,
+      "nstep physics steps of a model of several hands, each with its HandController (one per object): "
+      "mujoco.mj_step1, every controller's update in order, mujoco.mj_step2. Returns False (and stops) when the "
+      "state diverged: MuJoCo then reset data, and every controller steps no more until reset(). Releases the GIL.");
 }
 
 }  // namespace biomorph::python

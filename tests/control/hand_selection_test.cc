@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -231,6 +232,33 @@ TEST(HandSelection, ALooseBallBesideTheHandLeavesTheCommandsUnchanged) {
   EXPECT_NEAR(with_ball.controller.report().commanded_margin, hand.controller.report().commanded_margin, 1e-9);
   // The ball fell on: the controller did not hold it.
   EXPECT_LT(with_ball.d->qpos[hand.m->nq + 2], 0.05);
+}
+
+// StepHands with the hand's one controller takes HandController::Step's numbers; a diverged step
+// marks every controller given, and later steps leave the data alone until each is reset.
+TEST(StepHands, WithOneControllerIsItsStepAndADivergenceStopsEveryController) {
+  const std::string path = HandWithLooseBall();
+  RemoveOnExit remove{path};
+  HandAtStart stepped(path), by_hands(path);
+  for (int step = 0; step < 40; ++step) {
+    ASSERT_TRUE(stepped.controller.Step(stepped.m, stepped.d));
+    ASSERT_TRUE(StepHands(by_hands.m, by_hands.d, {&by_hands.controller}));
+  }
+  for (int i = 0; i < stepped.m->nq; ++i) EXPECT_EQ(by_hands.d->qpos[i], stepped.d->qpos[i]) << "qpos " << i;
+  for (int a = 0; a < stepped.m->nu; ++a) EXPECT_EQ(by_hands.d->ctrl[a], stepped.d->ctrl[a]) << "ctrl " << a;
+
+  // A second controller of the same hand on the same data stands for another hand's.
+  HandController other(by_hands.m, ReadControllerSettings(by_hands.m, path), path);
+  by_hands.d->qvel[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(StepHands(by_hands.m, by_hands.d, {&by_hands.controller, &other}));
+  EXPECT_TRUE(by_hands.controller.diverged());
+  EXPECT_TRUE(other.diverged());
+  const double time = by_hands.d->time;
+  EXPECT_FALSE(StepHands(by_hands.m, by_hands.d, {&other}));
+  EXPECT_EQ(by_hands.d->time, time) << "a diverged controller's step leaves the data alone";
+  by_hands.controller.Reset(by_hands.d);
+  other.Reset(by_hands.d);
+  EXPECT_TRUE(StepHands(by_hands.m, by_hands.d, {&by_hands.controller, &other}));
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 """Several hands in one model (bench/compose_hands.py), one controller per hand: each controller's
 hand is the bodies that chains of biomorph contacts join to its object, so the hands' columns are
 disjoint, and each hand, a shifted copy of the default hand, is controlled as the default hand
-alone is, to round-off; the command line warns that the bodies of the other hands are left alone."""
+alone is, to round-off; biomorph.step_hands steps them all in C++ with the numbers of a Python loop;
+the command line warns that the bodies of the other hands are left alone."""
 
 import subprocess
 import sys
@@ -88,6 +89,35 @@ def test_each_hand_is_controlled_as_the_default_hand_alone(two_hands, hand_path,
         assert report.commanded_margin > 0.0, report
         assert report.commanded_margin == pytest.approx(alone.report.commanded_margin, abs=1e-6)
         np.testing.assert_allclose(data.xpos[objects[k].id] - start[k], moved, rtol=0, atol=1e-8)
+
+
+def test_step_hands_takes_the_loop_of_the_two_phases_bit_for_bit(two_hands):
+    model = biomorph.load_model(two_hands)
+    by_loop, by_call = mujoco.MjData(model), mujoco.MjData(model)
+    loop_hands, call_hands = controllers(model, two_hands), controllers(model, two_hands)
+    for data in (by_loop, by_call):
+        mujoco.mj_forward(model, data)
+    for _ in range(100):
+        mujoco.mj_step1(model, by_loop)
+        for c in loop_hands:
+            c.update(by_loop)
+        mujoco.mj_step2(model, by_loop)
+    assert biomorph.step_hands(by_call, call_hands, 100)
+    assert by_call.time == by_loop.time
+    assert np.array_equal(by_call.qpos, by_loop.qpos) and np.array_equal(by_call.ctrl, by_loop.ctrl)
+    assert [c.report.updates for c in call_hands] == [c.report.updates for c in loop_hands]
+
+
+def test_step_hands_refuses_controllers_of_another_model_or_of_another_kind(two_hands):
+    model, other = biomorph.load_model(two_hands), biomorph.load_model(two_hands)
+    data = mujoco.MjData(model)
+    hands = controllers(model, two_hands)
+    with pytest.raises(ValueError, match="every controller must be made on the same model"):
+        biomorph.step_hands(data, [hands[0], biomorph.HandController(other, object="h1_object")])
+    with pytest.raises(TypeError, match="controllers must be biomorph.HandController, not int"):
+        biomorph.step_hands(data, [hands[0], 3])
+    with pytest.raises(ValueError, match="at least one"):
+        biomorph.step_hands(data, [])
 
 
 def test_the_command_line_warns_that_the_other_hand_is_left_alone(two_hands, cli, tmp_path):
