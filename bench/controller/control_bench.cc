@@ -87,34 +87,75 @@ void BM_ControlUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_ControlUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// One control period of every hand in the model (bench/compose_hands.py: the objects h0_object,
-// h1_object, ...; a model without them is one hand): one controller per hand, each on its own
-// object, all on the calling thread (worker = false), one UpdateNow each, at a loaded grasp.
-// Counter: the hands.
+// One controller per hand of the model (bench/compose_hands.py: the objects h0_object, h1_object,
+// ...; a model without them is one hand, its element's object), each on its own object.
+std::vector<std::unique_ptr<biomorph::HandController>> EveryHandsController(const mjModel* m, bool worker) {
+  std::vector<std::unique_ptr<biomorph::HandController>> hands;
+  for (int k = 0;; ++k) {
+    const std::string object = "h" + std::to_string(k) + "_object";
+    const bool composed = mj_name2id(m, mjOBJ_BODY, object.c_str()) >= 0;
+    if (!composed && k > 0) break;
+    biomorph::ControllerSettings settings = Settings(m, /*instantaneous=*/false, worker);
+    if (composed) settings.object = object;
+    hands.push_back(std::make_unique<biomorph::HandController>(m, settings, g_model));
+    if (!composed) break;
+  }
+  return hands;
+}
+
+std::vector<biomorph::HandController*> Pointers(const std::vector<std::unique_ptr<biomorph::HandController>>& hands) {
+  std::vector<biomorph::HandController*> out;
+  for (const auto& hand : hands) out.push_back(hand.get());
+  return out;
+}
+
+// One control period of every hand in the model: one UpdateNow of each controller, all on the
+// calling thread (worker = false), at a loaded grasp. Counter: the hands.
 void BM_EveryHand(benchmark::State& state) {
   biomorph::ModelPtr model = LoadBenchModel();
   const mjModel* m = model.get();
   biomorph::DataPtr data = biomorph::MakeData(m);
   mjData* d = data.get();
-  std::vector<std::unique_ptr<biomorph::HandController>> hands;
-  for (int k = 0;; ++k) {
-    const std::string object = "h" + std::to_string(k) + "_object";
-    if (mj_name2id(m, mjOBJ_BODY, object.c_str()) < 0 && k > 0) break;
-    biomorph::ControllerSettings settings = Settings(m, /*instantaneous=*/false, /*worker=*/false);
-    if (mj_name2id(m, mjOBJ_BODY, object.c_str()) >= 0) settings.object = object;
-    hands.push_back(std::make_unique<biomorph::HandController>(m, settings, g_model));
-    if (settings.object != object) break;  // one hand, its own object
-  }
+  const auto hands = EveryHandsController(m, /*worker=*/false);
   for (int i = 0; i < 200; ++i) mj_step(m, d);  // a realistic, already-loaded grasp (plant alone)
   mj_forward(m, d);
-  for (auto& hand : hands) hand->UpdateNow(m, d);  // warm starts available
+  for (const auto& hand : hands) hand->UpdateNow(m, d);  // warm starts available
   for (auto _ : state) {
-    for (auto& hand : hands) hand->UpdateNow(m, d);
+    for (const auto& hand : hands) hand->UpdateNow(m, d);
     benchmark::DoNotOptimize(d->ctrl[0]);
   }
   state.counters["hands"] = static_cast<double>(hands.size());
 }
 BENCHMARK(BM_EveryHand)->Unit(benchmark::kMicrosecond);
+
+// The closed loop of every hand in the model (StepHands: mj_step1, each controller's Update,
+// mj_step2), as BM_ClosedLoop: arg 0 the model's own loop (each controller's worker, pipelined
+// when the delay is a period), arg 1 the same on the calling thread alone (worker = false).
+void BM_EveryHandClosedLoop(benchmark::State& state) {
+  biomorph::ModelPtr model = LoadBenchModel();
+  const mjModel* m = model.get();
+  biomorph::DataPtr data = biomorph::MakeData(m);
+  mjData* d = data.get();
+  const auto hands = EveryHandsController(m, /*worker=*/state.range(0) == 0);
+  const std::vector<biomorph::HandController*> controllers = Pointers(hands);
+  mj_forward(m, d);
+  const int steps = static_cast<int>(0.1 / m->opt.timestep);  // 0.1 s of simulated time
+  double simulated = 0.0, wall = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < steps; ++i) biomorph::StepHands(m, d, controllers);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += steps * m->opt.timestep;
+    state.PauseTiming();
+    mj_resetData(m, d);  // stay within the first 0.1 s of the manipulation
+    mj_forward(m, d);
+    for (biomorph::HandController* hand : controllers) hand->Reset(d);
+    state.ResumeTiming();
+  }
+  state.counters["hands"] = static_cast<double>(hands.size());
+  state.counters["real_time_factor"] = simulated / wall;
+}
+BENCHMARK(BM_EveryHandClosedLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One ForceDistribution::Update on the hand's matrices at a loaded grasp: arg 0 the default method
 // (the normal equations there, the object's coordinates as the hub of the block-arrow Cholesky, as

@@ -1,5 +1,6 @@
 #include "controller/mujoco/background_worker.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace biomorph {
@@ -8,10 +9,15 @@ namespace {
 // How long either side polls before it sleeps on the condition variable.
 constexpr std::chrono::microseconds kSpin{200};
 
+// The workers alive in this process (internal::SpinningAllowed).
+std::atomic<int> g_live_workers{0};
+const int kCores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
 using internal::Pause;
 
 template <typename Done>
 bool SpinUntil(Done done) {
+  if (!internal::SpinningAllowed()) return done();
   const auto until = std::chrono::steady_clock::now() + kSpin;
   do {
     for (int i = 0; i < 64; ++i) {
@@ -24,7 +30,13 @@ bool SpinUntil(Done done) {
 
 }  // namespace
 
-BackgroundWorker::BackgroundWorker(std::function<void()> job) : job_(std::move(job)), thread_([this] { Loop(); }) {}
+namespace internal {
+bool SpinningAllowed() { return g_live_workers.load(std::memory_order_relaxed) < kCores; }
+}  // namespace internal
+
+BackgroundWorker::BackgroundWorker(std::function<void()> job) : job_(std::move(job)), thread_([this] { Loop(); }) {
+  g_live_workers.fetch_add(1, std::memory_order_relaxed);
+}
 
 BackgroundWorker::~BackgroundWorker() {
   Wait();
@@ -34,6 +46,7 @@ BackgroundWorker::~BackgroundWorker() {
   }
   cv_.notify_all();
   thread_.join();
+  g_live_workers.fetch_sub(1, std::memory_order_relaxed);
 }
 
 void BackgroundWorker::Start() {

@@ -1,7 +1,8 @@
 // One background thread that runs a fixed job on request: Start() hands the job over, Wait()
 // returns when it has finished. The job is given once, at construction (nothing is allocated per
 // request). Both sides spin briefly before blocking on a condition variable, so a hand-over costs
-// microseconds when the job is short and no core is burnt while the other side is busy for long.
+// microseconds when the job is short and no core is burnt while the other side is busy for long;
+// they block at once while the process has as many workers as cores (internal::SpinningAllowed).
 //
 // The pipelined controller (HandController with delay=period) runs its control update here while
 // the calling thread steps the physics.
@@ -25,6 +26,13 @@ inline void Pause() {
   asm volatile("yield");
 #endif
 }
+
+// Whether the workers' hand-overs spin before they block: while fewer workers are alive in the
+// process than it has cores. With as many (several controllers, each with its worker: a model of
+// several hands, or controllers in threads), a spinning side would take the core that the side it
+// waits for needs: on 2 cores two hands' pipelined loop then ran at 6.7x real time, against 13.6x
+// on the calling thread alone (BM_EveryHandClosedLoop).
+bool SpinningAllowed();
 
 }  // namespace internal
 

@@ -2,9 +2,12 @@
 // withdrawn before the worker takes it, and then never.
 #include "controller/mujoco/background_worker.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <memory>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -53,6 +56,27 @@ TEST(BackgroundWorker, AWithdrawnJobNeverRunsAndAnyOtherRunsOnce) {
   worker.Start();
   worker.Wait();
   EXPECT_EQ(runs.load() + withdrawn, starts + 1);
+}
+
+// The hand-overs spin while the process has fewer workers than cores, and block at once with as
+// many (they then run every job all the same).
+TEST(BackgroundWorker, SpinsOnlyWhileTheWorkersAreFewerThanTheCores) {
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ASSERT_TRUE(internal::SpinningAllowed()) << "no worker alive yet";
+  std::atomic<int> runs{0};
+  std::vector<std::unique_ptr<BackgroundWorker>> workers;
+  for (int k = 0; k < cores; ++k) {
+    EXPECT_TRUE(internal::SpinningAllowed()) << k << " workers";
+    workers.push_back(std::make_unique<BackgroundWorker>([&] { ++runs; }));
+  }
+  EXPECT_FALSE(internal::SpinningAllowed()) << cores << " workers on " << cores << " cores";
+  for (int i = 0; i < 50; ++i) {
+    for (auto& w : workers) w->Start();
+    for (auto& w : workers) w->Wait();
+  }
+  EXPECT_EQ(runs.load(), 50 * cores);
+  workers.pop_back();
+  EXPECT_TRUE(internal::SpinningAllowed()) << "one worker fewer";
 }
 
 }  // namespace
