@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "controller/mujoco/controller_settings.h"
 #include "plugin/mujoco/config.h"
 
 namespace biomorph {
@@ -70,6 +71,12 @@ HandSelection SelectHand(const mjModel* m, const mjData* d, const Plant& plant, 
               "bodies so joined (join them by a contact, or route the tendon within one hand)"));
     }
     out.tendons.push_back(j);
+  }
+  if (out.contacts.empty()) {
+    const char* object = mj_id2name(m, mjOBJ_BODY, object_body);
+    throw ConfigError(ConfigMessage(model_path, kControllerElement, "object", object ? object : "",
+                                    "is held by no biomorph contact: the controller's hand is the bodies that chains "
+                                    "of biomorph contacts join to its object"));
   }
   int first = -1, count = 0;
   for (int body = 1; body < m->nbody; ++body) {

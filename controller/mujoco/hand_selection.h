@@ -28,9 +28,10 @@ struct HandSelection {
 };
 
 // The hand holding object_body on m (d: an mjData of m, for the plugin instances' constants).
-// Throws ConfigError (naming model_path, the tendon's element and the body) for a tendon whose
-// path touches both a held tree and a moving tree outside them: its force would couple the hand to
-// a body the controller does not model.
+// Throws ConfigError naming model_path: for an object that no biomorph contact touches (it has no
+// hand), and for a tendon whose path touches both a held tree and a moving tree outside them (its
+// force would couple the hand to a body the controller does not model; naming the tendon's element
+// and the body).
 HandSelection SelectHand(const mjModel* m, const mjData* d, const Plant& plant, int object_body,
                          const std::string& model_path);
 

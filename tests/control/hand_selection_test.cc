@@ -234,6 +234,24 @@ TEST(HandSelection, ALooseBallBesideTheHandLeavesTheCommandsUnchanged) {
   EXPECT_LT(with_ball.d->qpos[hand.m->nq + 2], 0.05);
 }
 
+// An object that no biomorph contact touches has no hand: the controller refuses it by name.
+TEST(HandSelection, AnObjectNoContactHoldsIsAnError) {
+  const std::string path = HandWithLooseBall();
+  RemoveOnExit remove{path};
+  ModelPtr model = LoadModel(path);
+  ControllerSettings settings = ReadControllerSettings(model.get(), path);
+  settings.object = "loose";
+  try {
+    HandController controller(model.get(), settings, path);
+    ADD_FAILURE() << "accepted an object that no contact holds";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": biomorph:controller: object: \"loose\" is held by no biomorph "
+                                                "contact"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // StepHands with the hand's one controller takes HandController::Step's numbers; a diverged step
 // marks every controller given, and later steps leave the data alone until each is reset.
 TEST(StepHands, WithOneControllerIsItsStepAndADivergenceStopsEveryController) {
