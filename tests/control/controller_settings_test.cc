@@ -228,12 +228,8 @@ TEST(HandControllerChecks, UnknownObjectAndNonSquareHandJacobianAreErrors) {
   ModelPtr model = LoadModel(path);
   ControllerSettings s = ReadControllerSettings(model.get(), path);
   s.object = "no_such_body";
-  try {
-    HandController controller(model.get(), s, path);
-    FAIL() << "accepted an unknown object";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("object: \"no_such_body\" is not a body"), std::string::npos) << e.what();
-  }
+  const std::string message = ControllerRefusal(model.get(), s, path);
+  EXPECT_NE(message.find("object: \"no_such_body\" is not a body"), std::string::npos) << message;
 }
 
 // The HandController's refusal of the model at `path` with the object "ball": its message (a test
@@ -242,13 +238,7 @@ std::string RefusalWithObjectBall(const std::string& path) {
   ModelPtr model = LoadModel(path);
   ControllerSettings s;
   s.object = "ball";
-  try {
-    HandController controller(model.get(), s, path);
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted a non-square hand Jacobian";
-  return "";
+  return ControllerRefusal(model.get(), s, path);
 }
 
 TEST(HandControllerChecks, NonSquareHandJacobianIsAnError) {

@@ -16,6 +16,7 @@
 #include "controller/mujoco/controller_settings.h"
 #include "controller/mujoco/hand_controller.h"
 #include "controller/mujoco/plant_monitor.h"
+#include "plugin/mujoco/config.h"
 #include "plugin/mujoco/model_loader.h"
 #include "plugin/mujoco/plant.h"
 
@@ -32,6 +33,18 @@ inline std::string EditedHandModel(const std::string& tag, const std::function<s
   const std::string path = std::string(BIOMORPH_MODEL_DIR) + "/.hand3_" + tag + "_" + std::to_string(::getpid()) + ".xml";
   std::ofstream(path) << edit(text.str());
   return path;
+}
+
+// The HandController's refusal of `settings` on m: its message (a test failure, and "", when it
+// takes them).
+inline std::string ControllerRefusal(const mjModel* m, const ControllerSettings& settings, const std::string& path) {
+  try {
+    HandController controller(m, settings, path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "the controller took object \"" << settings.object << "\" of " << path;
+  return "";
 }
 
 // Removes an edited model file when it goes out of scope (also when a test throws).

@@ -241,15 +241,10 @@ TEST(HandSelection, AnObjectNoContactHoldsIsAnError) {
   ModelPtr model = LoadModel(path);
   ControllerSettings settings = ReadControllerSettings(model.get(), path);
   settings.object = "loose";
-  try {
-    HandController controller(model.get(), settings, path);
-    ADD_FAILURE() << "accepted an object that no contact holds";
-  } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": biomorph:controller: object: \"loose\" is held by no biomorph "
-                                                "contact"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string message = ControllerRefusal(model.get(), settings, path);
+  EXPECT_NE(message.find(path + ": biomorph:controller: object: \"loose\" is held by no biomorph contact"),
+            std::string::npos)
+      << message;
 }
 
 // StepHands with the hand's one controller takes HandController::Step's numbers; a diverged step
