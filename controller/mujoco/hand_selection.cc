@@ -64,7 +64,7 @@ HandSelection SelectHand(const mjModel* m, const mjData* d, const Plant& plant, 
     if (outside != touched.end()) {
       const char* object = mj_id2name(m, mjOBJ_BODY, object_body);
       throw ConfigError(ConfigMessage(
-          model_path, config.element, "tendon", mj_id2name(m, mjOBJ_TENDON, config.tendon),
+          model_path, config.element, "tendon", config.name,
           "spans the hand holding \"" + std::string(object ? object : "") + "\" and " +
               BodyName(m, m->tree_bodyadr[*outside]) +
               ", which no chain of biomorph contacts joins to that object: the controller models only the "
