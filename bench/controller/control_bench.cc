@@ -89,7 +89,7 @@ BENCHMARK(BM_ControlUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One controller per hand of the model (bench/compose_hands.py: the objects h0_object, h1_object,
 // ...; a model without them is one hand, its element's object), each on its own object.
-std::vector<std::unique_ptr<biomorph::HandController>> EveryHandsController(const mjModel* m, bool worker) {
+std::vector<std::unique_ptr<biomorph::HandController>> ControllerPerHand(const mjModel* m, bool worker) {
   std::vector<std::unique_ptr<biomorph::HandController>> hands;
   for (int k = 0;; ++k) {
     const std::string object = "h" + std::to_string(k) + "_object";
@@ -116,7 +116,7 @@ void BM_EveryHand(benchmark::State& state) {
   const mjModel* m = model.get();
   biomorph::DataPtr data = biomorph::MakeData(m);
   mjData* d = data.get();
-  const auto hands = EveryHandsController(m, /*worker=*/false);
+  const auto hands = ControllerPerHand(m, /*worker=*/false);
   for (int i = 0; i < 200; ++i) mj_step(m, d);  // a realistic, already-loaded grasp (plant alone)
   mj_forward(m, d);
   for (const auto& hand : hands) hand->UpdateNow(m, d);  // warm starts available
@@ -136,7 +136,7 @@ void BM_EveryHandClosedLoop(benchmark::State& state) {
   const mjModel* m = model.get();
   biomorph::DataPtr data = biomorph::MakeData(m);
   mjData* d = data.get();
-  const auto hands = EveryHandsController(m, /*worker=*/state.range(0) == 0);
+  const auto hands = ControllerPerHand(m, /*worker=*/state.range(0) == 0);
   const std::vector<biomorph::HandController*> controllers = Pointers(hands);
   mj_forward(m, d);
   const int steps = static_cast<int>(0.1 / m->opt.timestep);  // 0.1 s of simulated time

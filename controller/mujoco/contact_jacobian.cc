@@ -36,9 +36,7 @@ void VelocityProductAccelerations(const mjModel* m, const mjtNum* cdof_dot, cons
 ContactJacobian::ContactJacobian(const mjModel* m, std::vector<const ContactModel*> contacts,
                                  const std::vector<int>& columns)
     : contacts_(std::move(contacts)), cols_(columns.empty() ? m->nv : static_cast<int>(columns.size())) {
-  std::vector<int> column_of_dof(m->nv, -1);
-  for (int k = 0; k < m->nv; ++k) column_of_dof[k] = columns.empty() ? k : -1;
-  for (size_t k = 0; k < columns.size(); ++k) column_of_dof.at(columns[k]) = static_cast<int>(k);
+  const std::vector<int> column_of_dof = internal::ColumnOfDof(m, columns);
   for (const ContactModel* contact : contacts_) {
     const Vec6 mask = ConstraintMask(contact->config.spring);
     offset_.push_back(rows_);

@@ -3,9 +3,7 @@
 namespace biomorph {
 
 void ControlInputs::Resize(const mjModel* m, const Plant& plant, const std::vector<int>& columns) {
-  column_of_dof.assign(m->nv, -1);
-  for (int k = 0; k < m->nv; ++k) column_of_dof[k] = columns.empty() ? k : -1;
-  for (size_t k = 0; k < columns.size(); ++k) column_of_dof.at(columns[k]) = static_cast<int>(k);
+  column_of_dof = internal::ColumnOfDof(m, columns);
   trees.clear();
   for (int k = 0; k < m->nv; ++k) {
     if (column_of_dof[k] >= 0 && (trees.empty() || trees.back() != m->dof_treeid[k])) trees.push_back(m->dof_treeid[k]);
@@ -68,6 +66,13 @@ void ControlInputs::Capture(const mjModel* m, const mjData* d, const Plant& plan
 }
 
 namespace internal {
+
+std::vector<int> ColumnOfDof(const mjModel* m, const std::vector<int>& columns) {
+  std::vector<int> out(m->nv, -1);
+  for (int k = 0; k < m->nv; ++k) out[k] = columns.empty() ? k : -1;
+  for (size_t k = 0; k < columns.size(); ++k) out.at(columns[k]) = static_cast<int>(k);
+  return out;
+}
 
 void MultiplyMassRows(const mjModel* m, const mjtNum* M, const std::vector<int>& rows, const mjtNum* vec,
                       mjtNum* res) {

@@ -60,6 +60,10 @@ struct ControlInputs {
 
 namespace internal {
 
+// The column of each of m's nv dofs among `columns` (ascending dofs; column k is dof columns[k]),
+// -1 for a dof that is none; with no columns, every dof, dof k column k.
+std::vector<int> ColumnOfDof(const mjModel* m, const std::vector<int>& columns);
+
 // res = M vec on `rows` (ascending, whole kinematic trees: M couples no dof to another tree), M in
 // MuJoCo's sparse lower-triangular layout (ControlInputs::M, with m's M_rowadr, M_rownnz and
 // M_colind). Each entry takes the products and sums of MuJoCo's mj_mulM in its order, so it is
