@@ -1,5 +1,6 @@
 #include "controller/optimizer/barrier_optimizer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -19,21 +20,23 @@ constexpr double kPivotRatio = 1e-14;
 constexpr double kFirstShift = 1e-12;
 constexpr int kMaxShifts = 12;
 
-// The lower triangle of the e x e column-major H plus sum_r s_r v_r c_r^T over four terms (v_r, c_r
-// of length e): column b gains sum_r (s_r c_r(b)) v_r(b:e). Eigen's rank update runs its packed
+// The lower triangle's block [begin, end) x [begin, end) of the column-major H (leading dimension
+// ld) plus sum_r s_r v_r c_r^T over four terms (v_r, c_r indexed like H's rows, read only within
+// [begin, end)): column b gains sum_r (s_r c_r(b)) v_r(b:end). Eigen's rank update runs its packed
 // matrix kernels, whose set-up outweighs the arithmetic at these sizes; this is one pass over the
-// triangle per four terms, two columns b, b + 1 (b even) at a time over the rows b..e - 1 (four
-// rows per register with AVX, then pairs, then an odd last row), so the two columns share their
-// loads of v_r. Column b + 1 thereby also gets its entry in row b, above the diagonal, which
-// nothing reads. Every entry takes h += ((k0 x0 + k1 x1) + k2 x2) + k3 x3 whatever the width.
+// block's triangle per four terms, two columns b, b + 1 (b - begin even) at a time over the rows
+// b..end - 1 (four rows per register with AVX, then pairs, then an odd last row), so the two
+// columns share their loads of v_r. Column b + 1 thereby also gets its entry in row b, above the
+// diagonal, which nothing reads. Every entry takes h += ((k0 x0 + k1 x1) + k2 x2) + k3 x3 whatever
+// the width.
 template <typename V>
-inline int AddLowerProductRows(int a, int e, const double* v0, const double* v1, const double* v2,
+inline int AddLowerProductRows(int a, int end, const double* v0, const double* v1, const double* v2,
                                const double* v3, const double (&k)[4], const double (&l)[4], double* h0,
                                double* h1) {
   using L = VectorLanes<V>;
   const V k0 = L::Splat(k[0]), k1 = L::Splat(k[1]), k2 = L::Splat(k[2]), k3 = L::Splat(k[3]);
   const V l0 = L::Splat(l[0]), l1 = L::Splat(l[1]), l2 = L::Splat(l[2]), l3 = L::Splat(l[3]);
-  for (; a + L::kCount <= e; a += L::kCount) {
+  for (; a + L::kCount <= end; a += L::kCount) {
     const V x0 = L::Load(v0 + a), x1 = L::Load(v1 + a), x2 = L::Load(v2 + a), x3 = L::Load(v3 + a);
     L::Store(h0 + a, L::Load(h0 + a) + (k0 * x0 + k1 * x1 + k2 * x2 + k3 * x3));
     L::Store(h1 + a, L::Load(h1 + a) + (l0 * x0 + l1 * x1 + l2 * x2 + l3 * x3));
@@ -41,50 +44,80 @@ inline int AddLowerProductRows(int a, int e, const double* v0, const double* v1,
   return a;
 }
 
-void AddLowerProducts(int e, const double* v0, const double* v1, const double* v2, const double* v3,
-                      const double* c0, const double* c1, const double* c2, const double* c3, double s0,
-                      double s1, double s2, double s3, double* hess) {
-  int b = 0;
-  for (; b + 2 <= e; b += 2) {
+void AddLowerProducts(int begin, int end, int ld, const double* v0, const double* v1, const double* v2,
+                      const double* v3, const double* c0, const double* c1, const double* c2,
+                      const double* c3, double s0, double s1, double s2, double s3, double* hess) {
+  int b = begin;
+  for (; b + 2 <= end; b += 2) {
     const double k[4] = {s0 * c0[b], s1 * c1[b], s2 * c2[b], s3 * c3[b]};
     const double l[4] = {s0 * c0[b + 1], s1 * c1[b + 1], s2 * c2[b + 1], s3 * c3[b + 1]};
-    double* h0 = hess + static_cast<Eigen::Index>(b) * e;
-    double* h1 = h0 + e;
+    double* h0 = hess + static_cast<Eigen::Index>(b) * ld;
+    double* h1 = h0 + ld;
     int a = b;
-    if (kVectorLanes == 4) a = AddLowerProductRows<Double4>(a, e, v0, v1, v2, v3, k, l, h0, h1);
-    a = AddLowerProductRows<Double2>(a, e, v0, v1, v2, v3, k, l, h0, h1);
-    if (a < e) {  // an odd e's last row
+    if (kVectorLanes == 4) a = AddLowerProductRows<Double4>(a, end, v0, v1, v2, v3, k, l, h0, h1);
+    a = AddLowerProductRows<Double2>(a, end, v0, v1, v2, v3, k, l, h0, h1);
+    if (a < end) {  // an odd width's last row
       h0[a] += k[0] * v0[a] + k[1] * v1[a] + k[2] * v2[a] + k[3] * v3[a];
       h1[a] += l[0] * v0[a] + l[1] * v1[a] + l[2] * v2[a] + l[3] * v3[a];
     }
   }
-  if (b < e) {  // an odd e's last column: its diagonal entry
+  if (b < end) {  // an odd width's last column: its diagonal entry
     const double k0 = s0 * c0[b], k1 = s1 * c1[b], k2 = s2 * c2[b], k3 = s3 * c3[b];
-    hess[static_cast<Eigen::Index>(b) * e + b] += k0 * v0[b] + k1 * v1[b] + k2 * v2[b] + k3 * v3[b];
+    hess[static_cast<Eigen::Index>(b) * ld + b] += k0 * v0[b] + k1 * v1[b] + k2 * v2[b] + k3 * v3[b];
   }
 }
 
-// The lower triangle of H plus s v v^T (one term).
-void AddLowerProduct(int e, const double* __restrict v, double s, double* __restrict hess) {
-  for (int b = 0; b < e; ++b) {
+// The lower triangle's block [begin, end)^2 of H (leading dimension ld) plus s v v^T (one term).
+void AddLowerProduct(int begin, int end, int ld, const double* __restrict v, double s,
+                     double* __restrict hess) {
+  for (int b = begin; b < end; ++b) {
     const double k = s * v[b];
-    double* __restrict column = hess + static_cast<Eigen::Index>(b) * e;
-    for (int a = b; a < e; ++a) column[a] += k * v[a];
+    double* __restrict column = hess + static_cast<Eigen::Index>(b) * ld;
+    for (int a = b; a < end; ++a) column[a] += k * v[a];
   }
 }
 
-// The tendons' Hessian terms: the lower triangle of H plus sum_h s_h et_h et_h^T, et_h the columns of
-// the e x nr column-major EtT, four tendons per pass.
-void AddTendonCurvatures(int e, int nr, const double* EtT, const double* s, double* hess) {
+// The smallest range holding both.
+ColumnRange Union(const ColumnRange& a, const ColumnRange& b) {
+  if (a.size() == 0) return b;
+  if (b.size() == 0) return a;
+  return ColumnRange{std::min(a.begin, b.begin), std::max(a.end, b.end)};
+}
+
+// The tendons' Hessian terms: the lower triangle of the e x e H plus sum_h s_h et_h et_h^T, et_h the
+// columns of the e x nr column-major EtT (zero outside each tendon's range, see Prepare). Four
+// tendons per pass over the union of their ranges, unless that union is so much wider than the
+// ranges that one pass per tendon over its own range does less work (a four-term pass costs about
+// kFusedCost single-term passes over the same triangle).
+void AddTendonCurvatures(const BarrierProblem& problem, const double* EtT, const double* s, double* hess) {
+  constexpr double kFusedCost = 2.0;
+  const int e = problem.num_internal();
+  const int nr = problem.num_tendons();
+  auto single = [&](int h) {
+    const ColumnRange& r = problem.tendon_columns(h);
+    AddLowerProduct(r.begin, r.end, e, EtT + static_cast<Eigen::Index>(h) * e, s[h], hess);
+  };
   int h = 0;
   for (; h + 4 <= nr; h += 4) {
+    ColumnRange all;
+    double separate = 0.0;  // sum of the squared widths
+    for (int k = h; k < h + 4; ++k) {
+      const ColumnRange& r = problem.tendon_columns(k);
+      all = Union(all, r);
+      separate += static_cast<double>(r.size()) * r.size();
+    }
+    if (kFusedCost * all.size() * all.size() > separate) {
+      for (int k = h; k < h + 4; ++k) single(k);
+      continue;
+    }
     const double* t0 = EtT + static_cast<Eigen::Index>(h) * e;
     const double* t1 = t0 + e;
     const double* t2 = t1 + e;
     const double* t3 = t2 + e;
-    AddLowerProducts(e, t0, t1, t2, t3, t0, t1, t2, t3, s[h], s[h + 1], s[h + 2], s[h + 3], hess);
+    AddLowerProducts(all.begin, all.end, e, t0, t1, t2, t3, t0, t1, t2, t3, s[h], s[h + 1], s[h + 2],
+                     s[h + 3], hess);
   }
-  for (; h < nr; ++h) AddLowerProduct(e, EtT + static_cast<Eigen::Index>(h) * e, s[h], hess);
+  for (; h < nr; ++h) single(h);
 }
 
 }  // namespace
@@ -177,6 +210,8 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   // Per contact at most 13 factor columns (the sigma_1 cone, sigma_2, two friction cones), one per
   // tendon bound, the cap on t and the ball.
   phase_factors_.setZero(e + 1, 13 * num_contacts + 2 * num_tendons + 2);
+  phase_groups_.assign(4 * num_contacts + 2 * num_tendons + 2, PhaseGroup{});  // at most one per term
+  phase_group_count_ = 0;
   phase_hess_.setZero(e + 1, e + 1);
   phase_hess_factor_ = BlockArrowCholesky(e + 1);
   result_ = BarrierResult{};
@@ -191,9 +226,26 @@ void BarrierOptimizer::EnsureSize(const BarrierProblem& problem) {
 }
 
 void BarrierOptimizer::Prepare(const BarrierProblem& problem) {
-  EpT_ = problem.Ep().transpose();
-  EmT_ = problem.Em().transpose();
-  EtT_ = problem.Et().transpose();
+  if (problem.all_columns_full()) {
+    EpT_ = problem.Ep().transpose();
+    EmT_ = problem.Em().transpose();
+    EtT_ = problem.Et().transpose();
+    return;
+  }
+  for (int j = 0; j < num_contacts_; ++j) {
+    const ColumnRange& r = problem.contact_columns(j);
+    for (int k = 0; k < 3; ++k) CopyRowInRange(problem.Ep(), 3 * j + k, r, EpT_);
+    CopyRowInRange(problem.Em(), j, r, EmT_);
+  }
+  for (int h = 0; h < num_tendons_; ++h) CopyRowInRange(problem.Et(), h, problem.tendon_columns(h), EtT_);
+}
+
+void BarrierOptimizer::CopyRowInRange(const Eigen::MatrixXd& source, int row, const ColumnRange& range,
+                                      Eigen::MatrixXd& transpose) {
+  auto column = transpose.col(row);
+  column.head(range.begin).setZero();
+  column.segment(range.begin, range.size()) = source.row(row).segment(range.begin, range.size()).transpose();
+  column.tail(num_internal_ - range.end).setZero();
 }
 
 void BarrierOptimizer::ComputeValues(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& y) {
@@ -201,9 +253,40 @@ void BarrierOptimizer::ComputeValues(const BarrierProblem& problem, const Eigen:
   m_ = problem.m0();
   t_ = problem.t0();
   if (num_internal_ == 0) return;  // (Eigen's product kernels do not accept empty operands)
+  if (!problem.all_columns_full()) {
+    AddBandedProducts(problem, y, p_, m_, t_);
+    return;
+  }
   p_.noalias() += problem.Ep() * y;
   m_.noalias() += problem.Em() * y;
   t_.noalias() += problem.Et() * y;
+}
+
+void BarrierOptimizer::ComputeRates(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& step) {
+  if (!problem.all_columns_full()) {
+    dp_.setZero();
+    dm_.setZero();
+    dt_.setZero();
+    AddBandedProducts(problem, step, dp_, dm_, dt_);
+    return;
+  }
+  dp_.noalias() = problem.Ep() * step;
+  dm_.noalias() = problem.Em() * step;
+  dt_.noalias() = problem.Et() * step;
+}
+
+void BarrierOptimizer::AddBandedProducts(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                         Eigen::VectorXd& p, Eigen::VectorXd& m, Eigen::VectorXd& t) const {
+  for (int j = 0; j < num_contacts_; ++j) {
+    const ColumnRange& r = problem.contact_columns(j);
+    const auto x_r = x.segment(r.begin, r.size());
+    for (int k = 0; k < 3; ++k) p(3 * j + k) += EpT_.col(3 * j + k).segment(r.begin, r.size()).dot(x_r);
+    m(j) += EmT_.col(j).segment(r.begin, r.size()).dot(x_r);
+  }
+  for (int h = 0; h < num_tendons_; ++h) {
+    const ColumnRange& r = problem.tendon_columns(h);
+    t(h) += EtT_.col(h).segment(r.begin, r.size()).dot(x.segment(r.begin, r.size()));
+  }
 }
 
 double BarrierOptimizer::CostFromValues(const BarrierProblem& problem, const Eigen::VectorXd& p,
@@ -242,7 +325,8 @@ double BarrierOptimizer::CostFromValues(const BarrierProblem& problem, const Eig
 // contact's constraints depend on y only through its own q = (p, m) = q0 + Q_j^T y (Q_j = [Ep_j^T
 // Em_j^T], e x 4), so its terms are formed in q (ContactTerms: a 4-vector g and a 4 x 4 hq) and
 // mapped once: grad += Q_j g, Hess += Q_j hq Q_j^T (AddContactDerivatives). A tendon's bounds
-// depend on t_h alone: grad += (sum w V' dt) Et_h^T, Hess += (sum w V'') Et_h^T Et_h.
+// depend on t_h alone: grad += (sum w V' dt) Et_h^T, Hess += (sum w V'') Et_h^T Et_h. Each term
+// touches only its contact's or tendon's column range of y (its block of the Hessian).
 double BarrierOptimizer::Derivatives(const BarrierProblem& problem) {
   if (num_internal_ == 0) return CostFromValues(problem, p_, m_, t_);  // nothing to differentiate
   const BarrierFunction V(problem.kappa());
@@ -252,7 +336,7 @@ double BarrierOptimizer::Derivatives(const BarrierProblem& problem) {
   for (int j = 0; j < num_contacts_; ++j) {
     Eigen::Vector4d g;
     Eigen::Matrix4d hq;
-    if (ContactTerms(problem, j, &cost, &g, &hq)) AddContactDerivatives(j, g, hq);
+    if (ContactTerms(problem, j, &cost, &g, &hq)) AddContactDerivatives(j, problem.contact_columns(j), g, hq);
   }
   for (int h = 0; h < num_tendons_; ++h) {
     const TendonLimits& limits = problem.tendon_limits(h);
@@ -270,10 +354,11 @@ double BarrierOptimizer::Derivatives(const BarrierProblem& problem) {
       first -= limits.weight_min * v.first;
       second += limits.weight_min * v.second;
     }
-    if (first != 0.0) grad_.noalias() += first * EtT_.col(h);
+    const ColumnRange& r = problem.tendon_columns(h);
+    if (first != 0.0) grad_.segment(r.begin, r.size()).noalias() += first * EtT_.col(h).segment(r.begin, r.size());
     tendon_curvature_(h) = second;
   }
-  AddTendonCurvatures(num_internal_, num_tendons_, EtT_.data(), tendon_curvature_.data(), hess_.data());
+  AddTendonCurvatures(problem, EtT_.data(), tendon_curvature_.data(), hess_.data());
   return cost;
 }
 
@@ -342,15 +427,17 @@ bool BarrierOptimizer::ContactTerms(const BarrierProblem& problem, int j, double
   return true;
 }
 
-void BarrierOptimizer::AddContactDerivatives(int j, const Eigen::Vector4d& g, const Eigen::Matrix4d& hq) {
+void BarrierOptimizer::AddContactDerivatives(int j, const ColumnRange& range, const Eigen::Vector4d& g,
+                                             const Eigen::Matrix4d& hq) {
   const int e = num_internal_;
+  const int end = range.end;
   const double* ex = EpT_.col(3 * j).data();  // d p_x / dy
   const double* ey = EpT_.col(3 * j + 1).data();
   const double* ez = EpT_.col(3 * j + 2).data();
   const double* em = EmT_.col(j).data();      // d m / dy
   double* grad = grad_.data();
-  // One pass over the rows of Q_j, four or two at a time: grad += Q_j g and contact_product_ = Q_j hq
-  // (hq symmetric).
+  // One pass over the rows of Q_j in the range, four or two at a time: grad += Q_j g and
+  // contact_product_ = Q_j hq (hq symmetric).
   double* w0 = contact_product_.col(0).data();
   double* w1 = contact_product_.col(1).data();
   double* w2 = contact_product_.col(2).data();
@@ -359,13 +446,13 @@ void BarrierOptimizer::AddContactDerivatives(int j, const Eigen::Vector4d& g, co
   const double h00 = hq(0, 0), h10 = hq(1, 0), h20 = hq(2, 0), h30 = hq(3, 0);
   const double h11 = hq(1, 1), h21 = hq(2, 1), h31 = hq(3, 1);
   const double h22 = hq(2, 2), h32 = hq(3, 2), h33 = hq(3, 3);
-  // Rows a.. in chunks of the array type A's size (four with AVX, then two); each entry the same
-  // sums in the same order whatever the chunk.
+  // Rows a..end - 1 in chunks of the array type A's size (four with AVX, then two); each entry the
+  // same sums in the same order whatever the chunk.
   auto rows = [&](auto chunk, int a) {
     using A = decltype(chunk);
     using Map = Eigen::Map<A>;
     using ConstMap = Eigen::Map<const A>;
-    for (; a + A::SizeAtCompileTime <= e; a += A::SizeAtCompileTime) {
+    for (; a + A::SizeAtCompileTime <= end; a += A::SizeAtCompileTime) {
       const A x = ConstMap(ex + a), y = ConstMap(ey + a), z = ConstMap(ez + a), m = ConstMap(em + a);
       Map(grad + a) += g0 * x + g1 * y + g2 * z + g3 * m;
       Map(w0 + a) = h00 * x + h10 * y + h20 * z + h30 * m;
@@ -375,10 +462,10 @@ void BarrierOptimizer::AddContactDerivatives(int j, const Eigen::Vector4d& g, co
     }
     return a;
   };
-  int a = 0;
+  int a = range.begin;
   if (kVectorLanes == 4) a = rows(Eigen::Array4d(), a);
   a = rows(Eigen::Array2d(), a);
-  for (; a < e; ++a) {  // an odd e's last row
+  for (; a < end; ++a) {  // an odd width's last row
     const double x = ex[a], y = ey[a], z = ez[a], m = em[a];
     grad[a] += g0 * x + g1 * y + g2 * z + g3 * m;
     w0[a] = h00 * x + h10 * y + h20 * z + h30 * m;
@@ -386,8 +473,51 @@ void BarrierOptimizer::AddContactDerivatives(int j, const Eigen::Vector4d& g, co
     w2[a] = h20 * x + h21 * y + h22 * z + h32 * m;
     w3[a] = h30 * x + h31 * y + h32 * z + h33 * m;
   }
-  // Hess += (Q_j hq) Q_j^T, lower triangle (symmetric since hq is).
-  AddLowerProducts(e, w0, w1, w2, w3, ex, ey, ez, em, 1.0, 1.0, 1.0, 1.0, hess_.data());
+  // Hess += (Q_j hq) Q_j^T, lower triangle of the range's block (symmetric since hq is).
+  AddLowerProducts(range.begin, end, e, w0, w1, w2, w3, ex, ey, ez, em, 1.0, 1.0, 1.0, 1.0, hess_.data());
+}
+
+// The max-min margin phase's Hessian (max_margin_phase.cc). A group's factor columns are zero
+// outside its rows and the margin row e, so with ranges they add only to the lower triangle of
+// the rows' block, to row e within the rows, and to the entry (e, e).
+void BarrierOptimizer::PhaseHessian(const BarrierProblem& problem, int columns) {
+  const int e = num_internal_;
+  phase_hess_.setZero();
+  if (problem.all_columns_full()) {
+    phase_hess_.selfadjointView<Eigen::Lower>().rankUpdate(phase_factors_.leftCols(columns));
+  } else {
+    for (int k = 0; k < phase_group_count_; ++k) AddPhaseGroup(phase_groups_[k]);
+  }
+  phase_hess_.diagonal().head(e).array() += phase_ball_curvature_;
+}
+
+void BarrierOptimizer::AddPhaseGroup(const PhaseGroup& group) {
+  const int e = num_internal_;
+  const Eigen::Index ld = e + 1;
+  const ColumnRange& r = group.rows;
+  double* hess = phase_hess_.data();
+  auto factor = [&](int c) { return phase_factors_.col(group.column + c).data(); };
+  // The rows' block, four columns per pass (the last pass padded with zero-weight terms).
+  for (int c = 0; c < group.count; c += 4) {
+    const int n = std::min(4, group.count - c);
+    const double* f[4];
+    double s[4];
+    for (int k = 0; k < 4; ++k) {
+      f[k] = factor(c + std::min(k, n - 1));
+      s[k] = k < n ? 1.0 : 0.0;
+    }
+    AddLowerProducts(r.begin, r.end, e + 1, f[0], f[1], f[2], f[3], f[0], f[1], f[2], f[3], s[0], s[1], s[2],
+                     s[3], hess);
+  }
+  // The margin row within the rows, and its diagonal entry.
+  for (int a = r.begin; a < r.end; ++a) {
+    double sum = 0.0;
+    for (int c = 0; c < group.count; ++c) sum += factor(c)[e] * factor(c)[a];
+    hess[a * ld + e] += sum;
+  }
+  double diagonal = 0.0;
+  for (int c = 0; c < group.count; ++c) diagonal += factor(c)[e] * factor(c)[e];
+  hess[e * ld + e] += diagonal;
 }
 
 BarrierMargin BarrierOptimizer::MarginFromValues(const BarrierProblem& problem) const {
@@ -519,9 +649,7 @@ const BarrierResult& BarrierOptimizer::Solve(const BarrierProblem& problem,
     }
     // Armijo backtracking along step_ (eq. 3.36 with a step length). The values are affine in y:
     // p(y + tau step) = p + tau dp, so each trial costs O(nc + nr).
-    dp_.noalias() = problem.Ep() * step_;
-    dm_.noalias() = problem.Em() * step_;
-    dt_.noalias() = problem.Et() * step_;
+    ComputeRates(problem, step_);
     double tau = 1.0;
     bool accepted = false;
     for (int b = 0; b <= options_.max_backtracks; ++b) {
@@ -580,8 +708,8 @@ void BarrierOptimizer::Evaluate(const BarrierProblem& problem, const Eigen::Ref<
                                 double* cost, Eigen::VectorXd* grad, Eigen::MatrixXd* hess) {
   EnsureSize(problem);
   if (y.size() != num_internal_) throw std::invalid_argument("BarrierOptimizer::Evaluate: wrong size of y");
-  ComputeValues(problem, y);
   Prepare(problem);
+  ComputeValues(problem, y);
   double value;
   if (grad == nullptr && hess == nullptr) {
     value = CostFromValues(problem, p_, m_, t_);
@@ -596,6 +724,7 @@ void BarrierOptimizer::Evaluate(const BarrierProblem& problem, const Eigen::Ref<
 BarrierMargin BarrierOptimizer::Margin(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& y) {
   EnsureSize(problem);
   if (y.size() != num_internal_) throw std::invalid_argument("BarrierOptimizer::Margin: wrong size of y");
+  if (!problem.all_columns_full()) Prepare(problem);  // the banded products read the transposes
   ComputeValues(problem, y);
   return MarginFromValues(problem);
 }

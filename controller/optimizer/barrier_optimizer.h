@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -88,7 +89,9 @@ struct BarrierOptions {
 // contact's positive semidefinite 4 x 4 Hessian in its own force and moment, each tendon's
 // curvature, mapped to y), factored by Cholesky, and regularised by a multiple of the
 // identity when it is singular to working precision. The step is the Newton step shortened by
-// Armijo backtracking. Workspace is allocated at construction / Resize (or by Solve when the
+// Armijo backtracking. With a banded problem (BarrierProblem::SetContactColumns, SetTendonColumns)
+// every product with Ep, Em, Et and every Hessian term is restricted to its contact's or tendon's
+// column range; with every range full the arithmetic is the dense one. Workspace is allocated at construction / Resize (or by Solve when the
 // problem's sizes differ from the workspace's); solving never allocates otherwise.
 //
 // The force guarantee: the barrier minimiser can violate a bound although some y satisfies every
@@ -128,10 +131,20 @@ class BarrierOptimizer {
 
  private:
   void EnsureSize(const BarrierProblem& problem);
-  // Copies the transposed matrices (once per Solve / Evaluate).
+  // Copies the transposed matrices (once per Solve / Evaluate); of a banded problem only each row's
+  // column range, the rest of the transposes zero.
   void Prepare(const BarrierProblem& problem);
-  // Fills p_, m_, t_ = values at y_ (from the workspace y_).
+  // Column `row` of `transpose` = source's row `row` within `range`, zero outside it.
+  void CopyRowInRange(const Eigen::MatrixXd& source, int row, const ColumnRange& range,
+                      Eigen::MatrixXd& transpose);
+  // Fills p_, m_, t_ = values at y (dense products with every range full; otherwise banded ones
+  // from the transposes, which Prepare must have filled for this problem).
   void ComputeValues(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& y);
+  // Fills dp_, dm_, dt_ = the rates Ep step, Em step, Et step (like ComputeValues).
+  void ComputeRates(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& step);
+  // p += Ep x, m += Em x, t += Et x, each row over its column range only (from the transposes).
+  void AddBandedProducts(const BarrierProblem& problem, const Eigen::Ref<const Eigen::VectorXd>& x,
+                         Eigen::VectorXd& p, Eigen::VectorXd& m, Eigen::VectorXd& t) const;
   // Cost from the given stacked values (smoothed norms).
   double CostFromValues(const BarrierProblem& problem, const Eigen::VectorXd& p, const Eigen::VectorXd& m,
                         const Eigen::VectorXd& t) const;
@@ -142,8 +155,10 @@ class BarrierOptimizer {
   bool ContactTerms(const BarrierProblem& problem, int j, double* cost, Eigen::Vector4d* g,
                     Eigen::Matrix4d* hq) const;
   // Adds contact j's gradient Q_j g and Hessian Q_j hq Q_j^T (lower triangle) to grad_ and hess_,
-  // Q_j = [Ep_j^T Em_j^T] the e x 4 map from q to y.
-  void AddContactDerivatives(int j, const Eigen::Vector4d& g, const Eigen::Matrix4d& hq);
+  // Q_j = [Ep_j^T Em_j^T] the e x 4 map from q to y, zero outside the contact's column range: only
+  // the range's entries of grad_ and its block of hess_ change.
+  void AddContactDerivatives(int j, const ColumnRange& range, const Eigen::Vector4d& g,
+                             const Eigen::Matrix4d& hq);
   BarrierMargin MarginFromValues(const BarrierProblem& problem) const;
   // Newton direction step_ = -(H + reg I)^-1 grad_; false if no factorization succeeded.
   bool NewtonDirection();
@@ -159,6 +174,18 @@ class BarrierOptimizer {
   double PhaseBarrier(const BarrierProblem& problem, const Eigen::VectorXd& p, const Eigen::VectorXd& m,
                       const Eigen::VectorXd& t, const Eigen::Ref<const Eigen::VectorXd>& y, double margin,
                       bool derivatives, int* columns, double* nu);
+  // Consecutive factor columns of the phase's Hessian that share their nonzero rows: the range
+  // `rows` of y and the margin row e (a contact's or a tendon's columns).
+  struct PhaseGroup {
+    int column = 0;
+    int count = 0;
+    ColumnRange rows;
+  };
+  // phase_hess_ = the lower triangle of phase_factors_ phase_factors_^T over the first `columns`
+  // factor columns (with every range full by a dense rank update, otherwise group by group over
+  // each group's rows) plus the ball's curvature on the diagonal.
+  void PhaseHessian(const BarrierProblem& problem, int columns);
+  void AddPhaseGroup(const PhaseGroup& group);  // one group's terms of the above
 
   BarrierOptions options_;
   int num_contacts_ = 0;
@@ -179,6 +206,8 @@ class BarrierOptimizer {
   Eigen::VectorXd z_, phase_step_, phase_trial_, phase_grad_, phase_column_, phase_center_;
   Eigen::Matrix<double, Eigen::Dynamic, 4> phase_cone_;  // du/dz, dv_1..3/dz of one cone term
   Eigen::MatrixXd phase_factors_;                      // Hessian = factors factors^T (+ ball)
+  std::vector<PhaseGroup> phase_groups_;               // their groups (sized by Resize)
+  int phase_group_count_ = 0;                          // groups in use
   Eigen::MatrixXd phase_hess_;                         // lower triangle
   BlockArrowCholesky phase_hess_factor_;               // its Cholesky factor (one dense block)
   double phase_radius_ = 0.0;

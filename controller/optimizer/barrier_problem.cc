@@ -51,6 +51,9 @@ void BarrierProblem::Resize(int num_contacts, int num_tendons, int num_internal)
   Et_.setZero(num_tendons, num_internal);
   contact_limits_.assign(num_contacts, ContactLimits{});
   tendon_limits_.assign(num_tendons, TendonLimits{});
+  contact_columns_.assign(num_contacts, ColumnRange{0, num_internal});
+  tendon_columns_.assign(num_tendons, ColumnRange{0, num_internal});
+  narrow_ranges_ = 0;
   alpha_.setConstant(num_contacts, 1.0 / std::hypot(1.0, ContactLimits{}.mu));
   kappa_ = kDefaultKappa;
   smoothing_ratio_ = kDefaultSmoothingRatio;
@@ -90,6 +93,29 @@ void BarrierProblem::SetTendonLimits(int h, const TendonLimits& limits) {
 
 void BarrierProblem::SetAllTendonLimits(const TendonLimits& limits) {
   for (int h = 0; h < num_tendons_; ++h) SetTendonLimits(h, limits);
+}
+
+void BarrierProblem::SetContactColumns(int j, int begin, int end) {
+  CheckIndex("contact", j, num_contacts_);
+  SetColumns("contact", j, begin, end, &contact_columns_[j]);
+}
+
+void BarrierProblem::SetTendonColumns(int h, int begin, int end) {
+  CheckIndex("tendon", h, num_tendons_);
+  SetColumns("tendon", h, begin, end, &tendon_columns_[h]);
+}
+
+void BarrierProblem::SetColumns(const char* what, int index, int begin, int end, ColumnRange* range) {
+  if (!(0 <= begin && begin <= end && end <= num_internal_)) {
+    std::ostringstream message;
+    message << "BarrierProblem: " << what << ' ' << index << ": columns [" << begin << ", " << end
+            << ") are invalid (need 0 <= begin <= end <= " << num_internal_ << ")";
+    throw std::invalid_argument(message.str());
+  }
+  const auto narrow = [this](const ColumnRange& r) { return r.begin != 0 || r.end != num_internal_; };
+  narrow_ranges_ -= narrow(*range);
+  *range = ColumnRange{begin, end};
+  narrow_ranges_ += narrow(*range);
 }
 
 void BarrierProblem::set_kappa(double kappa) {

@@ -39,6 +39,14 @@ struct TendonLimits {
   double weight_min = 1.0;                                 // weight of nu_2, >= 0
 };
 
+// A contiguous range [begin, end) of the internal-force coefficients y (column indices of Ep, Em,
+// Et).
+struct ColumnRange {
+  int begin = 0;
+  int end = 0;
+  int size() const { return end - begin; }
+};
+
 // The problem, sized once (constructor or Resize) and refilled every control step by the setters,
 // which copy into the preallocated storage and never allocate. Layout (nc contacts, nr tendons,
 // e internal-force coefficients):
@@ -48,6 +56,13 @@ struct TendonLimits {
 //   t(y) = t0 + Et y   tendon tensions, nr (pulling positive).
 // In the thesis's notation these rows are the contact-force, spin-moment and tension rows of
 // fbar = fbar_p + E y (eq. 2.48): p0, m0, t0 from the particular solution, Ep, Em, Et from E.
+//
+// Banded bases: contact j's rows of Ep and Em and tendon h's row of Et may be declared zero outside
+// a column range (SetContactColumns, SetTendonColumns; full [0, e) by default and after Resize).
+// The caller promises that the entries outside the range are zero; the optimizer never reads them,
+// so its results are those of the problem with those entries zero whatever they hold, and its
+// work per Newton step falls with the ranges (the sum of their widths for the values, of their
+// squares for the Hessian). The per-step data setters leave the ranges unchanged.
 //
 // The norms |p| and |m| are not differentiable at zero; the cost uses sqrt(|p|^2 + eps^2) in place
 // of |p| and sqrt((beta m)^2 + eps^2) in place of beta |m| (the latter only when beta > 0), with
@@ -127,6 +142,11 @@ class BarrierProblem {
     Et_.row(h) = Et_h;
   }
 
+  // --- Column ranges (validated: 0 <= begin <= end <= e and the index in range, else throws
+  // std::invalid_argument naming the element and the values; never allocate).
+  void SetContactColumns(int j, int begin, int end);
+  void SetTendonColumns(int h, int begin, int end);
+
   // --- Configuration (validated: throws std::invalid_argument naming the element, field, value).
   void SetContactLimits(int j, const ContactLimits& limits);
   void SetAllContactLimits(const ContactLimits& limits);
@@ -144,6 +164,10 @@ class BarrierProblem {
   const Eigen::MatrixXd& Et() const { return Et_; }
   const ContactLimits& contact_limits(int j) const { return contact_limits_[j]; }
   const TendonLimits& tendon_limits(int h) const { return tendon_limits_[h]; }
+  const ColumnRange& contact_columns(int j) const { return contact_columns_[j]; }
+  const ColumnRange& tendon_columns(int h) const { return tendon_columns_[h]; }
+  // Whether every contact's and tendon's range is the full [0, e).
+  bool all_columns_full() const { return narrow_ranges_ == 0; }
   double alpha(int j) const { return alpha_(j); }  // (1 + mu_j^2)^(-1/2)
   double kappa() const { return kappa_; }
   double smoothing_ratio() const { return smoothing_ratio_; }
@@ -157,6 +181,7 @@ class BarrierProblem {
   static void CheckSize(const char* what, Eigen::Index rows, Eigen::Index cols, Eigen::Index want_rows,
                         Eigen::Index want_cols);
   static void CheckIndex(const char* what, int index, int count);
+  void SetColumns(const char* what, int index, int begin, int end, ColumnRange* range);
 
   int num_contacts_ = 0;
   int num_tendons_ = 0;
@@ -169,6 +194,9 @@ class BarrierProblem {
   Eigen::MatrixXd Et_;
   std::vector<ContactLimits> contact_limits_;  // sized by Resize, never resized by a setter
   std::vector<TendonLimits> tendon_limits_;
+  std::vector<ColumnRange> contact_columns_;  // sized by Resize, like the limits
+  std::vector<ColumnRange> tendon_columns_;
+  int narrow_ranges_ = 0;                      // ranges other than [0, e)
   Eigen::VectorXd alpha_;
   double kappa_ = kDefaultKappa;
   double smoothing_ratio_ = kDefaultSmoothingRatio;

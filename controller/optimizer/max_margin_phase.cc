@@ -16,6 +16,11 @@
 // The start z = (y_b, margin(y_b) - delta) is strictly inside every constraint, and the line search
 // keeps every iterate strictly inside, so the exact margin of every iterate's y exceeds its t.
 //
+// Every column of a term lives on its contact's or tendon's column range of y and on t, so the
+// gradient and the factor columns are formed over those rows only, and with ranges the Hessian is
+// summed over them (BarrierOptimizer::PhaseHessian, barrier_optimizer.cc); with every range full
+// the factor columns are written out whole and summed by one dense rank update.
+//
 // The cone barrier's Hessian is written as F F^T without a factorization: with x = (u, v),
 // J = diag(1, -1, -1, -1) and D = x^T J x, the Hessian of -log D is 2 Q_a with a = J x / D and
 // Q_a = 2 a a^T - (a^T J a) J (the quadratic representation of the Lorentz cone's Jordan algebra);
@@ -44,7 +49,8 @@ constexpr int kMaxBacktracks = 60;
 
 // The terms of Phi at the values p, m, t (of y) and the margin variable `margin`. Returns +inf when
 // a term is not strictly inside. With derivatives, fills phase_grad_ (without the -tau) and the
-// Hessian factor columns (phase_factors_, count in *columns), and *nu.
+// Hessian factor columns (phase_factors_, count in *columns, their groups in phase_groups_), and
+// *nu.
 double BarrierOptimizer::PhaseBarrier(const BarrierProblem& problem, const Eigen::VectorXd& p,
                                       const Eigen::VectorXd& m, const Eigen::VectorXd& t,
                                       const Eigen::Ref<const Eigen::VectorXd>& y, double margin,
@@ -56,21 +62,45 @@ double BarrierOptimizer::PhaseBarrier(const BarrierProblem& problem, const Eigen
   if (derivatives) {
     phase_grad_.setZero();
     phase_ball_curvature_ = 0.0;
+    phase_group_count_ = 0;
   }
+  // Records the factor columns [first, first + count) as zero outside the rows r of y and e, joining
+  // the previous group when that ends at `first` with the same rows (a contact's or tendon's terms).
+  auto group = [this](int first, int count, const ColumnRange& r) {
+    if (phase_group_count_ > 0) {
+      PhaseGroup& last = phase_groups_[phase_group_count_ - 1];
+      if (last.column + last.count == first && last.rows.begin == r.begin && last.rows.end == r.end) {
+        last.count += count;
+        return;
+      }
+    }
+    phase_groups_[phase_group_count_++] = PhaseGroup{first, count, r};
+  };
+  // On z's rows r of y and the margin row e: dst += c src.
+  auto add = [e](auto&& dst, double c, const auto& src, const ColumnRange& r) {
+    dst.segment(r.begin, r.size()) += c * src.segment(r.begin, r.size());
+    dst(e) += c * src(e);
+  };
 
-  // -log(s) for s = a^T z + c with a in phase_column_ (filled by the caller when derivatives).
-  auto half_line = [&](double s) -> bool {
+  // -log(s) for s = a^T z + c with a in phase_column_ (filled by the caller on the rows r and e when
+  // derivatives).
+  auto half_line = [&](double s, const ColumnRange& r) -> bool {
     if (!(s > 0.0)) return false;
     phi -= std::log(s);
     if (derivatives) {
-      phase_grad_.noalias() -= phase_column_ / s;
-      phase_factors_.col(col++) = phase_column_ / s;
+      phase_grad_.segment(r.begin, r.size()) -= phase_column_.segment(r.begin, r.size()) / s;
+      phase_grad_(e) -= phase_column_(e) / s;
+      auto factor = phase_factors_.col(col);
+      factor.segment(r.begin, r.size()) = phase_column_.segment(r.begin, r.size()) / s;
+      factor(e) = phase_column_(e) / s;
+      group(col++, 1, r);
       parameter += 1.0;
     }
     return true;
   };
-  // -log(u^2 - |v|^2), u >= |v|, with du/dz, dv/dz in the columns of phase_cone_ (when derivatives).
-  auto cone = [&](double u, const Eigen::Vector3d& v) -> bool {
+  // -log(u^2 - |v|^2), u >= |v|, with du/dz, dv/dz in the columns of phase_cone_ (on the rows r and
+  // e, when derivatives).
+  auto cone = [&](double u, const Eigen::Vector3d& v, const ColumnRange& r) -> bool {
     const double norm_v = v.norm();
     const double gap = u - norm_v;
     if (!(gap > 0.0)) return false;
@@ -78,8 +108,8 @@ double BarrierOptimizer::PhaseBarrier(const BarrierProblem& problem, const Eigen
     phi -= std::log(D);
     if (derivatives) {
       // Gradient: (-2 u / D) du + (2 / D) sum_k v_k dv_k.
-      phase_grad_.noalias() += (-2.0 * u / D) * phase_cone_.col(0);
-      for (int k = 0; k < 3; ++k) phase_grad_.noalias() += (2.0 * v(k) / D) * phase_cone_.col(k + 1);
+      add(phase_grad_, -2.0 * u / D, phase_cone_.col(0), r);
+      for (int k = 0; k < 3; ++k) add(phase_grad_, 2.0 * v(k) / D, phase_cone_.col(k + 1), r);
       // Hessian factor F = sqrt(2) Q_b (see the top of the file), a = (u, -v) / D, a^T J a = 1 / D.
       const double root_det_a = 1.0 / std::sqrt(D);
       const double b0 = std::sqrt(0.5 * (u / D + root_det_a));
@@ -90,9 +120,15 @@ double BarrierOptimizer::PhaseBarrier(const BarrierProblem& problem, const Eigen
       Eigen::Matrix4d F = 2.0 * b * b.transpose();
       F.diagonal() += root_det_a * Eigen::Vector4d(-1.0, 1.0, 1.0, 1.0);
       F *= std::sqrt(2.0);
+      const auto x0 = phase_cone_.col(0), x1 = phase_cone_.col(1), x2 = phase_cone_.col(2),
+                 x3 = phase_cone_.col(3);
+      const int first = r.begin, width = r.size();
+      group(col, 4, r);
       for (int c = 0; c < 4; ++c) {
-        phase_factors_.col(col++) = F(0, c) * phase_cone_.col(0) + F(1, c) * phase_cone_.col(1) +
-                                    F(2, c) * phase_cone_.col(2) + F(3, c) * phase_cone_.col(3);
+        auto factor = phase_factors_.col(col++);
+        factor.segment(first, width) = F(0, c) * x0.segment(first, width) + F(1, c) * x1.segment(first, width) +
+                                       F(2, c) * x2.segment(first, width) + F(3, c) * x3.segment(first, width);
+        factor(e) = F(0, c) * x0(e) + F(1, c) * x1(e) + F(2, c) * x2(e) + F(3, c) * x3(e);
       }
       parameter += 2.0;
     }
@@ -102,29 +138,33 @@ double BarrierOptimizer::PhaseBarrier(const BarrierProblem& problem, const Eigen
   for (int j = 0; j < num_contacts_; ++j) {
     const ContactLimits& limits = problem.contact_limits(j);
     const Eigen::Vector3d p_j = p.segment<3>(3 * j);
+    const ColumnRange& r = problem.contact_columns(j);
+    // Contact j's rows of y, d p_k / dy.
+    auto ep = [&](int k) { return EpT_.col(3 * j + k).segment(r.begin, r.size()); };
+    auto rows = [&](int c) { return phase_cone_.col(c).segment(r.begin, r.size()); };
     if (Active(limits.weight_max, limits.f_max)) {  // sigma_1: f_max - t >= |p|
       if (derivatives) {
-        phase_cone_.col(0).setZero();
+        rows(0).setZero();
         phase_cone_(e, 0) = -1.0;
         for (int k = 0; k < 3; ++k) {
-          phase_cone_.col(k + 1).head(e) = EpT_.col(3 * j + k);
+          rows(k + 1) = ep(k);
           phase_cone_(e, k + 1) = 0.0;
         }
       }
-      if (!cone(limits.f_max - margin, p_j)) return kOutside;
+      if (!cone(limits.f_max - margin, p_j, r)) return kOutside;
     }
     if (Active(limits.weight_min, limits.f_min)) {  // sigma_2: p_n - f_min - t >= 0
       if (derivatives) {
-        phase_column_.head(e) = EpT_.col(3 * j + 2);
+        phase_column_.segment(r.begin, r.size()) = ep(2);
         phase_column_(e) = -1.0;
       }
-      if (!half_line(p_j.z() - limits.f_min - margin)) return kOutside;
+      if (!half_line(p_j.z() - limits.f_min - margin, r)) return kOutside;
     }
     if (limits.weight_friction > 0.0) {  // sigma_3: p_n - t -+ beta m >= alpha |p|
       const double alpha = problem.alpha(j);
       if (derivatives) {
         for (int k = 0; k < 3; ++k) {
-          phase_cone_.col(k + 1).head(e) = alpha * EpT_.col(3 * j + k);
+          rows(k + 1) = alpha * ep(k);
           phase_cone_(e, k + 1) = 0.0;
         }
       }
@@ -133,37 +173,42 @@ double BarrierOptimizer::PhaseBarrier(const BarrierProblem& problem, const Eigen
         const double beta_signed = sign_index == 0 ? limits.beta : -limits.beta;
         const double beta_m = signs == 2 ? beta_signed * m(j) : 0.0;
         if (derivatives) {
-          phase_cone_.col(0).head(e) = EpT_.col(3 * j + 2);
-          if (signs == 2) phase_cone_.col(0).head(e) -= beta_signed * EmT_.col(j);
+          rows(0) = ep(2);
+          if (signs == 2) rows(0) -= beta_signed * EmT_.col(j).segment(r.begin, r.size());
           phase_cone_(e, 0) = -1.0;
         }
-        if (!cone(p_j.z() - margin - beta_m, alpha * p_j)) return kOutside;
+        if (!cone(p_j.z() - margin - beta_m, alpha * p_j, r)) return kOutside;
       }
     }
   }
   for (int h = 0; h < num_tendons_; ++h) {
     const TendonLimits& limits = problem.tendon_limits(h);
+    const ColumnRange& r = problem.tendon_columns(h);
+    auto et = [&]() { return EtT_.col(h).segment(r.begin, r.size()); };  // d t_h / dy on its rows
     if (Active(limits.weight_max, limits.t_max)) {  // nu_1: t_max - t_h - t >= 0
       if (derivatives) {
-        phase_column_.head(e) = -EtT_.col(h);
+        phase_column_.segment(r.begin, r.size()) = -et();
         phase_column_(e) = -1.0;
       }
-      if (!half_line(limits.t_max - t(h) - margin)) return kOutside;
+      if (!half_line(limits.t_max - t(h) - margin, r)) return kOutside;
     }
     if (Active(limits.weight_min, limits.t_min)) {  // nu_2: t_h - t_min - t >= 0
       if (derivatives) {
-        phase_column_.head(e) = EtT_.col(h);
+        phase_column_.segment(r.begin, r.size()) = et();
         phase_column_(e) = -1.0;
       }
-      if (!half_line(t(h) - limits.t_min - margin)) return kOutside;
+      if (!half_line(t(h) - limits.t_min - margin, r)) return kOutside;
     }
   }
-  // The cap t <= kappa.
+  // The cap t <= kappa: its column is zero on y (no rows of y with ranges; written out whole for
+  // the dense rank update otherwise).
+  const ColumnRange all{0, e};
+  const ColumnRange cap = problem.all_columns_full() ? all : ColumnRange{0, 0};
   if (derivatives) {
-    phase_column_.setZero();
+    phase_column_.segment(cap.begin, cap.size()).setZero();
     phase_column_(e) = -1.0;
   }
-  if (!half_line(problem.kappa() - margin)) return kOutside;
+  if (!half_line(problem.kappa() - margin, cap)) return kOutside;
   // The ball |y - y_b| <= R: -log(R^2 - |d|^2), d = y - y_b; gradient 2 d / Q, Hessian
   // 2 I / Q + 4 d d^T / Q^2 (Q = R^2 - |d|^2): the identity part is added to the diagonal by the
   // caller (phase_ball_curvature_), the rank-one part is one factor column.
@@ -175,6 +220,7 @@ double BarrierOptimizer::PhaseBarrier(const BarrierProblem& problem, const Eigen
       phase_column_.head(e) = y - phase_center_;
       phase_column_(e) = 0.0;
       phase_grad_.noalias() += (2.0 / Q) * phase_column_;
+      group(col, 1, all);
       phase_factors_.col(col++) = (2.0 / Q) * phase_column_;
       phase_ball_curvature_ = 2.0 / Q;
       parameter += 1.0;
@@ -205,9 +251,7 @@ BarrierStatus BarrierOptimizer::MaximiseMargin(const BarrierProblem& problem, do
       if (!std::isfinite(phi) || !phase_grad_.allFinite()) return BarrierStatus::kNumericalFailure;
       if (tau == 0.0) tau = nu / delta;
       phase_grad_(e) -= tau;
-      phase_hess_.setZero();
-      phase_hess_.selfadjointView<Eigen::Lower>().rankUpdate(phase_factors_.leftCols(columns));
-      phase_hess_.diagonal().head(e).array() += phase_ball_curvature_;
+      PhaseHessian(problem, columns);
       if (!SolveNewtonSystem(phase_hess_, phase_grad_, phase_hess_factor_, phase_step_))
         return BarrierStatus::kNumericalFailure;
       if (r.margin_phase_iterations >= options_.max_margin_iterations) return BarrierStatus::kMaxIterations;
@@ -216,9 +260,7 @@ BarrierStatus BarrierOptimizer::MaximiseMargin(const BarrierProblem& problem, do
       if (0.5 * lambda2 <= kCentringTolerance) break;
       // Backtracking on F(z + a step) - F(z) = -tau a step_t + Phi(z + a step) - Phi(z) (the
       // difference is formed directly: -tau t alone is far larger than the decrease).
-      dp_.noalias() = problem.Ep() * phase_step_.head(e);  // (e > 0: Solve skips the phase otherwise)
-      dm_.noalias() = problem.Em() * phase_step_.head(e);
-      dt_.noalias() = problem.Et() * phase_step_.head(e);
+      ComputeRates(problem, phase_step_.head(e));  // (e > 0: Solve skips the phase otherwise)
       double a = 1.0;
       bool accepted = false;
       for (int k = 0; k <= kMaxBacktracks; ++k) {

@@ -81,6 +81,50 @@ TEST(BarrierNoAlloc, TheMaxMarginPhaseDoesNotAllocate) {
   EXPECT_NEAR(infeasible.max_min_margin, -1.0, 1e-4);
 }
 
+// A banded problem (every contact's and tendon's column range narrower than e): Solve, Evaluate,
+// Margin and the max-min margin phase (feasible and infeasible) allocate nothing either.
+TEST(BarrierNoAlloc, BandedProblemsDoNotAllocate) {
+  testing::Instance inst = testing::MakeBandedInstance(20, 40, 34, 12, 3, 20.0);
+  BarrierProblem& P = inst.problem;
+  BarrierOptimizer optimizer(P);
+  const Eigen::VectorXd start = Eigen::VectorXd::Zero(34);
+  Eigen::VectorXd grad(34);
+  Eigen::MatrixXd hess(34, 34);
+  Eigen::VectorXd t0 = P.t0();
+  Eigen::MatrixXd Et = P.Et();
+  Et.row(0).setZero();
+  t0(0) = P.tendon_limits(0).t_min - 1.0;  // tendon 0 fixed below its bound: infeasible
+  double cost = 0.0;
+
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+  g_allocations = 0;
+  g_counting = true;
+#endif
+  Eigen::internal::set_is_malloc_allowed(false);
+  const BarrierResult& feasible = optimizer.Solve(P, start);
+  const bool feasible_phase = feasible.margin_phase;
+  const BarrierStatus feasible_status = feasible.status;
+  optimizer.Evaluate(P, feasible.y, &cost, &grad, &hess);
+  const BarrierMargin margin = optimizer.Margin(P, feasible.y);
+  P.SetTendonTensions(t0, Et);  // the per-step refill
+  P.SetTendonColumns(0, 0, 0);
+  const BarrierResult& infeasible = optimizer.Solve(P, optimizer.result().y);
+  Eigen::internal::set_is_malloc_allowed(true);
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+#endif
+
+  EXPECT_FALSE(P.all_columns_full());
+  EXPECT_TRUE(feasible_phase);
+  EXPECT_EQ(feasible_status, BarrierStatus::kConverged);
+  EXPECT_GE(margin.value, 0.0);
+  EXPECT_GT(cost, 0.0);
+  EXPECT_TRUE(infeasible.margin_phase);
+  EXPECT_EQ(infeasible.status, BarrierStatus::kConvergedInfeasible);
+  EXPECT_NEAR(infeasible.max_min_margin, -1.0, 1e-4);
+}
+
 // The counter sees an allocation, also one made through operator new (so a zero above means
 // something).
 TEST(BarrierNoAlloc, TheCounterSeesAllocations) {

@@ -208,6 +208,57 @@ inline Instance MakeFeasibleInstance(int nc, int nr, int e, unsigned seed, doubl
   return inst;
 }
 
+// A banded random problem: MakeFeasibleInstance's, with contact j's rows of Ep, Em and tendon h's
+// row of Et zeroed outside a column range of about `width` columns (the offsets refitted so that
+// y_feasible keeps the same forces), the ranges set in the problem. Contact 0 keeps the full range
+// and, with three contacts or more, the last has an empty one (constant forces); the others start
+// at random; the tendons' ranges sweep [0, e) evenly so that every column is covered.
+inline Instance MakeBandedInstance(int nc, int nr, int e, int width, unsigned seed, double kappa = 0.1) {
+  Instance inst = MakeFeasibleInstance(nc, nr, e, seed, kappa);
+  BarrierProblem& P = inst.problem;
+  const Eigen::VectorXd& y0 = inst.y_feasible;
+  std::mt19937 rng(1000 + seed);
+  width = std::min(width, e);
+  Eigen::VectorXd p0 = P.p0(), m0 = P.m0(), t0 = P.t0();
+  Eigen::MatrixXd Ep = P.Ep(), Em = P.Em(), Et = P.Et();
+  auto keep_only = [e](auto&& row, int begin, int end) {
+    row.head(begin).setZero();
+    row.tail(e - end).setZero();
+  };
+  for (int j = 0; j < nc; ++j) {
+    int begin = std::uniform_int_distribution<int>(0, e - width)(rng);
+    int end = begin + width;
+    if (j == 0) begin = 0, end = e;
+    if (j == nc - 1 && nc >= 3) end = begin;
+    const Eigen::Vector3d p_target = p0.segment<3>(3 * j) + Ep.middleRows<3>(3 * j) * y0;
+    const double m_target = m0(j) + Em.row(j).dot(y0);
+    for (int k = 0; k < 3; ++k) keep_only(Ep.row(3 * j + k), begin, end);
+    keep_only(Em.row(j), begin, end);
+    p0.segment<3>(3 * j) = p_target - Ep.middleRows<3>(3 * j) * y0;
+    m0(j) = m_target - Em.row(j).dot(y0);
+    P.SetContactColumns(j, begin, end);
+  }
+  for (int h = 0; h < nr; ++h) {
+    const int begin = nr > 1 ? h * (e - width) / (nr - 1) : 0;
+    const double t_target = t0(h) + Et.row(h).dot(y0);
+    keep_only(Et.row(h), begin, begin + width);
+    t0(h) = t_target - Et.row(h).dot(y0);
+    P.SetTendonColumns(h, begin, begin + width);
+  }
+  P.SetContactForces(p0, Ep);
+  P.SetContactMoments(m0, Em);
+  P.SetTendonTensions(t0, Et);
+  return inst;
+}
+
+// The problem with every column range full (the same data).
+inline BarrierProblem WithFullColumns(BarrierProblem problem) {
+  const int e = problem.num_internal();
+  for (int j = 0; j < problem.num_contacts(); ++j) problem.SetContactColumns(j, 0, e);
+  for (int h = 0; h < problem.num_tendons(); ++h) problem.SetTendonColumns(h, 0, e);
+  return problem;
+}
+
 // The margin above which the barrier minimiser is guaranteed strictly feasible (see
 // barrier_problem.h): kappa sqrt(W / (6 w_min)).
 inline double StrictFeasibilityBound(const BarrierProblem& problem) {
