@@ -186,6 +186,8 @@ ForceDistribution::ForceDistribution(Index nv, Index s, Index r, Index q,
   hub_segment_begin_.setZero(m);
   hub_segment_end_.setZero(m);
   block_of_position_.setZero(nv);
+  banded_ = internal::BandedNullBasis(m, nv);
+  tendon_gram_.setZero(r, r);
 }
 
 DistributionStatus ForceDistribution::Fail(const DistributionStatus& status) {
@@ -282,6 +284,25 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     LtGam_.noalias() = llt_Kt_.matrixU() * Gamma.transpose();
     XtX_.noalias() = LtGam_.transpose() * LtGam_;
     for (Index j = 0; j < q_; ++j) motor_scale_(j) = XtX_(j, j) > 0.0 ? 1.0 / std::sqrt(XtX_(j, j)) : 0.0;
+    // Do the motors move every tendon independently? The Cholesky of Lt^T Gamma^T's normalised
+    // row Gram matrix, each pivot against the unit scale (the banded basis's premise).
+    tendon_gram_.noalias() = LtGam_ * LtGam_.transpose();
+    motors_cover_tendons_ = true;
+    for (Index t = 0; t < r_; ++t) motors_cover_tendons_ &= tendon_gram_(t, t) > 0.0;
+    for (Index j = 0; j < r_ && motors_cover_tendons_; ++j) {
+      double d = 1.0;  // the normalised diagonal
+      for (Index k = 0; k < j; ++k) d -= tendon_gram_(j, k) * tendon_gram_(j, k);
+      if (!(d > kNormalPivotRatio * kNormalPivotRatio)) {
+        motors_cover_tendons_ = false;
+        break;
+      }
+      const double pivot = std::sqrt(d);
+      for (Index i = j + 1; i < r_; ++i) {
+        double v = tendon_gram_(i, j) / std::sqrt(tendon_gram_(i, i) * tendon_gram_(j, j));
+        for (Index k = 0; k < j; ++k) v -= tendon_gram_(i, k) * tendon_gram_(j, k);
+        tendon_gram_(i, j) = v / pivot;
+      }
+    }
     motors_factored_ = true;
   }
   constants_accepted_ = true;
@@ -342,7 +363,7 @@ DistributionStatus ForceDistribution::FactorGeometry(const MatrixRef& G, const M
     const double norm = std::sqrt(work_nv_(k));
     column_scale_(k) = norm > 0.0 ? 1.0 / norm : 0.0;
   }
-  normal_path_ = false;
+  normal_path_ = banded_path_ = motors_projected_ = false;
   if (options_.method == ForceDistributionMethod::kAuto && TryNormalEquations(G, T)) {
     status_ = Ok();
     return status_;
@@ -611,6 +632,59 @@ void ForceDistribution::OrderCoordinates() {
   }
 }
 
+void ForceDistribution::ProjectMotors() const {
+  // Y = B^T X (X = [0; Lt^T Gamma^T] = L^T Gamma_T^T: only the tendon rows of B, and a motor's
+  // column only where its tendons are), permuted and held transposed (Ypt: row j is motor j's
+  // column of Y); then Ypt <- Ypt L_S^-T (Yp = L_S^-1 Y). motor_begin_ and motor_end_ bound the
+  // motors whose columns touch each block, so the forward solve works on those rows in that block.
+  Ypt_.setZero();
+  for (Index b = 0; b < block_count_; ++b) {
+    motor_begin_[b] = q_;
+    motor_end_[b] = 0;
+  }
+  for (Index t = 0; t < r_; ++t) {
+    const Index i = s_ + t;
+    const double* b = Btp_.col(i).data();
+    const int lo = segment_begin_(i), hi = segment_end_(i);
+    const int hub_lo = hub_segment_begin_(i), hub_hi = hub_segment_end_(i);
+    for (Index j = 0; j < q_; ++j) {
+      const double x = LtGam_(t, j);
+      if (x == 0.0) continue;
+      for (int p = lo; p < hi; ++p) Ypt_(j, p) += x * b[p];
+      for (int p = hub_lo; p < hub_hi; ++p) Ypt_(j, p) += x * b[p];
+      if (hi > lo) {
+        const int block = block_of_position_(lo);
+        motor_begin_[block] = std::min(motor_begin_[block], j);
+        motor_end_[block] = std::max(motor_end_[block], j + 1);
+      }
+    }
+  }
+  arrow_.RightTransposeSolveInPlace(Ypt_, motor_begin_.data(), motor_end_.data());
+  motors_projected_ = true;
+}
+
+bool ForceDistribution::TryBandedBasis() {
+  const Index h = s_ + r_ - nv_;
+  if (!stiffness_diagonal_ || !motors_cover_tendons_ || h <= 0) return false;
+  internal::PermutedRows rows;
+  rows.rows = &Btp_;
+  rows.segment_begin = segment_begin_.data();
+  rows.segment_end = segment_end_.data();
+  rows.hub_begin = hub_segment_begin_.data();
+  rows.hub_end = hub_segment_end_.data();
+  rows.block_of_position = block_of_position_.data();
+  rows.first_tendon = s_;
+  if (!banded_.Compute(rows, arrow_, block_ends_.data(), block_count_)) return false;
+  // E = L U, row by row over each row's columns (L diagonal).
+  const auto& U = banded_.U();
+  E_.setZero();
+  for (Index i = 0; i < s_ + r_; ++i) {
+    const Index b = banded_.column_begin(i), w = banded_.column_end(i) - b;
+    if (w > 0) E_.row(i).segment(b, w) = Lbar_(i, i) * U.row(i).segment(b, w);
+  }
+  return true;
+}
+
 bool ForceDistribution::TryNormalEquations(const MatrixRef& G, const MatrixRef& T) {
   const Index m = s_ + r_;
   const Index h = m - nv_;
@@ -732,33 +806,14 @@ bool ForceDistribution::TryNormalEquations(const MatrixRef& G, const MatrixRef& 
   if (!arrow_.Compute(Sp_)) return false;
   if (!(arrow_.min_pivot() > kNormalPivotRatio * arrow_.max_pivot())) return false;  // cond(B) above ~1e5
 
-  // Y = B^T X (X = [0; Lt^T Gamma^T] = L^T Gamma_T^T: only the tendon rows of B, and a motor's
-  // column only where its tendons are), permuted and held transposed (Ypt: row j is motor j's
-  // column of Y); then Ypt <- Ypt L_S^-T (Yp = L_S^-1 Y). motor_begin_ and motor_end_ bound the
-  // motors whose columns touch each block, so the forward solve works on those rows in that block.
-  Ypt_.setZero();
-  for (Index b = 0; b < block_count_; ++b) {
-    motor_begin_[b] = q_;
-    motor_end_[b] = 0;
+  if (options_.basis == ForceDistributionBasis::kBanded && TryBandedBasis()) {
+    gbar_rank_ = nv_;
+    e_ = h;
+    p_ = 0;
+    normal_path_ = banded_path_ = true;
+    return true;
   }
-  for (Index t = 0; t < r_; ++t) {
-    const Index i = s_ + t;
-    const double* b = Btp_.col(i).data();
-    const int lo = segment_begin_(i), hi = segment_end_(i);
-    const int hub_lo = hub_segment_begin_(i), hub_hi = hub_segment_end_(i);
-    for (Index j = 0; j < q_; ++j) {
-      const double x = LtGam_(t, j);
-      if (x == 0.0) continue;
-      for (int p = lo; p < hi; ++p) Ypt_(j, p) += x * b[p];
-      for (int p = hub_lo; p < hub_hi; ++p) Ypt_(j, p) += x * b[p];
-      if (hi > lo) {
-        const int block = block_of_position_(lo);
-        motor_begin_[block] = std::min(motor_begin_[block], j);
-        motor_end_[block] = std::max(motor_end_[block], j + 1);
-      }
-    }
-  }
-  arrow_.RightTransposeSolveInPlace(Ypt_, motor_begin_.data(), motor_end_.data());
+  ProjectMotors();
 
   if (h > 0) {
     // P = X - B Z = Q2 W (Z = S^-1 Y; eq. 2.40 before the stiffness: Kbar Mx N = -L P), each column
@@ -955,6 +1010,7 @@ const Eigen::MatrixXd& ForceDistribution::MotionMatrix() const {
 const Eigen::MatrixXd& ForceDistribution::NullSpace() const {
   if (!n_valid_ && ready() && normal_path_) {
     // N = [-D Z; I_q], Z = S^-1 B^T X = L_S^-T Yp for every motor (eqs. 2.38-2.39).
+    if (!motors_projected_) ProjectMotors();
     Zp_ = Ypt_.transpose();
     arrow_.BackwardInPlace(Zp_);
     for (Index k = 0; k < nv_; ++k) N_.row(k).head(q_) = -column_scale_(k) * Zp_.row(position_(k));
@@ -1015,6 +1071,11 @@ void ForceDistribution::InternalCoordinates(const VectorRef& f, Eigen::Ref<Eigen
     w = f;
     Lbar_.triangularView<Eigen::Lower>().solveInPlace(w);
     Lbar_.triangularView<Eigen::Lower>().transpose().solveInPlace(w);
+  }
+  if (banded_path_) {  // E = L U: y = (U^T U)^-1 U^T L^-1 f
+    w = f.cwiseQuotient(Lbar_.diagonal());
+    banded_.Coordinates(w, y);
+    return;
   }
   y.noalias() = E_.leftCols(e_).transpose() * w;
 }

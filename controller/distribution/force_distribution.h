@@ -77,6 +77,19 @@
 //    p = 0, no preload forces, decided well above the Gram matrix's round-off); otherwise (rank
 //    deficiency, ill conditioning, a preload subspace or a nearly dependent motor) the QR path
 //    below runs, and it alone names an unresisted coordinate. kQR always takes the QR path.
+//  - Banded basis (options.basis = kBanded): on the fast path, with diagonal stiffnesses and motors
+//    that move every tendon independently (Lt^T Gamma^T of full row rank r, its normalised Gram
+//    matrix's pivots above 1e-5), E = L U with U the banded basis of null(B^T) that
+//    internal::BandedNullBasis (banded_null_basis.h) builds block by block: each block's (finger's)
+//    internal forces from its tendons' projections, and grasp forces each balanced through the few
+//    blocks before it. E spans null(Gbar) (e = h: its tendon rows have full column rank, so every
+//    internal force is controllable and p = 0) but is not Kbar^-1-orthonormal; row i of E is zero
+//    outside the columns internal_column_begin(i) .. internal_column_end(i) - 1, so an optimizer
+//    over y costs each contact and tendon only its own columns, and the work grows linearly with
+//    the blocks. Any internal force has the same coefficients' image E y in either basis (the
+//    barrier optimizer is affine invariant, so it returns the same forces). When a premise of the
+//    banded basis fails (banded_null_basis.h) the orthonormal basis is built instead
+//    (banded_basis() false, every row's columns 0 .. e - 1).
 //  - Rank decisions: column-pivoted QR with a relative tolerance (options.rank_tolerance) against
 //    the scale 1 of normalised columns: rank(Gbar) = rank(B) (columns: the stiffness-weighted rows
 //    of Gbar, normalised, so the units of the generalized coordinates do not matter; a motion is
@@ -97,6 +110,7 @@
 #include <Eigen/Core>
 #include <Eigen/Cholesky>
 
+#include "controller/distribution/banded_null_basis.h"
 #include "controller/distribution/distribution_status.h"
 #include "controller/distribution/orthonormal_basis.h"
 #include "controller/linalg/block_arrow_cholesky.h"
@@ -108,8 +122,15 @@ enum class ForceDistributionMethod {
   kQR,    // always the column-pivoted QR of B
 };
 
+// The basis E of the internal forces.
+enum class ForceDistributionBasis {
+  kOrthonormal,  // E^T Kbar^-1 E = I, every row of E dense
+  kBanded,       // on the fast path, when it applies: a banded basis (see below); else kOrthonormal's
+};
+
 struct ForceDistributionOptions {
   ForceDistributionMethod method = ForceDistributionMethod::kAuto;
+  ForceDistributionBasis basis = ForceDistributionBasis::kOrthonormal;
   double rank_tolerance = 1e-9;       // on column-normalised matrices (see above)
   double symmetry_tolerance = 1e-10;  // |K_ij - K_ji| <= tol * max |K| (likewise Kt)
   // Coordinates that may couple every block of the normal equations (a grasped object's six): the
@@ -145,9 +166,9 @@ class ForceDistribution {
   DistributionStatus ParticularSolution(const VectorRef& FB, const VectorRef& fbar_hat,
                                         Eigen::Ref<Eigen::VectorXd> fbar_p);
   // fbar = fbar_p + E y (eq. 2.48); y has active_dimension() entries.
-  // y = E^T Kbar^-1 f: the coefficients of the Kbar^-1-orthogonal projection of f (m) onto range(E)
-  // (for f = E y', y = y'). Carries an internal force over to the basis of a later Update. No
-  // allocation; zeros when not ready.
+  // y = (E^T Kbar^-1 E)^-1 E^T Kbar^-1 f (E^T Kbar^-1 f for the orthonormal basis): the coefficients
+  // of the Kbar^-1-orthogonal projection of f (m) onto range(E) (for f = E y', y = y'). Carries an
+  // internal force over to the basis of a later Update. No allocation; zeros when not ready.
   void InternalCoordinates(const VectorRef& f, Eigen::Ref<Eigen::VectorXd> y) const;
   DistributionStatus Compose(const VectorRef& fbar_p, const VectorRef& y,
                              Eigen::Ref<Eigen::VectorXd> fbar) const;
@@ -178,8 +199,14 @@ class ForceDistribution {
   Index preload_dimension() const { return p_; }  // p
   // True when the last successful Update took the normal-equations fast path.
   bool used_normal_equations() const { return normal_path_; }
-  // E (m x e), Gbar E = 0 (eq. 2.40), E^T Kbar^-1 E = I.
+  // E (m x e), Gbar E = 0 (eq. 2.40); E^T Kbar^-1 E = I unless banded_basis().
   ColumnBlock ActiveInternalBasis() const { return E_.leftCols(e_); }
+  // True when the last successful Update built the banded basis (options.basis = kBanded).
+  bool banded_basis() const { return banded_path_; }
+  // Row i (0 <= i < m) of E is zero outside the columns internal_column_begin(i) ..
+  // internal_column_end(i) - 1 (all e columns for the orthonormal basis).
+  Index internal_column_begin(Index i) const { return banded_path_ ? banded_.column_begin(i) : 0; }
+  Index internal_column_end(Index i) const { return banded_path_ ? banded_.column_end(i) : e_; }
   // Ep (m x p), Gbar Ep = 0 and Gamma_T Ep = 0 (eq. 2.47), Ep^T Kbar^-1 Ep = I.
   ColumnBlock PreloadBasis() const { return Ep_.leftCols(p_); }
 
@@ -196,6 +223,11 @@ class ForceDistribution {
                                     Eigen::LLT<Eigen::MatrixXd>& llt);
   // The fast path (see above); false (nothing committed) when it does not apply.
   bool TryNormalEquations(const MatrixRef& G, const MatrixRef& T);
+  // The banded basis on the fast path's factor (E_, banded_path_); false when it does not apply.
+  bool TryBandedBasis();
+  // Ypt_ = (L_S^-1 B^T X)^T and the motors touching each block (motor_begin_, motor_end_), after
+  // the fast path's factor.
+  void ProjectMotors() const;
   // Gbar_ = [G T], and Bt_ = Gbar L, for this update when the first pass formed neither (diagonal
   // stiffnesses).
   void FormGbar(const MatrixRef& G, const MatrixRef& T);
@@ -264,8 +296,9 @@ class ForceDistribution {
   Index b_nonzeros_ = 0;          // Bt's nonzeros in this update
   bool bt_formed_ = false;        // Bt_ holds this update's Gbar L (FormBt)
   bool pattern_valid_ = false;    // row_nz_, the ordering and the segments are B's last pattern's
-  Eigen::MatrixXd Ypt_;           // q x nv, permuted: (B^T X)^T, then (L_S^-1 B^T X)^T
-  std::vector<Eigen::Index> motor_begin_, motor_end_;  // nv capacity, block_count_ used: the motors touching each block
+  mutable Eigen::MatrixXd Ypt_;   // q x nv, permuted: (B^T X)^T, then (L_S^-1 B^T X)^T
+  mutable std::vector<Eigen::Index> motor_begin_, motor_end_;  // nv capacity, block_count_ used: the motors touching each block
+  mutable bool motors_projected_ = false;  // Ypt_ is this update's (ProjectMotors)
   mutable Eigen::MatrixXd Zp_;    // nv x q, permuted: S^-1 B^T X (the chosen columns first; N on demand)
   Eigen::MatrixXd gram_;          // q x q, P^T P (columns of P relative to their motors)
   Eigen::MatrixXd gram_factor_;   // h x q, pivoted Cholesky rows of gram_ (columns: P's columns)
@@ -285,6 +318,11 @@ class ForceDistribution {
   std::vector<Eigen::Index> row_group_begin_;  // m + 1 capacity, row_group_count_ + 1 used
   Eigen::Index row_group_count_ = 0;
   bool normal_path_ = false;
+  // Banded basis (options.basis = kBanded).
+  internal::BandedNullBasis banded_;
+  bool banded_path_ = false;          // the last successful Update built it
+  bool motors_cover_tendons_ = false; // Lt^T Gamma^T has full row rank r (a premise of the banded basis)
+  Eigen::MatrixXd tendon_gram_;       // r x r: Lt^T Gamma^T Gamma Lt, normalised, then its Cholesky factor
   Index gbar_rank_ = 0, e_ = 0, p_ = 0;
   bool stiffness_factored_ = false;  // Kbar_, Lbar_ hold a checked, factored K and Kt
   bool stiffness_diagonal_ = false;  // ... and both are diagonal

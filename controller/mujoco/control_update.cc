@@ -85,9 +85,12 @@ int ColumnOf(const std::vector<int>& columns, int dof) {
 }
 
 // The force distribution's options: the object's six coordinates (their columns) as the hub of
-// the normal equations (the fingers couple to each other only through it; force_distribution.h).
-ForceDistributionOptions DistributionOptions(const mjModel* m, int object_body, const std::vector<int>& columns) {
+// the normal equations (the fingers couple to each other only through it; force_distribution.h),
+// and the internal-force basis the settings ask for.
+ForceDistributionOptions DistributionOptions(const mjModel* m, int object_body, const std::vector<int>& columns,
+                                             InternalBasis basis) {
   ForceDistributionOptions options;
+  options.basis = basis == InternalBasis::kBanded ? ForceDistributionBasis::kBanded : ForceDistributionBasis::kOrthonormal;
   const int column = ColumnOf(columns, m->jnt_dofadr[m->body_jntadr[object_body]]);
   for (int k = 0; k < 6; ++k) options.hub_coordinates.push_back(column + k);
   return options;
@@ -137,7 +140,7 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
         int q = 0;
         for (const TendonModel* t : tendons_) q += t->config.motor >= 0;
         return q;
-      }(), DistributionOptions(m, object_body_, hand_.dofs)) {
+      }(), DistributionOptions(m, object_body_, hand_.dofs, settings.basis)) {
   const std::string& path = model_path;
   s_ = jacobian_.rows();
   object_joint_ = m->body_jntadr[object_body_];
@@ -301,18 +304,49 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Refer
 
 void ControlUpdate::FillBarrierProblem() {
   const auto E = distribution_.ActiveInternalBasis();
+  // The columns of E a set of rows is nonzero in (all of them for the orthonormal basis).
+  auto columns = [this](int row, int count, int* begin, int* end) {
+    *begin = static_cast<int>(distribution_.internal_column_begin(row));
+    *end = static_cast<int>(distribution_.internal_column_end(row));
+    for (int k = 1; k < count; ++k) {
+      const int b = static_cast<int>(distribution_.internal_column_begin(row + k));
+      const int e = static_cast<int>(distribution_.internal_column_end(row + k));
+      if (e <= b) continue;
+      if (*end <= *begin) {
+        *begin = b;
+        *end = e;
+      } else {
+        *begin = std::min(*begin, b);
+        *end = std::max(*end, e);
+      }
+    }
+  };
   for (size_t j = 0; j < contacts_.size(); ++j) {
     const int o = jacobian_.row_offset(j);
     const int spin = jacobian_.spin_row(static_cast<int>(j));
+    int begin = 0, end = 0;
+    columns(o, 3, &begin, &end);
     if (spin >= 0) {
+      int spin_begin = 0, spin_end = 0;
+      columns(spin, 1, &spin_begin, &spin_end);
+      if (spin_end > spin_begin) {
+        begin = end > begin ? std::min(begin, spin_begin) : spin_begin;
+        end = std::max(end, spin_end);
+      }
       problem_.SetContact(static_cast<int>(j), fbar_p_.segment<3>(o), E.middleRows(o, 3), fbar_p_(spin),
                           E.row(spin));
     } else {  // a point contact transmits no spin moment: m = 0 in sigma_3 (eq. 3.22)
       problem_.SetContact(static_cast<int>(j), fbar_p_.segment<3>(o), E.middleRows(o, 3), 0.0,
                           Eigen::RowVectorXd::Zero(E.cols()));
     }
+    if (end < begin) end = begin;
+    problem_.SetContactColumns(static_cast<int>(j), begin, end);
   }
-  for (int h = 0; h < r_; ++h) problem_.SetTendon(h, fbar_p_(s_ + h), E.row(s_ + h));
+  for (int h = 0; h < r_; ++h) {
+    problem_.SetTendon(h, fbar_p_(s_ + h), E.row(s_ + h));
+    problem_.SetTendonColumns(h, static_cast<int>(distribution_.internal_column_begin(s_ + h)),
+                              static_cast<int>(distribution_.internal_column_end(s_ + h)));
+  }
 }
 
 void ControlUpdate::CommandMotors(const ControlInputs& in, const Eigen::VectorXd& qvel_ref, ControlCommand* command) {

@@ -20,6 +20,13 @@ enum class InternalForceMode {
   kZero,      // y = 0: the particular solution alone (for the checks that must fail)
 };
 
+// The basis of the internal forces the barrier optimizer works in (the same forces either way;
+// controller/distribution/force_distribution.h).
+enum class InternalBasis {
+  kOrthonormal,  // E^T Kbar^-1 E = I, dense rows
+  kBanded,       // each finger's rows in a few columns (falls back to kOrthonormal where it cannot)
+};
+
 // When the command computed from the state at t takes effect.
 enum class CommandDelay {
   kNone,    // at t (the thesis's loop, Fig. 3.2: the update is instantaneous)
@@ -58,6 +65,7 @@ struct ControllerSettings {
   double kappa = 0.5;           // barrier margin (N)
   double beta = 0.0;            // torsional coefficient of the friction constraint (1/m)
   bool warm_start = true;
+  InternalBasis basis = InternalBasis::kOrthonormal;
   CommandDelay delay = CommandDelay::kNone;
   bool worker = true;           // use a background thread: with delay = period for the update's
                                 // distribution beside the physics, with delay = none for the rest

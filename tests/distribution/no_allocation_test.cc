@@ -8,6 +8,7 @@
 
 #include "controller/distribution/force_distribution.h"
 
+#include "tests/distribution/random_hand.h"
 #include "tests/malloc_counter.h"
 
 namespace biomorph {
@@ -64,6 +65,37 @@ TEST(ForceDistributionNoAllocationTest, PerStepCallsDoNotAllocate) {
       EXPECT_LT((G * fbar_p.head(s) + T * fbar_p.tail(r) - FB).norm(), 1e-8 * FB.norm() * nv);
     }
     }
+  }
+#endif
+}
+
+// The banded basis (a hand whose fingers' tendons parametrise their internal forces): Update,
+// UpdateGeometry, InternalCoordinates and Compose.
+TEST(ForceDistributionNoAllocationTest, TheBandedBasisDoesNotAllocate) {
+#ifdef BIOMORPH_NO_MALLOC_HOOK
+  GTEST_SKIP() << "malloc is owned by the sanitizer";
+#else
+  std::mt19937 rng(23);
+  for (const int fingers : {2, 5}) {
+    const testing::RandomHand hand = testing::MakeRandomHand(rng, fingers, 4, 4, /*to_tip=*/true);
+    const int s = static_cast<int>(hand.G.cols()), r = static_cast<int>(hand.T.cols()), m = s + r;
+    ForceDistributionOptions options;
+    options.basis = ForceDistributionBasis::kBanded;
+    options.hub_coordinates = {0, 1, 2, 3, 4, 5};
+    ForceDistribution fd(hand.nv, s, r, r, options);
+    const Eigen::VectorXd FB = Gaussian(rng, hand.nv, 1), f = Gaussian(rng, m, 1);
+    Eigen::VectorXd fbar_p(m), fbar(m), y(m - hand.nv);
+    g_allocations = 0;
+    g_counting = true;
+    const DistributionStatus st1 = fd.Update(hand.G, hand.T, hand.K, hand.Kt, hand.Gamma);
+    const DistributionStatus st2 = fd.UpdateGeometry(hand.G, hand.T);
+    const DistributionStatus st3 = fd.ParticularSolution(FB, fbar_p);
+    fd.InternalCoordinates(f, y);
+    const DistributionStatus st4 = fd.Compose(fbar_p, y, fbar);
+    g_counting = false;
+    ASSERT_TRUE(st1.ok() && st2.ok() && st3.ok() && st4.ok());
+    EXPECT_TRUE(fd.banded_basis()) << fingers << " fingers";
+    EXPECT_EQ(g_allocations.load(), 0) << fingers << " fingers";
   }
 #endif
 }
