@@ -1,5 +1,7 @@
 #include "controller/distribution/banded_null_basis.h"
 
+#include "controller/linalg/axpy.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -138,6 +140,8 @@ BandedNullBasis::BandedNullBasis(Index m, Index nv)
       Mq_(nv, m),
       Gm_(nv, nv),
       A_(m, m),
+      X_(m, m),
+      product_(m, m),
       split_(m, std::max(m, nv)),
       rhs_(std::max(m, nv)),
       x_(m),
@@ -199,25 +203,26 @@ bool BandedNullBasis::BlockNullSpace(const PermutedRows& rows, const BlockArrowC
   const Eigen::MatrixXd& L = arrow.matrixL();  // chol(S_b) at (begin, begin)
   const Index ld = L.outerStride(), ldy = Y_.outerStride();
   double* y = Yt.data();
-  for (Index k = 0; k < d; ++k) {  // L Z = Y: column k of L
-    const double* l = L.data() + (begin + k) * ld + begin;
+  for (Index k = 0; k < d; ++k) {  // L Z = Y, row k of L: z_k = (y_k - sum_{j<k} L_kj z_j) / L_kk
+    const double* l = L.data() + begin * ld + begin + k;
     double* yk = y + k * ldy;
-    for (Index t = 0; t < nt; ++t) yk[t] /= l[k];
-    for (Index i = k + 1; i < d; ++i) Axpy(-l[i], yk, y + i * ldy, nt);
+    SubtractCombination(l, ld, y, ldy, k, yk, nt);
+    for (Index t = 0; t < nt; ++t) yk[t] /= l[k * ld];
   }
-  for (Index k = d - 1; k >= 0; --k) {  // L^T Y = Z
+  for (Index k = d - 1; k >= 0; --k) {  // L^T Y = Z, column k of L
     const double* l = L.data() + (begin + k) * ld + begin;
     double* yk = y + k * ldy;
-    for (Index i = k + 1; i < d; ++i) Axpy(-l[i], y + i * ldy, yk, nt);
+    SubtractCombination(l + k + 1, 1, y + (k + 1) * ldy, ldy, d - k - 1, yk, nt);
     for (Index t = 0; t < nt; ++t) yk[t] /= l[k];
   }
   // N = X_b - B_b Y, row by row over each row's block segment.
   auto Ng = N(group);
+  Ng.setZero();
   for (Index r = 0; r < nr; ++r) {
     const int i = rows_of_group_(group.row_begin + r);
     double* n = Ng.row(r).data();
-    std::fill(n, n + nt, 0.0);
-    for (int p = rows.segment_begin[i]; p < rows.segment_end[i]; ++p) Axpy(-B(p, i), y + (p - begin) * ldy, n, nt);
+    const int lo = rows.segment_begin[i];
+    SubtractCombination(&B(lo, i), 1, y + (lo - begin) * ldy, ldy, rows.segment_end[i] - lo, n, nt);
   }
   for (Index t = 0; t < nt; ++t) Ng(tendon_row_(group.row_begin + t), t) += 1.0;
   // Every tendon direction keeps a projection: N's Gram matrix (the tendon rows of N) is
@@ -227,11 +232,11 @@ bool BandedNullBasis::BlockNullSpace(const PermutedRows& rows, const BlockArrowC
   return SmallCholesky(gram, kTendonPivot);
 }
 
-void BandedNullBasis::AddDrive(const Group& g, const double* a, Index column) {
-  const auto drives = W(g).leftCols(g.drives);
-  auto u = work_.head(g.row_count);
-  u.noalias() = drives * Eigen::Map<const Eigen::VectorXd>(a, g.drives);
-  for (Index r = 0; r < g.row_count; ++r) U_(rows_of_group_(g.row_begin + r), column) += u(r);
+void BandedNullBasis::AddDrives(const Group& g, const Eigen::Ref<const Eigen::MatrixXd>& A, Index column) {
+  const Index count = A.cols();
+  auto P = product_.topLeftCorner(g.row_count, count);
+  P.noalias() = W(g).leftCols(g.drives).lazyProduct(A);
+  for (Index r = 0; r < g.row_count; ++r) U_.row(rows_of_group_(g.row_begin + r)).segment(column, count) += P.row(r);
 }
 
 bool BandedNullBasis::Compute(const PermutedRows& rows, const BlockArrowCholesky& arrow, const Index* block_ends,
@@ -290,12 +295,22 @@ bool BandedNullBasis::Compute(const PermutedRows& rows, const BlockArrowCholesky
       column_end_(i) = static_cast<int>(end);
     }
   }
-  // U's Gram matrix over each row's columns (lower triangle), factored for Coordinates.
+  // U's Gram matrix (lower triangle), group by group over the group's columns: its rows gathered
+  // (row-major, contiguous), each column of the triangle one combination of them.
   gram_.setZero();
-  for (Index i = 0; i < m_; ++i) {
-    const int b = column_begin_(i), e = column_end_(i);
-    const double* u = U_.row(i).data();
-    for (int c = b; c < e; ++c) Axpy(u[c], u + c, &gram_(c, c), e - c);
+  for (const Group& g : groups_) {
+    if (g.row_count == 0) continue;
+    const int b = column_begin_(rows_of_group_(g.row_begin)), w = column_end_(rows_of_group_(g.row_begin)) - b;
+    if (w <= 0) continue;
+    double* rows_g = split_.data();  // row_count x w, row-major
+    for (Index r = 0; r < g.row_count; ++r) {
+      const double* u = U_.row(rows_of_group_(g.row_begin + r)).data() + b;
+      std::copy(u, u + w, rows_g + r * w);
+    }
+    for (int c = 0; c < w; ++c) AddCombination(rows_g + c, w, rows_g + c, w, g.row_count, &gram_(b + c, b + c), w - c);
+  }
+  for (Index c = 0; c < h_; ++c) {  // the upper triangle from the lower
+    for (Index r = c + 1; r < h_; ++r) gram_(c, r) = gram_(r, c);
   }
   if (h_ == 0) return true;
   gram_llt_.compute(gram_);
@@ -375,27 +390,27 @@ bool BandedNullBasis::GraspForces() {
         const auto M = M_.topLeftCorner(nh_, cw);
         const auto Qw = Qw_.topLeftCorner(nh_, qw);
         const auto Mq = Mq_.topLeftCorner(qw, cw);
+        // All the fresh combinations at once: loads D_g A, z = (Mq Mq^T)^-1 Qw^T loads, x = -Mq^T z.
+        const auto fresh_a = Vp.rightCols(fresh);
+        auto loads = C_.topLeftCorner(nh_, fresh);
+        loads.noalias() = Dg.lazyProduct(fresh_a);
+        auto Z = Y_.topLeftCorner(qw, fresh);
+        Z.noalias() = Qw.transpose().lazyProduct(loads);
+        for (Index a = 0; a < fresh; ++a) CholeskySolve(Gm, Z.col(a));
+        auto X = X_.topLeftCorner(cw, fresh);
+        X.noalias() = -Mq.transpose().lazyProduct(Z);
+        loads.noalias() += M.lazyProduct(X);
         for (Index a = 0; a < fresh; ++a) {
-          const auto coefficients = Vp.col(rank + a);
-          auto load = rhs_.head(nh_);
-          load.noalias() = Dg * coefficients;
-          auto z = work_.head(qw);
-          z.noalias() = Qw.transpose() * load;
-          CholeskySolve(Gm, z);
-          auto x = x_.head(cw);
-          z = -z;
-          x.noalias() = Mq.transpose() * z;
-          load.noalias() += M * x;
-          if (!(load.norm() <= kBalance * scale)) return false;
-          AddDrive(g, coefficients.data(), column);
-          Index offset = 0;  // x's entries: the window's groups from the nearest back
-          for (Index l = gi - 1; l >= g.window_first; --l) {
-            const Group& wg = groups_[l];
-            if (wg.drives > 0) AddDrive(wg, x.data() + offset, column);
-            offset += wg.drives;
-          }
-          ++column;
+          if (!(loads.col(a).norm() <= kBalance * scale)) return false;
         }
+        AddDrives(g, fresh_a, column);
+        Index offset = 0;  // X's rows: the window's groups from the nearest back
+        for (Index l = gi - 1; l >= g.window_first; --l) {
+          const Group& wg = groups_[l];
+          if (wg.drives > 0) AddDrives(wg, X.middleRows(offset, wg.drives), column);
+          offset += wg.drives;
+        }
+        column += fresh;
         g.grasp_count = fresh;
       }
     }

@@ -15,9 +15,10 @@
 //    [V_r V_n]: the local internal forces N_b V_n (C_b V_n = 0: they load no hub coordinate) and
 //    the drives N_b V_r, whose hub loads D_b = C_b V_r have full column rank.
 //  - Grasp forces: a group's drives whose hub load lies in the span of the earlier groups' hub
-//    loads, balanced by the nearest earlier groups (the window: just enough of them for that span)
-//    through the least-norm combination of their drives. So each grasp force involves a few
-//    consecutive groups (a finger and the one or two before it), never all of them.
+//    loads, balanced through the least-norm combination of the drives of the nearest earlier
+//    groups (the window: just enough of them to span it, one more while that span is
+//    ill-conditioned). So each grasp force involves a few consecutive groups (on a hand a finger
+//    and the two before it), never all of them.
 // Columns in group order, each group's grasp forces then its local ones, so every row of U is
 // nonzero only in one contiguous range of columns (column_begin(i) .. column_end(i) - 1): the
 // group's own columns and the grasp forces of the later groups that balance through it.
@@ -26,8 +27,10 @@
 // U^T U is factored for the coordinates of a given force (Coordinates). Compute returns false
 // (nothing usable) when a premise fails: a group with another number of tendons than rows beyond
 // its coordinates, a contact row on the hub alone, a tendon direction (nearly) absorbed by its
-// block (pivot of N_b's Gram matrix below 1e-5), a rank decision within [1e-10, 1e-5] of a
-// matrix's scale, or an ill-conditioned Gram matrix; the caller then builds an orthonormal basis.
+// block (a pivot of N_b's Gram matrix below 1e-5 of its unit length), a rank decision within
+// (1e-12, 1e-8] of a matrix's scale, a window whose loads span the hub with a Gram pivot ratio
+// below 1e-7 even with every earlier group, or a Gram matrix of U with a pivot ratio below 1e-6;
+// the caller then builds an orthonormal basis.
 //
 // Sized once (allocates); Compute and Coordinates never allocate.
 #pragma once
@@ -70,6 +73,8 @@ class BandedNullBasis {
   const RowMatrix& U() const { return U_; }
   int column_begin(Index i) const { return column_begin_(i); }
   int column_end(Index i) const { return column_end_(i); }
+  // U^T U (h x h, symmetric), the Gram matrix Coordinates solves with.
+  const Eigen::MatrixXd& gram() const { return gram_; }
   // y = (U^T U)^-1 U^T v (h entries): the coefficients of v's orthogonal projection onto range(U).
   void Coordinates(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Ref<Eigen::VectorXd> y) const;
 
@@ -99,8 +104,9 @@ class BandedNullBasis {
   Eigen::Map<Eigen::MatrixXd> W(const Group& g) {
     return Eigen::Map<Eigen::MatrixXd>(w_store_.data() + g.n_offset, g.row_count, g.tendons);
   }
-  // Adds the drives' combination W_r a to U's column `column` over the group's rows (a: r entries).
-  void AddDrive(const Group& g, const double* a, Index column);
+  // Adds the drives' combinations W_r A to U's columns column .. column + A.cols() - 1 over the
+  // group's rows (A: r x count).
+  void AddDrives(const Group& g, const Eigen::Ref<const Eigen::MatrixXd>& A, Index column);
 
   Index m_ = 0, nv_ = 0, nh_ = 0, h_ = 0;
   std::vector<Group> groups_;       // capacity nv + 1
@@ -114,6 +120,8 @@ class BandedNullBasis {
   Eigen::MatrixXd Qc_, Qw_;         // nh x nh: orthonormal spans of the hub loads (all, window)
   Eigen::MatrixXd M_, Mq_, Gm_;     // nh x m, nh x m, nh x nh: the window's loads
   Eigen::MatrixXd A_;               // m x m: a group's new grasp combinations (r x new)
+  Eigen::MatrixXd X_;               // m x m: their balances in the window (its drives x new)
+  RowMatrix product_;               // m x m: a group's rows of new columns
   Eigen::MatrixXd split_;           // m x m: scratch of the row-space split
   Eigen::VectorXd rhs_, x_, work_;  // m each
   RowMatrix U_;                     // m x h, row-major: each row's columns contiguous

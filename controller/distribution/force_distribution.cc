@@ -632,7 +632,8 @@ void ForceDistribution::OrderCoordinates() {
   }
 }
 
-void ForceDistribution::ProjectMotors() const {
+// Inlined into the fast path, where its zeroing and sums join the surrounding loops.
+[[gnu::always_inline]] inline void ForceDistribution::ProjectMotors() const {
   // Y = B^T X (X = [0; Lt^T Gamma^T] = L^T Gamma_T^T: only the tendon rows of B, and a motor's
   // column only where its tendons are), permuted and held transposed (Ypt: row j is motor j's
   // column of Y); then Ypt <- Ypt L_S^-T (Yp = L_S^-1 Y). motor_begin_ and motor_end_ bound the

@@ -207,6 +207,9 @@ class ForceDistribution {
   // internal_column_end(i) - 1 (all e columns for the orthonormal basis).
   Index internal_column_begin(Index i) const { return banded_path_ ? banded_.column_begin(i) : 0; }
   Index internal_column_end(Index i) const { return banded_path_ ? banded_.column_end(i) : e_; }
+  // E^T Kbar^-1 E (e x e, symmetric positive definite): the banded basis's Gram matrix in the
+  // springs' metric, valid while banded_basis() (the orthonormal basis's is the identity).
+  const Eigen::MatrixXd& InternalGram() const { return banded_.gram(); }
   // Ep (m x p), Gbar Ep = 0 and Gamma_T Ep = 0 (eq. 2.47), Ep^T Kbar^-1 Ep = I.
   ColumnBlock PreloadBasis() const { return Ep_.leftCols(p_); }
 

@@ -347,6 +347,13 @@ void ControlUpdate::FillBarrierProblem() {
     problem_.SetTendonColumns(h, static_cast<int>(distribution_.internal_column_begin(s_ + h)),
                               static_cast<int>(distribution_.internal_column_end(s_ + h)));
   }
+  // The metric of y: the banded basis's Gram matrix (the optimizer's steps and its margin phase's
+  // ball then do not depend on the basis); none for the orthonormal one.
+  if (distribution_.banded_basis()) {
+    problem_.SetInternalMetric(distribution_.InternalGram());
+  } else if (problem_.has_internal_metric()) {
+    problem_.ClearInternalMetric();
+  }
 }
 
 void ControlUpdate::CommandMotors(const ControlInputs& in, const Eigen::VectorXd& qvel_ref, ControlCommand* command) {

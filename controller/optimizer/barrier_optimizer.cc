@@ -206,6 +206,11 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   phase_grad_.setZero(e + 1);
   phase_column_.setZero(e + 1);
   phase_center_.setZero(e);
+  ball_offset_.setZero(e);
+  ball_metric_offset_.setZero(e);
+  barrier_metric_.Resize(e);
+  phase_metric_.Resize(e + 1);
+  metric_active_ = false;
   phase_cone_.setZero(e + 1, 4);
   // Per contact at most 13 factor columns (the sigma_1 cone, sigma_2, two friction cones), one per
   // tendon bound, the cap on t and the ball.
@@ -216,6 +221,31 @@ void BarrierOptimizer::Resize(int num_contacts, int num_tendons, int num_interna
   phase_hess_factor_ = BlockArrowCholesky(e + 1);
   result_ = BarrierResult{};
   result_.y.setZero(e);
+}
+
+void BarrierOptimizer::MetricSystem::Resize(int n) {
+  metric = BlockArrowCholesky(n);
+  hess.setZero(n, n);
+  grad.setZero(n);
+  step.setZero(n);
+  factor = BlockArrowCholesky(n);
+}
+
+bool BarrierOptimizer::FactorMetric(const BarrierProblem& problem) {
+  const int e = num_internal_;
+  const Eigen::MatrixXd& gram = problem.internal_metric();
+  if (!barrier_metric_.metric.Compute(gram)) return false;
+  Eigen::MatrixXd& block = phase_metric_.hess;  // blockdiag(Gamma, 1), in the phase's workspace
+  block.topLeftCorner(e, e) = gram;
+  block.row(e).setZero();
+  block.col(e).setZero();
+  block(e, e) = 1.0;
+  return phase_metric_.metric.Compute(block);
+}
+
+double BarrierOptimizer::MetricSquaredNorm(const BarrierProblem& problem, const Eigen::VectorXd& y) {
+  ball_metric_offset_.noalias() = problem.internal_metric() * y;
+  return y.dot(ball_metric_offset_);
 }
 
 void BarrierOptimizer::EnsureSize(const BarrierProblem& problem) {
@@ -488,7 +518,11 @@ void BarrierOptimizer::PhaseHessian(const BarrierProblem& problem, int columns) 
   } else {
     for (int k = 0; k < phase_group_count_; ++k) AddPhaseGroup(phase_groups_[k]);
   }
-  phase_hess_.diagonal().head(e).array() += phase_ball_curvature_;
+  if (metric_active_) {  // the ball's 2 Gamma / Q
+    phase_hess_.topLeftCorner(e, e).triangularView<Eigen::Lower>() += phase_ball_curvature_ * problem.internal_metric();
+  } else {
+    phase_hess_.diagonal().head(e).array() += phase_ball_curvature_;
+  }
 }
 
 void BarrierOptimizer::AddPhaseGroup(const PhaseGroup& group) {
@@ -554,6 +588,7 @@ BarrierMargin BarrierOptimizer::MarginFromValues(const BarrierProblem& problem) 
 
 bool BarrierOptimizer::NewtonDirection() {
   if (num_internal_ == 0) return true;
+  if (metric_active_) return SolveNewtonSystem(hess_, grad_, hess_factor_, step_, barrier_metric_);
   return SolveNewtonSystem(hess_, grad_, hess_factor_, step_);
 }
 
@@ -576,6 +611,27 @@ bool BarrierOptimizer::SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::Vec
     return step.allFinite();
   }
   return false;
+}
+
+bool BarrierOptimizer::SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad,
+                                         BlockArrowCholesky& factor, Eigen::VectorXd& step, MetricSystem& metric) {
+  // H as it stands: without a shift the Newton step is the same whatever the basis.
+  const double max_diag = hess.diagonal().maxCoeff();
+  if (max_diag > 0.0 && factor.Compute(hess) && factor.min_pivot() * factor.min_pivot() >= kPivotRatio * max_diag) {
+    step = -grad;
+    factor.SolveInPlace(step);
+    if (step.allFinite()) return true;
+  }
+  // In w = L^T x: L^-1 H L^-T (w, -) = -L^-1 grad, so the shift is a multiple of M.
+  metric.hess = hess.selfadjointView<Eigen::Lower>();
+  metric.metric.ForwardInPlace(metric.hess);
+  metric.metric.RightTransposeSolveInPlace(metric.hess);
+  metric.grad = grad;
+  metric.metric.ForwardInPlace(metric.grad);
+  if (!SolveNewtonSystem(metric.hess, metric.grad, metric.factor, metric.step)) return false;
+  step = metric.step;
+  metric.metric.BackwardInPlace(step);
+  return step.allFinite();
 }
 
 const BarrierResult& BarrierOptimizer::Solve(const BarrierProblem& problem,
@@ -610,6 +666,13 @@ const BarrierResult& BarrierOptimizer::Solve(const BarrierProblem& problem,
         break;
       }
     }
+  }
+  metric_active_ = finite && problem.has_internal_metric() && num_internal_ > 0;
+  if (metric_active_ && !FactorMetric(problem)) {
+    finite = false;
+    field = "internal metric gram (not positive definite)";
+    index = -1;
+    metric_active_ = false;
   }
   if (!finite) {
     const bool start_finite = y_start.allFinite();

@@ -58,7 +58,8 @@ struct BarrierResult {
   double newton_decrement = 0.0; // lambda^2 / 2 = g^T H^-1 g / 2 at the last iterate
   BarrierStatus status = BarrierStatus::kInvalidInput;
   const char* invalid_field = nullptr;  // for kInvalidInput: the offending field (static string)
-  int invalid_index = -1;               // and its flat (column-major) index
+  int invalid_index = -1;               // and its flat (column-major) index (-1: the metric is not
+                                        // positive definite)
   // The max-min margin phase (see BarrierOptimizer): whether it ran (the barrier iterate violated a
   // bound), its Newton steps, and when it converged the largest smallest margin over all y, capped
   // at kappa (exact to margin_tolerance * kappa; NaN when it did not run or failed). y is the
@@ -102,6 +103,11 @@ struct BarrierOptions {
 // bound held); otherwise no y satisfies every bound (kConvergedInfeasible, max_min_margin < 0 the
 // amount) and y stays the barrier minimiser, which violates only what must be violated. The phase
 // costs nothing when the barrier minimiser is feasible.
+//
+// With a metric (BarrierProblem::SetInternalMetric: a basis E not orthonormal, Gamma = E^T Kbar^-1
+// E) a Newton system that needs a shift is solved in Gamma's orthonormal coordinates (the shift a
+// multiple of Gamma) and the phase's ball is measured in |.|_Gamma, so the forces E y do not depend
+// on the basis; without one the arithmetic is the orthonormal basis's.
 class BarrierOptimizer {
  public:
   BarrierOptimizer() { Resize(0, 0, 0); }
@@ -160,13 +166,35 @@ class BarrierOptimizer {
   void AddContactDerivatives(int j, const ColumnRange& range, const Eigen::Vector4d& g,
                              const Eigen::Matrix4d& hq);
   BarrierMargin MarginFromValues(const BarrierProblem& problem) const;
-  // Newton direction step_ = -(H + reg I)^-1 grad_; false if no factorization succeeded.
+  // Newton direction step_ = -(H + reg I)^-1 grad_ (reg Gamma with a metric); false if no
+  // factorization succeeded.
   bool NewtonDirection();
   // step = -(H + shift I)^-1 grad for the lower triangle `hess` (shifted in place when singular to
   // working precision: 1e-12 max(diag H), x100 per retry), its Cholesky factor left in `factor`
   // (sized for hess, one dense block); false if no factorization succeeded.
   static bool SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad, BlockArrowCholesky& factor,
                                 Eigen::VectorXd& step);
+  // A Newton system's unknowns x with the metric M = L L^T (blockdiag(Gamma, 1) for the phase's
+  // z = (y, t), Gamma for the barrier's y): the factor L and the workspace of the system in the
+  // coordinates w = L^T x, in which M is the identity (an orthonormal basis's coordinates).
+  struct MetricSystem {
+    BlockArrowCholesky metric;  // L
+    Eigen::MatrixXd hess;       // L^-1 H L^-T
+    Eigen::VectorXd grad;       // L^-1 grad
+    Eigen::VectorXd step;       // the step in w
+    BlockArrowCholesky factor;  // of hess
+    void Resize(int n);
+  };
+  // The same step with the metric's shift, -(H + shift M)^-1 grad: H as it stands when its
+  // factorization passes the pivot test (the exact Newton step, basis independent), else through
+  // SolveNewtonSystem in the coordinates w (shift 1e-12 max(diag L^-1 H L^-T), x100 per retry).
+  static bool SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad, BlockArrowCholesky& factor,
+                                Eigen::VectorXd& step, MetricSystem& metric);
+  // Factors problem.internal_metric() into barrier_metric_.metric (and blockdiag(Gamma, 1) into
+  // phase_metric_.metric); false if it is not positive definite.
+  bool FactorMetric(const BarrierProblem& problem);
+  // |y|_Gamma^2 = y^T Gamma y, leaving Gamma y in ball_metric_offset_ (with a metric only).
+  double MetricSquaredNorm(const BarrierProblem& problem, const Eigen::VectorXd& y);
   static bool Active(double weight, double bound) { return weight > 0.0 && std::isfinite(bound); }
   // The max-min margin phase (max_margin_phase.cc), from y_ whose smallest margin is start_margin
   // (< 0): leaves its y in z_.head(e) and returns kConverged or why it stopped.
@@ -202,8 +230,12 @@ class BarrierOptimizer {
   Eigen::VectorXd tendon_curvature_;            // sum of w V'' of each tendon's bounds
   Eigen::MatrixXd hess_;                        // lower triangle
   BlockArrowCholesky hess_factor_;              // its Cholesky factor (one dense block)
+  // The metric's Newton systems (used when the problem has one: metric_active_).
+  MetricSystem barrier_metric_, phase_metric_;
+  bool metric_active_ = false;
   // Max-min margin phase workspace, z = (y, t): e + 1 entries.
   Eigen::VectorXd z_, phase_step_, phase_trial_, phase_grad_, phase_column_, phase_center_;
+  Eigen::VectorXd ball_offset_, ball_metric_offset_;   // e: y - y_b and Gamma (y - y_b) (with a metric)
   Eigen::Matrix<double, Eigen::Dynamic, 4> phase_cone_;  // du/dz, dv_1..3/dz of one cone term
   Eigen::MatrixXd phase_factors_;                      // Hessian = factors factors^T (+ ball)
   std::vector<PhaseGroup> phase_groups_;               // their groups (sized by Resize)

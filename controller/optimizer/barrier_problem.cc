@@ -54,6 +54,8 @@ void BarrierProblem::Resize(int num_contacts, int num_tendons, int num_internal)
   contact_columns_.assign(num_contacts, ColumnRange{0, num_internal});
   tendon_columns_.assign(num_tendons, ColumnRange{0, num_internal});
   narrow_ranges_ = 0;
+  metric_.setIdentity(num_internal, num_internal);
+  has_metric_ = false;
   alpha_.setConstant(num_contacts, 1.0 / std::hypot(1.0, ContactLimits{}.mu));
   kappa_ = kDefaultKappa;
   smoothing_ratio_ = kDefaultSmoothingRatio;
@@ -139,6 +141,7 @@ bool BarrierProblem::DataFinite(const char** field, int* index) const {
       {"contact force offset p0", nullptr, &p0_},   {"contact force matrix Ep", &Ep_, nullptr},
       {"contact moment offset m0", nullptr, &m0_},  {"contact moment matrix Em", &Em_, nullptr},
       {"tendon tension offset t0", nullptr, &t0_},  {"tendon tension matrix Et", &Et_, nullptr},
+      {"internal metric gram", &metric_, nullptr},  // (the identity when none is set)
   };
   for (const Entry& entry : entries) {
     const bool finite = entry.matrix ? AllFinite(entry.matrix->data(), entry.matrix->size(), index)

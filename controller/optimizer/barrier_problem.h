@@ -142,6 +142,37 @@ class BarrierProblem {
     Et_.row(h) = Et_h;
   }
 
+  // --- The metric of y (optional, per-step data like the above). E need not be orthonormal in the
+  // springs' metric: a banded basis has E^T Kbar^-1 E = Gamma != I (a change of basis E' = E T of an
+  // orthonormal E has Gamma = T^T T). The barrier cost and its Newton steps are affine invariant,
+  // but the optimizer's scale choices are not: the max-min margin phase's ball |y - y_b| <= R and
+  // the shift that regularises a Newton system singular to working precision. Given Gamma they use
+  // |y|_Gamma = sqrt(y^T Gamma y) and multiples of Gamma in place of |y| and of the identity, so the
+  // forces E y do not depend on the basis (BarrierOptimizer). gram: e x e, symmetric positive
+  // definite (its symmetric part is stored; throws std::invalid_argument on a size mismatch; values
+  // are checked by Solve, which reports a non-finite or not positive definite metric as
+  // kInvalidInput). An exact identity, like ClearInternalMetric and Resize, leaves no metric: the
+  // optimizer's arithmetic is then that of an orthonormal basis, bit for bit. Never allocates.
+  template <class M>
+  void SetInternalMetric(const Eigen::MatrixBase<M>& gram) {
+    CheckSize("internal metric gram", gram.rows(), gram.cols(), num_internal_, num_internal_);
+    bool identity = true;
+    for (int k = 0; k < num_internal_; ++k) {
+      for (int i = k; i < num_internal_; ++i) {
+        const double value = 0.5 * (gram(i, k) + gram(k, i));  // exact for a symmetric gram
+        metric_(i, k) = value;
+        metric_(k, i) = value;
+        identity = identity && value == (i == k ? 1.0 : 0.0);
+      }
+    }
+    has_metric_ = !identity;
+    if (identity) metric_.setIdentity();
+  }
+  void ClearInternalMetric() {
+    metric_.setIdentity();
+    has_metric_ = false;
+  }
+
   // --- Column ranges (validated: 0 <= begin <= end <= e and the index in range, else throws
   // std::invalid_argument naming the element and the values; never allocate).
   void SetContactColumns(int j, int begin, int end);
@@ -166,6 +197,10 @@ class BarrierProblem {
   const TendonLimits& tendon_limits(int h) const { return tendon_limits_[h]; }
   const ColumnRange& contact_columns(int j) const { return contact_columns_[j]; }
   const ColumnRange& tendon_columns(int h) const { return tendon_columns_[h]; }
+  // Whether a metric other than the identity is set, and the metric (e x e, symmetric; the identity
+  // when none).
+  bool has_internal_metric() const { return has_metric_; }
+  const Eigen::MatrixXd& internal_metric() const { return metric_; }
   // Whether every contact's and tendon's range is the full [0, e).
   bool all_columns_full() const { return narrow_ranges_ == 0; }
   double alpha(int j) const { return alpha_(j); }  // (1 + mu_j^2)^(-1/2)
@@ -197,6 +232,8 @@ class BarrierProblem {
   std::vector<ColumnRange> contact_columns_;  // sized by Resize, like the limits
   std::vector<ColumnRange> tendon_columns_;
   int narrow_ranges_ = 0;                      // ranges other than [0, e)
+  Eigen::MatrixXd metric_;                     // e x e, Gamma (the identity when none)
+  bool has_metric_ = false;
   Eigen::VectorXd alpha_;
   double kappa_ = kDefaultKappa;
   double smoothing_ratio_ = kDefaultSmoothingRatio;

@@ -3,8 +3,9 @@
 //
 // Problem: maximise t over z = (y, t) subject to every active constraint s_k(y) <= -t (the exact
 // constraints of eqs. 3.25-3.26, no smoothing), t <= kappa (no more margin asked than the barrier's
-// own) and |y - y_b| <= R (y_b the barrier's result; R large, only so that the feasible set is
-// bounded when no upper bound is). Each constraint is written as a cone or a half-line:
+// own) and |y - y_b| <= R (y_b the barrier's result; R = kBallRatio (|y_b| + kappa), large, only so
+// that the feasible set is bounded when no upper bound is; |.| is the problem's metric |.|_Gamma
+// when it has one, so that the ball is the same set of forces E y whatever the basis). Each constraint is written as a cone or a half-line:
 //   sigma_1:  u = f_max - t >= |p|                                  (second-order cone)
 //   sigma_2:  p_n - f_min - t >= 0                                  (half-line)
 //   sigma_3:  u = p_n - t -+ beta m >= alpha |p|, both signs       (two cones; |m| = max(m, -m))
@@ -39,6 +40,7 @@ constexpr double kOutside = std::numeric_limits<double>::infinity();  // Phi out
 constexpr double kTauGrowth = 50.0;           // barrier weight factor per centring
 constexpr double kCentringTolerance = 1e-8;   // lambda^2 / 2 of F (dimensionless) to end a centring
 constexpr double kLooseCentring = 1e-3;       // a failed line search below this counts as centred
+// (and, with a metric, a decrement below this that did not fall: see MaximiseMargin)
 constexpr double kBallRatio = 1e3;            // R = kBallRatio (|y_b| + kappa)
 // The phase's own backtracking (independent of the barrier's options).
 constexpr double kArmijo = 1e-4;
@@ -210,14 +212,26 @@ double BarrierOptimizer::PhaseBarrier(const BarrierProblem& problem, const Eigen
   }
   if (!half_line(problem.kappa() - margin, cap)) return kOutside;
   // The ball |y - y_b| <= R: -log(R^2 - |d|^2), d = y - y_b; gradient 2 d / Q, Hessian
-  // 2 I / Q + 4 d d^T / Q^2 (Q = R^2 - |d|^2): the identity part is added to the diagonal by the
-  // caller (phase_ball_curvature_), the rank-one part is one factor column.
+  // 2 I / Q + 4 d d^T / Q^2 (Q = R^2 - |d|^2): the identity part is added by the caller
+  // (PhaseHessian, phase_ball_curvature_), the rank-one part is one factor column. With a metric
+  // Gamma the norm is |d|_Gamma: gradient 2 Gamma d / Q, Hessian 2 Gamma / Q + 4 Gamma d d^T Gamma / Q^2.
   {
-    const double Q = phase_radius_ * phase_radius_ - (y - phase_center_).squaredNorm();
+    double distance2;  // |d|^2 or |d|_Gamma^2
+    if (metric_active_) {
+      ball_offset_ = y - phase_center_;
+      distance2 = MetricSquaredNorm(problem, ball_offset_);
+    } else {
+      distance2 = (y - phase_center_).squaredNorm();
+    }
+    const double Q = phase_radius_ * phase_radius_ - distance2;
     if (!(Q > 0.0)) return kOutside;
     phi -= std::log(Q);
     if (derivatives) {
-      phase_column_.head(e) = y - phase_center_;
+      if (metric_active_) {
+        phase_column_.head(e) = ball_metric_offset_;
+      } else {
+        phase_column_.head(e) = y - phase_center_;
+      }
       phase_column_(e) = 0.0;
       phase_grad_.noalias() += (2.0 / Q) * phase_column_;
       group(col, 1, all);
@@ -237,13 +251,14 @@ BarrierStatus BarrierOptimizer::MaximiseMargin(const BarrierProblem& problem, do
   const double kappa = problem.kappa();
   const double delta = std::max(kappa, -start_margin);
   phase_center_ = y_;
-  phase_radius_ = kBallRatio * (y_.norm() + kappa);
+  phase_radius_ = kBallRatio * ((metric_active_ ? std::sqrt(MetricSquaredNorm(problem, y_)) : y_.norm()) + kappa);
   z_.head(e) = y_;
   z_(e) = std::min(start_margin, kappa) - delta;  // strictly inside every term
   const double tolerance = options_.margin_tolerance * kappa;
   double tau = 0.0;  // set to nu / delta at the first evaluation (the start's gap is about delta)
   for (;;) {
     double nu = 0.0;
+    double previous_lambda2 = std::numeric_limits<double>::infinity();
     for (;;) {  // centring at tau: damped Newton on F = -tau t + Phi
       ComputeValues(problem, z_.head(e));
       int columns = 0;
@@ -252,12 +267,22 @@ BarrierStatus BarrierOptimizer::MaximiseMargin(const BarrierProblem& problem, do
       if (tau == 0.0) tau = nu / delta;
       phase_grad_(e) -= tau;
       PhaseHessian(problem, columns);
-      if (!SolveNewtonSystem(phase_hess_, phase_grad_, phase_hess_factor_, phase_step_))
-        return BarrierStatus::kNumericalFailure;
+      const bool solved = metric_active_ ? SolveNewtonSystem(phase_hess_, phase_grad_, phase_hess_factor_,
+                                                             phase_step_, phase_metric_)
+                                         : SolveNewtonSystem(phase_hess_, phase_grad_, phase_hess_factor_, phase_step_);
+      if (!solved) return BarrierStatus::kNumericalFailure;
       if (r.margin_phase_iterations >= options_.max_margin_iterations) return BarrierStatus::kMaxIterations;
       ++r.margin_phase_iterations;
       const double lambda2 = std::max(0.0, -phase_grad_.dot(phase_step_));
       if (0.5 * lambda2 <= kCentringTolerance) break;
+      // Below kLooseCentring Newton's decrement falls quadratically (lambda+ <= (lambda / (1 -
+      // lambda))^2, self-concordance), so one that did not fall is round-off: the gradient's
+      // cancellation (-tau against sum of a_k / s_k) is formed in y's coordinates, whose round-off
+      // a non-orthonormal basis amplifies up to cond(Gamma) times in the decrement, so that it
+      // can stay above kCentringTolerance. Checked with a metric only (an orthonormal basis keeps
+      // its arithmetic).
+      if (metric_active_ && 0.5 * lambda2 <= kLooseCentring && lambda2 >= previous_lambda2) break;
+      previous_lambda2 = lambda2;
       // Backtracking on F(z + a step) - F(z) = -tau a step_t + Phi(z + a step) - Phi(z) (the
       // difference is formed directly: -tau t alone is far larger than the decrease).
       ComputeRates(problem, phase_step_.head(e));  // (e > 0: Solve skips the phase otherwise)

@@ -63,13 +63,21 @@ inline std::string ReplaceAll(std::string s, const std::string& from, const std:
   return s;
 }
 
-// A model with the plugin and its controller, at its initial state: mj_forward done and the
-// controller reset there (nothing updated yet).
+// The settings read from the model with `tweak` (if any) applied.
+inline ControllerSettings TweakedSettings(const mjModel* m, const std::string& path,
+                                          const std::function<void(ControllerSettings&)>& tweak) {
+  ControllerSettings settings = ReadControllerSettings(m, path);
+  if (tweak) tweak(settings);
+  return settings;
+}
+
+// A model with the plugin and its controller (its settings read from the model, then `tweak`ed if
+// given), at its initial state: mj_forward done and the controller reset there (nothing updated yet).
 struct HandAtStart {
-  explicit HandAtStart(const std::string& path)
+  explicit HandAtStart(const std::string& path, const std::function<void(ControllerSettings&)>& tweak = {})
       : model(LoadModel(path)),
         m(model.get()),
-        controller(m, ReadControllerSettings(m, path), path),
+        controller(m, TweakedSettings(m, path, tweak), path),
         data(MakeData(m)),
         d(data.get()) {
     mj_forward(m, d);

@@ -1,6 +1,6 @@
 // The banded internal-force basis (ForceDistributionOptions::basis = kBanded, banded_null_basis.h)
-// on random hands: what it spans against an SVD null space of Gbar, the zeros outside each row's
-// columns, the coordinates of a force in it against the orthonormal basis's, how its band stays
+// on random hands: what it spans against an SVD null space of Gbar, its Gram matrix, the zeros
+// outside each row's columns, the coordinates of a force in it against the orthonormal basis's, how its band stays
 // the same width as fingers are added, and the fallbacks when a premise fails.
 #include "controller/distribution/force_distribution.h"
 
@@ -83,6 +83,9 @@ TEST(BandedBasisTest, SpansTheInternalForcesAndIsZeroOutsideEachRowsColumns) {
     EXPECT_LT((Gb * E).norm(), 1e-10 * Gb.norm() * E.norm());
     // The same subspace as the SVD's null(Gbar): E has full column rank h and lies in it.
     EXPECT_LT((SvdRangeProjector(E) - SvdNullProjector(Gb)).norm(), 1e-8);
+    // Its Gram matrix in the springs' metric, as the optimizer's metric reads it.
+    const MatrixXd gram = E.transpose() * fd.Kbar().inverse() * E;
+    EXPECT_LT((fd.InternalGram() - gram).norm(), 1e-10 * gram.norm());
     for (int i = 0; i < m; ++i) {
       const int begin = static_cast<int>(fd.internal_column_begin(i)), end = static_cast<int>(fd.internal_column_end(i));
       ASSERT_LE(0, begin);

@@ -2,6 +2,7 @@
 // armed (EIGEN_RUNTIME_NO_MALLOC, assertions on), and every malloc / calloc / realloc of the
 // process is counted (tests/malloc_counter.h; operator new allocates through malloc). The count is
 // skipped under AddressSanitizer, which owns malloc.
+#include <cmath>
 #include <cstdlib>
 
 #include <gtest/gtest.h>
@@ -120,6 +121,54 @@ TEST(BarrierNoAlloc, BandedProblemsDoNotAllocate) {
   EXPECT_EQ(feasible_status, BarrierStatus::kConverged);
   EXPECT_GE(margin.value, 0.0);
   EXPECT_GT(cost, 0.0);
+  EXPECT_TRUE(infeasible.margin_phase);
+  EXPECT_EQ(infeasible.status, BarrierStatus::kConvergedInfeasible);
+  EXPECT_NEAR(infeasible.max_min_margin, -1.0, 1e-4);
+}
+
+// A problem with a metric (BarrierProblem::SetInternalMetric, a non-orthonormal basis): its
+// per-step refill, Solve with the whitened Newton systems and the max-min margin phase (feasible
+// and infeasible) allocate nothing either.
+TEST(BarrierNoAlloc, AProblemWithAMetricDoesNotAllocate) {
+  testing::Instance inst = testing::MakeFeasibleInstance(12, 24, 18, 3, 20.0);
+  BarrierProblem& P = inst.problem;
+  Eigen::MatrixXd T = Eigen::MatrixXd::Identity(18, 18);
+  for (int i = 0; i < 18; ++i) {
+    T(i, i) = std::pow(10.0, 3.0 * i / 17.0);  // columns scaled 1 .. 1e3, mixed by a band
+    if (i > 0) T(i - 1, i) = 0.5 * T(i, i);
+  }
+  P.SetContactForces(P.p0(), P.Ep() * T);
+  P.SetContactMoments(P.m0(), P.Em() * T);
+  P.SetTendonTensions(P.t0(), P.Et() * T);
+  const Eigen::MatrixXd gram = T.transpose() * T;
+  P.SetInternalMetric(gram);
+  BarrierOptimizer optimizer(P);
+  const Eigen::VectorXd start = Eigen::VectorXd::Zero(18);
+  Eigen::VectorXd t0 = P.t0();
+  Eigen::MatrixXd Et = P.Et();
+  Et.row(0).setZero();
+  t0(0) = P.tendon_limits(0).t_min - 1.0;  // tendon 0 fixed below its bound: infeasible
+
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+  g_allocations = 0;
+  g_counting = true;
+#endif
+  Eigen::internal::set_is_malloc_allowed(false);
+  const BarrierResult& feasible = optimizer.Solve(P, start);
+  const bool feasible_phase = feasible.margin_phase;
+  const BarrierStatus feasible_status = feasible.status;
+  P.SetTendonTensions(t0, Et);  // the per-step refill, the metric's too
+  P.SetInternalMetric(gram);
+  const BarrierResult& infeasible = optimizer.Solve(P, optimizer.result().y);
+  Eigen::internal::set_is_malloc_allowed(true);
+#ifndef BIOMORPH_NO_MALLOC_HOOK
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+#endif
+
+  EXPECT_TRUE(P.has_internal_metric());
+  EXPECT_TRUE(feasible_phase);
+  EXPECT_EQ(feasible_status, BarrierStatus::kConverged);
   EXPECT_TRUE(infeasible.margin_phase);
   EXPECT_EQ(infeasible.status, BarrierStatus::kConvergedInfeasible);
   EXPECT_NEAR(infeasible.max_min_margin, -1.0, 1e-4);

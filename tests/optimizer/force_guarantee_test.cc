@@ -3,12 +3,17 @@
 // largest feasible lambda is found by bisection on the independent max-min margin of
 // max_min_reference.h (log-sum-exp, never the optimizer). Up to 99% of it every bound holds on the
 // optimizer's forces; beyond 101% it reports "infeasible" with the independent max-min margin.
+// Every test runs on both internal-force bases the controller can use (its setting basis=orthonormal,
+// the default, and basis=banded): the same forces, the second's E banded and not orthonormal in
+// Kbar^-1 (E^T Kbar^-1 E != I), laid out with its column ranges as the controller does.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "controller/optimizer/barrier_optimizer.h"
@@ -24,12 +29,15 @@ using testing::ReferenceMaxMin;
 
 // The hand's problem data at its initial pose: fbar_p(lambda) = fbar_p + lambda Gbar_K^R FB_w
 // (eq. 2.36 is linear in FB), E, and the contact / tendon bounds, laid out as the controller's
-// FillBarrierProblem does (force rows, spin row last).
+// FillBarrierProblem does (force rows, spin row last; each row's column range of a banded E).
 struct HandProblem {
   Eigen::VectorXd fbar_p;
   Eigen::MatrixXd right_inverse;  // Gbar_K^R, m x nv
   Eigen::MatrixXd E;
+  bool banded = false;
+  Eigen::MatrixXd gram;  // E^T Kbar^-1 E (the identity to round-off for the orthonormal basis)
   std::vector<int> offset, spin;
+  std::vector<ColumnRange> contact_columns, tendon_columns;  // of a banded E
   std::vector<ContactLimits> contacts;
   std::vector<TendonLimits> tendons;
   int s = 0, object_dof = 0, nv = 0;
@@ -41,11 +49,14 @@ struct HandProblem {
     for (int j = 0; j < nc; ++j) {
       P.SetContactLimits(j, contacts[j]);
       P.SetContact(j, fbar.segment<3>(offset[j]), E.middleRows(offset[j], 3), fbar(spin[j]), E.row(spin[j]));
+      if (banded) P.SetContactColumns(j, contact_columns[j].begin, contact_columns[j].end);
     }
     for (int h = 0; h < nr; ++h) {
       P.SetTendonLimits(h, tendons[h]);
       P.SetTendon(h, fbar(s + h), E.row(s + h));
+      if (banded) P.SetTendonColumns(h, tendon_columns[h].begin, tendon_columns[h].end);
     }
+    if (banded) P.SetInternalMetric(gram);  // as the controller does for a banded basis
     P.set_kappa(kappa);
     return P;
   }
@@ -57,41 +68,64 @@ struct HandProblem {
   }
 };
 
-const HandProblem& DefaultHand() {
-  static const HandProblem problem = [] {
-    HandAtStart hand(HandModelPath());
-    hand.controller.UpdateNow(hand.m, hand.d);
-    EXPECT_TRUE(hand.controller.report().ok) << hand.controller.report().message;
-    const ControlUpdate& u = hand.controller.update();
-    HandProblem h;
-    h.fbar_p = u.particular();
-    h.right_inverse = u.distribution().WeightedRightInverse();
-    h.E = u.distribution().ActiveInternalBasis();
-    h.s = static_cast<int>(u.distribution().s());
-    h.nv = static_cast<int>(u.distribution().nv());
-    h.object_dof = u.object_dof();
-    h.kappa = u.settings().kappa;
-    for (int j = 0; j < hand.controller.plant().num_contacts(); ++j) {
-      const ContactJacobian& jac = u.contact_jacobian();
-      h.offset.push_back(jac.row_offset(j));
-      h.spin.push_back(jac.row_offset(j) + jac.row_count(j) - 1);
-      const ContactConfig& c = u.contact(j).config;
-      ContactLimits limits;
-      limits.f_min = c.fmin;
-      limits.f_max = c.fmax;
-      limits.mu = c.spring.friction;
-      limits.beta = u.settings().beta;
-      h.contacts.push_back(limits);
-    }
-    for (int t = 0; t < static_cast<int>(u.distribution().r()); ++t) {
-      TendonLimits limits;
-      limits.t_min = u.tendon(t).config.tmin;
-      limits.t_max = u.tendon(t).config.tmax;
-      h.tendons.push_back(limits);
-    }
-    return h;
-  }();
-  return problem;
+// The columns of E that rows [row, row + count) are nonzero in (the smallest range holding each
+// row's range).
+ColumnRange RowColumns(const ForceDistribution& distribution, int row, int count) {
+  ColumnRange range;
+  for (int i = row; i < row + count; ++i) {
+    const ColumnRange r{static_cast<int>(distribution.internal_column_begin(i)),
+                        static_cast<int>(distribution.internal_column_end(i))};
+    if (r.size() <= 0) continue;
+    range = range.size() <= 0 ? r : ColumnRange{std::min(range.begin, r.begin), std::max(range.end, r.end)};
+  }
+  return range;
+}
+
+HandProblem BuildHand(InternalBasis basis) {
+  HandAtStart hand(HandModelPath(), [basis](ControllerSettings& settings) { settings.basis = basis; });
+  hand.controller.UpdateNow(hand.m, hand.d);
+  EXPECT_TRUE(hand.controller.report().ok) << hand.controller.report().message;
+  const ControlUpdate& u = hand.controller.update();
+  const ForceDistribution& distribution = u.distribution();
+  HandProblem h;
+  h.fbar_p = u.particular();
+  h.right_inverse = distribution.WeightedRightInverse();
+  h.E = distribution.ActiveInternalBasis();
+  h.banded = distribution.banded_basis();
+  EXPECT_EQ(h.banded, basis == InternalBasis::kBanded);
+  h.gram = h.E.transpose() * distribution.Kbar().llt().solve(h.E);
+  h.s = static_cast<int>(distribution.s());
+  h.nv = static_cast<int>(distribution.nv());
+  h.object_dof = u.object_dof();
+  h.kappa = u.settings().kappa;
+  const ContactJacobian& jac = u.contact_jacobian();
+  for (int j = 0; j < hand.controller.plant().num_contacts(); ++j) {
+    h.offset.push_back(jac.row_offset(j));
+    h.spin.push_back(jac.row_offset(j) + jac.row_count(j) - 1);
+    h.contact_columns.push_back(RowColumns(distribution, h.offset.back(), jac.row_count(j)));
+    const ContactConfig& c = u.contact(j).config;
+    ContactLimits limits;
+    limits.f_min = c.fmin;
+    limits.f_max = c.fmax;
+    limits.mu = c.spring.friction;
+    limits.beta = u.settings().beta;
+    h.contacts.push_back(limits);
+  }
+  for (int t = 0; t < static_cast<int>(distribution.r()); ++t) {
+    h.tendon_columns.push_back(RowColumns(distribution, h.s + t, 1));
+    TendonLimits limits;
+    limits.t_min = u.tendon(t).config.tmin;
+    limits.t_max = u.tendon(t).config.tmax;
+    h.tendons.push_back(limits);
+  }
+  return h;
+}
+
+// The hand's problem in either basis (built once per basis).
+const HandProblem& DefaultHand(InternalBasis basis) {
+  static const HandProblem orthonormal = BuildHand(InternalBasis::kOrthonormal);
+  static const HandProblem banded = BuildHand(InternalBasis::kBanded);
+  return basis == InternalBasis::kBanded ? banded : orthonormal;
 }
 
 struct LoadDirection {
@@ -136,16 +170,25 @@ double LargestFeasibleLoad(const HandProblem& hand, const LoadDirection& d) {
   return lo;
 }
 
-TEST(ForceGuarantee, TheUnloadedHandIsStrictlyFeasible) {
-  const HandProblem& hand = DefaultHand();
+// Each test on the controller's two internal-force bases.
+class ForceGuarantee : public ::testing::TestWithParam<InternalBasis> {
+ protected:
+  const HandProblem& Hand() const { return DefaultHand(GetParam()); }
+};
+
+TEST_P(ForceGuarantee, TheUnloadedHandIsStrictlyFeasible) {
+  const HandProblem& hand = Hand();
   ASSERT_EQ(hand.kappa, 0.5);  // the measurement this test repeats was made at the model's kappa
   const BarrierProblem P = hand.At(hand.fbar_p);
   EXPECT_GT(ReferenceMaxMin(P, Eigen::VectorXd::Zero(P.num_internal())).margin, 0.5);
+  const Eigen::VectorXd g = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(hand.gram).eigenvalues();
+  std::printf("e = %d; E^T Kbar^-1 E has eigenvalues %.3g .. %.3g (condition number %.3g)\n",
+              static_cast<int>(hand.E.cols()), g.minCoeff(), g.maxCoeff(), g.maxCoeff() / g.minCoeff());
 }
 
 // Cold (from y = 0) and warm (from the previous fraction's y, as in the control loop) solves.
-TEST(ForceGuarantee, EveryBoundHoldsUpTo99PercentOfTheLargestFeasibleLoadAndInfeasibleIsReportedBeyond) {
-  const HandProblem& hand = DefaultHand();
+TEST_P(ForceGuarantee, EveryBoundHoldsUpTo99PercentOfTheLargestFeasibleLoadAndInfeasibleIsReportedBeyond) {
+  const HandProblem& hand = Hand();
   for (const LoadDirection& d : Directions()) {
     SCOPED_TRACE(d.name);
     const double largest = LargestFeasibleLoad(hand, d);
@@ -185,8 +228,8 @@ TEST(ForceGuarantee, EveryBoundHoldsUpTo99PercentOfTheLargestFeasibleLoadAndInfe
 
 // The barrier minimiser alone (no phase) violates a bound below 99% of the largest feasible load
 // along some direction: the guarantee above is not the barrier's own. Prints where it starts.
-TEST(ForceGuarantee, TheBarrierMinimiserAloneViolatesABoundWellBelowTheLargestFeasibleLoad) {
-  const HandProblem& hand = DefaultHand();
+TEST_P(ForceGuarantee, TheBarrierMinimiserAloneViolatesABoundWellBelowTheLargestFeasibleLoad) {
+  const HandProblem& hand = Hand();
   BarrierOptions options;
   options.margin_phase = false;
   int violated = 0;
@@ -206,6 +249,12 @@ TEST(ForceGuarantee, TheBarrierMinimiserAloneViolatesABoundWellBelowTheLargestFe
   }
   EXPECT_GE(violated, 3);  // measured: all six directions, from 75-81%
 }
+
+INSTANTIATE_TEST_SUITE_P(Bases, ForceGuarantee,
+                         ::testing::Values(InternalBasis::kOrthonormal, InternalBasis::kBanded),
+                         [](const ::testing::TestParamInfo<InternalBasis>& info) {
+                           return std::string(info.param == InternalBasis::kBanded ? "Banded" : "Orthonormal");
+                         });
 
 }  // namespace
 }  // namespace biomorph
