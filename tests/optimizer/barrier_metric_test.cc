@@ -90,16 +90,6 @@ Comparison Compare(const BarrierProblem& P, const BarrierProblem& Q, const char*
   return c;
 }
 
-struct Case {
-  const char* name;
-  int nc, nr, e;
-};
-constexpr Case kCases[] = {
-    {"three contacts, four tendons, five coefficients", 3, 4, 5},
-    {"six contacts, eight tendons, six coefficients", 6, 8, 6},
-    {"no contact, five tendons, three coefficients", 0, 5, 3},
-    {"the hand's size: twelve contacts, 24 tendons, 18 coefficients", 12, 24, 18},
-};
 
 // Problems on which the barrier minimiser violates a bound (kappa a few times the max-min margin,
 // as in max_margin_phase_test.cc: the phase returns a feasible y) and overloaded ones (the phase
@@ -107,7 +97,7 @@ constexpr Case kCases[] = {
 TEST(BarrierMetric, ThePhaseGivesTheSameForcesAndMarginInATransformedBasisWithItsMetric) {
   int feasible = 0, infeasible = 0;
   double worst_forces = 0.0, worst_margin = 0.0, worst_without = 0.0;
-  for (const Case& c : kCases) {
+  for (const testing::ProblemShape& c : testing::kPhaseShapes) {
     for (unsigned seed = 1; seed <= 3; ++seed) {
       SCOPED_TRACE(std::string(c.name) + ", seed " + std::to_string(seed));
       Instance inst = MakeFeasibleInstance(c.nc, c.nr, c.e, seed);
@@ -172,7 +162,7 @@ TEST(BarrierMetric, ABandedProblemGivesTheSameForcesAndMarginWithItsColumnsScale
 TEST(BarrierMetric, TheBarrierMinimiserIsTheSameInATransformedBasisWithItsMetric) {
   BarrierOptions options;
   options.margin_phase = false;
-  for (const Case& c : kCases) {
+  for (const testing::ProblemShape& c : testing::kPhaseShapes) {
     SCOPED_TRACE(c.name);
     Instance inst = MakeFeasibleInstance(c.nc, c.nr, c.e, 7);
     const BarrierProblem& P = inst.problem;

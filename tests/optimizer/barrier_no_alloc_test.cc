@@ -47,18 +47,18 @@ TEST(BarrierNoAlloc, SolveAndEvaluateDoNotAllocate) {
   EXPECT_GT(cost, 0.0);
 }
 
-// The max-min margin phase (the barrier minimiser infeasible at a kappa far above the problem's
-// margins) allocates nothing either, on a feasible problem and on an infeasible one.
-TEST(BarrierNoAlloc, TheMaxMarginPhaseDoesNotAllocate) {
-  testing::Instance inst = testing::MakeFeasibleInstance(12, 24, 18, 3, 20.0);
-  BarrierProblem& P = inst.problem;
-  BarrierOptimizer optimizer(P);
-  const Eigen::VectorXd start = Eigen::VectorXd::Zero(18);
+// Solves P from zero, runs `between` (more per-step calls and the refill), then solves P again with
+// tendon 0 fixed below its bound (infeasible), all inside one allocation count, and checks that
+// the count is zero, that the first solve needed the max-min margin phase and held every bound,
+// and that the second one proved infeasibility by the fixed tendon's 1 N.
+template <class Between>
+void ExpectFeasibleThenInfeasibleWithoutAllocation(BarrierProblem& P, BarrierOptimizer& optimizer,
+                                                    Between between) {
+  const Eigen::VectorXd start = Eigen::VectorXd::Zero(P.num_internal());
   Eigen::VectorXd t0 = P.t0();
   Eigen::MatrixXd Et = P.Et();
   Et.row(0).setZero();
   t0(0) = P.tendon_limits(0).t_min - 1.0;  // tendon 0 fixed below its bound: infeasible
-
 #ifndef BIOMORPH_NO_MALLOC_HOOK
   g_allocations = 0;
   g_counting = true;
@@ -67,6 +67,7 @@ TEST(BarrierNoAlloc, TheMaxMarginPhaseDoesNotAllocate) {
   const BarrierResult& feasible = optimizer.Solve(P, start);
   const bool feasible_phase = feasible.margin_phase;
   const BarrierStatus feasible_status = feasible.status;
+  between(feasible.y);
   P.SetTendonTensions(t0, Et);  // the per-step refill
   const BarrierResult& infeasible = optimizer.Solve(P, optimizer.result().y);
   Eigen::internal::set_is_malloc_allowed(true);
@@ -74,12 +75,19 @@ TEST(BarrierNoAlloc, TheMaxMarginPhaseDoesNotAllocate) {
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
 #endif
-
   EXPECT_TRUE(feasible_phase);
   EXPECT_EQ(feasible_status, BarrierStatus::kConverged);
   EXPECT_TRUE(infeasible.margin_phase);
   EXPECT_EQ(infeasible.status, BarrierStatus::kConvergedInfeasible);
   EXPECT_NEAR(infeasible.max_min_margin, -1.0, 1e-4);
+}
+
+// The max-min margin phase (the barrier minimiser infeasible at a kappa far above the problem's
+// margins) allocates nothing either, on a feasible problem and on an infeasible one.
+TEST(BarrierNoAlloc, TheMaxMarginPhaseDoesNotAllocate) {
+  testing::Instance inst = testing::MakeFeasibleInstance(12, 24, 18, 3, 20.0);
+  BarrierOptimizer optimizer(inst.problem);
+  ExpectFeasibleThenInfeasibleWithoutAllocation(inst.problem, optimizer, [](const Eigen::VectorXd&) {});
 }
 
 // A banded problem (every contact's and tendon's column range narrower than e): Solve, Evaluate,
@@ -88,42 +96,18 @@ TEST(BarrierNoAlloc, BandedProblemsDoNotAllocate) {
   testing::Instance inst = testing::MakeBandedInstance(20, 40, 34, 12, 3, 20.0);
   BarrierProblem& P = inst.problem;
   BarrierOptimizer optimizer(P);
-  const Eigen::VectorXd start = Eigen::VectorXd::Zero(34);
   Eigen::VectorXd grad(34);
   Eigen::MatrixXd hess(34, 34);
-  Eigen::VectorXd t0 = P.t0();
-  Eigen::MatrixXd Et = P.Et();
-  Et.row(0).setZero();
-  t0(0) = P.tendon_limits(0).t_min - 1.0;  // tendon 0 fixed below its bound: infeasible
   double cost = 0.0;
-
-#ifndef BIOMORPH_NO_MALLOC_HOOK
-  g_allocations = 0;
-  g_counting = true;
-#endif
-  Eigen::internal::set_is_malloc_allowed(false);
-  const BarrierResult& feasible = optimizer.Solve(P, start);
-  const bool feasible_phase = feasible.margin_phase;
-  const BarrierStatus feasible_status = feasible.status;
-  optimizer.Evaluate(P, feasible.y, &cost, &grad, &hess);
-  const BarrierMargin margin = optimizer.Margin(P, feasible.y);
-  P.SetTendonTensions(t0, Et);  // the per-step refill
-  P.SetTendonColumns(0, 0, 0);
-  const BarrierResult& infeasible = optimizer.Solve(P, optimizer.result().y);
-  Eigen::internal::set_is_malloc_allowed(true);
-#ifndef BIOMORPH_NO_MALLOC_HOOK
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-#endif
-
+  BarrierMargin margin;
+  ExpectFeasibleThenInfeasibleWithoutAllocation(P, optimizer, [&](const Eigen::VectorXd& y) {
+    optimizer.Evaluate(P, y, &cost, &grad, &hess);
+    margin = optimizer.Margin(P, y);
+    P.SetTendonColumns(0, 0, 0);
+  });
   EXPECT_FALSE(P.all_columns_full());
-  EXPECT_TRUE(feasible_phase);
-  EXPECT_EQ(feasible_status, BarrierStatus::kConverged);
   EXPECT_GE(margin.value, 0.0);
   EXPECT_GT(cost, 0.0);
-  EXPECT_TRUE(infeasible.margin_phase);
-  EXPECT_EQ(infeasible.status, BarrierStatus::kConvergedInfeasible);
-  EXPECT_NEAR(infeasible.max_min_margin, -1.0, 1e-4);
 }
 
 // A problem with a metric (BarrierProblem::SetInternalMetric, a non-orthonormal basis): its
@@ -143,35 +127,9 @@ TEST(BarrierNoAlloc, AProblemWithAMetricDoesNotAllocate) {
   const Eigen::MatrixXd gram = T.transpose() * T;
   P.SetInternalMetric(gram);
   BarrierOptimizer optimizer(P);
-  const Eigen::VectorXd start = Eigen::VectorXd::Zero(18);
-  Eigen::VectorXd t0 = P.t0();
-  Eigen::MatrixXd Et = P.Et();
-  Et.row(0).setZero();
-  t0(0) = P.tendon_limits(0).t_min - 1.0;  // tendon 0 fixed below its bound: infeasible
-
-#ifndef BIOMORPH_NO_MALLOC_HOOK
-  g_allocations = 0;
-  g_counting = true;
-#endif
-  Eigen::internal::set_is_malloc_allowed(false);
-  const BarrierResult& feasible = optimizer.Solve(P, start);
-  const bool feasible_phase = feasible.margin_phase;
-  const BarrierStatus feasible_status = feasible.status;
-  P.SetTendonTensions(t0, Et);  // the per-step refill, the metric's too
-  P.SetInternalMetric(gram);
-  const BarrierResult& infeasible = optimizer.Solve(P, optimizer.result().y);
-  Eigen::internal::set_is_malloc_allowed(true);
-#ifndef BIOMORPH_NO_MALLOC_HOOK
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
-#endif
-
+  ExpectFeasibleThenInfeasibleWithoutAllocation(P, optimizer,
+                                                [&](const Eigen::VectorXd&) { P.SetInternalMetric(gram); });
   EXPECT_TRUE(P.has_internal_metric());
-  EXPECT_TRUE(feasible_phase);
-  EXPECT_EQ(feasible_status, BarrierStatus::kConverged);
-  EXPECT_TRUE(infeasible.margin_phase);
-  EXPECT_EQ(infeasible.status, BarrierStatus::kConvergedInfeasible);
-  EXPECT_NEAR(infeasible.max_min_margin, -1.0, 1e-4);
 }
 
 // The counter sees an allocation, also one made through operator new (so a zero above means

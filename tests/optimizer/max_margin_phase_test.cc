@@ -27,17 +27,6 @@ BarrierOptions WithoutPhase() {
   return options;
 }
 
-struct PhaseCase {
-  const char* name;
-  int nc, nr, e;
-};
-constexpr PhaseCase kPhaseCases[] = {
-    {"three contacts, four tendons, five coefficients", 3, 4, 5},
-    {"six contacts, eight tendons, six coefficients", 6, 8, 6},
-    {"two contacts, no tendon, four coefficients", 2, 0, 4},
-    {"no contact, five tendons, three coefficients", 0, 5, 3},
-    {"the hand's size: twelve contacts, 24 tendons, 18 coefficients", 12, 24, 18},
-};
 
 // kappa a few times the max-min margin M (the barrier minimiser is only guaranteed feasible for
 // kappa below about M sqrt(6 w_min / W)). Precondition (the phase is needed): without it the
@@ -46,7 +35,7 @@ constexpr PhaseCase kPhaseCases[] = {
 TEST(MaxMarginPhase, ReturnsForcesWithinEveryBoundWhenTheBarrierMinimiserViolatesOne) {
   int exercised = 0;
   int problems = 0;
-  for (const PhaseCase& c : kPhaseCases) {
+  for (const testing::ProblemShape& c : testing::kPhaseShapes) {
     for (unsigned seed = 1; seed <= 3; ++seed) {
       for (double factor : {2.0, 5.0, 20.0}) {
         SCOPED_TRACE(std::string(c.name) + ", seed " + std::to_string(seed) + ", kappa / M = " +

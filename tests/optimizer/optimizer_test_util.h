@@ -328,5 +328,18 @@ inline Eigen::VectorXd ReferenceMinimise(const BarrierProblem& problem, Eigen::V
   return y;
 }
 
+// Problem sizes the phase's tests run over (contacts, tendons, internal-force coefficients).
+struct ProblemShape {
+  const char* name;
+  int nc, nr, e;
+};
+inline constexpr ProblemShape kPhaseShapes[] = {
+    {"three contacts, four tendons, five coefficients", 3, 4, 5},
+    {"six contacts, eight tendons, six coefficients", 6, 8, 6},
+    {"two contacts, no tendon, four coefficients", 2, 0, 4},
+    {"no contact, five tendons, three coefficients", 0, 5, 3},
+    {"the hand's size: twelve contacts, 24 tendons, 18 coefficients", 12, 24, 18},
+};
+
 }  // namespace testing
 }  // namespace biomorph
