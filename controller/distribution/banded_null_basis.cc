@@ -1,6 +1,7 @@
 #include "controller/distribution/banded_null_basis.h"
 
 #include "controller/linalg/axpy.h"
+#include "controller/linalg/small_cholesky.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,15 +30,11 @@ double Dot(const double* a, const double* b, Index n) {
   return sum;
 }
 
-void Axpy(double alpha, const double* x, double* y, Index n) {
-  for (Index k = 0; k < n; ++k) y[k] += alpha * x[k];
-}
-
 // q <- q - Q Q^T q twice (classical Gram-Schmidt, reorthogonalised; Q: n x k, leading dimension
 // ldq, orthonormal columns); returns |q|.
 double ProjectOut(const double* Q, Index ldq, Index k, double* q, Index n) {
   for (int pass = 0; pass < 2 && k > 0; ++pass) {
-    for (Index c = 0; c < k; ++c) Axpy(-Dot(Q + c * ldq, q, n), Q + c * ldq, q, n);
+    for (Index c = 0; c < k; ++c) SubtractScaled(Dot(Q + c * ldq, q, n), Q + c * ldq, q, n);
   }
   return std::sqrt(Dot(q, q, n));
 }
@@ -77,7 +74,7 @@ bool SplitRowSpace(const Eigen::Ref<const Eigen::MatrixXd>& C, double scale, dou
     beta[k] = 2.0 / Dot(v, v, n - k);
     for (Index c = k + 1; c < p; ++c) {
       double* x = A + c * n + k;
-      Axpy(-beta[k] * Dot(v, x, n - k), v, x, n - k);
+      SubtractScaled(beta[k] * Dot(v, x, n - k), v, x, n - k);
     }
   }
   *rank = k;
@@ -88,35 +85,10 @@ bool SplitRowSpace(const Eigen::Ref<const Eigen::MatrixXd>& C, double scale, dou
     const double* v = A + r * n + r;
     for (Index c = 0; c < n; ++c) {
       double* x = V + c * n + r;
-      Axpy(-beta[r] * Dot(v, x, n - r), v, x, n - r);
+      SubtractScaled(beta[r] * Dot(v, x, n - r), v, x, n - r);
     }
   }
   return true;
-}
-
-// In-place Cholesky of the lower triangle of A (n x n); false when a pivot is at or below
-// min_pivot.
-bool SmallCholesky(Eigen::Ref<Eigen::MatrixXd> A, double min_pivot) {
-  const Index n = A.rows();
-  for (Index j = 0; j < n; ++j) {
-    double d = A(j, j);
-    for (Index k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
-    if (!(d > min_pivot * min_pivot)) return false;
-    const double pivot = std::sqrt(d);
-    A(j, j) = pivot;
-    for (Index i = j + 1; i < n; ++i) {
-      double v = A(i, j);
-      for (Index k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
-      A(i, j) = v / pivot;
-    }
-  }
-  return true;
-}
-
-// x <- A^-1 x with A's Cholesky factor L in the lower triangle (n x n).
-void CholeskySolve(const Eigen::Ref<const Eigen::MatrixXd>& L, Eigen::Ref<Eigen::VectorXd> x) {
-  L.triangularView<Eigen::Lower>().solveInPlace(x);
-  L.triangularView<Eigen::Lower>().transpose().solveInPlace(x);
 }
 
 }  // namespace
@@ -143,15 +115,11 @@ BandedNullBasis::BandedNullBasis(Index m, Index nv)
       X_(m, m),
       product_(m, m),
       split_(m, std::max(m, nv)),
-      rhs_(std::max(m, nv)),
-      x_(m),
-      work_(m),
       U_(m, h_),
       column_begin_(m),
       column_end_(m),
       gram_(h_, h_),
-      gram_llt_(h_),
-      coordinates_(h_) {
+      gram_llt_(h_) {
   groups_.reserve(static_cast<size_t>(nv + 1));
 }
 
@@ -229,7 +197,7 @@ bool BandedNullBasis::BlockNullSpace(const PermutedRows& rows, const BlockArrowC
   // positive definite.
   auto gram = split_.topLeftCorner(nt, nt);
   gram.noalias() = Ng.transpose().lazyProduct(Ng);
-  return SmallCholesky(gram, kTendonPivot);
+  return SmallCholeskyInPlace(gram, kTendonPivot);
 }
 
 void BandedNullBasis::AddDrives(const Group& g, const Eigen::Ref<const Eigen::MatrixXd>& A, Index column) {
@@ -382,7 +350,7 @@ bool BandedNullBasis::GraspForces() {
           Gm.noalias() = Mq.lazyProduct(Mq.transpose());
           double largest = 0.0;
           for (Index k = 0; k < qw; ++k) largest = std::max(largest, Gm(k, k));
-          if (SmallCholesky(Gm, kWindowPivotRatio * std::sqrt(largest))) break;
+          if (SmallCholeskyInPlace(Gm, kWindowPivotRatio * std::sqrt(largest))) break;
           if (w < 0) return false;
           add_group(groups_[w--]);
         }
@@ -396,7 +364,7 @@ bool BandedNullBasis::GraspForces() {
         loads.noalias() = Dg.lazyProduct(fresh_a);
         auto Z = Y_.topLeftCorner(qw, fresh);
         Z.noalias() = Qw.transpose().lazyProduct(loads);
-        for (Index a = 0; a < fresh; ++a) CholeskySolve(Gm, Z.col(a));
+        for (Index a = 0; a < fresh; ++a) SmallCholeskySolve(Gm, Z.col(a));
         auto X = X_.topLeftCorner(cw, fresh);
         X.noalias() = -Mq.transpose().lazyProduct(Z);
         loads.noalias() += M.lazyProduct(X);
@@ -433,7 +401,7 @@ void BandedNullBasis::Coordinates(const Eigen::Ref<const Eigen::VectorXd>& v, Ei
   y.setZero();
   for (Index i = 0; i < m_; ++i) {
     const int b = column_begin_(i), w = column_end_(i) - b;
-    if (w > 0) Axpy(v(i), U_.row(i).data() + b, y.data() + b, w);
+    if (w > 0) y.segment(b, w) += v(i) * U_.row(i).segment(b, w).transpose();
   }
   if (h_ > 0) gram_llt_.solveInPlace(y);
 }

@@ -123,12 +123,10 @@ class BandedNullBasis {
   Eigen::MatrixXd X_;               // m x m: their balances in the window (its drives x new)
   RowMatrix product_;               // m x m: a group's rows of new columns
   Eigen::MatrixXd split_;           // m x m: scratch of the row-space split
-  Eigen::VectorXd rhs_, x_, work_;  // m each
   RowMatrix U_;                     // m x h, row-major: each row's columns contiguous
   Eigen::VectorXi column_begin_, column_end_;  // m
   Eigen::MatrixXd gram_;            // h x h
   Eigen::LLT<Eigen::MatrixXd> gram_llt_;
-  mutable Eigen::VectorXd coordinates_;  // h
 };
 
 }  // namespace biomorph::internal

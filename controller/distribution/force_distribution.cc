@@ -10,6 +10,7 @@
 #include <string>
 
 #include "controller/linalg/axpy.h"
+#include "controller/linalg/small_cholesky.h"
 #include "plugin/geometry/double2.h"
 
 namespace biomorph {
@@ -287,21 +288,11 @@ DistributionStatus ForceDistribution::Update(const MatrixRef& G, const MatrixRef
     // Do the motors move every tendon independently? The Cholesky of Lt^T Gamma^T's normalised
     // row Gram matrix, each pivot against the unit scale (the banded basis's premise).
     tendon_gram_.noalias() = LtGam_ * LtGam_.transpose();
-    motors_cover_tendons_ = true;
-    for (Index t = 0; t < r_; ++t) motors_cover_tendons_ &= tendon_gram_(t, t) > 0.0;
-    for (Index j = 0; j < r_ && motors_cover_tendons_; ++j) {
-      double d = 1.0;  // the normalised diagonal
-      for (Index k = 0; k < j; ++k) d -= tendon_gram_(j, k) * tendon_gram_(j, k);
-      if (!(d > kNormalPivotRatio * kNormalPivotRatio)) {
-        motors_cover_tendons_ = false;
-        break;
-      }
-      const double pivot = std::sqrt(d);
-      for (Index i = j + 1; i < r_; ++i) {
-        double v = tendon_gram_(i, j) / std::sqrt(tendon_gram_(i, i) * tendon_gram_(j, j));
-        for (Index k = 0; k < j; ++k) v -= tendon_gram_(i, k) * tendon_gram_(j, k);
-        tendon_gram_(i, j) = v / pivot;
-      }
+    motors_cover_tendons_ = (tendon_gram_.diagonal().array() > 0.0).all();
+    if (motors_cover_tendons_) {
+      work_coordinates_.head(r_) = tendon_gram_.diagonal().cwiseSqrt().cwiseInverse();
+      tendon_gram_ = work_coordinates_.head(r_).asDiagonal() * tendon_gram_ * work_coordinates_.head(r_).asDiagonal();
+      motors_cover_tendons_ = SmallCholeskyInPlace(tendon_gram_, kNormalPivotRatio);
     }
     motors_factored_ = true;
   }

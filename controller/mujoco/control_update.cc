@@ -304,42 +304,28 @@ bool ControlUpdate::ComputeReferenceAccelerations(const ControlInputs& in, Refer
 
 void ControlUpdate::FillBarrierProblem() {
   const auto E = distribution_.ActiveInternalBasis();
-  // The columns of E a set of rows is nonzero in (all of them for the orthonormal basis).
-  auto columns = [this](int row, int count, int* begin, int* end) {
-    *begin = static_cast<int>(distribution_.internal_column_begin(row));
-    *end = static_cast<int>(distribution_.internal_column_end(row));
-    for (int k = 1; k < count; ++k) {
-      const int b = static_cast<int>(distribution_.internal_column_begin(row + k));
-      const int e = static_cast<int>(distribution_.internal_column_end(row + k));
-      if (e <= b) continue;
-      if (*end <= *begin) {
-        *begin = b;
-        *end = e;
-      } else {
-        *begin = std::min(*begin, b);
-        *end = std::max(*end, e);
-      }
-    }
+  // Widens [begin, end) (empty when begin == end) to the columns row i of E is nonzero in (all of
+  // them for the orthonormal basis).
+  auto widen = [this](int i, int* begin, int* end) {
+    const int b = static_cast<int>(distribution_.internal_column_begin(i));
+    const int e = static_cast<int>(distribution_.internal_column_end(i));
+    if (e <= b) return;
+    *begin = *end > *begin ? std::min(*begin, b) : b;
+    *end = std::max(*end, e);
   };
   for (size_t j = 0; j < contacts_.size(); ++j) {
     const int o = jacobian_.row_offset(j);
     const int spin = jacobian_.spin_row(static_cast<int>(j));
     int begin = 0, end = 0;
-    columns(o, 3, &begin, &end);
+    for (int k = 0; k < 3; ++k) widen(o + k, &begin, &end);
     if (spin >= 0) {
-      int spin_begin = 0, spin_end = 0;
-      columns(spin, 1, &spin_begin, &spin_end);
-      if (spin_end > spin_begin) {
-        begin = end > begin ? std::min(begin, spin_begin) : spin_begin;
-        end = std::max(end, spin_end);
-      }
+      widen(spin, &begin, &end);
       problem_.SetContact(static_cast<int>(j), fbar_p_.segment<3>(o), E.middleRows(o, 3), fbar_p_(spin),
                           E.row(spin));
     } else {  // a point contact transmits no spin moment: m = 0 in sigma_3 (eq. 3.22)
       problem_.SetContact(static_cast<int>(j), fbar_p_.segment<3>(o), E.middleRows(o, 3), 0.0,
                           Eigen::RowVectorXd::Zero(E.cols()));
     }
-    if (end < begin) end = begin;
     problem_.SetContactColumns(static_cast<int>(j), begin, end);
   }
   for (int h = 0; h < r_; ++h) {
