@@ -13,6 +13,7 @@
 //       [--native=NATIVE.xml] [--native-timestep=DT]   (BM_NativeVsBiomorph: the jointed analog by
 //                                           bench/native/make_native_hand.py, side by side)
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -222,6 +223,42 @@ void BM_ClosedLoop(benchmark::State& state) {
   state.counters["timestep_us"] = 1e6 * m->opt.timestep;
 }
 BENCHMARK(BM_ClosedLoop)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// The main job's whole manipulation (3.5 s of simulated time: on the default hand its hold, its move
+// from 0.5 s to 3.0 s and the hold after) from the initial state, once per iteration; arg as
+// BM_ClosedLoop's, whose 0.1 s is the first hold alone, where the forces barely change. Counters:
+// the real-time factor and the optimizer's Newton steps per control update (the warm start's
+// work: controller setting warm_start_order).
+void BM_Manipulation(benchmark::State& state) {
+  Hand hand(/*instantaneous=*/state.range(0) >= 1, /*worker=*/state.range(0) != 2);
+  const mjModel* m = hand.model.get();
+  const long steps = std::lround(3.5 / m->opt.timestep);
+  double simulated = 0.0, wall = 0.0;
+  long newton_steps = 0, updates = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    mj_resetData(m, hand.d);
+    mj_forward(m, hand.d);
+    hand.controller.Reset(hand.d);
+    int last = hand.controller.report().updates;
+    state.ResumeTiming();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long i = 0; i < steps; ++i) {
+      hand.Step();
+      const biomorph::ControlReport& report = hand.controller.report();
+      if (report.updates != last) {
+        last = report.updates;
+        newton_steps += report.iterations;
+        ++updates;
+      }
+    }
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    simulated += steps * m->opt.timestep;
+  }
+  state.counters["real_time_factor"] = simulated / wall;
+  state.counters["newton_steps_per_update"] = updates > 0 ? static_cast<double>(newton_steps) / updates : 0.0;
+}
+BENCHMARK(BM_Manipulation)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The closed loop with its background worker and the same loop on the calling thread alone
 // (worker = false: the same numbers), side by side over the same simulated span (0.1 s,

@@ -231,6 +231,8 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   fbar_p_.resize(s_ + r_);
   fbar_.resize(s_ + r_);
   internal_.setZero(s_ + r_);
+  predicted_.setZero(s_ + r_);
+  internal_history_ = InternalForceHistory(s_ + r_);
   cacc_bias_.setZero(6 * m->nbody);  // the static bodies' stay zero
   const std::vector<BlockDiagonalLU::Block> blocks = HandJacobianBlocks(m, contacts_, jacobian_, hand_dofs_);
   lu_h_ = blocks.empty() ? BlockDiagonalLU::Dense(s_) : BlockDiagonalLU(s_, blocks);
@@ -247,7 +249,7 @@ void ControlUpdate::Reset(const Eigen::VectorXd& qpos) {
   X_WO.linear() = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).normalized().toRotationMatrix();
   trajectory_ = MakeObjectTrajectory(settings_, X_WO);
   y_.setZero();
-  internal_.setZero();
+  internal_history_.Clear();
   report_ = ControlReport{};
   report_.message.reserve(kReportMessageCapacity);
   report_.reference.X_WO = X_WO;  // until the first update: the start pose, at rest
@@ -383,6 +385,7 @@ void ControlUpdate::Fail(ControlIssue issue, const char* message, ControlCommand
   report_.issue = issue;
   report_.message.assign(message);
   command->motor.setConstant(std::numeric_limits<double>::quiet_NaN());
+  internal_history_.Interrupt();  // this update chose no forces: the next extrapolates from the last that did
 }
 
 const Eigen::MatrixXd& ControlUpdate::Jc() const {
@@ -539,11 +542,15 @@ void ControlUpdate::Finish(const ControlInputs& in, const ReferenceResult& ref, 
   // The optimizer's certificate that no force set satisfies every bound (NaN: none).
   double max_min_margin = std::numeric_limits<double>::quiet_NaN();
   if (settings_.internal == InternalForceMode::kOptimize) {
-    // The warm start: the last update's internal forces E y in this update's basis (its
-    // Kbar^-1-orthogonal projection onto range(E)), so that a basis that turned between the
-    // updates still starts the optimizer where it stopped.
+    // The warm start: the last updates' internal forces E y extrapolated to this update
+    // (warm_start_order, controller/optimizer/warm_start.h) and taken into this update's basis (the
+    // Kbar^-1-orthogonal projection onto range(E)), so that a basis that turned between the updates
+    // still starts the optimizer where the forces are heading. The barrier cost is finite and
+    // convex everywhere (barrier_function.h), so a start that overshoots, even past a bound, costs
+    // Newton steps and never the minimiser.
     if (settings_.warm_start) {
-      distribution_.InternalCoordinates(internal_, y_);
+      internal_history_.Predict(settings_.warm_start_order, predicted_);
+      distribution_.InternalCoordinates(predicted_, y_);
     } else {
       y_.setZero();
     }
@@ -562,11 +569,12 @@ void ControlUpdate::Finish(const ControlInputs& in, const ReferenceResult& ref, 
     report_.worst = margin.worst;
   }
   distribution_.Compose(fbar_p_, y_, fbar_);  // eq. 2.48
-  internal_ = fbar_ - fbar_p_;
   if (!fbar_.allFinite()) {
     Fail(ControlIssue::kNonFinite, "non-finite force request; motors left unchanged", command);
     return;
   }
+  internal_ = fbar_ - fbar_p_;
+  internal_history_.Push(internal_);
   if (report_.commanded_margin < 0.0 && report_.worst.kind != BarrierConstraintKind::kNone) {
     const bool contact = report_.worst.kind == BarrierConstraintKind::kContactMaxForce ||
                          report_.worst.kind == BarrierConstraintKind::kContactMinNormal ||

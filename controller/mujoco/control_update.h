@@ -51,6 +51,7 @@
 #include "controller/mujoco/hand_selection.h"
 #include "controller/optimizer/barrier_optimizer.h"
 #include "controller/optimizer/barrier_problem.h"
+#include "controller/optimizer/warm_start.h"
 #include "controller/trajectory/object_trajectory.h"
 #include "plugin/mujoco/model_loader.h"
 #include "plugin/mujoco/plant.h"
@@ -233,7 +234,9 @@ class ControlUpdate {
   // Distribute's constants and workspace.
   Eigen::MatrixXd K_, Kt_, Gamma_;
   Eigen::VectorXd fbar_p_, fbar_, y_;
-  Eigen::VectorXd internal_;  // E y of the last update (s + r): the next update's warm start
+  // E y of the last updates (s + r each) and the next one's extrapolation: its warm start.
+  InternalForceHistory internal_history_;
+  Eigen::VectorXd internal_, predicted_;
   BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger (ReferenceDynamics's)
   ControlReport report_;
   DistributionStatus factor_status_;  // the last Factor's

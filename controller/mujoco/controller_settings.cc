@@ -107,7 +107,7 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   const ConfigElement e(model_path, kControllerElement,
                         std::string(m->text_data + m->text_adr[id], m->text_size[id] > 0 ? m->text_size[id] - 1 : 0));
   e.CheckKeys({"object", "rate", "kp", "kv", "start", "duration", "translation", "axis", "angle_deg", "waypoints",
-               "pose_file", "kappa", "beta", "jdot_step", "internal", "warm_start", "basis", "delay", "worker",
+               "pose_file", "kappa", "beta", "jdot_step", "internal", "warm_start", "warm_start_order", "basis", "delay", "worker",
                "max_position_error", "max_orientation_error_deg", "allow_separation", "allow_slip"});
   ControllerSettings s;
   if (!e.Has("object")) e.Missing("object", "the manipulated body's name");
@@ -137,6 +137,7 @@ ControllerSettings ReadControllerSettings(const mjModel* m, const std::string& m
   s.internal = e.Choice("internal", s.internal,
                         {{"optimize", InternalForceMode::kOptimize}, {"zero", InternalForceMode::kZero}});
   s.warm_start = e.Bool("warm_start", s.warm_start);
+  s.warm_start_order = e.Choice("warm_start_order", s.warm_start_order, {{"0", 0}, {"1", 1}, {"2", 2}});
   s.basis = e.Choice("basis", s.basis, {{"orthonormal", InternalBasis::kOrthonormal}, {"banded", InternalBasis::kBanded}});
   s.delay = e.Choice("delay", s.delay, {{"none", CommandDelay::kNone}, {"period", CommandDelay::kPeriod}});
   s.worker = e.Bool("worker", s.worker);

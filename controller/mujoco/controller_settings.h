@@ -65,6 +65,10 @@ struct ControllerSettings {
   double kappa = 0.5;           // barrier margin (N)
   double beta = 0.0;            // torsional coefficient of the friction constraint (1/m)
   bool warm_start = true;
+  // The warm start's extrapolation of the last updates' internal forces (InternalForceHistory,
+  // controller/optimizer/warm_start.h): 0 the last update's, 1 linear from the last two, 2
+  // quadratic from the last three.
+  int warm_start_order = 2;
   InternalBasis basis = InternalBasis::kOrthonormal;
   CommandDelay delay = CommandDelay::kNone;
   bool worker = true;           // use a background thread: with delay = period for the update's

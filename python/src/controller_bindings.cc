@@ -189,6 +189,7 @@ py::dict SettingsDict(const ControllerSettings& s) {
   out["beta"] = s.beta;
   out["internal"] = s.internal == InternalForceMode::kOptimize ? "optimize" : "zero";
   out["warm_start"] = s.warm_start;
+  out["warm_start_order"] = s.warm_start_order;
   out["basis"] = s.basis == InternalBasis::kOrthonormal ? "orthonormal" : "banded";
   out["delay"] = s.delay == CommandDelay::kNone ? "none" : "period";
   out["worker"] = s.worker;

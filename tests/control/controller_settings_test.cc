@@ -58,7 +58,7 @@ std::string ErrorOf(const std::string& data) {
 TEST(ControllerSettings, ReadsEveryKey) {
   TextModel model(
       "object=ball rate=500 kp=100 kv=20 start=0.2 duration=1.5 translation=0,0,0.01 axis=1,0,0 angle_deg=90 "
-      "kappa=0.2 beta=0.01 internal=zero warm_start=false basis=banded delay=period worker=false");
+      "kappa=0.2 beta=0.01 internal=zero warm_start=false warm_start_order=1 basis=banded delay=period worker=false");
   ASSERT_NE(model.m, nullptr);
   ASSERT_TRUE(HasControllerConfig(model.m));
   const ControllerSettings s = ReadControllerSettings(model.m, "x.xml");
@@ -75,6 +75,7 @@ TEST(ControllerSettings, ReadsEveryKey) {
   EXPECT_DOUBLE_EQ(s.beta, 0.01);
   EXPECT_EQ(s.internal, InternalForceMode::kZero);
   EXPECT_FALSE(s.warm_start);
+  EXPECT_EQ(s.warm_start_order, 1);
   EXPECT_EQ(s.basis, InternalBasis::kBanded);
   EXPECT_EQ(s.delay, CommandDelay::kPeriod);
   EXPECT_FALSE(s.worker);
@@ -88,6 +89,8 @@ TEST(ControllerSettings, DefaultsNeedOnlyTheObject) {
   EXPECT_EQ(s.delay, CommandDelay::kNone);  // the thesis's instantaneous loop
   EXPECT_TRUE(s.worker);
   EXPECT_EQ(s.basis, InternalBasis::kOrthonormal);
+  EXPECT_TRUE(s.warm_start);
+  EXPECT_EQ(s.warm_start_order, 2);  // quadratic
 }
 
 TEST(ControllerSettings, ErrorsNameFileElementFieldAndValue) {
@@ -102,6 +105,8 @@ TEST(ControllerSettings, ErrorsNameFileElementFieldAndValue) {
   EXPECT_NE(mode.find("internal: \"random\" must be optimize or zero"), std::string::npos) << mode;
   const std::string basis = ErrorOf("object=ball basis=sparse");
   EXPECT_NE(basis.find("basis: \"sparse\" must be orthonormal or banded"), std::string::npos) << basis;
+  const std::string order = ErrorOf("object=ball warm_start_order=3");
+  EXPECT_NE(order.find("warm_start_order: \"3\" must be 0, 1 or 2"), std::string::npos) << order;
   const std::string delay = ErrorOf("object=ball delay=2");
   EXPECT_NE(delay.find("delay: \"2\" must be none or period"), std::string::npos) << delay;
   const std::string worker = ErrorOf("object=ball worker=maybe");

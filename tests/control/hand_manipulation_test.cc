@@ -1,7 +1,8 @@
 // The manipulation checks on the default hand: the plant's own forces stay inside every bound over a
 // whole manipulation, with the default pipelined loop and with the thesis's instantaneous one; the
-// same holds with the plugin's unilateral and slip options on; and the checks can fail: without
-// the optimizer (internal forces zero) a bound is violated.
+// same holds with the plugin's unilateral and slip options on; the extrapolated warm start takes
+// about one Newton step per update for the same forces; and the checks can fail: without the
+// optimizer (internal forces zero) a bound is violated.
 #include <cstdio>
 
 #include "tests/control/hand_scenario.h"
@@ -96,6 +97,33 @@ TEST(HandManipulation, TheInstantaneousLoopStaysWithinEveryBound) {
   });
   Print("delay=none", r);
   ExpectEveryBoundAndTheTracking(r, kInstantaneous);
+}
+
+// The warm start extrapolated from the last three updates (warm_start_order=2, the default) lands
+// so near each update's minimiser that the optimizer's first Newton step meets its tolerance:
+// over the whole manipulation it takes about one step per update, against about two and a quarter
+// from the last update's forces (order 0; measured 1.01 and 2.23), and the plant sees the same
+// forces (its margins and tracking the same to 1e-6 N and 1e-6 mm / deg).
+TEST(HandManipulation, TheExtrapolatedWarmStartTakesAboutOneNewtonStepPerUpdate) {
+  const ScenarioResult quadratic = RunHandScenario(HandModelPath(), kDuration, kTransient);
+  const ScenarioResult last = RunHandScenario(HandModelPath(), kDuration, kTransient, [](ControllerSettings& s) {
+    s.warm_start_order = 0;
+  });
+  Print("warm start quadratic", quadratic);
+  Print("warm start last", last);
+  ASSERT_GT(quadratic.updates, 1000);
+  ASSERT_EQ(quadratic.updates, last.updates);
+  const double per_update_quadratic = static_cast<double>(quadratic.newton_iterations) / quadratic.updates;
+  const double per_update_last = static_cast<double>(last.newton_iterations) / last.updates;
+  std::printf("Newton steps per update: %.3f (quadratic), %.3f (last)\n", per_update_quadratic, per_update_last);
+  EXPECT_LT(per_update_quadratic, 1.2);
+  EXPECT_GT(per_update_last, 1.8);
+  EXPECT_NEAR(quadratic.worst_contact, last.worst_contact, 1e-6);
+  EXPECT_NEAR(quadratic.worst_tendon, last.worst_tendon, 1e-6);
+  EXPECT_NEAR(quadratic.max_position_error_after_transient * 1e3, last.max_position_error_after_transient * 1e3, 1e-6);
+  EXPECT_NEAR(quadratic.max_orientation_error_after_transient * 180.0 / M_PI,
+              last.max_orientation_error_after_transient * 180.0 / M_PI, 1e-6);
+  ExpectEveryBoundAndTheTracking(quadratic, kPipelined);
 }
 
 TEST(HandManipulation, WithoutTheOptimizerABoundIsViolated) {

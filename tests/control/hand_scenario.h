@@ -102,6 +102,7 @@ struct ScenarioResult {
   double max_orientation_error_after_transient = 0.0;  // rad
   int updates = 0;
   int infeasible_updates = 0;
+  long newton_iterations = 0;  // the barrier optimizer's, summed over the updates
   double simulated = 0.0;
 };
 
@@ -128,6 +129,7 @@ inline ScenarioResult RunHandScenario(const std::string& path, double duration, 
       last_update = report.updates;
       monitor.Observe(m, d);
       if (report.commanded_margin < 0.0) ++r.infeasible_updates;
+      r.newton_iterations += report.iterations;
       if (d->time >= transient) {
         r.max_position_error_after_transient = std::max(r.max_position_error_after_transient, report.position_error);
         r.max_orientation_error_after_transient =

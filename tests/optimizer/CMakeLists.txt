@@ -1,6 +1,6 @@
 biomorph_add_test(optimizer_test
   SOURCES barrier_function_test.cc barrier_derivatives_test.cc barrier_solve_test.cc max_margin_phase_test.cc
-          barrier_banded_test.cc barrier_metric_test.cc
+          barrier_banded_test.cc barrier_metric_test.cc warm_start_test.cc
   LINK biomorph::controller_core
   LABELS unit)
 
