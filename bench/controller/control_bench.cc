@@ -1,8 +1,9 @@
 // The controller's cost on a hand (default models/hand3.xml): one whole control update (contact
 // Jacobians, J_c' q', mass matrix, computed torque, force distribution, warm-started barrier
-// solve, motor commands), one force distribution by each method, one physics step of the plant
-// alone, and the closed-loop real-time factor (simulated seconds per wall second) with physics and
-// control (rate from the model) together: arg 0 the model's own loop (pipelined when its delay is
+// solve, motor commands) at one repeated state and along the manipulation, one force distribution
+// by each method, one physics step of the plant alone, and the closed-loop real-time factor
+// (simulated seconds per wall second) with physics and control (rate from the model) together,
+// over its first 0.1 s and over the whole manipulation: arg 0 the model's own loop (pipelined when its delay is
 // a period), arg 1 the instantaneous loop (delay = none: update and physics add up, the rest of
 // the update's reference on the worker beside its factorisation), arg 2 the same on the calling
 // thread alone (worker = false).
@@ -87,6 +88,49 @@ void BM_ControlUpdate(benchmark::State& state) {
   state.counters["newton_iterations"] = hand.controller.report().iterations;
 }
 BENCHMARK(BM_ControlUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// One update on the calling thread, as BM_ControlUpdate/0, but along the main job's manipulation
+// (3.5 s) instead of at one repeated state, whose warm start is exact: the state before each
+// control step of a recorded closed-loop run (mj_getState, mjSTATE_INTEGRATION), restored and
+// taken through mj_step1 untimed, then the update timed, in the run's order (the controller reset
+// where the recording starts over). Counters: the recorded updates and the optimizer's Newton steps
+// per update.
+void BM_ControlUpdateInUse(benchmark::State& state) {
+  Hand hand(/*instantaneous=*/false, /*worker=*/false);
+  const mjModel* m = hand.model.get();
+  mjData* d = hand.d;
+  const int size = mj_stateSize(m, mjSTATE_INTEGRATION);
+  std::vector<std::vector<mjtNum>> states;
+  std::vector<mjtNum> before(size);
+  const long steps = std::lround(3.5 / m->opt.timestep);
+  for (long i = 0; i < steps; ++i) {
+    mj_getState(m, d, before.data(), mjSTATE_INTEGRATION);
+    const int updates = hand.controller.report().updates;
+    hand.Step();
+    if (hand.controller.report().updates != updates) states.push_back(before);
+  }
+  size_t next = 0;
+  long newton_steps = 0, updates = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (next == 0) {
+      mj_setState(m, d, states[0].data(), mjSTATE_INTEGRATION);
+      mj_forward(m, d);
+      hand.controller.Reset(d);
+    }
+    mj_setState(m, d, states[next].data(), mjSTATE_INTEGRATION);
+    mj_step1(m, d);
+    next = (next + 1) % states.size();
+    state.ResumeTiming();
+    hand.controller.UpdateNow(m, d);
+    benchmark::DoNotOptimize(d->ctrl[0]);
+    newton_steps += hand.controller.report().iterations;
+    ++updates;
+  }
+  state.counters["recorded_updates"] = static_cast<double>(states.size());
+  state.counters["newton_steps_per_update"] = updates > 0 ? static_cast<double>(newton_steps) / updates : 0.0;
+}
+BENCHMARK(BM_ControlUpdateInUse)->Unit(benchmark::kMicrosecond);
 
 // One controller per hand of the model (bench/compose_hands.py: the objects h0_object, h1_object,
 // ...; a model without them is one hand, its element's object), each on its own object.
