@@ -176,6 +176,10 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   if (!(settings_.rate > 0.0)) {
     throw ConfigError(ConfigMessage(path, kControllerElement, "rate", Fmt(settings_.rate), "must be positive"));
   }
+  if (settings_.warm_start_order < 0 || settings_.warm_start_order > InternalForceHistory::kMaxOrder) {
+    throw ConfigError(ConfigMessage(path, kControllerElement, "warm_start_order",
+                                    std::to_string(settings_.warm_start_order), "must be 0, 1 or 2"));
+  }
   latency_ = settings_.delay == CommandDelay::kPeriod ? 1.0 / settings_.rate : 0.0;
   try {
     trajectory_ = MakeObjectTrajectory(settings_, RigidTransform::Identity());  // validates the choice

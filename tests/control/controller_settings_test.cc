@@ -272,6 +272,23 @@ std::vector<ConfigOverride> PointTips() {
   return overrides;
 }
 
+// A C++ caller's settings are checked as the element's are: a warm_start_order the controller
+// cannot extrapolate with is refused when the controller is made, naming the field and value.
+TEST(HandControllerChecks, AWarmStartOrderBeyondQuadraticIsRefusedWhenTheControllerIsMade) {
+  const std::string path = HandModelPath();
+  ModelPtr model = LoadModel(path);
+  ControllerSettings settings = ReadControllerSettings(model.get(), path);
+  settings.warm_start_order = 3;
+  try {
+    HandController controller(model.get(), settings, path);
+    FAIL() << "accepted warm_start_order 3";
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("biomorph:controller: warm_start_order: \"3\" must be 0, 1 or 2"), std::string::npos)
+        << message;
+  }
+}
+
 // Each four-DoF-per-bone finger has 18 hand dofs; rolling mcp (4) + hinge pip, dip (5 + 5) + a
 // point tip (3) constrain 17: A_h is not square, and the refusal names the point contact.
 TEST(HandControllerChecks, PointTipsOnTheDefaultFingersAreRefusedNamingTheContact) {
