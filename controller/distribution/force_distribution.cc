@@ -874,11 +874,12 @@ bool ForceDistribution::TryNormalEquations(const MatrixRef& G, const MatrixRef& 
       } else {
         for (Index k = 0; k < h; ++k) pt[k] = 0.0;
       }
-      // Zt b_i over each segment, the column held in registers across the segment's columns of Zt
-      // (the zeros inside a segment cost less than per-entry axpys would).
+      // Zt b_i by one matrix-vector product per segment (the zeros inside a segment cost less than
+      // per-entry axpys would).
+      Eigen::Map<Eigen::VectorXd> column(pt, h);
       auto subtract = [&](int begin, int end) {
         if (end <= begin) return;
-        SubtractCombination(b + begin, 1, Zt.col(begin).data(), Zt.outerStride(), end - begin, pt, h);
+        column.noalias() -= Zt.middleCols(begin, end - begin) * Eigen::Map<const Eigen::VectorXd>(b + begin, end - begin);
       };
       subtract(segment_begin_(i), segment_end_(i));
       subtract(hub_segment_begin_(i), hub_segment_end_(i));
