@@ -36,6 +36,9 @@ std::vector<biomorph::ConfigOverride> g_overrides;  // --set, applied to the mod
 double g_timestep = 0.0;  // 0: the model's
 std::string g_native;     // the jointed MuJoCo-native analog (bench/native/make_native_hand.py), or none
 double g_native_timestep = 0.0;
+// The main job's manipulation (s of simulated time): on the default hand its hold, its move from
+// 0.5 s to 3.0 s and the hold after.
+constexpr double kManipulation = 3.5;
 
 // A flag's value in seconds: a finite number above 0.
 double PositiveSeconds(const char* flag, const char* text) {
@@ -90,7 +93,7 @@ void BM_ControlUpdate(benchmark::State& state) {
 BENCHMARK(BM_ControlUpdate)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // One update on the calling thread, as BM_ControlUpdate/0, but along the main job's manipulation
-// (3.5 s) instead of at one repeated state, whose warm start is exact: the state before each
+// (kManipulation) instead of at one repeated state, whose warm start is exact: the state before each
 // control step of a recorded closed-loop run (mj_getState, mjSTATE_INTEGRATION), restored and
 // taken through mj_step1 untimed, then the update timed, in the run's order (the controller reset
 // where the recording starts over). Counters: the recorded updates and the optimizer's Newton steps
@@ -102,7 +105,7 @@ void BM_ControlUpdateInUse(benchmark::State& state) {
   const int size = mj_stateSize(m, mjSTATE_INTEGRATION);
   std::vector<std::vector<mjtNum>> states;
   std::vector<mjtNum> before(size);
-  const long steps = std::lround(3.5 / m->opt.timestep);
+  const long steps = std::lround(kManipulation / m->opt.timestep);
   for (long i = 0; i < steps; ++i) {
     mj_getState(m, d, before.data(), mjSTATE_INTEGRATION);
     const int updates = hand.controller.report().updates;
@@ -268,15 +271,14 @@ void BM_ClosedLoop(benchmark::State& state) {
 }
 BENCHMARK(BM_ClosedLoop)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
-// The main job's whole manipulation (3.5 s of simulated time: on the default hand its hold, its move
-// from 0.5 s to 3.0 s and the hold after) from the initial state, once per iteration; arg as
+// The main job's whole manipulation (kManipulation) from the initial state, once per iteration; arg as
 // BM_ClosedLoop's, whose 0.1 s is the first hold alone, where the forces barely change. Counters:
 // the real-time factor and the optimizer's Newton steps per control update (the warm start's
 // work: controller setting warm_start_order).
 void BM_Manipulation(benchmark::State& state) {
   Hand hand(/*instantaneous=*/state.range(0) >= 1, /*worker=*/state.range(0) != 2);
   const mjModel* m = hand.model.get();
-  const long steps = std::lround(3.5 / m->opt.timestep);
+  const long steps = std::lround(kManipulation / m->opt.timestep);
   double simulated = 0.0, wall = 0.0;
   long newton_steps = 0, updates = 0;
   for (auto _ : state) {

@@ -235,7 +235,6 @@ ControlUpdate::ControlUpdate(const mjModel* m, const ControllerSettings& setting
   fbar_p_.resize(s_ + r_);
   fbar_.resize(s_ + r_);
   internal_.setZero(s_ + r_);
-  predicted_.setZero(s_ + r_);
   internal_history_ = InternalForceHistory(s_ + r_);
   cacc_bias_.setZero(6 * m->nbody);  // the static bodies' stay zero
   const std::vector<BlockDiagonalLU::Block> blocks = HandJacobianBlocks(m, contacts_, jacobian_, hand_dofs_);
@@ -553,8 +552,8 @@ void ControlUpdate::Finish(const ControlInputs& in, const ReferenceResult& ref, 
     // convex everywhere (barrier_function.h), so a start that overshoots, even past a bound, costs
     // Newton steps and never the minimiser.
     if (settings_.warm_start) {
-      internal_history_.Predict(settings_.warm_start_order, predicted_);
-      distribution_.InternalCoordinates(predicted_, y_);
+      internal_history_.Predict(settings_.warm_start_order, internal_);
+      distribution_.InternalCoordinates(internal_, y_);
     } else {
       y_.setZero();
     }

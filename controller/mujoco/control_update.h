@@ -234,9 +234,9 @@ class ControlUpdate {
   // Distribute's constants and workspace.
   Eigen::MatrixXd K_, Kt_, Gamma_;
   Eigen::VectorXd fbar_p_, fbar_, y_;
-  // E y of the last updates (s + r each) and the next one's extrapolation: its warm start.
+  // E y of the last updates (s + r each): the next one's warm start, by extrapolation.
   InternalForceHistory internal_history_;
-  Eigen::VectorXd internal_, predicted_;
+  Eigen::VectorXd internal_;  // s + r workspace: the extrapolated start, then this update's E y
   BlockDiagonalLU lu_h_ = BlockDiagonalLU::Dense(0);  // A_h, one block per finger (ReferenceDynamics's)
   ControlReport report_;
   DistributionStatus factor_status_;  // the last Factor's

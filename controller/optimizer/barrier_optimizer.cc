@@ -232,11 +232,13 @@ void BarrierOptimizer::MetricSystem::Resize(int n) {
 }
 
 bool BarrierOptimizer::FactorMetric(const BarrierProblem& problem) {
+  return barrier_metric_.metric.Compute(problem.internal_metric());
+}
+
+bool BarrierOptimizer::FactorPhaseMetric(const BarrierProblem& problem) {
   const int e = num_internal_;
-  const Eigen::MatrixXd& gram = problem.internal_metric();
-  if (!barrier_metric_.metric.Compute(gram)) return false;
   Eigen::MatrixXd& block = phase_metric_.hess;  // blockdiag(Gamma, 1), in the phase's workspace
-  block.topLeftCorner(e, e) = gram;
+  block.topLeftCorner(e, e) = problem.internal_metric();
   block.row(e).setZero();
   block.col(e).setZero();
   block(e, e) = 1.0;

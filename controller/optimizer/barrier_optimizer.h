@@ -190,9 +190,12 @@ class BarrierOptimizer {
   // SolveNewtonSystem in the coordinates w (shift 1e-12 max(diag L^-1 H L^-T), x100 per retry).
   static bool SolveNewtonSystem(Eigen::MatrixXd& hess, const Eigen::VectorXd& grad, BlockArrowCholesky& factor,
                                 Eigen::VectorXd& step, MetricSystem& metric);
-  // Factors problem.internal_metric() into barrier_metric_.metric (and blockdiag(Gamma, 1) into
-  // phase_metric_.metric); false if it is not positive definite.
+  // Factors problem.internal_metric() into barrier_metric_.metric; false if it is not positive
+  // definite.
   bool FactorMetric(const BarrierProblem& problem);
+  // Factors blockdiag(Gamma, 1) into phase_metric_.metric, for the max-min margin phase alone (after
+  // a successful FactorMetric, so it is positive definite too).
+  bool FactorPhaseMetric(const BarrierProblem& problem);
   // |y|_Gamma^2 = y^T Gamma y, leaving Gamma y in ball_metric_offset_ (with a metric only).
   double MetricSquaredNorm(const BarrierProblem& problem, const Eigen::VectorXd& y);
   static bool Active(double weight, double bound) { return weight > 0.0 && std::isfinite(bound); }

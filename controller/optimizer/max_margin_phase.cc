@@ -250,6 +250,7 @@ BarrierStatus BarrierOptimizer::MaximiseMargin(const BarrierProblem& problem, do
   const int e = num_internal_;
   const double kappa = problem.kappa();
   const double delta = std::max(kappa, -start_margin);
+  if (metric_active_ && !FactorPhaseMetric(problem)) return BarrierStatus::kNumericalFailure;
   phase_center_ = y_;
   phase_radius_ = kBallRatio * ((metric_active_ ? std::sqrt(MetricSquaredNorm(problem, y_)) : y_.norm()) + kappa);
   z_.head(e) = y_;
